@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(voidwave VERSION 0.1.0 LANGUAGES CXX)
+
+# voidwave: voidage-wave instability in liquid-fluidized beds.
+# CFD-DEM (dem/) -> fitted 1D two-fluid model (twofluid/, fitting/) -> linear
+# stability (linear-stability/). All dependencies are Debian 12 packages; nothing is
+# downloaded at build time. scripts/setup.sh installs them and builds.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VOIDWAVE_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
+option(VOIDWAVE_BENCHMARKS "Build the Google Benchmark kernels in bench/" ON)
+option(VOIDWAVE_TESTS "Build the GoogleTest suite in tests/" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(VOIDWAVE_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)  # ceres::Jet for closure derivatives; fitting/ later
+
+add_subdirectory(common)
+add_subdirectory(twofluid)
+add_subdirectory(linear-stability)
+add_subdirectory(apps)
+
+if(VOIDWAVE_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VOIDWAVE_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

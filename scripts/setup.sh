@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Set-up for a fresh Debian 12 machine: installs the packages voidwave needs (only the
+# missing ones; needs root or sudo), then configures and builds into build/.
+# Used by scripts/main.sh and scripts/test.sh; safe to run again (does nothing new).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  g++ cmake make pkg-config
+  libeigen3-dev libsundials-dev libfftw3-dev libceres-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  gnuplot-nox
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
+fi
+
+build_dir="${VOIDWAVE_BUILD_DIR:-build}"
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DVOIDWAVE_WERROR=ON >&2
+fi
+cmake --build "$build_dir" -j "$(nproc)" >&2
