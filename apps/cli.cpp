@@ -1,0 +1,253 @@
+#include "cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <ostream>
+
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
+#include "voidwave/common/scene.hpp"
+#include "voidwave/stability/local.hpp"
+#include "voidwave/stability/map.hpp"
+
+namespace voidwave {
+namespace {
+
+struct SceneOptions {
+  std::string scene_path;  // empty: built-in seed scene
+  std::vector<std::string> overrides;
+  bool json = false;
+  std::string out_dir;
+};
+
+void add_scene_options(CLI::App& app, SceneOptions& o) {
+  app.add_option("scene", o.scene_path, "scene file (TOML); default: the built-in seed case");
+  app.add_option("--set", o.overrides, "override a scene key: --set fluid.superficial_velocity=0.018")
+      ->take_all();
+  app.add_flag("--json", o.json, "print one JSON object on stdout (logs go to stderr)");
+}
+
+Scene load_scene(const SceneOptions& o, std::ostream& err) {
+  Scene scene = o.scene_path.empty() ? Scene::builtin_seed(o.overrides)
+                                     : Scene::from_file(o.scene_path, o.overrides);
+  err << "# resolved scene: " << scene.source() << " (hash " << scene.hash() << ")\n"
+      << scene.to_toml() << "\n\n";
+  return scene;
+}
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+std::string fmt(double x, int precision = 6) {
+  if (std::isnan(x)) return "n/a";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(precision) << x;
+  return s.str();
+}
+
+// --- voidwave stability --------------------------------------------------------------
+
+int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg, std::ostream& out,
+              std::ostream& err) {
+  const Scene scene = load_scene(o, err);
+  const LocalInputs in = local_inputs_from_scene(scene);
+  const UniformBed bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
+  const LocalDispersion d(bed);
+  if (!d.hyperbolic()) {
+    std::ostringstream m;
+    m << scene.source() << ": the model is ill-posed at this state: P'(phi0) = "
+      << bed.pressure_slope << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
+      << d.hyperbolicity_threshold()
+      << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the "
+         "inviscid limit; raise the particle pressure (closures.particle_pressure.*) or set "
+         "closures.fluid_inertia = false to study the model without fluid inertia";
+    throw InputError(m.str());
+  }
+  std::vector<double> frequencies = frequencies_arg;
+  if (frequencies.empty() && std::isfinite(in.forcing_frequency))
+    frequencies.push_back(in.forcing_frequency);
+
+  const GrowthMaximum gmax = d.max_temporal_growth();
+  const Classification cls = d.classify();
+  const AbsoluteMode abs = d.absolute_mode();
+  const double vt = difelice_terminal_velocity(in.suspension);
+
+  nlohmann::json forcing = nlohmann::json::array();
+  for (double f : frequencies) {
+    if (!(f > 0.0) || !std::isfinite(f))
+      throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
+    const double omega = 2.0 * std::numbers::pi * f;
+    const SpatialMode m = d.downstream_wavenumber(omega);
+    forcing.push_back({{"frequency", f},
+                       {"wavenumber", m.wavenumber.real()},
+                       {"spatial_growth_rate", m.spatial_growth_rate()},
+                       {"phase_speed", omega / m.wavenumber.real()},
+                       {"wavenumber_im", m.wavenumber.imag()},
+                       {"pinched", m.pinched}});
+  }
+
+  nlohmann::json j;
+  j["command"] = "stability";
+  j["scene_source"] = scene.source();
+  j["scene_hash"] = scene.hash();
+  j["scene"] = scene.to_json();
+  j["terminal_velocity"] = vt;
+  j["phi0"] = bed.solid_fraction;
+  j["interstitial_velocity"] = bed.interstitial_velocity;
+  j["kinematic_wave_speed"] = bed.kinematic_wave_speed;
+  j["slip_exponent"] = bed.slip_exponent;
+  j["rho1"] = bed.rho1;
+  j["rho2"] = bed.rho2;
+  j["pressure_slope"] = bed.pressure_slope;
+  j["particle_viscosity"] = bed.particle_viscosity;
+  j["nu"] = d.nu();
+  j["tau"] = d.tau();
+  j["dynamic_wave_speed_plus"] = d.dynamic_wave_speed_plus();
+  j["dynamic_wave_speed_minus"] = d.dynamic_wave_speed_minus();
+  j["wallis_threshold"] = d.wallis_threshold();
+  j["hyperbolicity_threshold"] = d.hyperbolicity_threshold();
+  j["max_temporal_growth_rate"] = gmax.rate;
+  j["wavenumber_at_max_growth"] = number_or_null(gmax.wavenumber);
+  j["short_wave_growth_rate"] = d.b() / d.nu();
+  j["neutral_wavenumber"] = number_or_null(d.neutral_wavenumber());
+  j["absolute_frequency_re"] = abs.frequency.real();
+  j["absolute_frequency_im"] = abs.frequency.imag();
+  j["absolute_wavenumber_re"] = abs.wavenumber.real();
+  j["absolute_wavenumber_im"] = abs.wavenumber.imag();
+  j["classification"] = std::string(to_string(cls));
+  j["forcing"] = forcing;
+  if (!o.out_dir.empty()) write_file_atomically(std::filesystem::path(o.out_dir) / "stability.json", j.dump(2) + "\n");
+  if (o.json) {
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+
+  out << "voidwave stability: " << scene.source() << "\n\n"
+      << "uniform state (PHYSICS.md §3, §6)\n"
+      << "  terminal velocity V_t        " << fmt(vt) << " m/s\n"
+      << "  solid fraction phi0          " << fmt(bed.solid_fraction) << "\n"
+      << "  interstitial velocity u0     " << fmt(bed.interstitial_velocity) << " m/s\n"
+      << "  kinematic wave speed c_k     " << fmt(bed.kinematic_wave_speed) << " m/s\n"
+      << "  slip exponent m              " << fmt(bed.slip_exponent) << "\n"
+      << "  P'(phi0), mu_p(phi0)         " << fmt(bed.pressure_slope) << " Pa, "
+      << fmt(bed.particle_viscosity) << " Pa s\n"
+      << "waves\n"
+      << "  dynamic wave speeds c+, c-   " << fmt(d.dynamic_wave_speed_plus()) << ", "
+      << fmt(d.dynamic_wave_speed_minus()) << " m/s\n"
+      << "  Wallis threshold on P'       " << fmt(d.wallis_threshold()) << " Pa (long waves unstable below)\n"
+      << "  hyperbolicity threshold      " << fmt(d.hyperbolicity_threshold()) << " Pa (ill-posed below)\n"
+      << "  neutral wavenumber k_c       " << fmt(d.neutral_wavenumber()) << " 1/m\n"
+      << "  max temporal growth          " << fmt(gmax.rate) << " 1/s at k = " << fmt(gmax.wavenumber) << " 1/m\n"
+      << "  absolute frequency omega0    " << fmt(abs.frequency.real()) << " + " << fmt(abs.frequency.imag())
+      << " i rad/s\n"
+      << "  classification               " << to_string(cls) << "\n";
+  if (!forcing.empty()) {
+    out << "forced response, downstream branch k+ (Briggs–Bers)\n"
+        << "  f [Hz]      Re k+ [1/m]   -Im k+ [1/m]   phase speed [m/s]\n";
+    for (const auto& f : forcing)
+      out << "  " << std::setw(10) << fmt(f["frequency"]) << "  " << std::setw(12)
+          << fmt(f["wavenumber"]) << "  " << std::setw(13) << fmt(f["spatial_growth_rate"]) << "  "
+          << std::setw(12) << fmt(f["phase_speed"]) << (f["pinched"].get<bool>() ? "  (pinched: absolute)" : "")
+          << "\n";
+  }
+  return 0;
+}
+
+// --- voidwave stability map --------------------------------------------------------------
+
+int stability_map(const SceneOptions& o, const std::string& xs, const std::string& ys,
+                  std::ostream& out, std::ostream& err) {
+  const MapAxis x = parse_map_axis(xs, "--x");
+  const MapAxis y = parse_map_axis(ys, "--y");
+  const Scene scene = load_scene(o, err);
+  const LocalInputs in = local_inputs_from_scene(scene);
+  // Fail on keys that do not apply before any work (set_number throws for them).
+  LocalInputs probe = in;
+  set_number(probe, x.key, x.lo, "--x");
+  set_number(probe, y.key, y.lo, "--y");
+  if (!std::isfinite(probe.forcing_frequency))
+    err << "warning: the scene has no [base] and no axis is base.frequency: the map has "
+           "classification only, no forced response\n";
+  err << "map: " << x.count << " x " << y.count << " points\n";
+  const MapResult r = compute_map(in, x, y);
+  const double rate = static_cast<double>(r.points.size()) / r.seconds;
+  err << "map: " << r.points.size() << " points in " << fmt(r.seconds, 3) << " s on " << r.threads
+      << " threads: " << fmt(rate, 3) << " points/s, " << fmt(rate / r.threads, 3)
+      << " points/s per core\n";
+  const std::filesystem::path dir(o.out_dir);
+  write_file_atomically(dir / "map.csv", map_csv(r, x, y, scene));
+  write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
+                                                scene.hash() + ")\n" + scene.to_toml() + "\n");
+  int counts[5] = {0, 0, 0, 0, 0};
+  for (const MapPoint& p : r.points) ++counts[p.classification];
+  nlohmann::json j{{"command", "stability map"},
+                   {"csv", (dir / "map.csv").string()},
+                   {"points", r.points.size()},
+                   {"seconds", r.seconds},
+                   {"threads", r.threads},
+                   {"points_per_second", rate},
+                   {"points_per_second_per_core", rate / r.threads},
+                   {"counts", {{"stable", counts[0]}, {"convective", counts[1]}, {"absolute", counts[2]},
+                               {"ill-posed", counts[3]}, {"no uniform state", counts[4]}}}};
+  if (o.json)
+    out << j.dump(2) << "\n";
+  else
+    out << "wrote " << (dir / "map.csv").string() << ": " << counts[0] << " stable, " << counts[1]
+        << " convective, " << counts[2] << " absolute, " << counts[3] << " ill-posed, " << counts[4]
+        << " without a uniform state\n";
+  return 0;
+}
+
+}  // namespace
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{"voidwave: voidage-wave instability in liquid-fluidized beds (CFD-DEM, 1D two-fluid "
+               "model, linear stability)",
+               "voidwave"};
+  app.require_subcommand(1);
+  SceneOptions so, mo;
+  std::vector<double> frequencies;
+  std::string xs, ys;
+
+  CLI::App* st = app.add_subcommand(
+      "stability", "local linear stability of the uniformly fluidized bed (PHYSICS.md §6)");
+  add_scene_options(*st, so);
+  st->add_option("--frequencies", frequencies, "forcing frequencies [Hz], e.g. 1,2 (default: base.frequency)")
+      ->delimiter(',');
+  st->add_option("--out", so.out_dir, "also write stability.json into this directory");
+
+  CLI::App* map = st->add_subcommand("map", "classification and forced spatial growth over two scene keys");
+  add_scene_options(*map, mo);
+  map->add_option("--x", xs, "KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:100")->required();
+  map->add_option("--y", ys, "KEY=LO:HI:N, e.g. base.frequency=0.5:5:100")->required();
+  map->add_option("--out", mo.out_dir, "output directory (map.csv, scene.toml)")->required();
+
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    return code == 0 ? 0 : kExitInputError;
+  }
+  try {
+    if (map->parsed()) return stability_map(mo, xs, ys, out, err);
+    if (st->parsed()) return stability(so, frequencies, out, err);
+  } catch (const InputError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitInputError;
+  } catch (const NumericalError& e) {
+    err << "numerical error: " << e.what() << "\n";
+    return kExitNumericalError;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace voidwave

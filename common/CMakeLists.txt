@@ -1,0 +1,12 @@
+# common: properties, drag law, scene reading. Used by every module.
+file(READ ${PROJECT_SOURCE_DIR}/scenes/seed.toml VOIDWAVE_SEED_SCENE)
+configure_file(src/builtin_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp @ONLY)
+
+add_library(voidwave_common
+  src/drag.cpp
+  src/io.cpp
+  src/scene.cpp
+  src/scene_schema.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp)
+target_include_directories(voidwave_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(voidwave_common PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -1,0 +1,24 @@
+#pragma once
+// Material properties of a suspension of identical spheres in a Newtonian liquid
+// (PHYSICS.md §1). SI units. Shared by every module.
+#include <numbers>
+
+namespace voidwave {
+
+// Gravitational acceleration, PHYSICS.md preamble (exact by definition of the spec).
+inline constexpr double kGravity = 9.81;  // m/s^2
+
+struct Suspension {
+  double particle_diameter = 1.0e-3;  // d [m]
+  double particle_density = 2500.0;   // rho_p [kg/m^3]
+  double fluid_density = 1000.0;      // rho_f [kg/m^3]
+  double fluid_viscosity = 1.0e-3;    // mu_f [Pa s]
+
+  double density_difference() const { return particle_density - fluid_density; }  // [kg/m^3]
+  double particle_volume() const {  // pi d^3 / 6 [m^3]
+    return std::numbers::pi * particle_diameter * particle_diameter * particle_diameter / 6.0;
+  }
+  double particle_mass() const { return particle_density * particle_volume(); }  // [kg]
+};
+
+}  // namespace voidwave

@@ -1,0 +1,28 @@
+#include "voidwave/common/io.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+namespace voidwave {
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  auto fail = [&](const char* what) {
+    const std::string msg = path.string() + ": " + what + ": " + std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error(msg);
+  };
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) fail("cannot create");
+  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  if (std::fclose(f) != 0 || !written || !flushed) fail("cannot write");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename into place");
+}
+
+}  // namespace voidwave

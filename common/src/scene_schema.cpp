@@ -1,0 +1,103 @@
+// Every scene key voidwave knows: type, SI unit, default and why, allowed range.
+// A model parameter that PHYSICS.md does not fix is a key here with its default justified.
+#include <limits>
+
+#include "voidwave/common/scene.hpp"
+
+namespace voidwave {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr ValueRange positive{0.0, kInf, true, false};
+constexpr ValueRange non_negative{0.0, kInf, false, false};
+}  // namespace
+
+const std::vector<SectionSpec>& scene_sections() {
+  static const std::vector<SectionSpec> sections = {
+      {"particles", true, "the beads (PHYSICS.md §1)"},
+      {"fluid", false, "the liquid and the flow; absent: dry granular scene"},
+      {"base", false, "the vibrating porous piston z_b = A sin(2 pi f t); absent: fixed base"},
+      {"channel", true, "the vertical channel"},
+      {"closures", true, "continuum closures shared by twofluid, linear-stability, fitting"},
+      {"closures.particle_pressure", true, "particle pressure P_p(phi) (PHYSICS.md §5)"},
+      {"closures.particle_viscosity", true, "particle viscosity mu_p(phi) (PHYSICS.md §5)"},
+  };
+  return sections;
+}
+
+const std::vector<KeySpec>& scene_keys() {
+  static const std::vector<KeySpec> keys = {
+      {"particles.diameter", ValueKind::number, "m", "bead diameter d; seed: 1.0 mm", "1.0e-3",
+       false, {0.0, 0.1, true, false}},
+      {"particles.density", ValueKind::number, "kg/m^3", "bead density rho_p; seed: glass, 2500",
+       "2500.0", false, {0.0, 1e5, true, false}},
+
+      {"fluid.density", ValueKind::number, "kg/m^3", "liquid density rho_f; seed: water, 1000",
+       "1000.0", false, {0.0, 1e5, true, false}},
+      {"fluid.viscosity", ValueKind::number, "Pa s",
+       "dynamic viscosity mu_f; seed: water, 1.0e-3", "1.0e-3", false, {0.0, 10.0, true, false}},
+      {"fluid.superficial_velocity", ValueKind::number, "m/s",
+       "superficial velocity U of the liquid; seed: 0.030 (waves) or 0.018", "0.030", false,
+       {0.0, 10.0, true, false}},
+
+      {"base.amplitude", ValueKind::number, "m", "piston amplitude A; seed: 1.5 mm", "1.5e-3",
+       false, {0.0, 0.1, false, false}},
+      {"base.frequency", ValueKind::number, "Hz", "piston frequency f; seed: 2 Hz", "2.0", false,
+       {0.0, 1000.0, true, false}},
+
+      {"channel.width", ValueKind::number, "m", "channel width; seed: 2 cm", "0.02", false,
+       {0.0, 10.0, true, false}},
+
+      {"closures.drag", ValueKind::string, "",
+       "drag law: Di Felice (PHYSICS.md §3) or Richardson-Zaki (linear in the slip)",
+       "\"difelice\"", false, {}, {"difelice", "richardson-zaki"}},
+      {"closures.richardson_zaki_exponent", ValueKind::number, "",
+       "Richardson-Zaki exponent n; absent: from the Richardson & Zaki (1954) correlation at "
+       "the Di Felice terminal Reynolds number",
+       "", true, {0.0, 20.0, true, false}, {}, {"closures.drag", {"richardson-zaki"}}},
+      {"closures.added_mass", ValueKind::number, "",
+       "added-mass coefficient C; default 0: model A of the seed carries none (PHYSICS.md §3 "
+       "makes it optional; 0.5 is the isolated-sphere value)",
+       "0.0", false, {0.0, 10.0, false, false}},
+      {"closures.fluid_inertia", ValueKind::boolean, "",
+       "keep the fluid inertia terms (rho_2' of PHYSICS.md §6); false: rho_2' = 0", "true"},
+      {"closures.packing_fraction", ValueKind::number, "",
+       "solid fraction phi_max at which diverging closures diverge; default 0.64, random "
+       "close packing of monodisperse spheres",
+       "0.64", false, {0.0, 1.0, true, true}},
+
+      {"closures.particle_pressure.model", ValueKind::string, "",
+       "linear: P_p = P' phi (linear checks only, PHYSICS.md §5); kinetic: P_p = "
+       "scale phi (1 - phi/phi_max)^exponent (fluctuation pressure that dies at packing, "
+       "non-monotonic); kinetic-contact: kinetic + contact_scale phi/(phi_max - phi) "
+       "(diverges at packing, can be non-monotonic below it)",
+       "\"linear\"", false, {}, {"linear", "kinetic", "kinetic-contact"}},
+      {"closures.particle_pressure.slope", ValueKind::number, "Pa",
+       "P' = dP_p/dphi of the linear model; default 3 Pa, the anchors' benchmark case "
+       "(U = 0.03 m/s, mu_p = 1 Pa s)",
+       "3.0", false, non_negative, {}, {"closures.particle_pressure.model", {"linear"}}},
+      {"closures.particle_pressure.scale", ValueKind::number, "Pa",
+       "prefactor of the kinetic part (no default: a fitted or stated value)", "", false,
+       positive, {}, {"closures.particle_pressure.model", {"kinetic", "kinetic-contact"}}},
+      {"closures.particle_pressure.exponent", ValueKind::number, "",
+       "exponent of (1 - phi/phi_max) in the kinetic part (no default)", "", false,
+       {0.0, 20.0, true, false}, {},
+       {"closures.particle_pressure.model", {"kinetic", "kinetic-contact"}}},
+      {"closures.particle_pressure.contact_scale", ValueKind::number, "Pa",
+       "prefactor of the contact part phi/(phi_max - phi) (no default)", "", false,
+       non_negative, {}, {"closures.particle_pressure.model", {"kinetic-contact"}}},
+
+      {"closures.particle_viscosity.model", ValueKind::string, "",
+       "constant: mu_p = value; divergent: mu_p = value (1 - phi/phi_max)^-exponent",
+       "\"constant\"", false, {}, {"constant", "divergent"}},
+      {"closures.particle_viscosity.value", ValueKind::number, "Pa s",
+       "mu_p (constant) or its phi -> 0 limit (divergent); default 1 Pa s, the anchors' "
+       "benchmark case",
+       "1.0", false, positive},
+      {"closures.particle_viscosity.exponent", ValueKind::number, "",
+       "divergence exponent; default 2, the Quemada (1977) form", "2.0", false,
+       {0.0, 20.0, true, false}, {}, {"closures.particle_viscosity.model", {"divergent"}}},
+  };
+  return keys;
+}
+
+}  // namespace voidwave

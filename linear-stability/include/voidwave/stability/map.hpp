@@ -1,0 +1,62 @@
+#pragma once
+// Stability maps: any two numeric scene keys swept on a grid; at each point the local
+// analysis of PHYSICS.md §6 (classification, and the spatial branch at the forcing
+// frequency). The scene is read and validated once; each point only resets numbers.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "voidwave/stability/local.hpp"
+
+namespace voidwave {
+class Scene;
+
+// Everything the local analysis reads from a scene, as numbers.
+struct LocalInputs {
+  Suspension suspension;
+  Closures closures;
+  double superficial_velocity;  // U [m/s]
+  double forcing_frequency;     // f [Hz]; NaN when the scene has no [base]
+  bool derived_richardson_zaki_exponent;  // n from the correlation, recomputed per point
+};
+LocalInputs local_inputs_from_scene(const Scene& scene);
+
+// Sets one numeric scene key; throws InputError (naming `origin`) when the key is unknown,
+// out of range, not numeric, or does not apply to the scene's closure models.
+void set_number(LocalInputs& inputs, std::string_view key, double value, std::string_view origin);
+
+struct MapAxis {
+  std::string key;
+  double lo, hi;
+  int count;
+  double value(int j) const { return count == 1 ? lo : lo + (hi - lo) * j / (count - 1); }
+};
+// "KEY=LO:HI:N", e.g. "fluid.superficial_velocity=0.012:0.06:100".
+MapAxis parse_map_axis(std::string_view spec, std::string_view flag);
+
+// Codes written to the CSV: the Classification values, then 4 = no uniform state.
+inline constexpr int kNoUniformState = 4;
+
+struct MapPoint {
+  double x, y;
+  int classification;            // Classification as int, or kNoUniformState
+  double solid_fraction;         // phi0
+  double wavenumber;             // Re k+ at the forcing frequency [1/m]
+  double spatial_growth_rate;    // -Im k+ [1/m]
+  double phase_speed;            // omega / Re k+ [m/s]
+  double absolute_growth_rate;   // Im omega0 [1/s]
+  double wallis_margin;          // (P'_Wallis - P') / P'_Wallis [-]: > 0 long waves unstable
+};
+
+MapPoint evaluate_map_point(LocalInputs inputs, const MapAxis& x, int i, const MapAxis& y, int j);
+
+struct MapResult {
+  std::vector<MapPoint> points;  // x-major: points[i * y.count + j]
+  double seconds;                // wall time of the sweep
+  int threads;
+};
+MapResult compute_map(const LocalInputs& base, const MapAxis& x, const MapAxis& y);
+
+std::string map_csv(const MapResult& r, const MapAxis& x, const MapAxis& y, const Scene& scene);
+
+}  // namespace voidwave

@@ -1,0 +1,19 @@
+include(GoogleTest)
+# One executable per label group; labels: unit (seconds), verification (analytic limits,
+# one method against another), regression (small scenes against committed references).
+add_executable(voidwave_unit_tests
+  scene_test.cpp
+  closures_test.cpp
+  cli_test.cpp)
+target_link_libraries(voidwave_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
+gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
+
+add_executable(voidwave_verification_tests
+  drag_verification_test.cpp
+  stability_verification_test.cpp)
+target_link_libraries(voidwave_verification_tests PRIVATE voidwave_stability GTest::gtest_main)
+gtest_discover_tests(voidwave_verification_tests PROPERTIES LABELS verification)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
+  add_subdirectory(dem)
+endif()

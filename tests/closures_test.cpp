@@ -1,0 +1,70 @@
+// Closures: every family's derivative checked by the one helper; limits and shapes.
+#include <gtest/gtest.h>
+
+#include "derivative_check.hpp"
+#include "voidwave/twofluid/closures.hpp"
+
+namespace voidwave {
+namespace {
+using testing::expect_jet_derivative_matches_finite_difference;
+
+TEST(Closures, ParticlePressureDerivatives) {
+  const LinearPressure lin{3.0};
+  const KineticPressure kin{10.0, 2.0, 0.64};
+  const KineticContactPressure kc{kin, 0.5};
+  for (double phi : {0.1, 0.3, 0.428, 0.518, 0.6}) {
+    expect_jet_derivative_matches_finite_difference([&](auto p) { return lin(p); }, phi);
+    expect_jet_derivative_matches_finite_difference([&](auto p) { return kin(p); }, phi);
+    expect_jet_derivative_matches_finite_difference([&](auto p) { return kc(p); }, phi);
+  }
+}
+
+TEST(Closures, ParticleViscosityDerivatives) {
+  const ConstantViscosity c{1.0};
+  const DivergentViscosity d{0.1, 2.0, 0.64};
+  for (double phi : {0.1, 0.3, 0.428, 0.6}) {
+    expect_jet_derivative_matches_finite_difference([&](auto p) { return c(p); }, phi);
+    expect_jet_derivative_matches_finite_difference([&](auto p) { return d(p); }, phi);
+  }
+}
+
+TEST(Closures, DragDerivativesInSolidFractionAndSlip) {
+  const Suspension s;
+  const DiFeliceDrag df;
+  const RichardsonZakiDrag rz{0.134, 2.7};
+  for (double phi : {0.05, 0.3, 0.428, 0.55}) {
+    for (double w : {1e-3, 0.018, 0.03, 0.1}) {
+      expect_jet_derivative_matches_finite_difference([&](auto p) { return df.normalized(s, p, decltype(p)(w)); }, phi);
+      expect_jet_derivative_matches_finite_difference([&](auto x) { return df.normalized(s, decltype(x)(phi), x); }, w);
+      expect_jet_derivative_matches_finite_difference([&](auto p) { return rz.normalized(s, p, decltype(p)(w)); }, phi);
+    }
+  }
+}
+
+TEST(Closures, KineticPressurePeaksAtPackingOverOnePlusExponent) {
+  // d/dphi [phi (1 - phi/phi_max)^beta] = 0 at phi = phi_max/(1 + beta): non-monotonic.
+  const KineticPressure kin{10.0, 2.0, 0.64};
+  const Closures c{DiFeliceDrag{}, kin, ConstantViscosity{1.0}, 0.0, true, 0.64};
+  const double peak = 0.64 / 3.0;
+  EXPECT_NEAR(c.pressure_slope(peak), 0.0, 1e-12);
+  EXPECT_GT(c.pressure_slope(peak - 0.05), 0.0);
+  EXPECT_LT(c.pressure_slope(peak + 0.05), 0.0);
+}
+
+TEST(Closures, KineticContactPressureDivergesAtPacking) {
+  const KineticContactPressure kc{{10.0, 2.0, 0.64}, 0.5};
+  EXPECT_GT(kc(0.6399), 1e3);  // 0.5 * 0.64 / 1e-4 = 3200 Pa
+  EXPECT_GT(kc(0.6399), kc(0.63));
+}
+
+TEST(Closures, DragIsStokesLikeAtZeroSlip) {
+  // The rewritten Di Felice law stays finite as u_r -> 0 and is odd in u_r.
+  const Suspension s;
+  const double f1 = DiFeliceDrag::particle_force(s, 0.6, 1e-9);
+  EXPECT_TRUE(std::isfinite(f1));
+  EXPECT_DOUBLE_EQ(DiFeliceDrag::particle_force(s, 0.6, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(DiFeliceDrag::particle_force(s, 0.6, -0.01), -DiFeliceDrag::particle_force(s, 0.6, 0.01));
+}
+
+}  // namespace
+}  // namespace voidwave

@@ -1,0 +1,207 @@
+// Local linear stability (PHYSICS.md §6): the dispersion relation against its closed-form
+// limits, the spatial branch against the temporal one, and the absolute frequency from the
+// double-root cubic against an independent min-max saddle search.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "voidwave/common/scene.hpp"
+#include "voidwave/stability/local.hpp"
+#include "voidwave/stability/map.hpp"
+
+namespace voidwave {
+namespace {
+
+LocalDispersion seed(const std::vector<std::string>& overrides = {}) {
+  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(overrides));
+  return LocalDispersion(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+}
+
+std::string slope(double p) {
+  std::ostringstream s;
+  s << std::setprecision(17) << "closures.particle_pressure.slope=" << p;
+  return s.str();
+}
+
+double ks(const LocalDispersion& d) { return 1.0 / std::sqrt(d.nu() * d.tau()); }
+
+TEST(LocalStability, LongWavePhaseSpeedTendsToKinematicWaveSpeed) {
+  // omega = c_k k + i tau (c_k-c+)(c_k-c-) k^2 + O(k^3): the phase speed error is O(k^2),
+  // so it must fall by 4 per halving of k and be < 1e-5 relative at k = 1e-3 k_s
+  // (k_s = 1/sqrt(nu tau), the scale where viscosity and drag relaxation compete).
+  const LocalDispersion d = seed();
+  const double ck = d.bed().kinematic_wave_speed;
+  auto err = [&](double k) { return std::abs(d.frequencies(k)[0].real() / k - ck) / ck; };
+  const double k = 1e-3 * ks(d);
+  EXPECT_LT(err(k), 1e-5);
+  EXPECT_NEAR(err(k) / err(k / 2), 4.0, 0.05);
+}
+
+TEST(LocalStability, LongWaveGrowthRate) {
+  // Im omega / k^2 -> tau (c_k - c+)(c_k - c-), with an O(k^2) correction: at k = 1e-3 k_s
+  // it is below 1e-5 of the coefficient's natural scale tau c_k^2 (near Wallis the
+  // coefficient itself vanishes, so a relative bound would not be meaningful).
+  for (double p : {3.0, 6.0, 12.0}) {  // unstable, unstable, stable (Wallis 10.43 Pa)
+    const LocalDispersion d = seed({slope(p)});
+    const double ck = d.bed().kinematic_wave_speed;
+    const double expected = d.tau() * (ck - d.dynamic_wave_speed_plus()) * (ck - d.dynamic_wave_speed_minus());
+    const double k = 1e-3 * ks(d);
+    EXPECT_NEAR(d.temporal_growth_rate(k) / (k * k), expected, 1e-5 * d.tau() * ck * ck) << "P' = " << p;
+  }
+}
+
+TEST(LocalStability, NeutralWavenumberFromClosedForm) {
+  const LocalDispersion d = seed();
+  const double kc = d.neutral_wavenumber();
+  ASSERT_TRUE(std::isfinite(kc));
+  const double rate_scale = 1.0 / d.tau();
+  EXPECT_NEAR(d.temporal_growth_rate(kc), 0.0, 1e-12 * rate_scale);  // exact: omega = c+ k_c real
+  EXPECT_GT(d.temporal_growth_rate(0.99 * kc), 0.0);
+  EXPECT_LT(d.temporal_growth_rate(1.01 * kc), 0.0);
+  EXPECT_NEAR(d.frequencies(kc)[0].real(), d.dynamic_wave_speed_plus() * kc, 1e-10 * kc);
+}
+
+TEST(LocalStability, ShortWaveLimit) {
+  // Im omega -> b/nu as k -> inf, with relative correction O(1/(nu tau k^2)).
+  for (const auto& o : std::vector<std::vector<std::string>>{
+           {}, {slope(0.5), "closures.fluid_inertia=false"}, {slope(1.7)}}) {
+    const LocalDispersion d = seed(o);
+    const double k = 1e4 * ks(d);
+    EXPECT_NEAR(d.temporal_growth_rate(k), d.b() / d.nu(), 1e-6 * std::abs(d.b() / d.nu()));
+  }
+}
+
+TEST(LocalStability, GrowthPassesZeroAtTheWallisThreshold) {
+  const LocalDispersion d0 = seed();
+  const double pw = d0.wallis_threshold();
+  // At P' = P'_W exactly, c+ = c_k (generalised Wallis criterion).
+  const LocalDispersion dw = seed({slope(pw)});
+  EXPECT_NEAR(dw.dynamic_wave_speed_plus(), dw.bed().kinematic_wave_speed, 1e-9);
+  EXPECT_GT(seed({slope(0.99 * pw)}).max_temporal_growth().rate, 0.0);
+  const GrowthMaximum above = seed({slope(1.01 * pw)}).max_temporal_growth();
+  EXPECT_LE(above.rate, 0.0);
+  // Just below, the maximum growth is small and tends to zero linearly in (P'_W - P').
+  const double g1 = seed({slope(0.99 * pw)}).max_temporal_growth().rate;
+  const double g2 = seed({slope(0.995 * pw)}).max_temporal_growth().rate;
+  EXPECT_NEAR(g1 / g2, 4.0, 0.2);  // growth ~ k_c^2 ~ (c_k - c+) and k_c^2 ~ (c_k - c+): quadratic
+}
+
+TEST(LocalStability, SpatialBranchSolvesTheDispersionRelation) {
+  // omega(k+(omega_f)) = omega_f on one branch, to round-off.
+  for (double p : {3.0, 6.0, 12.0}) {
+    const LocalDispersion d = seed({slope(p)});
+    for (double f : {0.5, 1.0, 2.0, 3.0, 10.0}) {
+      const double w = 2.0 * std::numbers::pi * f;
+      const complex k = d.downstream_wavenumber(w).wavenumber;
+      const auto ws = d.frequencies(k);
+      const double e = std::min(std::abs(ws[0] - w), std::abs(ws[1] - w));
+      EXPECT_LT(e, 1e-10 * w) << "P' = " << p << ", f = " << f;
+    }
+  }
+}
+
+TEST(LocalStability, DownstreamBranchDecaysInAStableBedAndGrowsInAnUnstableOne) {
+  // Briggs–Bers, not a sign guess: a stable bed damps the forcing downstream (Im k+ > 0);
+  // a convectively unstable bed amplifies it at frequencies inside the unstable band.
+  EXPECT_GT(seed({slope(12.0)}).downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.imag(), 0.0);
+  EXPECT_LT(seed({slope(3.0)}).downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.imag(), 0.0);
+  // Re k+ > 0: the waves travel up, away from the piston.
+  EXPECT_GT(seed().downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.real(), 0.0);
+}
+
+TEST(LocalStability, GasterRelationForWeakGrowth) {
+  // Gaster (1962): for weak growth -Im k+ ~ sigma(k_r)/c_g, with sigma the temporal growth at
+  // k_r = Re k+ and c_g = d Re omega/dk there; the error is higher order in the growth.
+  const double pw = seed().wallis_threshold();
+  auto gaster_error = [&](double frac) {
+    const LocalDispersion d = seed({slope(frac * pw)});
+    const double w = 2.0 * std::numbers::pi * 0.5;
+    const complex kp = d.downstream_wavenumber(w).wavenumber;
+    const double kr = kp.real(), h = 1e-5 * kr;
+    const double sigma = d.temporal_growth_rate(kr);
+    const double cg = (d.frequencies(kr + h)[0].real() - d.frequencies(kr - h)[0].real()) / (2.0 * h);
+    return std::abs(-kp.imag() - sigma / cg) / std::abs(kp.imag());
+  };
+  const double strong = gaster_error(0.3), weak = gaster_error(0.9);
+  std::cout << "Gaster relative error: P' = 0.3 P'_W: " << strong << ", 0.9 P'_W: " << weak << "\n";
+  EXPECT_LT(weak, 1e-4);
+  EXPECT_LT(weak, strong);
+}
+
+TEST(LocalStability, AbsoluteFrequencyMatchesSaddleSearch) {
+  // Cubic double root against min over Im k of max over Re k of Im omega; the search is
+  // converged to ~1e-9 of the rate scale by golden sections on a 401 x 201 grid.
+  for (const auto& o : std::vector<std::vector<std::string>>{
+           {}, {slope(2.0)}, {slope(6.0)}, {slope(1.0), "closures.fluid_inertia=false"},
+           {"closures.particle_viscosity.value=10"}}) {
+    const LocalDispersion d = seed(o);
+    const double cubic = d.absolute_mode().frequency.imag();
+    const double search = absolute_growth_rate_by_saddle_search(d);
+    EXPECT_NEAR(cubic, search, 1e-6 / d.tau()) << (o.empty() ? "seed" : o[0]);
+  }
+}
+
+TEST(LocalStability, AbsoluteWavenumberIsADoubleRoot) {
+  const LocalDispersion d = seed();
+  const AbsoluteMode m = d.absolute_mode();
+  const auto ks2 = d.wavenumbers(m.frequency);
+  EXPECT_LT(std::abs(ks2[0] - ks2[1]), 1e-6 * std::abs(m.wavenumber));
+  EXPECT_LT(std::abs(d.residual(m.frequency, m.wavenumber)), 1e-9 * std::norm(m.frequency));
+}
+
+// P' where Im omega0 = 0, by bisection between a convective and an absolute bed.
+double absolute_boundary(const std::vector<std::string>& base) {
+  double lo = 0.01, hi = seed(base).wallis_threshold();
+  auto with = [&](double p) { auto o = base; o.push_back(slope(p)); return seed(o); };
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (with(mid).absolute_mode().frequency.imag() > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(LocalStability, AbsoluteConvectiveBoundaryWithoutFluidInertiaAtLargeNuTau) {
+  // PHYSICS.md §6: without fluid inertia and for large nu tau the boundary is
+  // c_d = sqrt(P'/rho_p) = c_k/2, i.e. P'_abs = rho_p c_k^2/4. Raising mu_p by 10 must bring
+  // the boundary closer, and at mu_p = 1e3 Pa s within 1 %.
+  double previous = 1.0;
+  for (double mu : {10.0, 100.0, 1000.0}) {
+    const std::vector<std::string> base{"closures.fluid_inertia=false",
+                                        "closures.particle_viscosity.value=" + std::to_string(mu)};
+    const LocalDispersion d = seed(base);
+    const double expected = d.bed().rho1 * std::pow(d.bed().kinematic_wave_speed, 2) / 4.0;
+    const double rel = std::abs(absolute_boundary(base) - expected) / expected;
+    EXPECT_LT(rel, previous) << "mu_p = " << mu;
+    previous = rel;
+  }
+  EXPECT_LT(previous, 0.01);
+}
+
+TEST(LocalStability, ClassificationAgreesWithNumericalGrowthAndPinch) {
+  // Sweep P' from the hyperbolicity threshold to beyond Wallis: stable exactly when the
+  // numerically maximised growth is <= 0; absolute exactly when Im omega0 > 0.
+  const LocalDispersion d0 = seed();
+  int seen[4] = {0, 0, 0, 0};
+  for (double p = 1.0; p < 14.0; p += 0.25) {
+    const LocalDispersion d = seed({slope(p)});
+    const Classification c = d.classify();
+    ++seen[static_cast<int>(c)];
+    if (c == Classification::ill_posed) {
+      EXPECT_LT(p, d0.hyperbolicity_threshold());
+      continue;
+    }
+    EXPECT_EQ(c == Classification::stable, d.max_temporal_growth().rate <= 0.0) << "P' = " << p;
+    if (c != Classification::stable) {
+      EXPECT_EQ(c == Classification::absolute, absolute_growth_rate_by_saddle_search(d) > 0.0)
+          << "P' = " << p;
+    }
+  }
+  for (int c = 0; c < 4; ++c) EXPECT_GT(seen[c], 0) << to_string(static_cast<Classification>(c));
+}
+
+}  // namespace
+}  // namespace voidwave

@@ -1,0 +1,108 @@
+#include "voidwave/twofluid/closures.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/scene.hpp"
+
+namespace voidwave {
+
+Suspension suspension_from_scene(const Scene& scene) {
+  Suspension s;
+  s.particle_diameter = scene.number("particles.diameter");
+  s.particle_density = scene.number("particles.density");
+  if (!scene.has_section("fluid"))
+    throw InputError(scene.source() + ": this command needs a [fluid] section (a dry scene has no "
+                                      "drag, no uniform fluidized state)");
+  s.fluid_density = scene.number("fluid.density");
+  s.fluid_viscosity = scene.number("fluid.viscosity");
+  if (!(s.particle_density > s.fluid_density)) {
+    std::ostringstream m;
+    m << scene.source() << ": particles.density = " << s.particle_density
+      << " kg/m^3 must exceed fluid.density = " << s.fluid_density
+      << " kg/m^3 (beads that do not sink cannot be fluidized)";
+    throw InputError(m.str());
+  }
+  return s;
+}
+
+Closures closures_from_scene(const Scene& scene, const Suspension& s) {
+  Closures c;
+  c.packing_fraction = scene.number("closures.packing_fraction");
+  const std::string drag = scene.string("closures.drag");
+  if (drag == "difelice") {
+    c.drag = DiFeliceDrag{};
+  } else {
+    const double vt = difelice_terminal_velocity(s);
+    const double n = scene.has("closures.richardson_zaki_exponent")
+                         ? scene.number("closures.richardson_zaki_exponent")
+                         : richardson_zaki_exponent(s.fluid_density * s.particle_diameter * vt /
+                                                    s.fluid_viscosity);
+    c.drag = RichardsonZakiDrag{vt, n};
+  }
+  const std::string pp = scene.string("closures.particle_pressure.model");
+  if (pp == "linear") {
+    c.particle_pressure = LinearPressure{scene.number("closures.particle_pressure.slope")};
+  } else {
+    const KineticPressure kinetic{scene.number("closures.particle_pressure.scale"),
+                                  scene.number("closures.particle_pressure.exponent"),
+                                  c.packing_fraction};
+    if (pp == "kinetic")
+      c.particle_pressure = kinetic;
+    else
+      c.particle_pressure =
+          KineticContactPressure{kinetic, scene.number("closures.particle_pressure.contact_scale")};
+  }
+  const std::string mu = scene.string("closures.particle_viscosity.model");
+  const double mu_value = scene.number("closures.particle_viscosity.value");
+  if (mu == "constant")
+    c.particle_viscosity = ConstantViscosity{mu_value};
+  else
+    c.particle_viscosity = DivergentViscosity{
+        mu_value, scene.number("closures.particle_viscosity.exponent"), c.packing_fraction};
+  c.added_mass = scene.number("closures.added_mass");
+  c.fluid_inertia = scene.boolean("closures.fluid_inertia");
+  return c;
+}
+
+double uniform_solid_fraction(const Suspension& s, const Closures& c, double U) {
+  using Jet = ceres::Jet<double, 1>;
+  // h(phi) = ln f(phi, U) increases monotonically from ln f(0, U) to +inf as phi -> 1.
+  const double h0 = std::log(c.normalized_drag(s, 0.0, U));
+  if (!(h0 < 0.0)) {
+    std::ostringstream m;
+    m << "fluid.superficial_velocity = " << U
+      << " m/s has no uniformly fluidized state: at or above the single-particle terminal "
+         "velocity the drag on an isolated bead exceeds its buoyant weight (the bed washes out); "
+         "allowed U < V_t = "
+      << difelice_terminal_velocity(s) << " m/s for these beads";
+    throw InputError(m.str());
+  }
+  double lo = 0.0, hi = 1.0, phi = 0.5;
+  for (int iter = 0; iter < 200; ++iter) {
+    const Jet h = log(c.normalized_drag(s, Jet(phi, 0), Jet(U)));
+    if (h.a > 0.0) hi = phi; else lo = phi;
+    double next = phi - h.a / h.v[0];
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+    const bool done = std::abs(next - phi) < 1e-15 || hi - lo < 1e-15;
+    phi = next;
+    if (done) break;
+  }
+  if (phi >= c.packing_fraction) {
+    std::ostringstream m;
+    m << "fluid.superficial_velocity = " << U
+      << " m/s is below minimum fluidization: the uniform state would need phi0 = " << phi
+      << " >= closures.packing_fraction = " << c.packing_fraction;
+    throw InputError(m.str());
+  }
+  return phi;
+}
+
+DragSlopes drag_slopes(const Suspension& s, const Closures& c, double phi0, double U) {
+  using Jet = ceres::Jet<double, 2>;
+  const Jet f = c.normalized_drag(s, Jet(phi0, 0), Jet(U, 1));
+  return {phi0 * f.v[0] / f.v[1], U * f.v[1] / f.a};
+}
+
+}  // namespace voidwave
