@@ -1,0 +1,212 @@
+// Checkpoint / restart of the complete DemSystem state.
+//
+// Format (native endianness, checked on read): magic "VWDEMCK1", uint32 format version,
+// uint32 byte-order mark, the DemParameters doubles in a fixed order, the piston state,
+// the step counter, the particle arrays in storage order, the neighbour list with its
+// tangential history. Everything a step reads is stored, so a restarted run performs
+// the same floating-point operations in the same order as the original one.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "voidwave/dem/system.hpp"
+
+namespace voidwave::dem {
+namespace {
+
+constexpr char kMagic[8] = {'V', 'W', 'D', 'E', 'M', 'C', 'K', '1'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kByteOrder = 0x01020304u;
+
+template <class F>
+void for_each_parameter(DemParameters& p, F&& f) {
+  f(p.particles.diameter);
+  f(p.particles.density);
+  f(p.contact.collision_time);
+  f(p.contact.normal_stiffness);
+  f(p.contact.restitution);
+  f(p.contact.friction_coefficient);
+  f(p.contact.cohesion);
+  f(p.contact.tangential_stiffness_ratio);
+  f(p.contact.tangential_damping_ratio);
+  f(p.container.width);
+  f(p.container.height);
+  f(p.piston.amplitude);
+  f(p.piston.frequency);
+  f(p.integration.time_step);
+  f(p.integration.steps_per_collision);
+  f(p.integration.gravity);
+  f(p.integration.neighbour_skin);
+  f(p.integration.initial_overlap_tolerance);
+}
+
+class Writer {
+ public:
+  template <class T>
+  void value(const T& v) {
+    const auto* b = reinterpret_cast<const char*>(&v);
+    bytes_.insert(bytes_.end(), b, b + sizeof(T));
+  }
+  template <class T>
+  void array(const std::vector<T>& v) {
+    value(static_cast<std::uint64_t>(v.size()));
+    const auto* b = reinterpret_cast<const char*>(v.data());
+    bytes_.insert(bytes_.end(), b, b + v.size() * sizeof(T));
+  }
+  const std::vector<char>& bytes() const { return bytes_; }
+  void raw(const char* p, std::size_t n) { bytes_.insert(bytes_.end(), p, p + n); }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+class Reader {
+ public:
+  Reader(std::vector<char> bytes, std::string name) : bytes_(std::move(bytes)), name_(name) {}
+  template <class T>
+  T value() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  template <class T>
+  std::vector<T> array(std::uint64_t expected_size) {
+    const auto n = value<std::uint64_t>();
+    if (n != expected_size) {
+      throw CheckpointError(name_ + ": inconsistent array length " + std::to_string(n) +
+                            " (expected " + std::to_string(expected_size) + ")");
+    }
+    std::vector<T> v(n);
+    take(v.data(), n * sizeof(T));
+    return v;
+  }
+  template <class T>
+  std::vector<T> array_any() {
+    const auto n = value<std::uint64_t>();
+    if (n > (bytes_.size() - pos_) / sizeof(T)) {
+      throw CheckpointError(name_ + ": truncated or corrupt (array of " + std::to_string(n) +
+                            " elements)");
+    }
+    std::vector<T> v(n);
+    take(v.data(), n * sizeof(T));
+    return v;
+  }
+  void take(void* out, std::size_t n) {
+    if (n > bytes_.size() - pos_) throw CheckpointError(name_ + ": truncated file");
+    std::memcpy(out, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
+  bool at_end() const { return pos_ == bytes_.size(); }
+
+ private:
+  std::vector<char> bytes_;
+  std::string name_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
+  Writer w;
+  w.raw(kMagic, sizeof kMagic);
+  w.value(kVersion);
+  w.value(kByteOrder);
+  DemParameters p = params_;
+  for_each_parameter(p, [&](double& v) { w.value(v); });
+  w.value(piston_amplitude_);
+  w.value(piston_angular_frequency_);
+  w.value(piston_on_time_);
+  w.value(step_);
+  w.value(rebuilds_);
+  w.value(static_cast<std::uint64_t>(size()));
+  w.array(id_);
+  for (const auto* v : {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &x_ref_, &z_ref_,
+                        &xi_left_, &xi_right_, &xi_base_}) {
+    w.array(*v);
+  }
+  w.array(row_begin_);
+  w.array(partner_);
+  w.array(xi_pair_);
+
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) throw CheckpointError("cannot open " + tmp.string() + " for writing");
+  const auto& bytes = w.bytes();
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
+                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  if (std::fclose(f) != 0 || !ok) {
+    std::filesystem::remove(tmp);
+    throw CheckpointError("writing " + tmp.string() + " failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw CheckpointError("renaming " + tmp.string() + " to " + file.string() + ": " +
+                                ec.message());
+}
+
+DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
+                                     const ExecutionOptions& execution) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CheckpointError("cannot open checkpoint " + file.string());
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Reader r(std::move(bytes), "checkpoint " + file.string());
+  char magic[sizeof kMagic];
+  r.take(magic, sizeof magic);
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
+    throw CheckpointError(file.string() + " is not a voidwave DEM checkpoint");
+  }
+  if (const auto v = r.value<std::uint32_t>(); v != kVersion) {
+    throw CheckpointError(file.string() + ": format version " + std::to_string(v) +
+                          ", this build reads " + std::to_string(kVersion));
+  }
+  if (r.value<std::uint32_t>() != kByteOrder) {
+    throw CheckpointError(file.string() + ": written on a machine of other byte order");
+  }
+  DemParameters p;
+  for_each_parameter(p, [&](double& v) { v = r.value<double>(); });
+  DemSystem s(p, execution);
+  s.piston_amplitude_ = r.value<double>();
+  s.piston_angular_frequency_ = r.value<double>();
+  s.piston_on_time_ = r.value<double>();
+  s.step_ = r.value<std::int64_t>();
+  s.rebuilds_ = r.value<std::int64_t>();
+  const auto n = r.value<std::uint64_t>();
+  s.id_ = r.array<std::int64_t>(n);
+  for (auto* v : {&s.x_, &s.z_, &s.vx_, &s.vz_, &s.spin_, &s.fx_, &s.fz_, &s.torque_, &s.x_ref_,
+                  &s.z_ref_, &s.xi_left_, &s.xi_right_, &s.xi_base_}) {
+    *v = r.array<double>(n);
+  }
+  s.row_begin_ = r.array<std::int32_t>(n + 1);
+  s.partner_ = r.array_any<std::int32_t>();
+  s.xi_pair_ = r.array<double>(s.partner_.size());
+  if (!r.at_end()) throw CheckpointError(file.string() + ": trailing data");
+  if (s.row_begin_.front() != 0 ||
+      static_cast<std::size_t>(s.row_begin_.back()) != s.partner_.size()) {
+    throw CheckpointError(file.string() + ": inconsistent neighbour list");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.row_begin_[i + 1] < s.row_begin_[i]) {
+      throw CheckpointError(file.string() + ": inconsistent neighbour list");
+    }
+  }
+  for (const auto j : s.partner_) {
+    if (j < 0 || static_cast<std::uint64_t>(j) >= n) {
+      throw CheckpointError(file.string() + ": neighbour index out of range");
+    }
+  }
+  const std::size_t n_pairs = s.partner_.size();
+  s.reaction_x_.assign(n_pairs, 0.0);
+  s.reaction_z_.assign(n_pairs, 0.0);
+  s.reaction_torque_.assign(n_pairs, 0.0);
+  s.row_fx_.assign(n, 0.0);
+  s.row_fz_.assign(n, 0.0);
+  s.row_torque_.assign(n, 0.0);
+  s.build_incoming_lists();
+  return s;
+}
+
+}  // namespace voidwave::dem

@@ -1,0 +1,144 @@
+#include "voidwave/dem/parameters.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "voidwave/dem/errors.hpp"
+
+namespace voidwave::dem {
+namespace {
+
+[[noreturn]] void fail(const std::string& field, double value, const std::string& rule) {
+  std::ostringstream s;
+  s.precision(17);
+  s << field << " = " << value << ": " << rule;
+  throw ParameterError(s.str());
+}
+
+void require(bool ok, const std::string& field, double value, const std::string& rule) {
+  if (!ok) fail(field, value, rule);
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+double particle_mass(const ParticleProperties& p) {
+  return p.density * kPi * p.diameter * p.diameter * p.diameter / 6.0;
+}
+
+double particle_moment_of_inertia(const ParticleProperties& p) {
+  return particle_mass(p) * p.diameter * p.diameter / 10.0;
+}
+
+ContactConstants derive_contact_constants(const DemParameters& p) {
+  const auto& pp = p.particles;
+  require(finite(pp.diameter) && pp.diameter > 0.0, "particles.diameter", pp.diameter,
+          "must be > 0 m");
+  require(finite(pp.density) && pp.density > 0.0, "particles.density", pp.density,
+          "must be > 0 kg/m^3");
+
+  const auto& c = p.contact;
+  require(finite(c.restitution) && c.restitution > 0.0 && c.restitution <= 1.0,
+          "contact.restitution", c.restitution, "must satisfy 0 < e <= 1");
+  require(finite(c.friction_coefficient) && c.friction_coefficient >= 0.0,
+          "contact.friction_coefficient", c.friction_coefficient, "must be >= 0");
+  require(finite(c.cohesion) && c.cohesion >= 0.0, "contact.cohesion", c.cohesion,
+          "must be >= 0 N");
+  require(finite(c.tangential_stiffness_ratio) && c.tangential_stiffness_ratio > 0.0,
+          "contact.tangential_stiffness_ratio", c.tangential_stiffness_ratio, "must be > 0");
+  require(finite(c.tangential_damping_ratio) && c.tangential_damping_ratio >= 0.0,
+          "contact.tangential_damping_ratio", c.tangential_damping_ratio, "must be >= 0");
+  require(finite(c.collision_time) && c.collision_time >= 0.0, "contact.collision_time",
+          c.collision_time, "must be >= 0 s (0: derive from normal_stiffness)");
+  require(finite(c.normal_stiffness) && c.normal_stiffness >= 0.0,
+          "contact.normal_stiffness", c.normal_stiffness,
+          "must be >= 0 N/m (0: derive from collision_time)");
+  if ((c.collision_time > 0.0) == (c.normal_stiffness > 0.0)) {
+    fail("contact.collision_time", c.collision_time,
+         "give exactly one of contact.collision_time and contact.normal_stiffness (the "
+         "other 0); normal_stiffness = " +
+             std::to_string(c.normal_stiffness));
+  }
+
+  const auto& box = p.container;
+  require(finite(box.width) && box.width >= pp.diameter, "container.width", box.width,
+          "must be >= particles.diameter (" + std::to_string(pp.diameter) + " m)");
+  require(finite(box.height) && box.height > pp.diameter, "container.height", box.height,
+          "must be > particles.diameter");
+
+  const auto& pis = p.piston;
+  require(finite(pis.amplitude) && pis.amplitude >= 0.0, "piston.amplitude", pis.amplitude,
+          "must be >= 0 m");
+  require(finite(pis.frequency) && pis.frequency >= 0.0, "piston.frequency", pis.frequency,
+          "must be >= 0 Hz");
+  require(pis.amplitude + pp.diameter < box.height, "piston.amplitude", pis.amplitude,
+          "the piston top z_b = A plus one particle diameter must stay below "
+          "container.height = " + std::to_string(box.height) + " m");
+
+  const auto& in = p.integration;
+  require(finite(in.gravity) && in.gravity >= 0.0, "integration.gravity", in.gravity,
+          "must be >= 0 m/s^2");
+  require(finite(in.neighbour_skin) && in.neighbour_skin > 0.0 &&
+              in.neighbour_skin <= pp.diameter,
+          "integration.neighbour_skin", in.neighbour_skin,
+          "must satisfy 0 < skin <= particles.diameter");
+  require(finite(in.time_step) && in.time_step >= 0.0, "integration.time_step", in.time_step,
+          "must be >= 0 s (0: t_c / steps_per_collision)");
+  require(finite(in.steps_per_collision) && in.steps_per_collision > 0.0,
+          "integration.steps_per_collision", in.steps_per_collision, "must be > 0");
+  require(finite(in.initial_overlap_tolerance) && in.initial_overlap_tolerance >= 0.0 &&
+              in.initial_overlap_tolerance < 0.5 * pp.diameter,
+          "integration.initial_overlap_tolerance", in.initial_overlap_tolerance,
+          "must satisfy 0 <= tolerance < d/2");
+
+  ContactConstants k{};
+  const double m = particle_mass(pp);
+  const double m_pair = 0.5 * m;  // m_eff of two equal spheres
+  const double log_e = std::log(c.restitution);
+  const double pi2_log2 = kPi * kPi + log_e * log_e;
+  k.damping_ratio = -log_e / std::sqrt(pi2_log2);
+  // t_c = √(π² + ln² e) √(m_eff / k_n), the closed form of PHYSICS.md §2's
+  // t_c = π / √(k_n/m_eff − (η_n/2m_eff)²) with η_n = 2ζ√(m_eff k_n).
+  k.normal_stiffness = c.normal_stiffness > 0.0
+                           ? c.normal_stiffness
+                           : m_pair * pi2_log2 / (c.collision_time * c.collision_time);
+  k.tangential_stiffness = c.tangential_stiffness_ratio * k.normal_stiffness;
+  k.normal_damping_particle = 2.0 * k.damping_ratio * std::sqrt(m_pair * k.normal_stiffness);
+  k.normal_damping_wall = 2.0 * k.damping_ratio * std::sqrt(m * k.normal_stiffness);
+  k.tangential_damping_particle = c.tangential_damping_ratio * k.normal_damping_particle;
+  k.tangential_damping_wall = c.tangential_damping_ratio * k.normal_damping_wall;
+  k.collision_time_particle = std::sqrt(pi2_log2 * m_pair / k.normal_stiffness);
+  k.collision_time_wall = std::sqrt(pi2_log2 * m / k.normal_stiffness);
+  k.time_step = in.time_step > 0.0 ? in.time_step
+                                   : k.collision_time_particle / in.steps_per_collision;
+  k.steps_per_collision = k.collision_time_particle / k.time_step;
+  if (k.steps_per_collision < 8.0) {
+    fail("integration.time_step", k.time_step,
+         "t_c / dt = " + std::to_string(k.steps_per_collision) +
+             " is below 8 (t_c = " + std::to_string(k.collision_time_particle) +
+             " s): the contact is not resolved; use dt <= t_c / 20 (PHYSICS.md §2)");
+  }
+  if (k.steps_per_collision < 20.0) {
+    k.warnings.push_back("t_c / dt = " + std::to_string(k.steps_per_collision) +
+                         " is below 20: restitution and contact duration carry O(dt/t_c) "
+                         "errors (PHYSICS.md §2 asks for N >= 20)");
+  }
+  return k;
+}
+
+std::string describe(const ContactConstants& c) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "k_n = " << c.normal_stiffness << " N/m, k_t = " << c.tangential_stiffness
+    << " N/m, zeta = " << c.damping_ratio << "\n"
+    << "eta_n = " << c.normal_damping_particle << " kg/s (particle), "
+    << c.normal_damping_wall << " kg/s (wall); eta_t = " << c.tangential_damping_particle
+    << " / " << c.tangential_damping_wall << " kg/s\n"
+    << "t_c = " << c.collision_time_particle << " s (particle), " << c.collision_time_wall
+    << " s (wall); dt = " << c.time_step << " s; t_c/dt = " << c.steps_per_collision << "\n";
+  for (const auto& w : c.warnings) s << "warning: " << w << "\n";
+  return s.str();
+}
+
+}  // namespace voidwave::dem

@@ -1,0 +1,234 @@
+// Unit tests of the DEM core: derived contact constants (PHYSICS.md §2), input
+// validation, particle creation, blow-up detection, restart and thread independence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <unistd.h>
+
+#include "voidwave/dem/contact_law.hpp"
+#include "voidwave/dem/initial_conditions.hpp"
+#include "voidwave/dem/parameters.hpp"
+#include "voidwave/dem/system.hpp"
+
+namespace vd = voidwave::dem;
+
+namespace {
+
+vd::DemParameters base_parameters() {
+  vd::DemParameters p;
+  p.particles = {1.0e-3, 2500.0};
+  p.contact.normal_stiffness = 1000.0;
+  p.contact.restitution = 0.9;
+  p.contact.friction_coefficient = 0.3;
+  p.container = {0.01, 0.05};
+  p.integration.steps_per_collision = 25.0;
+  return p;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A small vibrated bed that exercises friction, walls, the piston and neighbour rebuilds.
+vd::DemSystem vibrated_bed(int threads) {
+  auto p = base_parameters();
+  p.piston = {1.5e-3, 15.0};  // Γ = Aω²/g ≈ 1.4: the bed lifts off and rearranges
+  vd::LatticeParameters l;
+  l.count = 60;
+  l.columns = 7;
+  l.pitch = 1.3e-3;
+  l.first_x = 0.9e-3;
+  l.first_z = 1.0e-3;
+  vd::DemSystem s(p, vd::loose_lattice(l), {threads, 50});
+  return s;
+}
+
+}  // namespace
+
+TEST(DemContactConstants, MatchClosedForms) {
+  auto p = base_parameters();
+  const auto k = vd::derive_contact_constants(p);
+  const double m = 2500.0 * vd::kPi * 1e-9 / 6.0;
+  const double m_eff = 0.5 * m;
+  const double ln_e = std::log(0.9);
+  // PHYSICS.md §2: η_n = 2√(m_eff k_n)(−ln e)/√(π² + ln² e) and
+  // t_c = π/√(k_n/m_eff − (η_n/2m_eff)²). Both are closed forms: agreement to a few ulps.
+  const double eta = 2.0 * std::sqrt(m_eff * 1000.0) * (-ln_e) / std::sqrt(vd::kPi * vd::kPi + ln_e * ln_e);
+  const double tc = vd::kPi / std::sqrt(1000.0 / m_eff - std::pow(eta / (2.0 * m_eff), 2));
+  EXPECT_NEAR(k.normal_damping_particle / eta, 1.0, 1e-14);
+  EXPECT_NEAR(k.collision_time_particle / tc, 1.0, 1e-13);
+  EXPECT_NEAR(k.collision_time_wall / (std::sqrt(2.0) * tc), 1.0, 1e-13);
+  EXPECT_NEAR(k.tangential_stiffness, 2.0 / 7.0 * 1000.0, 1e-12);
+  EXPECT_NEAR(k.tangential_damping_particle, 0.5 * eta, 1e-18);
+  // The LAMMPS anchor's numbers (params.lmp): m = 1.309e-6 kg, t_c ≈ 8.04e-5 s.
+  EXPECT_NEAR(vd::particle_mass(p.particles), 1.3089969389957472e-6, 1e-20);
+  EXPECT_NEAR(k.time_step, tc / 25.0, 1e-20);
+  EXPECT_TRUE(k.warnings.empty());
+}
+
+TEST(DemContactConstants, CollisionTimeRoundTrips) {
+  auto p = base_parameters();
+  p.contact.normal_stiffness = 0.0;
+  p.contact.collision_time = 1.0e-4;
+  p.contact.restitution = 0.3;
+  const auto k = vd::derive_contact_constants(p);
+  EXPECT_NEAR(k.collision_time_particle / 1.0e-4, 1.0, 1e-14);  // closed form: round-off only
+  EXPECT_NEAR(k.time_step, 1.0e-4 / 25.0, 1e-19);
+}
+
+TEST(DemContactConstants, TimeStepRules) {
+  auto p = base_parameters();
+  p.integration.steps_per_collision = 12.0;  // accepted with a warning (8 <= N < 20)
+  EXPECT_EQ(vd::derive_contact_constants(p).warnings.size(), 1u);
+  p.integration.time_step = 1.0e-5;  // t_c/dt ≈ 8.04: still accepted
+  EXPECT_NO_THROW(vd::derive_contact_constants(p));
+  p.integration.time_step = 2.0e-5;  // t_c/dt ≈ 4: refused, message names field and rule
+  const auto msg = message_of([&] { vd::derive_contact_constants(p); });
+  EXPECT_NE(msg.find("integration.time_step"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("below 8"), std::string::npos) << msg;
+}
+
+TEST(DemContactConstants, BadFieldsAreNamed) {
+  struct Case {
+    std::function<void(vd::DemParameters&)> edit;
+    std::string field;
+  };
+  const Case cases[] = {
+      {[](auto& p) { p.contact.restitution = 0.0; }, "contact.restitution"},
+      {[](auto& p) { p.contact.restitution = 1.2; }, "contact.restitution"},
+      {[](auto& p) { p.contact.collision_time = 1e-4; }, "contact.collision_time"},
+      {[](auto& p) { p.contact.friction_coefficient = -0.1; }, "contact.friction_coefficient"},
+      {[](auto& p) { p.particles.diameter = -1.0; }, "particles.diameter"},
+      {[](auto& p) { p.container.width = 1e-4; }, "container.width"},
+      {[](auto& p) { p.piston.amplitude = 0.06; }, "piston.amplitude"},
+      {[](auto& p) { p.integration.neighbour_skin = 0.0; }, "integration.neighbour_skin"},
+  };
+  for (const auto& c : cases) {
+    auto p = base_parameters();
+    c.edit(p);
+    std::string msg;
+    try {
+      vd::derive_contact_constants(p);
+    } catch (const vd::ParameterError& e) {
+      msg = e.what();
+    }
+    EXPECT_NE(msg.find(c.field), std::string::npos) << "expected '" << c.field << "' in: " << msg;
+  }
+}
+
+TEST(DemContactLaw, CoulombCapAndSlipReset) {
+  const vd::SpringDashpotLaw<double> law{1000.0, 0.0, 300.0, 0.0, 0.5, 0.0};
+  double xi = 0.0;
+  // Overlap 1e-5 m: f_n = −0.01 N, cap 0.005 N. A slip of 1e-4 m would give 0.03 N.
+  const auto f = vd::spring_dashpot_force<true, false>(law, 1e-5, 0.0, 1.0, 1e-4, xi);
+  EXPECT_DOUBLE_EQ(f.normal, -0.01);
+  EXPECT_DOUBLE_EQ(f.tangential, -0.005);
+  EXPECT_DOUBLE_EQ(xi, 0.005 / 300.0);  // spring reset to exactly the cap
+  // Cohesion raises the cap by c.
+  const vd::SpringDashpotLaw<double> sticky{1000.0, 0.0, 300.0, 0.0, 0.5, 0.002};
+  double xi2 = 0.0;
+  const auto g = vd::spring_dashpot_force<true, true>(sticky, 1e-5, 0.0, 1.0, 1e-4, xi2);
+  EXPECT_DOUBLE_EQ(g.tangential, -0.007);
+}
+
+TEST(DemLattice, ReproducesMakeLatticePy) {
+  // Values printed by Python 3 for make_lattice.py's x (random.seed(12345)).
+  const auto s = vd::loose_lattice({});
+  ASSERT_EQ(s.size(), 2500u);
+  EXPECT_DOUBLE_EQ(s.x[0], 0.0006166619872545341);
+  EXPECT_DOUBLE_EQ(s.x[1], 0.0018260169169457068);
+  EXPECT_DOUBLE_EQ(s.x[17], 0.00186621193929393);
+  EXPECT_DOUBLE_EQ(s.x[1234], 0.0030889250231976788);
+  EXPECT_DOUBLE_EQ(s.x[2499], 0.0043995053794693255);
+  EXPECT_DOUBLE_EQ(s.z[2499], 0.625e-3 + 156 * 1.25e-3);  // top particle y = 0.195625
+}
+
+TEST(DemInput, RejectsOverlapOutsideAndBelowPiston) {
+  const auto p = base_parameters();
+  vd::ParticleSet overlap;
+  overlap.add(0.003, 0.002);
+  overlap.add(0.0039, 0.002);
+  auto msg = message_of([&] { vd::DemSystem(p, overlap); });
+  EXPECT_NE(msg.find("overlap by"), std::string::npos) << msg;
+
+  vd::ParticleSet outside;
+  outside.add(0.0003, 0.002);
+  msg = message_of([&] { vd::DemSystem(p, outside); });
+  EXPECT_NE(msg.find("outside the side walls"), std::string::npos) << msg;
+
+  vd::ParticleSet below;
+  below.add(0.005, 0.0002);
+  msg = message_of([&] { vd::DemSystem(p, below); });
+  EXPECT_NE(msg.find("below the piston"), std::string::npos) << msg;
+}
+
+TEST(DemRun, BlowUpNamesStepParticleAndCause) {
+  auto p = base_parameters();
+  p.integration.gravity = 0.0;
+  vd::ParticleSet s;
+  s.add(0.003, 0.01);
+  s.add(0.0045, 0.01);
+  s.velocity_x = {60.0, -60.0};  // far beyond what k_n = 1000 N/m can stop within d/2
+  vd::DemSystem sys(p, s, {1, 1});
+  try {
+    sys.run(200);
+    FAIL() << "no SimulationError";
+  } catch (const vd::SimulationError& e) {
+    const std::string msg = e.what();
+    EXPECT_GE(e.particle_id(), 0);
+    EXPECT_GT(e.step(), 0);
+    EXPECT_NE(msg.find("overlaps"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("likely cause"), std::string::npos) << msg;
+  }
+}
+
+TEST(DemRun, RestartContinuesBitwise) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto file = dir / ("voidwave_dem_restart_" + std::to_string(::getpid()) + ".ckpt");
+  auto a = vibrated_bed(1);
+  a.run(3000);
+  a.save_checkpoint(file);
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));  // renamed into place
+  a.run(4000);
+  auto b = vd::DemSystem::load_checkpoint(file, {1, 50});
+  b.run(4000);
+  std::filesystem::remove(file);
+  EXPECT_GT(a.neighbour_rebuilds(), 3);  // the run crossed several rebuilds
+  EXPECT_TRUE(a.bitwise_equal(b));
+}
+
+TEST(DemRun, ThreadCountDoesNotChangeBits) {
+  // Every sum has a fixed order (see system.hpp), so the results are bitwise equal for
+  // any thread count, not merely equal to round-off.
+  auto one = vibrated_bed(1);
+  auto two = vibrated_bed(2);
+  auto three = vibrated_bed(3);
+  one.run(5000);
+  two.run(5000);
+  three.run(5000);
+  EXPECT_GT(one.neighbour_rebuilds(), 3);
+  EXPECT_TRUE(one.bitwise_equal(two));
+  EXPECT_TRUE(one.bitwise_equal(three));
+}
+
+TEST(DemRun, CheckpointErrors) {
+  const auto file = std::filesystem::temp_directory_path() / "voidwave_not_a_checkpoint";
+  {
+    std::FILE* f = std::fopen(file.c_str(), "wb");
+    std::fputs("hello", f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(vd::DemSystem::load_checkpoint(file), vd::CheckpointError);
+  std::filesystem::remove(file);
+  EXPECT_THROW(vd::DemSystem::load_checkpoint(file), vd::CheckpointError);
+}
