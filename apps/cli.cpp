@@ -28,7 +28,8 @@ struct SceneOptions {
 void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_option("scene", o.scene_path, "scene file (TOML); default: the built-in seed case");
   app.add_option("--set", o.overrides, "override a scene key: --set fluid.superficial_velocity=0.018")
-      ->take_all();
+      ->take_all()
+      ->allow_extra_args(false);
   app.add_flag("--json", o.json, "print one JSON object on stdout (logs go to stderr)");
 }
 

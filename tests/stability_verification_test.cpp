@@ -203,5 +203,21 @@ TEST(LocalStability, ClassificationAgreesWithNumericalGrowthAndPinch) {
   for (int c = 0; c < 4; ++c) EXPECT_GT(seen[c], 0) << to_string(static_cast<Classification>(c));
 }
 
+TEST(LocalStability, AgreesWithTheScipyAnchorClosedForm) {
+  // ../shared/anchors/twofluid-scipy/README.md quotes its own closed-form dispersion
+  // relation (independent code) at U = 0.03, P' = 3 Pa, mu_p = 1 Pa s (our seed closures):
+  // lambda = 2 cm: growth 0.29998813 1/s, phase speed 0.04816287 m/s; lambda = 5 cm:
+  // 0.13705702 1/s, 0.06096581 m/s. Eight digits quoted: tolerance 1e-7 relative.
+  const LocalDispersion d = seed();
+  const struct { double lambda, growth, speed; } ref[] = {{0.02, 0.29998813, 0.04816287},
+                                                          {0.05, 0.13705702, 0.06096581}};
+  for (const auto& r : ref) {
+    const double k = 2.0 * std::numbers::pi / r.lambda;
+    const complex w = d.frequencies(k)[0];
+    EXPECT_NEAR(w.imag(), r.growth, 1e-7 * r.growth) << "lambda = " << r.lambda;
+    EXPECT_NEAR(w.real() / k, r.speed, 1e-7 * r.speed) << "lambda = " << r.lambda;
+  }
+}
+
 }  // namespace
 }  // namespace voidwave
