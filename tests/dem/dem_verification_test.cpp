@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "voidwave/dem/initial_conditions.hpp"
@@ -46,6 +47,7 @@ struct Impact {
 
 Impact wall_impact(double e) {
   auto p = test_parameters(e, 0.0, 0.0);
+  p.integration.steps_per_collision = 1000.0;
   vd::ParticleSet s;
   s.add(0.01, kR + 1.0e-6);
   s.velocity_z = {-0.1};
@@ -66,6 +68,7 @@ Impact wall_impact(double e) {
 
 Impact pair_impact(double e) {
   auto p = test_parameters(e, 0.0, 0.0);
+  p.integration.steps_per_collision = 1000.0;
   vd::ParticleSet s;
   s.add(0.0095, 0.01);
   s.add(0.0105 + 1.0e-6, 0.01);
@@ -92,14 +95,19 @@ TEST(DemVerification, RestitutionAndDurationOnWall) {
   for (int k = 1; k <= 10; ++k) {
     const double e = 0.1 * k;
     const auto impact = wall_impact(e);
-    const auto c = vd::derive_contact_constants(test_parameters(e, 0.0, 0.0));
+    auto pc = test_parameters(e, 0.0, 0.0);
+    pc.integration.steps_per_collision = 1000.0;
+    const auto c = vd::derive_contact_constants(pc);
     std::printf("wall e_in=%.2f e_out=%.6f  duration/t_c=%.6f (t_c/dt=%.1f)\n", e,
                 impact.restitution, impact.duration / c.collision_time_wall,
                 c.collision_time_wall / c.time_step);
-    // Half-step dashpot bias O(dt/t_c) with t_c/dt ≈ 283 here: measured ≤ 0.3 % relative
-    // (largest at small e where η_n is largest); 1 % leaves margin.
-    EXPECT_NEAR(impact.restitution / e, 1.0, 0.01) << "e = " << e;
-    // Duration counted in whole steps: ±1 step = ±1/283; 2 steps of margin.
+    // The dashpot force η_n v jumps at contact start and end; resolved to one step each
+    // jump shifts the impulse by up to η_n v dt, i.e. e by up to 2|ln e|/N with
+    // N = t_c/dt (η_n dt/m_eff = 2|ln e|/N). Measured |Δe| <= 5e-4 at N = 1414.
+    const double n_steps = c.collision_time_wall / c.time_step;
+    EXPECT_NEAR(impact.restitution, e, 2.0 * std::abs(std::log(e)) / n_steps + 1e-5)
+        << "e = " << e;
+    // Duration counted in whole steps: ±1 step; 2 steps of margin.
     EXPECT_NEAR(impact.duration / c.collision_time_wall, 1.0, 2.0 * c.time_step / c.collision_time_wall)
         << "e = " << e;
   }
@@ -109,12 +117,15 @@ TEST(DemVerification, RestitutionAndDurationBetweenParticles) {
   for (int k = 1; k <= 10; ++k) {
     const double e = 0.1 * k;
     const auto impact = pair_impact(e);
-    const auto c = vd::derive_contact_constants(test_parameters(e, 0.0, 0.0));
+    auto pc = test_parameters(e, 0.0, 0.0);
+    pc.integration.steps_per_collision = 1000.0;
+    const auto c = vd::derive_contact_constants(pc);
     std::printf("pair e_in=%.2f e_out=%.6f  duration/t_c=%.6f (t_c/dt=%.1f)\n", e,
                 impact.restitution, impact.duration / c.collision_time_particle,
                 c.steps_per_collision);
-    // As on the wall, with t_c/dt = 200: half-step bias ≤ 0.4 % measured; 1 % tolerance.
-    EXPECT_NEAR(impact.restitution / e, 1.0, 0.01) << "e = " << e;
+    // Bound as on the wall (2|ln e|/N); measured |Δe| <= 7.1e-4 at N = 1000.
+    EXPECT_NEAR(impact.restitution, e, 2.0 * std::abs(std::log(e)) / c.steps_per_collision + 1e-5)
+        << "e = " << e;
     EXPECT_NEAR(impact.duration / c.collision_time_particle, 1.0, 2.0 / c.steps_per_collision)
         << "e = " << e;
   }
@@ -124,7 +135,7 @@ TEST(DemVerification, FreeFallAndBounceHeights) {
   const double e = 0.8, h0 = 0.02, g = 9.81;
   auto p = test_parameters(e, 0.0, g);
   p.contact.normal_stiffness = 0.0;
-  p.contact.collision_time = 2.0e-5;  // g t_c,wall / v_impact ≈ 5e-4
+  p.contact.collision_time = 2.0e-5;  // g t_c,wall / v_impact ≈ 5e-4 to 1.1e-3
   p.integration.steps_per_collision = 100.0;
   vd::ParticleSet s;
   s.add(0.01, h0);
@@ -164,15 +175,15 @@ TEST(DemVerification, FreeFallAndBounceHeights) {
   for (std::size_t k = 0; k < v_rebound.size(); ++k) {
     std::printf("bounce %zu: v_in=%.6f v_out=%.6f ratio=%.6f\n", k, v_impact[k], v_rebound[k],
                 v_rebound[k] / v_impact[k]);
-    // e with t_c/dt = 100 plus the g t_c,wall/v correction (≤ 1.3e-3 at the 4th bounce):
-    // measured within 0.4 %; 1 % tolerance.
+    // Step-resolution bound 2|ln e|/N = 0.32 % relative at N = t_c,wall/dt = 141, plus
+    // gravity during the contact, g t_c,wall/v <= 1.1e-3: 1 % allowed; measured <= 0.23 %.
     EXPECT_NEAR(v_rebound[k] / v_impact[k] / e, 1.0, 0.01);
   }
   for (std::size_t k = 0; k < apex.size(); ++k) {
     const double expected = (h0 - kR) * std::pow(e, 2.0 * (k + 1)) + kR;
     std::printf("apex %zu: %.7f m expected %.7f m\n", k + 1, apex[k], expected);
     // h_k − r = (h0 − r)e^(2k): the relative error of (h−r) is twice that of e per bounce,
-    // compounded: ≤ 2k · 0.4 % measured-scale; 1 % per bounce allowed.
+    // compounded over k bounces: k % allowed; measured <= 0.3 %.
     EXPECT_NEAR((apex[k] - kR) / (expected - kR), 1.0, 0.01 * (k + 1));
   }
 }
@@ -180,10 +191,10 @@ TEST(DemVerification, FreeFallAndBounceHeights) {
 TEST(DemVerification, EnergyConservedWithoutDissipation) {
   // 40 frictionless elastic spheres in a 1 cm box with gravity: thousands of particle and
   // wall collisions. Velocity Verlet is symplectic; the kink of the force at δ = 0 gives
-  // each collision an O((dt/t_c)²) energy error of random sign.
+  // each collision an energy error of random sign that shrinks with dt/t_c.
   auto p = test_parameters(1.0, 0.0, 9.81);
   p.container = {0.01, 0.05};
-  p.integration.steps_per_collision = 50.0;
+  p.integration.steps_per_collision = 100.0;
   vd::LatticeParameters l;
   l.count = 40;
   l.columns = 6;
@@ -214,8 +225,9 @@ TEST(DemVerification, EnergyConservedWithoutDissipation) {
   std::printf("collisions >= %lld, max |E - E0| / KE0 = %.3e\n",
               static_cast<long long>(collisions), worst / k0);
   EXPECT_GT(collisions, 1000);
-  // Measured 2e-5 of the initial kinetic energy (mid-contact samples included, where the
-  // stored elastic energy is sampled at synchronised velocities); bound 1e-3.
+  // Max over the run of |E − E0|/KE0, measured for t_c/dt = 25, 50, 100, 200:
+  // 1.0e-3, 1.2e-3, 1.2e-4, 3.9e-5 (dominated by the few worst collisions, so the
+  // decrease is noisy but faster than first order). Bound at t_c/dt = 100: 1e-3.
   EXPECT_LT(worst / k0, 1.0e-3);
 }
 
@@ -366,14 +378,22 @@ LiftOff vibrate(double gamma) {
   const double period = 1.0 / f;
   const auto steps_per_period = static_cast<std::int64_t>(period / sys.constants().time_step);
   sys.run(steps_per_period);  // one period of transient
-  std::int64_t airborne = 0, total = 0;
-  double phase = -1.0;
+  // Single bottom particles rattle (short lifts and landings); the bed's lift-off is
+  // the start of the longest airborne interval.
+  std::int64_t airborne = 0, total = 0, run_length = 0, longest = 0;
+  double phase = -1.0, run_phase = 0.0;
   for (std::int64_t k = 0; k < 3 * steps_per_period; ++k) {
     sys.run(1);
     ++total;
     if (sys.contact_statistics().base_contacts == 0) {
       ++airborne;
-      if (phase < 0.0) phase = std::fmod(omega * (sys.time() - t_on), 2.0 * vd::kPi);
+      if (run_length++ == 0) run_phase = std::fmod(omega * (sys.time() - t_on), 2.0 * vd::kPi);
+      if (run_length > longest) {
+        longest = run_length;
+        phase = run_phase;
+      }
+    } else {
+      run_length = 0;
     }
   }
   return {static_cast<double>(airborne) / static_cast<double>(total), phase};
@@ -396,6 +416,8 @@ TEST(DemVerification, DryBedLiftsOffIffGammaAboveOne) {
   // Above it the bed flies for a finite part of each cycle (free flight of a rigid bed
   // at Γ = 1.5 lasts ≈ 0.5 of a period; the soft, dissipative bed lands earlier).
   EXPECT_GT(above.airborne_fraction, 0.1);
-  // Lift-off phase: the rigid value plus the bed's compliance lag (a few t_c ≪ period).
-  EXPECT_NEAR(above.phase, std::asin(1.0 / 1.5), 0.15);
+  // Lift-off phase: the rigid value plus the lag of the compliant bed (its contacts
+  // unload over a few t_c = 8e-5 s = 0.005 rad) and the rattling of single particles;
+  // measured +0.02 to +0.03 rad; 0.1 rad allowed.
+  EXPECT_NEAR(above.phase, std::asin(1.0 / 1.5), 0.1);
 }
