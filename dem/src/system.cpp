@@ -534,8 +534,9 @@ void DemSystem::run_steps(std::int64_t steps) {
   const double rebuild_d2 = half_skin * half_skin;
   const std::int64_t step0 = step_;
 
-#pragma omp parallel num_threads(threads_)
-  {
+  // One pass structure for any thread count; with one thread the orphaned barrier and
+  // single directives below are no-ops and no parallel region (futex wake-ups) is entered.
+  auto body = [&]() {
     const int tid = omp_get_thread_num();
     const int nth = omp_get_num_threads();
     const Range range = thread_range(n, tid, nth);
@@ -586,6 +587,12 @@ void DemSystem::run_steps(std::int64_t steps) {
       // particles, and no thread writes shared data before the barrier that follows the
       // next kick-drift, which every thread reaches only after its force_pass.
     }
+  };
+  if (threads_ == 1) {
+    body();
+  } else {
+#pragma omp parallel num_threads(threads_)
+    body();
   }
   step_ += steps;
 }

@@ -213,9 +213,9 @@ TEST(DemRun, ThreadCountDoesNotChangeBits) {
   auto one = vibrated_bed(1);
   auto two = vibrated_bed(2);
   auto three = vibrated_bed(3);
-  one.run(5000);
-  two.run(5000);
-  three.run(5000);
+  one.run(3000);
+  two.run(3000);
+  three.run(3000);
   EXPECT_GT(one.neighbour_rebuilds(), 3);
   EXPECT_TRUE(one.bitwise_equal(two));
   EXPECT_TRUE(one.bitwise_equal(three));

@@ -421,3 +421,30 @@ TEST(DemVerification, DryBedLiftsOffIffGammaAboveOne) {
   // measured +0.02 to +0.03 rad; 0.1 rad allowed.
   EXPECT_NEAR(above.phase, std::asin(1.0 / 1.5), 0.1);
 }
+
+TEST(DemVerification, MatchesLammpsAnchorRestitution) {
+  // ../shared/anchors/lammps/in.restitution: k_n = 1000 N/m, e = 0.9, μ = 0.3,
+  // dt = 5e-6 s (t_c/dt = 16), head-on pair at ±0.05 m/s and a wall impact at 0.05 m/s,
+  // 6000 steps. LAMMPS (gran/hooke/history, nve/sphere, Debian 12 build) prints
+  // e_pp = 0.88818916396281122339, e_wall = 0.89902812589310354685. Same law, same
+  // velocity Verlet: agreement to round-off (measured 1e-15); 1e-12 allowed.
+  vd::DemParameters p;
+  p.contact.normal_stiffness = 1000.0;
+  p.contact.restitution = 0.9;
+  p.contact.friction_coefficient = 0.3;
+  p.container = {0.02, 0.02};
+  p.integration.time_step = 5.0e-6;
+  p.integration.gravity = 0.0;
+  vd::ParticleSet s;
+  s.add(0.008, 0.010);
+  s.add(0.0105, 0.010);
+  s.add(0.015, 0.0012);
+  s.velocity_x = {0.05, -0.05, 0.0};
+  s.velocity_z = {0.0, 0.0, -0.05};
+  vd::DemSystem sys(p, s, {1, 100});
+  EXPECT_EQ(sys.constants().warnings.size(), 1u);  // t_c/dt = 16 < 20
+  sys.run(6000);
+  const auto q = sys.particles();
+  EXPECT_NEAR(-q.velocity_x[0] / 0.05, 0.88818916396281122339, 1e-12);
+  EXPECT_NEAR(q.velocity_z[2] / 0.05, 0.89902812589310354685, 1e-12);
+}
