@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <random>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -96,6 +98,60 @@ ParticleSet loose_lattice(const LatticeParameters& l) {
     const auto i = static_cast<double>(k % l.columns), j = static_cast<double>(k / l.columns);
     const double x = l.first_x + i * l.pitch + rng.uniform(-l.jitter, l.jitter);
     out.add(x, l.first_z + j * l.pitch);
+  }
+  return out;
+}
+
+ParticleSet random_insertion(const RandomInsertionParameters& q) {
+  if (q.count <= 0 || !(q.diameter > 0.0) || !(q.x_max >= q.x_min) || !(q.z_max >= q.z_min) ||
+      !(q.gap >= 0.0) || q.max_attempts <= 0) {
+    throw ParameterError("random insertion: need count > 0 (got " + std::to_string(q.count) +
+                         "), diameter > 0, x_max >= x_min, z_max >= z_min, gap >= 0, "
+                         "max_attempts > 0");
+  }
+  const double min_dist = q.diameter + q.gap;
+  const double min_dist2 = min_dist * min_dist;
+  const int nx = std::max(1, static_cast<int>((q.x_max - q.x_min) / min_dist));
+  const int nz = std::max(1, static_cast<int>((q.z_max - q.z_min) / min_dist));
+  const double cw = std::max((q.x_max - q.x_min) / nx, 1e-300);
+  const double ch = std::max((q.z_max - q.z_min) / nz, 1e-300);
+  std::vector<std::vector<std::int32_t>> cells(static_cast<std::size_t>(nx) * nz);
+  auto cell_of = [&](double x, double z) {
+    const int cx = std::clamp(static_cast<int>((x - q.x_min) / cw), 0, nx - 1);
+    const int cz = std::clamp(static_cast<int>((z - q.z_min) / ch), 0, nz - 1);
+    return std::pair<int, int>{cx, cz};
+  };
+  std::mt19937_64 rng(q.seed);
+  std::uniform_real_distribution<double> ux(q.x_min, q.x_max), uz(q.z_min, q.z_max);
+  ParticleSet out;
+  std::int64_t attempts = 0;
+  while (static_cast<std::int64_t>(out.size()) < q.count) {
+    if (++attempts > q.max_attempts) {
+      throw ParameterError("random insertion: placed only " + std::to_string(out.size()) +
+                           " of " + std::to_string(q.count) + " particles in " +
+                           std::to_string(q.max_attempts) +
+                           " attempts; enlarge the region or insert fewer");
+    }
+    const double x = ux(rng), z = uz(rng);
+    const auto [cx, cz] = cell_of(x, z);
+    bool free = true;
+    for (int dz = -1; dz <= 1 && free; ++dz) {
+      for (int dx = -1; dx <= 1 && free; ++dx) {
+        const int ax = cx + dx, az = cz + dz;
+        if (ax < 0 || ax >= nx || az < 0 || az >= nz) continue;
+        for (const auto k : cells[static_cast<std::size_t>(az * nx + ax)]) {
+          const double ex = out.x[static_cast<std::size_t>(k)] - x;
+          const double ez = out.z[static_cast<std::size_t>(k)] - z;
+          if (ex * ex + ez * ez < min_dist2) {
+            free = false;
+            break;
+          }
+        }
+      }
+    }
+    if (!free) continue;
+    cells[static_cast<std::size_t>(cz * nx + cx)].push_back(static_cast<std::int32_t>(out.size()));
+    out.add(x, z);
   }
   return out;
 }

@@ -2,6 +2,7 @@
 // validation, particle creation, blow-up detection, restart and thread independence.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -231,4 +232,30 @@ TEST(DemRun, CheckpointErrors) {
   EXPECT_THROW(vd::DemSystem::load_checkpoint(file), vd::CheckpointError);
   std::filesystem::remove(file);
   EXPECT_THROW(vd::DemSystem::load_checkpoint(file), vd::CheckpointError);
+}
+
+TEST(DemInitialConditions, RandomInsertionKeepsGapsAndIsReproducible) {
+  vd::RandomInsertionParameters q;
+  q.count = 300;
+  q.z_max = 0.05;
+  const auto a = vd::random_insertion(q);
+  const auto b = vd::random_insertion(q);
+  ASSERT_EQ(a.size(), 300u);
+  EXPECT_EQ(a.x, b.x);  // same seed, same draws
+  double closest = 1.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_GE(a.x[i], q.x_min);
+    EXPECT_LE(a.z[i], q.z_max);
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      closest = std::min(closest, std::hypot(a.x[i] - a.x[j], a.z[i] - a.z[j]));
+    }
+  }
+  EXPECT_GE(closest, q.diameter + q.gap);  // exact: the acceptance test is this inequality
+  // A bed from random insertion is accepted by DemSystem (no overlaps, inside the walls).
+  auto p = base_parameters();
+  p.container = {0.02, 0.06};
+  EXPECT_NO_THROW(vd::DemSystem(p, a));
+  q.count = 100000;  // cannot fit
+  q.max_attempts = 100000;
+  EXPECT_THROW(vd::random_insertion(q), vd::ParameterError);
 }

@@ -27,6 +27,25 @@ struct LatticeParameters {
 
 ParticleSet loose_lattice(const LatticeParameters& lattice);
 
+// Random sequential insertion: centres drawn uniformly in [x_min, x_max] × [z_min, z_max]
+// (std::mt19937_64 seeded with `seed`, so reproducible everywhere), a candidate kept if
+// it is at least diameter + gap from every kept centre. Throws ParameterError when
+// `count` particles do not fit after max_attempts draws (region too small / too dense;
+// random sequential insertion jams near a 2D area fraction of ≈ 0.55).
+struct RandomInsertionParameters {
+  std::int64_t count = 100;        // particles [-]
+  double diameter = 1.0e-3;        // d [m]
+  double x_min = 0.5e-3;           // region for the centres [m]
+  double x_max = 19.5e-3;          // [m]
+  double z_min = 0.5e-3;           // [m]
+  double z_max = 0.1;              // [m]
+  double gap = 1.0e-5;             // minimum surface separation [m]
+  std::uint64_t seed = 1;          // [-]
+  std::int64_t max_attempts = 10000000;  // [-]
+};
+
+ParticleSet random_insertion(const RandomInsertionParameters& insertion);
+
 // Reads the Atoms section of a LAMMPS data file (atom_style sphere: id type diameter
 // density x y z; LAMMPS' 2D plane x–y is our x–z). Particles are returned in id order;
 // velocities are zero. Throws ParameterError if a diameter or density differs from
