@@ -16,6 +16,13 @@ TEST(Closures, ParticlePressureDerivatives) {
     expect_jet_derivative_matches_finite_difference([&](auto p) { return lin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kc(p); }, phi);
+    // The closed-form slopes used by the 1D model equal the Jet derivatives.
+    for (const ParticlePressure& pp : {ParticlePressure(lin), ParticlePressure(kin), ParticlePressure(kc)}) {
+      const Closures c{DiFeliceDrag{}, pp, ConstantViscosity{1.0}, 0.0, true, 0.64};
+      const double jet = c.pressure(ceres::Jet<double, 1>(phi, 0)).v[0];
+      EXPECT_NEAR(c.pressure_slope(phi), jet, 1e-12 * std::max(1.0, std::abs(jet)));
+      expect_jet_derivative_matches_finite_difference([&](auto p) { return c.pressure_slope(p); }, phi);
+    }
   }
 }
 
@@ -25,6 +32,11 @@ TEST(Closures, ParticleViscosityDerivatives) {
   for (double phi : {0.1, 0.3, 0.428, 0.6}) {
     expect_jet_derivative_matches_finite_difference([&](auto p) { return c(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return d(p); }, phi);
+    for (const ParticleViscosity& mv : {ParticleViscosity(c), ParticleViscosity(d)}) {
+      const Closures cl{DiFeliceDrag{}, LinearPressure{3.0}, mv, 0.0, true, 0.64};
+      const double jet = cl.viscosity(ceres::Jet<double, 1>(phi, 0)).v[0];
+      EXPECT_NEAR(cl.viscosity_slope(phi), jet, 1e-12 * std::max(1.0, std::abs(jet)));
+    }
   }
 }
 

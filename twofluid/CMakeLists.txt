@@ -1,5 +1,9 @@
-# twofluid: the continuum closures (shared by linear-stability and fitting) and, later,
-# the 1D two-fluid model on SUNDIALS.
-add_library(voidwave_twofluid src/closures.cpp)
+# twofluid: the continuum closures (shared by linear-stability and fitting) and the 1D
+# two-fluid model of PHYSICS.md §5 with SUNDIALS time integration.
+find_package(SUNDIALS 6.4 REQUIRED)
+add_library(voidwave_twofluid src/closures.cpp src/column.cpp src/integrator.cpp)
 target_include_directories(voidwave_twofluid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(voidwave_twofluid PUBLIC voidwave_common Ceres::ceres Eigen3::Eigen)
+target_link_libraries(voidwave_twofluid
+  PUBLIC voidwave_common Ceres::ceres Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)

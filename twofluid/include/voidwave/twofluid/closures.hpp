@@ -21,6 +21,8 @@ struct LinearPressure final {
   double slope;  // P' [Pa]
   template <class T>
   T operator()(const T& phi) const { return slope * phi; }
+  template <class T>
+  T derivative(const T&) const { return T(slope); }
 };
 
 // P_p = scale phi (1 - phi/phi_max)^exponent: a fluctuation ("kinetic") pressure that
@@ -35,6 +37,12 @@ struct KineticPressure final {
     using std::pow;
     return scale * phi * pow(1.0 - phi / packing, exponent);
   }
+  template <class T>
+  T derivative(const T& phi) const {
+    using std::pow;
+    const T gap = 1.0 - phi / packing;
+    return scale * pow(gap, exponent - 1.0) * (gap - exponent * phi / packing);
+  }
 };
 
 // Kinetic part plus a contact part contact_scale phi/(phi_max - phi) that diverges at
@@ -46,6 +54,11 @@ struct KineticContactPressure final {
   T operator()(const T& phi) const {
     return kinetic(phi) + contact_scale * phi / (kinetic.packing - phi);
   }
+  template <class T>
+  T derivative(const T& phi) const {
+    const T gap = kinetic.packing - phi;
+    return kinetic.derivative(phi) + contact_scale * kinetic.packing / (gap * gap);
+  }
 };
 
 using ParticlePressure = std::variant<LinearPressure, KineticPressure, KineticContactPressure>;
@@ -56,6 +69,8 @@ struct ConstantViscosity final {
   double value;  // [Pa s]
   template <class T>
   T operator()(const T&) const { return T(value); }
+  template <class T>
+  T derivative(const T&) const { return T(0.0); }
 };
 
 // mu_p = value (1 - phi/phi_max)^-exponent (exponent 2: Quemada 1977).
@@ -67,6 +82,11 @@ struct DivergentViscosity final {
   T operator()(const T& phi) const {
     using std::pow;
     return value * pow(1.0 - phi / packing, -exponent);
+  }
+  template <class T>
+  T derivative(const T& phi) const {
+    using std::pow;
+    return value * exponent / packing * pow(1.0 - phi / packing, -exponent - 1.0);
   }
 };
 
@@ -94,8 +114,13 @@ struct Closures {
   T viscosity(const T& phi) const {
     return std::visit([&](const auto& mu) { return mu(phi); }, particle_viscosity);
   }
-  double pressure_slope(double phi) const {  // dP_p/dphi [Pa]
-    return pressure(ceres::Jet<double, 1>(phi, 0)).v[0];
+  template <class T>
+  T pressure_slope(const T& phi) const {  // dP_p/dphi [Pa], closed form of each family
+    return std::visit([&](const auto& p) { return p.derivative(phi); }, particle_pressure);
+  }
+  template <class T>
+  T viscosity_slope(const T& phi) const {  // dmu_p/dphi [Pa s]
+    return std::visit([&](const auto& mu) { return mu.derivative(phi); }, particle_viscosity);
   }
 };
 

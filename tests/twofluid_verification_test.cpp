@@ -1,0 +1,118 @@
+// The 1D two-fluid model (PHYSICS.md §5) against exact properties and the local linear
+// theory of §6: uniform state, conservation, one Fourier mode vs the dispersion relation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "voidwave/stability/local.hpp"
+#include "voidwave/twofluid/column.hpp"
+#include "voidwave/twofluid/integrator.hpp"
+
+namespace voidwave {
+namespace {
+
+ColumnParameters periodic_case(double length, int cells, Scheme scheme) {
+  ColumnParameters p;  // seed suspension, Di Felice, P' = 3 Pa, mu_p = 1 Pa s
+  p.boundary = Boundary::periodic;
+  p.scheme = scheme;
+  p.length = length;
+  p.cells = cells;
+  return p;
+}
+
+TEST(TwoFluid, UniformPeriodicColumnStaysUniform) {
+  for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
+    const TwoFluidColumn col(periodic_case(0.05, 64, s));
+    const double phi0 = uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
+    ColumnIntegrator in(col, col.cosine_state(phi0, 0.0, 1), 0.0, {});
+    in.advance_to(2.0);
+    double dphi = 0.0, vmax = 0.0;
+    for (int i = 0; i < col.cells(); ++i) {
+      dphi = std::max(dphi, std::abs(in.state()[2 * i] - phi0));
+      vmax = std::max(vmax, std::abs(in.state()[2 * i + 1]));
+    }
+    // Mass fluxes are equal on every face, so phi does not move at all; v feels only the
+    // ~1e-16 residual of f(phi0, U) = 1.
+    EXPECT_EQ(dphi, 0.0) << to_string(s);
+    EXPECT_LT(vmax, 1e-12) << to_string(s);
+  }
+}
+
+TEST(TwoFluid, ParticleVolumeConservedToRoundOff) {
+  for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
+    const TwoFluidColumn col(periodic_case(0.05, 100, s));
+    const double phi0 = uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
+    const std::vector<double> y0 = col.cosine_state(phi0, 0.02, 1);
+    ColumnIntegrator in(col, y0, 0.0, {});
+    in.advance_to(2.0);
+    const double v0 = col.particle_volume(y0.data()), v1 = col.particle_volume(in.state());
+    EXPECT_LT(std::abs(v1 - v0) / v0, 1e-12) << to_string(s);
+  }
+}
+
+struct ModeFit {
+  double growth, speed;
+};
+
+// Growth rate and phase speed of one small Fourier mode: least squares of ln|A| and arg A
+// on t in [0.25, 3] s, A(t) the discrete Fourier coefficient of phi. The initial v is the
+// least-stable linear eigenvector, and the other root decays at > 200 1/s.
+ModeFit fourier_mode(const ColumnParameters& p, const LocalDispersion& d) {
+  const TwoFluidColumn col(p);
+  const double phi0 = d.bed().solid_fraction, L = p.length, k = 2.0 * std::numbers::pi / L;
+  const double amp = 1e-6;
+  std::vector<double> y = col.cosine_state(phi0, amp, 1);
+  const complex w = d.frequencies(k)[0];
+  for (int i = 0; i < col.cells(); ++i)
+    y[2 * i + 1] = amp * std::real(w / (phi0 * k) * std::exp(complex(0.0, k * col.face(i))));
+  IntegratorOptions o;
+  o.relative_tolerance = 1e-10;
+  o.absolute_tolerance = 1e-16;
+  ColumnIntegrator in(col, y, 0.0, o);
+  std::vector<double> ts, lnA, argA;
+  double unwrap = 0.0, prev = 0.0;
+  for (int j = 0; j <= 110; ++j) {
+    const double t = 0.25 + j * 0.025;
+    in.advance_to(t);
+    complex A(0.0);
+    for (int i = 0; i < col.cells(); ++i) A += (in.state()[2 * i] - phi0) * std::exp(complex(0.0, -k * col.cell_centre(i)));
+    double a = std::arg(A);
+    if (j > 0) {
+      while (a + unwrap - prev > std::numbers::pi) unwrap -= 2.0 * std::numbers::pi;
+      while (a + unwrap - prev < -std::numbers::pi) unwrap += 2.0 * std::numbers::pi;
+    }
+    prev = a + unwrap;
+    ts.push_back(t), lnA.push_back(std::log(std::abs(A))), argA.push_back(prev);
+  }
+  auto slope = [&](const std::vector<double>& f) {
+    double st = 0, sf = 0, stt = 0, stf = 0;
+    const double n = static_cast<double>(ts.size());
+    for (std::size_t i = 0; i < ts.size(); ++i) st += ts[i], sf += f[i], stt += ts[i] * ts[i], stf += ts[i] * f[i];
+    return (n * stf - st * sf) / (n * stt - st * st);
+  };
+  return {slope(lnA), -slope(argA) / k};
+}
+
+TEST(TwoFluid, FourierModeMatchesLocalDispersionRelation) {
+  // Several wavelengths and P': unstable and stable modes. 64 cells per wavelength with the
+  // fourth-order scheme: discretisation error ~ (kh)^4/100 ~ 1e-6; the bound is the 1 %
+  // that the issue asks for.
+  struct Case { double lambda, slope; } cases[] = {{0.02, 3.0}, {0.05, 3.0}, {0.01, 3.0}, {0.03, 12.0}};
+  for (const auto& c : cases) {
+    ColumnParameters p = periodic_case(c.lambda, 64, Scheme::central4);
+    p.closures.particle_pressure = LinearPressure{c.slope};
+    const LocalDispersion d(uniform_bed(p.suspension, p.closures, p.superficial_velocity));
+    const double k = 2.0 * std::numbers::pi / c.lambda;
+    const complex w = d.frequencies(k)[0];
+    const ModeFit m = fourier_mode(p, d);
+    std::cout << "lambda " << c.lambda << " P' " << c.slope << ": growth " << m.growth << " vs "
+              << w.imag() << ", speed " << m.speed << " vs " << w.real() / k << "\n";
+    EXPECT_NEAR(m.growth, w.imag(), 0.01 * std::abs(w.imag()));
+    EXPECT_NEAR(m.speed, w.real() / k, 0.01 * w.real() / k);
+  }
+}
+
+}  // namespace
+}  // namespace voidwave

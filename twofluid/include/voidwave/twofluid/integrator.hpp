@@ -1,0 +1,58 @@
+#pragma once
+// Time integration of TwoFluidColumn with SUNDIALS (SUNDIALS examples are the model):
+// CVODE BDF with the KLU sparse direct solver and the exact (automatic-differentiation)
+// Jacobian; ARKODE ARKStep IMEX (transport explicit, drag/buoyancy/viscosity implicit);
+// ARKODE ERKStep (explicit, for comparison). SUNDIALS objects live in RAII wrappers; C++
+// exceptions never cross the C boundary: callbacks catch them, return -1, and the
+// integrator rethrows after the SUNDIALS call. Every SUNDIALS call is checked.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "voidwave/twofluid/column.hpp"
+
+namespace voidwave {
+
+enum class TimeMethod { cvode_bdf, arkode_imex, arkode_erk };
+TimeMethod time_method_from_name(std::string_view name);
+std::string_view to_string(TimeMethod m);
+
+struct IntegratorOptions {
+  TimeMethod method = TimeMethod::cvode_bdf;
+  double relative_tolerance = 1e-6;  // [-]
+  double absolute_tolerance = 1e-9;  // [same units as phi and v]
+  long max_steps = 10'000'000;       // per advance_to call
+  double fixed_step = 0.0;           // ARKODE only: > 0 fixes the step [s] (order studies)
+  int arkode_order = 0;              // ARKODE method order; 0: SUNDIALS default
+};
+
+struct IntegratorStats {
+  long steps = 0, rhs_evaluations = 0, implicit_rhs_evaluations = 0, jacobian_evaluations = 0,
+       linear_setups = 0, nonlinear_iterations = 0, nonlinear_failures = 0,
+       error_test_failures = 0;
+};
+
+class ColumnIntegrator {
+ public:
+  ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0, double t0,
+                   const IntegratorOptions& options);
+  ~ColumnIntegrator();
+  ColumnIntegrator(const ColumnIntegrator&) = delete;
+  ColumnIntegrator& operator=(const ColumnIntegrator&) = delete;
+
+  // Integrates to t (interpolated output). Throws NumericalError naming the SUNDIALS
+  // function, its flag, the time reached and the likely cause.
+  void advance_to(double t);
+  double time() const;
+  const double* state() const;
+  std::vector<double> state_copy() const;
+  IntegratorStats stats() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace voidwave

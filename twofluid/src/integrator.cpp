@@ -1,0 +1,226 @@
+#include "voidwave/twofluid/integrator.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <exception>
+#include <nvector/nvector_serial.h>
+#include <sstream>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "voidwave/common/error.hpp"
+
+namespace voidwave {
+
+TimeMethod time_method_from_name(std::string_view name) {
+  if (name == "cvode-bdf") return TimeMethod::cvode_bdf;
+  if (name == "arkode-imex") return TimeMethod::arkode_imex;
+  if (name == "arkode-erk") return TimeMethod::arkode_erk;
+  throw InputError("unknown time method '" + std::string(name) + "'");
+}
+
+std::string_view to_string(TimeMethod m) {
+  switch (m) {
+    case TimeMethod::cvode_bdf: return "cvode-bdf";
+    case TimeMethod::arkode_imex: return "arkode-imex";
+    case TimeMethod::arkode_erk: return "arkode-erk";
+  }
+  return "?";
+}
+
+struct ColumnIntegrator::Impl {
+  const TwoFluidColumn& column;
+  IntegratorOptions options;
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix jac = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* mem = nullptr;
+  double t = 0.0;
+  std::exception_ptr pending;  // an exception caught in a callback, rethrown after the call
+
+  explicit Impl(const TwoFluidColumn& c, const IntegratorOptions& o) : column(c), options(o) {}
+  ~Impl() {
+    if (mem) {
+      if (options.method == TimeMethod::cvode_bdf) CVodeFree(&mem);
+      else if (options.method == TimeMethod::arkode_imex) ARKStepFree(&mem);
+      else ERKStepFree(&mem);
+    }
+    if (ls) SUNLinSolFree(ls);
+    if (jac) SUNMatDestroy(jac);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+
+  void check(int flag, const char* function) const {
+    if (flag >= 0) return;
+    std::ostringstream m;
+    m << function << " failed with flag " << flag << " at t = " << t << " s";
+    throw NumericalError(m.str());
+  }
+
+  template <class F>
+  int guarded(F&& f) {
+    try {
+      return f();
+    } catch (...) {
+      pending = std::current_exception();
+      return -1;
+    }
+  }
+
+  int rhs(double tt, N_Vector yy, N_Vector ydot, RhsPart part) {
+    return guarded([&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
+  }
+
+  int jacobian(double tt, N_Vector yy, SUNMatrix J, RhsPart part) {
+    return guarded([&] {
+      const auto& cp = column.jacobian_column_starts();
+      const auto& ri = column.jacobian_row_indices();
+      sunindextype* ptr = SUNSparseMatrix_IndexPointers(J);
+      sunindextype* idx = SUNSparseMatrix_IndexValues(J);
+      for (std::size_t k = 0; k < cp.size(); ++k) ptr[k] = cp[k];
+      for (std::size_t k = 0; k < ri.size(); ++k) idx[k] = ri[k];
+      return column.jacobian(tt, N_VGetArrayPointer(yy), SUNSparseMatrix_Data(J), part);
+    });
+  }
+};
+
+namespace {
+using Impl = ColumnIntegrator::Impl;
+int rhs_all(double t, N_Vector y, N_Vector yd, void* u) { return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::all); }
+int rhs_transport(double t, N_Vector y, N_Vector yd, void* u) {
+  return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::transport);
+}
+int rhs_relaxation(double t, N_Vector y, N_Vector yd, void* u) {
+  return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::relaxation);
+}
+int jac_all(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vector, N_Vector, N_Vector) {
+  return static_cast<Impl*>(u)->jacobian(t, y, J, RhsPart::all);
+}
+int jac_relaxation(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vector, N_Vector, N_Vector) {
+  return static_cast<Impl*>(u)->jacobian(t, y, J, RhsPart::relaxation);
+}
+}  // namespace
+
+ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0,
+                                   double t0, const IntegratorOptions& o)
+    : impl_(std::make_unique<Impl>(column, o)) {
+  Impl& s = *impl_;
+  s.t = t0;
+  const sunindextype n = column.size();
+  if (static_cast<sunindextype>(y0.size()) != n) throw std::logic_error("ColumnIntegrator: state size");
+  if (SUNContext_Create(nullptr, &s.ctx) != 0) throw NumericalError("SUNContext_Create failed");
+  s.y = N_VNew_Serial(n, s.ctx);
+  if (!s.y) throw NumericalError("N_VNew_Serial failed");
+  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(s.y));
+  const sunindextype nnz = static_cast<sunindextype>(column.jacobian_row_indices().size());
+  if (o.method != TimeMethod::arkode_erk) {
+    s.jac = SUNSparseMatrix(n, n, nnz, CSC_MAT, s.ctx);
+    s.ls = SUNLinSol_KLU(s.y, s.jac, s.ctx);
+    if (!s.jac || !s.ls) throw NumericalError("SUNSparseMatrix / SUNLinSol_KLU failed");
+  }
+  switch (o.method) {
+    case TimeMethod::cvode_bdf:
+      s.mem = CVodeCreate(CV_BDF, s.ctx);
+      if (!s.mem) throw NumericalError("CVodeCreate failed");
+      s.check(CVodeInit(s.mem, rhs_all, t0, s.y), "CVodeInit");
+      s.check(CVodeSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
+      s.check(CVodeSetUserData(s.mem, &s), "CVodeSetUserData");
+      s.check(CVodeSetLinearSolver(s.mem, s.ls, s.jac), "CVodeSetLinearSolver");
+      s.check(CVodeSetJacFn(s.mem, jac_all), "CVodeSetJacFn");
+      s.check(CVodeSetMaxNumSteps(s.mem, o.max_steps), "CVodeSetMaxNumSteps");
+      break;
+    case TimeMethod::arkode_imex:
+      s.mem = ARKStepCreate(rhs_transport, rhs_relaxation, t0, s.y, s.ctx);
+      if (!s.mem) throw NumericalError("ARKStepCreate failed");
+      s.check(ARKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "ARKStepSStolerances");
+      s.check(ARKStepSetUserData(s.mem, &s), "ARKStepSetUserData");
+      s.check(ARKStepSetLinearSolver(s.mem, s.ls, s.jac), "ARKStepSetLinearSolver");
+      s.check(ARKStepSetJacFn(s.mem, jac_relaxation), "ARKStepSetJacFn");
+      s.check(ARKStepSetMaxNumSteps(s.mem, o.max_steps), "ARKStepSetMaxNumSteps");
+      if (o.arkode_order > 0) s.check(ARKStepSetOrder(s.mem, o.arkode_order), "ARKStepSetOrder");
+      if (o.fixed_step > 0.0) s.check(ARKStepSetFixedStep(s.mem, o.fixed_step), "ARKStepSetFixedStep");
+      break;
+    case TimeMethod::arkode_erk:
+      s.mem = ERKStepCreate(rhs_all, t0, s.y, s.ctx);
+      if (!s.mem) throw NumericalError("ERKStepCreate failed");
+      s.check(ERKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "ERKStepSStolerances");
+      s.check(ERKStepSetUserData(s.mem, &s), "ERKStepSetUserData");
+      s.check(ERKStepSetMaxNumSteps(s.mem, o.max_steps), "ERKStepSetMaxNumSteps");
+      if (o.arkode_order > 0) s.check(ERKStepSetOrder(s.mem, o.arkode_order), "ERKStepSetOrder");
+      if (o.fixed_step > 0.0) s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
+      break;
+  }
+}
+
+ColumnIntegrator::~ColumnIntegrator() = default;
+
+void ColumnIntegrator::advance_to(double tout) {
+  Impl& s = *impl_;
+  int flag = 0;
+  const char* name = "";
+  switch (s.options.method) {
+    case TimeMethod::cvode_bdf: flag = CVode(s.mem, tout, s.y, &s.t, CV_NORMAL); name = "CVode"; break;
+    case TimeMethod::arkode_imex: flag = ARKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ARKStepEvolve"; break;
+    case TimeMethod::arkode_erk: flag = ERKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ERKStepEvolve"; break;
+  }
+  if (s.pending) {
+    std::exception_ptr e = s.pending;
+    s.pending = nullptr;
+    std::rethrow_exception(e);
+  }
+  if (flag < 0) {
+    std::ostringstream m;
+    m << name << " failed with flag " << flag << " at t = " << s.t << " s (target " << tout << " s)";
+    if (flag == -3 || flag == -4 || flag == -8 || flag == -9 || flag == -10)
+      m << ": repeated failures, usually an unphysical state (phi < 0 or phi reaching "
+           "closures.packing_fraction: with a linear particle pressure nothing stops phi passing "
+           "packing, use a diverging family) or too coarse a grid for the gradients";
+    if (flag == -1) m << ": more than max_steps steps (stiff or very long run)";
+    throw NumericalError(m.str());
+  }
+}
+
+double ColumnIntegrator::time() const { return impl_->t; }
+const double* ColumnIntegrator::state() const { return N_VGetArrayPointer(impl_->y); }
+std::vector<double> ColumnIntegrator::state_copy() const {
+  return std::vector<double>(state(), state() + impl_->column.size());
+}
+
+IntegratorStats ColumnIntegrator::stats() const {
+  const Impl& s = *impl_;
+  IntegratorStats st;
+  long v = 0;
+  switch (s.options.method) {
+    case TimeMethod::cvode_bdf:
+      CVodeGetNumSteps(s.mem, &st.steps);
+      CVodeGetNumRhsEvals(s.mem, &st.rhs_evaluations);
+      CVodeGetNumJacEvals(s.mem, &st.jacobian_evaluations);
+      CVodeGetNumLinSolvSetups(s.mem, &st.linear_setups);
+      CVodeGetNumNonlinSolvIters(s.mem, &st.nonlinear_iterations);
+      CVodeGetNumNonlinSolvConvFails(s.mem, &st.nonlinear_failures);
+      CVodeGetNumErrTestFails(s.mem, &st.error_test_failures);
+      break;
+    case TimeMethod::arkode_imex:
+      ARKStepGetNumSteps(s.mem, &st.steps);
+      ARKStepGetNumRhsEvals(s.mem, &st.rhs_evaluations, &st.implicit_rhs_evaluations);
+      ARKStepGetNumJacEvals(s.mem, &st.jacobian_evaluations);
+      ARKStepGetNumLinSolvSetups(s.mem, &st.linear_setups);
+      ARKStepGetNumNonlinSolvIters(s.mem, &st.nonlinear_iterations);
+      ARKStepGetNumNonlinSolvConvFails(s.mem, &st.nonlinear_failures);
+      ARKStepGetNumErrTestFails(s.mem, &st.error_test_failures);
+      break;
+    case TimeMethod::arkode_erk:
+      ERKStepGetNumSteps(s.mem, &st.steps);
+      ERKStepGetNumRhsEvals(s.mem, &v);
+      st.rhs_evaluations = v;
+      ERKStepGetNumErrTestFails(s.mem, &st.error_test_failures);
+      break;
+  }
+  return st;
+}
+
+}  // namespace voidwave
