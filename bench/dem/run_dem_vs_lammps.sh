@@ -117,7 +117,7 @@ if [ $SMOKE = 0 ]; then
     echo "voidwave: $vw_bed"
     echo '```'
     echo
-    echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?') (Debian package); $(date -u +%Y-%m-%d)."
+    echo "Machine: $(getconf _NPROCESSORS_ONLN) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?') (Debian package); $(date -u +%Y-%m-%d)."
   } > "$OUT"
   echo "wrote $OUT" >&2
 fi

@@ -448,3 +448,45 @@ TEST(DemVerification, MatchesLammpsAnchorRestitution) {
   EXPECT_NEAR(-q.velocity_x[0] / 0.05, 0.88818916396281122339, 1e-12);
   EXPECT_NEAR(q.velocity_z[2] / 0.05, 0.89902812589310354685, 1e-12);
 }
+
+TEST(DemVerification, MatchesLammpsObliqueImpacts) {
+  // Oblique particle–particle impact with spin and two oblique wall impacts, anchor
+  // parameters (k_n = 1000 N/m, e = 0.9, μ = 0.3, dt = 5e-6 s), 6000 steps, against
+  // LAMMPS gran/hooke/history + wall/gran (Debian 12 lmp; input bench/dem/in.oblique).
+  // LAMMPS' plane is x–y with ω_z; ours is x–z with
+  // the spin about y, so spin = −ω_z. Wall impacts: same arithmetic, agreement to
+  // round-off (measured 1e-16 relative); 1e-12 allowed. The pair contact rotates during
+  // the impact: LAMMPS projects the shear vector onto the new tangent plane (magnitude
+  // shrinks by O(Δθ²)), we rotate it; measured difference 3e-10 in velocity and 2e-8 in
+  // spin (relative); 1e-6 allowed.
+  vd::DemParameters p;
+  p.contact.normal_stiffness = 1000.0;
+  p.contact.restitution = 0.9;
+  p.contact.friction_coefficient = 0.3;
+  p.container = {0.02, 0.02};
+  p.integration.time_step = 5.0e-6;
+  p.integration.gravity = 0.0;
+  vd::ParticleSet s;
+  s.add(0.008, 0.010);
+  s.add(0.0105, 0.0104);
+  s.add(0.015, 0.0012);
+  s.add(0.004, 0.0011);
+  s.velocity_x = {0.05, -0.05, 0.02, 0.2};
+  s.velocity_z = {0.01, -0.02, -0.05, -0.05};
+  s.spin = {0.0, -30.0, 0.0, 0.0};
+  vd::DemSystem sys(p, s, {1, 100});
+  sys.run(6000);
+  const auto q = sys.particles();
+  const double lammps[4][3] = {
+      {-0.043959162415304134, 0.0016881215924088224, -65.64909948187676},
+      {0.043959162415304134, -0.011688121592408826, -35.649099481876775},
+      {0.0095600094622319415, 0.044951406294655182, -52.199952688840241},
+      {0.17151457811159787, 0.044951406294674159, -142.42710944201121}};
+  for (int i = 0; i < 4; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double rel = i < 2 ? 1e-6 : 1e-12;
+    EXPECT_NEAR(q.velocity_x[k], lammps[i][0], rel * std::abs(lammps[i][0])) << "particle " << i;
+    EXPECT_NEAR(q.velocity_z[k], lammps[i][1], rel * std::abs(lammps[i][1])) << "particle " << i;
+    EXPECT_NEAR(-q.spin[k], lammps[i][2], rel * std::abs(lammps[i][2])) << "particle " << i;
+  }
+}
