@@ -4,3 +4,6 @@ target_link_libraries(bench_stability PRIVATE voidwave_stability benchmark::benc
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()
+
+add_executable(twofluid_work_precision twofluid_work_precision.cpp)
+target_link_libraries(twofluid_work_precision PRIVATE voidwave_twofluid)

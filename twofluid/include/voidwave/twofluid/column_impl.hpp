@@ -56,75 +56,87 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     const double phi = detail::value_of(y[2 * i]), v = detail::value_of(y[2 * i + 1]);
     if (!(phi > -1e-8) || !(phi < p_.closures.packing_fraction) || !std::isfinite(v)) return 1;
   }
-  // Ghosts: periodic wrap; piston: cells mirrored about z = 0 and z = L, v odd about the
-  // walls (face -1 at z = 0 and face n-1 at z = L carry v = 0).
+  // Padded copies with G ghosts each side. Ghosts: periodic wrap; piston: cells mirrored
+  // about z = 0 and z = L, v odd about the walls (face -1 at z = 0 and face n-1 at z = L
+  // carry v = 0). Index k of a padded array is cell (or face) k - G.
+  constexpr int G = 5;
   auto cell_index = [&](int i) {
     if (periodic) return detail::wrap(i, n);
     if (i < 0) return -1 - i;
     if (i >= n) return 2 * n - 1 - i;
     return i;
   };
-  auto phi = [&](int i) -> T { return y[2 * cell_index(i)]; };
-  auto vel = [&](int i) -> T {
-    if (periodic) return y[2 * detail::wrap(i, n) + 1];
-    if (i == -1 || i == n - 1) return T(0.0);
-    if (i < -1) return -y[2 * (-2 - i) + 1];
-    if (i > n - 1) return -y[2 * (2 * (n - 1) - i) + 1];
-    return y[2 * i + 1];
-  };
-  const bool fourth = p_.scheme == Scheme::central4;
-  // Point value at face i from cell averages (2nd or 4th order), for momentum.
-  auto at_face = [&](auto&& cellv, int i) -> T {
-    if (fourth) return (-cellv(i - 1) + 7.0 * cellv(i) + 7.0 * cellv(i + 1) - cellv(i + 2)) / 12.0;
-    return 0.5 * (cellv(i) + cellv(i + 1));
-  };
-  auto face_gradient = [&](auto&& cellv, int i) -> T {
-    if (fourth) return (cellv(i - 1) - 15.0 * cellv(i) + 15.0 * cellv(i + 1) - cellv(i + 2)) / (12.0 * h);
-    return (cellv(i + 1) - cellv(i)) / h;
-  };
-  auto d1 = [&](auto&& facev, int i) -> T {
-    if (fourth) return (facev(i - 2) - 8.0 * facev(i - 1) + 8.0 * facev(i + 1) - facev(i + 2)) / (12.0 * h);
-    return (facev(i + 1) - facev(i - 1)) / (2.0 * h);
-  };
-  auto d2 = [&](auto&& facev, int i) -> T {
-    if (fourth)
-      return (-facev(i - 2) + 16.0 * facev(i - 1) - 30.0 * facev(i) + 16.0 * facev(i + 1) - facev(i + 2)) /
-             (12.0 * h * h);
-    return (facev(i + 1) - 2.0 * facev(i) + facev(i - 1)) / (h * h);
-  };
-  // Mass flux phi v at face i.
-  auto flux_phi = [&](int i) -> T {
-    if (p_.scheme == Scheme::muscl) {
-      auto slope = [&](int j) -> T {  // van Leer limited slope of cell j
-        const T a = phi(j) - phi(j - 1), b = phi(j + 1) - phi(j);
-        const T ab = a * b;
-        return ab > 0.0 ? 2.0 * ab / (a + b) : T(0.0);
-      };
-      return vel(i) >= 0.0 ? phi(i) + 0.5 * slope(i) : phi(i + 1) - 0.5 * slope(i + 1);
+  std::vector<T> phi(n + 2 * G), vel(n + 2 * G);
+  for (int i = -G; i < n + G; ++i) {
+    phi[i + G] = y[2 * cell_index(i)];
+    if (periodic) {
+      vel[i + G] = y[2 * detail::wrap(i, n) + 1];
+    } else if (i == -1 || i == n - 1) {
+      vel[i + G] = T(0.0);
+    } else if (i < -1) {
+      vel[i + G] = -y[2 * (-2 - i) + 1];
+    } else if (i > n - 1) {
+      vel[i + G] = -y[2 * (2 * (n - 1) - i) + 1];
+    } else {
+      vel[i + G] = y[2 * i + 1];
     }
-    return at_face(phi, i);
+  }
+  const T* P = phi.data() + G;  // P[i]: cell i, i in [-G, n+G)
+  const T* V = vel.data() + G;  // V[i]: face i
+  const bool fourth = p_.scheme == Scheme::central4;
+  // Point value and gradient at face i (between cells i and i+1) from cell averages.
+  auto at_face = [&](const T* c, int i) -> T {
+    if (fourth) return (-c[i - 1] + 7.0 * c[i] + 7.0 * c[i + 1] - c[i + 2]) / 12.0;
+    return 0.5 * (c[i] + c[i + 1]);
   };
-  auto mass_flux = [&](int i) -> T {
-    if (!periodic && (i == -1 || i == n - 1)) return T(0.0);
-    return flux_phi(i) * vel(i);
+  auto face_gradient = [&](const T* c, int i) -> T {
+    if (fourth) return (c[i - 1] - 15.0 * c[i] + 15.0 * c[i + 1] - c[i + 2]) / (12.0 * h);
+    return (c[i + 1] - c[i]) / h;
+  };
+  auto d1 = [&](const T* f, int i) -> T {
+    if (fourth) return (f[i - 2] - 8.0 * f[i - 1] + 8.0 * f[i + 1] - f[i + 2]) / (12.0 * h);
+    return (f[i + 1] - f[i - 1]) / (2.0 * h);
+  };
+  auto d2 = [&](const T* f, int i) -> T {
+    if (fourth)
+      return (-f[i - 2] + 16.0 * f[i - 1] - 30.0 * f[i] + 16.0 * f[i + 1] - f[i + 2]) / (12.0 * h * h);
+    return (f[i + 1] - 2.0 * f[i] + f[i - 1]) / (h * h);
   };
 
-  std::vector<T> dphi(n);
+  // Mass: conservative flux differences; flux phi v at face i, zero at walls.
+  std::vector<T> dphi_pad(n + 2 * G, T(0.0));
+  T* dphi = dphi_pad.data() + G;
   if (part != RhsPart::relaxation) {
+    auto mass_flux = [&](int i) -> T {
+      if (!periodic && (i == -1 || i == n - 1)) return T(0.0);
+      if (p_.scheme == Scheme::muscl) {
+        auto slope = [&](int j) -> T {  // van Leer limited slope of cell j
+          const T a = P[j] - P[j - 1], b = P[j + 1] - P[j];
+          const T ab = a * b;
+          return ab > 0.0 ? 2.0 * ab / (a + b) : T(0.0);
+        };
+        const T face = V[i] >= 0.0 ? P[i] + 0.5 * slope(i) : P[i + 1] - 0.5 * slope(i + 1);
+        return face * V[i];
+      }
+      return at_face(P, i) * V[i];
+    };
     T lower = mass_flux(-1);
     for (int i = 0; i < n; ++i) {
       const T upper = mass_flux(i);
       dphi[i] = -(upper - lower) / h;
       lower = upper;
     }
-  } else {
-    std::fill(dphi.begin(), dphi.end(), T(0.0));
+    for (int i = -G; i < 0; ++i) dphi[i] = dphi[cell_index(i)];
+    for (int i = n; i < n + G; ++i) dphi[i] = dphi[cell_index(i)];
   }
-  auto dphi_cell = [&](int i) -> T { return dphi[cell_index(i)]; };
-  auto fluid_vel = [&](int i) -> T {
-    const T pf = at_face(phi, i);
-    return (d.flux - pf * vel(i)) / (1.0 - pf);
-  };
+  // Face point values of phi and of the fluid velocity u = (j - phi v)/(1 - phi).
+  const bool inertia = p_.closures.fluid_inertia && part != RhsPart::relaxation;
+  std::vector<T> phif_pad(n + 2 * G), u_pad(inertia ? n + 2 * G : 0);
+  T* PF = phif_pad.data() + G;
+  for (int i = -2; i < n + 2; ++i) PF[i] = at_face(P, i);
+  T* UF = inertia ? u_pad.data() + G : nullptr;
+  if (inertia)
+    for (int i = -2; i < n + 2; ++i) UF[i] = (d.flux - PF[i] * V[i]) / (1.0 - PF[i]);
 
   for (int i = 0; i < n; ++i) {
     ydot[2 * i] = dphi[i];
@@ -133,15 +145,15 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
       continue;
     }
     FaceState<T> f;
-    f.phi = at_face(phi, i);
-    f.phi_z = face_gradient(phi, i);
-    f.v = vel(i);
-    f.v_z = d1(vel, i);
-    f.v_zz = d2(vel, i);
-    if (p_.closures.fluid_inertia && part != RhsPart::relaxation) {
-      f.u = (d.flux - f.phi * f.v) / (1.0 - f.phi);
-      f.u_z = d1(fluid_vel, i);
-      f.phi_t = at_face(dphi_cell, i);
+    f.phi = PF[i];
+    f.phi_z = face_gradient(P, i);
+    f.v = V[i];
+    f.v_z = d1(V, i);
+    f.v_zz = d2(V, i);
+    if (inertia) {
+      f.u = UF[i];
+      f.u_z = d1(UF, i);
+      f.phi_t = at_face(dphi, i);
     } else {
       f.u = f.u_z = f.phi_t = T(0.0);
     }
