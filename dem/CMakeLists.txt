@@ -3,7 +3,8 @@ add_library(voidwave_dem
   src/parameters.cpp
   src/system.cpp
   src/checkpoint.cpp
-  src/initial_conditions.cpp)
+  src/initial_conditions.cpp
+  src/output.cpp)
 target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)
 target_link_libraries(voidwave_dem PUBLIC OpenMP::OpenMP_CXX)

@@ -13,6 +13,7 @@
 
 #include "voidwave/dem/contact_law.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
+#include "voidwave/dem/output.hpp"
 #include "voidwave/dem/parameters.hpp"
 #include "voidwave/dem/system.hpp"
 
@@ -258,4 +259,26 @@ TEST(DemInitialConditions, RandomInsertionKeepsGapsAndIsReproducible) {
   q.count = 100000;  // cannot fit
   q.max_attempts = 100000;
   EXPECT_THROW(vd::random_insertion(q), vd::ParameterError);
+}
+
+TEST(DemOutput, SnapshotSeriesAndCsv) {
+  auto p = base_parameters();
+  vd::ParticleSet s;
+  s.add(0.002, 0.003);
+  s.add(0.005, 0.004);
+  s.velocity_x = {0.25, -0.5};
+  vd::DemSystem sys(p, s);
+  const std::string vtp = vd::particles_vtp(sys);
+  EXPECT_NE(vtp.find("NumberOfPoints=\"2\""), std::string::npos);
+  EXPECT_NE(vtp.find("0.0050000000000000001 0 0.0040000000000000001"), std::string::npos) << vtp;
+  EXPECT_NE(vtp.find("-0.5 0 0"), std::string::npos);
+  const std::string pvd = vd::pvd_collection({{0.0, "p_0.vtp"}, {0.5, "p_1.vtp"}});
+  EXPECT_NE(pvd.find("timestep=\"0.5\" part=\"0\" file=\"p_1.vtp\""), std::string::npos);
+  const std::string head = vd::energies_csv_header("scene: test\nk_n = 1000");
+  EXPECT_EQ(head.rfind("# scene: test\n# k_n = 1000\n", 0), 0u);
+  const std::string row = vd::energies_csv_row(sys);
+  // time, translational energy ½ m (0.25² + 0.5²) with m = 1.309e-6 kg.
+  const double m = vd::particle_mass(p.particles);
+  EXPECT_EQ(row.rfind("0," , 0), 0u) << row;
+  EXPECT_NEAR(std::stod(row.substr(2)), 0.5 * m * (0.0625 + 0.25), 1e-9 * m);
 }

@@ -1,0 +1,74 @@
+#include "voidwave/dem/output.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace voidwave::dem {
+
+std::string particles_vtp(const DemSystem& system) {
+  const auto p = system.particles();
+  const std::size_t n = p.size();
+  std::ostringstream s;
+  s.precision(17);
+  s << "<?xml version=\"1.0\"?>\n"
+    << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    << "<PolyData>\n<Piece NumberOfPoints=\"" << n
+    << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+    << "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" "
+       "format=\"ascii\">"
+    << system.time() << "</DataArray></FieldData>\n"
+    << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s << p.x[i] << " 0 " << p.z[i] << '\n';
+  s << "</DataArray></Points>\n<PointData Scalars=\"diameter\" Vectors=\"velocity\">\n"
+    << "<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s << i << '\n';
+  s << "</DataArray>\n<DataArray type=\"Float64\" Name=\"diameter\" format=\"ascii\">\n";
+  const double d = system.parameters().particles.diameter;
+  for (std::size_t i = 0; i < n; ++i) s << d << '\n';
+  s << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
+       "format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s << p.velocity_x[i] << " 0 " << p.velocity_z[i] << '\n';
+  s << "</DataArray>\n<DataArray type=\"Float64\" Name=\"spin\" NumberOfComponents=\"3\" "
+       "format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s << "0 " << p.spin[i] << " 0\n";
+  s << "</DataArray>\n</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  return s.str();
+}
+
+std::string pvd_collection(const std::vector<std::pair<double, std::string>>& entries) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, file] : entries) {
+    s << "<DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << file << "\"/>\n";
+  }
+  s << "</Collection>\n</VTKFile>\n";
+  return s.str();
+}
+
+std::string energies_csv_header(const std::string& preamble) {
+  std::ostringstream s;
+  std::istringstream lines(preamble);
+  for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
+  s << "# units: time s; energies J; overlaps m; bed_top, piston_position m; base_force N\n"
+    << "time,translational,rotational,gravitational,normal_elastic,tangential_elastic,"
+       "particle_contacts,wall_contacts,base_contacts,coordination,max_overlap,"
+       "mean_overlap,base_force,bed_top,piston_position\n";
+  return s.str();
+}
+
+std::string energies_csv_row(const DemSystem& system) {
+  const auto e = system.energies();
+  const auto c = system.contact_statistics();
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%lld,%lld,%lld,%.6g,%.6g,%.6g,%.9g,%.9g,%.9g\n",
+                system.time(), e.translational, e.rotational, e.gravitational, e.normal_elastic,
+                e.tangential_elastic, static_cast<long long>(c.particle_contacts),
+                static_cast<long long>(c.left_wall_contacts + c.right_wall_contacts),
+                static_cast<long long>(c.base_contacts), c.coordination, c.max_overlap,
+                c.mean_overlap, c.base_force, c.bed_top, system.piston_position());
+  return buf;
+}
+
+}  // namespace voidwave::dem
