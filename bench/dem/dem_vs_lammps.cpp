@@ -35,12 +35,12 @@ vd::DemParameters anchor_parameters() {
 void print_bed(const char* label, const vd::DemSystem& s) {
   const auto c = s.contact_statistics();
   const double phi = static_cast<double>(s.size()) * vd::kPi * 0.25e-6 / (0.02 * c.bed_top);
-  std::printf("%s: Z_pp=%.4f Z_incl_walls=%.4f bed_top=%.5f m phi=%.4f max_overlap=%.3e m "
-              "wall_contacts=%lld/%lld/%lld\n",
-              label, c.coordination, c.coordination_with_walls, c.bed_top, phi, c.max_overlap,
-              static_cast<long long>(c.left_wall_contacts),
-              static_cast<long long>(c.right_wall_contacts),
-              static_cast<long long>(c.base_contacts));
+  std::printf(
+      "%s: Z_pp=%.4f Z_incl_walls=%.4f bed_top=%.5f m phi=%.4f max_overlap=%.3e m "
+      "wall_contacts=%lld/%lld/%lld\n",
+      label, c.coordination, c.coordination_with_walls, c.bed_top, phi, c.max_overlap,
+      static_cast<long long>(c.left_wall_contacts), static_cast<long long>(c.right_wall_contacts),
+      static_cast<long long>(c.base_contacts));
 }
 
 int usage() {
@@ -76,11 +76,12 @@ int main(int argc, char** argv) try {
     s.run(steps);
     const auto t1 = std::chrono::steady_clock::now();
     const double loop = std::chrono::duration<double>(t1 - t0).count();
-    std::printf("voidwave threads=%d steps=%lld atoms=%zu loop=%.4f s  %.4e particle-steps/s"
-                "  rebuilds=%lld\n",
-                s.threads(), steps, s.size(), loop,
-                static_cast<double>(s.size()) * static_cast<double>(steps) / loop,
-                static_cast<long long>(s.neighbour_rebuilds()));
+    std::printf(
+        "voidwave threads=%d steps=%lld atoms=%zu loop=%.4f s  %.4e particle-steps/s"
+        "  rebuilds=%lld\n",
+        s.threads(), steps, s.size(), loop,
+        static_cast<double>(s.size()) * static_cast<double>(steps) / loop,
+        static_cast<long long>(s.neighbour_rebuilds()));
     print_bed("AFTER", s);
     return 0;
   }

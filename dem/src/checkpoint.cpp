@@ -144,8 +144,9 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
   }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) throw CheckpointError("renaming " + tmp.string() + " to " + file.string() + ": " +
-                                ec.message());
+  if (ec)
+    throw CheckpointError("renaming " + tmp.string() + " to " + file.string() + ": " +
+                          ec.message());
 }
 
 DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <random>
-#include <utility>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "voidwave/dem/errors.hpp"
@@ -127,8 +127,8 @@ ParticleSet random_insertion(const RandomInsertionParameters& q) {
   std::int64_t attempts = 0;
   while (static_cast<std::int64_t>(out.size()) < q.count) {
     if (++attempts > q.max_attempts) {
-      throw ParameterError("random insertion: placed only " + std::to_string(out.size()) +
-                           " of " + std::to_string(q.count) + " particles in " +
+      throw ParameterError("random insertion: placed only " + std::to_string(out.size()) + " of " +
+                           std::to_string(q.count) + " particles in " +
                            std::to_string(q.max_attempts) +
                            " attempts; enlarge the region or insert fewer");
     }

@@ -51,9 +51,8 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
           "contact.tangential_damping_ratio", c.tangential_damping_ratio, "must be >= 0");
   require(finite(c.collision_time) && c.collision_time >= 0.0, "contact.collision_time",
           c.collision_time, "must be >= 0 s (0: derive from normal_stiffness)");
-  require(finite(c.normal_stiffness) && c.normal_stiffness >= 0.0,
-          "contact.normal_stiffness", c.normal_stiffness,
-          "must be >= 0 N/m (0: derive from collision_time)");
+  require(finite(c.normal_stiffness) && c.normal_stiffness >= 0.0, "contact.normal_stiffness",
+          c.normal_stiffness, "must be >= 0 N/m (0: derive from collision_time)");
   if ((c.collision_time > 0.0) == (c.normal_stiffness > 0.0)) {
     fail("contact.collision_time", c.collision_time,
          "give exactly one of contact.collision_time and contact.normal_stiffness (the "
@@ -74,13 +73,13 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
           "must be >= 0 Hz");
   require(pis.amplitude + pp.diameter < box.height, "piston.amplitude", pis.amplitude,
           "the piston top z_b = A plus one particle diameter must stay below "
-          "container.height = " + std::to_string(box.height) + " m");
+          "container.height = " +
+              std::to_string(box.height) + " m");
 
   const auto& in = p.integration;
   require(finite(in.gravity) && in.gravity >= 0.0, "integration.gravity", in.gravity,
           "must be >= 0 m/s^2");
-  require(finite(in.neighbour_skin) && in.neighbour_skin > 0.0 &&
-              in.neighbour_skin <= pp.diameter,
+  require(finite(in.neighbour_skin) && in.neighbour_skin > 0.0 && in.neighbour_skin <= pp.diameter,
           "integration.neighbour_skin", in.neighbour_skin,
           "must satisfy 0 < skin <= particles.diameter");
   require(finite(in.time_step) && in.time_step >= 0.0, "integration.time_step", in.time_step,
@@ -110,8 +109,8 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
   k.tangential_damping_wall = c.tangential_damping_ratio * k.normal_damping_wall;
   k.collision_time_particle = std::sqrt(pi2_log2 * m_pair / k.normal_stiffness);
   k.collision_time_wall = std::sqrt(pi2_log2 * m / k.normal_stiffness);
-  k.time_step = in.time_step > 0.0 ? in.time_step
-                                   : k.collision_time_particle / in.steps_per_collision;
+  k.time_step =
+      in.time_step > 0.0 ? in.time_step : k.collision_time_particle / in.steps_per_collision;
   k.steps_per_collision = k.collision_time_particle / k.time_step;
   if (k.steps_per_collision < 8.0) {
     fail("integration.time_step", k.time_step,
@@ -132,9 +131,9 @@ std::string describe(const ContactConstants& c) {
   s.precision(6);
   s << "k_n = " << c.normal_stiffness << " N/m, k_t = " << c.tangential_stiffness
     << " N/m, zeta = " << c.damping_ratio << "\n"
-    << "eta_n = " << c.normal_damping_particle << " kg/s (particle), "
-    << c.normal_damping_wall << " kg/s (wall); eta_t = " << c.tangential_damping_particle
-    << " / " << c.tangential_damping_wall << " kg/s\n"
+    << "eta_n = " << c.normal_damping_particle << " kg/s (particle), " << c.normal_damping_wall
+    << " kg/s (wall); eta_t = " << c.tangential_damping_particle << " / "
+    << c.tangential_damping_wall << " kg/s\n"
     << "t_c = " << c.collision_time_particle << " s (particle), " << c.collision_time_wall
     << " s (wall); dt = " << c.time_step << " s; t_c/dt = " << c.steps_per_collision << "\n";
   for (const auto& w : c.warnings) s << "warning: " << w << "\n";

@@ -102,10 +102,11 @@ DemSystem::DemSystem(const DemParameters& params, const ParticleSet& initial,
                      const ExecutionOptions& execution)
     : DemSystem(params, execution) {
   const std::size_t n = initial.size();
-  if (initial.z.size() != n || initial.velocity_x.size() != n ||
-      initial.velocity_z.size() != n || initial.spin.size() != n) {
-    throw ParameterError("initial particles: x, z, velocity_x, velocity_z and spin must "
-                         "have the same length");
+  if (initial.z.size() != n || initial.velocity_x.size() != n || initial.velocity_z.size() != n ||
+      initial.spin.size() != n) {
+    throw ParameterError(
+        "initial particles: x, z, velocity_x, velocity_z and spin must "
+        "have the same length");
   }
   if (n == 0) throw ParameterError("initial particles: the set is empty");
   if (n > static_cast<std::size_t>(INT32_MAX / 16)) {
@@ -137,11 +138,10 @@ DemSystem::DemSystem(const DemParameters& params, const ParticleSet& initial,
       const auto j = static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)]);
       const double dist = std::hypot(x_[j] - x_[i], z_[j] - z_[i]);
       if (d - dist > tol) {
-        throw ParameterError(
-            "initial particles " + std::to_string(id_[i]) + " and " + std::to_string(id_[j]) +
-            " overlap by " + str(d - dist) + " m (centres " + str(dist) +
-            " m apart, d = " + str(d) +
-            " m); integration.initial_overlap_tolerance = " + str(tol) + " m");
+        throw ParameterError("initial particles " + std::to_string(id_[i]) + " and " +
+                             std::to_string(id_[j]) + " overlap by " + str(d - dist) +
+                             " m (centres " + str(dist) + " m apart, d = " + str(d) +
+                             " m); integration.initial_overlap_tolerance = " + str(tol) + " m");
       }
     }
   }
@@ -161,16 +161,18 @@ void DemSystem::validate_initial_state() const {
       throw ParameterError(who + ": non-finite position or velocity");
     }
     if (x_[i] - r < -tol || x_[i] + r > w + tol) {
-      throw ParameterError(who + " is outside the side walls: needs d/2 <= x <= width - d/2 "
-                                 "(width = " + str(w) + " m, d/2 = " + str(r) + " m)");
+      throw ParameterError(who +
+                           " is outside the side walls: needs d/2 <= x <= width - d/2 "
+                           "(width = " +
+                           str(w) + " m, d/2 = " + str(r) + " m)");
     }
     if (z_[i] - r < zb - tol) {
-      throw ParameterError(who + " is below the piston: needs z >= z_b + d/2 = " +
-                           str(zb + r) + " m");
+      throw ParameterError(who + " is below the piston: needs z >= z_b + d/2 = " + str(zb + r) +
+                           " m");
     }
     if (z_[i] > params_.container.height) {
-      throw ParameterError(who + " is above container.height = " +
-                           str(params_.container.height) + " m");
+      throw ParameterError(who + " is above container.height = " + str(params_.container.height) +
+                           " m");
     }
   }
 }
@@ -257,8 +259,8 @@ void DemSystem::rebuild_neighbour_list() {
   }
   {
     std::vector<double> tmp;
-    for (auto* v : {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &xi_left_,
-                    &xi_right_, &xi_base_}) {
+    for (auto* v :
+         {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &xi_left_, &xi_right_, &xi_base_}) {
       permute(*v, order, tmp);
     }
     std::vector<std::int64_t> tmp_id;
@@ -348,12 +350,10 @@ void DemSystem::pair_pass(std::size_t begin, std::size_t end) {
   const double d2 = d * d;
   const double r = radius_;
   const double dt = constants_.time_step;
-  const SpringDashpotLaw<double> law{constants_.normal_stiffness,
-                                     constants_.normal_damping_particle,
-                                     constants_.tangential_stiffness,
-                                     constants_.tangential_damping_particle,
-                                     params_.contact.friction_coefficient,
-                                     params_.contact.cohesion};
+  const SpringDashpotLaw<double> law{
+      constants_.normal_stiffness,          constants_.normal_damping_particle,
+      constants_.tangential_stiffness,      constants_.tangential_damping_particle,
+      params_.contact.friction_coefficient, params_.contact.cohesion};
   const double* __restrict x = x_.data();
   const double* __restrict z = z_.data();
   const double* __restrict vx = vx_.data();
@@ -424,12 +424,10 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, do
   const double h = 0.5 * dt;
   const double g = params_.integration.gravity;
   const double inv_m = inv_mass_, inv_i = inv_inertia_;
-  const SpringDashpotLaw<double> law{constants_.normal_stiffness,
-                                     constants_.normal_damping_wall,
-                                     constants_.tangential_stiffness,
-                                     constants_.tangential_damping_wall,
-                                     params_.contact.friction_coefficient,
-                                     params_.contact.cohesion};
+  const SpringDashpotLaw<double> law{
+      constants_.normal_stiffness,          constants_.normal_damping_wall,
+      constants_.tangential_stiffness,      constants_.tangential_damping_wall,
+      params_.contact.friction_coefficient, params_.contact.cohesion};
   if constexpr (!kMovingBase) {
     base_z = 0.0;
     base_vz = 0.0;
@@ -568,7 +566,8 @@ void DemSystem::run_steps(std::int64_t steps) {
 #pragma omp barrier
       double max_d2 = 0.0;
       for (int t = 0; t < nth; ++t) {
-        max_d2 = std::max(max_d2, thread_max_displacement_[static_cast<std::size_t>(t) * kSlotStride]);
+        max_d2 =
+            std::max(max_d2, thread_max_displacement_[static_cast<std::size_t>(t) * kSlotStride]);
       }
       if (max_d2 > rebuild_d2) {
 #pragma omp single
@@ -620,8 +619,7 @@ void DemSystem::check_health() const {
   const double d = params_.particles.diameter;
   const double width = params_.container.width;
   const double zb = base_position_at(step_);
-  const double gamma = piston_amplitude_ * piston_angular_frequency_ *
-                       piston_angular_frequency_ /
+  const double gamma = piston_amplitude_ * piston_angular_frequency_ * piston_angular_frequency_ /
                        std::max(params_.integration.gravity, 1e-300);
   auto cause = [&]() {
     return "; likely cause: a time step too large for the contact (t_c/dt = " +
@@ -648,8 +646,7 @@ void DemSystem::check_health() const {
       const auto j = static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)]);
       const double overlap = d - std::hypot(x_[j] - x_[i], z_[j] - z_[i]);
       if (overlap > r) {
-        fail(i, "overlaps particle " + std::to_string(id_[j]) + " by " + str(overlap) +
-                    " m > d/2");
+        fail(i, "overlaps particle " + std::to_string(id_[j]) + " by " + str(overlap) + " m > d/2");
       }
     }
   }
@@ -688,9 +685,9 @@ Energies DemSystem::energies() const {
     for (const double overlap : {r - x_[i], x_[i] + r - params_.container.width, zb + r - z_[i]}) {
       if (overlap > 0.0) e.normal_elastic += 0.5 * kn * overlap * overlap;
     }
-    e.tangential_elastic += 0.5 * kt *
-                            (xi_left_[i] * xi_left_[i] + xi_right_[i] * xi_right_[i] +
-                             xi_base_[i] * xi_base_[i]);
+    e.tangential_elastic +=
+        0.5 * kt *
+        (xi_left_[i] * xi_left_[i] + xi_right_[i] * xi_right_[i] + xi_base_[i] * xi_base_[i]);
     for (auto k = row_begin_[i]; k < row_begin_[i + 1]; ++k) {
       const auto j = static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)]);
       const double overlap = d - std::hypot(x_[j] - x_[i], z_[j] - z_[i]);
@@ -716,8 +713,8 @@ ContactStatistics DemSystem::contact_statistics() const {
     if (orr > 0.0) ++s.right_wall_contacts;
     if (ob > 0.0) {
       ++s.base_contacts;
-      s.base_force += constants_.normal_stiffness * ob +
-                      constants_.normal_damping_wall * (vb - vz_[i]);
+      s.base_force +=
+          constants_.normal_stiffness * ob + constants_.normal_damping_wall * (vb - vz_[i]);
     }
     s.max_overlap = std::max({s.max_overlap, ol, orr, ob});
     for (auto k = row_begin_[i]; k < row_begin_[i + 1]; ++k) {
@@ -742,14 +739,13 @@ ContactStatistics DemSystem::contact_statistics() const {
 }
 
 bool DemSystem::bitwise_equal(const DemSystem& o) const {
-  return step_ == o.step_ && same_bits(id_, o.id_) && same_bits(x_, o.x_) &&
-         same_bits(z_, o.z_) && same_bits(vx_, o.vx_) && same_bits(vz_, o.vz_) &&
-         same_bits(spin_, o.spin_) && same_bits(fx_, o.fx_) && same_bits(fz_, o.fz_) &&
-         same_bits(torque_, o.torque_) && same_bits(xi_left_, o.xi_left_) &&
-         same_bits(xi_right_, o.xi_right_) && same_bits(xi_base_, o.xi_base_) &&
-         same_bits(row_begin_, o.row_begin_) && same_bits(partner_, o.partner_) &&
-         same_bits(xi_pair_, o.xi_pair_) && same_bits(x_ref_, o.x_ref_) &&
-         same_bits(z_ref_, o.z_ref_);
+  return step_ == o.step_ && same_bits(id_, o.id_) && same_bits(x_, o.x_) && same_bits(z_, o.z_) &&
+         same_bits(vx_, o.vx_) && same_bits(vz_, o.vz_) && same_bits(spin_, o.spin_) &&
+         same_bits(fx_, o.fx_) && same_bits(fz_, o.fz_) && same_bits(torque_, o.torque_) &&
+         same_bits(xi_left_, o.xi_left_) && same_bits(xi_right_, o.xi_right_) &&
+         same_bits(xi_base_, o.xi_base_) && same_bits(row_begin_, o.row_begin_) &&
+         same_bits(partner_, o.partner_) && same_bits(xi_pair_, o.xi_pair_) &&
+         same_bits(x_ref_, o.x_ref_) && same_bits(z_ref_, o.z_ref_);
 }
 
 }  // namespace voidwave::dem

@@ -1,6 +1,7 @@
 // Unit tests of the DEM core: derived contact constants (PHYSICS.md §2), input
 // validation, particle creation, blow-up detection, restart and thread independence.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +9,6 @@
 #include <filesystem>
 #include <functional>
 #include <string>
-
-#include <unistd.h>
 
 #include "voidwave/dem/contact_law.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
@@ -65,7 +64,8 @@ TEST(DemContactConstants, MatchClosedForms) {
   const double ln_e = std::log(0.9);
   // PHYSICS.md §2: η_n = 2√(m_eff k_n)(−ln e)/√(π² + ln² e) and
   // t_c = π/√(k_n/m_eff − (η_n/2m_eff)²). Both are closed forms: agreement to a few ulps.
-  const double eta = 2.0 * std::sqrt(m_eff * 1000.0) * (-ln_e) / std::sqrt(vd::kPi * vd::kPi + ln_e * ln_e);
+  const double eta =
+      2.0 * std::sqrt(m_eff * 1000.0) * (-ln_e) / std::sqrt(vd::kPi * vd::kPi + ln_e * ln_e);
   const double tc = vd::kPi / std::sqrt(1000.0 / m_eff - std::pow(eta / (2.0 * m_eff), 2));
   EXPECT_NEAR(k.normal_damping_particle / eta, 1.0, 1e-14);
   EXPECT_NEAR(k.collision_time_particle / tc, 1.0, 1e-13);
@@ -279,6 +279,6 @@ TEST(DemOutput, SnapshotSeriesAndCsv) {
   const std::string row = vd::energies_csv_row(sys);
   // time, translational energy ½ m (0.25² + 0.5²) with m = 1.309e-6 kg.
   const double m = vd::particle_mass(p.particles);
-  EXPECT_EQ(row.rfind("0," , 0), 0u) << row;
+  EXPECT_EQ(row.rfind("0,", 0), 0u) << row;
   EXPECT_NEAR(std::stod(row.substr(2)), 0.5 * m * (0.0625 + 0.25), 1e-9 * m);
 }

@@ -105,10 +105,10 @@ TEST(DemVerification, RestitutionAndDurationOnWall) {
     // jump shifts the impulse by up to η_n v dt, i.e. e by up to 2|ln e|/N with
     // N = t_c/dt (η_n dt/m_eff = 2|ln e|/N). Measured |Δe| <= 5e-4 at N = 1414.
     const double n_steps = c.collision_time_wall / c.time_step;
-    EXPECT_NEAR(impact.restitution, e, 2.0 * std::abs(std::log(e)) / n_steps + 1e-5)
-        << "e = " << e;
+    EXPECT_NEAR(impact.restitution, e, 2.0 * std::abs(std::log(e)) / n_steps + 1e-5) << "e = " << e;
     // Duration counted in whole steps: ±1 step; 2 steps of margin.
-    EXPECT_NEAR(impact.duration / c.collision_time_wall, 1.0, 2.0 * c.time_step / c.collision_time_wall)
+    EXPECT_NEAR(impact.duration / c.collision_time_wall, 1.0,
+                2.0 * c.time_step / c.collision_time_wall)
         << "e = " << e;
   }
 }
@@ -222,8 +222,8 @@ TEST(DemVerification, EnergyConservedWithoutDissipation) {
     last_contacts = contacts;
     worst = std::max(worst, std::abs(sys.energies().total() - e0));
   }
-  std::printf("collisions >= %lld, max |E - E0| / KE0 = %.3e\n",
-              static_cast<long long>(collisions), worst / k0);
+  std::printf("collisions >= %lld, max |E - E0| / KE0 = %.3e\n", static_cast<long long>(collisions),
+              worst / k0);
   EXPECT_GT(collisions, 1000);
   // Max over the run of |E − E0|/KE0, measured for t_c/dt = 25, 50, 100, 200:
   // 1.0e-3, 1.2e-3, 1.2e-4, 3.9e-5 (dominated by the few worst collisions, so the
@@ -260,10 +260,11 @@ TEST(DemVerification, SlipToRollOnFlatWall) {
     if (k == roll_step) x_at_roll = q.x[0];
   }
   const auto q = sys.particles();
-  std::printf("t_roll %.6e s (rigid %.6e), x(t_roll)-x0 %.6e m (rigid %.6e), v_end/v0 %.6f "
-              "(5/7 = %.6f), spin*r/v0 %.6f\n",
-              t_measured, t_roll, x_at_roll - x0, 12.0 * v0 * v0 / (49.0 * mu * g),
-              q.velocity_x[0] / v0, 5.0 / 7.0, q.spin[0] * kR / v0);
+  std::printf(
+      "t_roll %.6e s (rigid %.6e), x(t_roll)-x0 %.6e m (rigid %.6e), v_end/v0 %.6f "
+      "(5/7 = %.6f), spin*r/v0 %.6f\n",
+      t_measured, t_roll, x_at_roll - x0, 12.0 * v0 * v0 / (49.0 * mu * g), q.velocity_x[0] / v0,
+      5.0 / 7.0, q.spin[0] * kR / v0);
   // The slip falls linearly at 3.5 μ g; the 1e-3 v0 threshold is reached 1e-3 t_roll
   // early, and the tangential spring needs ~t_c ≈ 2e-3 t_roll to engage: 1 % tolerance.
   EXPECT_NEAR(t_measured / t_roll, 1.0, 0.01);
@@ -407,10 +408,10 @@ TEST(DemVerification, DryBedLiftsOffIffGammaAboveOne) {
   // phase ωt = asin(1/Γ).
   const auto below = vibrate(0.8);
   const auto above = vibrate(1.5);
-  std::printf("Gamma=0.8: airborne fraction %.4f; Gamma=1.5: airborne fraction %.4f, lift-off "
-              "phase %.4f rad (rigid asin(1/1.5) = %.4f)\n",
-              below.airborne_fraction, above.airborne_fraction, above.phase,
-              std::asin(1.0 / 1.5));
+  std::printf(
+      "Gamma=0.8: airborne fraction %.4f; Gamma=1.5: airborne fraction %.4f, lift-off "
+      "phase %.4f rad (rigid asin(1/1.5) = %.4f)\n",
+      below.airborne_fraction, above.airborne_fraction, above.phase, std::asin(1.0 / 1.5));
   // Below Γ = 1 the bed never loses the piston.
   EXPECT_EQ(below.airborne_fraction, 0.0);
   // Above it the bed flies for a finite part of each cycle (free flight of a rigid bed
@@ -477,11 +478,10 @@ TEST(DemVerification, MatchesLammpsObliqueImpacts) {
   vd::DemSystem sys(p, s, {1, 100});
   sys.run(6000);
   const auto q = sys.particles();
-  const double lammps[4][3] = {
-      {-0.043959162415304134, 0.0016881215924088224, -65.64909948187676},
-      {0.043959162415304134, -0.011688121592408826, -35.649099481876775},
-      {0.0095600094622319415, 0.044951406294655182, -52.199952688840241},
-      {0.17151457811159787, 0.044951406294674159, -142.42710944201121}};
+  const double lammps[4][3] = {{-0.043959162415304134, 0.0016881215924088224, -65.64909948187676},
+                               {0.043959162415304134, -0.011688121592408826, -35.649099481876775},
+                               {0.0095600094622319415, 0.044951406294655182, -52.199952688840241},
+                               {0.17151457811159787, 0.044951406294674159, -142.42710944201121}};
   for (int i = 0; i < 4; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const double rel = i < 2 ? 1e-6 : 1e-12;

@@ -33,14 +33,14 @@ ParticleSet loose_lattice(const LatticeParameters& lattice);
 // `count` particles do not fit after max_attempts draws (region too small / too dense;
 // random sequential insertion jams near a 2D area fraction of ≈ 0.55).
 struct RandomInsertionParameters {
-  std::int64_t count = 100;        // particles [-]
-  double diameter = 1.0e-3;        // d [m]
-  double x_min = 0.5e-3;           // region for the centres [m]
-  double x_max = 19.5e-3;          // [m]
-  double z_min = 0.5e-3;           // [m]
-  double z_max = 0.1;              // [m]
-  double gap = 1.0e-5;             // minimum surface separation [m]
-  std::uint64_t seed = 1;          // [-]
+  std::int64_t count = 100;              // particles [-]
+  double diameter = 1.0e-3;              // d [m]
+  double x_min = 0.5e-3;                 // region for the centres [m]
+  double x_max = 19.5e-3;                // [m]
+  double z_min = 0.5e-3;                 // [m]
+  double z_max = 0.1;                    // [m]
+  double gap = 1.0e-5;                   // minimum surface separation [m]
+  std::uint64_t seed = 1;                // [-]
   std::int64_t max_attempts = 10000000;  // [-]
 };
 

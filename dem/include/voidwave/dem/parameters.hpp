@@ -32,11 +32,11 @@ double particle_moment_of_inertia(const ParticleProperties& p);  // [kg m²]
 // time refers to a head-on particle–particle impact (m_eff = m/2); a wall impact has
 // m_eff = m and lasts √2 times longer.
 struct ContactParameters {
-  double collision_time = 0.0;              // t_c [s]; 0: derive from normal_stiffness
-  double normal_stiffness = 0.0;            // k_n [N/m]; 0: derive from collision_time
-  double restitution = 0.9;                 // e [-], 0 < e <= 1
-  double friction_coefficient = 0.0;        // tan φ [-], φ the friction angle; >= 0
-  double cohesion = 0.0;                    // c [N], added to the Coulomb cap; >= 0
+  double collision_time = 0.0;                    // t_c [s]; 0: derive from normal_stiffness
+  double normal_stiffness = 0.0;                  // k_n [N/m]; 0: derive from collision_time
+  double restitution = 0.9;                       // e [-], 0 < e <= 1
+  double friction_coefficient = 0.0;              // tan φ [-], φ the friction angle; >= 0
+  double cohesion = 0.0;                          // c [N], added to the Coulomb cap; >= 0
   double tangential_stiffness_ratio = 2.0 / 7.0;  // k_t / k_n [-] (LAMMPS default 2/7)
   double tangential_damping_ratio = 0.5;          // η_t / η_n [-] (LAMMPS default 1/2)
 };
@@ -53,10 +53,10 @@ struct PistonParameters {
 };
 
 struct IntegrationParameters {
-  double time_step = 0.0;             // dt [s]; 0: t_c / steps_per_collision
-  double steps_per_collision = 50.0;  // N = t_c / dt [-] when time_step = 0
-  double gravity = 9.81;              // g [m/s²], acting along −z; >= 0
-  double neighbour_skin = 1.0e-4;     // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
+  double time_step = 0.0;                  // dt [s]; 0: t_c / steps_per_collision
+  double steps_per_collision = 50.0;       // N = t_c / dt [-] when time_step = 0
+  double gravity = 9.81;                   // g [m/s²], acting along −z; >= 0
+  double neighbour_skin = 1.0e-4;          // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
   double initial_overlap_tolerance = 0.0;  // overlap accepted at start [m] (a settled bed
                                            // read from a file overlaps by ~mg/k_n)
 };
@@ -72,7 +72,7 @@ struct DemParameters {
 // Not physics: how the run is executed. Results do not depend on these (see
 // DemSystem for the reproducibility guarantees).
 struct ExecutionOptions {
-  int threads = 0;                     // OpenMP threads; 0: omp_get_max_threads()
+  int threads = 0;                           // OpenMP threads; 0: omp_get_max_threads()
   std::int64_t health_check_interval = 100;  // steps between NaN / overlap checks
 };
 
@@ -80,18 +80,18 @@ struct ExecutionOptions {
 //   ζ = −ln e / √(π² + ln² e),  η_n = 2ζ √(m_eff k_n),
 //   t_c = π / √(k_n/m_eff − (η_n/2m_eff)²) = √(π² + ln² e) √(m_eff/k_n).
 struct ContactConstants {
-  double normal_stiffness;               // k_n [N/m]
-  double tangential_stiffness;           // k_t [N/m]
-  double damping_ratio;                  // ζ [-]
-  double normal_damping_particle;        // η_n, particle–particle (m_eff = m/2) [kg/s]
-  double normal_damping_wall;            // η_n, particle–wall (m_eff = m) [kg/s]
-  double tangential_damping_particle;    // η_t, particle–particle [kg/s]
-  double tangential_damping_wall;        // η_t, particle–wall [kg/s]
-  double collision_time_particle;        // t_c, particle–particle [s]
-  double collision_time_wall;            // t_c, particle–wall [s]
-  double time_step;                      // dt [s]
-  double steps_per_collision;            // t_c(particle–particle) / dt [-]
-  std::vector<std::string> warnings;     // e.g. t_c/dt below 20
+  double normal_stiffness;             // k_n [N/m]
+  double tangential_stiffness;         // k_t [N/m]
+  double damping_ratio;                // ζ [-]
+  double normal_damping_particle;      // η_n, particle–particle (m_eff = m/2) [kg/s]
+  double normal_damping_wall;          // η_n, particle–wall (m_eff = m) [kg/s]
+  double tangential_damping_particle;  // η_t, particle–particle [kg/s]
+  double tangential_damping_wall;      // η_t, particle–wall [kg/s]
+  double collision_time_particle;      // t_c, particle–particle [s]
+  double collision_time_wall;          // t_c, particle–wall [s]
+  double time_step;                    // dt [s]
+  double steps_per_collision;          // t_c(particle–particle) / dt [-]
+  std::vector<std::string> warnings;   // e.g. t_c/dt below 20
 };
 
 // Validates `p` (throws ParameterError naming field, value and rule) and returns the

@@ -54,16 +54,16 @@ struct Energies {
 };
 
 struct ContactStatistics {
-  std::int64_t particle_contacts = 0;     // particle–particle contacts (pairs)
-  std::int64_t left_wall_contacts = 0;    // particles touching x = 0
-  std::int64_t right_wall_contacts = 0;   // particles touching x = width
-  std::int64_t base_contacts = 0;         // particles touching the piston
-  double coordination = 0.0;              // 2 · particle_contacts / N [-]
-  double coordination_with_walls = 0.0;   // (2 · particle_contacts + wall contacts) / N [-]
-  double max_overlap = 0.0;               // over all contacts [m]
-  double mean_overlap = 0.0;              // over particle–particle contacts [m]
-  double base_force = 0.0;                // total normal force of the piston on the bed [N]
-  double bed_top = 0.0;                   // max(z) + d/2 [m]
+  std::int64_t particle_contacts = 0;    // particle–particle contacts (pairs)
+  std::int64_t left_wall_contacts = 0;   // particles touching x = 0
+  std::int64_t right_wall_contacts = 0;  // particles touching x = width
+  std::int64_t base_contacts = 0;        // particles touching the piston
+  double coordination = 0.0;             // 2 · particle_contacts / N [-]
+  double coordination_with_walls = 0.0;  // (2 · particle_contacts + wall contacts) / N [-]
+  double max_overlap = 0.0;              // over all contacts [m]
+  double mean_overlap = 0.0;             // over particle–particle contacts [m]
+  double base_force = 0.0;               // total normal force of the piston on the bed [N]
+  double bed_top = 0.0;                  // max(z) + d/2 [m]
 };
 
 class DemSystem {
@@ -143,14 +143,14 @@ class DemSystem {
   // Particle state, storage (cell-sorted) order.
   std::vector<std::int64_t> id_;
   std::vector<double> x_, z_, vx_, vz_, spin_;
-  std::vector<double> fx_, fz_, torque_;          // total contact force / torque
+  std::vector<double> fx_, fz_, torque_;              // total contact force / torque
   std::vector<double> row_fx_, row_fz_, row_torque_;  // pair-pass partial sums
-  std::vector<double> x_ref_, z_ref_;             // positions at the last rebuild
+  std::vector<double> x_ref_, z_ref_;                 // positions at the last rebuild
   std::vector<double> xi_left_, xi_right_, xi_base_;  // wall tangential history [m]
 
   // Half neighbour list (CSR by row i, partners j > i) and per-pair data.
   std::vector<std::int32_t> row_begin_, partner_;
-  std::vector<double> xi_pair_;                      // tangential history [m]
+  std::vector<double> xi_pair_;                                    // tangential history [m]
   std::vector<double> reaction_x_, reaction_z_, reaction_torque_;  // on the partner
   // Incoming lists: for particle j the pairs k where it is the partner, ascending k.
   std::vector<std::int32_t> in_begin_, in_pair_;
