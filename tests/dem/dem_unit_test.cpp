@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -281,4 +282,45 @@ TEST(DemOutput, SnapshotSeriesAndCsv) {
   const double m = vd::particle_mass(p.particles);
   EXPECT_EQ(row.rfind("0,", 0), 0u) << row;
   EXPECT_NEAR(std::stod(row.substr(2)), 0.5 * m * (0.0625 + 0.25), 1e-9 * m);
+}
+
+TEST(DemRun, TangentialHistorySurvivesNeighbourRebuilds) {
+  // A settled frictional bed rides a piston at Γ = Aω²/g = 0.32 (no lift-off), so it moves
+  // nearly rigidly while its sticking contacts hold static tangential forces (k_t ξ).
+  // With a 0.05 mm skin the lists are rebuilt (and re-sorted) every ~0.1 mm of travel;
+  // with a 1 mm skin never (the piston travels ±0.2 mm). The two runs differ only in the order of the force sums
+  // (round-off) unless the history is lost or mismatched at a rebuild, which would let
+  // the bed creep and rearrange (mutation check: dropping the transfer gives ≈ 1e-6 m).
+  auto p = base_parameters();
+  vd::LatticeParameters l;
+  l.count = 40;
+  l.columns = 6;
+  l.pitch = 1.3e-3;
+  l.first_x = 1.2e-3;
+  l.first_z = 0.7e-3;
+  vd::DemSystem settler(p, vd::loose_lattice(l), {1, 1000});
+  vd::settle(settler, {1.0e-13, 10000, 20});
+  const vd::ParticleSet settled = settler.particles();
+  auto run = [&](double skin) {
+    auto q = p;
+    q.integration.neighbour_skin = skin;
+    q.integration.initial_overlap_tolerance = 1.0e-5;
+    vd::DemSystem sys(q, settled, {1, 1000});
+    sys.run(20000);  // rebuild the static tangential forces from ξ = 0
+    sys.start_piston({0.2e-3, 20.0});
+    sys.run(static_cast<std::int64_t>(0.1 / sys.constants().time_step));  // two cycles
+    EXPECT_GT(sys.energies().tangential_elastic, 0.0);
+    return std::make_pair(sys.particles(), sys.neighbour_rebuilds());
+  };
+  const auto [a, rebuilds_a] = run(0.5e-4);
+  const auto [b, rebuilds_b] = run(1.0e-3);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    worst = std::max({worst, std::abs(a.x[i] - b.x[i]), std::abs(a.z[i] - b.z[i])});
+  }
+  std::printf("rebuilds %lld vs %lld, max position difference %.3e m\n",
+              static_cast<long long>(rebuilds_a), static_cast<long long>(rebuilds_b), worst);
+  EXPECT_GT(rebuilds_a, 20);
+  EXPECT_LE(rebuilds_b, 2);
+  EXPECT_LT(worst, 3.0e-5);
 }
