@@ -490,3 +490,47 @@ TEST(DemVerification, MatchesLammpsObliqueImpacts) {
     EXPECT_NEAR(-q.spin[k], lammps[i][2], rel * std::abs(lammps[i][2])) << "particle " << i;
   }
 }
+
+TEST(DemVerification, SettledBedIndependentOfStiffness) {
+  // PHYSICS.md §2: results must not depend on k_n within a documented range. A 320-
+  // particle bed (the anchor's lattice, 20 rows) settled at k_n = 250, 1000, 4000 N/m
+  // (dt = t_c/16 each, as in the anchor): the solid area fraction below the top two
+  // layers and the coordination must agree, and the overlaps scale as m g/k_n.
+  std::vector<double> phi, overlap_kn, coordination;
+  for (const double kn : {250.0, 1000.0, 4000.0}) {
+    vd::DemParameters p;
+    p.contact.normal_stiffness = kn;
+    p.contact.restitution = 0.9;
+    p.contact.friction_coefficient = 0.3;
+    p.container = {0.02, 0.05};
+    p.integration.steps_per_collision = 16.0;
+    vd::LatticeParameters l;
+    l.count = 320;
+    vd::DemSystem sys(p, vd::loose_lattice(l), {1, 1000});
+    const auto steps = static_cast<std::int64_t>(0.01 / sys.constants().time_step);
+    const auto report = vd::settle(sys, {1.0e-11, steps, 100});
+    EXPECT_TRUE(report.settled);
+    const auto c = sys.contact_statistics();
+    const auto q = sys.particles();
+    const double z_cut = c.bed_top - 2.0 * kD;
+    double n_below = 0.0;
+    for (const double z : q.z) n_below += z < z_cut ? 1.0 : 0.0;
+    phi.push_back(n_below * vd::kPi * kR * kR / (0.02 * z_cut));
+    overlap_kn.push_back(c.max_overlap * kn);
+    coordination.push_back(c.coordination_with_walls);
+    std::printf("k_n = %6.0f N/m: phi = %.4f, Z = %.3f, max overlap = %.3e m = %.3f %% of d\n", kn,
+                phi.back(), coordination.back(), c.max_overlap, 100.0 * c.max_overlap / kD);
+  }
+  for (std::size_t k = 1; k < phi.size(); ++k) {
+    // Settling is chaotic: each k_n gives another random packing of the same lattice.
+    // Measured φ = 0.8144, 0.8244, 0.8256 (spread 1.4 %: one realisation each, so
+    // packing noise and any weak trend are not separated); 3 % allowed.
+    EXPECT_NEAR(phi[k] / phi[0], 1.0, 0.03);
+    // Coordination including walls: measured 3.51, 3.64, 3.68; 0.3 allowed.
+    EXPECT_NEAR(coordination[k], coordination[0], 0.3);
+    // Overlap × k_n is the load of the most loaded contact: a property of the packing,
+    // not of k_n (measured ratios 0.94, 0.69); 50 % allowed. Max overlap / d measured
+    // 0.35 %, 0.081 %, 0.015 %: within the 1 % bound for k_n >= 250 N/m in this bed.
+    EXPECT_NEAR(overlap_kn[k] / overlap_kn[0], 1.0, 0.5);
+  }
+}
