@@ -3,11 +3,14 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "voidwave/dem/contact_law.hpp"
@@ -26,6 +29,40 @@ Range thread_range(std::size_t n, int thread, int threads) {
   const auto nt = static_cast<std::size_t>(threads);
   return {n * t / nt, n * (t + 1) / nt};
 }
+
+// Sense-reversing barrier that spins briefly and then yields the core. On a machine
+// shared with other jobs a descheduled thread would otherwise leave its partner spinning
+// in the OpenMP barrier for a whole time slice (measured: 89 % of a 2-thread run, 15×
+// slower than serial, with one core busy elsewhere). The acquire/release pairs make every
+// write before arrive_and_wait() visible to all threads after it.
+class StepBarrier {
+ public:
+  explicit StepBarrier(int threads) : threads_(threads) {}
+  void arrive_and_wait() {
+    if (threads_ == 1) return;
+    const bool sense = !sense_.load(std::memory_order_relaxed);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      sense_.store(sense, std::memory_order_release);
+      return;
+    }
+    for (int spins = 0; sense_.load(std::memory_order_acquire) != sense; ++spins) {
+      if (spins < kSpins) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+
+ private:
+  static constexpr int kSpins = 4000;  // ~10-50 µs: longer than a step's load imbalance
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<bool> sense_{false};
+  int threads_;
+};
 
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vector<T>& tmp) {
@@ -532,11 +569,14 @@ void DemSystem::run_steps(std::int64_t steps) {
   const double rebuild_d2 = half_skin * half_skin;
   const std::int64_t step0 = step_;
 
-  // One pass structure for any thread count; with one thread the orphaned barrier and
-  // single directives below are no-ops and no parallel region (futex wake-ups) is entered.
+  // One pass structure for any thread count; with one thread no parallel region (and no
+  // futex wake-up) is entered and the barrier returns at once.
+  std::optional<StepBarrier> barrier;
   auto body = [&]() {
     const int tid = omp_get_thread_num();
     const int nth = omp_get_num_threads();
+#pragma omp single
+    barrier.emplace(nth);
     const Range range = thread_range(n, tid, nth);
     double* slot = thread_max_displacement_.data() + static_cast<std::size_t>(tid) * kSlotStride;
     for (std::int64_t s = 0; s < steps; ++s) {
@@ -563,18 +603,18 @@ void DemSystem::run_steps(std::int64_t steps) {
         }
         *slot = max_d2;
       }
-#pragma omp barrier
+      barrier->arrive_and_wait();
       double max_d2 = 0.0;
       for (int t = 0; t < nth; ++t) {
         max_d2 =
             std::max(max_d2, thread_max_displacement_[static_cast<std::size_t>(t) * kSlotStride]);
       }
-      if (max_d2 > rebuild_d2) {
-#pragma omp single
-        rebuild_neighbour_list();
+      if (max_d2 > rebuild_d2) {  // the same decision on every thread
+        if (tid == 0) rebuild_neighbour_list();
+        barrier->arrive_and_wait();
       }
       pair_pass<kTangential, kCohesion>(range.begin, range.end);
-#pragma omp barrier
+      barrier->arrive_and_wait();
       const std::int64_t next = step0 + s + 1;
       double zb = 0.0, vb = 0.0;
       if constexpr (kMovingBase) {
