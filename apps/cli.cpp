@@ -14,6 +14,10 @@
 #include "voidwave/common/scene.hpp"
 #include "voidwave/stability/local.hpp"
 #include "voidwave/stability/map.hpp"
+#include "voidwave/twofluid/run.hpp"
+
+#include <chrono>
+#include <unistd.h>
 
 namespace voidwave {
 namespace {
@@ -204,6 +208,81 @@ int stability_map(const SceneOptions& o, const std::string& xs, const std::strin
   return 0;
 }
 
+// --- voidwave twofluid --------------------------------------------------------------------
+
+nlohmann::json stats_json(const IntegratorStats& s) {
+  return {{"steps", s.steps}, {"rhs_evaluations", s.rhs_evaluations},
+          {"implicit_rhs_evaluations", s.implicit_rhs_evaluations},
+          {"jacobian_evaluations", s.jacobian_evaluations}, {"linear_setups", s.linear_setups},
+          {"nonlinear_iterations", s.nonlinear_iterations}, {"nonlinear_failures", s.nonlinear_failures},
+          {"error_test_failures", s.error_test_failures}};
+}
+
+int twofluid(const SceneOptions& o, std::ostream& out, std::ostream& err) {
+  const Scene scene = load_scene(o, err);
+  const TwoFluidRun run = twofluid_run_from_scene(scene);
+  const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
+  if (!d.hyperbolic()) {
+    std::ostringstream m;
+    m << scene.source() << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction << ": P'(phi0) = "
+      << d.bed().pressure_slope << " Pa is below the hyperbolicity threshold " << d.hyperbolicity_threshold()
+      << " Pa (complex characteristic speeds: short waves grow without bound and the result would depend "
+         "on the grid); raise the particle pressure";
+    throw InputError(m.str());
+  }
+  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("twofluid-out") : std::filesystem::path(o.out_dir);
+  err << "twofluid: " << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
+      << run.column.cells << " cells over " << run.column.length << " m, " << to_string(run.column.scheme) << ", "
+      << to_string(run.integrator.method) << ", phi0 = " << fmt(run.uniform_solid_fraction)
+      << (run.column.boundary == Boundary::piston ? ", solid height " + fmt(run.solid_height) + " m" : "")
+      << ", to t = " << run.end_time << " s; output in " << dir.string() << "\n";
+  const bool tty = ::isatty(2);
+  const auto start = std::chrono::steady_clock::now();
+  int last_decile = 0;
+  auto progress = [&](double t) {
+    const double frac = t / run.end_time;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+    if (tty) {
+      err << "\r  t = " << fmt(t, 4) << " / " << run.end_time << " s (" << static_cast<int>(100 * frac)
+          << " %), ETA " << fmt(eta, 2) << " s   " << std::flush;
+    } else if (static_cast<int>(10 * frac) > last_decile) {
+      last_decile = static_cast<int>(10 * frac);
+      err << "  t = " << fmt(t, 4) << " s (" << 10 * last_decile << " %), ETA " << fmt(eta, 2) << " s\n";
+    }
+  };
+  const std::string header = "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
+  const TwoFluidResult r = run_twofluid(run, dir, header, progress);
+  if (tty) err << "\n";
+  nlohmann::json j{{"command", "twofluid"},
+                   {"scene_source", scene.source()},
+                   {"scene_hash", scene.hash()},
+                   {"scene", scene.to_json()},
+                   {"phi0", run.uniform_solid_fraction},
+                   {"solid_height", run.solid_height},
+                   {"length", run.column.length},
+                   {"cells", run.column.cells},
+                   {"end_time", run.end_time},
+                   {"wall_seconds", r.wall_seconds},
+                   {"particle_volume_drift", r.particle_volume_drift},
+                   {"outputs", r.outputs},
+                   {"fields", (dir / "fields.csv").string()},
+                   {"probes", (dir / "probes.csv").string()},
+                   {"solver", stats_json(r.stats)}};
+  write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
+  write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " + scene.hash() + ")\n" + scene.to_toml() + "\n");
+  if (o.json) {
+    out << j.dump(2) << "\n";
+  } else {
+    out << "twofluid: " << run.end_time << " s simulated in " << fmt(r.wall_seconds, 3) << " s wall; "
+        << r.stats.steps << " steps, " << r.stats.rhs_evaluations + r.stats.implicit_rhs_evaluations
+        << " rhs evaluations, " << r.stats.jacobian_evaluations << " Jacobians; particle volume drift "
+        << fmt(r.particle_volume_drift, 3) << "\n  wrote " << (dir / "fields.csv").string() << ", "
+        << (dir / "probes.csv").string() << ", " << (dir / "summary.json").string() << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -228,6 +307,11 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   map->add_option("--y", ys, "KEY=LO:HI:N, e.g. base.frequency=0.5:5:100")->required();
   map->add_option("--out", mo.out_dir, "output directory (map.csv, scene.toml)")->required();
 
+  SceneOptions to;
+  CLI::App* tf = app.add_subcommand("twofluid", "run the 1D two-fluid model (PHYSICS.md §5) on a scene");
+  add_scene_options(*tf, to);
+  tf->add_option("--out", to.out_dir, "output directory (default twofluid-out)");
+
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     app.parse(reversed);
@@ -238,6 +322,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   try {
     if (map->parsed()) return stability_map(mo, xs, ys, out, err);
     if (st->parsed()) return stability(so, frequencies, out, err);
+    if (tf->parsed()) return twofluid(to, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
     return kExitInputError;

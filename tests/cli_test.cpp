@@ -81,7 +81,8 @@ TEST(Cli, NoUniformStateAboveTerminalVelocity) {
 }
 
 TEST(Cli, IllPosedParticlePressure) {
-  const CliRun r = run({"stability", "--set", "closures.particle_pressure.slope=0.5"});
+  const CliRun r = run({"stability", "--set", "closures.particle_pressure.model=linear", "--set",
+                        "closures.particle_pressure.slope=0.5"});
   expect_input_error(r, "ill-posed");
   EXPECT_NE(r.err.find("P'(phi0) = 0.5 Pa is below the hyperbolicity threshold"), std::string::npos);
 }

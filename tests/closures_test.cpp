@@ -11,13 +11,14 @@ using testing::expect_jet_derivative_matches_finite_difference;
 TEST(Closures, ParticlePressureDerivatives) {
   const LinearPressure lin{3.0};
   const KineticPressure kin{10.0, 2.0, 0.64};
-  const KineticContactPressure kc{kin, 0.5};
+  const KineticContactPressure kc{kin, {0.5, 0.64}};
   for (double phi : {0.1, 0.3, 0.428, 0.518, 0.6}) {
     expect_jet_derivative_matches_finite_difference([&](auto p) { return lin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kc(p); }, phi);
     // The closed-form slopes used by the 1D model equal the Jet derivatives.
-    for (const ParticlePressure& pp : {ParticlePressure(lin), ParticlePressure(kin), ParticlePressure(kc)}) {
+    for (const ParticlePressure& pp : {ParticlePressure(lin), ParticlePressure(kin), ParticlePressure(kc),
+                                       ParticlePressure(ContactPressure{0.2, 0.64})}) {
       const Closures c{DiFeliceDrag{}, pp, ConstantViscosity{1.0}, 0.0, true, 0.64};
       const double jet = c.pressure(ceres::Jet<double, 1>(phi, 0)).v[0];
       EXPECT_NEAR(c.pressure_slope(phi), jet, 1e-12 * std::max(1.0, std::abs(jet)));
@@ -64,7 +65,7 @@ TEST(Closures, KineticPressurePeaksAtPackingOverOnePlusExponent) {
 }
 
 TEST(Closures, KineticContactPressureDivergesAtPacking) {
-  const KineticContactPressure kc{{10.0, 2.0, 0.64}, 0.5};
+  const KineticContactPressure kc{{10.0, 2.0, 0.64}, {0.5, 0.64}};
   EXPECT_GT(kc(0.6399), 1e3);  // 0.5 * 0.64 / 1e-4 = 3200 Pa
   EXPECT_GT(kc(0.6399), kc(0.63));
 }

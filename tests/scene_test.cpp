@@ -21,7 +21,7 @@ TEST(Scene, SeedResolvesWithDefaults) {
   EXPECT_DOUBLE_EQ(s.number("fluid.superficial_velocity"), 0.030);
   EXPECT_DOUBLE_EQ(s.number("base.amplitude"), 1.5e-3);
   EXPECT_DOUBLE_EQ(s.number("closures.packing_fraction"), 0.64);  // default filled in
-  EXPECT_EQ(s.string("closures.particle_pressure.model"), "linear");
+  EXPECT_EQ(s.string("closures.particle_pressure.model"), "contact");
   EXPECT_FALSE(s.has("closures.richardson_zaki_exponent"));  // derived, drag is difelice
   EXPECT_EQ(s.hash().size(), 16u);
   EXPECT_EQ(s.hash(), Scene::builtin_seed().hash());

@@ -16,8 +16,13 @@
 namespace voidwave {
 namespace {
 
+// The seed bed with the anchors' reference closures: linear P_p (P' = 3 Pa unless
+// overridden), mu_p = 1 Pa s.
 LocalDispersion seed(const std::vector<std::string>& overrides = {}) {
-  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(overrides));
+  std::vector<std::string> o{"closures.particle_pressure.model=linear",
+                             "closures.particle_pressure.slope=3"};
+  o.insert(o.end(), overrides.begin(), overrides.end());
+  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(o));
   return LocalDispersion(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
 }
 

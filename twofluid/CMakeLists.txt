@@ -1,7 +1,7 @@
 # twofluid: the continuum closures (shared by linear-stability and fitting) and the 1D
 # two-fluid model of PHYSICS.md §5 with SUNDIALS time integration.
 find_package(SUNDIALS 6.4 REQUIRED)
-add_library(voidwave_twofluid src/closures.cpp src/column.cpp src/integrator.cpp)
+add_library(voidwave_twofluid src/closures.cpp src/column.cpp src/integrator.cpp src/run.cpp)
 target_include_directories(voidwave_twofluid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(voidwave_twofluid
   PUBLIC voidwave_common Ceres::ceres Eigen3::Eigen

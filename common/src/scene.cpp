@@ -50,6 +50,7 @@ std::string_view kind_name(ValueKind kind) {
     case ValueKind::integer: return "an integer";
     case ValueKind::boolean: return "a boolean (true/false)";
     case ValueKind::string: return "a string";
+    case ValueKind::number_list: return "an array of numbers";
   }
   return "?";
 }
@@ -205,6 +206,24 @@ void check_leaf(toml::table& parent, const std::string& name, const std::string&
                          std::string(spec.help) + ")");
       break;
     }
+    case ValueKind::number_list: {
+      const toml::array* a = node.as_array();
+      if (!a) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)) + " in " + std::string(spec.unit));
+      toml::array normalised;
+      for (const toml::node& e : *a) {
+        if (!e.is_number()) fail(origin, path + ": every element must be a number in " + std::string(spec.unit));
+        const double x = *e.value<double>();
+        if (!spec.range.contains(x)) {
+          std::ostringstream v;
+          v << std::setprecision(12) << x;
+          fail(origin, path + " element " + v.str() + " is out of range: allowed " + spec.range.describe() +
+                           " " + std::string(spec.unit) + " (" + std::string(spec.help) + ")");
+        }
+        normalised.push_back(x);
+      }
+      parent.insert_or_assign(name, std::move(normalised));
+      break;
+    }
     case ValueKind::boolean:
       if (!node.is_boolean()) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)));
       break;
@@ -288,6 +307,11 @@ void resolve(toml::table& root, const Origins& origins) {
                                    "; allowed " + k.range.describe() + " " + std::string(k.unit) + ")");
       toml::table parsed = toml::parse("v = " + std::string(k.default_toml));
       sec->as_table()->insert_or_assign(std::string(name), *parsed.get("v"));
+      if (k.kind == ValueKind::number_list) {
+        toml::array normalised;
+        for (const toml::node& e : *parsed.get("v")->as_array()) normalised.push_back(*e.value<double>());
+        sec->as_table()->insert_or_assign(std::string(name), std::move(normalised));
+      }
       if (k.kind == ValueKind::number && parsed.get("v")->is_integer())
         sec->as_table()->insert_or_assign(std::string(name), *parsed.get("v")->value<double>());
     }
@@ -350,6 +374,11 @@ double Scene::number(std::string_view key) const { return *leaf(key).value<doubl
 std::int64_t Scene::integer(std::string_view key) const { return *leaf(key).value<std::int64_t>(); }
 bool Scene::boolean(std::string_view key) const { return *leaf(key).value<bool>(); }
 std::string Scene::string(std::string_view key) const { return *leaf(key).value<std::string>(); }
+std::vector<double> Scene::numbers(std::string_view key) const {
+  std::vector<double> out;
+  for (const toml::node& e : *leaf(key).as_array()) out.push_back(*e.value<double>());
+  return out;
+}
 bool Scene::has(std::string_view key) const { return table_.at_path(key).node() != nullptr; }
 bool Scene::has_section(std::string_view s) const {
   const toml::node* n = table_.at_path(s).node();

@@ -17,6 +17,7 @@ const std::vector<SectionSpec>& scene_sections() {
       {"fluid", false, "the liquid and the flow; absent: dry granular scene"},
       {"base", false, "the vibrating porous piston z_b = A sin(2 pi f t); absent: fixed base"},
       {"channel", true, "the vertical channel"},
+      {"twofluid", true, "the 1D two-fluid model run (PHYSICS.md §5)"},
       {"closures", true, "continuum closures shared by twofluid, linear-stability, fitting"},
       {"closures.particle_pressure", true, "particle pressure P_p(phi) (PHYSICS.md §5)"},
       {"closures.particle_viscosity", true, "particle viscosity mu_p(phi) (PHYSICS.md §5)"},
@@ -31,6 +32,8 @@ const std::vector<KeySpec>& scene_keys() {
       {"particles.density", ValueKind::number, "kg/m^3", "bead density rho_p; seed: glass, 2500",
        "2500.0", false, {0.0, 1e5, true, false}},
 
+      {"particles.count", ValueKind::integer, "", "number of beads; seed: 2500", "2500", false,
+       {1.0, 1e9, false, false}},
       {"fluid.density", ValueKind::number, "kg/m^3", "liquid density rho_f; seed: water, 1000",
        "1000.0", false, {0.0, 1e5, true, false}},
       {"fluid.viscosity", ValueKind::number, "Pa s",
@@ -46,6 +49,51 @@ const std::vector<KeySpec>& scene_keys() {
 
       {"channel.width", ValueKind::number, "m", "channel width; seed: 2 cm", "0.02", false,
        {0.0, 10.0, true, false}},
+
+      {"channel.depth", ValueKind::number, "m",
+       "slab depth W of the 2D bed; absent: W = particles.diameter (PHYSICS.md §4)", "", true,
+       {0.0, 10.0, true, false}},
+
+      {"twofluid.boundary", ValueKind::string, "",
+       "piston: the forced finite bed with a free surface (the seed case); periodic: a "
+       "periodic column of length twofluid.length (temporal problem)",
+       "\"piston\"", false, {}, {"piston", "periodic"}},
+      {"twofluid.scheme", ValueKind::string, "",
+       "muscl: van Leer-limited upwind mass flux, no oscillation at steep fronts (default); "
+       "central2: the scipy anchor's scheme; central4: fourth order, for smooth problems",
+       "\"muscl\"", false, {}, {"muscl", "central2", "central4"}},
+      {"twofluid.cells", ValueKind::integer, "", "grid cells; default 256 (1.2 mm at the seed bed's "
+       "default domain, about one bead)", "256", false, {8.0, 1e6, false, false}},
+      {"twofluid.length", ValueKind::number, "m",
+       "domain length; absent: twice the uniform bed height (piston) or 0.05 m, the anchors' "
+       "period (periodic)", "", true, {0.0, 100.0, true, false}},
+      {"twofluid.dilute_floor", ValueKind::number, "",
+       "phi_min: particle pressure and viscosity act per particle as 1/(phi + phi_min), off where "
+       "phi << phi_min (the atmosphere above the bed); default 1e-6: changes the bed's momentum "
+       "balance by ~1e-6 relative, keeps the empty cells from behaving as an expanding gas",
+       "1e-6", false, {0.0, 1e-2, false, false}},
+      {"twofluid.method", ValueKind::string, "",
+       "time integration: CVODE BDF with sparse (KLU) Jacobian, ARKODE IMEX, ARKODE explicit",
+       "\"cvode-bdf\"", false, {}, {"cvode-bdf", "arkode-imex", "arkode-erk"}},
+      {"twofluid.relative_tolerance", ValueKind::number, "",
+       "integrator relative tolerance; default 1e-6 (the anchor's)", "1e-6", false,
+       {0.0, 0.1, true, false}},
+      {"twofluid.absolute_tolerance", ValueKind::number, "",
+       "integrator absolute tolerance on phi and v [m/s]; default 1e-9 (the anchor's)", "1e-9",
+       false, {0.0, 1.0, true, false}},
+      {"twofluid.end_time", ValueKind::number, "s", "simulated time; default 10 s (20 cycles at 2 Hz)",
+       "10.0", false, {0.0, 1e6, true, false}},
+      {"twofluid.output_interval", ValueKind::number, "s",
+       "field and probe output interval; default 0.01 s (50 samples per 2 Hz cycle)", "0.01", false,
+       {0.0, 1e6, true, false}},
+      {"twofluid.probe_heights", ValueKind::number_list, "m",
+       "probe heights above the mean piston position (lab frame); default 5 cm, the seed's band",
+       "[0.05]", false, {0.0, 100.0, false, false}},
+      {"twofluid.initial_amplitude", ValueKind::number, "",
+       "periodic: amplitude of the cosine perturbation of phi0 at t = 0; default 0 (uniform)",
+       "0.0", false, {0.0, 0.5, false, false}},
+      {"twofluid.initial_mode", ValueKind::integer, "", "periodic: its mode number; default 1",
+       "1", false, {0.0, 1e6, false, false}},
 
       {"closures.drag", ValueKind::string, "",
        "drag law: Di Felice (PHYSICS.md §3) or Richardson-Zaki (linear in the slip)",
@@ -66,11 +114,12 @@ const std::vector<KeySpec>& scene_keys() {
        "0.64", false, {0.0, 1.0, true, true}},
 
       {"closures.particle_pressure.model", ValueKind::string, "",
-       "linear: P_p = P' phi (linear checks only, PHYSICS.md §5); kinetic: P_p = "
+       "linear: P_p = P' phi (linear checks only, PHYSICS.md §5); contact: P_p = "
+       "contact_scale phi/(phi_max - phi) (diverges at packing); kinetic: P_p = "
        "scale phi (1 - phi/phi_max)^exponent (fluctuation pressure that dies at packing, "
-       "non-monotonic); kinetic-contact: kinetic + contact_scale phi/(phi_max - phi) "
-       "(diverges at packing, can be non-monotonic below it)",
-       "\"linear\"", false, {}, {"linear", "kinetic", "kinetic-contact"}},
+       "non-monotonic); kinetic-contact: kinetic + contact (diverges at packing, can be "
+       "non-monotonic below it); default linear, the local analysis' reference case",
+       "\"linear\"", false, {}, {"linear", "contact", "kinetic", "kinetic-contact"}},
       {"closures.particle_pressure.slope", ValueKind::number, "Pa",
        "P' = dP_p/dphi of the linear model; default 3 Pa, the anchors' benchmark case "
        "(U = 0.03 m/s, mu_p = 1 Pa s)",
@@ -84,7 +133,7 @@ const std::vector<KeySpec>& scene_keys() {
        {"closures.particle_pressure.model", {"kinetic", "kinetic-contact"}}},
       {"closures.particle_pressure.contact_scale", ValueKind::number, "Pa",
        "prefactor of the contact part phi/(phi_max - phi) (no default)", "", false,
-       non_negative, {}, {"closures.particle_pressure.model", {"kinetic-contact"}}},
+       non_negative, {}, {"closures.particle_pressure.model", {"contact", "kinetic-contact"}}},
 
       {"closures.particle_viscosity.model", ValueKind::string, "",
        "constant: mu_p = value; divergent: mu_p = value (1 - phi/phi_max)^-exponent",

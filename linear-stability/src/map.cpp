@@ -63,7 +63,7 @@ void set_number(LocalInputs& in, std::string_view key, double value, std::string
     c.packing_fraction = value;
     std::visit([&](auto& p) {
       if constexpr (requires { p.packing; }) p.packing = value;
-      if constexpr (requires { p.kinetic.packing; }) p.kinetic.packing = value;
+      if constexpr (requires { p.kinetic.packing; }) p.kinetic.packing = p.contact.packing = value;
     }, c.particle_pressure);
     std::visit([&](auto& mu) {
       if constexpr (requires { mu.packing; }) mu.packing = value;
@@ -85,9 +85,11 @@ void set_number(LocalInputs& in, std::string_view key, double value, std::string
     if (!k) not_applicable(origin, key, "closures.particle_pressure.model has no kinetic part");
     (key.ends_with("scale") ? k->scale : k->exponent) = value;
   } else if (key == "closures.particle_pressure.contact_scale") {
-    auto* p = std::get_if<KineticContactPressure>(&c.particle_pressure);
-    if (!p) not_applicable(origin, key, "closures.particle_pressure.model is not \"kinetic-contact\"");
-    p->contact_scale = value;
+    ContactPressure* k = nullptr;
+    if (auto* p = std::get_if<ContactPressure>(&c.particle_pressure)) k = p;
+    if (auto* p = std::get_if<KineticContactPressure>(&c.particle_pressure)) k = &p->contact;
+    if (!k) not_applicable(origin, key, "closures.particle_pressure.model has no contact part");
+    k->contact_scale = value;
   } else if (key == "closures.particle_viscosity.value") {
     std::visit([&](auto& mu) { mu.value = value; }, c.particle_viscosity);
   } else if (key == "closures.particle_viscosity.exponent") {

@@ -343,7 +343,7 @@ TEST(DemVerification, ObliqueImpactsMatchRigidBodyTheory) {
     std::printf("slide psi/psi_c=%.2f: vn'=%.6f vt'/vt0=%.6f (%.6f) w'r/vt0=%.6f (%.6f)\n", ratio,
                 r.normal, r.tangential, vt_theory, r.spin, spin_theory);
     // The Coulomb cap uses |f_n|, and the dashpot makes f_n attractive just before
-    // separation, which adds a little tangential impulse (measured 0.3 % of the change).
+    // separation, which adds a little tangential impulse (measured 0.2 % of the change).
     EXPECT_NEAR(r.normal, e, 0.01 * e);
     EXPECT_NEAR(r.tangential, vt_theory, 0.01 * (1.0 - vt_theory));
     EXPECT_NEAR(r.spin, spin_theory, 0.01 * spin_theory);
@@ -407,16 +407,23 @@ TEST(DemVerification, DryBedLiftsOffIffGammaAboveOne) {
   // away when its downward acceleration exceeds g, i.e. iff Γ = Aω²/g > 1, first at the
   // phase ωt = asin(1/Γ).
   const auto below = vibrate(0.8);
+  const auto just_below = vibrate(0.95);
+  const auto just_above = vibrate(1.05);
   const auto above = vibrate(1.5);
-  std::printf(
-      "Gamma=0.8: airborne fraction %.4f; Gamma=1.5: airborne fraction %.4f, lift-off "
-      "phase %.4f rad (rigid asin(1/1.5) = %.4f)\n",
-      below.airborne_fraction, above.airborne_fraction, above.phase, std::asin(1.0 / 1.5));
-  // Below Γ = 1 the bed never loses the piston.
+  std::printf("airborne fraction: Gamma=0.8: %.4f, 0.95: %.4f, 1.05: %.4f, 1.5: %.4f; lift-off "
+              "phase at 1.5: %.4f rad (rigid asin(1/1.5) = %.4f)\n",
+              below.airborne_fraction, just_below.airborne_fraction,
+              just_above.airborne_fraction, above.airborne_fraction, above.phase,
+              std::asin(1.0 / 1.5));
+  // Below Γ = 1 the bed never loses the piston (a soft bed could in principle lift
+  // early through its own resonance; its contact frequency ~ 1/t_c = 12 kHz is far from
+  // 10 Hz, so the threshold stays sharp).
   EXPECT_EQ(below.airborne_fraction, 0.0);
-  // Above it the bed flies for a finite part of each cycle (free flight of a rigid bed
-  // at Γ = 1.5 lasts ≈ 0.5 of a period; the soft, dissipative bed lands earlier).
-  EXPECT_GT(above.airborne_fraction, 0.1);
+  EXPECT_EQ(just_below.airborne_fraction, 0.0);
+  // Above it the bed flies for a finite part of each cycle: measured 0.19 at Γ = 1.05 and
+  // 0.56 at Γ = 1.5 (rigid free flight at Γ = 1.5: ≈ 0.5 of a period).
+  EXPECT_GT(just_above.airborne_fraction, 0.05);
+  EXPECT_GT(above.airborne_fraction, 0.3);
   // Lift-off phase: the rigid value plus the lag of the compliant bed (its contacts
   // unload over a few t_c = 8e-5 s = 0.005 rad) and the rattling of single particles;
   // measured +0.02 to +0.03 rad; 0.1 rad allowed.

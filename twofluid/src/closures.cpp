@@ -44,6 +44,9 @@ Closures closures_from_scene(const Scene& scene, const Suspension& s) {
   const std::string pp = scene.string("closures.particle_pressure.model");
   if (pp == "linear") {
     c.particle_pressure = LinearPressure{scene.number("closures.particle_pressure.slope")};
+  } else if (pp == "contact") {
+    c.particle_pressure =
+        ContactPressure{scene.number("closures.particle_pressure.contact_scale"), c.packing_fraction};
   } else {
     const KineticPressure kinetic{scene.number("closures.particle_pressure.scale"),
                                   scene.number("closures.particle_pressure.exponent"),
@@ -51,8 +54,8 @@ Closures closures_from_scene(const Scene& scene, const Suspension& s) {
     if (pp == "kinetic")
       c.particle_pressure = kinetic;
     else
-      c.particle_pressure =
-          KineticContactPressure{kinetic, scene.number("closures.particle_pressure.contact_scale")};
+      c.particle_pressure = KineticContactPressure{
+          kinetic, {scene.number("closures.particle_pressure.contact_scale"), c.packing_fraction}};
   }
   const std::string mu = scene.string("closures.particle_viscosity.model");
   const double mu_value = scene.number("closures.particle_viscosity.value");

@@ -17,7 +17,7 @@
 
 namespace voidwave {
 
-enum class ValueKind { number, integer, boolean, string };
+enum class ValueKind { number, integer, boolean, string, number_list };
 
 struct ValueRange {
   double lo = -std::numeric_limits<double>::infinity();
@@ -75,6 +75,7 @@ class Scene {
   std::int64_t integer(std::string_view key) const;
   bool boolean(std::string_view key) const;
   std::string string(std::string_view key) const;
+  std::vector<double> numbers(std::string_view key) const;  // number_list keys
   bool has(std::string_view key) const;
   bool has_section(std::string_view section) const;
 

@@ -45,23 +45,32 @@ struct KineticPressure final {
   }
 };
 
-// Kinetic part plus a contact part contact_scale phi/(phi_max - phi) that diverges at
-// packing: rises, may fall (kinetic part dying), then diverges.
-struct KineticContactPressure final {
-  KineticPressure kinetic;
+// P_p = contact_scale phi/(phi_max - phi): a contact pressure that diverges at packing,
+// so that nothing passes phi_max in nonlinear runs (PHYSICS.md §5).
+struct ContactPressure final {
   double contact_scale;  // [Pa]
+  double packing;        // phi_max [-]
   template <class T>
-  T operator()(const T& phi) const {
-    return kinetic(phi) + contact_scale * phi / (kinetic.packing - phi);
-  }
+  T operator()(const T& phi) const { return contact_scale * phi / (packing - phi); }
   template <class T>
   T derivative(const T& phi) const {
-    const T gap = kinetic.packing - phi;
-    return kinetic.derivative(phi) + contact_scale * kinetic.packing / (gap * gap);
+    const T gap = packing - phi;
+    return contact_scale * packing / (gap * gap);
   }
 };
 
-using ParticlePressure = std::variant<LinearPressure, KineticPressure, KineticContactPressure>;
+// Kinetic part plus the contact part: rises, may fall (kinetic part dying), then diverges.
+struct KineticContactPressure final {
+  KineticPressure kinetic;
+  ContactPressure contact;
+  template <class T>
+  T operator()(const T& phi) const { return kinetic(phi) + contact(phi); }
+  template <class T>
+  T derivative(const T& phi) const { return kinetic.derivative(phi) + contact.derivative(phi); }
+};
+
+using ParticlePressure =
+    std::variant<LinearPressure, KineticPressure, ContactPressure, KineticContactPressure>;
 
 // --- particle viscosity mu_p(phi) [Pa s] -----------------------------------------------
 

@@ -22,14 +22,13 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <string_view>
 #include <vector>
 
 #include "voidwave/twofluid/closures.hpp"
 
 namespace voidwave {
-class Scene;
-
 enum class Boundary { periodic, piston };
 enum class Scheme { muscl, central2, central4 };
 enum class RhsPart { all, transport, relaxation };  // relaxation = drag + viscosity (IMEX implicit)
@@ -66,6 +65,7 @@ struct ColumnParameters {
   Scheme scheme = Scheme::muscl;
   double length = 0.3;  // domain length [m] (period, or piston-to-lid height)
   int cells = 256;
+  double dilute_floor = 1e-6;  // phi_min [-] (see momentum_rate)
 
   Drive<double> drive(double t) const {
     return {superficial_velocity - piston.velocity(t), -piston.acceleration(t),
@@ -119,8 +119,6 @@ class TwoFluidColumn {
   std::vector<int> col_ptr_, row_idx_;
   ManufacturedSource source_;
 };
-
-ColumnParameters column_parameters_from_scene(const Scene& scene);
 
 }  // namespace voidwave
 

@@ -16,6 +16,7 @@ inline int wrap(int i, int n) { return ((i % n) + n) % n; }
 template <class T>
 struct FaceState {
   T phi, phi_z;          // solid fraction and its gradient [-], [1/m]
+  T phi_drag;            // solid fraction at which drag is evaluated (see rhs) [-]
   T v, v_z, v_zz;        // particle velocity and derivatives [m/s], [1/s], [1/(m s)]
   T u, u_z;              // fluid velocity and gradient [m/s], [1/s]
   T phi_t;               // d phi/dt [1/s]
@@ -24,19 +25,22 @@ struct FaceState {
 // d_t v of PHYSICS.md §5 at one point (see column.hpp for the equation), restricted to
 // `part`: relaxation = drag, buoyancy and viscosity (stiff: implicit in IMEX);
 // transport = particle pressure and inertia (explicit).
+// dilute_floor phi_min: the particle-pressure and viscous forces per particle are divided
+// by phi + phi_min instead of phi, which switches them off smoothly where phi << phi_min
+// (an exponential atmosphere above the bed far thinner than one bead per cell): there the
+// beads fall at their terminal slip instead of expanding like a gas into empty cells.
 template <class T>
 T momentum_rate(const Suspension& s, const Closures& c, const Drive<T>& d, const FaceState<T>& f,
-                RhsPart part) {
-  constexpr double kDiluteFloor = 1e-12;  // phi in denominators: exact zero only above the bed
+                RhsPart part, double dilute_floor) {
   const T eps = 1.0 - f.phi;
-  const T phi_den = f.phi > kDiluteFloor ? f.phi : T(kDiluteFloor);
+  const T phi_den = (f.phi > 0.0 ? f.phi : T(0.0)) + dilute_floor;
   const T rho1 = s.particle_density + c.added_mass * s.fluid_density / eps;
   const T rho2f = c.fluid_inertia ? s.fluid_density * (1.0 + c.added_mass / eps) : T(0.0);
   const T mass = rho1 + rho2f * f.phi / eps;
   T r(0.0);
   if (part != RhsPart::transport) {
     const T w = d.flux - f.v;
-    r += s.density_difference() * (kGravity * c.normalized_drag(s, f.phi, w) - d.gravity);
+    r += s.density_difference() * (kGravity * c.normalized_drag(s, f.phi_drag, w) - d.gravity);
     r += (c.viscosity(f.phi) * f.v_zz + c.viscosity_slope(f.phi) * f.phi_z * f.v_z) / phi_den;
   }
   if (part != RhsPart::relaxation) {
@@ -103,6 +107,11 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     return (f[i + 1] - 2.0 * f[i] + f[i - 1]) / (h * h);
   };
 
+  auto limited_slope = [&](int j) -> T {  // van Leer limited slope of cell j
+    const T a = P[j] - P[j - 1], b = P[j + 1] - P[j];
+    const T ab = a * b;
+    return ab > 0.0 ? 2.0 * ab / (a + b) : T(0.0);
+  };
   // Mass: conservative flux differences; flux phi v at face i, zero at walls.
   std::vector<T> dphi_pad(n + 2 * G, T(0.0));
   T* dphi = dphi_pad.data() + G;
@@ -147,6 +156,12 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     FaceState<T> f;
     f.phi = PF[i];
     f.phi_z = face_gradient(P, i);
+    // muscl: drag at the state reconstructed from below (limited), upwind for the kinematic
+    // waves, which travel up (c_k > 0). With the central average the steady surface layer
+    // (thickness P'/(drho g phi0 f_phi) ~ 0.1 mm, below one cell) comes out as an
+    // alternating wiggle; the upwind state keeps it monotone and is still second order in
+    // smooth regions (it differs from the average by O(h^2) there).
+    f.phi_drag = p_.scheme == Scheme::muscl ? P[i] + 0.5 * limited_slope(i) : PF[i];
     f.v = V[i];
     f.v_z = d1(V, i);
     f.v_zz = d2(V, i);
@@ -157,7 +172,7 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     } else {
       f.u = f.u_z = f.phi_t = T(0.0);
     }
-    ydot[2 * i + 1] = momentum_rate(p_.suspension, p_.closures, d, f, part);
+    ydot[2 * i + 1] = momentum_rate(p_.suspension, p_.closures, d, f, part, p_.dilute_floor);
   }
   for (int i = 0; i < 2 * n; ++i)
     if (!std::isfinite(detail::value_of(ydot[i]))) return 1;
