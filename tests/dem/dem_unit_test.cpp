@@ -288,9 +288,9 @@ TEST(DemRun, TangentialHistorySurvivesNeighbourRebuilds) {
   // A settled frictional bed rides a piston at Γ = Aω²/g = 0.32 (no lift-off), so it moves
   // nearly rigidly while its sticking contacts hold static tangential forces (k_t ξ).
   // With a 0.05 mm skin the lists are rebuilt (and re-sorted) every ~0.1 mm of travel;
-  // with a 1 mm skin never (the piston travels ±0.2 mm). The two runs differ only in the order of the force sums
-  // (round-off) unless the history is lost or mismatched at a rebuild, which would let
-  // the bed creep and rearrange (mutation check: dropping the transfer gives ≈ 1e-6 m).
+  // with a 1 mm skin never (the piston travels ±0.2 mm). The two runs differ only in the order of
+  // the force sums (round-off) unless the history is lost or mismatched at a rebuild, which would
+  // let the bed creep and rearrange (mutation check: dropping the transfer gives ≈ 1e-6 m).
   auto p = base_parameters();
   vd::LatticeParameters l;
   l.count = 40;

@@ -410,11 +410,11 @@ TEST(DemVerification, DryBedLiftsOffIffGammaAboveOne) {
   const auto just_below = vibrate(0.95);
   const auto just_above = vibrate(1.05);
   const auto above = vibrate(1.5);
-  std::printf("airborne fraction: Gamma=0.8: %.4f, 0.95: %.4f, 1.05: %.4f, 1.5: %.4f; lift-off "
-              "phase at 1.5: %.4f rad (rigid asin(1/1.5) = %.4f)\n",
-              below.airborne_fraction, just_below.airborne_fraction,
-              just_above.airborne_fraction, above.airborne_fraction, above.phase,
-              std::asin(1.0 / 1.5));
+  std::printf(
+      "airborne fraction: Gamma=0.8: %.4f, 0.95: %.4f, 1.05: %.4f, 1.5: %.4f; lift-off "
+      "phase at 1.5: %.4f rad (rigid asin(1/1.5) = %.4f)\n",
+      below.airborne_fraction, just_below.airborne_fraction, just_above.airborne_fraction,
+      above.airborne_fraction, above.phase, std::asin(1.0 / 1.5));
   // Below Γ = 1 the bed never loses the piston (a soft bed could in principle lift
   // early through its own resonance; its contact frequency ~ 1/t_c = 12 kHz is far from
   // 10 Hz, so the threshold stays sharp).
