@@ -104,6 +104,18 @@ TEST(Scene, OverridesAreTomlValuesOrBareStrings) {
   EXPECT_DOUBLE_EQ(s.number("closures.particle_viscosity.exponent"), 2.0);  // default of the model
 }
 
+TEST(Scene, OverrideOfAModelDropsTheOldModelsKeys) {
+  // The seed scene gives contact_scale for the contact model; --set model=linear replaces it.
+  const Scene s = Scene::builtin_seed({"closures.particle_pressure.model=linear"});
+  EXPECT_FALSE(s.has("closures.particle_pressure.contact_scale"));
+  EXPECT_DOUBLE_EQ(s.number("closures.particle_pressure.slope"), 3.0);
+  // ... but a key of the old model given by --set itself is still a conflict.
+  EXPECT_NE(error_of("", {"closures.particle_pressure.model=linear", "closures.particle_pressure.contact_scale=1"})
+                .find("applies only when"),
+            std::string::npos);
+  // In a file, a key of another model stays an error (see KeyForAnotherModelIsAConflict).
+}
+
 TEST(Scene, OverrideErrorsNameTheArgument) {
   std::string e = error_of("", {"fluid.viscosity=-2"});
   EXPECT_NE(e.find("--set fluid.viscosity=-2: fluid.viscosity = -2 is out of range"), std::string::npos) << e;

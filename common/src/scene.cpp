@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -125,6 +126,11 @@ class Origins {
     return source_;
   }
   const std::string& source() const { return source_; }
+  bool overridden(const std::string& path) const {
+    for (const auto& [p, arg] : overrides_)
+      if (p == path) return true;
+    return false;
+  }
 
  private:
   std::string source_;
@@ -180,6 +186,17 @@ void apply_override(toml::table& root, const std::string& arg, Origins& origins)
   toml::table* table = ensure_table(root, section, "--set " + arg);
   table->insert_or_assign(std::string(name), *parsed.get("v"));
   origins.set_override(key, arg);
+  // An override that changes a model selector drops the keys of the old model: --set wins
+  // over the file (keys given by --set itself are checked as usual).
+  if (const std::optional<std::string> chosen = parsed.get("v")->value<std::string>()) {
+    for (const KeySpec& k : scene_keys()) {
+      if (k.only_if.selector != key) continue;
+      if (std::find(k.only_if.values.begin(), k.only_if.values.end(), *chosen) != k.only_if.values.end()) continue;
+      if (origins.overridden(std::string(k.path))) continue;
+      const auto [ksec, kname] = split_last(k.path);
+      if (toml::node* sec = root.at_path(ksec).node(); sec && sec->is_table()) sec->as_table()->erase(std::string(kname));
+    }
+  }
 }
 
 // Checks one present leaf against its spec; normalises integers given for numbers.
