@@ -16,8 +16,9 @@ set xlabel xlab
 set ylabel ylab
 set view map
 set tics out
-set autoscale xfix
-set autoscale yfix
+stats datafile using 1:2 nooutput
+set xrange [STATS_min_x:STATS_max_x]
+set yrange [STATS_min_y:STATS_max_y]
 set lmargin 10
 set rmargin 26
 
