@@ -131,6 +131,11 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
   w.array(row_begin_);
   w.array(partner_);
   w.array(xi_pair_);
+  w.value(static_cast<std::uint8_t>(has_external_ ? 1 : 0));
+  if (has_external_) {
+    w.array(ext_fx_);
+    w.array(ext_fz_);
+  }
 
   const std::filesystem::path tmp = file.string() + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -184,6 +189,11 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
   s.row_begin_ = r.array<std::int32_t>(n + 1);
   s.partner_ = r.array_any<std::int32_t>();
   s.xi_pair_ = r.array<double>(s.partner_.size());
+  s.has_external_ = r.value<std::uint8_t>() != 0;
+  if (s.has_external_) {
+    s.ext_fx_ = r.array<double>(n);
+    s.ext_fz_ = r.array<double>(n);
+  }
   if (!r.at_end()) throw CheckpointError(file.string() + ": trailing data");
   if (s.row_begin_.front() != 0 ||
       static_cast<std::size_t>(s.row_begin_.back()) != s.partner_.size()) {

@@ -84,22 +84,26 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
-// Calls f.template operator()<kTangential, kCohesion, kMovingBase>() once: the physics
-// switches are resolved here, outside every loop (STYLE.md habit 2).
-template <class F>
-void dispatch(bool tangential, bool cohesion, bool moving_base, F&& f) {
-  if (tangential) {
-    if (cohesion) {
-      moving_base ? f.template operator()<true, true, true>()
-                  : f.template operator()<true, true, false>();
-    } else {
-      moving_base ? f.template operator()<true, false, true>()
-                  : f.template operator()<true, false, false>();
-    }
+// Calls f.template operator()<kTangential, kCohesion, kMovingBase, kExternal>() once:
+// the physics switches are resolved here, outside every loop (STYLE.md habit 2).
+template <bool... kFlags, class F>
+void dispatch_flags(F&& f) {
+  f.template operator()<kFlags...>();
+}
+
+template <bool... kFlags, class F, class... Rest>
+void dispatch_flags(F&& f, bool first, Rest... rest) {
+  if (first) {
+    dispatch_flags<kFlags..., true>(std::forward<F>(f), rest...);
   } else {
-    moving_base ? f.template operator()<false, false, true>()
-                : f.template operator()<false, false, false>();
+    dispatch_flags<kFlags..., false>(std::forward<F>(f), rest...);
   }
+}
+
+template <class F>
+void dispatch(bool tangential, bool cohesion, bool moving_base, bool external, F&& f) {
+  // Cohesion only acts through the tangential cap: no tangential law, no cohesion.
+  dispatch_flags(std::forward<F>(f), tangential, cohesion && tangential, moving_base, external);
 }
 
 }  // namespace
@@ -238,6 +242,42 @@ void DemSystem::start_piston(const PistonParameters& piston) {
   piston_on_time_ = time();
 }
 
+void DemSystem::set_external_forces(const std::vector<double>& fx, const std::vector<double>& fz) {
+  if (fx.size() != size() || fz.size() != size()) {
+    throw ParameterError("set_external_forces: " + std::to_string(fx.size()) + " / " +
+                         std::to_string(fz.size()) + " forces for " + std::to_string(size()) +
+                         " particles");
+  }
+  if (!has_external_) {
+    ext_fx_.assign(size(), 0.0);
+    ext_fz_.assign(size(), 0.0);
+  }
+  for (std::size_t i = 0; i < size(); ++i) {
+    const auto k = static_cast<std::size_t>(id_[i]);
+    if (!std::isfinite(fx[k]) || !std::isfinite(fz[k])) {
+      throw ParameterError("set_external_forces: non-finite force on particle " +
+                           std::to_string(k));
+    }
+    // The next half kick uses the total force of the current time: keep it consistent.
+    fx_[i] += fx[k] - ext_fx_[i];
+    fz_[i] += fz[k] - ext_fz_[i];
+    ext_fx_[i] = fx[k];
+    ext_fz_[i] = fz[k];
+  }
+  has_external_ = true;
+}
+
+void DemSystem::clear_external_forces() {
+  if (!has_external_) return;
+  for (std::size_t i = 0; i < size(); ++i) {
+    fx_[i] -= ext_fx_[i];
+    fz_[i] -= ext_fz_[i];
+  }
+  ext_fx_.clear();
+  ext_fz_.clear();
+  has_external_ = false;
+}
+
 // ---------------------------------------------------------------------------------
 // Neighbour list
 
@@ -299,6 +339,10 @@ void DemSystem::rebuild_neighbour_list() {
     for (auto* v :
          {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &xi_left_, &xi_right_, &xi_base_}) {
       permute(*v, order, tmp);
+    }
+    if (has_external_) {
+      permute(ext_fx_, order, tmp);
+      permute(ext_fz_, order, tmp);
     }
     std::vector<std::int64_t> tmp_id;
     permute(id_, order, tmp_id);
@@ -453,7 +497,7 @@ void DemSystem::pair_pass(std::size_t begin, std::size_t end) {
   }
 }
 
-template <bool kTangential, bool kCohesion, bool kMovingBase, bool kKick>
+template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal, bool kKick>
 void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, double base_vz) {
   const double r = radius_;
   const double width = params_.container.width;
@@ -535,6 +579,10 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, do
     } else if constexpr (kTangential) {
       xi_b[i] = 0.0;
     }
+    if constexpr (kExternal) {
+      fx += ext_fx_[i];
+      fz += ext_fz_[i];
+    }
     out_fx[i] = fx;
     out_fz[i] = fz;
     out_t[i] = tq;
@@ -552,13 +600,13 @@ void DemSystem::compute_initial_forces() {
   const bool cohesion = params_.contact.cohesion > 0.0;
   const bool moving = piston_amplitude_ > 0.0 && piston_angular_frequency_ > 0.0;
   const double zb = base_position_at(step_), vb = base_velocity_at(step_);
-  dispatch(tangential, cohesion, moving, [&]<bool kT, bool kC, bool kM>() {
+  dispatch(tangential, cohesion, moving, has_external_, [&]<bool kT, bool kC, bool kM, bool kE>() {
     pair_pass<kT, kC>(0, size());
-    force_pass<kT, kC, kM, false>(0, size(), zb, vb);
+    force_pass<kT, kC, kM, kE, false>(0, size(), zb, vb);
   });
 }
 
-template <bool kTangential, bool kCohesion, bool kMovingBase>
+template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal>
 void DemSystem::run_steps(std::int64_t steps) {
   const std::size_t n = size();
   const double dt = constants_.time_step;
@@ -621,7 +669,8 @@ void DemSystem::run_steps(std::int64_t steps) {
         zb = base_position_at(next);
         vb = base_velocity_at(next);
       }
-      force_pass<kTangential, kCohesion, kMovingBase, true>(range.begin, range.end, zb, vb);
+      force_pass<kTangential, kCohesion, kMovingBase, kExternal, true>(range.begin, range.end, zb,
+                                                                       vb);
       // No barrier here: force_pass and the next kick-drift touch only this thread's
       // particles, and no thread writes shared data before the barrier that follows the
       // next kick-drift, which every thread reaches only after its force_pass.
@@ -644,8 +693,8 @@ void DemSystem::run(std::int64_t steps) {
   const bool moving = piston_amplitude_ > 0.0 && piston_angular_frequency_ > 0.0;
   while (steps > 0) {
     const std::int64_t chunk = std::min(steps, health_check_interval_);
-    dispatch(tangential, cohesion, moving,
-             [&]<bool kT, bool kC, bool kM>() { run_steps<kT, kC, kM>(chunk); });
+    dispatch(tangential, cohesion, moving, has_external_,
+             [&]<bool kT, bool kC, bool kM, bool kE>() { run_steps<kT, kC, kM, kE>(chunk); });
     steps -= chunk;
     check_health();
   }

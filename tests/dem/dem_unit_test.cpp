@@ -324,3 +324,33 @@ TEST(DemRun, TangentialHistorySurvivesNeighbourRebuilds) {
   EXPECT_LE(rebuilds_b, 2);
   EXPECT_LT(worst, 3.0e-5);
 }
+
+TEST(DemRun, ExternalForces) {
+  // A constant external force F on a free sphere: velocity Verlet integrates constant
+  // accelerations exactly, so z(t) = z0 + ½ (F/m − g) t² to round-off (1e-15 m here).
+  auto p = base_parameters();
+  vd::ParticleSet s;
+  s.add(0.005, 0.02);
+  s.add(0.002, 0.03);
+  vd::DemSystem sys(p, s, {1, 100});
+  const double m = vd::particle_mass(p.particles);
+  const double g = p.integration.gravity;
+  sys.set_external_forces({0.0, 0.0}, {m * g, 3.0 * m * g});  // 0: hovers; 1: rises at 2g
+  sys.run(1000);
+  const double t = sys.time();
+  const auto q = sys.particles();
+  EXPECT_NEAR(q.z[0], 0.02, 1e-15);
+  EXPECT_NEAR(q.z[1], 0.03 + 0.5 * (2.0 * g) * t * t, 1e-14);
+  // Checkpoints carry the external forces; clearing them restores free fall.
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("voidwave_dem_external_" + std::to_string(::getpid()) + ".ckpt");
+  sys.save_checkpoint(file);
+  auto restored = vd::DemSystem::load_checkpoint(file, {1, 100});
+  std::filesystem::remove(file);
+  EXPECT_TRUE(restored.bitwise_equal(sys));
+  sys.clear_external_forces();
+  const double v0 = sys.particles().velocity_z[0];
+  sys.run(100);
+  EXPECT_NEAR(sys.particles().velocity_z[0], v0 - g * 100 * sys.constants().time_step, 1e-15);
+  EXPECT_THROW(sys.set_external_forces({0.0}, {0.0}), vd::ParameterError);
+}

@@ -91,6 +91,12 @@ class DemSystem {
   // after a settle phase; amplitude 0 stops it (the base stays where it is at 0).
   void start_piston(const PistonParameters& piston);
 
+  // Extra force on each particle (id order) [N], held until the next call, e.g. the
+  // fluid force f_fluid of PHYSICS.md §2 eq. (1) set by a coupling between run() calls.
+  // Without a call (or after clear_external_forces) the term is compiled out.
+  void set_external_forces(const std::vector<double>& force_x, const std::vector<double>& force_z);
+  void clear_external_forces();
+
   double time() const { return static_cast<double>(step_) * constants_.time_step; }  // [s]
   std::int64_t step() const { return step_; }
   std::size_t size() const { return x_.size(); }
@@ -111,9 +117,9 @@ class DemSystem {
 
  private:
   DemSystem(const DemParameters& params, const ExecutionOptions& execution);
-  template <bool kTangential, bool kCohesion, bool kMovingBase>
+  template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal>
   void run_steps(std::int64_t steps);
-  template <bool kTangential, bool kCohesion, bool kMovingBase, bool kKick>
+  template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal, bool kKick>
   void force_pass(std::size_t begin, std::size_t end, double base_z, double base_vz);
   template <bool kTangential, bool kCohesion>
   void pair_pass(std::size_t begin, std::size_t end);
@@ -147,6 +153,8 @@ class DemSystem {
   std::vector<double> row_fx_, row_fz_, row_torque_;  // pair-pass partial sums
   std::vector<double> x_ref_, z_ref_;                 // positions at the last rebuild
   std::vector<double> xi_left_, xi_right_, xi_base_;  // wall tangential history [m]
+  bool has_external_ = false;
+  std::vector<double> ext_fx_, ext_fz_;  // external force, storage order [N]
 
   // Half neighbour list (CSR by row i, partners j > i) and per-pair data.
   std::vector<std::int32_t> row_begin_, partner_;
