@@ -354,3 +354,31 @@ TEST(DemRun, ExternalForces) {
   EXPECT_NEAR(sys.particles().velocity_z[0], v0 - g * 100 * sys.constants().time_step, 1e-15);
   EXPECT_THROW(sys.set_external_forces({0.0}, {0.0}), vd::ParameterError);
 }
+
+TEST(DemRun, NonFiniteStateStopsAndLastCheckpointSurvives) {
+  auto p = base_parameters();
+  vd::ParticleSet s;
+  s.add(0.005, 0.02);
+  vd::DemSystem sys(p, s, {1, 10});
+  sys.run(20);
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("voidwave_dem_blowup_" + std::to_string(::getpid()) + ".ckpt");
+  sys.save_checkpoint(file);
+  const auto saved = vd::DemSystem::load_checkpoint(file, {1, 10});
+  // A finite but absurd force overflows the velocity to inf and the position to NaN.
+  sys.set_external_forces({0.0}, {1.0e305});
+  try {
+    sys.run(100);
+    FAIL() << "no SimulationError";
+  } catch (const vd::SimulationError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(e.particle_id(), 0);
+    EXPECT_NE(msg.find("non-finite"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("step 30"), std::string::npos) << msg;  // first check after 20
+  }
+  // The checkpoint on disk is the state before the blow-up.
+  const auto reloaded = vd::DemSystem::load_checkpoint(file, {1, 10});
+  std::filesystem::remove(file);
+  EXPECT_TRUE(reloaded.bitwise_equal(saved));
+  EXPECT_EQ(reloaded.step(), 20);
+}
