@@ -38,7 +38,7 @@ vd::DemSystem packed_bed(double friction, double cohesion, double amplitude, int
 
 void step(benchmark::State& state, double friction, double cohesion, double amplitude) {
   auto sys = packed_bed(friction, cohesion, amplitude, static_cast<int>(state.range(0)));
-  for (auto _ : state) sys.run(100);
+  for (auto _ : state) sys.run(100);  // NOLINT(clang-analyzer-deadcode.DeadStores)
   state.SetItemsProcessed(state.iterations() * 100 * static_cast<std::int64_t>(sys.size()));
   state.counters["coordination"] = sys.contact_statistics().coordination;
 }
