@@ -116,3 +116,54 @@ TEST(TwoFluid, FourierModeMatchesLocalDispersionRelation) {
 
 }  // namespace
 }  // namespace voidwave
+
+namespace voidwave {
+namespace {
+
+// The automatic-differentiation Jacobian (sparse, coloured) against central finite
+// differences of the same rhs, column by column, on a non-uniform state of each scheme and
+// boundary. FD error ~ h^2 |f'''| + eps |f|/h with h = 1e-7: agreement to ~1e-6 of the
+// column's largest entry.
+TEST(TwoFluid, JacobianMatchesFiniteDifferences) {
+  for (Boundary bc : {Boundary::periodic, Boundary::piston}) {
+    for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
+      ColumnParameters p;
+      p.boundary = bc;
+      p.scheme = s;
+      p.length = 0.05;
+      p.cells = 24;
+      p.piston = {1e-3, 2.0};
+      const TwoFluidColumn col(p);
+      std::vector<double> y = col.cosine_state(0.43, 0.03, 1);
+      for (int i = 0; i < col.cells(); ++i) {
+        y[2 * i] += 0.01 * std::sin(7.0 * i);
+        y[2 * i + 1] = 1e-3 * std::cos(3.0 * i);
+      }
+      if (bc == Boundary::piston) y[2 * col.cells() - 1] = 0.0;
+      const double t = 0.1;
+      std::vector<double> values(col.jacobian_row_indices().size());
+      ASSERT_EQ(col.jacobian(t, y.data(), values.data()), 0);
+      std::vector<double> dense(col.size() * col.size(), 0.0);
+      const auto& cp = col.jacobian_column_starts();
+      const auto& ri = col.jacobian_row_indices();
+      for (int q = 0; q < col.size(); ++q)
+        for (int k = cp[q]; k < cp[q + 1]; ++k) dense[ri[k] * col.size() + q] = values[k];
+      std::vector<double> fp(col.size()), fm(col.size());
+      for (int q = 0; q < col.size(); ++q) {
+        const double h = 1e-7 * std::max(1e-3, std::abs(y[q]));
+        std::vector<double> yp = y, ym = y;
+        yp[q] += h, ym[q] -= h;
+        col.rhs(t, yp.data(), fp.data());
+        col.rhs(t, ym.data(), fm.data());
+        double colmax = 0.0;
+        for (int r = 0; r < col.size(); ++r) colmax = std::max(colmax, std::abs((fp[r] - fm[r]) / (2 * h)));
+        for (int r = 0; r < col.size(); ++r)
+          ASSERT_NEAR(dense[r * col.size() + q], (fp[r] - fm[r]) / (2 * h), 1e-5 * colmax + 1e-9)
+              << to_string(s) << (bc == Boundary::piston ? " piston" : " periodic") << " row " << r << " col " << q;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace voidwave

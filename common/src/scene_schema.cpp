@@ -59,7 +59,8 @@ const std::vector<KeySpec>& scene_keys() {
        "periodic column of length twofluid.length (temporal problem)",
        "\"piston\"", false, {}, {"piston", "periodic"}},
       {"twofluid.scheme", ValueKind::string, "",
-       "muscl: van Leer-limited upwind mass flux, no oscillation at steep fronts (default); "
+       "muscl: van Leer-limited upwind mass flux, van Albada-limited upwind drag state, no "
+       "oscillation at steep fronts (default); "
        "central2: the scipy anchor's scheme; central4: fourth order, for smooth problems",
        "\"muscl\"", false, {}, {"muscl", "central2", "central4"}},
       {"twofluid.cells", ValueKind::integer, "", "grid cells; default 256 (1.2 mm at the seed bed's "

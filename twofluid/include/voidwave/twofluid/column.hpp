@@ -14,7 +14,8 @@
 // is banded (periodic: banded plus corners). Mass is conservative: d phi_i/dt =
 // -(F_i - F_{i-1})/h, so the particle volume sum(phi_i) h changes only through boundary
 // fluxes, which are zero (periodic, or piston and lid walls): conserved to round-off.
-// Schemes: muscl (van Leer-limited upwind mass flux, 2nd-order central momentum; the
+// Schemes: muscl (van Leer-limited upwind mass flux, van Albada-limited upwind drag
+// state, 2nd-order central momentum; the
 // default, for steep fronts), central2 (the scipy anchor's scheme), central4 (4th-order
 // point values from cell averages and 4th-order differences, for smooth problems).
 // Boundaries: periodic; or piston (z = 0, no particle flux, v = 0) and a lid at z = L

@@ -107,10 +107,23 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     return (f[i + 1] - 2.0 * f[i] + f[i - 1]) / (h * h);
   };
 
-  auto limited_slope = [&](int j) -> T {  // van Leer limited slope of cell j
+  // Mass flux: van Leer limited slope, zero at extrema, so that phi stays >= 0 (an empty
+  // cell exports nothing). Its kink at a uniform state does not matter for linearisations
+  // about states at rest (the flux is phi_face v with v = 0 there).
+  auto van_leer_slope = [&](int j) -> T {
     const T a = P[j] - P[j - 1], b = P[j + 1] - P[j];
     const T ab = a * b;
     return ab > 0.0 ? 2.0 * ab / (a + b) : T(0.0);
+  };
+  // Drag state: smooth van Albada limiter (van Albada et al. 1982) with the threshold
+  // delta = (0.01)^2: cell-to-cell jumps much below 0.01 in phi are reconstructed with the
+  // unlimited centred slope (second order, and differentiable, so the Jacobian at a uniform
+  // state is the linearisation the time integration sees), steep fronts (the bed surface, a
+  // jump of ~0.4) are limited without oscillation.
+  auto van_albada_slope = [&](int j) -> T {
+    constexpr double delta = 1e-4;
+    const T a = P[j] - P[j - 1], b = P[j + 1] - P[j];
+    return ((b * b + delta) * a + (a * a + delta) * b) / (a * a + b * b + 2.0 * delta);
   };
   // Mass: conservative flux differences; flux phi v at face i, zero at walls.
   std::vector<T> dphi_pad(n + 2 * G, T(0.0));
@@ -119,12 +132,7 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     auto mass_flux = [&](int i) -> T {
       if (!periodic && (i == -1 || i == n - 1)) return T(0.0);
       if (p_.scheme == Scheme::muscl) {
-        auto slope = [&](int j) -> T {  // van Leer limited slope of cell j
-          const T a = P[j] - P[j - 1], b = P[j + 1] - P[j];
-          const T ab = a * b;
-          return ab > 0.0 ? 2.0 * ab / (a + b) : T(0.0);
-        };
-        const T face = V[i] >= 0.0 ? P[i] + 0.5 * slope(i) : P[i + 1] - 0.5 * slope(i + 1);
+        const T face = V[i] >= 0.0 ? P[i] + 0.5 * van_leer_slope(i) : P[i + 1] - 0.5 * van_leer_slope(i + 1);
         return face * V[i];
       }
       return at_face(P, i) * V[i];
@@ -161,7 +169,7 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     // (thickness P'/(drho g phi0 f_phi) ~ 0.1 mm, below one cell) comes out as an
     // alternating wiggle; the upwind state keeps it monotone and is still second order in
     // smooth regions (it differs from the average by O(h^2) there).
-    f.phi_drag = p_.scheme == Scheme::muscl ? P[i] + 0.5 * limited_slope(i) : PF[i];
+    f.phi_drag = p_.scheme == Scheme::muscl ? P[i] + 0.5 * van_albada_slope(i) : PF[i];
     f.v = V[i];
     f.v_z = d1(V, i);
     f.v_zz = d2(V, i);
