@@ -8,6 +8,7 @@ add_library(voidwave_common
   src/io.cpp
   src/scene.cpp
   src/scene_schema.cpp
+  src/scene_schema_dem.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp)
 target_include_directories(voidwave_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(voidwave_common PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -11,8 +11,12 @@ constexpr ValueRange positive{0.0, kInf, true, false};
 constexpr ValueRange non_negative{0.0, kInf, false, false};
 }  // namespace
 
+std::vector<KeySpec> base_scene_keys();
+std::vector<SectionSpec> dem_scene_sections();
+
 const std::vector<SectionSpec>& scene_sections() {
-  static const std::vector<SectionSpec> sections = {
+  static const std::vector<SectionSpec> sections = [] {
+    std::vector<SectionSpec> s = {
       {"particles", true, "the beads (PHYSICS.md §1)"},
       {"fluid", false, "the liquid and the flow; absent: dry granular scene"},
       {"base", false, "the vibrating porous piston z_b = A sin(2 pi f t); absent: fixed base"},
@@ -21,12 +25,28 @@ const std::vector<SectionSpec>& scene_sections() {
       {"closures", true, "continuum closures shared by twofluid, linear-stability, fitting"},
       {"closures.particle_pressure", true, "particle pressure P_p(phi) (PHYSICS.md §5)"},
       {"closures.particle_viscosity", true, "particle viscosity mu_p(phi) (PHYSICS.md §5)"},
-  };
+    };
+    for (SectionSpec& d : dem_scene_sections()) s.push_back(d);
+    return s;
+  }();
   return sections;
 }
 
+// Keys of the DEM sections ([dem], ...): common/src/scene_schema_dem.cpp.
+std::vector<KeySpec> dem_scene_keys();
+std::vector<SectionSpec> dem_scene_sections();
+
 const std::vector<KeySpec>& scene_keys() {
-  static const std::vector<KeySpec> keys = {
+  static const std::vector<KeySpec> keys = [] {
+    std::vector<KeySpec> k = base_scene_keys();
+    for (KeySpec& d : dem_scene_keys()) k.push_back(std::move(d));
+    return k;
+  }();
+  return keys;
+}
+
+std::vector<KeySpec> base_scene_keys() {
+  return {
       {"particles.diameter", ValueKind::number, "m", "bead diameter d; seed: 1.0 mm", "1.0e-3",
        false, {0.0, 0.1, true, false}},
       {"particles.density", ValueKind::number, "kg/m^3", "bead density rho_p; seed: glass, 2500",
@@ -147,7 +167,6 @@ const std::vector<KeySpec>& scene_keys() {
        "divergence exponent; default 2, the Quemada (1977) form", "2.0", false,
        {0.0, 20.0, true, false}, {}, {"closures.particle_viscosity.model", {"divergent"}}},
   };
-  return keys;
 }
 
 }  // namespace voidwave
