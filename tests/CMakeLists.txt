@@ -18,6 +18,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()
 
-add_executable(voidwave_twofluid_tests twofluid_verification_test.cpp global_verification_test.cpp)
+add_executable(voidwave_twofluid_tests twofluid_verification_test.cpp global_verification_test.cpp
+  twofluid_convergence_test.cpp)
 target_link_libraries(voidwave_twofluid_tests PRIVATE voidwave_stability GTest::gtest_main)
 gtest_discover_tests(voidwave_twofluid_tests PROPERTIES LABELS verification)

@@ -142,7 +142,13 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(ARKStepSetJacFn(s.mem, jac_relaxation), "ARKStepSetJacFn");
       s.check(ARKStepSetMaxNumSteps(s.mem, o.max_steps), "ARKStepSetMaxNumSteps");
       if (o.arkode_order > 0) s.check(ARKStepSetOrder(s.mem, o.arkode_order), "ARKStepSetOrder");
-      if (o.fixed_step > 0.0) s.check(ARKStepSetFixedStep(s.mem, o.fixed_step), "ARKStepSetFixedStep");
+      if (o.fixed_step > 0.0) {
+        // No step-size adaptivity to fall back on: solve each stage to convergence with a
+        // fresh Jacobian.
+        s.check(ARKStepSetFixedStep(s.mem, o.fixed_step), "ARKStepSetFixedStep");
+        s.check(ARKStepSetMaxNonlinIters(s.mem, 20), "ARKStepSetMaxNonlinIters");
+        s.check(ARKStepSetLSetupFrequency(s.mem, 1), "ARKStepSetLSetupFrequency");
+      }
       break;
     case TimeMethod::arkode_erk:
       s.mem = ERKStepCreate(rhs_all, t0, s.y, s.ctx);
