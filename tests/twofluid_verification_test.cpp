@@ -167,3 +167,87 @@ TEST(TwoFluid, JacobianMatchesFiniteDifferences) {
 
 }  // namespace
 }  // namespace voidwave
+
+namespace voidwave {
+namespace {
+
+// Nonlinear: an unstable periodic column seeded with 40 Fourier modes of equal amplitude
+// 1e-4 (pseudo-random phases). The mode of largest linear growth must dominate first; the
+// waves then saturate (the seed's contact P_p diverges at packing). PHYSICS.md §7: a
+// saturated wave of speed c_s has P' = rho1 c_s^2 + rho2'(c_s - u0)^2; for these large
+// waves (phi 0.36-0.55) that P' must be an effective slope inside the range of P_p'(phi)
+// the wave spans. Measured: c_s = 0.0534 m/s, i.e. an effective P' of 7.1 Pa (P_p' spans
+// 1.7-16.6 Pa over the wave), not c+(phi0) = 0.033 m/s: waves born near c+ at the Hopf point
+// (small amplitude, k near k_c) are not what a far-from-threshold column saturates into.
+TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
+  ColumnParameters p;
+  p.boundary = Boundary::periodic;
+  p.closures.particle_pressure = ContactPressure{0.2107, 0.64};  // the seed scene's
+  p.length = 0.2;
+  p.cells = 256;
+  const LocalDispersion d(uniform_bed(p.suspension, p.closures, p.superficial_velocity));
+  const double phi0 = d.bed().solid_fraction, L = p.length;
+  constexpr int modes = 40;
+  int fastest = 1;
+  for (int n = 1; n <= modes; ++n)
+    if (d.temporal_growth_rate(2 * std::numbers::pi * n / L) > d.temporal_growth_rate(2 * std::numbers::pi * fastest / L))
+      fastest = n;
+  const TwoFluidColumn col(p);
+  std::vector<double> y(col.size(), 0.0), phase(modes + 1);
+  unsigned s = 12345;
+  for (int n = 1; n <= modes; ++n) s = s * 1103515245u + 12345u, phase[n] = 2 * std::numbers::pi * (s >> 8) / 16777216.0;
+  for (int i = 0; i < col.cells(); ++i) {
+    y[2 * i] = phi0;
+    for (int n = 1; n <= modes; ++n) y[2 * i] += 1e-4 * std::cos(2 * std::numbers::pi * n * col.cell_centre(i) / L + phase[n]);
+  }
+  ColumnIntegrator in(col, y, 0.0, {});
+  auto mode = [&](int n) {
+    complex a(0.0);
+    for (int i = 0; i < col.cells(); ++i)
+      a += (in.state()[2 * i] - phi0) * std::exp(complex(0.0, -2 * std::numbers::pi * n * col.cell_centre(i) / L));
+    return 2.0 * a / static_cast<double>(col.cells());
+  };
+  auto dominant = [&] {
+    int best = 1;
+    for (int n = 2; n <= modes; ++n)
+      if (std::abs(mode(n)) > std::abs(mode(best))) best = n;
+    return best;
+  };
+  for (double t : {6.0, 10.0, 14.0}) {  // linear phase: amplitude 4e-4 .. 6e-3
+    in.advance_to(t);
+    EXPECT_EQ(dominant(), fastest) << "t = " << t;
+  }
+  in.advance_to(32.0);
+  const double a32 = std::abs(mode(fastest));
+  // Phase speed from arg of the mode, sampled every 0.05 s (|omega| dt < 1 rad: no aliasing).
+  const double k = 2 * std::numbers::pi * fastest / L;
+  double phase_now = std::arg(mode(fastest)), total = 0.0;
+  for (double t = 32.05; t <= 40.0 + 1e-9; t += 0.05) {
+    in.advance_to(t);
+    const double next = std::arg(mode(fastest));
+    total += std::remainder(next - phase_now, 2 * std::numbers::pi);
+    phase_now = next;
+  }
+  const double speed = -total / (k * 8.0);  // mode ~ exp(-i omega t): arg falls at omega
+  const double a40 = std::abs(mode(fastest));
+  double lo = 1.0, hi = 0.0;
+  for (int i = 0; i < col.cells(); ++i) lo = std::min(lo, in.state()[2 * i]), hi = std::max(hi, in.state()[2 * i]);
+  const double c_plus = d.dynamic_wave_speed_plus(), c_lin = d.frequencies(k)[0].real() / k;
+  std::cout << "fastest mode n = " << fastest << "; saturated amplitude " << a32 << " -> " << a40 << ", phi in [" << lo
+            << ", " << hi << "]; wave speed " << speed << " m/s, c+ = " << c_plus << ", linear " << c_lin
+            << ", c_k = " << d.bed().kinematic_wave_speed << "\n";
+  EXPECT_NEAR(a40 / a32, 1.0, 0.25);              // saturated: amplitude no longer grows e^(0.3 t)
+  EXPECT_LT(hi, p.closures.packing_fraction);     // bounded below packing
+  const double rho2 = d.bed().rho2, u0 = d.bed().interstitial_velocity;
+  const double p_eff = d.bed().rho1 * speed * speed + rho2 * (speed - u0) * (speed - u0);
+  const Closures& c = p.closures;
+  std::cout << "effective P' = " << p_eff << " Pa; P_p' over the wave: " << c.pressure_slope(lo) << " .. "
+            << c.pressure_slope(hi) << " Pa\n";
+  EXPECT_GT(p_eff, c.pressure_slope(lo));
+  EXPECT_LT(p_eff, c.pressure_slope(hi));
+  EXPECT_GT(speed, c_plus);  // finite-amplitude waves: faster than c+(phi0) ...
+  EXPECT_LT(speed, d.bed().kinematic_wave_speed);  // ... slower than kinematic waves
+}
+
+}  // namespace
+}  // namespace voidwave
