@@ -4,7 +4,10 @@ add_library(voidwave_dem
   src/system.cpp
   src/checkpoint.cpp
   src/initial_conditions.cpp
-  src/output.cpp)
+  src/output.cpp
+  src/scene.cpp
+  src/run.cpp)
 target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)
-target_link_libraries(voidwave_dem PUBLIC OpenMP::OpenMP_CXX)
+# voidwave_common: scenes (scene.cpp), errors and atomic file writes (run.cpp).
+target_link_libraries(voidwave_dem PUBLIC voidwave_common OpenMP::OpenMP_CXX)

@@ -1,12 +1,163 @@
 // Scene keys of the CFD-DEM solver (PHYSICS.md §2): sections and keys that `voidwave dem`
 // reads. Kept apart from the continuum keys (scene_schema.cpp); the same rules apply: SI
 // units, every default justified in its help text.
+//
+// [dem] is optional: present, the scene is a DEM scene. Its keys are flat (dem.restitution,
+// not [dem.contact]) because a sub-table of an optional section would need to be written to
+// get its defaults. The particles ([particles]), the channel width ([channel]) and the piston
+// ([base]) are the shared keys of scene_schema.cpp; [fluid] needs the CFD-DEM coupling.
+// Keys marked derived have no written default: the module derives them (the rule is in the
+// help text) and prints the value it used.
+#include <limits>
+
 #include "voidwave/common/scene.hpp"
 
 namespace voidwave {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr ValueRange kPositive{0.0, kInf, true, false};
+constexpr ValueRange kNonNegative{0.0, kInf, false, false};
+const KeyCondition kLattice{"dem.initial_condition", {"lattice"}};
+const KeyCondition kRandom{"dem.initial_condition", {"random"}};
+const KeyCondition kFile{"dem.initial_condition", {"file"}};
+const KeyCondition kLatticeOrRandom{"dem.initial_condition", {"lattice", "random"}};
+}  // namespace
 
-std::vector<SectionSpec> dem_scene_sections() { return {}; }
+std::vector<SectionSpec> dem_scene_sections() {
+  return {{"dem", false,
+           "the particle (DEM) model of PHYSICS.md §2; present: the scene is a DEM scene "
+           "(`voidwave dem`)"}};
+}
 
-std::vector<KeySpec> dem_scene_keys() { return {}; }
+std::vector<KeySpec> dem_scene_keys() {
+  return {
+      // Contact law (PHYSICS.md §2): given by physics, k_n or t_c, and e.
+      {"dem.collision_time", ValueKind::number, "s",
+       "duration t_c of a head-on particle-particle impact; give it or dem.normal_stiffness, "
+       "not both; both absent: k_n = 1000 N/m",
+       "", true, {0.0, 1.0, true, false}},
+      {"dem.normal_stiffness", ValueKind::number, "N/m",
+       "normal spring k_n; give it or dem.collision_time, not both; both absent: 1000 N/m, the "
+       "LAMMPS anchor's (t_c = 8.0e-5 s for the seed beads; the packed 12 cm seed bed overlaps "
+       "by <= 0.2 % of d, within the 1 % bound of PHYSICS.md §2)",
+       "", true, {0.0, 1e12, true, false}},
+      {"dem.restitution", ValueKind::number, "",
+       "normal restitution e, sets eta_n (PHYSICS.md §2); default 0.9, the LAMMPS anchor's "
+       "(glass beads)",
+       "0.9", false, {0.0, 1.0, true, false}},
+      {"dem.friction_coefficient", ValueKind::number, "",
+       "Coulomb friction tan(phi); default 0.3, the LAMMPS anchor's (glass on glass); 0 switches "
+       "the tangential history off",
+       "0.3", false, {0.0, 10.0, false, false}},
+      {"dem.cohesion", ValueKind::number, "N",
+       "cohesion c added to the Coulomb cap; default 0: dry glass beads are cohesionless", "0.0",
+       false, {0.0, 1.0, false, false}},
+      {"dem.tangential_stiffness_ratio", ValueKind::number, "",
+       "k_t / k_n; default 2/7, the LAMMPS default and anchor (equal normal and tangential "
+       "oscillation periods of a sphere)",
+       "0.2857142857142857", false, {0.0, 10.0, true, false}},
+      {"dem.tangential_damping_ratio", ValueKind::number, "",
+       "eta_t / eta_n; default 0.5, the LAMMPS default and anchor", "0.5", false,
+       {0.0, 10.0, false, false}},
+
+      // Integration.
+      {"dem.steps_per_collision", ValueKind::number, "",
+       "N = t_c / dt; give it or dem.time_step, not both; both absent: 50 (PHYSICS.md §2 asks "
+       "N >= 20, warns below 20, refuses below 8; 50 keeps the restitution within 1 %)",
+       "", true, {1.0, 1e6, false, false}},
+      {"dem.time_step", ValueKind::number, "s",
+       "time step dt; give it or dem.steps_per_collision, not both; must give t_c / dt >= 8",
+       "", true, {0.0, 1.0, true, false}},
+      {"dem.neighbour_skin", ValueKind::number, "m",
+       "Verlet-list skin; default 1.0e-4 m, the LAMMPS anchor's (0.1 d: rebuilds rare in a "
+       "settled bed, lists short); results do not depend on it",
+       "1.0e-4", false, {0.0, 0.1, true, false}},
+      {"dem.threads", ValueKind::integer, "",
+       "OpenMP threads; default 0: OMP_NUM_THREADS or all cores; results are bitwise the same "
+       "for any value",
+       "0", false, {0.0, 1024.0, false, false}},
+
+      // Container.
+      {"dem.container_height", ValueKind::number, "m",
+       "highest centre a particle may reach (the column is open above the bed); default 0.25 m, "
+       "the LAMMPS anchor's box",
+       "0.25", false, {0.0, 100.0, true, false}},
+
+      // Initial condition.
+      {"dem.initial_condition", ValueKind::string, "",
+       "lattice: loose square lattice with x-jitter (the LAMMPS anchor's make_lattice.py, the "
+       "default); random: random sequential insertion; file: a LAMMPS data file "
+       "(atom_style sphere)",
+       "\"lattice\"", false, {}, {"lattice", "random", "file"}},
+      {"dem.initial_file", ValueKind::string, "",
+       "LAMMPS data file of the particles (relative paths: to the working directory); its "
+       "atom count must equal particles.count",
+       "", false, {}, {}, kFile},
+      {"dem.initial_overlap_tolerance", ValueKind::number, "m",
+       "overlap accepted between initial particles; default 1.0e-5 m, 1 % of the seed d, the "
+       "packed-bed bound of PHYSICS.md §2 (a settled bed read from a file overlaps by ~ m g/k_n)",
+       "1.0e-5", false, {0.0, 0.05, false, false}},
+      {"dem.lattice_spacing", ValueKind::number, "",
+       "lattice pitch / d; default 1.25, the LAMMPS anchor's (1.25 mm at d = 1 mm)", "1.25",
+       false, {1.0, 100.0, false, false}, {}, kLattice},
+      {"dem.lattice_jitter", ValueKind::number, "",
+       "half-width of the uniform x-jitter / d; default 0.05, the LAMMPS anchor's (breaks the "
+       "lattice symmetry)",
+       "0.05", false, {0.0, 0.5, false, true}, {}, kLattice},
+      {"dem.lattice_columns", ValueKind::integer, "",
+       "particles per lattice row; absent: as many as fit, floor(channel.width / pitch) (16 for "
+       "the seed, as the anchor)",
+       "", true, {1.0, 1e6, false, false}, {}, kLattice},
+      {"dem.insertion_gap", ValueKind::number, "",
+       "minimum surface gap / d between inserted particles; default 0.01 (no initial contacts, "
+       "the bed starts loose)",
+       "0.01", false, {0.0, 10.0, false, false}, {}, kRandom},
+      {"dem.insertion_height", ValueKind::number, "m",
+       "top of the insertion region for the centres; absent: dem.container_height - d/2",
+       "", true, {0.0, 100.0, true, false}, {}, kRandom},
+      {"dem.seed", ValueKind::integer, "",
+       "random seed of the lattice jitter (Python random.seed) or of the insertion "
+       "(mt19937_64); default 12345, the LAMMPS anchor's",
+       "12345", false, {0.0, 4294967295.0, false, false}, {}, kLatticeOrRandom},
+
+      // Settle phase (the LAMMPS anchor's in.settle), fixed base.
+      {"dem.settle", ValueKind::boolean, "",
+       "let the bed settle on the fixed base before the piston starts; default true", "true"},
+      {"dem.settle_kinetic_energy", ValueKind::number, "J",
+       "settled when the total kinetic energy falls below this; default 1e-10 J, the LAMMPS "
+       "anchor's in.settle",
+       "1e-10", false, kPositive},
+      {"dem.settle_check_interval", ValueKind::number, "s",
+       "simulated time between kinetic-energy checks; default 0.1 s, the anchor's 20000 steps of "
+       "5e-6 s",
+       "0.1", false, {0.0, 1e6, true, false}},
+      {"dem.settle_max_time", ValueKind::number, "s",
+       "longest settle phase; default 3 s, the anchor's 30 checks (a warning, not an error, "
+       "if the bed is still moving then)",
+       "3.0", false, {0.0, 1e6, true, false}},
+
+      // Run and outputs.
+      {"dem.duration", ValueKind::number, "s",
+       "simulated time after the settle phase (piston on); default 10 s, as twofluid.end_time "
+       "(20 cycles at 2 Hz), so that the models compare",
+       "10.0", false, {0.0, 1e6, true, false}},
+      {"dem.snapshot_interval", ValueKind::number, "s",
+       "VTK particle snapshots (.vtp + .pvd); default 0.1 s (5 per 2 Hz cycle, ~0.5 MB each "
+       "for 2500 beads); 0: none",
+       "0.1", false, kNonNegative},
+      {"dem.statistics_interval", ValueKind::number, "s",
+       "rows of energies.csv and contacts.csv; default 1e-3 s (500 per 2 Hz cycle, resolves "
+       "lift-off and impact on the piston); 0: none",
+       "1e-3", false, kNonNegative},
+      {"dem.png_interval", ValueKind::number, "s",
+       "PNG snapshots through gnuplot (skipped with a warning without gnuplot); default 0.5 s, "
+       "one per 2 Hz cycle, same phase; 0: none",
+       "0.5", false, kNonNegative},
+      {"dem.checkpoint_interval", ValueKind::number, "s",
+       "checkpoints (dem.ckpt, written atomically; also at the end); default 1 s of simulated "
+       "time (about a minute of wall time for the seed bed); 0: only at the end",
+       "1.0", false, kNonNegative},
+  };
+}
 
 }  // namespace voidwave

@@ -8,3 +8,13 @@ gtest_discover_tests(dem_unit_tests TEST_PREFIX "dem." PROPERTIES LABELS "unit")
 add_executable(dem_verification_tests dem_verification_test.cpp)
 target_link_libraries(dem_verification_tests PRIVATE voidwave_dem GTest::gtest_main)
 gtest_discover_tests(dem_verification_tests TEST_PREFIX "dem." PROPERTIES LABELS "verification")
+
+# Scenes -> DEM parameters and bad inputs (unit), `voidwave dem` end to end (verification:
+# restart against the uninterrupted run). Both call dem_command in voidwave_cli.
+add_executable(dem_scene_tests dem_scene_test.cpp)
+target_link_libraries(dem_scene_tests PRIVATE voidwave_cli GTest::gtest_main)
+gtest_discover_tests(dem_scene_tests TEST_PREFIX "dem." PROPERTIES LABELS "unit")
+
+add_executable(dem_command_tests dem_command_test.cpp)
+target_link_libraries(dem_command_tests PRIVATE voidwave_cli GTest::gtest_main)
+gtest_discover_tests(dem_command_tests TEST_PREFIX "dem." PROPERTIES LABELS "verification")

@@ -1,0 +1,65 @@
+// A complete DEM run of a scene (what `voidwave dem` does): create the particles, settle
+// them on the fixed base, start the piston with phase 0, run dem.duration, and write the
+// outputs of DESIGN.md "Outputs" into one directory:
+//   snapshots/snapshot_NNNNNN.vtp + particles.pvd   VTK for ParaView (every snapshot_interval)
+//   energies.csv, contacts.csv                       commented header (scene hash, units,
+//                                                    columns), a row every statistics_interval
+//   png/snapshot_NNNNNN.png                          through gnuplot if it is on PATH
+//   dem.ckpt (+ dem.ckpt.json)                       every checkpoint_interval and at the end
+// Every file is written atomically. The output schedule counts steps from the piston start
+// S (production step k·n, n = round(interval/dt)), so a run restarted from a checkpoint
+// writes the same rows and files as the uninterrupted run, and its final state is bitwise
+// the same (DemSystem's guarantee).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "voidwave/dem/initial_conditions.hpp"
+#include "voidwave/dem/scene.hpp"
+#include "voidwave/dem/system.hpp"
+
+namespace voidwave::dem {
+
+struct RunProgress {
+  bool settling = false;  // settle phase (fraction: of settle_max_time) or production
+  double fraction = 0.0;  // [0, 1]
+  double time = 0.0;      // simulated time since the start [s]
+  double kinetic_energy = 0.0;  // [J], settle phase only
+};
+using ProgressCallback = std::function<void(const RunProgress&)>;
+
+struct RunReport {
+  bool restarted = false;
+  std::int64_t restart_step = 0;          // step of the checkpoint restarted from
+  SettleReport settle;                    // of the original run (kept in dem.ckpt.json)
+  std::int64_t production_start_step = 0;  // S: the piston start [steps]
+  std::int64_t end_step = 0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;  // of this invocation
+  std::int64_t snapshots = 0, statistics_rows = 0, pngs = 0, checkpoints = 0;
+  bool gnuplot_found = false;
+  std::filesystem::path checkpoint;  // the last one written
+  Energies energies;                 // final state
+  ContactStatistics contacts;        // final state
+  std::int64_t particles = 0;
+  std::vector<std::string> warnings;
+};
+
+// `preamble`: comment lines for the CSV headers (scene source and hash). `restart`: empty,
+// or a checkpoint written by run_scene (dem.ckpt with its dem.ckpt.json). Throws
+// InputError for a bad scene or restart file (with the cause), SimulationError on a blow-up
+// after writing the outputs so far (the last checkpoint is untouched and named in the
+// message). Warnings (settle not reached, no gnuplot) go to `log` and the report.
+RunReport run_scene(const DemScene& scene, const std::filesystem::path& out_dir,
+                    const std::string& preamble, const std::filesystem::path& restart,
+                    const ProgressCallback& progress, std::ostream& log);
+
+// Whether an executable `name` is on PATH.
+bool on_path(const std::string& name);
+
+}  // namespace voidwave::dem

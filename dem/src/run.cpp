@@ -1,0 +1,423 @@
+#include "voidwave/dem/run.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
+#include "voidwave/dem/output.hpp"
+
+namespace voidwave::dem {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr const char* kMetaFormat = "voidwave dem run 1";
+
+// Steps between events of an output interval; 0: the output is off.
+std::int64_t steps_of(double interval, double dt) {
+  if (!(interval > 0.0)) return 0;
+  return std::max<std::int64_t>(1, std::llround(interval / dt));
+}
+
+std::string commented(const std::string& preamble) {
+  std::ostringstream s;
+  std::istringstream lines(preamble);
+  for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
+  return s.str();
+}
+
+std::string energies_header(const std::string& preamble) {
+  return commented(preamble) +
+         "# energies of the bed: one row every dem.statistics_interval after the settle phase\n"
+         "# units: step -; time, piston_time s (piston_time = t - t_on, the piston phase time); "
+         "energies J (gravitational: m g z, zero at z = 0); piston_position m; piston_velocity "
+         "m/s\n"
+         "step,time,piston_time,translational,rotational,gravitational,normal_elastic,"
+         "tangential_elastic,total,piston_position,piston_velocity\n";
+}
+
+std::string contacts_header(const std::string& preamble) {
+  return commented(preamble) +
+         "# contact statistics: one row every dem.statistics_interval after the settle phase\n"
+         "# units: step -; time, piston_time s; contacts - (pairs; wall columns count "
+         "particles touching the wall); coordination - (2 pairs / N, and with wall contacts); "
+         "overlaps m; base_force N (normal force of the piston on the bed); bed_top m "
+         "(max z + d/2)\n"
+         "step,time,piston_time,particle_contacts,left_wall_contacts,right_wall_contacts,"
+         "base_contacts,coordination,coordination_with_walls,max_overlap,mean_overlap,"
+         "base_force,bed_top\n";
+}
+
+std::string energies_row(const DemSystem& s, std::int64_t start) {
+  const Energies e = s.energies();
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                static_cast<long long>(s.step()), s.time(),
+                static_cast<double>(s.step() - start) * s.constants().time_step, e.translational,
+                e.rotational, e.gravitational, e.normal_elastic, e.tangential_elastic, e.total(),
+                s.piston_position(), s.piston_velocity());
+  return buf;
+}
+
+std::string contacts_row(const DemSystem& s, std::int64_t start) {
+  const ContactStatistics c = s.contact_statistics();
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%lld,%.12g,%.12g,%lld,%lld,%lld,%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                static_cast<long long>(s.step()), s.time(),
+                static_cast<double>(s.step() - start) * s.constants().time_step,
+                static_cast<long long>(c.particle_contacts),
+                static_cast<long long>(c.left_wall_contacts),
+                static_cast<long long>(c.right_wall_contacts),
+                static_cast<long long>(c.base_contacts), c.coordination, c.coordination_with_walls,
+                c.max_overlap, c.mean_overlap, c.base_force, c.bed_top);
+  return buf;
+}
+
+// The first `keep` data rows of a CSV written by this module (comment lines and the column
+// header skipped); fewer if the file has fewer, none if it does not exist.
+std::vector<std::string> existing_rows(const fs::path& file, std::int64_t keep) {
+  std::vector<std::string> rows;
+  std::ifstream in(file);
+  bool header_seen = false;
+  for (std::string line; static_cast<std::int64_t>(rows.size()) < keep && std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {
+      header_seen = true;
+      continue;
+    }
+    rows.push_back(line + "\n");
+  }
+  return rows;
+}
+
+void write_csv(const fs::path& file, const std::string& header, const std::vector<std::string>& rows) {
+  std::string content = header;
+  for (const auto& r : rows) content += r;
+  write_file_atomically(file, content);
+}
+
+std::string snapshot_name(std::int64_t k, const char* ext) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "snapshot_%06lld.%s", static_cast<long long>(k), ext);
+  return buf;
+}
+
+// One PNG of the bed through gnuplot (DESIGN.md: a runtime tool, not a library): particles
+// as circles coloured by speed, the piston as a line. Returns false if gnuplot failed.
+bool write_png(const DemSystem& s, const fs::path& file) {
+  const ParticleSet p = s.particles();
+  const double d = s.parameters().particles.diameter, w = s.parameters().container.width;
+  const double zb = s.piston_position();
+  double top = zb + d;
+  for (double z : p.z) top = std::max(top, z + 0.5 * d);
+  const double lo = std::min(0.0, zb) - d, hi = top + 2.0 * d;
+  const int px_w = 320;
+  const int px_h = std::clamp(static_cast<int>(px_w * (hi - lo) / w), 240, 2400);
+  fs::create_directories(file.parent_path());
+  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
+  std::FILE* g = ::popen("gnuplot >/dev/null 2>&1", "w");
+  if (g == nullptr) return false;
+  std::fprintf(g,
+               "set terminal pngcairo size %d,%d\nset output '%s'\nset size ratio -1\n"
+               "set xrange [0:%.9g]\nset yrange [%.9g:%.9g]\nset xlabel 'x [mm]'\n"
+               "set ylabel 'z [mm]'\nset title 't = %.4f s'\nset cblabel 'speed [m/s]'\n"
+               "set style fill solid 1.0 noborder\n"
+               "set arrow from 0,%.9g to %.9g,%.9g nohead lw 2 lc rgb 'black'\n"
+               "plot '-' using 1:2:3:4 with circles lc palette notitle\n",
+               px_w, px_h, tmp.c_str(), 1e3 * w, 1e3 * lo, 1e3 * hi, s.time(), 1e3 * zb, 1e3 * w,
+               1e3 * zb);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    std::fprintf(g, "%.9g %.9g %.9g %.9g\n", 1e3 * p.x[i], 1e3 * p.z[i], 0.5e3 * d,
+                 std::hypot(p.velocity_x[i], p.velocity_z[i]));
+  std::fprintf(g, "e\n");
+  const int status = ::pclose(g);
+  std::error_code ec;
+  if (status != 0 || !fs::exists(tmp, ec)) {
+    fs::remove(tmp, ec);
+    return false;
+  }
+  fs::rename(tmp, file, ec);
+  return !ec;
+}
+
+// Every parameter the dynamics reads, for checking a restart against the scene.
+std::vector<std::pair<const char*, double>> parameter_list(const DemParameters& p) {
+  return {{"particles.diameter", p.particles.diameter},
+          {"particles.density", p.particles.density},
+          {"contact.collision_time", p.contact.collision_time},
+          {"contact.normal_stiffness", p.contact.normal_stiffness},
+          {"contact.restitution", p.contact.restitution},
+          {"contact.friction_coefficient", p.contact.friction_coefficient},
+          {"contact.cohesion", p.contact.cohesion},
+          {"contact.tangential_stiffness_ratio", p.contact.tangential_stiffness_ratio},
+          {"contact.tangential_damping_ratio", p.contact.tangential_damping_ratio},
+          {"container.width", p.container.width},
+          {"container.height", p.container.height},
+          {"integration.time_step", p.integration.time_step},
+          {"integration.steps_per_collision", p.integration.steps_per_collision},
+          {"integration.gravity", p.integration.gravity},
+          {"integration.neighbour_skin", p.integration.neighbour_skin}};
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::istringstream dirs(path);
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (dir.empty()) continue;
+    const fs::path candidate = fs::path(dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0 && !fs::is_directory(candidate)) return true;
+  }
+  return false;
+}
+
+RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::string& preamble,
+                    const fs::path& restart, const ProgressCallback& progress, std::ostream& log) {
+  RunReport rep;
+  const auto wall_start = std::chrono::steady_clock::now();
+  fs::create_directories(out_dir);
+  const fs::path checkpoint = out_dir / "dem.ckpt";
+  const fs::path meta_file = checkpoint.string() + ".json";
+  auto warn = [&](const std::string& w) {
+    log << "warning: " << w << "\n";
+    rep.warnings.push_back(w);
+  };
+
+  DemParameters fixed_base = scene.parameters;
+  fixed_base.piston = {};
+  const bool piston_on = scene.parameters.piston.amplitude > 0.0 && scene.parameters.piston.frequency > 0.0;
+  std::optional<DemSystem> sys;
+  nlohmann::json meta;
+  std::int64_t start = 0;  // S, the piston start
+  std::int64_t first_step = 0;
+  std::int64_t last_checkpoint_step = -1;
+  auto emit_progress = [&](const RunProgress& p) {
+    if (progress) progress(p);
+  };
+
+  try {
+    if (restart.empty()) {
+      const ParticleSet initial = initial_particles(scene);
+      try {
+        sys.emplace(fixed_base, initial, scene.execution);
+      } catch (const ParameterError& e) {
+        throw InputError(in_scene_terms(e.what()));
+      }
+      first_step = 0;
+      if (scene.settle) {
+        const double dt = sys->constants().time_step;
+        const SettleParameters chunk{scene.settle_kinetic_energy, steps_of(scene.settle_check_interval, dt), 1};
+        const auto chunks = std::max<std::int64_t>(
+            1, static_cast<std::int64_t>(std::ceil(scene.settle_max_time / scene.settle_check_interval - 1e-9)));
+        for (std::int64_t c = 0; c < chunks && !rep.settle.settled; ++c) {
+          const SettleReport r = settle(*sys, chunk);  // one chunk of the anchor's procedure
+          rep.settle.steps += r.steps;
+          rep.settle.kinetic_energy = r.kinetic_energy;
+          rep.settle.settled = r.settled;
+          emit_progress({true, static_cast<double>(c + 1) / static_cast<double>(chunks), sys->time(),
+                         r.kinetic_energy});
+        }
+        if (!rep.settle.settled)
+          warn("the bed did not settle within dem.settle_max_time = " + number_text(scene.settle_max_time) +
+               " s: kinetic energy " + number_text(rep.settle.kinetic_energy) + " J > dem.settle_kinetic_energy = " +
+               number_text(scene.settle_kinetic_energy) + " J; the piston starts anyway");
+      }
+      start = sys->step();
+      if (piston_on) sys->start_piston(scene.parameters.piston);
+      meta = {{"format", kMetaFormat},
+              {"production_start_step", start},
+              {"time_step", sys->constants().time_step},
+              {"piston_amplitude", scene.parameters.piston.amplitude},
+              {"piston_frequency", scene.parameters.piston.frequency},
+              {"settle", {{"settled", rep.settle.settled}, {"steps", rep.settle.steps},
+                          {"kinetic_energy", rep.settle.kinetic_energy}}}};
+    } else {
+      const fs::path restart_meta = restart.string() + ".json";
+      std::ifstream in(restart_meta);
+      if (!in)
+        throw InputError("--restart " + restart.string() + ": its companion file " + restart_meta.string() +
+                         " (piston start, settle report) is missing");
+      try {
+        meta = nlohmann::json::parse(in);
+        if (meta.at("format") != kMetaFormat) throw std::runtime_error("unknown format");
+        start = meta.at("production_start_step").get<std::int64_t>();
+        rep.settle.settled = meta.at("settle").at("settled").get<bool>();
+        rep.settle.steps = meta.at("settle").at("steps").get<std::int64_t>();
+        rep.settle.kinetic_energy = meta.at("settle").at("kinetic_energy").get<double>();
+      } catch (const std::exception& e) {
+        throw InputError("--restart " + restart.string() + ": " + restart_meta.string() +
+                         " is not a voidwave dem run file (" + e.what() + ")");
+      }
+      try {
+        sys.emplace(DemSystem::load_checkpoint(restart, scene.execution));
+      } catch (const CheckpointError& e) {
+        throw InputError("--restart " + restart.string() + ": " + e.what());
+      } catch (const ParameterError& e) {
+        throw InputError("--restart " + restart.string() + ": " + in_scene_terms(e.what()));
+      }
+      // The scene may change the run length, outputs and threads, not the physics.
+      const auto have = parameter_list(sys->parameters()), want = parameter_list(fixed_base);
+      for (std::size_t i = 0; i < have.size(); ++i)
+        if (have[i].second != want[i].second)
+          throw InputError("--restart " + restart.string() + ": the checkpoint has " +
+                           in_scene_terms(have[i].first) + " = " + number_text(have[i].second) +
+                           ", the scene " + number_text(want[i].second) +
+                           "; a restart continues the same physics (only dem.duration, the output "
+                           "intervals and dem.threads may change)");
+      if (meta.at("piston_amplitude").get<double>() != scene.parameters.piston.amplitude ||
+          meta.at("piston_frequency").get<double>() != scene.parameters.piston.frequency)
+        throw InputError("--restart " + restart.string() + ": the checkpoint's piston (base.amplitude = " +
+                         number_text(meta.at("piston_amplitude").get<double>()) + " m, base.frequency = " +
+                         number_text(meta.at("piston_frequency").get<double>()) +
+                         " Hz) differs from the scene's");
+      if (sys->step() < start)
+        throw InputError("--restart " + restart.string() + ": checkpoint step " + std::to_string(sys->step()) +
+                         " precedes the piston start " + std::to_string(start));
+      first_step = sys->step();
+      last_checkpoint_step = first_step;
+      rep.restarted = true;
+      rep.restart_step = first_step;
+    }
+  } catch (const SimulationError& e) {
+    throw SimulationError(std::string(e.what()) + " (during the settle phase; no checkpoint written yet)",
+                          e.step(), e.particle_id());
+  }
+  DemSystem& s = *sys;
+  const double dt = s.constants().time_step;
+  const std::int64_t n_total = std::llround(scene.duration / dt);
+  const std::int64_t end = start + n_total;
+  if (s.step() > end)
+    throw InputError("--restart " + restart.string() + ": the checkpoint (step " + std::to_string(s.step()) +
+                     ") lies beyond the end of the run (step " + std::to_string(end) +
+                     "); raise dem.duration");
+  write_file_atomically(meta_file, meta.dump(2) + "\n");
+
+  const std::int64_t n_snap = steps_of(scene.snapshot_interval, dt);
+  const std::int64_t n_stat = steps_of(scene.statistics_interval, dt);
+  const std::int64_t n_png = steps_of(scene.png_interval, dt);
+  const std::int64_t n_ckpt = steps_of(scene.checkpoint_interval, dt);
+  const std::int64_t n_progress = std::max<std::int64_t>(1, n_total / 100);
+  rep.gnuplot_found = n_png > 0 && on_path("gnuplot");
+  if (n_png > 0 && !rep.gnuplot_found) warn("gnuplot is not on PATH: no PNG snapshots (the run is not affected)");
+  bool png_failed = false;
+
+  // Outputs of the run so far (a restart keeps those up to its checkpoint).
+  const std::int64_t done = s.step() - start;  // production steps already run
+  auto events_upto = [&](std::int64_t n, std::int64_t offset) { return n > 0 ? offset / n + 1 : 0; };
+  const std::string e_header = energies_header(preamble), c_header = contacts_header(preamble);
+  std::vector<std::string> e_rows, c_rows;
+  std::vector<std::pair<double, std::string>> pvd;
+  if (rep.restarted) {
+    e_rows = existing_rows(out_dir / "energies.csv", events_upto(n_stat, done));
+    c_rows = existing_rows(out_dir / "contacts.csv", events_upto(n_stat, done));
+    for (std::int64_t k = 0; k < events_upto(n_snap, done); ++k) {
+      const std::string name = "snapshots/" + snapshot_name(k, "vtp");
+      if (fs::exists(out_dir / name))
+        pvd.emplace_back(static_cast<double>(start + k * n_snap) * dt, name);
+    }
+    rep.pngs = events_upto(n_png, done);
+  }
+  auto flush = [&]() {
+    if (n_stat > 0) {
+      write_csv(out_dir / "energies.csv", e_header, e_rows);
+      write_csv(out_dir / "contacts.csv", c_header, c_rows);
+    }
+    if (n_snap > 0) write_file_atomically(out_dir / "particles.pvd", pvd_collection(pvd));
+  };
+  auto save = [&]() {
+    flush();
+    s.save_checkpoint(checkpoint);
+    last_checkpoint_step = s.step();
+    ++rep.checkpoints;
+  };
+  // Events at production offset `k` (steps since S).
+  auto events_at = [&](std::int64_t k) {
+    if (n_stat > 0 && k % n_stat == 0) {
+      e_rows.push_back(energies_row(s, start));
+      c_rows.push_back(contacts_row(s, start));
+    }
+    if (n_snap > 0 && k % n_snap == 0) {
+      const std::string name = "snapshots/" + snapshot_name(k / n_snap, "vtp");
+      write_file_atomically(out_dir / name, particles_vtp(s));
+      pvd.emplace_back(s.time(), name);
+      ++rep.snapshots;
+    }
+    if (n_png > 0 && k % n_png == 0) {
+      if (rep.gnuplot_found && !png_failed) {
+        if (write_png(s, out_dir / "png" / snapshot_name(k / n_png, "png")))
+          ++rep.pngs;
+        else {
+          png_failed = true;
+          warn("gnuplot failed to draw " + (out_dir / "png" / snapshot_name(k / n_png, "png")).string() +
+               " (no pngcairo terminal?): no further PNG snapshots");
+        }
+      }
+    }
+    if ((n_ckpt > 0 && k % n_ckpt == 0) || k == n_total) save();
+  };
+  auto next_multiple = [](std::int64_t n, std::int64_t k) { return n > 0 ? (k / n + 1) * n : INT64_MAX; };
+
+  const auto run_start = std::chrono::steady_clock::now();
+  try {
+    if (!rep.restarted) events_at(0);
+    for (std::int64_t k = done; k < n_total;) {
+      const std::int64_t next =
+          std::min({next_multiple(n_stat, k), next_multiple(n_snap, k), next_multiple(n_png, k),
+                    next_multiple(n_ckpt, k), next_multiple(n_progress, k), n_total});
+      s.run(next - k);
+      k = next;
+      events_at(k);
+      emit_progress({false, static_cast<double>(k) / static_cast<double>(std::max<std::int64_t>(n_total, 1)),
+                     s.time(), 0.0});
+    }
+    if (last_checkpoint_step != s.step()) save();  // e.g. a restart at the very end
+  } catch (const SimulationError& e) {
+    flush();
+    const std::string kept =
+        last_checkpoint_step >= 0
+            ? "; the last checkpoint " + checkpoint.string() + " (step " + std::to_string(last_checkpoint_step) +
+                  ", t = " + number_text(static_cast<double>(last_checkpoint_step) * dt) + " s) is kept"
+            : "; no checkpoint was written";
+    throw SimulationError(std::string(e.what()) + kept + "; outputs up to the blow-up are in " + out_dir.string(),
+                          e.step(), e.particle_id());
+  }
+  flush();
+  const auto now = std::chrono::steady_clock::now();
+  rep.wall_seconds = std::chrono::duration<double>(now - wall_start).count();
+  const double run_seconds = std::chrono::duration<double>(now - run_start).count();
+  rep.particle_steps_per_second =
+      run_seconds > 0 ? static_cast<double>(s.size()) *
+                            static_cast<double>(s.step() - (rep.restarted ? first_step : start)) / run_seconds
+                      : 0.0;
+  rep.production_start_step = start;
+  rep.end_step = s.step();
+  rep.statistics_rows = static_cast<std::int64_t>(e_rows.size());
+  rep.snapshots = static_cast<std::int64_t>(pvd.size());
+  rep.checkpoint = checkpoint;
+  rep.energies = s.energies();
+  rep.contacts = s.contact_statistics();
+  rep.particles = static_cast<std::int64_t>(s.size());
+  return rep;
+}
+
+}  // namespace voidwave::dem

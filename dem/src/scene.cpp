@@ -1,0 +1,191 @@
+#include "voidwave/dem/scene.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "voidwave/common/error.hpp"
+#include "voidwave/dem/errors.hpp"
+
+namespace voidwave::dem {
+namespace {
+
+// Library field -> scene key (common/src/scene_schema*.cpp).
+constexpr std::pair<const char*, const char*> kSceneNames[] = {
+    {"contact.collision_time", "dem.collision_time"},
+    {"contact.normal_stiffness", "dem.normal_stiffness"},
+    {"contact.restitution", "dem.restitution"},
+    {"contact.friction_coefficient", "dem.friction_coefficient"},
+    {"contact.cohesion", "dem.cohesion"},
+    {"contact.tangential_stiffness_ratio", "dem.tangential_stiffness_ratio"},
+    {"contact.tangential_damping_ratio", "dem.tangential_damping_ratio"},
+    {"container.width", "channel.width"},
+    {"container.height", "dem.container_height"},
+    {"piston.amplitude", "base.amplitude"},
+    {"piston.frequency", "base.frequency"},
+    {"integration.time_step", "dem.time_step"},
+    {"integration.steps_per_collision", "dem.steps_per_collision"},
+    {"integration.neighbour_skin", "dem.neighbour_skin"},
+    {"integration.initial_overlap_tolerance", "dem.initial_overlap_tolerance"},
+    {"execution.threads", "dem.threads"},
+};
+
+[[noreturn]] void fail(const Scene& scene, const std::string& message) {
+  throw InputError(scene.source() + ": " + message);
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::string in_scene_terms(const std::string& library_message) {
+  std::string m = library_message;
+  for (const auto& [from, to] : kSceneNames) {
+    const std::string f(from), t(to);
+    for (std::size_t pos = m.find(f); pos != std::string::npos; pos = m.find(f, pos + t.size()))
+      m.replace(pos, f.size(), t);
+  }
+  return m;
+}
+
+void require_dry_dem_scene(const Scene& scene) {
+  if (scene.has_section("fluid"))
+    fail(scene,
+         "the scene has a [fluid] section, which needs the CFD-DEM fluid coupling (issue 5); it "
+         "does not exist yet, and voidwave dem will not run a fluidized bed dry in its place. "
+         "Remove [fluid] for a dry granular run (e.g. scenes/dry-bed.toml)");
+  if (!scene.has_section("dem"))
+    fail(scene,
+         "the scene has no [dem] section, so it is not a DEM scene; add [dem] (every key has a "
+         "default, see scenes/dry-bed.toml)");
+}
+
+DemScene dem_scene_from_scene(const Scene& scene) {
+  if (!scene.has_section("dem")) fail(scene, "no [dem] section: not a DEM scene");
+  DemScene s;
+  DemParameters& p = s.parameters;
+  p.particles = {scene.number("particles.diameter"), scene.number("particles.density")};
+  const double d = p.particles.diameter;
+
+  // Contact law: k_n or t_c (PHYSICS.md §2), not both.
+  const bool has_tc = scene.has("dem.collision_time"), has_kn = scene.has("dem.normal_stiffness");
+  if (has_tc && has_kn)
+    fail(scene, "dem.collision_time = " + number_text(scene.number("dem.collision_time")) +
+                    " s and dem.normal_stiffness = " +
+                    number_text(scene.number("dem.normal_stiffness")) +
+                    " N/m are both given, but each fixes the other (t_c = sqrt(pi^2 + ln^2 e) "
+                    "sqrt(m_eff/k_n)); give one of them");
+  p.contact.collision_time = has_tc ? scene.number("dem.collision_time") : 0.0;
+  p.contact.normal_stiffness = has_kn ? scene.number("dem.normal_stiffness") : (has_tc ? 0.0 : 1000.0);
+  p.contact.restitution = scene.number("dem.restitution");
+  p.contact.friction_coefficient = scene.number("dem.friction_coefficient");
+  p.contact.cohesion = scene.number("dem.cohesion");
+  p.contact.tangential_stiffness_ratio = scene.number("dem.tangential_stiffness_ratio");
+  p.contact.tangential_damping_ratio = scene.number("dem.tangential_damping_ratio");
+
+  p.container = {scene.number("channel.width"), scene.number("dem.container_height")};
+  if (scene.has_section("base"))
+    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
+
+  const bool has_dt = scene.has("dem.time_step"), has_n = scene.has("dem.steps_per_collision");
+  if (has_dt && has_n)
+    fail(scene, "dem.time_step = " + number_text(scene.number("dem.time_step")) +
+                    " s and dem.steps_per_collision = " +
+                    number_text(scene.number("dem.steps_per_collision")) +
+                    " are both given, but each fixes the other (dt = t_c / N); give one of them");
+  p.integration.time_step = has_dt ? scene.number("dem.time_step") : 0.0;
+  p.integration.steps_per_collision = has_n ? scene.number("dem.steps_per_collision") : 50.0;
+  p.integration.neighbour_skin = scene.number("dem.neighbour_skin");
+  p.integration.initial_overlap_tolerance = scene.number("dem.initial_overlap_tolerance");
+
+  s.execution.threads = static_cast<int>(scene.integer("dem.threads"));
+  try {
+    (void)derive_contact_constants(p);  // the library's checks, with the piston on
+  } catch (const ParameterError& e) {
+    fail(scene, in_scene_terms(e.what()));
+  }
+
+  s.count = scene.integer("particles.count");
+  const std::string ic = scene.string("dem.initial_condition");
+  const double r = 0.5 * d;
+  if (ic == "lattice") {
+    s.initial_condition = InitialCondition::lattice;
+    s.lattice.count = s.count;
+    s.lattice.pitch = scene.number("dem.lattice_spacing") * d;
+    s.lattice.first_x = 0.5 * s.lattice.pitch;
+    s.lattice.first_z = 0.5 * s.lattice.pitch;
+    s.lattice.jitter = scene.number("dem.lattice_jitter") * d;
+    // floor(width / pitch), robust to the quotient landing a rounding error below an integer.
+    s.lattice.columns = scene.has("dem.lattice_columns")
+                            ? scene.integer("dem.lattice_columns")
+                            : static_cast<std::int64_t>(
+                                  std::floor(p.container.width / s.lattice.pitch * (1.0 + 1e-12)));
+    if (s.lattice.columns < 1)
+      fail(scene, "the lattice pitch dem.lattice_spacing * d = " + number_text(s.lattice.pitch) +
+                      " m is wider than channel.width = " + number_text(p.container.width) + " m");
+    s.lattice.seed = static_cast<std::uint32_t>(scene.integer("dem.seed"));
+  } else if (ic == "random") {
+    s.initial_condition = InitialCondition::random;
+    s.insertion.count = s.count;
+    s.insertion.diameter = d;
+    s.insertion.x_min = r;
+    s.insertion.x_max = p.container.width - r;
+    s.insertion.z_min = r;
+    s.insertion.z_max = scene.has("dem.insertion_height") ? scene.number("dem.insertion_height")
+                                                          : p.container.height - r;
+    if (s.insertion.z_max > p.container.height || s.insertion.z_max < r)
+      fail(scene, "dem.insertion_height = " + number_text(s.insertion.z_max) +
+                      " m must lie between d/2 and dem.container_height = " +
+                      number_text(p.container.height) + " m");
+    s.insertion.gap = scene.number("dem.insertion_gap") * d;
+    s.insertion.seed = static_cast<std::uint64_t>(scene.integer("dem.seed"));
+  } else {
+    s.initial_condition = InitialCondition::file;
+    s.initial_file = scene.string("dem.initial_file");
+  }
+
+  s.settle = scene.boolean("dem.settle");
+  s.settle_kinetic_energy = scene.number("dem.settle_kinetic_energy");
+  s.settle_check_interval = scene.number("dem.settle_check_interval");
+  s.settle_max_time = scene.number("dem.settle_max_time");
+  s.duration = scene.number("dem.duration");
+  s.snapshot_interval = scene.number("dem.snapshot_interval");
+  s.statistics_interval = scene.number("dem.statistics_interval");
+  s.png_interval = scene.number("dem.png_interval");
+  s.checkpoint_interval = scene.number("dem.checkpoint_interval");
+  return s;
+}
+
+DemParameters dem_parameters_from_scene(const Scene& scene) {
+  return dem_scene_from_scene(scene).parameters;
+}
+
+ParticleSet initial_particles(const DemScene& s) {
+  try {
+    switch (s.initial_condition) {
+      case InitialCondition::lattice:
+        return loose_lattice(s.lattice);
+      case InitialCondition::random:
+        return random_insertion(s.insertion);
+      case InitialCondition::file: {
+        ParticleSet p = read_lammps_data(s.initial_file, s.parameters.particles);
+        if (static_cast<std::int64_t>(p.size()) != s.count)
+          throw InputError("dem.initial_file = \"" + s.initial_file.string() + "\" holds " +
+                           std::to_string(p.size()) + " particles but particles.count = " +
+                           std::to_string(s.count) + "; set particles.count = " +
+                           std::to_string(p.size()));
+        return p;
+      }
+    }
+  } catch (const ParameterError& e) {
+    throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
+  }
+  return {};
+}
+
+}  // namespace voidwave::dem

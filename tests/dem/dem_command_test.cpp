@@ -1,0 +1,277 @@
+// `voidwave dem` end to end (apps/dem_command.cpp -> voidwave::dem::run_scene): a short
+// dry-bed run writes every output, a restart continues bitwise identically, a blow-up
+// stops with step, particle and cause and keeps the last checkpoint.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dem_command.hpp"
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/scene.hpp"
+#include "voidwave/dem/run.hpp"
+#include "voidwave/dem/system.hpp"
+
+namespace fs = std::filesystem;
+namespace vd = voidwave::dem;
+using voidwave::Scene;
+
+namespace {
+
+// 64 beads (8 columns, 8 rows) in a 1 cm channel, settled on the base, then shaken at
+// Gamma = A (2 pi f)^2 / g = 1.5e-3 (2 pi 15)^2 / 9.81 = 1.36 for 0.04 s: dt = t_c/50 =
+// 1.6e-6 s, 25000 production steps.
+const std::string kBed = R"(
+[particles]
+count = 64
+[channel]
+width = 0.01
+[base]
+amplitude = 1.5e-3
+frequency = 15.0
+[dem]
+container_height = 0.03
+settle_max_time = 0.3
+settle_check_interval = 0.05
+settle_kinetic_energy = 1e-9
+duration = 0.04
+snapshot_interval = 0.01
+statistics_interval = 0.002
+png_interval = 0.02
+checkpoint_interval = 0.01
+threads = 1
+)";
+
+Scene bed(const std::vector<std::string>& overrides = {}) {
+  return Scene::from_string(kBed, "bed.toml", overrides);
+}
+
+fs::path temp_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("voidwave_dem_command_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Csv {
+  std::vector<std::string> comments;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+Csv read_csv(const fs::path& f) {
+  Csv c;
+  std::ifstream in(f);
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("#")) {
+      c.comments.push_back(line);
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+    if (c.columns.empty()) {
+      c.columns = cells;
+      continue;
+    }
+    std::vector<double> row;
+    for (const auto& cell : cells) row.push_back(std::stod(cell));
+    c.rows.push_back(row);
+  }
+  return c;
+}
+
+nlohmann::json run(const Scene& scene, const fs::path& dir, const std::string& restart = "") {
+  std::ostringstream out, err;
+  const int code = voidwave::dem_command(scene, dir.string(), restart, true, out, err);
+  EXPECT_EQ(code, 0) << err.str();
+  return nlohmann::json::parse(out.str());
+}
+
+}  // namespace
+
+TEST(DemCommand, DryBedRunWritesEveryOutput) {
+  const fs::path dir = temp_dir("outputs");
+  const Scene scene = bed();
+  std::ostringstream out, err;
+  ASSERT_EQ(voidwave::dem_command(scene, dir.string(), "", true, out, err), 0) << err.str();
+  const nlohmann::json j = nlohmann::json::parse(out.str());
+  const std::string log = err.str();
+
+  // Derived constants on stderr and in the JSON: k_n = 1000 N/m (default), t_c = 8.04e-5 s.
+  EXPECT_NE(log.find("k_n = 1000 N/m"), std::string::npos) << log;
+  EXPECT_NE(log.find("t_c = 8.04"), std::string::npos) << log;
+  EXPECT_NE(log.find("dt = 1.608"), std::string::npos) << log;
+  EXPECT_EQ(j["derived"]["normal_stiffness"], 1000.0);
+  const double dt = j["derived"]["time_step"];
+  EXPECT_NEAR(dt * 50.0, j["derived"]["collision_time_particle"].get<double>(), 1e-18);
+  // Non-TTY progress: a line per 10 %, ending at 100 %.
+  EXPECT_NE(log.find("(100 %), ETA"), std::string::npos) << log;
+  EXPECT_NE(log.find("(50 %), ETA"), std::string::npos) << log;
+
+  // The bed settled (64 beads come to rest in < 0.3 s) and the piston ran 0.04 s.
+  EXPECT_TRUE(j["settle"]["settled"].get<bool>());
+  const std::int64_t start = j["production_start_step"], end = j["end_step"];
+  EXPECT_EQ(start, j["settle"]["steps"].get<std::int64_t>());
+  EXPECT_EQ(end - start, std::llround(0.04 / dt));
+  EXPECT_EQ(j["particles"], 64);
+
+  // energies.csv / contacts.csv: commented header with the scene hash and units, a row every
+  // 0.002 s from the piston start: 0.04 / 0.002 + 1 = 21 rows.
+  for (const char* name : {"energies.csv", "contacts.csv"}) {
+    const Csv c = read_csv(dir / name);
+    ASSERT_FALSE(c.comments.empty()) << name;
+    EXPECT_NE(c.comments[0].find("hash " + scene.hash()), std::string::npos) << c.comments[0];
+    bool units = false;
+    for (const auto& l : c.comments) units = units || l.starts_with("# units:");
+    EXPECT_TRUE(units) << name;
+    EXPECT_EQ(c.columns.at(0), "step");
+    EXPECT_EQ(c.columns.at(2), "piston_time");
+    ASSERT_EQ(c.rows.size(), 21u) << name;
+    for (const auto& r : c.rows) EXPECT_EQ(r.size(), c.columns.size());
+    EXPECT_EQ(c.rows.front()[0], static_cast<double>(start));
+    EXPECT_EQ(c.rows.back()[0], static_cast<double>(end));
+    EXPECT_NEAR(c.rows.back()[2], 0.04, 1e-9);
+  }
+  const Csv e = read_csv(dir / "energies.csv");
+  EXPECT_EQ(e.columns.size(), 11u);
+  // The piston starts at phase 0: z_b = 0 in the first row, z_b = A sin(2 pi f t) later.
+  EXPECT_EQ(e.rows.front()[9], 0.0);
+  for (const auto& r : e.rows) EXPECT_NEAR(r[9], 1.5e-3 * std::sin(2.0 * vd::kPi * 15.0 * r[2]), 1e-12);
+  const Csv c = read_csv(dir / "contacts.csv");
+  EXPECT_EQ(c.columns.size(), 13u);
+  // A settled bed at the piston start: about 2 contacts per bead (coordination > 2.5 in a
+  // 2D packing, walls apart) and the base carries the weight 64 m g = 8.2e-4 N.
+  EXPECT_GT(c.rows.front()[7], 2.5);
+  EXPECT_NEAR(c.rows.front()[11], 64 * 2500.0 * vd::kPi * 1e-9 / 6.0 * 9.81, 2e-5);
+
+  // VTK: 5 snapshots (0, 0.01, ..., 0.04 s), all listed in the .pvd and present.
+  const std::string pvd = slurp(dir / "particles.pvd");
+  const std::regex entry("file=\"([^\"]+)\"");
+  int listed = 0;
+  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry); it != std::sregex_iterator(); ++it) {
+    ++listed;
+    const fs::path vtp = dir / (*it)[1].str();
+    ASSERT_TRUE(fs::exists(vtp)) << vtp;
+    EXPECT_NE(slurp(vtp).find("NumberOfPoints=\"64\""), std::string::npos);
+  }
+  EXPECT_EQ(listed, 5);
+  EXPECT_EQ(j["outputs"]["snapshots"], 5);
+
+  // PNG through gnuplot when it is on PATH (0, 0.02, 0.04 s), none otherwise.
+  const int pngs = vd::on_path("gnuplot") ? 3 : 0;
+  EXPECT_EQ(j["outputs"]["pngs"], pngs);
+  int found = 0;
+  if (fs::exists(dir / "png"))
+    for (const auto& f : fs::directory_iterator(dir / "png")) found += f.path().extension() == ".png";
+  EXPECT_EQ(found, pngs);
+
+  // Resolved scene, summary, checkpoint with its run file; no temporary files left.
+  const std::string toml = slurp(dir / "scene.toml");
+  EXPECT_NE(toml.find("hash " + scene.hash()), std::string::npos);
+  EXPECT_NE(toml.find("# k_n = 1000 N/m"), std::string::npos);
+  EXPECT_EQ(Scene::from_file(dir / "scene.toml").hash(), scene.hash());
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json"))["end_step"], end);
+  EXPECT_EQ(vd::DemSystem::load_checkpoint(dir / "dem.ckpt").step(), end);
+  EXPECT_EQ(j["outputs"]["checkpoints"], 5);  // 0, 0.01, ..., 0.04 s
+  for (const auto& f : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
+  fs::remove_all(dir);
+}
+
+TEST(DemCommand, NoGnuplotIsAWarningNotAFailure) {
+  const fs::path dir = temp_dir("nognuplot");
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", "/nonexistent", 1);
+  std::ostringstream out, err;
+  const int code = voidwave::dem_command(bed({"dem.settle=false", "dem.duration=0.005"}), dir.string(), "", true, out, err);
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(err.str().find("warning: gnuplot is not on PATH: no PNG snapshots"), std::string::npos) << err.str();
+  const nlohmann::json j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j["outputs"]["pngs"], 0);
+  EXPECT_FALSE(j["settle"]["enabled"].get<bool>());
+  EXPECT_EQ(j["production_start_step"], 0);
+  EXPECT_FALSE(fs::exists(dir / "png"));
+  fs::remove_all(dir);
+}
+
+TEST(DemCommand, RestartEqualsTheUninterruptedRunBitwise) {
+  // Uninterrupted: 0.04 s. Interrupted: stopped after 0.02 s (its final checkpoint), then
+  // continued with --restart to 0.04 s in the same directory, and on 2 threads (results do
+  // not depend on the thread count).
+  const fs::path a = temp_dir("whole"), b = temp_dir("split");
+  const nlohmann::json whole = run(bed(), a);
+  run(bed({"dem.duration=0.02"}), b);
+  const nlohmann::json resumed = run(bed({"dem.threads=2"}), b, (b / "dem.ckpt").string());
+  EXPECT_TRUE(resumed["restarted"].get<bool>());
+  EXPECT_EQ(resumed["restart_step"].get<std::int64_t>() - resumed["production_start_step"].get<std::int64_t>(),
+            std::llround(0.02 / resumed["derived"]["time_step"].get<double>()));
+  EXPECT_EQ(resumed["end_step"], whole["end_step"]);
+  const auto sa = vd::DemSystem::load_checkpoint(a / "dem.ckpt");
+  const auto sb = vd::DemSystem::load_checkpoint(b / "dem.ckpt");
+  EXPECT_GT(sa.neighbour_rebuilds(), 2);  // the shaken bed rearranged
+  EXPECT_TRUE(sa.bitwise_equal(sb));
+  // The outputs are the same files (the scene hash differs in dem.threads only: compare rows).
+  for (const char* name : {"energies.csv", "contacts.csv"}) {
+    const Csv ca = read_csv(a / name), cb = read_csv(b / name);
+    EXPECT_EQ(ca.rows, cb.rows) << name;
+  }
+  EXPECT_EQ(slurp(a / "particles.pvd"), slurp(b / "particles.pvd"));
+  EXPECT_EQ(slurp(a / "snapshots/snapshot_000004.vtp"), slurp(b / "snapshots/snapshot_000004.vtp"));
+  EXPECT_EQ(whole["final"], resumed["final"]);
+
+  // A restart with other physics is refused, naming the key.
+  std::ostringstream out, err;
+  try {
+    voidwave::dem_command(bed({"dem.restitution=0.8", "dem.duration=0.05"}), b.string(), (b / "dem.ckpt").string(),
+                          true, out, err);
+    ADD_FAILURE() << "no InputError";
+  } catch (const voidwave::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the checkpoint has dem.restitution = 0.9"), std::string::npos) << e.what();
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(DemCommand, BlowUpNamesStepParticleCauseAndKeepsTheLastCheckpoint) {
+  // Gamma = 1.5e-3 (2 pi 60)^2 / 9.81 = 22: the piston throws the beads at ~0.57 m/s, up to
+  // ~16 mm above the 8 mm bed, through the 12 mm top of the container (SimulationError).
+  const fs::path dir = temp_dir("blowup");
+  std::ostringstream out, err;
+  try {
+    voidwave::dem_command(bed({"base.frequency=60", "dem.container_height=0.012", "dem.settle=false",
+                               "dem.checkpoint_interval=0.002", "dem.duration=0.2"}),
+                          dir.string(), "", true, out, err);
+    ADD_FAILURE() << "no NumericalError";
+  } catch (const voidwave::NumericalError& e) {
+    const std::string m = e.what();
+    const std::regex head("the DEM run blew up at step ([0-9]+), particle ([0-9]+): ");
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(m, match, head)) << m;
+    EXPECT_NE(m.find("left the container through the top"), std::string::npos) << m;
+    EXPECT_NE(m.find("likely cause"), std::string::npos) << m;
+    EXPECT_NE(m.find("A w^2/g = 21.7"), std::string::npos) << m;
+    const std::regex kept("the last checkpoint (.+dem\\.ckpt) \\(step ([0-9]+)");
+    ASSERT_TRUE(std::regex_search(m, match, kept)) << m;
+    const auto last = vd::DemSystem::load_checkpoint(match[1].str());
+    EXPECT_EQ(last.step(), std::stoll(match[2].str()));
+    EXPECT_GT(last.step(), 0);
+    // Outputs up to the blow-up were written.
+    EXPECT_GT(read_csv(dir / "energies.csv").rows.size(), 1u);
+  }
+  fs::remove_all(dir);
+}
