@@ -12,6 +12,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
+#include "voidwave/stability/global.hpp"
 #include "voidwave/stability/local.hpp"
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/run.hpp"
@@ -208,6 +209,75 @@ int stability_map(const SceneOptions& o, const std::string& xs, const std::strin
   return 0;
 }
 
+// --- voidwave stability global ------------------------------------------------------------
+
+int stability_global(const SceneOptions& o, const std::vector<double>& frequencies_arg, int mode_count,
+                     std::ostream& out, std::ostream& err) {
+  const Scene scene = load_scene(o, err);
+  TwoFluidRun run = twofluid_run_from_scene(scene);
+  if (run.column.boundary != Boundary::piston)
+    throw InputError(scene.source() + ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
+  const LocalDispersion local(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
+  if (!local.hyperbolic())
+    throw InputError(scene.source() + ": the model is ill-posed at phi0 (P'(phi0) = " + fmt(local.bed().pressure_slope) +
+                     " Pa below the hyperbolicity threshold " + fmt(local.hyperbolicity_threshold()) + " Pa)");
+  std::vector<double> frequencies = frequencies_arg;
+  const double amplitude = scene.has_section("base") ? scene.number("base.amplitude") : 0.0;
+  if (frequencies.empty() && scene.has_section("base")) frequencies.push_back(scene.number("base.frequency"));
+  err << "stability global: base state of the unforced bed (" << run.column.cells << " cells, "
+      << to_string(run.column.scheme) << ") by time integration of the twofluid model...\n";
+  const GlobalAnalysis g(run.column, run.uniform_solid_fraction, run.solid_height, run.integrator);
+  err << "  base state residual max |dv/dt| = " << fmt(g.base_residual(), 3) << " m/s^2\n";
+  nlohmann::json modes = nlohmann::json::array();
+  if (mode_count > 0) {
+    err << "  eigenvalues of the " << g.column().size() << " x " << g.column().size() << " global operator...\n";
+    for (const GlobalMode& m : g.leading_modes(mode_count))
+      modes.push_back({{"frequency_re", m.frequency.real()}, {"growth_rate", m.frequency.imag()},
+                       {"bed_fraction", m.bed_fraction}});
+  }
+  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("global-out") : std::filesystem::path(o.out_dir);
+  nlohmann::json forced = nlohmann::json::array();
+  const TwoFluidColumn& col = g.column();
+  for (double f : frequencies) {
+    if (!(f > 0.0)) throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
+    const ForcedResponse r = g.forced_response(amplitude > 0.0 ? amplitude : 1.0, f);
+    std::ostringstream csv;
+    csv << "# voidwave stability global: forced response at f = " << f << " Hz, A = " << r.amplitude
+        << " m (linear), scene " << scene.source() << " (hash " << scene.hash() << ")\n"
+        << "# piston frame: height above the piston [m]; phi = phi_base + Re[x exp(-i 2 pi f t)]\n"
+        << "height,base_solid_fraction,amplitude,phase,velocity_amplitude,velocity_phase\n" << std::setprecision(9);
+    for (int i = 0; i < col.cells(); ++i)
+      csv << col.cell_centre(i) << ',' << g.base_state()[2 * i] << ',' << std::abs(r.solid_fraction[i]) << ','
+          << std::arg(r.solid_fraction[i]) << ',' << std::abs(r.particle_velocity[i]) << ','
+          << std::arg(r.particle_velocity[i]) << '\n';
+    const std::string name = "forced-" + fmt(f, 4) + "Hz.csv";
+    write_file_atomically(dir / name, csv.str());
+    const SpatialMode k = local.downstream_wavenumber(2.0 * std::numbers::pi * f);
+    forced.push_back({{"frequency", f}, {"amplitude", r.amplitude}, {"csv", (dir / name).string()},
+                      {"local_spatial_growth_rate", k.spatial_growth_rate()},
+                      {"local_wavenumber", k.wavenumber.real()}});
+  }
+  nlohmann::json j{{"command", "stability global"}, {"scene_source", scene.source()}, {"scene_hash", scene.hash()},
+                   {"scene", scene.to_json()}, {"base_residual", g.base_residual()}, {"modes", modes},
+                   {"forced", forced}};
+  write_file_atomically(dir / "global.json", j.dump(2) + "\n");
+  if (o.json) {
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  out << "voidwave stability global: " << scene.source() << "\n";
+  if (!modes.empty()) {
+    out << "least stable global modes (omega = Re + i growth)\n";
+    for (const auto& m : modes)
+      out << "  " << std::setw(12) << fmt(m["frequency_re"]) << " rad/s   growth " << std::setw(12)
+          << fmt(m["growth_rate"]) << " 1/s   in bed " << fmt(m["bed_fraction"], 3) << "\n";
+  }
+  for (const auto& f : forced)
+    out << "forced response at " << fmt(f["frequency"]) << " Hz: " << f["csv"].get<std::string>()
+        << " (local branch: -Im k+ = " << fmt(f["local_spatial_growth_rate"]) << " 1/m)\n";
+  return 0;
+}
+
 // --- voidwave twofluid --------------------------------------------------------------------
 
 nlohmann::json stats_json(const IntegratorStats& s) {
@@ -301,6 +371,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->delimiter(',');
   st->add_option("--out", so.out_dir, "also write stability.json into this directory");
 
+  SceneOptions go;
+  int mode_count = 6;
+  CLI::App* gl = st->add_subcommand("global", "global modes and forced response of the finite piston bed (PHYSICS.md §6)");
+  add_scene_options(*gl, go);
+  gl->add_option("--frequencies", frequencies, "forcing frequencies [Hz] (default: base.frequency)")->delimiter(',');
+  gl->add_option("--modes", mode_count, "number of least stable global modes to report (0: none)");
+  gl->add_option("--out", go.out_dir, "output directory (default global-out)");
+
   CLI::App* map = st->add_subcommand("map", "classification and forced spatial growth over two scene keys");
   add_scene_options(*map, mo);
   map->add_option("--x", xs, "KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:100")->required();
@@ -321,6 +399,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   try {
     if (map->parsed()) return stability_map(mo, xs, ys, out, err);
+    if (gl->parsed()) return stability_global(go, frequencies, mode_count, out, err);
     if (st->parsed()) return stability(so, frequencies, out, err);
     if (tf->parsed()) return twofluid(to, out, err);
   } catch (const InputError& e) {

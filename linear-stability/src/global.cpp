@@ -23,6 +23,11 @@ GlobalAnalysis::GlobalAnalysis(const ColumnParameters& p, double phi0, double so
   IntegratorOptions o = base_options;
   o.method = TimeMethod::cvode_bdf;
   base_ = steady_bed(column_, phi0, solid_height, o);
+  // The atmosphere above the bed decays to ~1e-300: flush phi below 1e-20 to zero (nothing
+  // physical is lost) so that the operator carries no subnormal numbers, which would make
+  // the dense eigen-solver orders of magnitude slower.
+  for (int i = 0; i < column_.cells(); ++i)
+    if (std::abs(base_[2 * i]) < 1e-20) base_[2 * i] = 0.0;
   std::vector<double> r(column_.size());
   if (column_.rhs(0.0, base_.data(), r.data()) != 0) throw NumericalError("global analysis: unphysical base state");
   for (int i = 0; i < column_.cells(); ++i) residual_ = std::max(residual_, std::abs(r[2 * i + 1]));
@@ -63,26 +68,34 @@ ForcedResponse GlobalAnalysis::forced_response(double amplitude, double frequenc
 }
 
 std::vector<GlobalMode> GlobalAnalysis::leading_modes(int count) const {
-  const int m = column_.size();
+  // The dense eigenproblem is restricted to the bed and a margin of 4 cells above it: the
+  // empty cells above (phi = 0) only carry the fall of isolated beads, and including them
+  // makes the dense QR iteration an order of magnitude slower.
+  const double bed_min = 1e-3;  // a cell belongs to the bed where phi_base > 1e-3
+  int top = 0;
+  for (int i = 0; i < column_.cells(); ++i)
+    if (base_[2 * i] > bed_min) top = i;
+  const int cells = std::min(column_.cells(), top + 5), m = 2 * cells;
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(m, m);
   const auto& cp = column_.jacobian_column_starts();
   const auto& ri = column_.jacobian_row_indices();
   for (int q = 0; q < m; ++q)
-    for (int k = cp[q]; k < cp[q + 1]; ++k) j(ri[k], q) = jacobian_[k];
+    for (int k = cp[q]; k < cp[q + 1]; ++k)
+      if (ri[k] < m) j(ri[k], q) = jacobian_[k];
   Eigen::EigenSolver<Eigen::MatrixXd> es(j, true);
   if (es.info() != Eigen::Success) throw NumericalError("global modes: eigen-solver failed");
-  const double bed_min = 1e-3;  // a cell belongs to the bed where phi_base > 1e-3
   std::vector<GlobalMode> modes;
   for (int k = 0; k < m; ++k) {
     const std::complex<double> lambda = es.eigenvalues()[k];
     if (std::abs(lambda) < 1e-8) continue;
     double in = 0.0, all = 0.0;
-    for (int i = 0; i < column_.cells(); ++i) {
+    for (int i = 0; i < cells; ++i) {
       const double e = std::norm(es.eigenvectors()(2 * i, k));
       all += e;
       if (base_[2 * i] > bed_min) in += e;
     }
-    modes.push_back({std::complex<double>(0.0, 1.0) * lambda, all > 0.0 ? in / all : 0.0});
+    // Modes living mostly in the margin above the surface belong to the truncation, not the bed.
+    if (all > 0.0 && in / all > 0.9) modes.push_back({std::complex<double>(0.0, 1.0) * lambda, in / all});
   }
   std::sort(modes.begin(), modes.end(), [](const GlobalMode& a, const GlobalMode& b) {
     return a.frequency.imag() > b.frequency.imag();

@@ -102,7 +102,7 @@ std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, doub
     in.advance_to(t);
     double vmax = 0.0;
     for (int i = 0; i < unforced.cells(); ++i) vmax = std::max(vmax, std::abs(in.state()[2 * i + 1]));
-    if (vmax < 1e-10) break;
+    if (vmax < 1e-8) break;
   }
   return in.state_copy();
 }

@@ -38,8 +38,10 @@ class GlobalAnalysis {
   double base_residual() const { return residual_; }  // max |rhs(base)| over the v rows [m/s^2]
 
   ForcedResponse forced_response(double amplitude, double frequency) const;
-  // The `count` least stable modes (largest growth), excluding the neutral modes
-  // (|lambda| < 1e-8 1/s) of mass conservation and of empty cells.
+  // The `count` least stable modes of the bed (largest growth): eigenvalues of the operator
+  // restricted to the bed and 4 cells above its surface (the empty cells above only carry
+  // falling isolated beads), excluding neutral modes (|lambda| < 1e-8 1/s, mass
+  // conservation) and modes with less than 90 % of their |phi|^2 inside the bed.
   std::vector<GlobalMode> leading_modes(int count) const;
 
  private:

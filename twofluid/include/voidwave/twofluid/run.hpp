@@ -36,7 +36,9 @@ struct TwoFluidRun {
 TwoFluidRun twofluid_run_from_scene(const Scene& scene);
 
 // Steady state of the unforced piston bed holding `solid_height`, by integrating the same
-// right-hand side without forcing from a uniform bed until max |v| < 1e-10 m/s (or 200 s).
+// right-hand side without forcing from a uniform bed until max |v| < 1e-8 m/s (or 200 s):
+// 10 nm/s moves a bead by 10 um over the bed's slowest relaxation time (~1000 s, the
+// least stable global mode), far below a cell.
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
                                const IntegratorOptions& options);
 
