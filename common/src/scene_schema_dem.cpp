@@ -73,9 +73,10 @@ std::vector<KeySpec> dem_scene_keys() {
        "settled bed, lists short); results do not depend on it",
        "1.0e-4", false, {0.0, 0.1, true, false}},
       {"dem.threads", ValueKind::integer, "",
-       "OpenMP threads; default 0: OMP_NUM_THREADS or all cores; results are bitwise the same "
-       "for any value",
-       "0", false, {0.0, 1024.0, false, false}},
+       "OpenMP threads (0: OMP_NUM_THREADS or all cores); default 1: a bed of a few thousand "
+       "beads fits one core and runs fastest there on a shared machine (DESIGN.md \"Scale\": "
+       "ensembles fill the other cores); results are bitwise the same for any value",
+       "1", false, {0.0, 1024.0, false, false}},
 
       // Container.
       {"dem.container_height", ValueKind::number, "m",

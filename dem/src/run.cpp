@@ -30,6 +30,35 @@ std::int64_t steps_of(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
 
+// Output events k = 0, 1, 2, ... at production steps round(k · interval / dt): the step
+// closest to the time k · interval, so that e.g. 0.01 s snapshots over 0.04 s are 5 whatever
+// the rounding of dt. At most one event per step.
+class Schedule {
+ public:
+  Schedule(double interval, double dt) : per_step_(interval > 0.0 ? std::max(1.0, interval / dt) : 0.0) {}
+  bool on() const { return per_step_ > 0.0; }
+  std::int64_t at(std::int64_t k) const { return std::llround(static_cast<double>(k) * per_step_); }
+  // Index of the event at production step `offset`, or -1.
+  std::int64_t index_at(std::int64_t offset) const {
+    if (!on()) return -1;
+    const std::int64_t k0 = std::llround(static_cast<double>(offset) / per_step_);
+    for (std::int64_t k = std::max<std::int64_t>(0, k0 - 1); k <= k0 + 1; ++k)
+      if (at(k) == offset) return k;
+    return -1;
+  }
+  // Number of events at steps <= offset.
+  std::int64_t count_upto(std::int64_t offset) const {
+    if (!on()) return 0;
+    std::int64_t k = std::max<std::int64_t>(0, static_cast<std::int64_t>(static_cast<double>(offset) / per_step_) - 1);
+    while (at(k) <= offset) ++k;
+    return k;
+  }
+  std::int64_t next_after(std::int64_t offset) const { return on() ? at(count_upto(offset)) : INT64_MAX; }
+
+ private:
+  double per_step_;  // interval / dt [steps]; 0: off
+};
+
 std::string commented(const std::string& preamble) {
   std::ostringstream s;
   std::istringstream lines(preamble);
@@ -84,19 +113,24 @@ std::string contacts_row(const DemSystem& s, std::int64_t start) {
   return buf;
 }
 
-// The first `keep` data rows of a CSV written by this module (comment lines and the column
-// header skipped); fewer if the file has fewer, none if it does not exist.
-std::vector<std::string> existing_rows(const fs::path& file, std::int64_t keep) {
+// The data rows of a CSV written by this module (first column: step) that the run would
+// write up to `last_step`: the scheduled steps and end_step. An end-of-run row
+// of a shorter run (not on the schedule) is dropped. None if the file does not exist.
+std::vector<std::string> existing_rows(const fs::path& file, std::int64_t start, const Schedule& schedule,
+                                       std::int64_t last_step, std::int64_t end_step) {
   std::vector<std::string> rows;
+  if (!schedule.on()) return rows;
   std::ifstream in(file);
   bool header_seen = false;
-  for (std::string line; static_cast<std::int64_t>(rows.size()) < keep && std::getline(in, line);) {
+  for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
     if (!header_seen) {
       header_seen = true;
       continue;
     }
-    rows.push_back(line + "\n");
+    const std::int64_t step = std::strtoll(line.c_str(), nullptr, 10);
+    if (step > last_step) break;
+    if (step >= start && (schedule.index_at(step - start) >= 0 || step == end_step)) rows.push_back(line + "\n");
   }
   return rows;
 }
@@ -312,37 +346,34 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                      "); raise dem.duration");
   write_file_atomically(meta_file, meta.dump(2) + "\n");
 
-  const std::int64_t n_snap = steps_of(scene.snapshot_interval, dt);
-  const std::int64_t n_stat = steps_of(scene.statistics_interval, dt);
-  const std::int64_t n_png = steps_of(scene.png_interval, dt);
-  const std::int64_t n_ckpt = steps_of(scene.checkpoint_interval, dt);
-  const std::int64_t n_progress = std::max<std::int64_t>(1, n_total / 100);
-  rep.gnuplot_found = n_png > 0 && on_path("gnuplot");
-  if (n_png > 0 && !rep.gnuplot_found) warn("gnuplot is not on PATH: no PNG snapshots (the run is not affected)");
+  const Schedule snap(scene.snapshot_interval, dt), stat(scene.statistics_interval, dt),
+      png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt);
+  const Schedule ticks(static_cast<double>(std::max<std::int64_t>(1, n_total / 100)), 1.0);  // progress
+  rep.gnuplot_found = png.on() && on_path("gnuplot");
+  if (png.on() && !rep.gnuplot_found) warn("gnuplot is not on PATH: no PNG snapshots (the run is not affected)");
   bool png_failed = false;
 
   // Outputs of the run so far (a restart keeps those up to its checkpoint).
   const std::int64_t done = s.step() - start;  // production steps already run
-  auto events_upto = [&](std::int64_t n, std::int64_t offset) { return n > 0 ? offset / n + 1 : 0; };
   const std::string e_header = energies_header(preamble), c_header = contacts_header(preamble);
   std::vector<std::string> e_rows, c_rows;
   std::vector<std::pair<double, std::string>> pvd;
   if (rep.restarted) {
-    e_rows = existing_rows(out_dir / "energies.csv", events_upto(n_stat, done));
-    c_rows = existing_rows(out_dir / "contacts.csv", events_upto(n_stat, done));
-    for (std::int64_t k = 0; k < events_upto(n_snap, done); ++k) {
+    e_rows = existing_rows(out_dir / "energies.csv", start, stat, s.step(), end);
+    c_rows = existing_rows(out_dir / "contacts.csv", start, stat, s.step(), end);
+    for (std::int64_t k = 0; k < snap.count_upto(done); ++k) {
       const std::string name = "snapshots/" + snapshot_name(k, "vtp");
       if (fs::exists(out_dir / name))
-        pvd.emplace_back(static_cast<double>(start + k * n_snap) * dt, name);
+        pvd.emplace_back(static_cast<double>(start + snap.at(k)) * dt, name);
     }
-    rep.pngs = events_upto(n_png, done);
+    rep.pngs = png.count_upto(done);
   }
   auto flush = [&]() {
-    if (n_stat > 0) {
+    if (stat.on()) {
       write_csv(out_dir / "energies.csv", e_header, e_rows);
       write_csv(out_dir / "contacts.csv", c_header, c_rows);
     }
-    if (n_snap > 0) write_file_atomically(out_dir / "particles.pvd", pvd_collection(pvd));
+    if (snap.on()) write_file_atomically(out_dir / "particles.pvd", pvd_collection(pvd));
   };
   auto save = [&]() {
     flush();
@@ -352,38 +383,37 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   };
   // Events at production offset `k` (steps since S).
   auto events_at = [&](std::int64_t k) {
-    if (n_stat > 0 && k % n_stat == 0) {
+    if (stat.on() && (stat.index_at(k) >= 0 || k == n_total)) {  // and the final state
       e_rows.push_back(energies_row(s, start));
       c_rows.push_back(contacts_row(s, start));
     }
-    if (n_snap > 0 && k % n_snap == 0) {
-      const std::string name = "snapshots/" + snapshot_name(k / n_snap, "vtp");
+    if (const std::int64_t i = snap.index_at(k); i >= 0) {
+      const std::string name = "snapshots/" + snapshot_name(i, "vtp");
       write_file_atomically(out_dir / name, particles_vtp(s));
       pvd.emplace_back(s.time(), name);
       ++rep.snapshots;
     }
-    if (n_png > 0 && k % n_png == 0) {
+    if (const std::int64_t i = png.index_at(k); i >= 0) {
       if (rep.gnuplot_found && !png_failed) {
-        if (write_png(s, out_dir / "png" / snapshot_name(k / n_png, "png")))
+        if (write_png(s, out_dir / "png" / snapshot_name(i, "png")))
           ++rep.pngs;
         else {
           png_failed = true;
-          warn("gnuplot failed to draw " + (out_dir / "png" / snapshot_name(k / n_png, "png")).string() +
+          warn("gnuplot failed to draw " + (out_dir / "png" / snapshot_name(i, "png")).string() +
                " (no pngcairo terminal?): no further PNG snapshots");
         }
       }
     }
-    if ((n_ckpt > 0 && k % n_ckpt == 0) || k == n_total) save();
+    if (ckpt.index_at(k) >= 0 || k == n_total) save();
   };
-  auto next_multiple = [](std::int64_t n, std::int64_t k) { return n > 0 ? (k / n + 1) * n : INT64_MAX; };
 
   const auto run_start = std::chrono::steady_clock::now();
   try {
     if (!rep.restarted) events_at(0);
     for (std::int64_t k = done; k < n_total;) {
       const std::int64_t next =
-          std::min({next_multiple(n_stat, k), next_multiple(n_snap, k), next_multiple(n_png, k),
-                    next_multiple(n_ckpt, k), next_multiple(n_progress, k), n_total});
+          std::min({stat.next_after(k), snap.next_after(k), png.next_after(k), ckpt.next_after(k),
+                    ticks.next_after(k), n_total});
       s.run(next - k);
       k = next;
       events_at(k);

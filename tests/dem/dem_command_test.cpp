@@ -144,19 +144,28 @@ TEST(DemCommand, DryBedRunWritesEveryOutput) {
     for (const auto& r : c.rows) EXPECT_EQ(r.size(), c.columns.size());
     EXPECT_EQ(c.rows.front()[0], static_cast<double>(start));
     EXPECT_EQ(c.rows.back()[0], static_cast<double>(end));
-    EXPECT_NEAR(c.rows.back()[2], 0.04, 1e-9);
+    EXPECT_NEAR(c.rows.back()[2], 0.04, 0.5 * dt);  // the duration rounded to whole steps
   }
   const Csv e = read_csv(dir / "energies.csv");
   EXPECT_EQ(e.columns.size(), 11u);
-  // The piston starts at phase 0: z_b = 0 in the first row, z_b = A sin(2 pi f t) later.
+  // The piston starts at phase 0: z_b = A sin(2 pi f t), dz_b/dt = A 2 pi f cos(2 pi f t),
+  // t the piston time (to the 12 digits printed).
   EXPECT_EQ(e.rows.front()[9], 0.0);
-  for (const auto& r : e.rows) EXPECT_NEAR(r[9], 1.5e-3 * std::sin(2.0 * vd::kPi * 15.0 * r[2]), 1e-12);
+  const double omega = 2.0 * vd::kPi * 15.0;
+  for (const auto& r : e.rows) {
+    EXPECT_NEAR(r[9], 1.5e-3 * std::sin(omega * r[2]), 1e-12);
+    EXPECT_NEAR(r[10], 1.5e-3 * omega * std::cos(omega * r[2]), 1e-11);
+    // total = the sum of the five energies
+    EXPECT_NEAR(r[8], r[3] + r[4] + r[5] + r[6] + r[7], 1e-11 * std::abs(r[8]));
+  }
   const Csv c = read_csv(dir / "contacts.csv");
   EXPECT_EQ(c.columns.size(), 13u);
-  // A settled bed at the piston start: about 2 contacts per bead (coordination > 2.5 in a
-  // 2D packing, walls apart) and the base carries the weight 64 m g = 8.2e-4 N.
+  // A settled bed at the piston start: coordination above 2.5 (a jammed 2D packing with
+  // friction has 3 to 4, walls apart), the bottom row on the base, overlaps far below 1 % of d
+  // (weight of 8 rows / k_n = 8 m g / k_n = 1e-7 m).
   EXPECT_GT(c.rows.front()[7], 2.5);
-  EXPECT_NEAR(c.rows.front()[11], 64 * 2500.0 * vd::kPi * 1e-9 / 6.0 * 9.81, 2e-5);
+  EXPECT_GE(c.rows.front()[6], 5.0);
+  EXPECT_LT(c.rows.front()[9], 1e-2 * 1e-3);
 
   // VTK: 5 snapshots (0, 0.01, ..., 0.04 s), all listed in the .pvd and present.
   const std::string pvd = slurp(dir / "particles.pvd");

@@ -105,7 +105,7 @@ TEST(DemScene, DefaultsMapToTheAnchorsParameters) {
   EXPECT_EQ(p.integration.time_step, 0.0);
   EXPECT_EQ(p.integration.steps_per_collision, 50.0);
   EXPECT_EQ(p.integration.neighbour_skin, 1.0e-4);
-  EXPECT_EQ(s.execution.threads, 0);
+  EXPECT_EQ(s.execution.threads, 1);
   EXPECT_EQ(s.count, 2500);
   EXPECT_EQ(s.initial_condition, vd::InitialCondition::lattice);
   // The anchor's make_lattice.py: 16 columns, pitch 1.25 mm, jitter 0.05 mm, seed 12345.

@@ -4,10 +4,11 @@
 //   snapshots/snapshot_NNNNNN.vtp + particles.pvd   VTK for ParaView (every snapshot_interval)
 //   energies.csv, contacts.csv                       commented header (scene hash, units,
 //                                                    columns), a row every statistics_interval
+//                                                    and one at the end
 //   png/snapshot_NNNNNN.png                          through gnuplot if it is on PATH
 //   dem.ckpt (+ dem.ckpt.json)                       every checkpoint_interval and at the end
 // Every file is written atomically. The output schedule counts steps from the piston start
-// S (production step k·n, n = round(interval/dt)), so a run restarted from a checkpoint
+// S (event k at production step round(k·interval/dt)), so a run restarted from a checkpoint
 // writes the same rows and files as the uninterrupted run, and its final state is bitwise
 // the same (DemSystem's guarantee).
 #pragma once
