@@ -134,5 +134,94 @@ TEST(Cli, MapWritesCsvAndRejectsBadAxes) {
   std::filesystem::remove_all(dir);
 }
 
+// --- twofluid ----------------------------------------------------------------------------
+
+std::filesystem::path temp_dir(const std::string& name) {
+  return std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+}
+
+int data_rows(const std::filesystem::path& csv) {
+  std::ifstream f(csv);
+  int rows = -1;  // the column-name line
+  for (std::string line; std::getline(f, line);)
+    if (!line.empty() && line[0] != '#') ++rows;
+  return rows;
+}
+
+TEST(CliTwofluid, PeriodicRunWritesFieldsProbesAndSummary) {
+  const auto dir = temp_dir("voidwave_tf");
+  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=32", "--set",
+                        "twofluid.initial_amplitude=0.01", "--set", "twofluid.end_time=0.5", "--set",
+                        "twofluid.output_interval=0.1", "--set", "twofluid.probe_heights=[0.01, 0.02]", "--out",
+                        dir.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outputs"].get<int>(), 6);                    // t = 0, 0.1, ..., 0.5
+  EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-12);
+  EXPECT_GT(j["solver"]["steps"].get<long>(), 0);
+  EXPECT_EQ(data_rows(dir / "fields.csv"), 6 * 32);
+  EXPECT_EQ(data_rows(dir / "probes.csv"), 6 * 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "fields.csv.tmp"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliTwofluid, IllPosedParticlePressureIsRefused) {
+  expect_input_error(run({"twofluid", "--set", "closures.particle_pressure.model=linear", "--set",
+                          "closures.particle_pressure.slope=0.5"}),
+                     "ill-posed");
+}
+
+TEST(CliTwofluid, BedThatWouldLeaveTheDomain) {
+  expect_input_error(run({"twofluid", "--set", "twofluid.length=0.1"}),
+                     "twofluid.length = 0.1 m is too short: the bed would leave the domain");
+}
+
+TEST(CliTwofluid, BelowMinimumFluidization) {
+  expect_input_error(run({"twofluid", "--set", "fluid.superficial_velocity=0.005"}), "below minimum fluidization");
+}
+
+TEST(CliTwofluid, PerturbationBeyondPacking) {
+  expect_input_error(run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.initial_amplitude=0.3"}),
+                     "twofluid.initial_amplitude = 0.3 takes phi outside");
+}
+
+TEST(CliTwofluid, HardRegimesRunCleanly) {
+  // phi0 = 0.635, 0.8 % below packing (P' = 4800 Pa: fast, stiff pressure waves), and a huge
+  // particle viscosity (1e4 Pa s) on a fine grid (viscous rate nu k^2 ~ 1e11 1/s): BDF with
+  // the exact Jacobian takes both in a few hundred steps.
+  const auto dir = temp_dir("voidwave_tf_hard");
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--set", "fluid.superficial_velocity=0.007", "--set", "twofluid.initial_amplitude=0.002"},
+        std::vector<std::string>{"--set", "closures.particle_viscosity.value=1e4", "--set", "twofluid.cells=1024", "--set",
+                                 "twofluid.initial_amplitude=0.02"}}) {
+    std::vector<std::string> args{"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.end_time=0.5",
+                                  "--out", dir.string(), "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = run(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_LT(j["solver"]["steps"].get<long>(), 5000);
+    EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-12);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliTwofluid, StabilityGlobalNeedsAPistonBed) {
+  expect_input_error(run({"stability", "global", "--set", "twofluid.boundary=periodic"}), "finite piston bed");
+}
+
+TEST(CliTwofluid, StabilityGlobalOnASmallBed) {
+  const auto dir = temp_dir("voidwave_global");
+  const CliRun r = run({"stability", "global", "--set", "particles.count=800", "--set", "twofluid.cells=96", "--modes",
+                        "3", "--out", dir.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["modes"].size(), 3u);
+  EXPECT_LT(j["modes"][0]["growth_rate"].get<double>(), 0.0);  // the finite seed bed is globally stable
+  EXPECT_EQ(data_rows(dir / "forced-2Hz.csv"), 96);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace voidwave
