@@ -42,25 +42,30 @@ nlohmann::json constants_json(const dem::ContactConstants& k) {
 
 }  // namespace
 
-int dem_command(const Scene& scene, const std::string& out_dir, const std::string& restart_checkpoint,
-                bool json, std::ostream& out, std::ostream& err) {
+int dem_command(const Scene& scene, const std::string& out_dir,
+                const std::string& restart_checkpoint, bool json, std::ostream& out,
+                std::ostream& err) {
   dem::require_dry_dem_scene(scene);
   const dem::DemScene ds = dem::dem_scene_from_scene(scene);
   const dem::ContactConstants k = dem::derive_contact_constants(ds.parameters);  // validated above
-  const std::filesystem::path dir = out_dir.empty() ? std::filesystem::path("dem-out") : std::filesystem::path(out_dir);
+  const std::filesystem::path dir =
+      out_dir.empty() ? std::filesystem::path("dem-out") : std::filesystem::path(out_dir);
 
   err << "dem: " << ds.count << " particles, derived contact constants (PHYSICS.md §2):\n"
       << dem::describe(k);
   std::string derived_comment;
   std::istringstream derived_lines(dem::describe(k));
   for (std::string line; std::getline(derived_lines, line);) derived_comment += "# " + line + "\n";
-  const std::string provenance = "voidwave dem, scene " + scene.source() + " (hash " + scene.hash() + ")";
-  write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " + scene.hash() +
-                                                ")\n# derived by voidwave dem:\n" + derived_comment +
-                                                scene.to_toml() + "\n");
-  err << "dem: " << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "
-      << (ds.settle ? "settle, then " : "") << (ds.parameters.piston.amplitude > 0 ? "piston on" : "fixed base")
-      << " for " << ds.duration << " s; output in " << dir.string() << "\n";
+  const std::string provenance =
+      "voidwave dem, scene " + scene.source() + " (hash " + scene.hash() + ")";
+  write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
+                                                scene.hash() + ")\n# derived by voidwave dem:\n" +
+                                                derived_comment + scene.to_toml() + "\n");
+  err << "dem: "
+      << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "
+      << (ds.settle ? "settle, then " : "")
+      << (ds.parameters.piston.amplitude > 0 ? "piston on" : "fixed base") << " for " << ds.duration
+      << " s; output in " << dir.string() << "\n";
 
   const bool tty = &err == &std::cerr && ::isatty(2);
   using clock = std::chrono::steady_clock;
@@ -69,10 +74,11 @@ int dem_command(const Scene& scene, const std::string& out_dir, const std::strin
   auto progress = [&](const dem::RunProgress& p) {
     if (p.settling) {
       if (tty)
-        err << "\r  settling: t = " << fmt(p.time) << " s, kinetic energy " << fmt(p.kinetic_energy, 3) << " J   "
-            << std::flush;
+        err << "\r  settling: t = " << fmt(p.time) << " s, kinetic energy "
+            << fmt(p.kinetic_energy, 3) << " J   " << std::flush;
       else
-        err << "  settling: t = " << fmt(p.time) << " s, kinetic energy " << fmt(p.kinetic_energy, 3) << " J\n";
+        err << "  settling: t = " << fmt(p.time) << " s, kinetic energy "
+            << fmt(p.kinetic_energy, 3) << " J\n";
       return;
     }
     if (!production_start) {
@@ -82,11 +88,12 @@ int dem_command(const Scene& scene, const std::string& out_dir, const std::strin
     const double wall = std::chrono::duration<double>(clock::now() - *production_start).count();
     const double eta = p.fraction > 0 ? wall * (1.0 - p.fraction) / p.fraction : 0.0;
     if (tty) {
-      err << "\r  t = " << fmt(p.time) << " s (" << static_cast<int>(100 * p.fraction) << " %), ETA " << fmt(eta, 2)
-          << " s   " << std::flush;
+      err << "\r  t = " << fmt(p.time) << " s (" << static_cast<int>(100 * p.fraction)
+          << " %), ETA " << fmt(eta, 2) << " s   " << std::flush;
     } else if (static_cast<int>(10 * p.fraction + 1e-9) > last_decile) {
       last_decile = static_cast<int>(10 * p.fraction + 1e-9);
-      err << "  t = " << fmt(p.time) << " s (" << 10 * last_decile << " %), ETA " << fmt(eta, 2) << " s\n";
+      err << "  t = " << fmt(p.time) << " s (" << 10 * last_decile << " %), ETA " << fmt(eta, 2)
+          << " s\n";
     }
   };
 
@@ -95,9 +102,16 @@ int dem_command(const Scene& scene, const std::string& out_dir, const std::strin
     r = dem::run_scene(ds, dir, provenance, restart_checkpoint, progress, err);
   } catch (const dem::SimulationError& e) {
     if (tty) err << "\n";
-    throw NumericalError(std::string("the DEM run blew up at step ") + std::to_string(e.step()) +
-                         (e.particle_id() >= 0 ? ", particle " + std::to_string(e.particle_id()) : std::string()) +
-                         ": " + e.what());
+    const std::string message =
+        std::string("the DEM run blew up at step ") + std::to_string(e.step()) +
+        (e.particle_id() >= 0 ? ", particle " + std::to_string(e.particle_id()) : std::string()) +
+        ": " + e.what();
+    const nlohmann::json failed{{"command", "dem"},           {"scene_source", scene.source()},
+                                {"scene_hash", scene.hash()}, {"status", "blew up"},
+                                {"step", e.step()},           {"particle", e.particle_id()},
+                                {"message", message},         {"derived", constants_json(k)}};
+    write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
+    throw NumericalError(message);
   } catch (const dem::ParameterError& e) {
     throw InputError(scene.source() + ": " + dem::in_scene_terms(e.what()));
   } catch (const dem::CheckpointError& e) {
@@ -106,47 +120,64 @@ int dem_command(const Scene& scene, const std::string& out_dir, const std::strin
   if (tty) err << "\n";
 
   const double t_end = static_cast<double>(r.end_step) * k.time_step;
-  nlohmann::json j{
-      {"command", "dem"},
-      {"scene_source", scene.source()},
-      {"scene_hash", scene.hash()},
-      {"scene", scene.to_json()},
-      {"derived", constants_json(k)},
-      {"particles", r.particles},
-      {"settle", {{"enabled", ds.settle}, {"settled", r.settle.settled}, {"steps", r.settle.steps},
-                  {"kinetic_energy", r.settle.kinetic_energy}}},
-      {"restarted", r.restarted},
-      {"restart_step", r.restart_step},
-      {"production_start_step", r.production_start_step},
-      {"end_step", r.end_step},
-      {"end_time", t_end},
-      {"wall_seconds", r.wall_seconds},
-      {"particle_steps_per_second", r.particle_steps_per_second},
-      {"final",
-       {{"translational_energy", r.energies.translational}, {"rotational_energy", r.energies.rotational},
-        {"gravitational_energy", r.energies.gravitational}, {"normal_elastic_energy", r.energies.normal_elastic},
-        {"tangential_elastic_energy", r.energies.tangential_elastic}, {"particle_contacts", r.contacts.particle_contacts},
-        {"coordination", r.contacts.coordination}, {"max_overlap", r.contacts.max_overlap},
-        {"mean_overlap", r.contacts.mean_overlap}, {"bed_top", r.contacts.bed_top},
-        {"base_force", r.contacts.base_force}}},
-      {"outputs",
-       {{"directory", dir.string()}, {"pvd", (dir / "particles.pvd").string()},
-        {"energies", (dir / "energies.csv").string()}, {"contacts", (dir / "contacts.csv").string()},
-        {"checkpoint", r.checkpoint.string()}, {"snapshots", r.snapshots}, {"statistics_rows", r.statistics_rows},
-        {"pngs", r.pngs}, {"checkpoints", r.checkpoints}, {"gnuplot_found", r.gnuplot_found}}},
-      {"warnings", r.warnings}};
+  nlohmann::json j{{"command", "dem"},
+                   {"status", "done"},
+                   {"scene_source", scene.source()},
+                   {"scene_hash", scene.hash()},
+                   {"scene", scene.to_json()},
+                   {"derived", constants_json(k)},
+                   {"particles", r.particles},
+                   {"settle",
+                    {{"enabled", ds.settle},
+                     {"settled", r.settle.settled},
+                     {"steps", r.settle.steps},
+                     {"kinetic_energy", r.settle.kinetic_energy}}},
+                   {"restarted", r.restarted},
+                   {"restart_step", r.restart_step},
+                   {"production_start_step", r.production_start_step},
+                   {"end_step", r.end_step},
+                   {"end_time", t_end},
+                   {"wall_seconds", r.wall_seconds},
+                   {"particle_steps_per_second", r.particle_steps_per_second},
+                   {"final",
+                    {{"translational_energy", r.energies.translational},
+                     {"rotational_energy", r.energies.rotational},
+                     {"gravitational_energy", r.energies.gravitational},
+                     {"normal_elastic_energy", r.energies.normal_elastic},
+                     {"tangential_elastic_energy", r.energies.tangential_elastic},
+                     {"particle_contacts", r.contacts.particle_contacts},
+                     {"coordination", r.contacts.coordination},
+                     {"max_overlap", r.contacts.max_overlap},
+                     {"mean_overlap", r.contacts.mean_overlap},
+                     {"bed_top", r.contacts.bed_top},
+                     {"base_force", r.contacts.base_force}}},
+                   {"outputs",
+                    {{"directory", dir.string()},
+                     {"pvd", (dir / "particles.pvd").string()},
+                     {"energies", (dir / "energies.csv").string()},
+                     {"contacts", (dir / "contacts.csv").string()},
+                     {"checkpoint", r.checkpoint.string()},
+                     {"snapshots", r.snapshots},
+                     {"statistics_rows", r.statistics_rows},
+                     {"pngs", r.pngs},
+                     {"checkpoints", r.checkpoints},
+                     {"gnuplot_found", r.gnuplot_found}}},
+                   {"warnings", r.warnings}};
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   if (json) {
     out << j.dump(2) << "\n";
   } else {
-    out << "dem: " << r.particles << " particles to t = " << fmt(t_end, 6) << " s (" << r.end_step << " steps, "
-        << (r.settle.steps > 0 ? std::to_string(r.settle.steps) + " of them settling" : std::string("no settling"))
+    out << "dem: " << r.particles << " particles to t = " << fmt(t_end, 6) << " s (" << r.end_step
+        << " steps, "
+        << (r.settle.steps > 0 ? std::to_string(r.settle.steps) + " of them settling"
+                               : std::string("no settling"))
         << ") in " << fmt(r.wall_seconds, 3) << " s wall, " << fmt(r.particle_steps_per_second, 3)
         << " particle-steps/s\n  bed top " << fmt(r.contacts.bed_top * 1e3) << " mm, coordination "
-        << fmt(r.contacts.coordination) << ", max overlap " << fmt(r.contacts.max_overlap / ds.parameters.particles.diameter * 100, 3)
-        << " % of d\n  wrote " << r.snapshots << " snapshots (" << (dir / "particles.pvd").string() << "), "
-        << r.statistics_rows << " rows of energies.csv/contacts.csv, " << r.pngs << " PNG, checkpoint "
-        << r.checkpoint.string() << "\n";
+        << fmt(r.contacts.coordination) << ", max overlap "
+        << fmt(r.contacts.max_overlap / ds.parameters.particles.diameter * 100, 3)
+        << " % of d\n  wrote " << r.snapshots << " snapshots (" << (dir / "particles.pvd").string()
+        << "), " << r.statistics_rows << " rows of energies.csv/contacts.csv, " << r.pngs
+        << " PNG, checkpoint " << r.checkpoint.string() << "\n";
   }
   return 0;
 }

@@ -13,7 +13,8 @@ namespace voidwave {
 // an earlier run of the same scene physics, continued bitwise identically. Returns the exit
 // code (0); throws InputError (bad scene, a scene with [fluid], bad restart file) and
 // NumericalError (a blow-up mid-run: step, particle, likely cause, last checkpoint kept).
-int dem_command(const Scene& scene, const std::string& out_dir, const std::string& restart_checkpoint,
-                bool json, std::ostream& out, std::ostream& err);
+int dem_command(const Scene& scene, const std::string& out_dir,
+                const std::string& restart_checkpoint, bool json, std::ostream& out,
+                std::ostream& err);
 
 }  // namespace voidwave

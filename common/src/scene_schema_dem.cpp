@@ -29,6 +29,8 @@ std::vector<SectionSpec> dem_scene_sections() {
            "(`voidwave dem`)"}};
 }
 
+// One key per block, as in scene_schema.cpp.
+// clang-format off
 std::vector<KeySpec> dem_scene_keys() {
   return {
       // Contact law (PHYSICS.md §2): given by physics, k_n or t_c, and e.
@@ -160,5 +162,6 @@ std::vector<KeySpec> dem_scene_keys() {
        "1.0", false, kNonNegative},
   };
 }
+// clang-format on
 
 }  // namespace voidwave

@@ -35,7 +35,8 @@ std::int64_t steps_of(double interval, double dt) {
 // the rounding of dt. At most one event per step.
 class Schedule {
  public:
-  Schedule(double interval, double dt) : per_step_(interval > 0.0 ? std::max(1.0, interval / dt) : 0.0) {}
+  Schedule(double interval, double dt)
+      : per_step_(interval > 0.0 ? std::max(1.0, interval / dt) : 0.0) {}
   bool on() const { return per_step_ > 0.0; }
   std::int64_t at(std::int64_t k) const { return std::llround(static_cast<double>(k) * per_step_); }
   // Index of the event at production step `offset`, or -1.
@@ -49,11 +50,14 @@ class Schedule {
   // Number of events at steps <= offset.
   std::int64_t count_upto(std::int64_t offset) const {
     if (!on()) return 0;
-    std::int64_t k = std::max<std::int64_t>(0, static_cast<std::int64_t>(static_cast<double>(offset) / per_step_) - 1);
+    std::int64_t k = std::max<std::int64_t>(
+        0, static_cast<std::int64_t>(static_cast<double>(offset) / per_step_) - 1);
     while (at(k) <= offset) ++k;
     return k;
   }
-  std::int64_t next_after(std::int64_t offset) const { return on() ? at(count_upto(offset)) : INT64_MAX; }
+  std::int64_t next_after(std::int64_t offset) const {
+    return on() ? at(count_upto(offset)) : INT64_MAX;
+  }
 
  private:
   double per_step_;  // interval / dt [steps]; 0: off
@@ -91,7 +95,8 @@ std::string contacts_header(const std::string& preamble) {
 std::string energies_row(const DemSystem& s, std::int64_t start) {
   const Energies e = s.energies();
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+  std::snprintf(buf, sizeof buf,
+                "%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
                 static_cast<long long>(s.step()), s.time(),
                 static_cast<double>(s.step() - start) * s.constants().time_step, e.translational,
                 e.rotational, e.gravitational, e.normal_elastic, e.tangential_elastic, e.total(),
@@ -102,22 +107,23 @@ std::string energies_row(const DemSystem& s, std::int64_t start) {
 std::string contacts_row(const DemSystem& s, std::int64_t start) {
   const ContactStatistics c = s.contact_statistics();
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%lld,%.12g,%.12g,%lld,%lld,%lld,%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
-                static_cast<long long>(s.step()), s.time(),
-                static_cast<double>(s.step() - start) * s.constants().time_step,
-                static_cast<long long>(c.particle_contacts),
-                static_cast<long long>(c.left_wall_contacts),
-                static_cast<long long>(c.right_wall_contacts),
-                static_cast<long long>(c.base_contacts), c.coordination, c.coordination_with_walls,
-                c.max_overlap, c.mean_overlap, c.base_force, c.bed_top);
+  std::snprintf(
+      buf, sizeof buf, "%lld,%.12g,%.12g,%lld,%lld,%lld,%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+      static_cast<long long>(s.step()), s.time(),
+      static_cast<double>(s.step() - start) * s.constants().time_step,
+      static_cast<long long>(c.particle_contacts), static_cast<long long>(c.left_wall_contacts),
+      static_cast<long long>(c.right_wall_contacts), static_cast<long long>(c.base_contacts),
+      c.coordination, c.coordination_with_walls, c.max_overlap, c.mean_overlap, c.base_force,
+      c.bed_top);
   return buf;
 }
 
 // The data rows of a CSV written by this module (first column: step) that the run would
 // write up to `last_step`: the scheduled steps and end_step. An end-of-run row
 // of a shorter run (not on the schedule) is dropped. None if the file does not exist.
-std::vector<std::string> existing_rows(const fs::path& file, std::int64_t start, const Schedule& schedule,
-                                       std::int64_t last_step, std::int64_t end_step) {
+std::vector<std::string> existing_rows(const fs::path& file, std::int64_t start,
+                                       const Schedule& schedule, std::int64_t last_step,
+                                       std::int64_t end_step) {
   std::vector<std::string> rows;
   if (!schedule.on()) return rows;
   std::ifstream in(file);
@@ -130,12 +136,14 @@ std::vector<std::string> existing_rows(const fs::path& file, std::int64_t start,
     }
     const std::int64_t step = std::strtoll(line.c_str(), nullptr, 10);
     if (step > last_step) break;
-    if (step >= start && (schedule.index_at(step - start) >= 0 || step == end_step)) rows.push_back(line + "\n");
+    if (step >= start && (schedule.index_at(step - start) >= 0 || step == end_step))
+      rows.push_back(line + "\n");
   }
   return rows;
 }
 
-void write_csv(const fs::path& file, const std::string& header, const std::vector<std::string>& rows) {
+void write_csv(const fs::path& file, const std::string& header,
+               const std::vector<std::string>& rows) {
   std::string content = header;
   for (const auto& r : rows) content += r;
   write_file_atomically(file, content);
@@ -239,7 +247,8 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
 
   DemParameters fixed_base = scene.parameters;
   fixed_base.piston = {};
-  const bool piston_on = scene.parameters.piston.amplitude > 0.0 && scene.parameters.piston.frequency > 0.0;
+  const bool piston_on =
+      scene.parameters.piston.amplitude > 0.0 && scene.parameters.piston.frequency > 0.0;
   std::optional<DemSystem> sys;
   nlohmann::json meta;
   std::int64_t start = 0;  // S, the piston start
@@ -260,20 +269,23 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       first_step = 0;
       if (scene.settle) {
         const double dt = sys->constants().time_step;
-        const SettleParameters chunk{scene.settle_kinetic_energy, steps_of(scene.settle_check_interval, dt), 1};
+        const SettleParameters chunk{scene.settle_kinetic_energy,
+                                     steps_of(scene.settle_check_interval, dt), 1};
         const auto chunks = std::max<std::int64_t>(
-            1, static_cast<std::int64_t>(std::ceil(scene.settle_max_time / scene.settle_check_interval - 1e-9)));
+            1, static_cast<std::int64_t>(
+                   std::ceil(scene.settle_max_time / scene.settle_check_interval - 1e-9)));
         for (std::int64_t c = 0; c < chunks && !rep.settle.settled; ++c) {
           const SettleReport r = settle(*sys, chunk);  // one chunk of the anchor's procedure
           rep.settle.steps += r.steps;
           rep.settle.kinetic_energy = r.kinetic_energy;
           rep.settle.settled = r.settled;
-          emit_progress({true, static_cast<double>(c + 1) / static_cast<double>(chunks), sys->time(),
-                         r.kinetic_energy});
+          emit_progress({true, static_cast<double>(c + 1) / static_cast<double>(chunks),
+                         sys->time(), r.kinetic_energy});
         }
         if (!rep.settle.settled)
-          warn("the bed did not settle within dem.settle_max_time = " + number_text(scene.settle_max_time) +
-               " s: kinetic energy " + number_text(rep.settle.kinetic_energy) + " J > dem.settle_kinetic_energy = " +
+          warn("the bed did not settle within dem.settle_max_time = " +
+               number_text(scene.settle_max_time) + " s: kinetic energy " +
+               number_text(rep.settle.kinetic_energy) + " J > dem.settle_kinetic_energy = " +
                number_text(scene.settle_kinetic_energy) + " J; the piston starts anyway");
       }
       start = sys->step();
@@ -283,14 +295,16 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
               {"time_step", sys->constants().time_step},
               {"piston_amplitude", scene.parameters.piston.amplitude},
               {"piston_frequency", scene.parameters.piston.frequency},
-              {"settle", {{"settled", rep.settle.settled}, {"steps", rep.settle.steps},
-                          {"kinetic_energy", rep.settle.kinetic_energy}}}};
+              {"settle",
+               {{"settled", rep.settle.settled},
+                {"steps", rep.settle.steps},
+                {"kinetic_energy", rep.settle.kinetic_energy}}}};
     } else {
       const fs::path restart_meta = restart.string() + ".json";
       std::ifstream in(restart_meta);
       if (!in)
-        throw InputError("--restart " + restart.string() + ": its companion file " + restart_meta.string() +
-                         " (piston start, settle report) is missing");
+        throw InputError("--restart " + restart.string() + ": its companion file " +
+                         restart_meta.string() + " (piston start, settle report) is missing");
       try {
         meta = nlohmann::json::parse(in);
         if (meta.at("format") != kMetaFormat) throw std::runtime_error("unknown format");
@@ -320,37 +334,42 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                            "intervals and dem.threads may change)");
       if (meta.at("piston_amplitude").get<double>() != scene.parameters.piston.amplitude ||
           meta.at("piston_frequency").get<double>() != scene.parameters.piston.frequency)
-        throw InputError("--restart " + restart.string() + ": the checkpoint's piston (base.amplitude = " +
-                         number_text(meta.at("piston_amplitude").get<double>()) + " m, base.frequency = " +
-                         number_text(meta.at("piston_frequency").get<double>()) +
-                         " Hz) differs from the scene's");
+        throw InputError(
+            "--restart " + restart.string() + ": the checkpoint's piston (base.amplitude = " +
+            number_text(meta.at("piston_amplitude").get<double>()) +
+            " m, base.frequency = " + number_text(meta.at("piston_frequency").get<double>()) +
+            " Hz) differs from the scene's");
       if (sys->step() < start)
-        throw InputError("--restart " + restart.string() + ": checkpoint step " + std::to_string(sys->step()) +
-                         " precedes the piston start " + std::to_string(start));
+        throw InputError("--restart " + restart.string() + ": checkpoint step " +
+                         std::to_string(sys->step()) + " precedes the piston start " +
+                         std::to_string(start));
       first_step = sys->step();
       last_checkpoint_step = first_step;
       rep.restarted = true;
       rep.restart_step = first_step;
     }
   } catch (const SimulationError& e) {
-    throw SimulationError(std::string(e.what()) + " (during the settle phase; no checkpoint written yet)",
-                          e.step(), e.particle_id());
+    throw SimulationError(
+        std::string(e.what()) + " (during the settle phase; no checkpoint written yet)", e.step(),
+        e.particle_id());
   }
   DemSystem& s = *sys;
   const double dt = s.constants().time_step;
   const std::int64_t n_total = std::llround(scene.duration / dt);
   const std::int64_t end = start + n_total;
   if (s.step() > end)
-    throw InputError("--restart " + restart.string() + ": the checkpoint (step " + std::to_string(s.step()) +
-                     ") lies beyond the end of the run (step " + std::to_string(end) +
-                     "); raise dem.duration");
+    throw InputError("--restart " + restart.string() + ": the checkpoint (step " +
+                     std::to_string(s.step()) + ") lies beyond the end of the run (step " +
+                     std::to_string(end) + "); raise dem.duration");
   write_file_atomically(meta_file, meta.dump(2) + "\n");
 
   const Schedule snap(scene.snapshot_interval, dt), stat(scene.statistics_interval, dt),
       png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt);
-  const Schedule ticks(static_cast<double>(std::max<std::int64_t>(1, n_total / 100)), 1.0);  // progress
+  const Schedule ticks(static_cast<double>(std::max<std::int64_t>(1, n_total / 100)),
+                       1.0);  // progress
   rep.gnuplot_found = png.on() && on_path("gnuplot");
-  if (png.on() && !rep.gnuplot_found) warn("gnuplot is not on PATH: no PNG snapshots (the run is not affected)");
+  if (png.on() && !rep.gnuplot_found)
+    warn("gnuplot is not on PATH: no PNG snapshots (the run is not affected)");
   bool png_failed = false;
 
   // Outputs of the run so far (a restart keeps those up to its checkpoint).
@@ -411,34 +430,37 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   try {
     if (!rep.restarted) events_at(0);
     for (std::int64_t k = done; k < n_total;) {
-      const std::int64_t next =
-          std::min({stat.next_after(k), snap.next_after(k), png.next_after(k), ckpt.next_after(k),
-                    ticks.next_after(k), n_total});
+      const std::int64_t next = std::min({stat.next_after(k), snap.next_after(k), png.next_after(k),
+                                          ckpt.next_after(k), ticks.next_after(k), n_total});
       s.run(next - k);
       k = next;
       events_at(k);
-      emit_progress({false, static_cast<double>(k) / static_cast<double>(std::max<std::int64_t>(n_total, 1)),
-                     s.time(), 0.0});
+      emit_progress(
+          {false, static_cast<double>(k) / static_cast<double>(std::max<std::int64_t>(n_total, 1)),
+           s.time(), 0.0});
     }
     if (last_checkpoint_step != s.step()) save();  // e.g. a restart at the very end
   } catch (const SimulationError& e) {
     flush();
-    const std::string kept =
-        last_checkpoint_step >= 0
-            ? "; the last checkpoint " + checkpoint.string() + " (step " + std::to_string(last_checkpoint_step) +
-                  ", t = " + number_text(static_cast<double>(last_checkpoint_step) * dt) + " s) is kept"
-            : "; no checkpoint was written";
-    throw SimulationError(std::string(e.what()) + kept + "; outputs up to the blow-up are in " + out_dir.string(),
-                          e.step(), e.particle_id());
+    const std::string kept = last_checkpoint_step >= 0
+                                 ? "; the last checkpoint " + checkpoint.string() + " (step " +
+                                       std::to_string(last_checkpoint_step) + ", t = " +
+                                       number_text(static_cast<double>(last_checkpoint_step) * dt) +
+                                       " s) is kept"
+                                 : "; no checkpoint was written";
+    throw SimulationError(
+        std::string(e.what()) + kept + "; outputs up to the blow-up are in " + out_dir.string(),
+        e.step(), e.particle_id());
   }
   flush();
   const auto now = std::chrono::steady_clock::now();
   rep.wall_seconds = std::chrono::duration<double>(now - wall_start).count();
   const double run_seconds = std::chrono::duration<double>(now - run_start).count();
   rep.particle_steps_per_second =
-      run_seconds > 0 ? static_cast<double>(s.size()) *
-                            static_cast<double>(s.step() - (rep.restarted ? first_step : start)) / run_seconds
-                      : 0.0;
+      run_seconds > 0
+          ? static_cast<double>(s.size()) *
+                static_cast<double>(s.step() - (rep.restarted ? first_step : start)) / run_seconds
+          : 0.0;
   rep.production_start_step = start;
   rep.end_step = s.step();
   rep.statistics_rows = static_cast<std::int64_t>(e_rows.size());

@@ -75,13 +75,14 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   // Contact law: k_n or t_c (PHYSICS.md §2), not both.
   const bool has_tc = scene.has("dem.collision_time"), has_kn = scene.has("dem.normal_stiffness");
   if (has_tc && has_kn)
-    fail(scene, "dem.collision_time = " + number_text(scene.number("dem.collision_time")) +
-                    " s and dem.normal_stiffness = " +
-                    number_text(scene.number("dem.normal_stiffness")) +
-                    " N/m are both given, but each fixes the other (t_c = sqrt(pi^2 + ln^2 e) "
-                    "sqrt(m_eff/k_n)); give one of them");
+    fail(scene,
+         "dem.collision_time = " + number_text(scene.number("dem.collision_time")) +
+             " s and dem.normal_stiffness = " + number_text(scene.number("dem.normal_stiffness")) +
+             " N/m are both given, but each fixes the other (t_c = sqrt(pi^2 + ln^2 e) "
+             "sqrt(m_eff/k_n)); give one of them");
   p.contact.collision_time = has_tc ? scene.number("dem.collision_time") : 0.0;
-  p.contact.normal_stiffness = has_kn ? scene.number("dem.normal_stiffness") : (has_tc ? 0.0 : 1000.0);
+  p.contact.normal_stiffness =
+      has_kn ? scene.number("dem.normal_stiffness") : (has_tc ? 0.0 : 1000.0);
   p.contact.restitution = scene.number("dem.restitution");
   p.contact.friction_coefficient = scene.number("dem.friction_coefficient");
   p.contact.cohesion = scene.number("dem.cohesion");
@@ -176,9 +177,9 @@ ParticleSet initial_particles(const DemScene& s) {
         ParticleSet p = read_lammps_data(s.initial_file, s.parameters.particles);
         if (static_cast<std::int64_t>(p.size()) != s.count)
           throw InputError("dem.initial_file = \"" + s.initial_file.string() + "\" holds " +
-                           std::to_string(p.size()) + " particles but particles.count = " +
-                           std::to_string(s.count) + "; set particles.count = " +
-                           std::to_string(p.size()));
+                           std::to_string(p.size()) +
+                           " particles but particles.count = " + std::to_string(s.count) +
+                           "; set particles.count = " + std::to_string(p.size()));
         return p;
       }
     }

@@ -13,6 +13,7 @@ gtest_discover_tests(dem_verification_tests TEST_PREFIX "dem." PROPERTIES LABELS
 # restart against the uninterrupted run). Both call dem_command in voidwave_cli.
 add_executable(dem_scene_tests dem_scene_test.cpp)
 target_link_libraries(dem_scene_tests PRIVATE voidwave_cli GTest::gtest_main)
+target_compile_definitions(dem_scene_tests PRIVATE VOIDWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(dem_scene_tests TEST_PREFIX "dem." PROPERTIES LABELS "unit")
 
 add_executable(dem_command_tests dem_command_test.cpp)

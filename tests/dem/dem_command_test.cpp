@@ -1,6 +1,8 @@
 // `voidwave dem` end to end (apps/dem_command.cpp -> voidwave::dem::run_scene): a short
 // dry-bed run writes every output, a restart continues bitwise identically, a blow-up
 // stops with step, particle and cause and keeps the last checkpoint.
+#include "dem_command.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "dem_command.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/run.hpp"
@@ -54,7 +55,8 @@ Scene bed(const std::vector<std::string>& overrides = {}) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("voidwave_dem_command_" + name + "_" + std::to_string(::getpid()));
+  const auto d = fs::temp_directory_path() /
+                 ("voidwave_dem_command_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -171,7 +173,8 @@ TEST(DemCommand, DryBedRunWritesEveryOutput) {
   const std::string pvd = slurp(dir / "particles.pvd");
   const std::regex entry("file=\"([^\"]+)\"");
   int listed = 0;
-  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry); it != std::sregex_iterator();
+       ++it) {
     ++listed;
     const fs::path vtp = dir / (*it)[1].str();
     ASSERT_TRUE(fs::exists(vtp)) << vtp;
@@ -185,7 +188,8 @@ TEST(DemCommand, DryBedRunWritesEveryOutput) {
   EXPECT_EQ(j["outputs"]["pngs"], pngs);
   int found = 0;
   if (fs::exists(dir / "png"))
-    for (const auto& f : fs::directory_iterator(dir / "png")) found += f.path().extension() == ".png";
+    for (const auto& f : fs::directory_iterator(dir / "png"))
+      found += f.path().extension() == ".png";
   EXPECT_EQ(found, pngs);
 
   // Resolved scene, summary, checkpoint with its run file; no temporary files left.
@@ -206,10 +210,12 @@ TEST(DemCommand, NoGnuplotIsAWarningNotAFailure) {
   const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
   ::setenv("PATH", "/nonexistent", 1);
   std::ostringstream out, err;
-  const int code = voidwave::dem_command(bed({"dem.settle=false", "dem.duration=0.005"}), dir.string(), "", true, out, err);
+  const int code = voidwave::dem_command(bed({"dem.settle=false", "dem.duration=0.005"}),
+                                         dir.string(), "", true, out, err);
   ::setenv("PATH", path.c_str(), 1);
   EXPECT_EQ(code, 0);
-  EXPECT_NE(err.str().find("warning: gnuplot is not on PATH: no PNG snapshots"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("warning: gnuplot is not on PATH: no PNG snapshots"), std::string::npos)
+      << err.str();
   const nlohmann::json j = nlohmann::json::parse(out.str());
   EXPECT_EQ(j["outputs"]["pngs"], 0);
   EXPECT_FALSE(j["settle"]["enabled"].get<bool>());
@@ -227,7 +233,8 @@ TEST(DemCommand, RestartEqualsTheUninterruptedRunBitwise) {
   run(bed({"dem.duration=0.02"}), b);
   const nlohmann::json resumed = run(bed({"dem.threads=2"}), b, (b / "dem.ckpt").string());
   EXPECT_TRUE(resumed["restarted"].get<bool>());
-  EXPECT_EQ(resumed["restart_step"].get<std::int64_t>() - resumed["production_start_step"].get<std::int64_t>(),
+  EXPECT_EQ(resumed["restart_step"].get<std::int64_t>() -
+                resumed["production_start_step"].get<std::int64_t>(),
             std::llround(0.02 / resumed["derived"]["time_step"].get<double>()));
   EXPECT_EQ(resumed["end_step"], whole["end_step"]);
   const auto sa = vd::DemSystem::load_checkpoint(a / "dem.ckpt");
@@ -246,11 +253,13 @@ TEST(DemCommand, RestartEqualsTheUninterruptedRunBitwise) {
   // A restart with other physics is refused, naming the key.
   std::ostringstream out, err;
   try {
-    voidwave::dem_command(bed({"dem.restitution=0.8", "dem.duration=0.05"}), b.string(), (b / "dem.ckpt").string(),
-                          true, out, err);
+    voidwave::dem_command(bed({"dem.restitution=0.8", "dem.duration=0.05"}), b.string(),
+                          (b / "dem.ckpt").string(), true, out, err);
     ADD_FAILURE() << "no InputError";
   } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the checkpoint has dem.restitution = 0.9"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the checkpoint has dem.restitution = 0.9"),
+              std::string::npos)
+        << e.what();
   }
   fs::remove_all(a);
   fs::remove_all(b);
@@ -262,9 +271,10 @@ TEST(DemCommand, BlowUpNamesStepParticleCauseAndKeepsTheLastCheckpoint) {
   const fs::path dir = temp_dir("blowup");
   std::ostringstream out, err;
   try {
-    voidwave::dem_command(bed({"base.frequency=60", "dem.container_height=0.012", "dem.settle=false",
-                               "dem.checkpoint_interval=0.002", "dem.duration=0.2"}),
-                          dir.string(), "", true, out, err);
+    voidwave::dem_command(
+        bed({"base.frequency=60", "dem.container_height=0.012", "dem.settle=false",
+             "dem.checkpoint_interval=0.002", "dem.duration=0.2"}),
+        dir.string(), "", true, out, err);
     ADD_FAILURE() << "no NumericalError";
   } catch (const voidwave::NumericalError& e) {
     const std::string m = e.what();
@@ -279,8 +289,11 @@ TEST(DemCommand, BlowUpNamesStepParticleCauseAndKeepsTheLastCheckpoint) {
     const auto last = vd::DemSystem::load_checkpoint(match[1].str());
     EXPECT_EQ(last.step(), std::stoll(match[2].str()));
     EXPECT_GT(last.step(), 0);
-    // Outputs up to the blow-up were written.
+    // Outputs up to the blow-up were written, and a summary saying so.
     EXPECT_GT(read_csv(dir / "energies.csv").rows.size(), 1u);
+    const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+    EXPECT_EQ(summary["status"], "blew up");
+    EXPECT_EQ(summary["message"], m);
   }
   fs::remove_all(dir);
 }

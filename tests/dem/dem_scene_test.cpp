@@ -66,7 +66,8 @@ std::filesystem::path temp_dir(const std::string& name) {
 std::string command_error(const Scene& scene, const std::string& name) {
   const auto dir = temp_dir(name);
   std::ostringstream out, err;
-  const std::string m = message_of([&] { voidwave::dem_command(scene, dir.string(), "", true, out, err); });
+  const std::string m =
+      message_of([&] { voidwave::dem_command(scene, dir.string(), "", true, out, err); });
   std::filesystem::remove_all(dir);
   return m;
 }
@@ -121,7 +122,8 @@ TEST(DemScene, DefaultsMapToTheAnchorsParameters) {
   // t_c = sqrt(pi^2 + ln^2 0.9) sqrt(m_eff / k_n) = 8.04e-5 s, dt = t_c / 50.
   const vd::ContactConstants k = vd::derive_contact_constants(p);
   const double m = 2500.0 * vd::kPi * 1e-9 / 6.0;
-  const double tc = std::sqrt(vd::kPi * vd::kPi + std::log(0.9) * std::log(0.9)) * std::sqrt(0.5 * m / 1000.0);
+  const double tc =
+      std::sqrt(vd::kPi * vd::kPi + std::log(0.9) * std::log(0.9)) * std::sqrt(0.5 * m / 1000.0);
   EXPECT_NEAR(k.collision_time_particle, tc, 1e-15);
   EXPECT_NEAR(k.time_step, tc / 50.0, 1e-17);
   EXPECT_NEAR(tc, 8.04e-5, 0.01e-5);
@@ -219,22 +221,28 @@ TEST(DemSceneErrors, TimeStepTooLargeForTheCollision) {
   EXPECT_CONTAINS(m, "tiny.toml: dem.time_step = 2.0000000000000002e-05");
   EXPECT_CONTAINS(m, "is below 8");
   EXPECT_CONTAINS(m, "PHYSICS.md");
-  const std::string n = message_of([] { vd::dem_scene_from_scene(tiny({"dem.steps_per_collision=5"})); });
+  const std::string n =
+      message_of([] { vd::dem_scene_from_scene(tiny({"dem.steps_per_collision=5"})); });
   EXPECT_CONTAINS(n, "t_c / dt = 5.0");
   EXPECT_CONTAINS(n, "is below 8");
   // Between 8 and 20: accepted with a warning.
-  const auto k = vd::derive_contact_constants(vd::dem_parameters_from_scene(tiny({"dem.steps_per_collision=12"})));
+  const auto k = vd::derive_contact_constants(
+      vd::dem_parameters_from_scene(tiny({"dem.steps_per_collision=12"})));
   ASSERT_EQ(k.warnings.size(), 1u);
   EXPECT_CONTAINS(k.warnings[0], "below 20");
 }
 
 TEST(DemSceneErrors, StiffnessAndCollisionTimeConflict) {
-  const std::string m =
-      message_of([] { vd::dem_scene_from_scene(tiny({"dem.collision_time=1e-4", "dem.normal_stiffness=2000"})); });
-  EXPECT_CONTAINS(m, "tiny.toml: dem.collision_time = 0.0001 s and dem.normal_stiffness = 2000 N/m are both given");
+  const std::string m = message_of([] {
+    vd::dem_scene_from_scene(tiny({"dem.collision_time=1e-4", "dem.normal_stiffness=2000"}));
+  });
+  EXPECT_CONTAINS(m,
+                  "tiny.toml: dem.collision_time = 0.0001 s and dem.normal_stiffness = 2000 N/m "
+                  "are both given");
   EXPECT_CONTAINS(m, "give one of them");
-  const std::string n =
-      message_of([] { vd::dem_scene_from_scene(tiny({"dem.time_step=1e-6", "dem.steps_per_collision=30"})); });
+  const std::string n = message_of([] {
+    vd::dem_scene_from_scene(tiny({"dem.time_step=1e-6", "dem.steps_per_collision=30"}));
+  });
   EXPECT_CONTAINS(n, "dem.time_step = 1e-06 s and dem.steps_per_collision = 30 are both given");
 }
 
@@ -255,7 +263,8 @@ TEST(DemSceneErrors, FluidNeedsTheCouplingOfIssue5) {
 }
 
 TEST(DemSceneErrors, NotADemScene) {
-  const std::string m = command_error(Scene::from_string("[particles]\ncount = 10\n", "nodem.toml"), "nodem");
+  const std::string m =
+      command_error(Scene::from_string("[particles]\ncount = 10\n", "nodem.toml"), "nodem");
   EXPECT_CONTAINS(m, "nodem.toml: the scene has no [dem] section");
 }
 
@@ -263,9 +272,9 @@ TEST(DemSceneErrors, OverlappingFileParticles) {
   const auto dir = temp_dir("overlap");
   const auto file = dir / "overlap.data";
   std::ofstream(file) << lammps_data({{0.003, 0.002}, {0.0035, 0.002}});
-  const std::string m = command_error(
-      tiny({"particles.count=2", "dem.initial_condition=file", "dem.initial_file=\"" + file.string() + "\""}),
-      "overlap_run");
+  const std::string m = command_error(tiny({"particles.count=2", "dem.initial_condition=file",
+                                            "dem.initial_file=\"" + file.string() + "\""}),
+                                      "overlap_run");
   EXPECT_CONTAINS(m, "initial particles 0 and 1 overlap by 0.0005");
   EXPECT_CONTAINS(m, "dem.initial_overlap_tolerance = 1e-05");
   std::filesystem::remove_all(dir);
@@ -275,14 +284,15 @@ TEST(DemSceneErrors, FileParticlesOutsideTheWalls) {
   const auto dir = temp_dir("outside");
   const auto file = dir / "outside.data";
   std::ofstream(file) << lammps_data({{0.003, 0.002}, {0.0098, 0.002}});  // width 0.01, r = 0.5 mm
-  const std::string m = command_error(
-      tiny({"particles.count=2", "dem.initial_condition=file", "dem.initial_file=\"" + file.string() + "\""}),
-      "outside_run");
+  const std::string m = command_error(tiny({"particles.count=2", "dem.initial_condition=file",
+                                            "dem.initial_file=\"" + file.string() + "\""}),
+                                      "outside_run");
   EXPECT_CONTAINS(m, "initial particle 1 at (x, z) = (0.0098, 0.002) m is outside the side walls");
   EXPECT_CONTAINS(m, "width = 0.01");
   // The file holds 2 particles: particles.count must agree.
   const std::string n = command_error(
-      tiny({"dem.initial_condition=file", "dem.initial_file=\"" + file.string() + "\""}), "count_run");
+      tiny({"dem.initial_condition=file", "dem.initial_file=\"" + file.string() + "\""}),
+      "count_run");
   EXPECT_CONTAINS(n, "holds 2 particles but particles.count = 48");
   std::filesystem::remove_all(dir);
 }
@@ -294,18 +304,61 @@ TEST(DemSceneErrors, LatticeAboveTheContainer) {
 }
 
 TEST(DemSceneErrors, KeysOfAnotherInitialCondition) {
-  const std::string m = message_of([] { tiny({}, "initial_condition = \"random\"\nlattice_spacing = 1.5\n"); });
-  EXPECT_CONTAINS(m, "dem.lattice_spacing applies only when dem.initial_condition = \"lattice\" (here \"random\")");
+  const std::string m =
+      message_of([] { tiny({}, "initial_condition = \"random\"\nlattice_spacing = 1.5\n"); });
+  EXPECT_CONTAINS(m,
+                  "dem.lattice_spacing applies only when dem.initial_condition = \"lattice\" (here "
+                  "\"random\")");
   const std::string n = message_of([] { tiny({"dem.initial_condition=file"}); });
   EXPECT_CONTAINS(n, "missing key 'dem.initial_file'");
 }
 
 TEST(DemSceneErrors, MissingFileAndBadRestart) {
-  const std::string m =
-      command_error(tiny({"dem.initial_condition=file", "dem.initial_file=\"/nonexistent/x.data\""}), "nofile");
+  const std::string m = command_error(
+      tiny({"dem.initial_condition=file", "dem.initial_file=\"/nonexistent/x.data\""}), "nofile");
   EXPECT_CONTAINS(m, "cannot open LAMMPS data file /nonexistent/x.data");
   std::ostringstream out, err;
-  const std::string n =
-      message_of([&] { voidwave::dem_command(tiny(), temp_dir("norestart").string(), "/nonexistent.ckpt", true, out, err); });
+  const std::string n = message_of([&] {
+    voidwave::dem_command(tiny(), temp_dir("norestart").string(), "/nonexistent.ckpt", true, out,
+                          err);
+  });
   EXPECT_CONTAINS(n, "--restart /nonexistent.ckpt: its companion file /nonexistent.ckpt.json");
+}
+
+TEST(DemScenes, DryBedSceneIsSmallAndShaken) {
+  const Scene scene =
+      Scene::from_file(std::filesystem::path(VOIDWAVE_SOURCE_DIR) / "scenes/dry-bed.toml");
+  const vd::DemScene s = vd::dem_scene_from_scene(scene);
+  vd::require_dry_dem_scene(scene);  // no [fluid]
+  EXPECT_EQ(s.count, 320);
+  EXPECT_EQ(s.lattice.columns, 16);
+  // Gamma = A (2 pi f)^2 / g = 1.36 > 1: the bed lifts off the piston every cycle.
+  const double w = 2.0 * vd::kPi * s.parameters.piston.frequency;
+  EXPECT_NEAR(s.parameters.piston.amplitude * w * w / 9.81, 1.36, 0.01);
+  // About 0.5 s simulated at dt = 1.6e-6 s: 3.1e5 steps of 320 beads, ~3 s on one core.
+  const auto k = vd::derive_contact_constants(s.parameters);
+  EXPECT_LT((s.duration + s.settle_max_time) / k.time_step * 320, 3e8);
+  EXPECT_TRUE(k.warnings.empty());
+}
+
+TEST(DemScenes, AnchorSceneHasTheLammpsParameters) {
+  const Scene scene = Scene::from_file(std::filesystem::path(VOIDWAVE_SOURCE_DIR) /
+                                       "scenes/dem-anchor-settle.toml");
+  const vd::DemScene s = vd::dem_scene_from_scene(scene);
+  const auto k = vd::derive_contact_constants(s.parameters);
+  // params.lmp: k_n = 1000 N/m, dt = 5e-6 s, gamma_n(pp) = 2 zeta sqrt(k_n / m_eff) per unit
+  // mass, i.e. eta_n = m_eff gamma_n = 2 zeta sqrt(m_eff k_n).
+  EXPECT_EQ(k.normal_stiffness, 1000.0);
+  EXPECT_EQ(k.time_step, 5.0e-6);
+  const double m = 2500.0 * vd::kPi * 1e-9 / 6.0;
+  const double zeta = -std::log(0.9) / std::sqrt(vd::kPi * vd::kPi + std::log(0.9) * std::log(0.9));
+  EXPECT_NEAR(k.normal_damping_particle, 2.0 * zeta * std::sqrt(0.5 * m * 1000.0), 1e-15);
+  EXPECT_NEAR(k.steps_per_collision, 16.08, 0.01);
+  ASSERT_EQ(k.warnings.size(), 1u);  // t_c/dt below 20, the anchor's choice
+  // The anchor's settle: 20000-step chunks, at most 30.
+  EXPECT_NEAR(s.settle_check_interval / k.time_step, 20000.0, 1e-6);
+  EXPECT_NEAR(s.settle_max_time / s.settle_check_interval, 30.0, 1e-9);
+  const vd::ParticleSet a = vd::initial_particles(s), b = vd::loose_lattice({});
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a.x[i], b.x[i], 1e-15);
 }

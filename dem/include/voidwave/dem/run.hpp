@@ -27,17 +27,17 @@
 namespace voidwave::dem {
 
 struct RunProgress {
-  bool settling = false;  // settle phase (fraction: of settle_max_time) or production
-  double fraction = 0.0;  // [0, 1]
-  double time = 0.0;      // simulated time since the start [s]
+  bool settling = false;        // settle phase (fraction: of settle_max_time) or production
+  double fraction = 0.0;        // [0, 1]
+  double time = 0.0;            // simulated time since the start [s]
   double kinetic_energy = 0.0;  // [J], settle phase only
 };
 using ProgressCallback = std::function<void(const RunProgress&)>;
 
 struct RunReport {
   bool restarted = false;
-  std::int64_t restart_step = 0;          // step of the checkpoint restarted from
-  SettleReport settle;                    // of the original run (kept in dem.ckpt.json)
+  std::int64_t restart_step = 0;           // step of the checkpoint restarted from
+  SettleReport settle;                     // of the original run (kept in dem.ckpt.json)
   std::int64_t production_start_step = 0;  // S: the piston start [steps]
   std::int64_t end_step = 0;
   double wall_seconds = 0.0;
