@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include "dem_command.hpp"
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
@@ -390,6 +392,13 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   add_scene_options(*tf, to);
   tf->add_option("--out", to.out_dir, "output directory (default twofluid-out)");
 
+  SceneOptions dmo;
+  std::string restart;
+  CLI::App* dm = app.add_subcommand("dem", "run a dry DEM scene (PHYSICS.md §2): settle, vibrate, outputs, checkpoints");
+  add_scene_options(*dm, dmo);
+  dm->add_option("--out", dmo.out_dir, "output directory (default dem-out)");
+  dm->add_option("--restart", restart, "continue from this checkpoint (dem.ckpt of an earlier run)");
+
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     app.parse(reversed);
@@ -402,6 +411,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (gl->parsed()) return stability_global(go, frequencies, mode_count, out, err);
     if (st->parsed()) return stability(so, frequencies, out, err);
     if (tf->parsed()) return twofluid(to, out, err);
+    if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
     return kExitInputError;
