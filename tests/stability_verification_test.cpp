@@ -146,6 +146,7 @@ TEST(LocalStability, AbsoluteFrequencyMatchesSaddleSearch) {
     const LocalDispersion d = seed(o);
     const double cubic = d.absolute_mode().frequency.imag();
     const double search = absolute_growth_rate_by_saddle_search(d);
+    std::cout << "Im omega0: cubic " << cubic << ", saddle search " << search << " 1/s\n";
     EXPECT_NEAR(cubic, search, 1e-6 / d.tau()) << (o.empty() ? "seed" : o[0]);
   }
 }
@@ -180,6 +181,8 @@ TEST(LocalStability, AbsoluteConvectiveBoundaryWithoutFluidInertiaAtLargeNuTau) 
     const LocalDispersion d = seed(base);
     const double expected = d.bed().rho1 * std::pow(d.bed().kinematic_wave_speed, 2) / 4.0;
     const double rel = std::abs(absolute_boundary(base) - expected) / expected;
+    std::cout << "mu_p = " << mu << " Pa s: P'_abs = " << absolute_boundary(base) << " Pa vs rho_p c_k^2/4 = " << expected
+              << " Pa (relative difference " << rel << ")\n";
     EXPECT_LT(rel, previous) << "mu_p = " << mu;
     previous = rel;
   }
