@@ -297,3 +297,29 @@ TEST(DemCommand, BlowUpNamesStepParticleCauseAndKeepsTheLastCheckpoint) {
   }
   fs::remove_all(dir);
 }
+
+TEST(DemCommand, RestartOverOutputsOfAKilledRun) {
+  // A killed run leaves rows and snapshots written after its last checkpoint: here the whole
+  // 0.04 s run is in the directory and the restart is from its 0.02 s checkpoint (saved
+  // aside). The restart keeps what lies up to 0.02 s and rewrites the rest: no duplicate rows,
+  // the same files as the uninterrupted run, the same final state.
+  const std::vector<std::string> fast{"dem.settle=false"};
+  const fs::path a = temp_dir("reference"), b = temp_dir("killed");
+  run(bed(fast), a);
+  run(bed({"dem.settle=false", "dem.duration=0.02"}), b);
+  fs::copy_file(b / "dem.ckpt", b / "mid.ckpt");
+  fs::copy_file(b / "dem.ckpt.json", b / "mid.ckpt.json");
+  run(bed(fast), b);
+  const nlohmann::json resumed = run(bed(fast), b, (b / "mid.ckpt").string());
+  EXPECT_GT(resumed["restart_step"].get<std::int64_t>(), 0);
+  for (const char* name : {"energies.csv", "contacts.csv"}) {
+    const Csv ca = read_csv(a / name), cb = read_csv(b / name);
+    EXPECT_EQ(ca.rows.size(), 21u) << name;
+    EXPECT_EQ(ca.rows, cb.rows) << name;
+  }
+  EXPECT_EQ(slurp(a / "particles.pvd"), slurp(b / "particles.pvd"));
+  EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt")
+                  .bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt")));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
