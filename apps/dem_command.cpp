@@ -70,7 +70,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   const bool tty = &err == &std::cerr && ::isatty(2);
   using clock = std::chrono::steady_clock;
   std::optional<clock::time_point> production_start;
-  int last_decile = 0;
+  int last_decile = 0, last_percent = -1;
   auto progress = [&](const dem::RunProgress& p) {
     if (p.settling) {
       if (tty)
@@ -87,13 +87,15 @@ int dem_command(const Scene& scene, const std::string& out_dir,
     }
     const double wall = std::chrono::duration<double>(clock::now() - *production_start).count();
     const double eta = p.fraction > 0 ? wall * (1.0 - p.fraction) / p.fraction : 0.0;
+    const std::string where = "  t = " + fmt(p.time) + " / " + fmt(p.end_time) + " s (";
     if (tty) {
-      err << "\r  t = " << fmt(p.time) << " s (" << static_cast<int>(100 * p.fraction)
-          << " %), ETA " << fmt(eta, 2) << " s   " << std::flush;
+      const int percent = static_cast<int>(100 * p.fraction + 1e-9);  // one update per percent
+      if (percent == last_percent) return;
+      last_percent = percent;
+      err << "\r" << where << percent << " %), ETA " << fmt(eta, 2) << " s   " << std::flush;
     } else if (static_cast<int>(10 * p.fraction + 1e-9) > last_decile) {
       last_decile = static_cast<int>(10 * p.fraction + 1e-9);
-      err << "  t = " << fmt(p.time) << " s (" << 10 * last_decile << " %), ETA " << fmt(eta, 2)
-          << " s\n";
+      err << where << 10 * last_decile << " %), ETA " << fmt(eta, 2) << " s\n";
     }
   };
 

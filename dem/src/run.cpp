@@ -437,7 +437,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       events_at(k);
       emit_progress(
           {false, static_cast<double>(k) / static_cast<double>(std::max<std::int64_t>(n_total, 1)),
-           s.time(), 0.0});
+           s.time(), 0.0, static_cast<double>(end) * dt});
     }
     if (last_checkpoint_step != s.step()) save();  // e.g. a restart at the very end
   } catch (const SimulationError& e) {

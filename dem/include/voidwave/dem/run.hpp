@@ -31,6 +31,7 @@ struct RunProgress {
   double fraction = 0.0;        // [0, 1]
   double time = 0.0;            // simulated time since the start [s]
   double kinetic_energy = 0.0;  // [J], settle phase only
+  double end_time = 0.0;        // simulated time at the end of the run [s], production only
 };
 using ProgressCallback = std::function<void(const RunProgress&)>;
 
