@@ -71,4 +71,22 @@ std::string energies_csv_row(const DemSystem& system) {
   return buf;
 }
 
+std::string lammps_data(const DemSystem& system, const std::string& title) {
+  const auto p = system.particles();
+  const auto& params = system.parameters();
+  const double d = params.particles.diameter;
+  std::ostringstream s;
+  s.precision(17);
+  s << title << "\n\n"
+    << p.size() << " atoms\n1 atom types\n\n"
+    << "0.0 " << params.container.width << " xlo xhi\n0.0 " << params.container.height
+    << " ylo yhi\n"
+    << -0.5 * d << " " << 0.5 * d << " zlo zhi\n\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    s << i + 1 << " 1 " << d << " " << params.particles.density << " " << p.x[i] << " " << p.z[i]
+      << " 0.0\n";
+  }
+  return s.str();
+}
+
 }  // namespace voidwave::dem

@@ -289,6 +289,13 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                number_text(scene.settle_kinetic_energy) + " J; the piston starts anyway");
       }
       start = sys->step();
+      if (scene.settle) {
+        write_file_atomically(
+            out_dir / "settled.data",
+            lammps_data(*sys, "voidwave dem: bed after the settle phase, step " +
+                                  std::to_string(start) + ", t = " + number_text(sys->time()) +
+                                  " s; " + preamble.substr(0, preamble.find('\n'))));
+      }
       if (piston_on) sys->start_piston(scene.parameters.piston);
       meta = {{"format", kMetaFormat},
               {"production_start_step", start},

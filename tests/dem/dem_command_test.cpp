@@ -323,3 +323,25 @@ TEST(DemCommand, RestartOverOutputsOfAKilledRun) {
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+TEST(DemCommand, SettledBedStartsAnotherRunFromItsFile) {
+  // settled.data (LAMMPS atom_style sphere) holds the bed after the settle phase; a run with
+  // initial_condition = "file" and no settle phase starts from it. Positions are written to
+  // 17 digits (exact); velocities and tangential history are not kept, so the states agree
+  // in position (bed top, potential energy) at the piston start, not bitwise.
+  const fs::path a = temp_dir("settle_once"), b = temp_dir("from_file");
+  run(bed({"dem.duration=0.002"}), a);
+  ASSERT_TRUE(fs::exists(a / "settled.data"));
+  run(bed({"dem.duration=0.002", "dem.settle=false", "dem.initial_condition=file",
+           "dem.initial_file=\"" + (a / "settled.data").string() + "\""}),
+      b);
+  const Csv ea = read_csv(a / "energies.csv"), eb = read_csv(b / "energies.csv");
+  const Csv ca = read_csv(a / "contacts.csv"), cb = read_csv(b / "contacts.csv");
+  EXPECT_EQ(eb.rows.front()[0], 0.0);                   // no settle phase: S = 0
+  EXPECT_EQ(eb.rows.front()[5], ea.rows.front()[5]);    // m g z, to the 12 digits printed
+  EXPECT_EQ(cb.rows.front()[12], ca.rows.front()[12]);  // bed top
+  EXPECT_EQ(cb.rows.front()[3], ca.rows.front()[3]);    // the same particle contacts
+  EXPECT_LT(eb.rows.front()[3], 1e-9);                  // the file bed starts at rest
+  fs::remove_all(a);
+  fs::remove_all(b);
+}

@@ -6,6 +6,9 @@
 //   pvd_collection    the .pvd series file listing (time, snapshot file) pairs.
 //   energies_csv_*    one row per call of time, energies and contact statistics, with a
 //                     commented header naming units.
+//   lammps_data       the positions as a LAMMPS data file (atom_style sphere, LAMMPS' x-y
+//                     plane is our x-z), read back by read_lammps_data: e.g. a settled bed
+//                     to start other runs from.
 #pragma once
 
 #include <string>
@@ -24,5 +27,8 @@ std::string pvd_collection(const std::vector<std::pair<double, std::string>>& en
 // `preamble` is written as comment lines first (e.g. scene hash, resolved parameters).
 std::string energies_csv_header(const std::string& preamble = "");
 std::string energies_csv_row(const DemSystem& system);
+
+// `title`: the first line (one line, without "atoms"). Positions to 17 digits (exact).
+std::string lammps_data(const DemSystem& system, const std::string& title);
 
 }  // namespace voidwave::dem
