@@ -393,6 +393,16 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         pvd.emplace_back(static_cast<double>(start + snap.at(k)) * dt, name);
     }
     rep.pngs = png.count_upto(done);
+    const auto expected_rows = static_cast<std::size_t>(stat.count_upto(done));
+    if (e_rows.size() < expected_rows || c_rows.size() < expected_rows)
+      warn(out_dir.string() + " holds " + std::to_string(e_rows.size()) + " of the " +
+           std::to_string(expected_rows) +
+           " energies/contacts rows before the checkpoint (a restart into another directory?): "
+           "the CSV files start with what it has");
+    if (static_cast<std::int64_t>(pvd.size()) < snap.count_upto(done))
+      warn(out_dir.string() + " holds " + std::to_string(pvd.size()) + " of the " +
+           std::to_string(snap.count_upto(done)) +
+           " snapshots before the checkpoint: particles.pvd lists those present");
   }
   auto flush = [&]() {
     if (stat.on()) {

@@ -345,3 +345,22 @@ TEST(DemCommand, SettledBedStartsAnotherRunFromItsFile) {
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+TEST(DemCommand, RestartIntoAnotherDirectoryWarnsOfTheMissingRows) {
+  const fs::path a = temp_dir("first_half"), b = temp_dir("second_half");
+  run(bed({"dem.settle=false", "dem.duration=0.02"}), a);
+  std::ostringstream out, err;
+  ASSERT_EQ(voidwave::dem_command(bed({"dem.settle=false"}), b.string(), (a / "dem.ckpt").string(),
+                                  true, out, err),
+            0);
+  // 0.02 s of 0.002 s rows before the checkpoint: 11 (0 included) are in a, not in b; b gets
+  // the 10 after it.
+  EXPECT_NE(err.str().find("holds 0 of the 11 energies/contacts rows before the checkpoint"),
+            std::string::npos)
+      << err.str();
+  EXPECT_NE(err.str().find("holds 0 of the 3 snapshots"), std::string::npos) << err.str();
+  EXPECT_EQ(read_csv(b / "energies.csv").rows.size(), 10u);
+  EXPECT_TRUE(fs::exists(b / "dem.ckpt.json"));  // the run file travels with the checkpoint
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
