@@ -114,6 +114,8 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                                 {"message", message},         {"derived", constants_json(k)}};
     write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
     throw NumericalError(message);
+  } catch (const InputError& e) {  // the initial particles, a restart file
+    throw InputError(scene.source() + ": " + e.what());
   } catch (const dem::ParameterError& e) {
     throw InputError(scene.source() + ": " + dem::in_scene_terms(e.what()));
   } catch (const dem::CheckpointError& e) {

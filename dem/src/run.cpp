@@ -264,7 +264,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       try {
         sys.emplace(fixed_base, initial, scene.execution);
       } catch (const ParameterError& e) {
-        throw InputError(in_scene_terms(e.what()));
+        throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
       }
       first_step = 0;
       if (scene.settle) {

@@ -99,6 +99,10 @@ DemScene dem_scene_from_scene(const Scene& scene) {
                     " s and dem.steps_per_collision = " +
                     number_text(scene.number("dem.steps_per_collision")) +
                     " are both given, but each fixes the other (dt = t_c / N); give one of them");
+  if (has_n && scene.number("dem.steps_per_collision") < 8.0)
+    fail(scene,
+         "dem.steps_per_collision = " + number_text(scene.number("dem.steps_per_collision")) +
+             ": t_c / dt below 8 does not resolve the contact; use >= 20 (PHYSICS.md §2)");
   p.integration.time_step = has_dt ? scene.number("dem.time_step") : 0.0;
   p.integration.steps_per_collision = has_n ? scene.number("dem.steps_per_collision") : 50.0;
   p.integration.neighbour_skin = scene.number("dem.neighbour_skin");

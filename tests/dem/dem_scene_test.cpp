@@ -223,8 +223,7 @@ TEST(DemSceneErrors, TimeStepTooLargeForTheCollision) {
   EXPECT_CONTAINS(m, "PHYSICS.md");
   const std::string n =
       message_of([] { vd::dem_scene_from_scene(tiny({"dem.steps_per_collision=5"})); });
-  EXPECT_CONTAINS(n, "t_c / dt = 5.0");
-  EXPECT_CONTAINS(n, "is below 8");
+  EXPECT_CONTAINS(n, "tiny.toml: dem.steps_per_collision = 5: t_c / dt below 8");
   // Between 8 and 20: accepted with a warning.
   const auto k = vd::derive_contact_constants(
       vd::dem_parameters_from_scene(tiny({"dem.steps_per_collision=12"})));
@@ -275,7 +274,8 @@ TEST(DemSceneErrors, OverlappingFileParticles) {
   const std::string m = command_error(tiny({"particles.count=2", "dem.initial_condition=file",
                                             "dem.initial_file=\"" + file.string() + "\""}),
                                       "overlap_run");
-  EXPECT_CONTAINS(m, "initial particles 0 and 1 overlap by 0.0005");
+  EXPECT_CONTAINS(m,
+                  "tiny.toml: dem.initial_condition: initial particles 0 and 1 overlap by 0.0005");
   EXPECT_CONTAINS(m, "dem.initial_overlap_tolerance = 1e-05");
   std::filesystem::remove_all(dir);
 }
