@@ -63,7 +63,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                                                 derived_comment + scene.to_toml() + "\n");
   err << "dem: "
       << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "
-      << (ds.settle ? "settle, then " : "")
+      << (ds.settle && restart_checkpoint.empty() ? "settle, then " : "")
       << (ds.parameters.piston.amplitude > 0 ? "piston on" : "fixed base") << " for " << ds.duration
       << " s; output in " << dir.string() << "\n";
 
