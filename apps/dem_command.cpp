@@ -107,7 +107,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
     const std::string message =
         std::string("the DEM run blew up at step ") + std::to_string(e.step()) +
         (e.particle_id() >= 0 ? ", particle " + std::to_string(e.particle_id()) : std::string()) +
-        ": " + e.what();
+        ": " + dem::in_scene_terms(e.what());
     const nlohmann::json failed{{"command", "dem"},           {"scene_source", scene.source()},
                                 {"scene_hash", scene.hash()}, {"status", "blew up"},
                                 {"step", e.step()},           {"particle", e.particle_id()},

@@ -282,6 +282,7 @@ TEST(DemCommand, BlowUpNamesStepParticleCauseAndKeepsTheLastCheckpoint) {
     std::smatch match;
     ASSERT_TRUE(std::regex_search(m, match, head)) << m;
     EXPECT_NE(m.find("left the container through the top"), std::string::npos) << m;
+    EXPECT_NE(m.find("> dem.container_height = 0.012 m"), std::string::npos) << m;  // scene key
     EXPECT_NE(m.find("likely cause"), std::string::npos) << m;
     EXPECT_NE(m.find("A w^2/g = 21.7"), std::string::npos) << m;
     const std::regex kept("the last checkpoint (.+dem\\.ckpt) \\(step ([0-9]+)");
