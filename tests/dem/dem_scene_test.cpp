@@ -318,11 +318,12 @@ TEST(DemSceneErrors, MissingFileAndBadRestart) {
       tiny({"dem.initial_condition=file", "dem.initial_file=\"/nonexistent/x.data\""}), "nofile");
   EXPECT_CONTAINS(m, "cannot open LAMMPS data file /nonexistent/x.data");
   std::ostringstream out, err;
-  const std::string n = message_of([&] {
-    voidwave::dem_command(tiny(), temp_dir("norestart").string(), "/nonexistent.ckpt", true, out,
-                          err);
-  });
-  EXPECT_CONTAINS(n, "--restart /nonexistent.ckpt: its companion file /nonexistent.ckpt.json");
+  const auto dir = temp_dir("norestart");
+  const std::string n = message_of(
+      [&] { voidwave::dem_command(tiny(), dir.string(), "/nonexistent.ckpt", true, out, err); });
+  std::filesystem::remove_all(dir);
+  EXPECT_CONTAINS(
+      n, "tiny.toml: --restart /nonexistent.ckpt: its companion file /nonexistent.ckpt.json");
 }
 
 TEST(DemScenes, DryBedSceneIsSmallAndShaken) {
