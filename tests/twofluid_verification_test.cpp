@@ -6,6 +6,7 @@
 #include <complex>
 #include <numbers>
 
+#include "voidwave/common/error.hpp"
 #include "voidwave/stability/local.hpp"
 #include "voidwave/twofluid/column.hpp"
 #include "voidwave/twofluid/integrator.hpp"
@@ -49,6 +50,40 @@ TEST(TwoFluid, ParticleVolumeConservedToRoundOff) {
     in.advance_to(2.0);
     const double v0 = col.particle_volume(y0.data()), v1 = col.particle_volume(in.state());
     EXPECT_LT(std::abs(v1 - v0) / v0, 1e-12) << to_string(s);
+  }
+}
+
+TEST(TwoFluid, ParticleVolumeConservedInTheForcedPistonBed) {
+  // The seed forcing (A = 1.5 mm, f = 2 Hz: the flux swings by +-63 %), seed closures.
+  ColumnParameters p;
+  p.closures.particle_pressure = ContactPressure{0.2107, 0.64};
+  p.length = 0.2;
+  p.cells = 128;
+  p.piston = {1.5e-3, 2.0};
+  const TwoFluidColumn col(p);
+  const std::vector<double> y0 = col.bed_state(0.428, 0.05);
+  ColumnIntegrator in(col, y0, 0.0, {});
+  in.advance_to(2.0);
+  const double v0 = col.particle_volume(y0.data()), v1 = col.particle_volume(in.state());
+  EXPECT_LT(std::abs(v1 - v0) / v0, 1e-12);
+}
+
+TEST(TwoFluid, LinearPressurePassingPackingStopsWithAClearMessage) {
+  // PHYSICS.md §5: with a linear P_p nothing stops phi passing packing (the anchor's run
+  // reaches 0.61 at 10 s). The rhs returns SUNDIALS' recoverable code at phi >= phi_max,
+  // CVODE gives up, and the message says why.
+  ColumnParameters p;
+  p.boundary = Boundary::periodic;
+  p.length = 0.05;
+  p.cells = 64;
+  const TwoFluidColumn col(p);
+  ColumnIntegrator in(col, col.cosine_state(0.428, 0.02, 1), 0.0, {});
+  try {
+    in.advance_to(60.0);
+    FAIL() << "phi should have reached packing";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("packing"), std::string::npos) << e.what();
+    EXPECT_GT(in.time(), 10.0);  // after the anchor's phi = 0.61 at 10 s
   }
 }
 

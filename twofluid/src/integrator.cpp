@@ -132,6 +132,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(CVodeSetLinearSolver(s.mem, s.ls, s.jac), "CVodeSetLinearSolver");
       s.check(CVodeSetJacFn(s.mem, jac_all), "CVodeSetJacFn");
       s.check(CVodeSetMaxNumSteps(s.mem, o.max_steps), "CVodeSetMaxNumSteps");
+      s.check(CVodeSetMinStep(s.mem, o.min_step), "CVodeSetMinStep");
       break;
     case TimeMethod::arkode_imex:
       s.mem = ARKStepCreate(rhs_transport, rhs_relaxation, t0, s.y, s.ctx);
@@ -141,6 +142,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(ARKStepSetLinearSolver(s.mem, s.ls, s.jac), "ARKStepSetLinearSolver");
       s.check(ARKStepSetJacFn(s.mem, jac_relaxation), "ARKStepSetJacFn");
       s.check(ARKStepSetMaxNumSteps(s.mem, o.max_steps), "ARKStepSetMaxNumSteps");
+      if (o.fixed_step <= 0.0) s.check(ARKStepSetMinStep(s.mem, o.min_step), "ARKStepSetMinStep");
       if (o.arkode_order > 0) s.check(ARKStepSetOrder(s.mem, o.arkode_order), "ARKStepSetOrder");
       if (o.fixed_step > 0.0) {
         // No step-size adaptivity to fall back on: solve each stage to convergence with a
@@ -156,6 +158,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(ERKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "ERKStepSStolerances");
       s.check(ERKStepSetUserData(s.mem, &s), "ERKStepSetUserData");
       s.check(ERKStepSetMaxNumSteps(s.mem, o.max_steps), "ERKStepSetMaxNumSteps");
+      if (o.fixed_step <= 0.0) s.check(ERKStepSetMinStep(s.mem, o.min_step), "ERKStepSetMinStep");
       if (o.arkode_order > 0) s.check(ERKStepSetOrder(s.mem, o.arkode_order), "ERKStepSetOrder");
       if (o.fixed_step > 0.0) s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
       break;

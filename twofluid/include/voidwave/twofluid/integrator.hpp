@@ -23,6 +23,11 @@ struct IntegratorOptions {
   double relative_tolerance = 1e-6;  // [-]
   double absolute_tolerance = 1e-9;  // [same units as phi and v]
   long max_steps = 10'000'000;       // per advance_to call
+  // Smallest step [s] before the integrator gives up: the fastest physics here is ~1e-5 s
+  // and BDF/IMEX step over stiff relaxation; a sharp initial front (the surface of a bed
+  // started as a step) needs ~1e-12 s at tight tolerances. Steps below 1e-14 s mean the
+  // solution is heading for an unphysical state (phi -> phi_max) rather than resolving physics.
+  double min_step = 1e-14;
   double fixed_step = 0.0;           // ARKODE only: > 0 fixes the step [s] (order studies)
   int arkode_order = 0;              // ARKODE method order; 0: SUNDIALS default
 };
