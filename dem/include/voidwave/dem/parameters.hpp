@@ -11,12 +11,15 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "voidwave/common/properties.hpp"
+
 namespace voidwave::dem {
 
-inline constexpr double kPi = 3.141592653589793238462643383279502884;
+inline constexpr double kPi = std::numbers::pi;
 
 // Monodisperse spheres: m = ρ_p π d³/6, I = m d²/10 (PHYSICS.md §2).
 struct ParticleProperties {
@@ -55,7 +58,7 @@ struct PistonParameters {
 struct IntegrationParameters {
   double time_step = 0.0;                  // dt [s]; 0: t_c / steps_per_collision
   double steps_per_collision = 50.0;       // N = t_c / dt [-] when time_step = 0
-  double gravity = 9.81;                   // g [m/s²], acting along −z; >= 0
+  double gravity = kGravity;               // g [m/s²] (PHYSICS.md, shared), acting along −z; >= 0
   double neighbour_skin = 1.0e-4;          // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
   double initial_overlap_tolerance = 0.0;  // overlap accepted at start [m] (a settled bed
                                            // read from a file overlaps by ~mg/k_n)
