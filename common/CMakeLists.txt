@@ -6,9 +6,13 @@ configure_file(src/builtin_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_sce
 add_library(voidwave_common
   src/drag.cpp
   src/io.cpp
+  src/spectra.cpp
   src/scene.cpp
   src/scene_schema.cpp
   src/scene_schema_dem.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp)
 target_include_directories(voidwave_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(voidwave_common PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+target_link_libraries(voidwave_common PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::FFTW3)

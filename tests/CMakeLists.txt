@@ -3,6 +3,7 @@ include(GoogleTest)
 # one method against another), regression (small scenes against committed references).
 add_executable(voidwave_unit_tests
   scene_test.cpp
+  spectra_test.cpp
   closures_test.cpp
   cli_test.cpp)
 target_link_libraries(voidwave_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
