@@ -11,6 +11,7 @@
 #include <optional>
 #include <ostream>
 
+#include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
@@ -399,6 +400,15 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   dm->add_option("--out", dmo.out_dir, "output directory (default dem-out)");
   dm->add_option("--restart", restart, "continue from this checkpoint (dem.ckpt of an earlier run)");
 
+  std::string run_dir;
+  bool analyze_json = false;
+  AnalysisOptions ao;
+  CLI::App* an = app.add_subcommand("analyze", "spectra, phase-locked averages, forcing harmonic versus height of a run directory");
+  an->add_option("run", run_dir, "run directory (fields.csv, probes.csv, scene.toml)")->required();
+  an->add_option("--discard", ao.discard, "initial transient left out [s] (default 2)");
+  an->add_option("--bins", ao.phase_bins, "phase bins per forcing cycle (default 20)");
+  an->add_flag("--json", analyze_json, "print the summary as JSON");
+
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     app.parse(reversed);
@@ -411,6 +421,24 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (gl->parsed()) return stability_global(go, frequencies, mode_count, out, err);
     if (st->parsed()) return stability(so, frequencies, out, err);
     if (tf->parsed()) return twofluid(to, out, err);
+    if (an->parsed()) {
+      const nlohmann::json j = analyze_run(run_dir, ao);
+      if (analyze_json) {
+        out << j.dump(2) << "\n";
+      } else {
+        for (const auto& p : j["probes"])
+          out << "probe " << fmt(p["height"]) << " m: peak frequency " << fmt(p["peak_frequency_solid_fraction"])
+              << " Hz (solid fraction), " << fmt(p["peak_frequency_particle_velocity"]) << " Hz (velocity), "
+              << p["cycles_averaged"].get<int>() << " cycles averaged\n";
+        if (j.contains("spatial_wave"))
+          out << "forcing harmonic vs height: -Im k = " << fmt(j["spatial_wave"]["spatial_growth_rate"]) << " +- "
+              << fmt(j["spatial_wave"]["spatial_growth_rate_error"], 2) << " 1/m, phase speed "
+              << fmt(j["spatial_wave"]["phase_speed"]) << " +- " << fmt(j["spatial_wave"]["phase_speed_error"], 2)
+              << " m/s\n";
+        out << "wrote " << (std::filesystem::path(run_dir) / "analysis").string() << "/\n";
+      }
+      return 0;
+    }
     if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";

@@ -7,6 +7,7 @@ add_library(voidwave_common
   src/drag.cpp
   src/io.cpp
   src/spectra.cpp
+  src/analysis.cpp
   src/scene.cpp
   src/scene_schema.cpp
   src/scene_schema_dem.cpp

@@ -223,5 +223,26 @@ TEST(CliTwofluid, StabilityGlobalOnASmallBed) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CliAnalyze, TwofluidRunGivesTheForcingFrequencyAndAWave) {
+  // A small forced bed (800 beads, 96 cells, 6 s) analysed after a 2 s transient: the probe's
+  // spectral peak is at the forcing frequency within the spectral resolution, 8 cycles are
+  // averaged, and the harmonic-vs-height fit returns a finite wave.
+  const auto dir = temp_dir("voidwave_analyze");
+  CliRun r = run({"twofluid", "--set", "particles.count=800", "--set", "twofluid.cells=96", "--set",
+                  "twofluid.end_time=6", "--set", "twofluid.probe_heights=[0.02]", "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run({"analyze", dir.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& p = j["probes"][0];
+  EXPECT_NEAR(p["peak_frequency_solid_fraction"].get<double>(), 2.0, p["spectral_resolution"].get<double>());
+  EXPECT_EQ(p["cycles_averaged"].get<int>(), 8);  // t in [2, 6] s at 2 Hz
+  ASSERT_TRUE(j.contains("spatial_wave"));
+  EXPECT_GT(j["spatial_wave"]["phase_speed"].get<double>(), 0.0);  // waves travel up
+  EXPECT_TRUE(std::filesystem::exists(dir / "analysis" / "harmonic_vs_height.csv"));
+  std::filesystem::remove_all(dir);
+  expect_input_error(run({"analyze", dir.string()}), "cannot open");
+}
+
 }  // namespace
 }  // namespace voidwave

@@ -1,0 +1,36 @@
+#pragma once
+// `voidwave analyze`: the quantities the seed paper reports, from a run directory's CSV
+// outputs (fields.csv: time,height,solid_fraction,particle_velocity; probes.csv:
+// time,probe_height,solid_fraction,particle_velocity; scene.toml), so that DEM and twofluid
+// runs are analysed on identical definitions (issue 6).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "voidwave/common/spectra.hpp"
+
+namespace voidwave {
+
+struct AnalysisOptions {
+  double discard = 2.0;         // initial transient left out [s]
+  int phase_bins = 20;          // bins per forcing cycle
+  double fit_bottom = 0.02;     // height range of the spatial wave fit [m]
+  double fit_top_fraction = 0.8;  // ... up to this fraction of the mean bed height
+};
+
+// Reads RUN_DIR, writes analysis/ inside it (spectra, phase averages, harmonic versus
+// height as CSV) and returns the summary (peak frequencies, cycles averaged, spatial growth
+// rate and phase speed with errors). Throws InputError naming the missing file or column.
+nlohmann::json analyze_run(const std::filesystem::path& run_dir, const AnalysisOptions& options);
+
+// A CSV with '#' comments and one header line, as voidwave writes them.
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name, const std::string& file) const;  // throws InputError
+};
+CsvTable read_csv(const std::filesystem::path& path);
+
+}  // namespace voidwave

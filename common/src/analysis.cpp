@@ -1,0 +1,137 @@
+#include "voidwave/common/analysis.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
+#include "voidwave/common/scene.hpp"
+
+namespace voidwave {
+
+int CsvTable::column(const std::string& name, const std::string& file) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return static_cast<int>(i);
+  throw InputError(file + ": no column '" + name + "'");
+}
+
+CsvTable read_csv(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path.string() + ": cannot open (is this a voidwave run directory?)");
+  CsvTable t;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string cell;
+    if (t.columns.empty()) {
+      while (std::getline(ss, cell, ',')) t.columns.push_back(cell);
+      continue;
+    }
+    std::vector<double> row;
+    while (std::getline(ss, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    if (row.size() != t.columns.size())
+      throw InputError(path.string() + ": a row has " + std::to_string(row.size()) + " values for " +
+                       std::to_string(t.columns.size()) + " columns");
+    t.rows.push_back(std::move(row));
+  }
+  if (t.columns.empty()) throw InputError(path.string() + ": no header line");
+  return t;
+}
+
+nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptions& o) {
+  const Scene scene = Scene::from_file(dir / "scene.toml");
+  if (!scene.has_section("base"))
+    throw InputError((dir / "scene.toml").string() + ": no [base]: nothing is forced, no forcing harmonic to analyse");
+  const double f = scene.number("base.frequency");
+  const std::filesystem::path out = dir / "analysis";
+  nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
+
+  // Probes: spectra and phase-locked averages.
+  const CsvTable probes = read_csv(dir / "probes.csv");
+  const std::string pf = (dir / "probes.csv").string();
+  const int c_t = probes.column("time", pf), c_h = probes.column("probe_height", pf),
+            c_phi = probes.column("solid_fraction", pf), c_v = probes.column("particle_velocity", pf);
+  std::map<double, std::vector<const std::vector<double>*>> by_height;
+  for (const auto& r : probes.rows)
+    if (r[c_t] >= o.discard) by_height[r[c_h]].push_back(&r);
+  nlohmann::json probe_json = nlohmann::json::array();
+  for (const auto& [height, rows] : by_height) {
+    std::vector<double> t, phi, v;
+    for (const auto* r : rows) t.push_back((*r)[c_t]), phi.push_back((*r)[c_phi]), v.push_back((*r)[c_v]);
+    if (t.size() < 64) throw InputError(pf + ": fewer than 64 samples after " + std::to_string(o.discard) + " s");
+    const double fs = (t.size() - 1) / (t.back() - t.front());
+    std::size_t seg = 1;
+    while (seg * 2 <= t.size() / 2) seg *= 2;  // ~4 half-overlapping segments or more
+    const PowerSpectrum sp = welch_psd(phi, fs, seg), sv = welch_psd(v, fs, seg);
+    const PhaseAverage ap = phase_average(t, phi, f, o.phase_bins), av = phase_average(t, v, f, o.phase_bins);
+    std::ostringstream s1, s2;
+    s1 << "# voidwave analyze: Welch PSD (Hann, " << sp.segments << " segments) at probe height " << height
+       << " m\nfrequency,solid_fraction_psd,particle_velocity_psd\n" << std::setprecision(9);
+    for (std::size_t k = 0; k < sp.frequency.size(); ++k) s1 << sp.frequency[k] << ',' << sp.density[k] << ',' << sv.density[k] << '\n';
+    s2 << "# voidwave analyze: phase-locked average over " << ap.cycles << " cycles of " << f << " Hz at " << height
+       << " m\nphase,solid_fraction_mean,solid_fraction_spread,particle_velocity_mean,particle_velocity_spread\n"
+       << std::setprecision(9);
+    for (std::size_t b = 0; b < ap.phase.size(); ++b)
+      s2 << ap.phase[b] << ',' << ap.mean[b] << ',' << ap.spread[b] << ',' << av.mean[b] << ',' << av.spread[b] << '\n';
+    std::ostringstream tag;
+    tag << std::fixed << std::setprecision(3) << height;
+    write_file_atomically(out / ("spectrum_" + tag.str() + "m.csv"), s1.str());
+    write_file_atomically(out / ("phase_average_" + tag.str() + "m.csv"), s2.str());
+    probe_json.push_back({{"height", height}, {"peak_frequency_solid_fraction", sp.peak_frequency(0.1)},
+                          {"peak_frequency_particle_velocity", sv.peak_frequency(0.1)},
+                          {"cycles_averaged", ap.cycles}, {"spectral_resolution", sp.resolution()}});
+  }
+  summary["probes"] = probe_json;
+
+  // Fields: forcing harmonic versus height, spatial growth and phase speed.
+  const CsvTable fields = read_csv(dir / "fields.csv");
+  const std::string ff = (dir / "fields.csv").string();
+  const int f_t = fields.column("time", ff), f_h = fields.column("height", ff), f_phi = fields.column("solid_fraction", ff);
+  std::map<double, std::pair<std::vector<double>, std::vector<double>>> series;
+  for (const auto& r : fields.rows)
+    if (r[f_t] >= o.discard && std::isfinite(r[f_phi])) series[r[f_h]].first.push_back(r[f_t]), series[r[f_h]].second.push_back(r[f_phi]);
+  double mean_volume = 0.0;
+  std::vector<double> zs, mean_phi;
+  std::vector<std::complex<double>> xs;
+  std::vector<double> errs;
+  for (const auto& [h, s] : series) {
+    if (s.first.size() < 16) continue;
+    double m = 0.0;
+    for (double p : s.second) m += p;
+    m /= s.second.size();
+    const Harmonic hm = fit_harmonic(s.first, s.second, f);
+    zs.push_back(h), mean_phi.push_back(m), xs.push_back(hm.amplitude), errs.push_back(hm.amplitude_error);
+  }
+  if (zs.size() < 4) throw InputError(ff + ": too few heights with data after " + std::to_string(o.discard) + " s");
+  // Mean bed height: solid height / the solid fraction deep in the bed.
+  for (std::size_t i = 0; i + 1 < zs.size(); ++i) mean_volume += mean_phi[i] * (zs[i + 1] - zs[i]);
+  const double phi_bed = mean_phi[std::min<std::size_t>(mean_phi.size() - 1, mean_phi.size() / 10)];
+  const double bed_height = mean_volume / phi_bed;
+  std::ostringstream hv;
+  hv << "# voidwave analyze: forcing harmonic (" << f << " Hz) of the solid fraction versus height; phi = mean + "
+        "Re[X exp(-i 2 pi f t)]\nheight,mean_solid_fraction,amplitude,phase,amplitude_error\n" << std::setprecision(9);
+  std::vector<double> fz;
+  std::vector<std::complex<double>> fx;
+  for (std::size_t i = 0; i < zs.size(); ++i) {
+    hv << zs[i] << ',' << mean_phi[i] << ',' << std::abs(xs[i]) << ',' << std::arg(xs[i]) << ',' << errs[i] << '\n';
+    if (zs[i] >= o.fit_bottom && zs[i] <= o.fit_top_fraction * bed_height) fz.push_back(zs[i]), fx.push_back(xs[i]);
+  }
+  write_file_atomically(out / "harmonic_vs_height.csv", hv.str());
+  summary["mean_bed_height"] = bed_height;
+  if (fz.size() >= 3) {
+    const SpatialWave w = fit_spatial_wave(fz, fx, f);
+    summary["spatial_wave"] = {{"fit_range", {fz.front(), fz.back()}},
+                               {"spatial_growth_rate", w.spatial_growth_rate},
+                               {"spatial_growth_rate_error", w.spatial_growth_rate_error},
+                               {"wavenumber", w.wavenumber}, {"wavenumber_error", w.wavenumber_error},
+                               {"phase_speed", w.phase_speed}, {"phase_speed_error", w.phase_speed_error}};
+  }
+  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace voidwave
