@@ -23,3 +23,9 @@ add_executable(voidwave_twofluid_tests twofluid_verification_test.cpp global_ver
   twofluid_convergence_test.cpp)
 target_link_libraries(voidwave_twofluid_tests PRIVATE voidwave_stability GTest::gtest_main)
 gtest_discover_tests(voidwave_twofluid_tests PROPERTIES LABELS verification)
+
+add_executable(voidwave_regression_tests regression_test.cpp)
+target_link_libraries(voidwave_regression_tests PRIVATE voidwave_cli GTest::gtest_main)
+target_compile_definitions(voidwave_regression_tests PRIVATE
+  VOIDWAVE_REGRESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression")
+gtest_discover_tests(voidwave_regression_tests PROPERTIES LABELS regression)
