@@ -6,8 +6,11 @@ add_library(voidwave_dem
   src/initial_conditions.cpp
   src/output.cpp
   src/scene.cpp
-  src/run.cpp)
+  src/run.cpp
+  src/fluid.cpp)
 target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)
 # voidwave_common: scenes (scene.cpp), errors and atomic file writes (run.cpp).
 target_link_libraries(voidwave_dem PUBLIC voidwave_common OpenMP::OpenMP_CXX)
+# Eigen: the fluid's sparse pressure Poisson (fluid.hpp exposes Eigen types).
+target_link_libraries(voidwave_dem PUBLIC Eigen3::Eigen)

@@ -19,3 +19,9 @@ gtest_discover_tests(dem_scene_tests TEST_PREFIX "dem." PROPERTIES LABELS "unit"
 add_executable(dem_command_tests dem_command_test.cpp)
 target_link_libraries(dem_command_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(dem_command_tests TEST_PREFIX "dem." PROPERTIES LABELS "verification")
+
+# The volume-averaged fluid alone (PHYSICS.md §4): Poiseuille convergence, uniform column,
+# mass balance with a given voidage, Poisson pattern reuse, bad parameters.
+add_executable(dem_fluid_tests fluid_test.cpp)
+target_link_libraries(dem_fluid_tests PRIVATE voidwave_dem GTest::gtest_main)
+gtest_discover_tests(dem_fluid_tests TEST_PREFIX "dem." PROPERTIES LABELS "verification")

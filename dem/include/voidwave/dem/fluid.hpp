@@ -1,0 +1,139 @@
+// The volume-averaged fluid of model A on its own (PHYSICS.md §4, seed eq. 12–13), 2D x–z:
+//
+//   ∂ε/∂t + ∇·(εu) = 0,
+//   ρ_f [∂(εu)/∂t + ∇·(εuu)] = −ε∇p + ∇·(μ_f ε∇u) + ρ_f ε g − F,
+//
+// with the voidage ε(x, z, t) and the drag source F [N/m³] (the reaction of the particle
+// forces, PHYSICS.md §3) given as input fields; the CFD-DEM coupling (issue 5) will provide
+// them. g = (0, −g).
+//
+// Grid: a MAC (staggered) grid of nx × nz uniform cells dx × dz on [0, nx dx] × [0, nz dz];
+// ε and p at cell centres, the x-velocity u on the vertical faces, the z-velocity w on the
+// horizontal faces. Boundaries: side walls x = 0 and x = nx dx with u = 0 and w no-slip
+// (w = 0) or free-slip (∂w/∂x = 0); uniform superficial inflow U through z = 0 (εw = U,
+// u = 0); outflow at z = nz dz (zero normal gradient of u and w, reference pressure p = 0).
+//
+// Time step (projection method, Chorin, non-incremental):
+//   1. predictor, explicit (forward Euler) in advection (central, conservative fluxes of
+//      εuu), viscous term, gravity, drag and the old voidage:
+//        ε^{n+1}_f u* = ε^n_f u^n + dt [−∇·(ε^n u^n u^n) + ν ∇·(ε^n ∇u^n) + ε^n_f g − F/ρ_f],
+//      ν = μ_f/ρ_f, ε_f the face voidage (mean of the two cells; a boundary face takes its
+//      cell's value);
+//   2. ε-weighted pressure Poisson for φ = p/ρ_f (kinematic pressure) at t^{n+1}:
+//        ∇·(ε^{n+1}_f ∇φ) = [∇·(ε^{n+1}_f u*) + (ε^{n+1} − ε^n)/dt] / dt,
+//      Neumann on walls and inlet, Dirichlet φ = 0 on the outlet face; solved with Eigen's
+//      SimplicialLDLT, whose symbolic analysis (AMD ordering, elimination tree) is done
+//      once at construction and reused: a new voidage only refactorises numerically, an
+//      unchanged one not at all;
+//   3. correction ε^{n+1}_f u^{n+1} = ε^{n+1}_f u* − dt ε^{n+1}_f ∇φ, so that the discrete
+//      ∂ε/∂t + ∇·(εu) = 0 holds to the direct solver's round-off in every cell.
+//
+// Stability of the explicit predictor (central advection–diffusion with forward Euler,
+// Hindmarsh, Gresho & Griffiths 1984), both required:
+//   viscous:   dt ≤ 1 / (2ν (1/dx² + 1/dz²))          — checked at construction;
+//   advective: dt ≤ 2ν / max(u² + w²)                  — checked at construction with the
+//              inflow speed U and at every step with the current velocity (NumericalError).
+// The second implies the CFL condition. For the seed grid (cells 2.5 mm, water) the
+// viscous bound is 1.6 s and the advective one 5.6e-4 s at u = 0.06 m/s.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <string>
+
+#include "voidwave/common/properties.hpp"
+
+namespace voidwave::dem {
+
+enum class SideWallCondition { no_slip, free_slip };
+
+// SI units on every field. Defaults: the seed channel (2 cm × 20 cm, water) on cells of
+// 2.5 d with d = 1 mm (PHYSICS.md §4: cells ≥ 2–3 d), fluidized at U = 0.030 m/s.
+struct FluidParameters {
+  Suspension suspension{};              // ρ_f and μ_f are used (PHYSICS.md §1)
+  int cells_x = 8;                      // nx [-], ≥ 1
+  int cells_z = 80;                     // nz [-], ≥ 1
+  double cell_width = 2.5e-3;           // dx [m], > 0
+  double cell_height = 2.5e-3;          // dz [m], > 0
+  double superficial_velocity = 0.030;  // U [m/s] through the bottom, ≥ 0
+  SideWallCondition side_walls = SideWallCondition::no_slip;
+  double time_step = 1.0e-4;  // dt [s], > 0 and within both stability bounds
+  double gravity = kGravity;  // g [m/s²] along −z, ≥ 0
+};
+
+// The two bounds of the explicit predictor for these parameters [s] (header comment).
+double viscous_time_step_bound(const FluidParameters& p);
+double advective_time_step_bound(const FluidParameters& p, double speed);  // speed [m/s]
+
+struct PoissonStatistics {
+  std::int64_t symbolic_analyses = 0;       // sparsity pattern analysed (once)
+  std::int64_t numeric_factorisations = 0;  // one per change of the voidage
+  std::int64_t solves = 0;                  // one per step
+};
+
+class FluidSolver {
+ public:
+  // initial_voidage: ε per cell, index i + nx j (i across, j up), each in (0, 1].
+  // Starts from the plug flow u = 0, εw = U. Throws InputError naming the field, its value
+  // and the rule broken.
+  FluidSolver(const FluidParameters& params,
+              const Eigen::Ref<const Eigen::VectorXd>& initial_voidage);
+
+  // One step dt to the new voidage ε^{n+1} (per cell) with the drag source F [N/m³] on the
+  // faces: drag_x on the x-faces (index i + (nx+1) j, i = 0..nx), drag_z on the z-faces
+  // (index i + nx j, j = 0..nz). Values on faces whose velocity is prescribed (side walls,
+  // inlet, outlet) are ignored: the coupling deposits onto interior faces. Throws
+  // InputError for fields of the wrong size or a voidage outside (0, 1], NumericalError
+  // when the current velocity breaks the advective bound.
+  void step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
+            const Eigen::Ref<const Eigen::VectorXd>& drag_x,
+            const Eigen::Ref<const Eigen::VectorXd>& drag_z);
+  void step();  // same voidage, no drag
+
+  const FluidParameters& parameters() const { return params_; }
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+
+  int cell_index(int i, int j) const { return i + params_.cells_x * j; }
+  int x_face_index(int i, int j) const { return i + (params_.cells_x + 1) * j; }
+  int z_face_index(int i, int j) const { return i + params_.cells_x * j; }
+
+  const Eigen::VectorXd& voidage() const { return voidage_; }        // ε per cell [-]
+  const Eigen::VectorXd& x_velocity() const { return x_velocity_; }  // u per x-face [m/s]
+  const Eigen::VectorXd& z_velocity() const { return z_velocity_; }  // w per z-face [m/s]
+  const Eigen::VectorXd& pressure() const { return pressure_; }      // p per cell [Pa]
+
+  // max over cells of |(ε^{n+1} − ε^n)/dt + ∇·(ε^{n+1} u^{n+1})| after the last step [1/s]:
+  // the discrete mass balance, round-off after the projection.
+  double mass_residual() const { return mass_residual_; }
+  // The same balance for the current state and a given previous voidage (per cell).
+  double mass_residual(const Eigen::Ref<const Eigen::VectorXd>& previous_voidage) const;
+
+  const PoissonStatistics& poisson_statistics() const { return poisson_statistics_; }
+
+ private:
+  void check_voidage(const Eigen::Ref<const Eigen::VectorXd>& voidage,
+                     const std::string& name) const;
+  void assemble_poisson(const Eigen::VectorXd& voidage);
+  double x_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const;
+  double z_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const;
+
+  FluidParameters params_;
+  Eigen::VectorXd voidage_;
+  Eigen::VectorXd x_velocity_;
+  Eigen::VectorXd z_velocity_;
+  Eigen::VectorXd pressure_;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  double mass_residual_ = 0.0;
+
+  // −∇·(ε_f ∇·), symmetric positive definite (Dirichlet outlet); pattern fixed at construction.
+  Eigen::SparseMatrix<double> poisson_matrix_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> poisson_solver_;
+  Eigen::VectorXd factorised_voidage_;  // the voidage of the current numeric factorisation
+  PoissonStatistics poisson_statistics_;
+};
+
+}  // namespace voidwave::dem

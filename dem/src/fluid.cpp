@@ -1,0 +1,357 @@
+// Volume-averaged fluid on a MAC grid, projection method (PHYSICS.md §4; fluid.hpp states
+// the scheme, the boundary conditions and the stability bounds).
+#include "voidwave/dem/fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "voidwave/common/error.hpp"
+
+namespace voidwave::dem {
+
+namespace {
+
+std::string format(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+[[noreturn]] void reject(const std::string& field, double value, const std::string& rule) {
+  throw InputError("FluidParameters." + field + " = " + format(value) + ": " + rule);
+}
+
+double kinematic_viscosity(const FluidParameters& p) {
+  return p.suspension.fluid_viscosity / p.suspension.fluid_density;
+}
+
+void validate(const FluidParameters& p) {
+  if (p.cells_x < 1) reject("cells_x", p.cells_x, "must be at least 1");
+  if (p.cells_z < 1) reject("cells_z", p.cells_z, "must be at least 1");
+  if (!(p.cell_width > 0.0) || !std::isfinite(p.cell_width))
+    reject("cell_width", p.cell_width, "must be positive and finite [m]");
+  if (!(p.cell_height > 0.0) || !std::isfinite(p.cell_height))
+    reject("cell_height", p.cell_height, "must be positive and finite [m]");
+  if (!(p.suspension.fluid_density > 0.0) || !std::isfinite(p.suspension.fluid_density))
+    reject("suspension.fluid_density", p.suspension.fluid_density, "must be positive [kg/m^3]");
+  if (!(p.suspension.fluid_viscosity > 0.0) || !std::isfinite(p.suspension.fluid_viscosity))
+    reject("suspension.fluid_viscosity", p.suspension.fluid_viscosity,
+           "must be positive [Pa s] (the explicit central advection needs viscosity: "
+           "dt <= 2 nu / |u|^2)");
+  if (!(p.superficial_velocity >= 0.0) || !std::isfinite(p.superficial_velocity))
+    reject("superficial_velocity", p.superficial_velocity, "must be >= 0 and finite [m/s]");
+  if (!(p.gravity >= 0.0) || !std::isfinite(p.gravity))
+    reject("gravity", p.gravity, "must be >= 0 and finite [m/s^2]");
+  if (!(p.time_step > 0.0) || !std::isfinite(p.time_step))
+    reject("time_step", p.time_step, "must be positive and finite [s]");
+  const double viscous = viscous_time_step_bound(p);
+  if (p.time_step > viscous)
+    reject("time_step", p.time_step,
+           "exceeds the viscous stability bound of the explicit predictor, 1/(2 nu (1/dx^2 + "
+           "1/dz^2)) = " +
+               format(viscous) + " s");
+  const double advective = advective_time_step_bound(p, p.superficial_velocity);
+  if (p.time_step > advective)
+    reject("time_step", p.time_step,
+           "exceeds the advective stability bound of the explicit central predictor at the "
+           "inflow speed U, 2 nu / U^2 = " +
+               format(advective) + " s (the interstitial speed U/eps is larger still)");
+}
+
+}  // namespace
+
+double viscous_time_step_bound(const FluidParameters& p) {
+  const double dx = p.cell_width, dz = p.cell_height;
+  return 1.0 / (2.0 * kinematic_viscosity(p) * (1.0 / (dx * dx) + 1.0 / (dz * dz)));
+}
+
+double advective_time_step_bound(const FluidParameters& p, double speed) {
+  if (speed == 0.0) return std::numeric_limits<double>::infinity();
+  return 2.0 * kinematic_viscosity(p) / (speed * speed);
+}
+
+FluidSolver::FluidSolver(const FluidParameters& params,
+                         const Eigen::Ref<const Eigen::VectorXd>& initial_voidage)
+    : params_(params) {
+  validate(params_);
+  check_voidage(initial_voidage, "initial_voidage");
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  voidage_ = initial_voidage;
+  x_velocity_ = Eigen::VectorXd::Zero((nx + 1) * nz);
+  z_velocity_.resize(nx * (nz + 1));
+  for (int j = 0; j <= nz; ++j)
+    for (int i = 0; i < nx; ++i)
+      z_velocity_[z_face_index(i, j)] =
+          params_.superficial_velocity / z_face_voidage(voidage_, i, j);
+  pressure_ = Eigen::VectorXd::Zero(nx * nz);
+
+  // The five-point pattern, fixed for the solver's life: values come from assemble_poisson.
+  std::vector<Eigen::Triplet<double>> pattern;
+  pattern.reserve(5 * nx * nz);
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int c = cell_index(i, j);
+      pattern.emplace_back(c, c, 1.0);
+      if (i > 0) pattern.emplace_back(c, cell_index(i - 1, j), 0.0);
+      if (i + 1 < nx) pattern.emplace_back(c, cell_index(i + 1, j), 0.0);
+      if (j > 0) pattern.emplace_back(c, cell_index(i, j - 1), 0.0);
+      if (j + 1 < nz) pattern.emplace_back(c, cell_index(i, j + 1), 0.0);
+    }
+  poisson_matrix_.resize(nx * nz, nx * nz);
+  poisson_matrix_.setFromTriplets(pattern.begin(), pattern.end());
+  poisson_matrix_.makeCompressed();
+  poisson_solver_.analyzePattern(poisson_matrix_);
+  ++poisson_statistics_.symbolic_analyses;
+  assemble_poisson(voidage_);
+}
+
+void FluidSolver::check_voidage(const Eigen::Ref<const Eigen::VectorXd>& voidage,
+                                const std::string& name) const {
+  const Eigen::Index cells = Eigen::Index(params_.cells_x) * params_.cells_z;
+  if (voidage.size() != cells)
+    throw InputError("FluidSolver: " + name + " has " + std::to_string(voidage.size()) +
+                     " values, the grid has nx nz = " + std::to_string(cells) + " cells");
+  for (Eigen::Index c = 0; c < cells; ++c)
+    if (!(voidage[c] > 0.0 && voidage[c] <= 1.0))
+      throw InputError("FluidSolver: " + name + "[" + std::to_string(c) +
+                       "] (cell i = " + std::to_string(c % params_.cells_x) +
+                       ", j = " + std::to_string(c / params_.cells_x) +
+                       ") = " + format(voidage[c]) + ": the voidage must be in (0, 1]");
+}
+
+double FluidSolver::x_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const {
+  const int nx = params_.cells_x;
+  if (i == 0) return voidage[cell_index(0, j)];
+  if (i == nx) return voidage[cell_index(nx - 1, j)];
+  return 0.5 * (voidage[cell_index(i - 1, j)] + voidage[cell_index(i, j)]);
+}
+
+double FluidSolver::z_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const {
+  const int nz = params_.cells_z;
+  if (j == 0) return voidage[cell_index(i, 0)];
+  if (j == nz) return voidage[cell_index(i, nz - 1)];
+  return 0.5 * (voidage[cell_index(i, j - 1)] + voidage[cell_index(i, j)]);
+}
+
+void FluidSolver::assemble_poisson(const Eigen::VectorXd& voidage) {
+  // Rows of −∇·(ε_f ∇φ): Neumann faces (walls, inlet) carry no term; the outlet face is
+  // Dirichlet φ = 0 at distance dz/2, hence 2 ε_f / dz².
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  const double ax = 1.0 / (params_.cell_width * params_.cell_width);
+  const double az = 1.0 / (params_.cell_height * params_.cell_height);
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int c = cell_index(i, j);
+      double diagonal = 0.0;
+      auto couple = [&](int neighbour, double weight) {
+        poisson_matrix_.coeffRef(c, neighbour) = -weight;
+        diagonal += weight;
+      };
+      if (i > 0) couple(cell_index(i - 1, j), ax * x_face_voidage(voidage, i, j));
+      if (i + 1 < nx) couple(cell_index(i + 1, j), ax * x_face_voidage(voidage, i + 1, j));
+      if (j > 0) couple(cell_index(i, j - 1), az * z_face_voidage(voidage, i, j));
+      if (j + 1 < nz) couple(cell_index(i, j + 1), az * z_face_voidage(voidage, i, j + 1));
+      if (j + 1 == nz) diagonal += 2.0 * az * z_face_voidage(voidage, i, nz);
+      poisson_matrix_.coeffRef(c, c) = diagonal;
+    }
+  poisson_solver_.factorize(poisson_matrix_);
+  if (poisson_solver_.info() != Eigen::Success)
+    throw NumericalError("FluidSolver: the pressure Poisson factorisation failed (Eigen info " +
+                         std::to_string(int(poisson_solver_.info())) + ")");
+  ++poisson_statistics_.numeric_factorisations;
+  factorised_voidage_ = voidage;
+}
+
+void FluidSolver::step() {
+  const Eigen::VectorXd same = voidage_;
+  step(same, Eigen::VectorXd::Zero(x_velocity_.size()), Eigen::VectorXd::Zero(z_velocity_.size()));
+}
+
+void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
+                       const Eigen::Ref<const Eigen::VectorXd>& drag_x,
+                       const Eigen::Ref<const Eigen::VectorXd>& drag_z) {
+  check_voidage(next_voidage, "next_voidage");
+  if (drag_x.size() != x_velocity_.size() || drag_z.size() != z_velocity_.size())
+    throw InputError("FluidSolver: drag_x/drag_z have " + std::to_string(drag_x.size()) + "/" +
+                     std::to_string(drag_z.size()) +
+                     " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
+                     " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
+
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
+  const double nu = kinematic_viscosity(params_);
+  const double rho = params_.suspension.fluid_density;
+  const double g = params_.gravity;
+  const double side = params_.side_walls == SideWallCondition::no_slip ? -1.0 : 1.0;
+
+  const double speed2 = x_velocity_.cwiseAbs2().maxCoeff() + z_velocity_.cwiseAbs2().maxCoeff();
+  if (dt * speed2 > 2.0 * nu)
+    throw NumericalError("FluidSolver: at t = " + format(time_) + " s the velocity (" +
+                         format(std::sqrt(speed2)) +
+                         " m/s) breaks the advective bound of the "
+                         "explicit central predictor: dt = " +
+                         format(dt) + " s > 2 nu/|u|^2 = " + format(2.0 * nu / speed2) +
+                         " s; reduce fluid time_step");
+
+  const Eigen::VectorXd& old_eps = voidage_;
+  const Eigen::VectorXd new_eps = next_voidage;
+  const Eigen::VectorXd& u = x_velocity_;
+  const Eigen::VectorXd& w = z_velocity_;
+
+  // Old mass fluxes ε^n_f u^n on every face.
+  Eigen::VectorXd mu(u.size()), mw(w.size());
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i <= nx; ++i)
+      mu[x_face_index(i, j)] = x_face_voidage(old_eps, i, j) * u[x_face_index(i, j)];
+  for (int j = 0; j <= nz; ++j)
+    for (int i = 0; i < nx; ++i)
+      mw[z_face_index(i, j)] = z_face_voidage(old_eps, i, j) * w[z_face_index(i, j)];
+  auto eps_cell = [&](int i, int j) { return old_eps[cell_index(i, j)]; };
+  auto eps_corner = [&](int i, int j) {  // node x = i dx, z = j dz: mean of the cells around
+    double sum = 0.0;
+    int n = 0;
+    for (int jj = j - 1; jj <= j; ++jj)
+      for (int ii = i - 1; ii <= i; ++ii)
+        if (ii >= 0 && ii < nx && jj >= 0 && jj < nz) {
+          sum += eps_cell(ii, jj);
+          ++n;
+        }
+    return sum / n;
+  };
+  // Ghost values: u = 0 at the inlet (−u mirrored), ∂u/∂z = 0 at the outlet; w mirrored
+  // with the side-wall sign.
+  auto u_at = [&](int i, int j) {
+    if (j < 0) return -u[x_face_index(i, 0)];
+    if (j >= nz) return u[x_face_index(i, nz - 1)];
+    return u[x_face_index(i, j)];
+  };
+  auto w_at = [&](int i, int j) {
+    if (i < 0) return side * w[z_face_index(0, j)];
+    if (i >= nx) return side * w[z_face_index(nx - 1, j)];
+    return w[z_face_index(i, j)];
+  };
+
+  Eigen::VectorXd flux_x = Eigen::VectorXd::Zero(u.size());  // ε^{n+1}_f u* on x-faces
+  Eigen::VectorXd flux_z = Eigen::VectorXd::Zero(w.size());  // ε^{n+1}_f w* on z-faces
+
+  // x-momentum on the interior x-faces.
+  for (int j = 0; j < nz; ++j)
+    for (int i = 1; i < nx; ++i) {
+      const int f = x_face_index(i, j);
+      auto centre_flux = [&](int ic) {  // ε u u at the centre of cell (ic, j)
+        return 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]) * 0.5 *
+               (u[x_face_index(ic, j)] + u[x_face_index(ic + 1, j)]);
+      };
+      auto corner_flux = [&](int jc) {  // ε w u at the node (i, jc)
+        return 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]) * 0.5 *
+               (u_at(i, jc - 1) + u_at(i, jc));
+      };
+      const double advection =
+          (centre_flux(i) - centre_flux(i - 1)) / dx + (corner_flux(j + 1) - corner_flux(j)) / dz;
+      const double uf = u[f];
+      const double viscous = nu * ((eps_cell(i, j) * (u[x_face_index(i + 1, j)] - uf) -
+                                    eps_cell(i - 1, j) * (uf - u[x_face_index(i - 1, j)])) /
+                                       (dx * dx) +
+                                   (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
+                                    eps_corner(i, j) * (uf - u_at(i, j - 1))) /
+                                       (dz * dz));
+      flux_x[f] = mu[f] + dt * (-advection + viscous - drag_x[f] / rho);
+    }
+
+  // z-momentum on the interior z-faces.
+  for (int j = 1; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int f = z_face_index(i, j);
+      auto centre_flux = [&](int jc) {  // ε w w at the centre of cell (i, jc)
+        return 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]) * 0.5 *
+               (w[z_face_index(i, jc)] + w[z_face_index(i, jc + 1)]);
+      };
+      auto corner_flux = [&](int ic) {  // ε u w at the node (ic, j); zero on the walls
+        return 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]) * 0.5 *
+               (w_at(ic - 1, j) + w_at(ic, j));
+      };
+      const double advection =
+          (corner_flux(i + 1) - corner_flux(i)) / dx + (centre_flux(j) - centre_flux(j - 1)) / dz;
+      const double wf = w[f];
+      const double viscous = nu * ((eps_corner(i + 1, j) * (w_at(i + 1, j) - wf) -
+                                    eps_corner(i, j) * (wf - w_at(i - 1, j))) /
+                                       (dx * dx) +
+                                   (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
+                                    eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
+                                       (dz * dz));
+      flux_z[f] =
+          mw[f] + dt * (-advection + viscous - z_face_voidage(old_eps, i, j) * g - drag_z[f] / rho);
+    }
+  // Inlet: ε w = U. Outlet: ∂w*/∂z = 0, then projected like any interior face.
+  for (int i = 0; i < nx; ++i) {
+    flux_z[z_face_index(i, 0)] = params_.superficial_velocity;
+    const double w_below = flux_z[z_face_index(i, nz - 1)] / z_face_voidage(new_eps, i, nz - 1);
+    flux_z[z_face_index(i, nz)] = z_face_voidage(new_eps, i, nz) * w_below;
+  }
+  // Pressure Poisson: −∇·(ε_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt.
+  if (new_eps != factorised_voidage_) assemble_poisson(new_eps);
+  Eigen::VectorXd rhs(nx * nz);
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int c = cell_index(i, j);
+      const double divergence = (flux_x[x_face_index(i + 1, j)] - flux_x[x_face_index(i, j)]) / dx +
+                                (flux_z[z_face_index(i, j + 1)] - flux_z[z_face_index(i, j)]) / dz;
+      rhs[c] = -(divergence + (new_eps[c] - old_eps[c]) / dt) / dt;
+    }
+  const Eigen::VectorXd phi = poisson_solver_.solve(rhs);
+  ++poisson_statistics_.solves;
+  if (poisson_solver_.info() != Eigen::Success || !phi.allFinite())
+    throw NumericalError("FluidSolver: the pressure Poisson solve failed at t = " + format(time_));
+
+  // Correction with the same face gradients as the operator, then u = (ε u)/ε_f.
+  for (int j = 0; j < nz; ++j)
+    for (int i = 1; i < nx; ++i) {
+      const int f = x_face_index(i, j);
+      const double eps_f = x_face_voidage(new_eps, i, j);
+      flux_x[f] -= dt * eps_f * (phi[cell_index(i, j)] - phi[cell_index(i - 1, j)]) / dx;
+      x_velocity_[f] = flux_x[f] / eps_f;
+    }
+  for (int j = 1; j <= nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int f = z_face_index(i, j);
+      const double eps_f = z_face_voidage(new_eps, i, j);
+      const double above = j == nz ? -phi[cell_index(i, nz - 1)] / (0.5 * dz)
+                                   : (phi[cell_index(i, j)] - phi[cell_index(i, j - 1)]) / dz;
+      flux_z[f] -= dt * eps_f * above;
+      z_velocity_[f] = flux_z[f] / eps_f;
+    }
+  for (int i = 0; i < nx; ++i)
+    z_velocity_[z_face_index(i, 0)] = params_.superficial_velocity / new_eps[cell_index(i, 0)];
+
+  const Eigen::VectorXd previous = voidage_;
+  voidage_ = new_eps;
+  pressure_ = rho * phi;
+  time_ += dt;
+  ++steps_;
+  mass_residual_ = mass_residual(previous);
+}
+
+double FluidSolver::mass_residual(const Eigen::Ref<const Eigen::VectorXd>& previous_voidage) const {
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
+  double worst = 0.0;
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double divergence =
+          (x_face_voidage(voidage_, i + 1, j) * x_velocity_[x_face_index(i + 1, j)] -
+           x_face_voidage(voidage_, i, j) * x_velocity_[x_face_index(i, j)]) /
+              dx +
+          (z_face_voidage(voidage_, i, j + 1) * z_velocity_[z_face_index(i, j + 1)] -
+           z_face_voidage(voidage_, i, j) * z_velocity_[z_face_index(i, j)]) /
+              dz;
+      const int c = cell_index(i, j);
+      worst = std::max(worst, std::abs((voidage_[c] - previous_voidage[c]) / dt + divergence));
+    }
+  return worst;
+}
+
+}  // namespace voidwave::dem
