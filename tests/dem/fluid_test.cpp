@@ -59,10 +59,15 @@ Eigen::VectorXd banded_voidage(const vd::FluidParameters& p, double time) {
   return eps;
 }
 
-// Poiseuille: max |w − w_exact| / max w_exact on the face row at z = 3.5 W, after
+struct PoiseuilleErrors {
+  double velocity;  // max |w − w_exact| / max w_exact on the face row at z = 3.5 W
+  double pressure;  // |∂p/∂z + ρ_f g + 12 μ U/W²| / (12 μ U/W²) between z = 3 W and 3.5 W
+};
+
+// Poiseuille: velocity and pressure-gradient errors after
 // t = 1.5 W²/ν from the plug flow. Channel W = 1 cm, length 5 W, ν = 1e-3 m²/s
 // (Re = UW/ν = 0.1), cells dx × 2dx (the developed flow has no z-dependence).
-double poiseuille_error(int n) {
+PoiseuilleErrors poiseuille_errors(int n) {
   vd::FluidParameters p;
   const double width = 0.01;
   p.suspension.fluid_viscosity = 1.0;  // ρ_f = 1000: ν = 1e-3 m²/s
@@ -87,22 +92,35 @@ double poiseuille_error(int n) {
   }
   // Mass: the discrete flux through every row is U W to round-off, whatever the profile.
   EXPECT_LT(fluid.mass_residual(), 1e-9);
-  return error / peak;
+  // Pressure gradient from cell rows straddling z = 3 W and 3.5 W (centres, at the same i).
+  const int low = static_cast<int>(std::lround(3.0 * width / p.cell_height));
+  const double gradient =
+      (fluid.pressure()[fluid.cell_index(0, row)] - fluid.pressure()[fluid.cell_index(0, low)]) /
+      ((row - low) * p.cell_height);
+  const double viscous =
+      12.0 * p.suspension.fluid_viscosity * p.superficial_velocity / (width * width);
+  const double pressure_error =
+      std::abs(gradient + p.suspension.fluid_density * p.gravity + viscous) / viscous;
+  return {error / peak, pressure_error};
 }
 
 }  // namespace
 
 TEST(Fluid, PoiseuilleConvergesAtSecondOrder) {
   const std::vector<int> sizes = {8, 16, 32};
-  std::vector<double> errors;
+  std::vector<double> errors, pressure_errors;
   std::printf("plane Poiseuille from uniform inflow (W = 1 cm, Re = 0.1), row z = 3.5 W\n");
-  std::printf("%6s %14s %10s\n", "N", "max rel error", "order");
+  std::printf("%6s %14s %8s %16s %8s\n", "N", "w rel error", "order", "dp/dz rel error", "order");
   for (std::size_t k = 0; k < sizes.size(); ++k) {
-    errors.push_back(poiseuille_error(sizes[k]));
+    const PoiseuilleErrors e = poiseuille_errors(sizes[k]);
+    errors.push_back(e.velocity);
+    pressure_errors.push_back(e.pressure);
     if (k == 0) {
-      std::printf("%6d %14.6e %10s\n", sizes[k], errors[k], "-");
+      std::printf("%6d %14.6e %8s %16.6e %8s\n", sizes[k], errors[k], "-", pressure_errors[k], "-");
     } else {
-      std::printf("%6d %14.6e %10.4f\n", sizes[k], errors[k], std::log2(errors[k - 1] / errors[k]));
+      std::printf("%6d %14.6e %8.4f %16.6e %8.4f\n", sizes[k], errors[k],
+                  std::log2(errors[k - 1] / errors[k]), pressure_errors[k],
+                  std::log2(pressure_errors[k - 1] / pressure_errors[k]));
     }
   }
   // Second order: the cell-centred wall (mirrored ghost) and the five-point Laplacian are
@@ -112,6 +130,9 @@ TEST(Fluid, PoiseuilleConvergesAtSecondOrder) {
   for (std::size_t k = 1; k < sizes.size(); ++k)
     EXPECT_NEAR(std::log2(errors[k - 1] / errors[k]), 2.0, 0.15) << "N = " << sizes[k];
   EXPECT_LT(errors.back(), 5e-3);
+  // The viscous pressure gradient −12 μU/W² of the developed flow: O(dx²) like the velocity
+  // (the wall shear is O(dx²) with the mirrored ghost); 1 % at N = 32.
+  EXPECT_LT(pressure_errors.back(), 1e-2);
 }
 
 TEST(Fluid, UniformColumnStaysSteadyAndDivergenceFree) {
@@ -264,6 +285,23 @@ TEST(Fluid, BadParametersNameFieldValueAndRule) {
     const std::string size = message_of([&] { vd::FluidSolver(p, Eigen::VectorXd::Ones(3)); });
     EXPECT_NE(size.find("640 cells"), std::string::npos) << size;
   }
+}
+
+TEST(Fluid, VelocityBeyondTheAdvectiveBoundStopsTheStep) {
+  // Water, U = 0.03 m/s: dt = 2e-3 s passes the construction check 2ν/U² = 2.2e-3 s, but at
+  // ε = 0.5 the interstitial w = 0.06 m/s needs dt ≤ 2ν/w² = 5.6e-4 s.
+  vd::FluidParameters p = seed_grid();
+  p.time_step = 2e-3;
+  vd::FluidSolver fluid(p, uniform(p, 0.5));
+  std::string message;
+  try {
+    fluid.step();
+  } catch (const voidwave::NumericalError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("advective bound"), std::string::npos) << message;
+  EXPECT_NE(message.find("time_step"), std::string::npos) << message;
+  EXPECT_EQ(fluid.steps(), 0);
 }
 
 TEST(Fluid, StepCostOnTheSeedGrid) {
