@@ -33,10 +33,10 @@
 //   viscous:   dt ≤ 1 / (2ν (1/dx² + 1/dz²))          — checked at construction;
 //   advective: dt ≤ 2ν / max(u² + w²)                  — checked at construction with the
 //              inflow speed U and at every step with the current velocity (NumericalError).
-// The second implies the CFL condition. Both are the uniform-ε bounds; a non-uniform ε
+// The second implies the CFL condition. Both are the uniform-ε bounds: a non-uniform ε
 // changes the viscous one by the ratio of corner to face voidage (a few per cent for the
-// smoothed fields of PHYSICS.md §4), which the factor below the bound a caller keeps covers. For the seed grid (cells 2.5 mm, water) the
-// viscous bound is 1.6 s and the advective one 5.6e-4 s at u = 0.06 m/s.
+// smoothed fields of PHYSICS.md §4), so keep a margin below it. For the seed grid (cells
+// 2.5 mm, water) the viscous bound is 1.6 s and the advective one 5.6e-4 s at u = 0.06 m/s.
 #pragma once
 
 #include <Eigen/Core>
