@@ -7,6 +7,7 @@ add_library(voidwave_dem
   src/output.cpp
   src/scene.cpp
   src/run.cpp
+  src/coarse_grain.cpp
   src/fluid.cpp)
 target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)

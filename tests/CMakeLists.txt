@@ -4,9 +4,11 @@ include(GoogleTest)
 add_executable(voidwave_unit_tests
   scene_test.cpp
   spectra_test.cpp
+  coarse_grain_test.cpp
   closures_test.cpp
   cli_test.cpp)
 target_link_libraries(voidwave_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
+target_compile_definitions(voidwave_unit_tests PRIVATE VOIDWAVE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
 
 add_executable(voidwave_verification_tests

@@ -152,6 +152,22 @@ std::vector<KeySpec> dem_scene_keys() {
        "rows of energies.csv and contacts.csv; default 1e-3 s (500 per 2 Hz cycle, resolves "
        "lift-off and impact on the piston); 0: none",
        "1e-3", false, kNonNegative},
+      {"dem.field_interval", ValueKind::number, "s",
+       "rows of fields.csv and probes.csv (coarse-grained solid fraction and vertical velocity, "
+       "the columns the twofluid model writes and `voidwave analyze` reads); default 0.01 s, 50 "
+       "per 2 Hz cycle as in twofluid; 0: none",
+       "0.01", false, kNonNegative},
+      {"dem.field_slab", ValueKind::number, "m",
+       "height of the horizontal slabs of fields.csv; default 2 mm, two seed beads (the "
+       "smoothing width of 2-3 d of PHYSICS.md §4)",
+       "2.0e-3", false, {0.0, 1.0, true, false}},
+      {"dem.probe_heights", ValueKind::number_list, "m",
+       "centres of the probe bands above the mean piston position; default 5 cm, the seed's band",
+       "[0.05]", false, {0.0, 100.0, false, false}},
+      {"dem.probe_thickness", ValueKind::number, "m",
+       "thickness of each probe band; default 5 mm (five beads: a solid fraction resolved to a "
+       "few per cent without smearing a 2-3 cm wave)",
+       "5.0e-3", false, {0.0, 1.0, true, false}},
       {"dem.png_interval", ValueKind::number, "s",
        "PNG snapshots through gnuplot (skipped with a warning without gnuplot); default 0.5 s, "
        "one per 2 Hz cycle, same phase; 0: none",

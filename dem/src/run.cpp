@@ -16,6 +16,7 @@
 
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/output.hpp"
 
 namespace voidwave::dem {
@@ -90,6 +91,46 @@ std::string contacts_header(const std::string& preamble) {
          "step,time,piston_time,particle_contacts,left_wall_contacts,right_wall_contacts,"
          "base_contacts,coordination,coordination_with_walls,max_overlap,mean_overlap,"
          "base_force,bed_top\n";
+}
+
+std::string fields_header(const std::string& preamble) {
+  return commented(preamble) +
+         "# coarse-grained fields (dem/coarse_grain.hpp): slabs of dem.field_slab over the channel "
+         "width x depth W, every dem.field_interval after the settle phase\n"
+         "# units: step -; time s since the piston started (its phase time); height m (slab "
+         "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
+         "(volume-weighted vertical)\n"
+         "step,time,height,solid_fraction,particle_velocity\n";
+}
+
+std::string probes_header(const std::string& preamble) {
+  return commented(preamble) +
+         "# probe bands of dem.probe_thickness centred at dem.probe_heights, every dem.field_interval\n"
+         "# units: step -; time s since the piston started; probe_height m; solid_fraction -; "
+         "particle_velocity m/s\n"
+         "step,time,probe_height,solid_fraction,particle_velocity\n";
+}
+
+void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start, std::vector<std::string>& fields,
+                std::vector<std::string>& probes) {
+  const ParticleSet p = s.particles();
+  const DemParameters& par = s.parameters();
+  const double d = par.particles.diameter, w = par.container.width, dz = scene.field_slab;
+  const double t = static_cast<double>(s.step() - start) * s.constants().time_step;
+  char buf[256];
+  const std::vector<BandAverage> slabs = slab_profile(p, d, w, scene.slab_depth, dz, par.container.height);
+  for (std::size_t j = 0; j < slabs.size(); ++j) {
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(s.step()), t,
+                  (j + 0.5) * dz, slabs[j].solid_fraction, slabs[j].particle_velocity);
+    fields.push_back(buf);
+  }
+  for (double h : scene.probe_heights) {
+    const BandAverage b = band_average(p, d, w, scene.slab_depth, h - 0.5 * scene.probe_thickness,
+                                       h + 0.5 * scene.probe_thickness);
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(s.step()), t, h,
+                  b.solid_fraction, b.particle_velocity);
+    probes.push_back(buf);
+  }
 }
 
 std::string energies_row(const DemSystem& s, std::int64_t start) {
@@ -371,7 +412,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   write_file_atomically(meta_file, meta.dump(2) + "\n");
 
   const Schedule snap(scene.snapshot_interval, dt), stat(scene.statistics_interval, dt),
-      png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt);
+      png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt), fld(scene.field_interval, dt);
   const Schedule ticks(static_cast<double>(std::max<std::int64_t>(1, n_total / 100)),
                        1.0);  // progress
   rep.gnuplot_found = png.on() && on_path("gnuplot");
@@ -382,11 +423,14 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   // Outputs of the run so far (a restart keeps those up to its checkpoint).
   const std::int64_t done = s.step() - start;  // production steps already run
   const std::string e_header = energies_header(preamble), c_header = contacts_header(preamble);
-  std::vector<std::string> e_rows, c_rows;
+  std::vector<std::string> e_rows, c_rows, f_rows, p_rows;
+  const std::string f_header = fields_header(preamble), p_header = probes_header(preamble);
   std::vector<std::pair<double, std::string>> pvd;
   if (rep.restarted) {
     e_rows = existing_rows(out_dir / "energies.csv", start, stat, s.step(), end);
     c_rows = existing_rows(out_dir / "contacts.csv", start, stat, s.step(), end);
+    f_rows = existing_rows(out_dir / "fields.csv", start, fld, s.step(), end);
+    p_rows = existing_rows(out_dir / "probes.csv", start, fld, s.step(), end);
     for (std::int64_t k = 0; k < snap.count_upto(done); ++k) {
       const std::string name = "snapshots/" + snapshot_name(k, "vtp");
       if (fs::exists(out_dir / name))
@@ -410,6 +454,10 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       write_csv(out_dir / "contacts.csv", c_header, c_rows);
     }
     if (snap.on()) write_file_atomically(out_dir / "particles.pvd", pvd_collection(pvd));
+    if (fld.on()) {
+      write_csv(out_dir / "fields.csv", f_header, f_rows);
+      write_csv(out_dir / "probes.csv", p_header, p_rows);
+    }
   };
   auto save = [&]() {
     flush();
@@ -423,6 +471,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       e_rows.push_back(energies_row(s, start));
       c_rows.push_back(contacts_row(s, start));
     }
+    if (fld.on() && (fld.index_at(k) >= 0 || k == n_total)) field_rows(s, scene, start, f_rows, p_rows);
     if (const std::int64_t i = snap.index_at(k); i >= 0) {
       const std::string name = "snapshots/" + snapshot_name(i, "vtp");
       write_file_atomically(out_dir / name, particles_vtp(s));
@@ -448,7 +497,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     if (!rep.restarted) events_at(0);
     for (std::int64_t k = done; k < n_total;) {
       const std::int64_t next = std::min({stat.next_after(k), snap.next_after(k), png.next_after(k),
-                                          ckpt.next_after(k), ticks.next_after(k), n_total});
+                                          ckpt.next_after(k), fld.next_after(k), ticks.next_after(k), n_total});
       s.run(next - k);
       k = next;
       events_at(k);

@@ -163,6 +163,11 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   s.statistics_interval = scene.number("dem.statistics_interval");
   s.png_interval = scene.number("dem.png_interval");
   s.checkpoint_interval = scene.number("dem.checkpoint_interval");
+  s.field_interval = scene.number("dem.field_interval");
+  s.field_slab = scene.number("dem.field_slab");
+  s.probe_heights = scene.numbers("dem.probe_heights");
+  s.probe_thickness = scene.number("dem.probe_thickness");
+  s.slab_depth = scene.has("channel.depth") ? scene.number("channel.depth") : scene.number("particles.diameter");
   return s;
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <vector>
 #include <string>
 
 #include "voidwave/common/scene.hpp"
@@ -36,6 +37,11 @@ struct DemScene {
   double statistics_interval = 1e-3;     // [s]; 0: none
   double png_interval = 0.5;             // [s]; 0: none
   double checkpoint_interval = 1.0;      // [s]; 0: only at the end
+  double field_interval = 0.01;          // fields.csv / probes.csv rows [s]; 0: none
+  double field_slab = 2.0e-3;            // slab height of fields.csv [m]
+  std::vector<double> probe_heights{0.05};  // probe band centres [m]
+  double probe_thickness = 5.0e-3;       // [m]
+  double slab_depth = 1.0e-3;            // W of the 2D bed (channel.depth, default d) [m]
 };
 
 // Throws InputError unless the scene is a dry DEM scene: [fluid] needs the CFD-DEM coupling

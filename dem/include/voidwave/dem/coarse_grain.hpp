@@ -1,0 +1,27 @@
+#pragma once
+// Coarse-graining of DEM particles into the 1D fields the continuum model and the analysis
+// use (PHYSICS.md §4, §8; issue 6): horizontal slabs of the channel, the solid fraction
+// from exact sphere–slab intersection volumes over the slab volume width x depth x dz
+// (depth W of the 2D bed, PHYSICS.md §4), and the volume-weighted mean vertical particle
+// velocity. SI units; heights above the mean piston position (z = 0).
+#include <vector>
+
+#include "voidwave/dem/system.hpp"
+
+namespace voidwave::dem {
+
+// Volume of the part of a sphere (radius r, centre height zc) between z1 < z2 [m^3]:
+// pi [r^2 s - s^3/3] between the clipped offsets s = z - zc.
+double sphere_slab_volume(double r, double zc, double z1, double z2);
+
+struct BandAverage {
+  double solid_fraction;     // [-]
+  double particle_velocity;  // volume-weighted mean v_z [m/s]; NaN where the band is empty
+};
+BandAverage band_average(const ParticleSet& p, double diameter, double width, double depth, double z1, double z2);
+
+// Slabs [j dz, (j+1) dz) for j = 0 .. floor(top/dz) - 1.
+std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width, double depth, double dz,
+                                      double top);
+
+}  // namespace voidwave::dem
