@@ -430,12 +430,9 @@ TEST(DemVerification, DryBedLiftsOffIffGammaAboveOne) {
   EXPECT_NEAR(above.phase, std::asin(1.0 / 1.5), 0.1);
 }
 
-TEST(DemVerification, MatchesLammpsAnchorRestitution) {
-  // ../shared/anchors/lammps/in.restitution: k_n = 1000 N/m, e = 0.9, μ = 0.3,
-  // dt = 5e-6 s (t_c/dt = 16), head-on pair at ±0.05 m/s and a wall impact at 0.05 m/s,
-  // 6000 steps. LAMMPS (gran/hooke/history, nve/sphere, Debian 12 build) prints
-  // e_pp = 0.88818916396281122339, e_wall = 0.89902812589310354685. Same law, same
-  // velocity Verlet: agreement to round-off (measured 1e-15); 1e-12 allowed.
+// The LAMMPS anchor's contact settings (params.lmp) for the two-body checks: k_n = 1000 N/m,
+// e = 0.9, mu = 0.3, dt = 5e-6 s, no gravity, a 2 cm box.
+static vd::DemParameters lammps_anchor_two_body_parameters() {
   vd::DemParameters p;
   p.contact.normal_stiffness = 1000.0;
   p.contact.restitution = 0.9;
@@ -443,6 +440,16 @@ TEST(DemVerification, MatchesLammpsAnchorRestitution) {
   p.container = {0.02, 0.02};
   p.integration.time_step = 5.0e-6;
   p.integration.gravity = 0.0;
+  return p;
+}
+
+TEST(DemVerification, MatchesLammpsAnchorRestitution) {
+  // ../shared/anchors/lammps/in.restitution: k_n = 1000 N/m, e = 0.9, μ = 0.3,
+  // dt = 5e-6 s (t_c/dt = 16), head-on pair at ±0.05 m/s and a wall impact at 0.05 m/s,
+  // 6000 steps. LAMMPS (gran/hooke/history, nve/sphere, Debian 12 build) prints
+  // e_pp = 0.88818916396281122339, e_wall = 0.89902812589310354685. Same law, same
+  // velocity Verlet: agreement to round-off (measured 1e-15); 1e-12 allowed.
+  const vd::DemParameters p = lammps_anchor_two_body_parameters();
   vd::ParticleSet s;
   s.add(0.008, 0.010);
   s.add(0.0105, 0.010);
@@ -467,13 +474,7 @@ TEST(DemVerification, MatchesLammpsObliqueImpacts) {
   // the impact: LAMMPS projects the shear vector onto the new tangent plane (magnitude
   // shrinks by O(Δθ²)), we rotate it; measured difference 3e-10 in velocity and 2e-8 in
   // spin (relative); 1e-6 allowed.
-  vd::DemParameters p;
-  p.contact.normal_stiffness = 1000.0;
-  p.contact.restitution = 0.9;
-  p.contact.friction_coefficient = 0.3;
-  p.container = {0.02, 0.02};
-  p.integration.time_step = 5.0e-6;
-  p.integration.gravity = 0.0;
+  const vd::DemParameters p = lammps_anchor_two_body_parameters();
   vd::ParticleSet s;
   s.add(0.008, 0.010);
   s.add(0.0105, 0.0104);
