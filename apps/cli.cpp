@@ -59,6 +59,19 @@ std::string fmt(double x, int precision = 6) {
   return s.str();
 }
 
+// Every command that works at the uniform state refuses an ill-posed model (PHYSICS.md §6).
+void require_well_posed(const LocalDispersion& d, const Scene& scene) {
+  if (d.hyperbolic()) return;
+  std::ostringstream m;
+  m << scene.source() << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction << ": P'(phi0) = "
+    << d.bed().pressure_slope << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
+    << d.hyperbolicity_threshold()
+    << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the inviscid "
+       "limit (results would depend on the grid); raise the particle pressure (closures.particle_pressure.*) "
+       "or set closures.fluid_inertia = false to study the model without fluid inertia";
+  throw InputError(m.str());
+}
+
 // --- voidwave stability --------------------------------------------------------------
 
 int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg, std::ostream& out,
@@ -67,16 +80,7 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
   const LocalInputs in = local_inputs_from_scene(scene);
   const UniformBed bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
   const LocalDispersion d(bed);
-  if (!d.hyperbolic()) {
-    std::ostringstream m;
-    m << scene.source() << ": the model is ill-posed at this state: P'(phi0) = "
-      << bed.pressure_slope << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
-      << d.hyperbolicity_threshold()
-      << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the "
-         "inviscid limit; raise the particle pressure (closures.particle_pressure.*) or set "
-         "closures.fluid_inertia = false to study the model without fluid inertia";
-    throw InputError(m.str());
-  }
+  require_well_posed(d, scene);
   std::vector<double> frequencies = frequencies_arg;
   if (frequencies.empty() && std::isfinite(in.forcing_frequency))
     frequencies.push_back(in.forcing_frequency);
@@ -221,9 +225,7 @@ int stability_global(const SceneOptions& o, const std::vector<double>& frequenci
   if (run.column.boundary != Boundary::piston)
     throw InputError(scene.source() + ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
   const LocalDispersion local(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
-  if (!local.hyperbolic())
-    throw InputError(scene.source() + ": the model is ill-posed at phi0 (P'(phi0) = " + fmt(local.bed().pressure_slope) +
-                     " Pa below the hyperbolicity threshold " + fmt(local.hyperbolicity_threshold()) + " Pa)");
+  require_well_posed(local, scene);
   std::vector<double> frequencies = frequencies_arg;
   const double amplitude = scene.has_section("base") ? scene.number("base.amplitude") : 0.0;
   if (frequencies.empty() && scene.has_section("base")) frequencies.push_back(scene.number("base.frequency"));
@@ -295,14 +297,7 @@ int twofluid(const SceneOptions& o, std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
   const TwoFluidRun run = twofluid_run_from_scene(scene);
   const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
-  if (!d.hyperbolic()) {
-    std::ostringstream m;
-    m << scene.source() << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction << ": P'(phi0) = "
-      << d.bed().pressure_slope << " Pa is below the hyperbolicity threshold " << d.hyperbolicity_threshold()
-      << " Pa (complex characteristic speeds: short waves grow without bound and the result would depend "
-         "on the grid); raise the particle pressure";
-    throw InputError(m.str());
-  }
+  require_well_posed(d, scene);
   const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("twofluid-out") : std::filesystem::path(o.out_dir);
   err << "twofluid: " << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
       << run.column.cells << " cells over " << run.column.length << " m, " << to_string(run.column.scheme) << ", "
