@@ -97,6 +97,7 @@ class Reader {
   }
   void take(void* out, std::size_t n) {
     if (n > bytes_.size() - pos_) throw CheckpointError(name_ + ": truncated file");
+    if (n == 0) return;  // an empty array: out may be null, memcpy must not see it
     std::memcpy(out, bytes_.data() + pos_, n);
     pos_ += n;
   }
