@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The unit and regression tests under AddressSanitizer and UndefinedBehaviorSanitizer, in
+# their own build directory (build-asan). Run by CI after scripts/test.sh; needs what
+# scripts/setup.sh installs (run that, or scripts/test.sh, first).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dir="${VOIDWAVE_ASAN_DIR:-build-asan}"
+if [ ! -f "$dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVOIDWAVE_WERROR=ON -DVOIDWAVE_BENCHMARKS=OFF \
+    -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" >&2
+fi
+cmake --build "$dir" -j "$(nproc)" --target voidwave_unit_tests voidwave_regression_tests dem_unit_tests \
+  dem_scene_tests >&2
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+exec ctest --test-dir "$dir" --output-on-failure -j "$(nproc)" -L "unit|regression"
