@@ -8,7 +8,8 @@ add_library(voidwave_dem
   src/scene.cpp
   src/run.cpp
   src/coarse_grain.cpp
-  src/fluid.cpp)
+  src/fluid.cpp
+  src/coupling.cpp)
 target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)
 # voidwave_common: scenes (scene.cpp), errors and atomic file writes (run.cpp).

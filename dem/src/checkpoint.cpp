@@ -3,8 +3,11 @@
 // Format (native endianness, checked on read): magic "VWDEMCK1", uint32 format version,
 // uint32 byte-order mark, the DemParameters doubles in a fixed order, the piston state,
 // the step counter, the particle arrays in storage order, the neighbour list with its
-// tangential history. Everything a step reads is stored, so a restarted run performs
-// the same floating-point operations in the same order as the original one.
+// tangential history, the held external force; version 2 adds an attachment (the caller's
+// bytes, e.g. the CFD-DEM fluid state, coupling.hpp) and ends with an FNV-1a 64 checksum
+// of everything before it, so a corrupt or truncated file is refused, never half-read.
+// Everything a step reads is stored, so a restarted run performs the same floating-point
+// operations in the same order as the original one. Version 1 files are still read.
 #include <unistd.h>
 
 #include <cstdio>
@@ -19,7 +22,16 @@ namespace voidwave::dem {
 namespace {
 
 constexpr char kMagic[8] = {'V', 'W', 'D', 'E', 'M', 'C', 'K', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 
 template <class F>
@@ -102,6 +114,7 @@ class Reader {
     pos_ += n;
   }
   bool at_end() const { return pos_ == bytes_.size(); }
+  std::size_t remaining() const { return bytes_.size() - pos_; }
 
  private:
   std::vector<char> bytes_;
@@ -112,6 +125,10 @@ class Reader {
 }  // namespace
 
 void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
+  save_checkpoint(file, std::string());
+}
+
+void DemSystem::save_checkpoint(const std::filesystem::path& file, const std::string& attachment) const {
   Writer w;
   w.raw(kMagic, sizeof kMagic);
   w.value(kVersion);
@@ -137,6 +154,9 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
     w.array(ext_fx_);
     w.array(ext_fz_);
   }
+  w.value(static_cast<std::uint64_t>(attachment.size()));
+  w.raw(attachment.data(), attachment.size());
+  w.value(fnv1a(w.bytes().data(), w.bytes().size()));
 
   const std::filesystem::path tmp = file.string() + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -157,16 +177,36 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
 
 DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
                                      const ExecutionOptions& execution) {
+  return load_checkpoint(file, execution, nullptr);
+}
+
+DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
+                                     const ExecutionOptions& execution, std::string* attachment) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw CheckpointError("cannot open checkpoint " + file.string());
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint32_t version = 0;
+  if (bytes.size() >= sizeof kMagic + sizeof version &&
+      std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0)
+    std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
+  if (version >= 2) {
+    std::uint64_t stored = 0;
+    if (bytes.size() < sizeof kMagic + 8 + sizeof stored)
+      throw CheckpointError(file.string() + ": truncated file");
+    std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
+    if (fnv1a(bytes.data(), bytes.size() - sizeof stored) != stored)
+      throw CheckpointError(file.string() +
+                            ": checksum mismatch (the file is corrupt or truncated); restart "
+                            "from an intact checkpoint or run from the start");
+    bytes.resize(bytes.size() - sizeof stored);
+  }
   Reader r(std::move(bytes), "checkpoint " + file.string());
   char magic[sizeof kMagic];
   r.take(magic, sizeof magic);
   if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
     throw CheckpointError(file.string() + " is not a voidwave DEM checkpoint");
   }
-  if (const auto v = r.value<std::uint32_t>(); v != kVersion) {
+  if (const auto v = r.value<std::uint32_t>(); v != kVersion && v != 1) {
     throw CheckpointError(file.string() + ": format version " + std::to_string(v) +
                           ", this build reads " + std::to_string(kVersion));
   }
@@ -195,6 +235,19 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
     s.ext_fx_ = r.array<double>(n);
     s.ext_fz_ = r.array<double>(n);
   }
+  std::string extra;
+  if (version >= 2) {
+    const auto size = r.value<std::uint64_t>();
+    extra.resize(r.remaining() >= size ? size : 0);
+    if (r.remaining() < size) throw CheckpointError(file.string() + ": truncated attachment");
+    r.take(extra.data(), size);
+  }
+  if (attachment != nullptr)
+    *attachment = std::move(extra);
+  else if (!extra.empty())
+    throw CheckpointError(file.string() +
+                          " carries a CFD-DEM fluid state: it is the checkpoint of a fluidized "
+                          "run, restart it with the scene that has the [fluid] section");
   if (!r.at_end()) throw CheckpointError(file.string() + ": trailing data");
   if (s.row_begin_.front() != 0 ||
       static_cast<std::size_t>(s.row_begin_.back()) != s.partner_.size()) {

@@ -174,10 +174,38 @@ void FluidSolver::step() {
 void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
                        const Eigen::Ref<const Eigen::VectorXd>& drag_x,
                        const Eigen::Ref<const Eigen::VectorXd>& drag_z) {
-  check_voidage(next_voidage, "next_voidage");
   if (drag_x.size() != x_velocity_.size() || drag_z.size() != z_velocity_.size())
     throw InputError("FluidSolver: drag_x/drag_z have " + std::to_string(drag_x.size()) + "/" +
                      std::to_string(drag_z.size()) +
+                     " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
+                     " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
+  FaceDrag explicit_drag{Eigen::VectorXd::Zero(drag_x.size()), Eigen::VectorXd::Zero(drag_z.size()),
+                         -drag_x, -drag_z};
+  step(next_voidage, explicit_drag);
+}
+
+void FluidSolver::restore(const State& s) {
+  const Eigen::Index cells = Eigen::Index(params_.cells_x) * params_.cells_z;
+  if (s.voidage.size() != cells || s.x_velocity.size() != x_velocity_.size() ||
+      s.z_velocity.size() != z_velocity_.size() || s.pressure.size() != cells)
+    throw InputError("FluidSolver::restore: the state's field sizes do not match the grid " +
+                     std::to_string(params_.cells_x) + " x " + std::to_string(params_.cells_z));
+  check_voidage(s.voidage, "restored voidage");
+  voidage_ = s.voidage;
+  x_velocity_ = s.x_velocity;
+  z_velocity_ = s.z_velocity;
+  pressure_ = s.pressure;
+  time_ = s.time;
+  steps_ = s.steps;
+  if (voidage_ != factorised_voidage_) assemble_poisson(voidage_);
+}
+
+void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag) {
+  check_voidage(next_voidage, "next_voidage");
+  if (drag.coefficient_x.size() != x_velocity_.size() || drag.momentum_x.size() != x_velocity_.size() ||
+      drag.coefficient_z.size() != z_velocity_.size() || drag.momentum_z.size() != z_velocity_.size())
+    throw InputError("FluidSolver: the face drag fields have " + std::to_string(drag.coefficient_x.size()) +
+                     "/" + std::to_string(drag.coefficient_z.size()) +
                      " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
                      " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
 
@@ -259,7 +287,8 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
                                    (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
                                     eps_corner(i, j) * (uf - u_at(i, j - 1))) /
                                        (dz * dz));
-      flux_x[f] = mu[f] + dt * (-advection + viscous - drag_x[f] / rho);
+      flux_x[f] = (mu[f] + dt * (-advection + viscous + drag.momentum_x[f] / rho)) /
+                  (1.0 + dt * drag.coefficient_x[f] / (rho * x_face_voidage(new_eps, i, j)));
     }
 
   // z-momentum on the interior z-faces.
@@ -283,9 +312,18 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
                                    (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
                                     eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
                                        (dz * dz));
-      flux_z[f] =
-          mw[f] + dt * (-advection + viscous - z_face_voidage(old_eps, i, j) * g - drag_z[f] / rho);
+      flux_z[f] = (mw[f] + dt * (-advection + viscous - z_face_voidage(old_eps, i, j) * g +
+                                 drag.momentum_z[f] / rho)) /
+                  (1.0 + dt * drag.coefficient_z[f] / (rho * z_face_voidage(new_eps, i, j)));
     }
+  drag_velocity_x_ = Eigen::VectorXd::Zero(u.size());
+  drag_velocity_z_ = Eigen::VectorXd::Zero(w.size());
+  for (int j = 0; j < nz; ++j)
+    for (int i = 1; i < nx; ++i)
+      drag_velocity_x_[x_face_index(i, j)] = flux_x[x_face_index(i, j)] / x_face_voidage(new_eps, i, j);
+  for (int j = 1; j < nz; ++j)
+    for (int i = 0; i < nx; ++i)
+      drag_velocity_z_[z_face_index(i, j)] = flux_z[z_face_index(i, j)] / z_face_voidage(new_eps, i, j);
   // Inlet: ε w = U. Outlet: ∂w*/∂z = 0, then projected like any interior face.
   for (int i = 0; i < nx; ++i) {
     flux_z[z_face_index(i, 0)] = params_.superficial_velocity;

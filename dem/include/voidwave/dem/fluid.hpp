@@ -94,6 +94,30 @@ class FluidSolver {
             const Eigen::Ref<const Eigen::VectorXd>& drag_z);
   void step();  // same voidage, no drag
 
+  // Semi-implicit drag (the CFD-DEM coupling, dem/coupling.hpp): the momentum source on a
+  // face is −(β u* − m) [N/m³] with the face's drag coefficient β ≥ 0 [kg/(m³ s)] and
+  // particle momentum term m = Σ β_p v_p / V [N/m³], taken at the predicted velocity u*
+  // (implicit in the predictor: ε^{n+1}_f u* (1 + dt β/(ρ_f ε^{n+1}_f)) = … + dt m/ρ_f), so
+  // the drag relaxation time ρ_f ε/β does not limit dt. The explicit step above is β = 0,
+  // m = −F. The u* of the last step (drag_velocity_x/_z) is what the coupling gives back
+  // to the particles, so that the exchange is equal and opposite to round-off.
+  struct FaceDrag {
+    Eigen::VectorXd coefficient_x, coefficient_z;  // β on x-faces / z-faces [kg/(m³ s)]
+    Eigen::VectorXd momentum_x, momentum_z;        // m on x-faces / z-faces [N/m³]
+  };
+  void step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag);
+  const Eigen::VectorXd& drag_velocity_x() const { return drag_velocity_x_; }  // u* [m/s]
+  const Eigen::VectorXd& drag_velocity_z() const { return drag_velocity_z_; }  // w* [m/s]
+
+  // The complete dynamic state (checkpoints): restoring it continues bitwise identically.
+  struct State {
+    Eigen::VectorXd voidage, x_velocity, z_velocity, pressure;
+    double time = 0.0;
+    std::int64_t steps = 0;
+  };
+  State state() const { return {voidage_, x_velocity_, z_velocity_, pressure_, time_, steps_}; }
+  void restore(const State& s);
+
   const FluidParameters& parameters() const { return params_; }
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
@@ -127,6 +151,7 @@ class FluidSolver {
   Eigen::VectorXd x_velocity_;
   Eigen::VectorXd z_velocity_;
   Eigen::VectorXd pressure_;
+  Eigen::VectorXd drag_velocity_x_, drag_velocity_z_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   double mass_residual_ = 0.0;

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "voidwave/dem/errors.hpp"
@@ -77,9 +78,17 @@ class DemSystem {
   // Restores a state written by save_checkpoint; continues bitwise identically.
   static DemSystem load_checkpoint(const std::filesystem::path& file,
                                    const ExecutionOptions& execution = {});
+  // The same, and the attachment saved with it (empty if none). Without `attachment`, a
+  // checkpoint that carries one (a CFD-DEM run's) is refused: its fluid state would be lost.
+  static DemSystem load_checkpoint(const std::filesystem::path& file,
+                                   const ExecutionOptions& execution, std::string* attachment);
   // Binary, written to a temporary file in the same directory then renamed: a killed
   // run never leaves a truncated checkpoint. Throws CheckpointError on I/O failure.
+  // The file ends with a checksum: load_checkpoint refuses a corrupt or truncated one.
   void save_checkpoint(const std::filesystem::path& file) const;
+  // With the caller's bytes stored in the same file (one atomic write: the CFD-DEM fluid
+  // state and the DEM state can never disagree).
+  void save_checkpoint(const std::filesystem::path& file, const std::string& attachment) const;
 
   // Advances `steps` time steps. Every execution.health_check_interval steps (and at the
   // end) the state is checked; NaN, overlap > d/2 or a particle outside the container

@@ -1,0 +1,167 @@
+// CFD-DEM coupling of model A (PHYSICS.md §3–§4, seed eq. 12–13): the DEM bed of
+// DemSystem and the volume-averaged fluid of FluidSolver exchange the voidage, the Di
+// Felice drag and the pressure-gradient force.
+//
+// Voidage (PHYSICS.md §4). Each particle's volume V_p is spread over the fluid cells by a
+// smooth, compact kernel, the tensor product of two 1D triweight kernels
+//   K(s) = 35/(32 h) (1 − s²/h²)³, |s| < h,  h = 3 σ  (standard deviation σ, the scene's
+//   fluid.smoothing_width),
+// integrated exactly over each cell (its primitive is a polynomial), reflected at the side
+// walls and at the bottom and top of the grid so that no volume leaves the domain, and
+// normalised so that the weights of a particle sum to one to round-off:
+//   φ_c = Σ_p V_p w_pc / (Δx Δz W),  ε_c = 1 − φ_c  (slab depth W).
+// The kernel is C² in the particle position, so ε is continuous in time and the ∂ε/∂t term
+// of the pressure equation stays (no centre counting, no dropped term).
+//
+// Interpolation and deposition use the same weights. For the face velocities the control
+// volumes are the staggered cells around the interior faces (the faces whose velocity is
+// solved), so a particle's face weights w_pf also sum to one. The fluid velocity at a
+// particle is u_p = Σ_f w_pf u_f, the voidage ε_p = Σ_c w_pc ε_c.
+//
+// Forces on particle p (PHYSICS.md §3), in the slab of depth W:
+//   drag       F_p = β_p (u*_p − v_p),  β_p = |F_d(ε_p, |u_r|)| / |u_r| (Di Felice,
+//              common/drag.hpp, with the slip u_r = u_p − v_p of the fluid state before
+//              the step), u*_p the predicted fluid velocity at which the fluid took the
+//              reaction;
+//   pressure   −V_p ∇p, ∇p interpolated from the face gradients of the projection's p
+//              (which holds the hydrostatic part: the buoyancy is in it).
+// Reaction on the fluid per face: −(B_f u*_f − M_f) with B_f = Σ_p w_pf β_p / V_c and
+// M_f = Σ_p w_pf β_p v_p / V_c (V_c = Δx Δz W), implicit in u* (fluid.hpp), so that
+//   Σ_p F_p = Σ_f V_c (B_f u*_f − M_f)   to round-off at every fluid step
+// (momentum_balance() returns both sides).
+//
+// Time stepping (sub-cycling). One fluid step of dt_f = N dt_DEM per N DEM steps:
+//   1. the DEM runs N steps with the fluid forces held (explicit for the particles:
+//      stable for dt_f < 2 m_p/β_p, checked before and during the run);
+//   2. the voidage ε^{n+1} from the moved particles; β_p from the moved particles and the
+//      fluid velocity u^n;
+//   3. the fluid step u^n → u^{n+1} with ε^n → ε^{n+1} and the semi-implicit drag;
+//   4. the new forces from u*, p^{n+1}, held over the next N DEM steps.
+// The fluid steps fall at the DEM steps k_0 + m N (k_0 the coupling start) whatever the
+// caller's chunks, so a run split at any step boundary and a restarted run are bitwise
+// identical to an uninterrupted one.
+//
+// Frames (PHYSICS.md §4): the grid is fixed in the lab with the inflow U through its bottom
+// z_0 below the piston's lowest position; the piston is a wall for the particles only.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "voidwave/common/properties.hpp"
+#include "voidwave/dem/fluid.hpp"
+#include "voidwave/dem/system.hpp"
+
+namespace voidwave::dem {
+
+struct CouplingParameters {
+  FluidParameters fluid;          // grid, U, walls; fluid.time_step = substeps × dt_DEM
+  double grid_bottom = 0.0;       // z_0: lab height of the grid's bottom (inflow) face [m]
+  double slab_depth = 1.0e-3;     // W [m] (PHYSICS.md §4; default d)
+  double smoothing_width = 2e-3;  // σ of the kernel [m] (support ±3σ)
+  int substeps = 50;              // N DEM steps per fluid step
+  bool pressure_gradient_force = true;  // −V_p ∇p (model A); off only for tests
+};
+
+// Time split of a coupled run [s of wall clock].
+struct CouplingTimers {
+  double dem = 0.0;       // DemSystem::run
+  double fluid = 0.0;     // FluidSolver::step (predictor, Poisson, projection)
+  double coupling = 0.0;  // kernel weights, voidage, interpolation, drag, deposition
+};
+
+struct MomentumBalance {
+  double particles_x = 0.0, particles_z = 0.0;  // Σ_p F_p (drag) [N]
+  double fluid_x = 0.0, fluid_z = 0.0;          // Σ_f V_c (B_f u*_f − M_f) [N]
+  double pressure_z = 0.0;                      // Σ_p −V_p ∂p/∂z [N]
+};
+
+class CfdDemCoupling {
+ public:
+  // Builds the fluid on the voidage of the particles of `bed` (plug flow εw = U) and the
+  // first forces (one fluid step at constant voidage), and sets them on `bed`. Throws
+  // InputError for inconsistent parameters (a grid that does not cover the container, a
+  // cell smaller than a particle, a zero smoothing width, a time step beyond the coupling
+  // bound) naming the field, the value and the rule.
+  CfdDemCoupling(DemSystem& bed, const CouplingParameters& params);
+
+  // Restores the state written by serialize() for the same parameters (checkpoints);
+  // `bed` must be the restored DemSystem. Throws InputError on a mismatch.
+  CfdDemCoupling(DemSystem& bed, const CouplingParameters& params, const std::string& bytes);
+  std::string serialize() const;
+
+  // Advances the bed by `steps` DEM steps with a fluid step every `substeps`.
+  // Throws NumericalError (fluid bounds, voidage, coupling bound) naming time, place and
+  // fix; SimulationError from the DEM.
+  void advance(DemSystem& bed, std::int64_t steps);
+
+  const FluidSolver& fluid() const { return fluid_; }
+  const CouplingParameters& parameters() const { return params_; }
+  const CouplingTimers& timers() const { return timers_; }
+  const MomentumBalance& momentum_balance() const { return balance_; }
+  std::int64_t fluid_steps() const { return fluid_.steps(); }
+  std::int64_t start_step() const { return start_step_; }
+  double max_drag_stability_number() const { return max_stability_; }  // max dt_f β_p/m_p
+
+  // Per-particle fluid force (drag + pressure gradient), id order [N], as set on the bed.
+  const std::vector<double>& force_x() const { return force_x_; }
+  const std::vector<double>& force_z() const { return force_z_; }
+  const std::vector<double>& drag_x() const { return drag_x_; }
+  const std::vector<double>& drag_z() const { return drag_z_; }
+
+  // The voidage of particle positions (kernel above), per cell, without touching the state.
+  Eigen::VectorXd voidage_of(const ParticleSet& p) const;
+  // The mean over a horizontal row j of the cell field (profiles).
+  double row_mean(const Eigen::VectorXd& cells, int j) const;
+
+ private:
+  struct Weights1D {  // one particle's weights along one axis
+    int first = 0, count = 0;
+    double w[64];
+  };
+  struct ParticleWeights {
+    Weights1D cx, fx, cz, fz;  // cells and faces in x; cells and faces in z
+  };
+  void validate(const DemSystem& bed) const;
+  void compute_weights(const ParticleSet& p);
+  void axis_weights(double s, double length, int cells, bool faces, Weights1D& out) const;
+  Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;
+  void exchange(DemSystem& bed, bool step_fluid);
+
+  CouplingParameters params_;
+  FluidSolver fluid_;
+  std::int64_t start_step_ = 0;
+  double particle_volume_ = 0.0, particle_mass_ = 0.0, cell_volume_ = 0.0, half_width_ = 0.0;
+  Suspension suspension_;
+  std::vector<ParticleWeights> weights_;
+  std::vector<double> beta_;  // β_p of the last exchange [kg/s]
+  std::vector<double> force_x_, force_z_, drag_x_, drag_z_;
+  CouplingTimers timers_;
+  MomentumBalance balance_;
+  double max_stability_ = 0.0;
+};
+
+// The grid and sub-cycling for a bed: square cells of about `cell_size` fitting the width
+// exactly, the bottom at the first multiple of the cell below the piston's lowest
+// position −A, the top at or above the container height; N = round(fluid_time_step /
+// dt_DEM) ≥ 1 and fluid.time_step = N dt_DEM exactly.
+struct CouplingRequest {
+  Suspension fluid;               // ρ_f, μ_f (the particle fields are the bed's)
+  double superficial_velocity = 0.030;  // U [m/s]
+  double cell_size = 2.5e-3;      // [m]
+  double slab_depth = 1.0e-3;     // W [m]
+  double smoothing_width = 2e-3;  // σ [m]
+  double fluid_time_step = 1e-4;  // requested dt_f [s]
+  SideWallCondition side_walls = SideWallCondition::no_slip;
+};
+CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
+                                       const CouplingRequest& request);
+
+// The explicit-drag bound for the particles: the largest β_p/m_p of a bead in the
+// fluidized states the scene can reach (a packed bed at φ = 0.6 with the interstitial slip
+// U/ε, and an isolated bead at its terminal slip), so dt_f must stay below 1/(that) [s].
+double coupling_time_step_bound(const Suspension& s, double superficial_velocity);
+
+}  // namespace voidwave::dem

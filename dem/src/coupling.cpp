@@ -1,0 +1,523 @@
+// CFD-DEM coupling (coupling.hpp states the scheme; PHYSICS.md §3–§4).
+#include "voidwave/dem/coupling.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "voidwave/common/drag.hpp"
+#include "voidwave/common/error.hpp"
+
+namespace voidwave::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string format(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// Primitive of the triweight kernel 35/32 (1 − t²)³ on [−1, 1], P(−1) = 0, P(1) = 1.
+double triweight_primitive(double t) {
+  if (t <= -1.0) return 0.0;
+  if (t >= 1.0) return 1.0;
+  const double t2 = t * t;
+  return 0.5 + (35.0 / 32.0) * t * (1.0 - t2 + t2 * t2 * (3.0 / 5.0) - t2 * t2 * t2 / 7.0);
+}
+
+// Di Felice drag coefficient β = |F_d| / |u_r| [kg/s] (PHYSICS.md §3); the law is finite
+// (Stokes-like) as u_r → 0, where β takes its limit.
+double drag_coefficient(const Suspension& s, double voidage, double slip_speed) {
+  const double speed = std::max(slip_speed, 1e-12);
+  return DiFeliceDrag::particle_force(s, voidage, speed) / speed;
+}
+
+// Byte stream helpers for serialize().
+struct Out {
+  std::string bytes;
+  template <class T>
+  void value(const T& v) {
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void vector(const Eigen::VectorXd& v) {
+    value(static_cast<std::int64_t>(v.size()));
+    bytes.append(reinterpret_cast<const char*>(v.data()), sizeof(double) * v.size());
+  }
+  void vector(const std::vector<double>& v) {
+    value(static_cast<std::int64_t>(v.size()));
+    bytes.append(reinterpret_cast<const char*>(v.data()), sizeof(double) * v.size());
+  }
+};
+struct In {
+  const std::string& bytes;
+  std::size_t at = 0;
+  template <class T>
+  T value() {
+    if (at + sizeof(T) > bytes.size())
+      throw InputError("CFD-DEM checkpoint: the fluid state is truncated");
+    T v;
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  template <class V>
+  V vector(std::int64_t expected) {
+    const auto n = value<std::int64_t>();
+    if (n != expected || at + sizeof(double) * static_cast<std::size_t>(n) > bytes.size())
+      throw InputError("CFD-DEM checkpoint: a fluid field has " + std::to_string(n) +
+                       " values where the scene's grid needs " + std::to_string(expected));
+    V v(n);
+    if (n > 0) std::memcpy(v.data(), bytes.data() + at, sizeof(double) * n);
+    at += sizeof(double) * n;
+    return v;
+  }
+};
+constexpr std::uint64_t kStateMagic = 0x564443464c554944ull;  // "VDCFLUID"
+
+}  // namespace
+
+double coupling_time_step_bound(const Suspension& s, double superficial_velocity) {
+  const double mass = s.particle_mass();
+  const double packed_voidage = 0.4;
+  const double slip = std::max(superficial_velocity, 1e-6) / packed_voidage;
+  const double packed = drag_coefficient(s, packed_voidage, slip) / mass;
+  const double terminal = difelice_terminal_velocity(s);
+  const double isolated = drag_coefficient(s, 1.0, terminal) / mass;
+  return 1.0 / std::max(packed, isolated);
+}
+
+CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
+                                       const CouplingRequest& r) {
+  CouplingParameters c;
+  c.fluid.suspension = r.fluid;
+  c.fluid.suspension.particle_diameter = bed.particles.diameter;
+  c.fluid.suspension.particle_density = bed.particles.density;
+  c.fluid.superficial_velocity = r.superficial_velocity;
+  c.fluid.side_walls = r.side_walls;
+  c.fluid.gravity = bed.integration.gravity;
+  const double width = bed.container.width;
+  c.fluid.cells_x = std::max(1, static_cast<int>(std::lround(width / r.cell_size)));
+  c.fluid.cell_width = width / c.fluid.cells_x;
+  c.fluid.cell_height = c.fluid.cell_width;
+  const double h = c.fluid.cell_height;
+  c.grid_bottom = -h * std::ceil(bed.piston.amplitude / h - 1e-12);
+  if (bed.piston.amplitude > 0.0 && c.grid_bottom > -bed.piston.amplitude) c.grid_bottom -= h;
+  c.fluid.cells_z = static_cast<int>(std::ceil((bed.container.height - c.grid_bottom) / h - 1e-9));
+  c.slab_depth = r.slab_depth;
+  c.smoothing_width = r.smoothing_width;
+  c.substeps = std::max(1, static_cast<int>(std::lround(r.fluid_time_step / dem_time_step)));
+  c.fluid.time_step = c.substeps * dem_time_step;
+  return c;
+}
+
+CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
+    : params_(params),
+      fluid_([&] {
+        validate(bed);
+        return params.fluid;
+      }(),
+             Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
+  start_step_ = bed.step();
+  const DemParameters& dp = bed.parameters();
+  suspension_ = params_.fluid.suspension;
+  suspension_.particle_diameter = dp.particles.diameter;
+  suspension_.particle_density = dp.particles.density;
+  particle_volume_ = suspension_.particle_volume();
+  particle_mass_ = suspension_.particle_mass();
+  cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
+  half_width_ = 3.0 * params_.smoothing_width;
+  const ParticleSet p = bed.particles();
+  compute_weights(p);
+  // Start from the bed's voidage: restore a plug-flow state on it.
+  const Eigen::VectorXd eps = deposit_voidage(p);
+  FluidSolver::State st = fluid_.state();
+  st.voidage = eps;
+  for (int j = 0; j <= params_.fluid.cells_z; ++j)
+    for (int i = 0; i < params_.fluid.cells_x; ++i) {
+      const double e = j == 0 ? eps[fluid_.cell_index(i, 0)]
+                       : j == params_.fluid.cells_z
+                           ? eps[fluid_.cell_index(i, j - 1)]
+                           : 0.5 * (eps[fluid_.cell_index(i, j - 1)] + eps[fluid_.cell_index(i, j)]);
+      st.z_velocity[fluid_.z_face_index(i, j)] = params_.fluid.superficial_velocity / e;
+    }
+  fluid_.restore(st);
+  exchange(bed, true);
+}
+
+CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
+                               const std::string& bytes)
+    : params_(params),
+      fluid_([&] {
+        validate(bed);
+        return params.fluid;
+      }(),
+             Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
+  const DemParameters& dp = bed.parameters();
+  suspension_ = params_.fluid.suspension;
+  suspension_.particle_diameter = dp.particles.diameter;
+  suspension_.particle_density = dp.particles.density;
+  particle_volume_ = suspension_.particle_volume();
+  particle_mass_ = suspension_.particle_mass();
+  cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
+  half_width_ = 3.0 * params_.smoothing_width;
+  In in{bytes};
+  if (in.value<std::uint64_t>() != kStateMagic)
+    throw InputError("CFD-DEM checkpoint: no fluid state in it (a dry DEM checkpoint?)");
+  const Eigen::Index cells = Eigen::Index(params_.fluid.cells_x) * params_.fluid.cells_z;
+  const Eigen::Index xf = Eigen::Index(params_.fluid.cells_x + 1) * params_.fluid.cells_z;
+  const Eigen::Index zf = Eigen::Index(params_.fluid.cells_x) * (params_.fluid.cells_z + 1);
+  const auto nx = in.value<std::int32_t>(), nz = in.value<std::int32_t>();
+  const auto substeps = in.value<std::int32_t>();
+  if (nx != params_.fluid.cells_x || nz != params_.fluid.cells_z || substeps != params_.substeps)
+    throw InputError("CFD-DEM checkpoint: its fluid grid is " + std::to_string(nx) + " x " +
+                     std::to_string(nz) + " cells with " + std::to_string(substeps) +
+                     " DEM steps per fluid step, the scene's " +
+                     std::to_string(params_.fluid.cells_x) + " x " +
+                     std::to_string(params_.fluid.cells_z) + " with " +
+                     std::to_string(params_.substeps) + "; a restart continues the same physics");
+  start_step_ = in.value<std::int64_t>();
+  FluidSolver::State st;
+  st.voidage = in.vector<Eigen::VectorXd>(cells);
+  st.x_velocity = in.vector<Eigen::VectorXd>(xf);
+  st.z_velocity = in.vector<Eigen::VectorXd>(zf);
+  st.pressure = in.vector<Eigen::VectorXd>(cells);
+  st.time = in.value<double>();
+  st.steps = in.value<std::int64_t>();
+  const auto n = static_cast<std::int64_t>(bed.size());
+  force_x_ = in.vector<std::vector<double>>(n);
+  force_z_ = in.vector<std::vector<double>>(n);
+  drag_x_ = in.vector<std::vector<double>>(n);
+  drag_z_ = in.vector<std::vector<double>>(n);
+  beta_ = in.vector<std::vector<double>>(n);
+  balance_.particles_x = in.value<double>();
+  balance_.particles_z = in.value<double>();
+  balance_.fluid_x = in.value<double>();
+  balance_.fluid_z = in.value<double>();
+  balance_.pressure_z = in.value<double>();
+  max_stability_ = in.value<double>();
+  if (in.at != bytes.size()) throw InputError("CFD-DEM checkpoint: trailing data after the fluid state");
+  fluid_.restore(st);
+}
+
+std::string CfdDemCoupling::serialize() const {
+  Out out;
+  out.value(kStateMagic);
+  out.value(static_cast<std::int32_t>(params_.fluid.cells_x));
+  out.value(static_cast<std::int32_t>(params_.fluid.cells_z));
+  out.value(static_cast<std::int32_t>(params_.substeps));
+  out.value(start_step_);
+  const FluidSolver::State st = fluid_.state();
+  out.vector(st.voidage);
+  out.vector(st.x_velocity);
+  out.vector(st.z_velocity);
+  out.vector(st.pressure);
+  out.value(st.time);
+  out.value(st.steps);
+  out.vector(force_x_);
+  out.vector(force_z_);
+  out.vector(drag_x_);
+  out.vector(drag_z_);
+  out.vector(beta_);
+  out.value(balance_.particles_x);
+  out.value(balance_.particles_z);
+  out.value(balance_.fluid_x);
+  out.value(balance_.fluid_z);
+  out.value(balance_.pressure_z);
+  out.value(max_stability_);
+  return out.bytes;
+}
+
+void CfdDemCoupling::validate(const DemSystem& bed) const {
+  const FluidParameters& f = params_.fluid;
+  const DemParameters& dp = bed.parameters();
+  const double d = dp.particles.diameter;
+  auto fail = [](const std::string& field, double value, const std::string& rule) {
+    throw InputError("CouplingParameters." + field + " = " + format(value) + ": " + rule);
+  };
+  if (f.cells_x < 2) fail("fluid.cells_x", f.cells_x, "must be at least 2 (horizontal drag needs an interior x-face)");
+  if (f.cells_z < 2) fail("fluid.cells_z", f.cells_z, "must be at least 2");
+  if (f.cell_width < d) fail("fluid.cell_width", f.cell_width, "must be at least the particle diameter " + format(d) + " m (an unresolved CFD-DEM cell holds particles; PHYSICS.md §4 asks >= 2-3 d)");
+  if (f.cell_height < d) fail("fluid.cell_height", f.cell_height, "must be at least the particle diameter " + format(d) + " m (PHYSICS.md §4 asks >= 2-3 d)");
+  if (std::abs(f.cells_x * f.cell_width - dp.container.width) > 1e-9 * dp.container.width)
+    fail("fluid.cells_x * cell_width", f.cells_x * f.cell_width, "must equal the container width " + format(dp.container.width) + " m");
+  if (params_.grid_bottom > -dp.piston.amplitude + 1e-12 * d && dp.piston.amplitude > 0.0)
+    fail("grid_bottom", params_.grid_bottom, "must lie below the piston's lowest position -A = " + format(-dp.piston.amplitude) + " m");
+  if (params_.grid_bottom > 0.0) fail("grid_bottom", params_.grid_bottom, "must be <= 0 (the base sits at z = 0)");
+  if (params_.grid_bottom + f.cells_z * f.cell_height < dp.container.height * (1.0 - 1e-12))
+    fail("grid top", params_.grid_bottom + f.cells_z * f.cell_height, "must reach the container height " + format(dp.container.height) + " m");
+  if (!(params_.slab_depth > 0.0)) fail("slab_depth", params_.slab_depth, "must be positive [m]");
+  if (!(params_.smoothing_width > 0.0) || !std::isfinite(params_.smoothing_width))
+    fail("smoothing_width", params_.smoothing_width, "must be positive [m]: a zero width counts particle centres, whose voidage jumps when a centre crosses a face and makes the d(eps)/dt term of the pressure equation unstable (PHYSICS.md §4)");
+  const double h = 3.0 * params_.smoothing_width;
+  if (h > dp.container.width)
+    fail("smoothing_width", params_.smoothing_width, "must be at most a third of the channel width, " + format(dp.container.width / 3.0) + " m (the kernel's support 3 sigma is reflected once at each wall)");
+  if (2.0 * h / std::min(f.cell_width, f.cell_height) + 3.0 > 60.0)
+    fail("smoothing_width", params_.smoothing_width, "spans more than 60 cells; raise the cell size or lower the width");
+  if (params_.substeps < 1) fail("substeps", params_.substeps, "must be >= 1");
+  const double dt_dem = bed.constants().time_step;
+  if (std::abs(f.time_step - params_.substeps * dt_dem) > 1e-9 * f.time_step)
+    fail("fluid.time_step", f.time_step, "must equal substeps x DEM time step = " + format(params_.substeps * dt_dem) + " s");
+  Suspension s = f.suspension;
+  s.particle_diameter = d;
+  s.particle_density = dp.particles.density;
+  const double bound = coupling_time_step_bound(s, f.superficial_velocity);
+  if (f.time_step > bound)
+    fail("fluid.time_step", f.time_step, "exceeds the coupling stability bound of the explicit particle drag, m_p/beta_p = " + format(bound) + " s (a packed bed at the inflow slip and a bead at its terminal slip); lower fluid.time_step");
+}
+
+void CfdDemCoupling::axis_weights(double s, double length, int cells, bool faces, Weights1D& out) const {
+  const double delta = length / cells;
+  const double h = half_width_;
+  int first, last;
+  if (!faces) {
+    first = std::max(0, static_cast<int>(std::floor((s - h) / delta)));
+    last = std::min(cells - 1, static_cast<int>(std::floor((s + h) / delta)));
+  } else {
+    first = std::max(1, static_cast<int>(std::ceil((s - h) / delta - 0.5)));
+    last = std::min(cells - 1, static_cast<int>(std::floor((s + h) / delta + 0.5)));
+  }
+  out.first = first;
+  out.count = std::max(0, last - first + 1);
+  const double images[3] = {s, -s, 2.0 * length - s};
+  const bool use[3] = {true, s < h, length - s < h};
+  double sum = 0.0;
+  const double offset = faces ? -0.5 : 0.0;
+  double lower[3];
+  for (int m = 0; m < 3; ++m)
+    lower[m] = use[m] ? triweight_primitive(((first + offset) * delta - images[m]) / h) : 0.0;
+  for (int k = 0; k < out.count; ++k) {
+    const double edge = (first + k + 1 + offset) * delta;
+    double w = 0.0;
+    for (int m = 0; m < 3; ++m) {
+      if (!use[m]) continue;
+      const double upper = triweight_primitive((edge - images[m]) / h);
+      w += upper - lower[m];
+      lower[m] = upper;
+    }
+    out.w[k] = w;
+    sum += w;
+  }
+  if (!(sum > 0.0))
+    throw NumericalError("CFD-DEM coupling: a particle at " + format(s) +
+                         " m from the grid edge has no kernel weight on the grid (outside it?)");
+  const double inv = 1.0 / sum;
+  for (int k = 0; k < out.count; ++k) out.w[k] *= inv;
+}
+
+void CfdDemCoupling::compute_weights(const ParticleSet& p) {
+  const FluidParameters& f = params_.fluid;
+  const double lx = f.cells_x * f.cell_width, lz = f.cells_z * f.cell_height;
+  weights_.resize(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double sx = p.x[k], sz = p.z[k] - params_.grid_bottom;
+    if (!(sz > 0.0 && sz < lz))
+      throw NumericalError("CFD-DEM coupling: particle " + std::to_string(k) + " at z = " +
+                           format(p.z[k]) + " m is outside the fluid grid [" +
+                           format(params_.grid_bottom) + ", " + format(params_.grid_bottom + lz) +
+                           "] m; raise dem.container_height");
+    ParticleWeights& w = weights_[k];
+    axis_weights(sx, lx, f.cells_x, false, w.cx);
+    axis_weights(sx, lx, f.cells_x, true, w.fx);
+    axis_weights(sz, lz, f.cells_z, false, w.cz);
+    axis_weights(sz, lz, f.cells_z, true, w.fz);
+  }
+}
+
+Eigen::VectorXd CfdDemCoupling::deposit_voidage(const ParticleSet& p) const {
+  const int nx = params_.fluid.cells_x;
+  Eigen::VectorXd solid = Eigen::VectorXd::Zero(Eigen::Index(nx) * params_.fluid.cells_z);
+  const double scale = particle_volume_ / cell_volume_;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const ParticleWeights& w = weights_[k];
+    for (int b = 0; b < w.cz.count; ++b) {
+      const double wz = scale * w.cz.w[b];
+      double* row = solid.data() + Eigen::Index(w.cz.first + b) * nx + w.cx.first;
+      for (int a = 0; a < w.cx.count; ++a) row[a] += wz * w.cx.w[a];
+    }
+  }
+  return Eigen::VectorXd::Ones(solid.size()) - solid;
+}
+
+Eigen::VectorXd CfdDemCoupling::voidage_of(const ParticleSet& p) const {
+  CfdDemCoupling& self = const_cast<CfdDemCoupling&>(*this);
+  std::vector<ParticleWeights> saved = weights_;
+  self.compute_weights(p);
+  Eigen::VectorXd eps = deposit_voidage(p);
+  self.weights_ = std::move(saved);
+  return eps;
+}
+
+double CfdDemCoupling::row_mean(const Eigen::VectorXd& cells, int j) const {
+  const int nx = params_.fluid.cells_x;
+  return cells.segment(Eigen::Index(j) * nx, nx).mean();
+}
+
+void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
+  const auto t0 = Clock::now();
+  const ParticleSet p = bed.particles();
+  const std::size_t n = p.size();
+  const FluidParameters& f = params_.fluid;
+  const int nx = f.cells_x, nz = f.cells_z;
+  compute_weights(p);
+  const Eigen::VectorXd eps = deposit_voidage(p);
+  {
+    Eigen::Index worst = 0;
+    if (eps.minCoeff(&worst) < 0.25)
+      throw NumericalError(
+          "CFD-DEM coupling at t = " + format(bed.time()) + " s (DEM step " +
+          std::to_string(bed.step()) + "): the solid fraction " + format(1.0 - eps[worst]) +
+          " in fluid cell (i = " + std::to_string(worst % nx) + ", j = " + std::to_string(worst / nx) +
+          ", z = " + format(params_.grid_bottom + (worst / nx + 0.5) * f.cell_height) +
+          " m) exceeds 0.75: beads overlap far beyond packing (dem.normal_stiffness too soft or "
+          "the DEM step too large) or channel.depth is thinner than the beads");
+  }
+  const Eigen::VectorXd& u = fluid_.x_velocity();
+  const Eigen::VectorXd& w = fluid_.z_velocity();
+  const Eigen::Index nxf = u.size(), nzf = w.size();
+  FluidSolver::FaceDrag drag{Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf),
+                             Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf)};
+  beta_.assign(n, 0.0);
+  const double inv_cell = 1.0 / cell_volume_;
+  double worst_stability = 0.0;
+  std::size_t worst_particle = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const ParticleWeights& pw = weights_[k];
+    double eps_p = 0.0, ux = 0.0, uz = 0.0;
+    for (int b = 0; b < pw.cz.count; ++b) {
+      const double* row = eps.data() + Eigen::Index(pw.cz.first + b) * nx + pw.cx.first;
+      double acc = 0.0;
+      for (int a = 0; a < pw.cx.count; ++a) acc += pw.cx.w[a] * row[a];
+      eps_p += pw.cz.w[b] * acc;
+      const double* urow = u.data() + Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
+      acc = 0.0;
+      for (int a = 0; a < pw.fx.count; ++a) acc += pw.fx.w[a] * urow[a];
+      ux += pw.cz.w[b] * acc;
+    }
+    for (int b = 0; b < pw.fz.count; ++b) {
+      const double* wrow = w.data() + Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
+      double acc = 0.0;
+      for (int a = 0; a < pw.cx.count; ++a) acc += pw.cx.w[a] * wrow[a];
+      uz += pw.fz.w[b] * acc;
+    }
+    const double slip = std::hypot(ux - p.velocity_x[k], uz - p.velocity_z[k]);
+    const double beta = drag_coefficient(suspension_, eps_p, slip);
+    beta_[k] = beta;
+    const double stability = f.time_step * beta / particle_mass_;
+    if (stability > worst_stability) {
+      worst_stability = stability;
+      worst_particle = k;
+    }
+    const double bv = beta * inv_cell;
+    for (int b = 0; b < pw.cz.count; ++b) {
+      const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
+      const double wb = bv * pw.cz.w[b];
+      for (int a = 0; a < pw.fx.count; ++a) {
+        const double c = wb * pw.fx.w[a];
+        drag.coefficient_x[base + a] += c;
+        drag.momentum_x[base + a] += c * p.velocity_x[k];
+      }
+    }
+    for (int b = 0; b < pw.fz.count; ++b) {
+      const Eigen::Index base = Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
+      const double wb = bv * pw.fz.w[b];
+      for (int a = 0; a < pw.cx.count; ++a) {
+        const double c = wb * pw.cx.w[a];
+        drag.coefficient_z[base + a] += c;
+        drag.momentum_z[base + a] += c * p.velocity_z[k];
+      }
+    }
+  }
+  max_stability_ = std::max(max_stability_, worst_stability);
+  if (worst_stability > 1.0)
+    throw NumericalError(
+        "CFD-DEM coupling at t = " + format(bed.time()) + " s: particle " +
+        std::to_string(worst_particle) + " at (x, z) = (" + format(p.x[worst_particle]) + ", " +
+        format(p.z[worst_particle]) + ") m has dt_f beta_p / m_p = " + format(worst_stability) +
+        " > 1: the explicit particle drag is unstable at fluid.time_step = " + format(f.time_step) +
+        " s; lower fluid.time_step below " + format(f.time_step / worst_stability) + " s");
+  timers_.coupling += seconds_since(t0);
+
+  if (step_fluid) {
+    const auto t1 = Clock::now();
+    fluid_.step(eps, drag);
+    timers_.fluid += seconds_since(t1);
+  }
+
+  const auto t2 = Clock::now();
+  const Eigen::VectorXd& us = fluid_.drag_velocity_x();
+  const Eigen::VectorXd& ws = fluid_.drag_velocity_z();
+  const Eigen::VectorXd& pr = fluid_.pressure();
+  // The exchange as the fluid took it: Σ_f V_c (B u* − M).
+  balance_ = {};
+  for (Eigen::Index k = 0; k < nxf; ++k)
+    balance_.fluid_x += cell_volume_ * (drag.coefficient_x[k] * us[k] - drag.momentum_x[k]);
+  for (Eigen::Index k = 0; k < nzf; ++k)
+    balance_.fluid_z += cell_volume_ * (drag.coefficient_z[k] * ws[k] - drag.momentum_z[k]);
+  force_x_.assign(n, 0.0);
+  force_z_.assign(n, 0.0);
+  drag_x_.assign(n, 0.0);
+  drag_z_.assign(n, 0.0);
+  const double dx = f.cell_width, dz = f.cell_height;
+  for (std::size_t k = 0; k < n; ++k) {
+    const ParticleWeights& pw = weights_[k];
+    double ux = 0.0, uz = 0.0, gx = 0.0, gz = 0.0;
+    for (int b = 0; b < pw.cz.count; ++b) {
+      const int j = pw.cz.first + b;
+      double acc = 0.0, gacc = 0.0;
+      for (int a = 0; a < pw.fx.count; ++a) {
+        const int i = pw.fx.first + a;
+        acc += pw.fx.w[a] * us[Eigen::Index(j) * (nx + 1) + i];
+        gacc += pw.fx.w[a] * (pr[Eigen::Index(j) * nx + i] - pr[Eigen::Index(j) * nx + i - 1]);
+      }
+      ux += pw.cz.w[b] * acc;
+      gx += pw.cz.w[b] * gacc / dx;
+    }
+    for (int b = 0; b < pw.fz.count; ++b) {
+      const int j = pw.fz.first + b;
+      double acc = 0.0, gacc = 0.0;
+      for (int a = 0; a < pw.cx.count; ++a) {
+        const int i = pw.cx.first + a;
+        acc += pw.cx.w[a] * ws[Eigen::Index(j) * nx + i];
+        gacc += pw.cx.w[a] * (pr[Eigen::Index(j) * nx + i] - pr[Eigen::Index(j - 1) * nx + i]);
+      }
+      uz += pw.fz.w[b] * acc;
+      gz += pw.fz.w[b] * gacc / dz;
+    }
+    drag_x_[k] = beta_[k] * (ux - p.velocity_x[k]);
+    drag_z_[k] = beta_[k] * (uz - p.velocity_z[k]);
+    balance_.particles_x += drag_x_[k];
+    balance_.particles_z += drag_z_[k];
+    const double px = params_.pressure_gradient_force ? -particle_volume_ * gx : 0.0;
+    const double pz = params_.pressure_gradient_force ? -particle_volume_ * gz : 0.0;
+    balance_.pressure_z += pz;
+    force_x_[k] = drag_x_[k] + px;
+    force_z_[k] = drag_z_[k] + pz;
+  }
+  bed.set_external_forces(force_x_, force_z_);
+  (void)nz;
+  timers_.coupling += seconds_since(t2);
+}
+
+void CfdDemCoupling::advance(DemSystem& bed, std::int64_t steps) {
+  const std::int64_t n = params_.substeps;
+  while (steps > 0) {
+    const std::int64_t since = (bed.step() - start_step_) % n;
+    const std::int64_t chunk = std::min(steps, n - since);
+    const auto t0 = Clock::now();
+    bed.run(chunk);
+    timers_.dem += seconds_since(t0);
+    steps -= chunk;
+    if ((bed.step() - start_step_) % n == 0) exchange(bed, true);
+  }
+}
+
+}  // namespace voidwave::dem
