@@ -109,8 +109,9 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   c.fluid.cell_width = width / c.fluid.cells_x;
   c.fluid.cell_height = c.fluid.cell_width;
   const double h = c.fluid.cell_height;
-  c.grid_bottom = -h * std::ceil(bed.piston.amplitude / h - 1e-12);
-  if (bed.piston.amplitude > 0.0 && c.grid_bottom > -bed.piston.amplitude) c.grid_bottom -= h;
+  // At least one cell of liquid below the piston's lowest position: the lowest face the
+  // kernel reaches is then an interior face (face weights never need renormalising).
+  c.grid_bottom = -h * (std::ceil(bed.piston.amplitude / h - 1e-12) + 1.0);
   c.fluid.cells_z = static_cast<int>(std::ceil((bed.container.height - c.grid_bottom) / h - 1e-9));
   c.slab_depth = r.slab_depth;
   c.smoothing_width = r.smoothing_width;
@@ -136,19 +137,20 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
   cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
   half_width_ = 3.0 * params_.smoothing_width;
   const ParticleSet p = bed.particles();
-  compute_weights(p);
+  compute_weights(p, bed.piston_position());
   // Start from the bed's voidage: restore a plug-flow state on it.
   const Eigen::VectorXd eps = deposit_voidage(p);
   FluidSolver::State st = fluid_.state();
   st.voidage = eps;
+  const FluidSolver::FaceVoidage faces = deposit_face_voidage(p);
+  st.face_x = faces.x;
+  st.face_z = faces.z;
+  fluid_.restore(st);  // completes the boundary faces from the cells
+  st = fluid_.state();
   for (int j = 0; j <= params_.fluid.cells_z; ++j)
-    for (int i = 0; i < params_.fluid.cells_x; ++i) {
-      const double e = j == 0 ? eps[fluid_.cell_index(i, 0)]
-                       : j == params_.fluid.cells_z
-                           ? eps[fluid_.cell_index(i, j - 1)]
-                           : 0.5 * (eps[fluid_.cell_index(i, j - 1)] + eps[fluid_.cell_index(i, j)]);
-      st.z_velocity[fluid_.z_face_index(i, j)] = params_.fluid.superficial_velocity / e;
-    }
+    for (int i = 0; i < params_.fluid.cells_x; ++i)
+      st.z_velocity[fluid_.z_face_index(i, j)] =
+          params_.fluid.superficial_velocity / st.face_z[fluid_.z_face_index(i, j)];
   fluid_.restore(st);
   exchange(bed, true);
 }
@@ -192,6 +194,8 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
   st.pressure = in.vector<Eigen::VectorXd>(cells);
   st.time = in.value<double>();
   st.steps = in.value<std::int64_t>();
+  st.face_x = in.vector<Eigen::VectorXd>(xf);
+  st.face_z = in.vector<Eigen::VectorXd>(zf);
   const auto n = static_cast<std::int64_t>(bed.size());
   force_x_ = in.vector<std::vector<double>>(n);
   force_z_ = in.vector<std::vector<double>>(n);
@@ -222,6 +226,8 @@ std::string CfdDemCoupling::serialize() const {
   out.vector(st.pressure);
   out.value(st.time);
   out.value(st.steps);
+  out.vector(st.face_x);
+  out.vector(st.face_z);
   out.vector(force_x_);
   out.vector(force_z_);
   out.vector(drag_x_);
@@ -249,9 +255,8 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
   if (f.cell_height < d) fail("fluid.cell_height", f.cell_height, "must be at least the particle diameter " + format(d) + " m (PHYSICS.md §4 asks >= 2-3 d)");
   if (std::abs(f.cells_x * f.cell_width - dp.container.width) > 1e-9 * dp.container.width)
     fail("fluid.cells_x * cell_width", f.cells_x * f.cell_width, "must equal the container width " + format(dp.container.width) + " m");
-  if (params_.grid_bottom > -dp.piston.amplitude + 1e-12 * d && dp.piston.amplitude > 0.0)
-    fail("grid_bottom", params_.grid_bottom, "must lie below the piston's lowest position -A = " + format(-dp.piston.amplitude) + " m");
-  if (params_.grid_bottom > 0.0) fail("grid_bottom", params_.grid_bottom, "must be <= 0 (the base sits at z = 0)");
+  if (params_.grid_bottom > -dp.piston.amplitude - 0.5 * f.cell_height + 1e-12 * d)
+    fail("grid_bottom", params_.grid_bottom, "must lie at least half a cell below the piston's lowest position -A = " + format(-dp.piston.amplitude) + " m");
   if (params_.grid_bottom + f.cells_z * f.cell_height < dp.container.height * (1.0 - 1e-12))
     fail("grid top", params_.grid_bottom + f.cells_z * f.cell_height, "must reach the container height " + format(dp.container.height) + " m");
   if (!(params_.slab_depth > 0.0)) fail("slab_depth", params_.slab_depth, "must be positive [m]");
@@ -274,37 +279,40 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
     fail("fluid.time_step", f.time_step, "exceeds the coupling stability bound of the explicit particle drag, m_p/beta_p = " + format(bound) + " s (a packed bed at the inflow slip and a bead at its terminal slip); lower fluid.time_step");
 }
 
-void CfdDemCoupling::axis_weights(double s, double length, int cells, bool faces, Weights1D& out) const {
+void CfdDemCoupling::axis_weights(double s, double low, double length, int cells, bool faces,
+                                  Weights1D& out) const {
+  // The kernel lives on [low, length]: reflected at both ends (images 2 low − s and
+  // 2 length − s), integrated over the cells or the face control volumes clipped to it.
   const double delta = length / cells;
   const double h = half_width_;
+  const double lo = std::max(low, s - h), hi = std::min(length, s + h);
   int first, last;
   if (!faces) {
-    first = std::max(0, static_cast<int>(std::floor((s - h) / delta)));
-    last = std::min(cells - 1, static_cast<int>(std::floor((s + h) / delta)));
+    first = std::max(0, static_cast<int>(std::floor(lo / delta)));
+    last = std::min(cells - 1, static_cast<int>(std::floor(hi / delta)));
   } else {
-    first = std::max(1, static_cast<int>(std::ceil((s - h) / delta - 0.5)));
-    last = std::min(cells - 1, static_cast<int>(std::floor((s + h) / delta + 0.5)));
+    first = std::max(1, static_cast<int>(std::floor(lo / delta + 0.5)));
+    last = std::min(cells - 1, static_cast<int>(std::floor(hi / delta + 0.5)));
   }
   out.first = first;
   out.count = std::max(0, last - first + 1);
-  const double images[3] = {s, -s, 2.0 * length - s};
-  const bool use[3] = {true, s < h, length - s < h};
-  double sum = 0.0;
+  const double images[3] = {s, 2.0 * low - s, 2.0 * length - s};
+  const bool use[3] = {true, s - low < h, length - s < h};
   const double offset = faces ? -0.5 : 0.0;
-  double lower[3];
-  for (int m = 0; m < 3; ++m)
-    lower[m] = use[m] ? triweight_primitive(((first + offset) * delta - images[m]) / h) : 0.0;
+  auto primitive_sum = [&](double edge) {
+    const double e = std::clamp(edge, low, length);
+    double v = 0.0;
+    for (int m = 0; m < 3; ++m)
+      if (use[m]) v += triweight_primitive((e - images[m]) / h);
+    return v;
+  };
+  double sum = 0.0;
+  double lower = primitive_sum((first + offset) * delta);
   for (int k = 0; k < out.count; ++k) {
-    const double edge = (first + k + 1 + offset) * delta;
-    double w = 0.0;
-    for (int m = 0; m < 3; ++m) {
-      if (!use[m]) continue;
-      const double upper = triweight_primitive((edge - images[m]) / h);
-      w += upper - lower[m];
-      lower[m] = upper;
-    }
-    out.w[k] = w;
-    sum += w;
+    const double upper = primitive_sum((first + k + 1 + offset) * delta);
+    out.w[k] = upper - lower;
+    sum += out.w[k];
+    lower = upper;
   }
   if (!(sum > 0.0))
     throw NumericalError("CFD-DEM coupling: a particle at " + format(s) +
@@ -313,22 +321,23 @@ void CfdDemCoupling::axis_weights(double s, double length, int cells, bool faces
   for (int k = 0; k < out.count; ++k) out.w[k] *= inv;
 }
 
-void CfdDemCoupling::compute_weights(const ParticleSet& p) {
+void CfdDemCoupling::compute_weights(const ParticleSet& p, double base) {
   const FluidParameters& f = params_.fluid;
   const double lx = f.cells_x * f.cell_width, lz = f.cells_z * f.cell_height;
+  const double low = base - params_.grid_bottom;  // the piston reflects the kernel
   weights_.resize(p.size());
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double sx = p.x[k], sz = p.z[k] - params_.grid_bottom;
-    if (!(sz > 0.0 && sz < lz))
+    if (!(sz > low && sz < lz))
       throw NumericalError("CFD-DEM coupling: particle " + std::to_string(k) + " at z = " +
                            format(p.z[k]) + " m is outside the fluid grid [" +
                            format(params_.grid_bottom) + ", " + format(params_.grid_bottom + lz) +
-                           "] m; raise dem.container_height");
+                           "] m above the piston at " + format(base) + " m; raise dem.container_height");
     ParticleWeights& w = weights_[k];
-    axis_weights(sx, lx, f.cells_x, false, w.cx);
-    axis_weights(sx, lx, f.cells_x, true, w.fx);
-    axis_weights(sz, lz, f.cells_z, false, w.cz);
-    axis_weights(sz, lz, f.cells_z, true, w.fz);
+    axis_weights(sx, 0.0, lx, f.cells_x, false, w.cx);
+    axis_weights(sx, 0.0, lx, f.cells_x, true, w.fx);
+    axis_weights(sz, low, lz, f.cells_z, false, w.cz);
+    axis_weights(sz, low, lz, f.cells_z, true, w.fz);
   }
 }
 
@@ -347,10 +356,31 @@ Eigen::VectorXd CfdDemCoupling::deposit_voidage(const ParticleSet& p) const {
   return Eigen::VectorXd::Ones(solid.size()) - solid;
 }
 
-Eigen::VectorXd CfdDemCoupling::voidage_of(const ParticleSet& p) const {
+FluidSolver::FaceVoidage CfdDemCoupling::deposit_face_voidage(const ParticleSet& p) const {
+  const int nx = params_.fluid.cells_x, nz = params_.fluid.cells_z;
+  Eigen::VectorXd sx = Eigen::VectorXd::Zero(Eigen::Index(nx + 1) * nz);
+  Eigen::VectorXd sz = Eigen::VectorXd::Zero(Eigen::Index(nx) * (nz + 1));
+  const double scale = particle_volume_ / cell_volume_;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const ParticleWeights& w = weights_[k];
+    for (int b = 0; b < w.cz.count; ++b) {
+      const double wz = scale * w.cz.w[b];
+      double* row = sx.data() + Eigen::Index(w.cz.first + b) * (nx + 1) + w.fx.first;
+      for (int a = 0; a < w.fx.count; ++a) row[a] += wz * w.fx.w[a];
+    }
+    for (int b = 0; b < w.fz.count; ++b) {
+      const double wz = scale * w.fz.w[b];
+      double* row = sz.data() + Eigen::Index(w.fz.first + b) * nx + w.cx.first;
+      for (int a = 0; a < w.cx.count; ++a) row[a] += wz * w.cx.w[a];
+    }
+  }
+  return {Eigen::VectorXd::Ones(sx.size()) - sx, Eigen::VectorXd::Ones(sz.size()) - sz};
+}
+
+Eigen::VectorXd CfdDemCoupling::voidage_of(const ParticleSet& p, double base) const {
   CfdDemCoupling& self = const_cast<CfdDemCoupling&>(*this);
   std::vector<ParticleWeights> saved = weights_;
-  self.compute_weights(p);
+  self.compute_weights(p, base);
   Eigen::VectorXd eps = deposit_voidage(p);
   self.weights_ = std::move(saved);
   return eps;
@@ -367,7 +397,7 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
   const std::size_t n = p.size();
   const FluidParameters& f = params_.fluid;
   const int nx = f.cells_x, nz = f.cells_z;
-  compute_weights(p);
+  compute_weights(p, bed.piston_position());
   const Eigen::VectorXd eps = deposit_voidage(p);
   {
     Eigen::Index worst = 0;
@@ -448,7 +478,8 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
 
   if (step_fluid) {
     const auto t1 = Clock::now();
-    fluid_.step(eps, drag);
+    const FluidSolver::FaceVoidage faces = deposit_face_voidage(p);
+    fluid_.step(eps, drag, &faces);
     timers_.fluid += seconds_since(t1);
   }
 

@@ -57,9 +57,13 @@ void validate(const FluidParameters& p) {
   const double advective = advective_time_step_bound(p, p.superficial_velocity);
   if (p.time_step > advective)
     reject("time_step", p.time_step,
-           "exceeds the advective stability bound of the explicit central predictor at the "
-           "inflow speed U, 2 nu / U^2 = " +
+           "exceeds the advective stability bound of the explicit hybrid predictor at the "
+           "inflow speed U, 1/(2 nu (1/dx^2 + 1/dz^2) + U (1/dx + 1/dz)) = " +
                format(advective) + " s (the interstitial speed U/eps is larger still)");
+}
+
+bool same_faces(const FluidSolver::FaceVoidage& a, const FluidSolver::FaceVoidage& b) {
+  return a.x.size() == b.x.size() && a.z.size() == b.z.size() && a.x == b.x && a.z == b.z;
 }
 
 }  // namespace
@@ -70,8 +74,9 @@ double viscous_time_step_bound(const FluidParameters& p) {
 }
 
 double advective_time_step_bound(const FluidParameters& p, double speed) {
-  if (speed == 0.0) return std::numeric_limits<double>::infinity();
-  return 2.0 * kinematic_viscosity(p) / (speed * speed);
+  const double dx = p.cell_width, dz = p.cell_height;
+  return 1.0 / (2.0 * kinematic_viscosity(p) * (1.0 / (dx * dx) + 1.0 / (dz * dz)) +
+                speed * (1.0 / dx + 1.0 / dz));
 }
 
 FluidSolver::FluidSolver(const FluidParameters& params,
@@ -81,12 +86,13 @@ FluidSolver::FluidSolver(const FluidParameters& params,
   check_voidage(initial_voidage, "initial_voidage");
   const int nx = params_.cells_x, nz = params_.cells_z;
   voidage_ = initial_voidage;
+  faces_ = faces_from_cells(voidage_);
   x_velocity_ = Eigen::VectorXd::Zero((nx + 1) * nz);
   z_velocity_.resize(nx * (nz + 1));
   for (int j = 0; j <= nz; ++j)
     for (int i = 0; i < nx; ++i)
       z_velocity_[z_face_index(i, j)] =
-          params_.superficial_velocity / z_face_voidage(voidage_, i, j);
+          params_.superficial_velocity / faces_.z[z_face_index(i, j)];
   pressure_ = Eigen::VectorXd::Zero(nx * nz);
 
   // The five-point pattern, fixed for the solver's life: values come from assemble_poisson.
@@ -106,7 +112,7 @@ FluidSolver::FluidSolver(const FluidParameters& params,
   poisson_matrix_.makeCompressed();
   poisson_solver_.analyzePattern(poisson_matrix_);
   ++poisson_statistics_.symbolic_analyses;
-  assemble_poisson(voidage_);
+  assemble_poisson(faces_);
 }
 
 void FluidSolver::check_voidage(const Eigen::Ref<const Eigen::VectorXd>& voidage,
@@ -123,21 +129,45 @@ void FluidSolver::check_voidage(const Eigen::Ref<const Eigen::VectorXd>& voidage
                        ") = " + format(voidage[c]) + ": the voidage must be in (0, 1]");
 }
 
-double FluidSolver::x_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const {
-  const int nx = params_.cells_x;
-  if (i == 0) return voidage[cell_index(0, j)];
-  if (i == nx) return voidage[cell_index(nx - 1, j)];
-  return 0.5 * (voidage[cell_index(i - 1, j)] + voidage[cell_index(i, j)]);
+FluidSolver::FaceVoidage FluidSolver::faces_from_cells(const Eigen::VectorXd& voidage) const {
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  FaceVoidage f{Eigen::VectorXd((nx + 1) * nz), Eigen::VectorXd(nx * (nz + 1))};
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i <= nx; ++i)
+      f.x[x_face_index(i, j)] = i == 0 ? voidage[cell_index(0, j)]
+                                : i == nx ? voidage[cell_index(nx - 1, j)]
+                                          : 0.5 * (voidage[cell_index(i - 1, j)] + voidage[cell_index(i, j)]);
+  for (int j = 0; j <= nz; ++j)
+    for (int i = 0; i < nx; ++i)
+      f.z[z_face_index(i, j)] = j == 0 ? voidage[cell_index(i, 0)]
+                                : j == nz ? voidage[cell_index(i, nz - 1)]
+                                          : 0.5 * (voidage[cell_index(i, j - 1)] + voidage[cell_index(i, j)]);
+  return f;
 }
 
-double FluidSolver::z_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const {
-  const int nz = params_.cells_z;
-  if (j == 0) return voidage[cell_index(i, 0)];
-  if (j == nz) return voidage[cell_index(i, nz - 1)];
-  return 0.5 * (voidage[cell_index(i, j - 1)] + voidage[cell_index(i, j)]);
+FluidSolver::FaceVoidage FluidSolver::faces_for(const Eigen::VectorXd& voidage,
+                                                 const FaceVoidage* interior) const {
+  FaceVoidage f = faces_from_cells(voidage);
+  if (interior == nullptr) return f;
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  if (interior->x.size() != f.x.size() || interior->z.size() != f.z.size())
+    throw InputError("FluidSolver: the face voidages have " + std::to_string(interior->x.size()) + "/" +
+                     std::to_string(interior->z.size()) + " values, the grid has " +
+                     std::to_string(f.x.size()) + " x-faces and " + std::to_string(f.z.size()) + " z-faces");
+  auto check = [&](double e, const char* kind, int i, int j) {
+    if (!(e > 0.0 && e <= 1.0))
+      throw InputError(std::string("FluidSolver: the voidage of ") + kind + " (i = " + std::to_string(i) +
+                       ", j = " + std::to_string(j) + ") = " + format(e) + ": it must be in (0, 1]");
+    return e;
+  };
+  for (int j = 0; j < nz; ++j)
+    for (int i = 1; i < nx; ++i) f.x[x_face_index(i, j)] = check(interior->x[x_face_index(i, j)], "x-face", i, j);
+  for (int j = 1; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) f.z[z_face_index(i, j)] = check(interior->z[z_face_index(i, j)], "z-face", i, j);
+  return f;
 }
 
-void FluidSolver::assemble_poisson(const Eigen::VectorXd& voidage) {
+void FluidSolver::assemble_poisson(const FaceVoidage& faces) {
   // Rows of −∇·(ε_f ∇φ): Neumann faces (walls, inlet) carry no term; the outlet face is
   // Dirichlet φ = 0 at distance dz/2, hence 2 ε_f / dz².
   const int nx = params_.cells_x, nz = params_.cells_z;
@@ -151,11 +181,11 @@ void FluidSolver::assemble_poisson(const Eigen::VectorXd& voidage) {
         poisson_matrix_.coeffRef(c, neighbour) = -weight;
         diagonal += weight;
       };
-      if (i > 0) couple(cell_index(i - 1, j), ax * x_face_voidage(voidage, i, j));
-      if (i + 1 < nx) couple(cell_index(i + 1, j), ax * x_face_voidage(voidage, i + 1, j));
-      if (j > 0) couple(cell_index(i, j - 1), az * z_face_voidage(voidage, i, j));
-      if (j + 1 < nz) couple(cell_index(i, j + 1), az * z_face_voidage(voidage, i, j + 1));
-      if (j + 1 == nz) diagonal += 2.0 * az * z_face_voidage(voidage, i, nz);
+      if (i > 0) couple(cell_index(i - 1, j), ax * faces.x[x_face_index(i, j)]);
+      if (i + 1 < nx) couple(cell_index(i + 1, j), ax * faces.x[x_face_index(i + 1, j)]);
+      if (j > 0) couple(cell_index(i, j - 1), az * faces.z[z_face_index(i, j)]);
+      if (j + 1 < nz) couple(cell_index(i, j + 1), az * faces.z[z_face_index(i, j + 1)]);
+      if (j + 1 == nz) diagonal += 2.0 * az * faces.z[z_face_index(i, nz)];
       poisson_matrix_.coeffRef(c, c) = diagonal;
     }
   poisson_solver_.factorize(poisson_matrix_);
@@ -163,7 +193,7 @@ void FluidSolver::assemble_poisson(const Eigen::VectorXd& voidage) {
     throw NumericalError("FluidSolver: the pressure Poisson factorisation failed (Eigen info " +
                          std::to_string(int(poisson_solver_.info())) + ")");
   ++poisson_statistics_.numeric_factorisations;
-  factorised_voidage_ = voidage;
+  factorised_faces_ = faces;
 }
 
 void FluidSolver::step() {
@@ -181,7 +211,7 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
                      " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
   FaceDrag explicit_drag{Eigen::VectorXd::Zero(drag_x.size()), Eigen::VectorXd::Zero(drag_z.size()),
                          -drag_x, -drag_z};
-  step(next_voidage, explicit_drag);
+  step(next_voidage, explicit_drag, nullptr);
 }
 
 void FluidSolver::restore(const State& s) {
@@ -197,10 +227,13 @@ void FluidSolver::restore(const State& s) {
   pressure_ = s.pressure;
   time_ = s.time;
   steps_ = s.steps;
-  if (voidage_ != factorised_voidage_) assemble_poisson(voidage_);
+  const FaceVoidage given = s.faces();
+  faces_ = faces_for(voidage_, s.face_x.size() > 0 ? &given : nullptr);
+  if (!same_faces(faces_, factorised_faces_)) assemble_poisson(faces_);
 }
 
-void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag) {
+void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag,
+                       const FaceVoidage* next_faces) {
   check_voidage(next_voidage, "next_voidage");
   if (drag.coefficient_x.size() != x_velocity_.size() || drag.momentum_x.size() != x_velocity_.size() ||
       drag.coefficient_z.size() != z_velocity_.size() || drag.momentum_z.size() != z_velocity_.size())
@@ -215,18 +248,37 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   const double rho = params_.suspension.fluid_density;
   const double g = params_.gravity;
   const double side = params_.side_walls == SideWallCondition::no_slip ? -1.0 : 1.0;
+  // Hybrid advected value (Spalding 1972): the central mean where the cell Péclet number of
+  // the mass flux m is at most 2, the upwind value where it is larger (no wiggles, and the
+  // advective bound becomes the CFL condition instead of 2ν/u²).
+  auto hybrid = [nu](double m, double behind, double ahead, double spacing) {
+    if (std::abs(m) * spacing <= 2.0 * nu) return 0.5 * (behind + ahead);
+    return m > 0.0 ? behind : ahead;
+  };
 
-  const double speed2 = x_velocity_.cwiseAbs2().maxCoeff() + z_velocity_.cwiseAbs2().maxCoeff();
-  if (dt * speed2 > 2.0 * nu)
-    throw NumericalError("FluidSolver: at t = " + format(time_) + " s the velocity (" +
-                         format(std::sqrt(speed2)) +
-                         " m/s) breaks the advective bound of the "
-                         "explicit central predictor: dt = " +
-                         format(dt) + " s > 2 nu/|u|^2 = " + format(2.0 * nu / speed2) +
-                         " s; reduce fluid time_step");
+  {
+    Eigen::Index at_u = 0, at_w = 0;
+    const double umax = x_velocity_.cwiseAbs().maxCoeff(&at_u);
+    const double wmax = z_velocity_.cwiseAbs().maxCoeff(&at_w);
+    const double rate = 2.0 * nu * (1.0 / (dx * dx) + 1.0 / (dz * dz)) + umax / dx + wmax / dz;
+    if (!std::isfinite(rate) || dt * rate > 1.0) {
+      const bool w_worse = wmax / dz >= umax / dx;
+      const Eigen::Index at = w_worse ? at_w : at_u;
+      const int row = w_worse ? nx : nx + 1;
+      throw NumericalError(
+          "FluidSolver: at t = " + format(time_) + " s the velocity (|u| = " + format(umax) +
+          ", |w| = " + format(wmax) + " m/s, largest at the " + (w_worse ? "z" : "x") +
+          "-face i = " + std::to_string(at % row) + ", j = " + std::to_string(at / row) +
+          ") breaks the advective bound of the explicit hybrid predictor: dt = " + format(dt) +
+          " s > 1/(2 nu (1/dx^2 + 1/dz^2) + |u|/dx + |w|/dz) = " + format(1.0 / rate) +
+          " s; reduce the fluid time step (or enlarge the cells)");
+    }
+  }
 
   const Eigen::VectorXd& old_eps = voidage_;
   const Eigen::VectorXd new_eps = next_voidage;
+  const FaceVoidage& old_f = faces_;
+  const FaceVoidage new_f = faces_for(new_eps, next_faces);
   const Eigen::VectorXd& u = x_velocity_;
   const Eigen::VectorXd& w = z_velocity_;
 
@@ -234,10 +286,10 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   Eigen::VectorXd mu(u.size()), mw(w.size());
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i <= nx; ++i)
-      mu[x_face_index(i, j)] = x_face_voidage(old_eps, i, j) * u[x_face_index(i, j)];
+      mu[x_face_index(i, j)] = old_f.x[x_face_index(i, j)] * u[x_face_index(i, j)];
   for (int j = 0; j <= nz; ++j)
     for (int i = 0; i < nx; ++i)
-      mw[z_face_index(i, j)] = z_face_voidage(old_eps, i, j) * w[z_face_index(i, j)];
+      mw[z_face_index(i, j)] = old_f.z[z_face_index(i, j)] * w[z_face_index(i, j)];
   auto eps_cell = [&](int i, int j) { return old_eps[cell_index(i, j)]; };
   auto eps_corner = [&](int i, int j) {  // node x = i dx, z = j dz: mean of the cells around
     double sum = 0.0;
@@ -271,12 +323,12 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
     for (int i = 1; i < nx; ++i) {
       const int f = x_face_index(i, j);
       auto centre_flux = [&](int ic) {  // ε u u at the centre of cell (ic, j)
-        return 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]) * 0.5 *
-               (u[x_face_index(ic, j)] + u[x_face_index(ic + 1, j)]);
+        const double m = 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]);
+        return m * hybrid(m, u[x_face_index(ic, j)], u[x_face_index(ic + 1, j)], dx);
       };
       auto corner_flux = [&](int jc) {  // ε w u at the node (i, jc)
-        return 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]) * 0.5 *
-               (u_at(i, jc - 1) + u_at(i, jc));
+        const double m = 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]);
+        return m * hybrid(m, u_at(i, jc - 1), u_at(i, jc), dz);
       };
       const double advection =
           (centre_flux(i) - centre_flux(i - 1)) / dx + (corner_flux(j + 1) - corner_flux(j)) / dz;
@@ -288,7 +340,7 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                     eps_corner(i, j) * (uf - u_at(i, j - 1))) /
                                        (dz * dz));
       flux_x[f] = (mu[f] + dt * (-advection + viscous + drag.momentum_x[f] / rho)) /
-                  (1.0 + dt * drag.coefficient_x[f] / (rho * x_face_voidage(new_eps, i, j)));
+                  (1.0 + dt * drag.coefficient_x[f] / (rho * new_f.x[x_face_index(i, j)]));
     }
 
   // z-momentum on the interior z-faces.
@@ -296,12 +348,12 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
     for (int i = 0; i < nx; ++i) {
       const int f = z_face_index(i, j);
       auto centre_flux = [&](int jc) {  // ε w w at the centre of cell (i, jc)
-        return 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]) * 0.5 *
-               (w[z_face_index(i, jc)] + w[z_face_index(i, jc + 1)]);
+        const double m = 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]);
+        return m * hybrid(m, w[z_face_index(i, jc)], w[z_face_index(i, jc + 1)], dz);
       };
       auto corner_flux = [&](int ic) {  // ε u w at the node (ic, j); zero on the walls
-        return 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]) * 0.5 *
-               (w_at(ic - 1, j) + w_at(ic, j));
+        const double m = 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]);
+        return m * hybrid(m, w_at(ic - 1, j), w_at(ic, j), dx);
       };
       const double advection =
           (corner_flux(i + 1) - corner_flux(i)) / dx + (centre_flux(j) - centre_flux(j - 1)) / dz;
@@ -312,26 +364,26 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                    (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
                                     eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
                                        (dz * dz));
-      flux_z[f] = (mw[f] + dt * (-advection + viscous - z_face_voidage(old_eps, i, j) * g +
+      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[z_face_index(i, j)] * g +
                                  drag.momentum_z[f] / rho)) /
-                  (1.0 + dt * drag.coefficient_z[f] / (rho * z_face_voidage(new_eps, i, j)));
+                  (1.0 + dt * drag.coefficient_z[f] / (rho * new_f.z[z_face_index(i, j)]));
     }
   drag_velocity_x_ = Eigen::VectorXd::Zero(u.size());
   drag_velocity_z_ = Eigen::VectorXd::Zero(w.size());
   for (int j = 0; j < nz; ++j)
     for (int i = 1; i < nx; ++i)
-      drag_velocity_x_[x_face_index(i, j)] = flux_x[x_face_index(i, j)] / x_face_voidage(new_eps, i, j);
+      drag_velocity_x_[x_face_index(i, j)] = flux_x[x_face_index(i, j)] / new_f.x[x_face_index(i, j)];
   for (int j = 1; j < nz; ++j)
     for (int i = 0; i < nx; ++i)
-      drag_velocity_z_[z_face_index(i, j)] = flux_z[z_face_index(i, j)] / z_face_voidage(new_eps, i, j);
+      drag_velocity_z_[z_face_index(i, j)] = flux_z[z_face_index(i, j)] / new_f.z[z_face_index(i, j)];
   // Inlet: ε w = U. Outlet: ∂w*/∂z = 0, then projected like any interior face.
   for (int i = 0; i < nx; ++i) {
     flux_z[z_face_index(i, 0)] = params_.superficial_velocity;
-    const double w_below = flux_z[z_face_index(i, nz - 1)] / z_face_voidage(new_eps, i, nz - 1);
-    flux_z[z_face_index(i, nz)] = z_face_voidage(new_eps, i, nz) * w_below;
+    const double w_below = flux_z[z_face_index(i, nz - 1)] / new_f.z[z_face_index(i, nz - 1)];
+    flux_z[z_face_index(i, nz)] = new_f.z[z_face_index(i, nz)] * w_below;
   }
   // Pressure Poisson: −∇·(ε_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt.
-  if (new_eps != factorised_voidage_) assemble_poisson(new_eps);
+  if (!same_faces(new_f, factorised_faces_)) assemble_poisson(new_f);
   Eigen::VectorXd rhs(nx * nz);
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -349,14 +401,14 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   for (int j = 0; j < nz; ++j)
     for (int i = 1; i < nx; ++i) {
       const int f = x_face_index(i, j);
-      const double eps_f = x_face_voidage(new_eps, i, j);
+      const double eps_f = new_f.x[x_face_index(i, j)];
       flux_x[f] -= dt * eps_f * (phi[cell_index(i, j)] - phi[cell_index(i - 1, j)]) / dx;
       x_velocity_[f] = flux_x[f] / eps_f;
     }
   for (int j = 1; j <= nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const int f = z_face_index(i, j);
-      const double eps_f = z_face_voidage(new_eps, i, j);
+      const double eps_f = new_f.z[z_face_index(i, j)];
       const double above = j == nz ? -phi[cell_index(i, nz - 1)] / (0.5 * dz)
                                    : (phi[cell_index(i, j)] - phi[cell_index(i, j - 1)]) / dz;
       flux_z[f] -= dt * eps_f * above;
@@ -367,6 +419,7 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
 
   const Eigen::VectorXd previous = voidage_;
   voidage_ = new_eps;
+  faces_ = new_f;
   pressure_ = rho * phi;
   time_ += dt;
   ++steps_;
@@ -380,11 +433,11 @@ double FluidSolver::mass_residual(const Eigen::Ref<const Eigen::VectorXd>& previ
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
       const double divergence =
-          (x_face_voidage(voidage_, i + 1, j) * x_velocity_[x_face_index(i + 1, j)] -
-           x_face_voidage(voidage_, i, j) * x_velocity_[x_face_index(i, j)]) /
+          (faces_.x[x_face_index(i + 1, j)] * x_velocity_[x_face_index(i + 1, j)] -
+           faces_.x[x_face_index(i, j)] * x_velocity_[x_face_index(i, j)]) /
               dx +
-          (z_face_voidage(voidage_, i, j + 1) * z_velocity_[z_face_index(i, j + 1)] -
-           z_face_voidage(voidage_, i, j) * z_velocity_[z_face_index(i, j)]) /
+          (faces_.z[z_face_index(i, j + 1)] * z_velocity_[z_face_index(i, j + 1)] -
+           faces_.z[z_face_index(i, j)] * z_velocity_[z_face_index(i, j)]) /
               dz;
       const int c = cell_index(i, j);
       worst = std::max(worst, std::abs((voidage_[c] - previous_voidage[c]) / dt + divergence));

@@ -25,3 +25,9 @@ gtest_discover_tests(dem_command_tests TEST_PREFIX "dem." PROPERTIES LABELS "ver
 add_executable(dem_fluid_tests fluid_test.cpp)
 target_link_libraries(dem_fluid_tests PRIVATE voidwave_dem GTest::gtest_main)
 gtest_discover_tests(dem_fluid_tests TEST_PREFIX "dem." PROPERTIES LABELS "verification")
+
+# CFD-DEM coupling (PHYSICS.md §3–§4): exchange conservation, single bead, restart (unit);
+# bed expansion and pressure drop of small homogeneous beds (verification).
+add_executable(dem_coupling_tests coupling_test.cpp)
+target_link_libraries(dem_coupling_tests PRIVATE voidwave_dem GTest::gtest_main)
+gtest_discover_tests(dem_coupling_tests TEST_PREFIX "dem." PROPERTIES LABELS "verification")

@@ -270,8 +270,8 @@ TEST(Fluid, BadParametersNameFieldValueAndRule) {
     EXPECT_NE(m.find("0.0015625"), std::string::npos) << m;
   }
   {
-    vd::FluidParameters p = seed_grid();  // water, U = 0.03: 2ν/U² = 2.2e-3 s
-    p.time_step = 5e-3;
+    vd::FluidParameters p = seed_grid();  // water, U = 0.03: 1/(0.64 + 24) 1/s = 0.041 s
+    p.time_step = 0.05;
     const std::string m = message_of([&] { vd::FluidSolver(p, eps); });
     EXPECT_NE(m.find("advective stability bound"), std::string::npos) << m;
   }
@@ -288,11 +288,12 @@ TEST(Fluid, BadParametersNameFieldValueAndRule) {
 }
 
 TEST(Fluid, VelocityBeyondTheAdvectiveBoundStopsTheStep) {
-  // Water, U = 0.03 m/s: dt = 2e-3 s passes the construction check 2ν/U² = 2.2e-3 s, but at
-  // ε = 0.5 the interstitial w = 0.06 m/s needs dt ≤ 2ν/w² = 5.6e-4 s.
+  // Water, U = 0.03 m/s, 2.5 mm cells: dt = 0.03 s passes the construction check
+  // 1/(2ν(2/dx²) + U(2/dx)) = 0.041 s, but at ε = 0.3 the interstitial w = 0.1 m/s needs
+  // dt ≤ 1/(2ν(2/dx²) + w/dz) = 0.0246 s.
   vd::FluidParameters p = seed_grid();
-  p.time_step = 2e-3;
-  vd::FluidSolver fluid(p, uniform(p, 0.5));
+  p.time_step = 0.03;
+  vd::FluidSolver fluid(p, uniform(p, 0.3));
   std::string message;
   try {
     fluid.step();
@@ -300,7 +301,8 @@ TEST(Fluid, VelocityBeyondTheAdvectiveBoundStopsTheStep) {
     message = e.what();
   }
   EXPECT_NE(message.find("advective bound"), std::string::npos) << message;
-  EXPECT_NE(message.find("time_step"), std::string::npos) << message;
+  EXPECT_NE(message.find("reduce the fluid time step"), std::string::npos) << message;
+  EXPECT_NE(message.find("z-face"), std::string::npos) << message;
   EXPECT_EQ(fluid.steps(), 0);
 }
 

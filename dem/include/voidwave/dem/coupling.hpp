@@ -7,11 +7,16 @@
 //   K(s) = 35/(32 h) (1 − s²/h²)³, |s| < h,  h = 3 σ  (standard deviation σ, the scene's
 //   fluid.smoothing_width),
 // integrated exactly over each cell (its primitive is a polynomial), reflected at the side
-// walls and at the bottom and top of the grid so that no volume leaves the domain, and
+// walls, at the piston (a wall for the particles: no particle volume below it) and at the
+// top of the grid, so that no volume leaves the bed, and
 // normalised so that the weights of a particle sum to one to round-off:
 //   φ_c = Σ_p V_p w_pc / (Δx Δz W),  ε_c = 1 − φ_c  (slab depth W).
 // The kernel is C² in the particle position, so ε is continuous in time and the ∂ε/∂t term
-// of the pressure equation stays (no centre counting, no dropped term).
+// of the pressure equation stays (no centre counting, no dropped term). The fluid's face
+// voidages are deposited the same way with the face weights below (not averaged from the
+// cells), so that fluid and particle volume fractions add to one on every face where the
+// pressure gradient acts: the two pressure forces then sum to −∇p exactly, and a steady
+// bed's pressure drop is its buoyant weight (tests/dem/coupling_test.cpp).
 //
 // Interpolation and deposition use the same weights. For the face velocities the control
 // volumes are the staggered cells around the interior faces (the faces whose velocity is
@@ -42,7 +47,8 @@
 // identical to an uninterrupted one.
 //
 // Frames (PHYSICS.md §4): the grid is fixed in the lab with the inflow U through its bottom
-// z_0 below the piston's lowest position; the piston is a wall for the particles only.
+// z_0 one cell below the piston's lowest position (liquid only); the piston is a wall for
+// the particles only (and for their kernel).
 #pragma once
 
 #include <Eigen/Core>
@@ -112,7 +118,7 @@ class CfdDemCoupling {
   const std::vector<double>& drag_z() const { return drag_z_; }
 
   // The voidage of particle positions (kernel above), per cell, without touching the state.
-  Eigen::VectorXd voidage_of(const ParticleSet& p) const;
+  Eigen::VectorXd voidage_of(const ParticleSet& p, double base) const;
   // The mean over a horizontal row j of the cell field (profiles).
   double row_mean(const Eigen::VectorXd& cells, int j) const;
 
@@ -125,9 +131,10 @@ class CfdDemCoupling {
     Weights1D cx, fx, cz, fz;  // cells and faces in x; cells and faces in z
   };
   void validate(const DemSystem& bed) const;
-  void compute_weights(const ParticleSet& p);
-  void axis_weights(double s, double length, int cells, bool faces, Weights1D& out) const;
+  void compute_weights(const ParticleSet& p, double base);
+  void axis_weights(double s, double low, double length, int cells, bool faces, Weights1D& out) const;
   Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;
+  FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;
   void exchange(DemSystem& bed, bool step_fluid);
 
   CouplingParameters params_;

@@ -14,11 +14,13 @@
 // u = 0); outflow at z = nz dz (zero normal gradient of u and w, reference pressure p = 0).
 //
 // Time step (projection method, Chorin, non-incremental):
-//   1. predictor, explicit (forward Euler) in advection (central, conservative fluxes of
-//      εuu), viscous term, gravity, drag and the old voidage:
+//   1. predictor, explicit (forward Euler) in advection (conservative fluxes of εuu with
+//      the hybrid scheme: central where the cell Péclet number |εu|Δ/ν ≤ 2, upwind
+//      where it is larger, as in the seed's liquid beds, Pe ≈ 100), viscous term, gravity,
+//      and the old voidage; the coupling's drag semi-implicit (step with FaceDrag):
 //        ε^{n+1}_f u* = ε^n_f u^n + dt [−∇·(ε^n u^n u^n) + ν ∇·(ε^n ∇u^n) + ε^n_f g − F/ρ_f],
-//      ν = μ_f/ρ_f, ε_f the face voidage (mean of the two cells; a boundary face takes its
-//      cell's value);
+//      ν = μ_f/ρ_f, ε_f the face voidage (mean of the two cells, a boundary face its cell's,
+//      or given by the coupling);
 //   2. ε-weighted pressure Poisson for φ = p/ρ_f (kinematic pressure) at t^{n+1}:
 //        ∇·(ε^{n+1}_f ∇φ) = [∇·(ε^{n+1}_f u*) + (ε^{n+1} − ε^n)/dt] / dt,
 //      Neumann on walls and inlet, Dirichlet φ = 0 on the outlet face; solved with Eigen's
@@ -28,15 +30,16 @@
 //   3. correction ε^{n+1}_f u^{n+1} = ε^{n+1}_f u* − dt ε^{n+1}_f ∇φ, so that the discrete
 //      ∂ε/∂t + ∇·(εu) = 0 holds to the direct solver's round-off in every cell.
 //
-// Stability of the explicit predictor (central advection–diffusion with forward Euler,
-// Hindmarsh, Gresho & Griffiths 1984), both required:
-//   viscous:   dt ≤ 1 / (2ν (1/dx² + 1/dz²))          — checked at construction;
-//   advective: dt ≤ 2ν / max(u² + w²)                  — checked at construction with the
-//              inflow speed U and at every step with the current velocity (NumericalError).
-// The second implies the CFL condition. Both are the uniform-ε bounds: a non-uniform ε
-// changes the viscous one by the ratio of corner to face voidage (a few per cent for the
-// smoothed fields of PHYSICS.md §4), so keep a margin below it. For the seed grid (cells
-// 2.5 mm, water) the viscous bound is 1.6 s and the advective one 5.6e-4 s at u = 0.06 m/s.
+// Stability of the explicit predictor (forward Euler, upwind-limited advection and central
+// diffusion):
+//   viscous:   dt ≤ 1 / (2ν (1/dx² + 1/dz²))                          — at construction;
+//   advective: dt ≤ 1 / (2ν (1/dx² + 1/dz²) + |u|/dx + |w|/dz)        — at construction
+//              with the inflow speed U in both directions and at every step with the
+//              current velocity (NumericalError naming the face).
+// Both are the uniform-ε bounds: a non-uniform ε changes the viscous one by the ratio of
+// corner to face voidage (a few per cent for the smoothed fields of PHYSICS.md §4), so
+// keep a margin below them. For the seed grid (cells 2.5 mm, water) the viscous bound is
+// 1.6 s and the advective one 0.024 s at w = 0.1 m/s.
 #pragma once
 
 #include <Eigen/Core>
@@ -105,7 +108,18 @@ class FluidSolver {
     Eigen::VectorXd coefficient_x, coefficient_z;  // β on x-faces / z-faces [kg/(m³ s)]
     Eigen::VectorXd momentum_x, momentum_z;        // m on x-faces / z-faces [N/m³]
   };
-  void step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag);
+  //
+  // Face voidages: by default the mean of the two cells (a boundary face takes its cell's).
+  // The coupling passes its own for the interior faces (the particle volume deposited with
+  // the face weights it uses for the pressure force), so that at every face the fluid's ε_f
+  // and the particles' solid fraction add up to one: the pressure forces on fluid and
+  // particles then sum to −∇p exactly, and the bed's pressure drop is its weight.
+  struct FaceVoidage {
+    Eigen::VectorXd x, z;  // per x-face / z-face; only the interior faces are read
+  };
+  void step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag,
+            const FaceVoidage* next_faces = nullptr);
+  const FaceVoidage& face_voidage() const { return faces_; }
   const Eigen::VectorXd& drag_velocity_x() const { return drag_velocity_x_; }  // u* [m/s]
   const Eigen::VectorXd& drag_velocity_z() const { return drag_velocity_z_; }  // w* [m/s]
 
@@ -114,8 +128,12 @@ class FluidSolver {
     Eigen::VectorXd voidage, x_velocity, z_velocity, pressure;
     double time = 0.0;
     std::int64_t steps = 0;
+    Eigen::VectorXd face_x, face_z;  // face voidages; empty: from the cells
+    FaceVoidage faces() const { return {face_x, face_z}; }
   };
-  State state() const { return {voidage_, x_velocity_, z_velocity_, pressure_, time_, steps_}; }
+  State state() const {
+    return {voidage_, x_velocity_, z_velocity_, pressure_, time_, steps_, faces_.x, faces_.z};
+  }
   void restore(const State& s);
 
   const FluidParameters& parameters() const { return params_; }
@@ -142,12 +160,13 @@ class FluidSolver {
  private:
   void check_voidage(const Eigen::Ref<const Eigen::VectorXd>& voidage,
                      const std::string& name) const;
-  void assemble_poisson(const Eigen::VectorXd& voidage);
-  double x_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const;
-  double z_face_voidage(const Eigen::VectorXd& voidage, int i, int j) const;
+  void assemble_poisson(const FaceVoidage& faces);
+  FaceVoidage faces_from_cells(const Eigen::VectorXd& voidage) const;
+  FaceVoidage faces_for(const Eigen::VectorXd& voidage, const FaceVoidage* interior) const;
 
   FluidParameters params_;
   Eigen::VectorXd voidage_;
+  FaceVoidage faces_;
   Eigen::VectorXd x_velocity_;
   Eigen::VectorXd z_velocity_;
   Eigen::VectorXd pressure_;
@@ -159,7 +178,7 @@ class FluidSolver {
   // −∇·(ε_f ∇·), symmetric positive definite (Dirichlet outlet); pattern fixed at construction.
   Eigen::SparseMatrix<double> poisson_matrix_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> poisson_solver_;
-  Eigen::VectorXd factorised_voidage_;  // the voidage of the current numeric factorisation
+  FaceVoidage factorised_faces_;  // the face voidages of the current numeric factorisation
   PoissonStatistics poisson_statistics_;
 };
 

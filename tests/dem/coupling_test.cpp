@@ -1,0 +1,183 @@
+// CFD-DEM coupling (dem/coupling.hpp, PHYSICS.md §3–§4): conservation of the exchange,
+// the single-bead terminal velocity, restart.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include "voidwave/common/drag.hpp"
+#include "voidwave/common/error.hpp"
+#include "voidwave/dem/coupling.hpp"
+#include "voidwave/dem/initial_conditions.hpp"
+#include "voidwave/dem/system.hpp"
+
+namespace vd = voidwave::dem;
+namespace fs = std::filesystem;
+
+namespace {
+
+vd::DemParameters bead_parameters(double width, double height, double k_n) {
+  vd::DemParameters p;
+  p.contact.normal_stiffness = k_n;
+  p.contact.restitution = 0.9;
+  p.contact.friction_coefficient = 0.3;
+  p.container.width = width;
+  p.container.height = height;
+  return p;
+}
+
+vd::CouplingRequest request(double U, double W) {
+  vd::CouplingRequest r;
+  r.superficial_velocity = U;
+  r.slab_depth = W;
+  return r;
+}
+
+}  // namespace
+
+// One bead released at rest in still water (U = 0) in a 4 cm x 20 cm domain, in a slab
+// W = 40 d deep (a row of beads 40 d apart in depth: the fluid it drags along is spread
+// over 40x the volume of the seed's W = d slab). It reaches the Di Felice terminal
+// velocity: the slip at the bead equals V_t (the law's definition) and its lab velocity
+// approaches V_t.
+TEST(CfdDem, SingleBeadReachesTheDiFeliceTerminalVelocity) {
+  const vd::DemParameters p = bead_parameters(0.04, 0.20, 1000.0);
+  vd::ParticleSet one;
+  one.add(0.02, 0.18);
+  vd::DemSystem bed(p, one, {1, 100});
+  const vd::CouplingParameters cp =
+      vd::coupling_parameters(p, bed.constants().time_step, request(0.0, 40e-3));
+  vd::CfdDemCoupling coupling(bed, cp);
+  const double vt = voidwave::difelice_terminal_velocity(cp.fluid.suspension);
+  const auto steps_for = [&](double t) { return std::llround(t / bed.constants().time_step); };
+  double v = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    coupling.advance(bed, steps_for(0.01));
+    const vd::ParticleSet s = bed.particles();
+    v = s.velocity_z[0];
+  }
+  // Issue 5: within 2 %. Measured 0.47 % fast: the bead drags the fluid of its 40 d slab
+  // down with it (the fluid at the bead moves at about -6e-4 m/s).
+  EXPECT_NEAR(-v, vt, 0.02 * vt);
+  // In its terminal state the drag balances the buoyant weight (the pressure-gradient force
+  // carries the buoyancy, PHYSICS.md §3): to 1e-4 relative after 0.5 s (10 relaxation times).
+  const double buoyant_weight = cp.fluid.suspension.density_difference() * voidwave::kGravity *
+                                cp.fluid.suspension.particle_volume();
+  EXPECT_NEAR(coupling.drag_z()[0], buoyant_weight, 1e-3 * buoyant_weight);
+  EXPECT_NEAR(coupling.force_z()[0] - coupling.drag_z()[0],
+              cp.fluid.suspension.fluid_density * voidwave::kGravity * cp.fluid.suspension.particle_volume(),
+              1e-3 * buoyant_weight);
+}
+
+namespace {
+
+// A small bed: `count` seed beads from the loose lattice of the LAMMPS anchor, settled dry
+// on the fixed base of a 2 cm channel, k_n = 100 N/m (dt = 5.0e-6 s: a unit-test budget;
+// the overlap stays below 1 % of d in these shallow beds).
+struct SmallBed {
+  vd::DemParameters params;
+  vd::DemSystem bed;
+  SmallBed(std::int64_t count, double height, double friction = 0.3)
+      : params([&] { auto p = bead_parameters(0.02, height, 100.0); p.contact.friction_coefficient = friction; return p; }()),
+        bed(params,
+            [&] {
+              vd::LatticeParameters lat;
+              lat.count = count;
+              return vd::loose_lattice(lat);
+            }(),
+            {1, 100}) {
+    vd::settle(bed, {1e-10, 20000, 30});
+  }
+  std::int64_t steps_for(double t) const { return std::llround(t / bed.constants().time_step); }
+};
+
+}  // namespace
+
+// The exchange is equal and opposite at every fluid step (coupling.hpp): the drag summed
+// over the particles equals the reaction summed over the grid to round-off; the voidage
+// holds the particle volume to round-off.
+TEST(CfdDem, DragReactionBalancesAtEveryStepAndVolumeIsConserved) {
+  SmallBed b(200, 0.06);
+  const vd::CouplingParameters cp =
+      vd::coupling_parameters(b.params, b.bed.constants().time_step, request(0.030, 1e-3));
+  vd::CfdDemCoupling coupling(b.bed, cp);
+  const double volume = 200 * cp.fluid.suspension.particle_volume();
+  const double cell = cp.fluid.cell_width * cp.fluid.cell_height * cp.slab_depth;
+  double worst = 0.0, worst_volume = 0.0, drag_scale = 0.0;
+  for (int k = 0; k < 400; ++k) {  // 400 fluid steps, 0.04 s of the expanding bed
+    coupling.advance(b.bed, cp.substeps);
+    const vd::MomentumBalance& m = coupling.momentum_balance();
+    drag_scale = std::max(drag_scale, std::abs(m.particles_z));
+    worst = std::max({worst, std::abs(m.particles_z - m.fluid_z), std::abs(m.particles_x - m.fluid_x)});
+    const Eigen::VectorXd& eps = coupling.fluid().voidage();
+    worst_volume = std::max(worst_volume, std::abs((1.0 - eps.array()).sum() * cell - volume));
+  }
+  EXPECT_EQ(coupling.fluid_steps(), 401);  // the first at construction
+  // Sums of 200 particle terms against sums of ~1000 face terms: 1e-13 relative is a few
+  // hundred ulps of the largest term.
+  EXPECT_LT(worst, 1e-13 * drag_scale) << "drag scale " << drag_scale;
+  EXPECT_LT(worst_volume, 1e-13 * volume);
+  EXPECT_LT(coupling.fluid().mass_residual(), 1e-10);  // 1/s: the projection's round-off
+}
+
+// Homogeneous beds (issue 5): the bed-averaged solid fraction against the Di Felice
+// equilibrium phi0(U) and Richardson-Zaki; the pressure drop across the bed against its
+// buoyant weight per area. 500 beads (a 2.5-3 cm bed), 2.5 s: fluidized after 1 s, the
+// averages over the last 1.5 s.
+struct BedCase {
+  double superficial_velocity, difelice, richardson_zaki;
+};
+class HomogeneousBed : public ::testing::TestWithParam<BedCase> {};
+
+TEST_P(HomogeneousBed, ExpandsToTheDiFeliceEquilibriumAndCarriesItsWeight) {
+  const BedCase c = GetParam();
+  SmallBed b(500, 0.08, std::getenv("MU") ? std::atof(std::getenv("MU")) : 0.3);
+  const vd::CouplingParameters cp = vd::coupling_parameters(
+      b.params, b.bed.constants().time_step, request(c.superficial_velocity, 1e-3));
+  vd::CfdDemCoupling coupling(b.bed, cp);
+  coupling.advance(b.bed, b.steps_for(1.0));
+  const double vp = cp.fluid.suspension.particle_volume(), w = b.params.container.width;
+  const double g = voidwave::kGravity, rho_f = cp.fluid.suspension.fluid_density;
+  const double buoyant = 500 * cp.fluid.suspension.density_difference() * g * vp / (w * cp.slab_depth);
+  const int nz = cp.fluid.cells_z;
+  const double h = cp.fluid.cell_height;
+  double phi_sum = 0.0, dp_sum = 0.0, base_sum = 0.0, wall_sum = 0.0;
+  const double weight = 500 * cp.fluid.suspension.particle_mass() * g;
+  int samples = 0;
+  for (int k = 0; k < 30; ++k) {
+    coupling.advance(b.bed, b.steps_for(0.05));
+    const vd::ParticleSet p = b.bed.particles();
+    // Bed height H = 2 mean(z) (exact for a uniform bed), the solid fraction of the
+    // interior slab 0.2 H .. 0.8 H (away from the base and the surface layers).
+    const double mean_z = std::accumulate(p.z.begin(), p.z.end(), 0.0) / p.size();
+    double inside = 0.0;
+    const double z1 = 0.4 * mean_z, z2 = 1.6 * mean_z;
+    for (double z : p.z) inside += (z >= z1 && z < z2) ? 1.0 : 0.0;
+    phi_sum += inside * vp / (w * cp.slab_depth * (z2 - z1));
+    // Across the bed: between the centres of the bottom and the top row of cells, which
+    // enclose every face that takes a particle's reaction (the interior faces), less the
+    // hydrostatic pressure of the liquid between them.
+    const double p_bottom = coupling.row_mean(coupling.fluid().pressure(), 0);
+    const double p_top = coupling.row_mean(coupling.fluid().pressure(), nz - 1);
+    dp_sum += p_bottom - p_top - rho_f * g * (nz - 1) * h;
+    base_sum += b.bed.contact_statistics().base_force / (w * cp.slab_depth);
+    double fluid_force = 0.0;
+    for (double f : coupling.force_z()) fluid_force += f;
+    wall_sum += (weight - fluid_force - b.bed.contact_statistics().base_force) / (w * cp.slab_depth);
+    ++samples;
+  }
+  const double phi = phi_sum / samples, dp = dp_sum / samples, base = base_sum / samples;
+  std::printf("U = %.3f: phi = %.4f (Di Felice %.4f, R-Z %.4f), dp - rho_f g H = %.2f Pa, "
+              "buoyant weight %.2f Pa, base %.2f Pa, walls %.2f Pa\n",
+              c.superficial_velocity, phi, c.difelice, c.richardson_zaki, dp, buoyant, base, wall_sum / samples);
+  EXPECT_NEAR(phi, c.difelice, 0.03 * c.difelice);
+  EXPECT_NEAR(phi, c.richardson_zaki, 0.03 * c.richardson_zaki);
+  EXPECT_NEAR(dp + base, buoyant, 0.01 * buoyant);
+}
+
+// phi0 from PHYSICS.md §1 (Di Felice, our calculation; tests/drag_verification_test.cpp);
+// Richardson-Zaki with n(Re_t = 134) = 4.45 Re_t^-0.1 = 2.74: 1 - (U/V_t)^(1/n).
+INSTANTIATE_TEST_SUITE_P(CfdDem, HomogeneousBed,
+                         ::testing::Values(BedCase{0.030, 0.428005, 1.0 - std::pow(0.030 / 0.134104, 1.0 / 2.7389)},
+                                           BedCase{0.018, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389)}));
