@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/parameters.hpp"
@@ -45,7 +46,7 @@ nlohmann::json constants_json(const dem::ContactConstants& k) {
 int dem_command(const Scene& scene, const std::string& out_dir,
                 const std::string& restart_checkpoint, bool json, std::ostream& out,
                 std::ostream& err) {
-  dem::require_dry_dem_scene(scene);
+  dem::require_dem_scene(scene);
   const dem::DemScene ds = dem::dem_scene_from_scene(scene);
   const dem::ContactConstants k = dem::derive_contact_constants(ds.parameters);  // validated above
   const std::filesystem::path dir =
@@ -61,9 +62,37 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
                                                 scene.hash() + ")\n# derived by voidwave dem:\n" +
                                                 derived_comment + scene.to_toml() + "\n");
+  if (ds.fluid) {
+    const dem::CouplingParameters cp =
+        dem::coupling_parameters(ds.parameters, k.time_step, ds.coupling);
+    Suspension su = ds.coupling.fluid;
+    su.particle_diameter = ds.parameters.particles.diameter;
+    su.particle_density = ds.parameters.particles.density;
+    const double vt = difelice_terminal_velocity(su);
+    err << "dem: CFD-DEM (dem/coupling.hpp): U = " << fmt(ds.coupling.superficial_velocity)
+        << " m/s, fluid grid " << cp.fluid.cells_x << " x " << cp.fluid.cells_z << " cells of "
+        << fmt(cp.fluid.cell_width * 1e3) << " mm from z = " << fmt(cp.grid_bottom * 1e3)
+        << " mm, kernel sigma " << fmt(cp.smoothing_width * 1e3) << " mm, slab W = "
+        << fmt(cp.slab_depth * 1e3) << " mm, fluid step " << fmt(cp.fluid.time_step, 6) << " s = "
+        << cp.substeps << " DEM steps (coupling bound m_p/beta_p = "
+        << fmt(dem::coupling_time_step_bound(su, ds.coupling.superficial_velocity), 3)
+        << " s), Di Felice V_t = " << fmt(vt) << " m/s\n";
+    if (ds.coupling.superficial_velocity >= vt) {
+      // Beads rise at about U/eps - V_t >= U - V_t: the first reach the top by then.
+      const double rise = std::max(ds.coupling.superficial_velocity - vt, 1e-6);
+      err << "warning: fluid.superficial_velocity = " << ds.coupling.superficial_velocity
+          << " m/s is not below the terminal velocity V_t = " << fmt(vt)
+          << " m/s: the bed cannot stay fluidized and washes out; the beads reach the top of "
+             "the container (dem.container_height = "
+          << ds.parameters.container.height << " m) after about "
+          << fmt(ds.parameters.container.height / rise, 3)
+          << " s, and the run stops there with an error\n";
+    }
+  }
   err << "dem: "
       << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "
       << (ds.settle && restart_checkpoint.empty() ? "settle, then " : "")
+      << (ds.fluid && restart_checkpoint.empty() ? "fluidize " + fmt(ds.fluidize_time) + " s, then " : "")
       << (ds.parameters.piston.amplitude > 0 ? "piston on" : "fixed base") << " for " << ds.duration
       << " s; output in " << dir.string() << "\n";
 
@@ -72,6 +101,15 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   std::optional<clock::time_point> production_start;
   int last_decile = 0, last_percent = -1;
   auto progress = [&](const dem::RunProgress& p) {
+    if (p.fluidizing) {
+      const int percent = static_cast<int>(100 * p.fraction + 1e-9);
+      if (tty)
+        err << "\r  fluidizing: t = " << fmt(p.time) << " s (" << percent << " %)   " << std::flush;
+      else if (percent % 20 == 0 && percent != last_percent)
+        err << "  fluidizing: t = " << fmt(p.time) << " s (" << percent << " %)\n";
+      last_percent = percent;
+      return;
+    }
     if (p.settling) {
       if (tty)
         err << "\r  settling: t = " << fmt(p.time) << " s, kinetic energy "
@@ -83,6 +121,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
     }
     if (!production_start) {
       production_start = clock::now();
+      last_percent = -1;
       if (tty) err << "\n";
     }
     const double wall = std::chrono::duration<double>(clock::now() - *production_start).count();
@@ -114,6 +153,13 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                                 {"message", message},         {"derived", constants_json(k)}};
     write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
     throw NumericalError(message);
+  } catch (const NumericalError& e) {  // the fluid coupling's guards
+    if (tty) err << "\n";
+    const nlohmann::json failed{{"command", "dem"},           {"scene_source", scene.source()},
+                                {"scene_hash", scene.hash()}, {"status", "numerical error"},
+                                {"message", e.what()}};
+    write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
+    throw;
   } catch (const InputError& e) {  // the initial particles, a restart file
     throw InputError(scene.source() + ": " + e.what());
   } catch (const dem::ParameterError& e) {
@@ -166,7 +212,25 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                      {"pngs", r.pngs},
                      {"checkpoints", r.checkpoints},
                      {"gnuplot_found", r.gnuplot_found}}},
+                   {"simulated_seconds_per_wall_second", r.simulated_seconds_per_wall_second},
                    {"warnings", r.warnings}};
+  if (r.fluid)
+    j["fluid"] = {{"cells_x", r.fluid_cells_x},
+                  {"cells_z", r.fluid_cells_z},
+                  {"fluid_time_step", r.fluid_time_step},
+                  {"substeps", r.substeps},
+                  {"fluidize_steps", r.fluidize_steps},
+                  {"fluid_steps", r.fluid_steps},
+                  {"wall_seconds_dem", r.timers.dem},
+                  {"wall_seconds_fluid", r.timers.fluid},
+                  {"wall_seconds_coupling", r.timers.coupling},
+                  {"max_drag_stability_number", r.max_drag_stability_number},
+                  {"drag_on_particles_z", r.momentum_balance.particles_z},
+                  {"drag_reaction_on_fluid_z", r.momentum_balance.fluid_z},
+                  {"pressure_force_on_particles_z", r.momentum_balance.pressure_z},
+                  {"fluid_mass_residual", r.fluid_mass_residual},
+                  {"fluid_csv", (dir / "fluid.csv").string()},
+                  {"fluid_pvd", (dir / "fluid.pvd").string()}};
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   if (json) {
     out << j.dump(2) << "\n";
@@ -182,6 +246,12 @@ int dem_command(const Scene& scene, const std::string& out_dir,
         << " % of d\n  wrote " << r.snapshots << " snapshots (" << (dir / "particles.pvd").string()
         << "), " << r.statistics_rows << " rows of energies.csv/contacts.csv, " << r.pngs
         << " PNG, checkpoint " << r.checkpoint.string() << "\n";
+    if (r.fluid)
+      out << "  CFD-DEM: " << fmt(r.simulated_seconds_per_wall_second, 3)
+          << " simulated s per wall s; wall time DEM " << fmt(r.timers.dem, 3) << " s, fluid "
+          << fmt(r.timers.fluid, 3) << " s, coupling " << fmt(r.timers.coupling, 3) << " s; "
+          << r.fluid_steps << " fluid steps; drag on particles " << fmt(r.momentum_balance.particles_z, 6)
+          << " N = reaction on the fluid " << fmt(r.momentum_balance.fluid_z, 6) << " N\n";
   }
   return 0;
 }

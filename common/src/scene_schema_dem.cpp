@@ -140,6 +140,33 @@ std::vector<KeySpec> dem_scene_keys() {
        "3.0", false, {0.0, 1e6, true, false}},
 
       // Run and outputs.
+      // CFD-DEM (issue 5, dem/coupling.hpp): read when the scene has both [dem] and [fluid].
+      {"dem.fluidize_time", ValueKind::number, "s",
+       "CFD-DEM: time at the inflow U on the still base after the dry settle and before the "
+       "piston starts (and the outputs' clock); default 3 s: a settled 500-bead bed expands "
+       "in 0.8 s (tests/dem/coupling_test.cpp), the seed's 2500 beads over a 4x taller bed",
+       "3.0", false, {0.0, 1e6, false, false}},
+      {"fluid.cell_size", ValueKind::number, "m",
+       "CFD-DEM: side of the square fluid cells (the channel width is divided into a whole "
+       "number of them); absent: 2.5 particles.diameter, PHYSICS.md §4 (cells >= 2-3 d); "
+       "smaller than a bead is refused",
+       "", true, {0.0, 1.0, true, false}},
+      {"fluid.smoothing_width", ValueKind::number, "m",
+       "CFD-DEM: standard deviation sigma of the voidage kernel (triweight, support 3 sigma, "
+       "dem/coupling.hpp); absent: 2 particles.diameter: the kernel's full width at half "
+       "maximum, 2.7 sigma = 5.5 d, spans two cells of 2.5 d (PHYSICS.md §4: width >= cell size); "
+       "at most a third of the channel width",
+       "", true, {0.0, 1.0, true, false}},
+      {"fluid.time_step", ValueKind::number, "s",
+       "CFD-DEM: fluid step, rounded to a whole number of DEM steps (DEM sub-cycling); "
+       "default 5e-4 s: 1/30 of the particle drag relaxation time m_p/beta_p (0.015 s in the "
+       "seed bed) and 1/50 of the hybrid advection bound at 0.1 m/s; above the coupling bound "
+       "m_p/beta_p is refused",
+       "5e-4", false, {0.0, 1.0, true, false}},
+      {"fluid.side_walls", ValueKind::string, "",
+       "CFD-DEM: fluid condition on the side walls; default no_slip (the channel's glass "
+       "walls); free_slip removes the wall shear",
+       "\"no_slip\"", false, {}, {"no_slip", "free_slip"}},
       {"dem.duration", ValueKind::number, "s",
        "simulated time after the settle phase (piston on); default 10 s, as twofluid.end_time "
        "(20 cycles at 2 Hz), so that the models compare",

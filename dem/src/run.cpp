@@ -17,6 +17,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
+#include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/output.hpp"
 
 namespace voidwave::dem {
@@ -131,6 +132,58 @@ void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start, s
                   b.solid_fraction, b.particle_velocity);
     probes.push_back(buf);
   }
+}
+
+std::string fluid_header(const std::string& preamble) {
+  return commented(preamble) +
+         "# CFD-DEM fluid (dem/coupling.hpp): row means over the channel width of the fluid "
+         "grid's cells, every dem.field_interval after the piston start\n"
+         "# units: step -; time s since the piston started; height m (cell centre, lab frame); "
+         "voidage -; fluid_velocity m/s (vertical, interstitial); pressure Pa (outlet = 0, "
+         "hydrostatic included)\n"
+         "step,time,height,voidage,fluid_velocity,pressure\n";
+}
+
+void fluid_rows(const DemSystem& s, const CfdDemCoupling& c, std::int64_t start,
+                std::vector<std::string>& rows) {
+  const FluidSolver& f = c.fluid();
+  const FluidParameters& fp = f.parameters();
+  const double t = static_cast<double>(s.step() - start) * s.constants().time_step;
+  char buf[256];
+  for (int j = 0; j < fp.cells_z; ++j) {
+    double w = 0.0;
+    for (int i = 0; i < fp.cells_x; ++i)
+      w += 0.5 * (f.z_velocity()[f.z_face_index(i, j)] + f.z_velocity()[f.z_face_index(i, j + 1)]);
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g\n", static_cast<long long>(s.step()), t,
+                  c.parameters().grid_bottom + (j + 0.5) * fp.cell_height, c.row_mean(f.voidage(), j),
+                  w / fp.cells_x, c.row_mean(f.pressure(), j));
+    rows.push_back(buf);
+  }
+}
+
+// The fluid grid as VTK ImageData (ParaView): cell data voidage, pressure and the velocity
+// at the cell centres (means of the face values).
+std::string fluid_vti(const DemSystem& s, const CfdDemCoupling& c) {
+  const FluidSolver& f = c.fluid();
+  const FluidParameters& fp = f.parameters();
+  std::ostringstream o;
+  o.precision(9);
+  o << "<?xml version=\"1.0\"?>\n<!-- voidwave CFD-DEM fluid, t = " << s.time() << " s -->\n"
+    << "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    << "<ImageData WholeExtent=\"0 " << fp.cells_x << " 0 " << fp.cells_z << " 0 0\" Origin=\"0 "
+    << c.parameters().grid_bottom << " 0\" Spacing=\"" << fp.cell_width << " " << fp.cell_height
+    << " 1\">\n<Piece Extent=\"0 " << fp.cells_x << " 0 " << fp.cells_z << " 0 0\">\n<CellData Scalars=\"voidage\" Vectors=\"velocity\">\n"
+    << "<DataArray type=\"Float64\" Name=\"voidage\" format=\"ascii\">\n";
+  for (Eigen::Index k = 0; k < f.voidage().size(); ++k) o << f.voidage()[k] << (k % 8 == 7 ? "\n" : " ");
+  o << "\n</DataArray>\n<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n";
+  for (Eigen::Index k = 0; k < f.pressure().size(); ++k) o << f.pressure()[k] << (k % 8 == 7 ? "\n" : " ");
+  o << "\n</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (int j = 0; j < fp.cells_z; ++j)
+    for (int i = 0; i < fp.cells_x; ++i)
+      o << 0.5 * (f.x_velocity()[f.x_face_index(i, j)] + f.x_velocity()[f.x_face_index(i + 1, j)]) << " "
+        << 0.5 * (f.z_velocity()[f.z_face_index(i, j)] + f.z_velocity()[f.z_face_index(i, j + 1)]) << " 0\n";
+  o << "</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
+  return o.str();
 }
 
 std::string energies_row(const DemSystem& s, std::int64_t start) {
@@ -260,6 +313,36 @@ std::string number_text(double v) {
   return s.str();
 }
 
+nlohmann::json coupling_json(const CouplingParameters& c) {
+  return {{"superficial_velocity", c.fluid.superficial_velocity},
+          {"fluid_density", c.fluid.suspension.fluid_density},
+          {"fluid_viscosity", c.fluid.suspension.fluid_viscosity},
+          {"cells_x", c.fluid.cells_x},
+          {"cells_z", c.fluid.cells_z},
+          {"cell_width", c.fluid.cell_width},
+          {"grid_bottom", c.grid_bottom},
+          {"slab_depth", c.slab_depth},
+          {"smoothing_width", c.smoothing_width},
+          {"substeps", c.substeps},
+          {"fluid_time_step", c.fluid.time_step},
+          {"side_walls", c.fluid.side_walls == SideWallCondition::no_slip ? "no_slip" : "free_slip"}};
+}
+
+// Coupling messages in scene keys.
+std::string coupling_in_scene_terms(std::string m) {
+  const std::pair<const char*, const char*> map[] = {
+      {"CouplingParameters.fluid.time_step", "fluid.time_step"},
+      {"CouplingParameters.smoothing_width", "fluid.smoothing_width"},
+      {"CouplingParameters.fluid.cell_width", "fluid.cell_size"},
+      {"CouplingParameters.fluid.cell_height", "fluid.cell_size"},
+      {"CouplingParameters.slab_depth", "channel.depth"},
+      {"CouplingParameters.grid top", "fluid grid top"}};
+  for (const auto& [from, to] : map)
+    for (std::size_t pos = m.find(from); pos != std::string::npos; pos = m.find(from, pos))
+      m.replace(pos, std::string(from).size(), to);
+  return m;
+}
+
 }  // namespace
 
 bool on_path(const std::string& name) {
@@ -291,6 +374,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   const bool piston_on =
       scene.parameters.piston.amplitude > 0.0 && scene.parameters.piston.frequency > 0.0;
   std::optional<DemSystem> sys;
+  std::optional<CfdDemCoupling> coupling;
   nlohmann::json meta;
   std::int64_t start = 0;  // S, the piston start
   std::int64_t first_step = 0;
@@ -329,6 +413,30 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                number_text(rep.settle.kinetic_energy) + " J > dem.settle_kinetic_energy = " +
                number_text(scene.settle_kinetic_energy) + " J; the piston starts anyway");
       }
+      if (scene.fluid) {
+        // Fluidize: the inflow U on the still base for dem.fluidize_time.
+        try {
+          coupling.emplace(*sys, coupling_parameters(scene.parameters, sys->constants().time_step,
+                                                     scene.coupling));
+        } catch (const InputError& e) {
+          throw InputError(coupling_in_scene_terms(e.what()));
+        }
+        const double dt = sys->constants().time_step;
+        const std::int64_t steps = std::llround(scene.fluidize_time / dt);
+        const std::int64_t chunk = std::max<std::int64_t>(1, steps / 50);
+        for (std::int64_t done_steps = 0; done_steps < steps;) {
+          const std::int64_t n = std::min(chunk, steps - done_steps);
+          coupling->advance(*sys, n);
+          done_steps += n;
+          RunProgress p;
+          p.fluidizing = true;
+          p.fraction = static_cast<double>(done_steps) / static_cast<double>(steps);
+          p.time = sys->time();
+          p.end_time = scene.fluidize_time;
+          emit_progress(p);
+        }
+        rep.fluidize_steps = steps;
+      }
       start = sys->step();
       if (scene.settle) {
         write_file_atomically(
@@ -340,6 +448,8 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       if (piston_on) sys->start_piston(scene.parameters.piston);
       meta = {{"format", kMetaFormat},
               {"production_start_step", start},
+              {"fluid", scene.fluid ? coupling_json(coupling->parameters()) : nlohmann::json()},
+              {"fluidize_steps", rep.fluidize_steps},
               {"time_step", sys->constants().time_step},
               {"piston_amplitude", scene.parameters.piston.amplitude},
               {"piston_frequency", scene.parameters.piston.frequency},
@@ -364,8 +474,9 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         throw InputError("--restart " + restart.string() + ": " + restart_meta.string() +
                          " is not a voidwave dem run file (" + e.what() + ")");
       }
+      std::string attachment;
       try {
-        sys.emplace(DemSystem::load_checkpoint(restart, scene.execution));
+        sys.emplace(DemSystem::load_checkpoint(restart, scene.execution, &attachment));
       } catch (const CheckpointError& e) {
         throw InputError("--restart " + restart.string() + ": " + e.what());
       } catch (const ParameterError& e) {
@@ -391,6 +502,24 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         throw InputError("--restart " + restart.string() + ": checkpoint step " +
                          std::to_string(sys->step()) + " precedes the piston start " +
                          std::to_string(start));
+      if (scene.fluid != !attachment.empty())
+        throw InputError("--restart " + restart.string() + ": the checkpoint is of a " +
+                         (attachment.empty() ? "dry DEM" : "CFD-DEM") + " run, the scene " +
+                         (scene.fluid ? "has" : "has no") + " [fluid] section");
+      if (scene.fluid) {
+        const CouplingParameters cp =
+            coupling_parameters(scene.parameters, sys->constants().time_step, scene.coupling);
+        if (meta.value("fluid", nlohmann::json()) != coupling_json(cp))
+          throw InputError("--restart " + restart.string() + ": the checkpoint's fluid (" +
+                           meta.value("fluid", nlohmann::json()).dump() + ") differs from the scene's (" +
+                           coupling_json(cp).dump() + "); a restart continues the same physics");
+        try {
+          coupling.emplace(*sys, cp, attachment);
+        } catch (const InputError& e) {
+          throw InputError("--restart " + restart.string() + ": " + coupling_in_scene_terms(e.what()));
+        }
+        rep.fluidize_steps = meta.value("fluidize_steps", std::int64_t{0});
+      }
       first_step = sys->step();
       last_checkpoint_step = first_step;
       rep.restarted = true;
@@ -423,18 +552,23 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   // Outputs of the run so far (a restart keeps those up to its checkpoint).
   const std::int64_t done = s.step() - start;  // production steps already run
   const std::string e_header = energies_header(preamble), c_header = contacts_header(preamble);
-  std::vector<std::string> e_rows, c_rows, f_rows, p_rows;
+  std::vector<std::string> e_rows, c_rows, f_rows, p_rows, fl_rows;
+  const std::string fl_header = fluid_header(preamble);
   const std::string f_header = fields_header(preamble), p_header = probes_header(preamble);
-  std::vector<std::pair<double, std::string>> pvd;
+  std::vector<std::pair<double, std::string>> pvd, fluid_pvd;
   if (rep.restarted) {
     e_rows = existing_rows(out_dir / "energies.csv", start, stat, s.step(), end);
     c_rows = existing_rows(out_dir / "contacts.csv", start, stat, s.step(), end);
     f_rows = existing_rows(out_dir / "fields.csv", start, fld, s.step(), end);
     p_rows = existing_rows(out_dir / "probes.csv", start, fld, s.step(), end);
+    if (coupling) fl_rows = existing_rows(out_dir / "fluid.csv", start, fld, s.step(), end);
     for (std::int64_t k = 0; k < snap.count_upto(done); ++k) {
       const std::string name = "snapshots/" + snapshot_name(k, "vtp");
       if (fs::exists(out_dir / name))
         pvd.emplace_back(static_cast<double>(start + snap.at(k)) * dt, name);
+      const std::string fname = "fluid/" + snapshot_name(k, "vti");
+      if (coupling && fs::exists(out_dir / fname))
+        fluid_pvd.emplace_back(static_cast<double>(start + snap.at(k)) * dt, fname);
     }
     rep.pngs = png.count_upto(done);
     const auto expected_rows = static_cast<std::size_t>(stat.count_upto(done));
@@ -457,11 +591,13 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     if (fld.on()) {
       write_csv(out_dir / "fields.csv", f_header, f_rows);
       write_csv(out_dir / "probes.csv", p_header, p_rows);
+      if (coupling) write_csv(out_dir / "fluid.csv", fl_header, fl_rows);
     }
+    if (snap.on() && coupling) write_file_atomically(out_dir / "fluid.pvd", pvd_collection(fluid_pvd));
   };
   auto save = [&]() {
     flush();
-    s.save_checkpoint(checkpoint);
+    s.save_checkpoint(checkpoint, coupling ? coupling->serialize() : std::string());
     last_checkpoint_step = s.step();
     ++rep.checkpoints;
   };
@@ -471,11 +607,19 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       e_rows.push_back(energies_row(s, start));
       c_rows.push_back(contacts_row(s, start));
     }
-    if (fld.on() && (fld.index_at(k) >= 0 || k == n_total)) field_rows(s, scene, start, f_rows, p_rows);
+    if (fld.on() && (fld.index_at(k) >= 0 || k == n_total)) {
+      field_rows(s, scene, start, f_rows, p_rows);
+      if (coupling) fluid_rows(s, *coupling, start, fl_rows);
+    }
     if (const std::int64_t i = snap.index_at(k); i >= 0) {
       const std::string name = "snapshots/" + snapshot_name(i, "vtp");
       write_file_atomically(out_dir / name, particles_vtp(s));
       pvd.emplace_back(s.time(), name);
+      if (coupling) {
+        const std::string fname = "fluid/" + snapshot_name(i, "vti");
+        write_file_atomically(out_dir / fname, fluid_vti(s, *coupling));
+        fluid_pvd.emplace_back(s.time(), fname);
+      }
       ++rep.snapshots;
     }
     if (const std::int64_t i = png.index_at(k); i >= 0) {
@@ -498,7 +642,10 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     for (std::int64_t k = done; k < n_total;) {
       const std::int64_t next = std::min({stat.next_after(k), snap.next_after(k), png.next_after(k),
                                           ckpt.next_after(k), fld.next_after(k), ticks.next_after(k), n_total});
-      s.run(next - k);
+      if (coupling)
+        coupling->advance(s, next - k);
+      else
+        s.run(next - k);
       k = next;
       events_at(k);
       emit_progress(
@@ -506,6 +653,14 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
            s.time(), 0.0, static_cast<double>(end) * dt});
     }
     if (last_checkpoint_step != s.step()) save();  // e.g. a restart at the very end
+  } catch (const NumericalError& e) {
+    flush();
+    throw NumericalError(std::string(e.what()) +
+                         (last_checkpoint_step >= 0
+                              ? "; the last checkpoint " + checkpoint.string() + " (step " +
+                                    std::to_string(last_checkpoint_step) + ") is kept"
+                              : "; no checkpoint was written") +
+                         "; outputs so far are in " + out_dir.string());
   } catch (const SimulationError& e) {
     flush();
     const std::string kept = last_checkpoint_step >= 0
@@ -535,6 +690,20 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   rep.energies = s.energies();
   rep.contacts = s.contact_statistics();
   rep.particles = static_cast<std::int64_t>(s.size());
+  if (coupling) {
+    rep.fluid = true;
+    rep.timers = coupling->timers();
+    rep.fluid_steps = coupling->fluid_steps();
+    rep.substeps = coupling->parameters().substeps;
+    rep.fluid_time_step = coupling->parameters().fluid.time_step;
+    rep.max_drag_stability_number = coupling->max_drag_stability_number();
+    rep.momentum_balance = coupling->momentum_balance();
+    rep.fluid_mass_residual = coupling->fluid().mass_residual();
+    rep.fluid_cells_x = coupling->parameters().fluid.cells_x;
+    rep.fluid_cells_z = coupling->parameters().fluid.cells_z;
+  }
+  rep.simulated_seconds_per_wall_second =
+      run_seconds > 0 ? static_cast<double>(s.step() - (rep.restarted ? first_step : start)) * dt / run_seconds : 0.0;
   return rep;
 }
 

@@ -53,12 +53,7 @@ std::string in_scene_terms(const std::string& library_message) {
   return m;
 }
 
-void require_dry_dem_scene(const Scene& scene) {
-  if (scene.has_section("fluid"))
-    fail(scene,
-         "the scene has a [fluid] section, which needs the CFD-DEM fluid coupling (issue 5); it "
-         "does not exist yet, and voidwave dem will not run a fluidized bed dry in its place. "
-         "Remove [fluid] for a dry granular run (e.g. scenes/dry-bed.toml)");
+void require_dem_scene(const Scene& scene) {
   if (!scene.has_section("dem"))
     fail(scene,
          "the scene has no [dem] section, so it is not a DEM scene; add [dem] (every key has a "
@@ -168,6 +163,51 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   s.probe_heights = scene.numbers("dem.probe_heights");
   s.probe_thickness = scene.number("dem.probe_thickness");
   s.slab_depth = scene.has("channel.depth") ? scene.number("channel.depth") : scene.number("particles.diameter");
+  s.fluid = scene.has_section("fluid");
+  if (s.fluid) {
+    const double d = p.particles.diameter;
+    CouplingRequest& c = s.coupling;
+    c.fluid.fluid_density = scene.number("fluid.density");
+    c.fluid.fluid_viscosity = scene.number("fluid.viscosity");
+    c.superficial_velocity = scene.number("fluid.superficial_velocity");
+    c.cell_size = scene.has("fluid.cell_size") ? scene.number("fluid.cell_size") : 2.5 * d;
+    c.smoothing_width = scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
+    c.fluid_time_step = scene.number("fluid.time_step");
+    c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip
+                                                                   : SideWallCondition::no_slip;
+    c.slab_depth = s.slab_depth;
+    s.fluidize_time = scene.number("dem.fluidize_time");
+    if (c.cell_size < d)
+      fail(scene, "fluid.cell_size = " + number_text(c.cell_size) +
+                      " m is smaller than a bead (particles.diameter = " + number_text(d) +
+                      " m): an unresolved CFD-DEM cell must hold particles; use >= 2-3 d "
+                      "(PHYSICS.md §4; absent: 2.5 d)");
+    if (c.cell_size > 0.5 * p.container.width)
+      fail(scene, "fluid.cell_size = " + number_text(c.cell_size) + " m leaves fewer than 2 cells "
+                      "across channel.width = " + number_text(p.container.width) +
+                      " m; the allowed range is [particles.diameter, channel.width / 2]");
+    if (3.0 * c.smoothing_width > p.container.width)
+      fail(scene, "fluid.smoothing_width = " + number_text(c.smoothing_width) +
+                      " m: its kernel support 3 sigma exceeds channel.width = " +
+                      number_text(p.container.width) +
+                      " m; the allowed range is (0, channel.width / 3]");
+    {
+      Suspension su = c.fluid;
+      su.particle_diameter = d;
+      su.particle_density = p.particles.density;
+      const double bound = coupling_time_step_bound(su, c.superficial_velocity);
+      if (c.fluid_time_step > bound)
+        fail(scene, "fluid.time_step = " + number_text(c.fluid_time_step) +
+                        " s exceeds the coupling stability bound of the explicit particle drag, "
+                        "m_p/beta_p = " + number_text(bound) +
+                        " s (a packed bed, eps = 0.4, at the inflow slip, and a bead at its terminal "
+                        "slip); the allowed range is (0, " + number_text(bound) + "] s");
+    }
+    if (scene.number("closures.added_mass") != 0.0)
+      fail(scene, "closures.added_mass = " + number_text(scene.number("closures.added_mass")) +
+                      ": the DEM has no added-mass force yet (PHYSICS.md §3 makes it optional); "
+                      "the allowed value for a CFD-DEM scene is 0");
+  }
   return s;
 }
 

@@ -365,3 +365,70 @@ TEST(DemCommand, RestartIntoAnotherDirectoryWarnsOfTheMissingRows) {
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+// CFD-DEM (issue 5): the same 64 beads fluidized at U = 0.03 m/s and shaken at 2 Hz; the
+// checkpoint holds the fluid state (coupling.hpp), so the restarted run is bitwise the
+// uninterrupted one: DEM state, fluid profiles, particle forces. The checkpoint at 0.015 s
+// falls inside a fluid step (dt_f = 5e-4 s, 0.015 s is 30 of them, but the fluidize phase of
+// 0.0123 s is not a whole number), so the restart resumes mid sub-cycle.
+TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
+  const std::vector<std::string> fluid = {"base.frequency=2", "dem.fluidize_time=0.0123",
+                                          "dem.field_interval=0.005", "dem.checkpoint_interval=0.015"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> o = fluid;
+    o.insert(o.end(), extra.begin(), extra.end());
+    return Scene::from_string(kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml", o);
+  };
+  const fs::path a = temp_dir("cfd_whole"), b = temp_dir("cfd_split");
+  const nlohmann::json whole = run(with({}), a);
+  ASSERT_TRUE(whole.contains("fluid")) << whole.dump();
+  run(with({"dem.duration=0.015"}), b);
+  const nlohmann::json resumed = run(with({}), b, (b / "dem.ckpt").string());
+  EXPECT_TRUE(resumed["restarted"].get<bool>());
+  EXPECT_EQ(resumed["end_step"], whole["end_step"]);
+  std::string fa, fb;
+  const auto sa = vd::DemSystem::load_checkpoint(a / "dem.ckpt", {}, &fa);
+  const auto sb = vd::DemSystem::load_checkpoint(b / "dem.ckpt", {}, &fb);
+  EXPECT_TRUE(sa.bitwise_equal(sb));
+  EXPECT_FALSE(fa.empty());
+  EXPECT_EQ(fa, fb);  // fluid state, forces, exchange balance: byte for byte
+  for (const char* name : {"energies.csv", "fields.csv", "fluid.csv"}) {  // rows as text (NaN)
+    auto rows = [](const fs::path& f) {
+      std::string t = slurp(f);
+      return t.substr(t.find("\nstep,"));
+    };
+    EXPECT_GT(rows(a / name).size(), 100u) << name;
+    EXPECT_EQ(rows(a / name), rows(b / name)) << name;
+  }
+  EXPECT_EQ(slurp(a / "fluid.pvd"), slurp(b / "fluid.pvd"));
+  // The exchange as the last step left it: equal and opposite to round-off.
+  EXPECT_NEAR(whole["fluid"]["drag_on_particles_z"].get<double>(),
+              whole["fluid"]["drag_reaction_on_fluid_z"].get<double>(),
+              1e-13 * std::abs(whole["fluid"]["drag_on_particles_z"].get<double>()));
+  // A dry scene cannot continue a CFD-DEM checkpoint, nor the other way round.
+  std::ostringstream out, err;
+  try {
+    voidwave::dem_command(bed({"base.frequency=2"}), b.string(), (b / "dem.ckpt").string(), true, out, err);
+    ADD_FAILURE() << "no InputError";
+  } catch (const voidwave::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the checkpoint is of a CFD-DEM run, the scene has no [fluid] section"),
+              std::string::npos)
+        << e.what();
+  }
+  // A corrupt checkpoint is refused by its checksum, never half-read.
+  {
+    std::fstream f(b / "dem.ckpt", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x7f');
+  }
+  try {
+    voidwave::dem_command(with({}), b.string(), (b / "dem.ckpt").string(), true, out, err);
+    ADD_FAILURE() << "no InputError";
+  } catch (const voidwave::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum mismatch (the file is corrupt or truncated)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}

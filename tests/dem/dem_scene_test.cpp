@@ -252,13 +252,49 @@ TEST(DemSceneErrors, PistonAmplitudeThroughTheTop) {
   EXPECT_CONTAINS(m, "must stay below dem.container_height");
 }
 
-TEST(DemSceneErrors, FluidNeedsTheCouplingOfIssue5) {
-  const std::string m = command_error(Scene::builtin_seed(), "seed");
-  EXPECT_CONTAINS(m, "<built-in seed scene>: the scene has a [fluid] section");
-  EXPECT_CONTAINS(m, "CFD-DEM fluid coupling (issue 5)");
-  EXPECT_CONTAINS(m, "does not exist yet");
-  const std::string n = command_error(tiny({}, "[fluid]\n"), "fluid");
-  EXPECT_CONTAINS(n, "issue 5");
+// CFD-DEM scenes (issue 5 bad inputs): each refused before any work with the key, the
+// value and the allowed range; U above the terminal velocity is a warning that says when.
+const char* const kFluid = "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n";
+
+TEST(DemSceneErrors, FluidCellSmallerThanABead) {
+  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"fluid.cell_size=5e-4"}, kFluid)); });
+  EXPECT_CONTAINS(m, "tiny.toml: fluid.cell_size = 0.0005 m is smaller than a bead (particles.diameter = 0.001 m)");
+  EXPECT_CONTAINS(m, ">= 2-3 d");
+}
+
+TEST(DemSceneErrors, ZeroSmoothingWidth) {
+  const std::string m = message_of([] { tiny({"fluid.smoothing_width=0"}, kFluid); });
+  EXPECT_CONTAINS(m, "fluid.smoothing_width");
+  EXPECT_CONTAINS(m, "0");
+  EXPECT_CONTAINS(m, "fluid.smoothing_width = 0 is out of range: allowed (0, 1] m");
+  const std::string n = message_of([] { vd::dem_scene_from_scene(tiny({"fluid.smoothing_width=0.01"}, kFluid)); });
+  EXPECT_CONTAINS(n, "fluid.smoothing_width = 0.01 m: its kernel support 3 sigma exceeds channel.width");
+  EXPECT_CONTAINS(n, "(0, channel.width / 3]");
+}
+
+TEST(DemSceneErrors, FluidStepBeyondTheCouplingBound) {
+  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"fluid.time_step=0.02"}, kFluid)); });
+  EXPECT_CONTAINS(m, "fluid.time_step = 0.02 s exceeds the coupling stability bound");
+  EXPECT_CONTAINS(m, "m_p/beta_p = 0.0074");  // a packed bed (eps = 0.4) at U = 0.03
+}
+
+TEST(DemSceneErrors, AddedMassIsNotInTheDem) {
+  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"closures.added_mass=0.5"}, kFluid)); });
+  EXPECT_CONTAINS(m, "closures.added_mass = 0.5: the DEM has no added-mass force yet");
+}
+
+TEST(DemSceneErrors, SuperficialVelocityAboveTerminalWarnsOfWashOut) {
+  const auto dir = temp_dir("washout");
+  std::ostringstream out, err;
+  const Scene scene = tiny({"fluid.superficial_velocity=0.2", "dem.duration=1e-3", "dem.fluidize_time=0", "dem.settle=false"}, kFluid);
+  try {
+    voidwave::dem_command(scene, dir.string(), "", true, out, err);
+  } catch (const std::exception&) {
+  }
+  std::filesystem::remove_all(dir);
+  EXPECT_CONTAINS(err.str(), "warning: fluid.superficial_velocity = 0.2 m/s is not below the terminal velocity V_t = 0.1341 m/s");
+  EXPECT_CONTAINS(err.str(), "washes out");
+  EXPECT_CONTAINS(err.str(), "after about");
 }
 
 TEST(DemSceneErrors, NotADemScene) {
@@ -330,7 +366,7 @@ TEST(DemScenes, DryBedSceneIsSmallAndShaken) {
   const Scene scene =
       Scene::from_file(std::filesystem::path(VOIDWAVE_SOURCE_DIR) / "scenes/dry-bed.toml");
   const vd::DemScene s = vd::dem_scene_from_scene(scene);
-  vd::require_dry_dem_scene(scene);  // no [fluid]
+  vd::require_dem_scene(scene);
   EXPECT_EQ(s.count, 320);
   EXPECT_EQ(s.lattice.columns, 16);
   // Gamma = A (2 pi f)^2 / g = 1.36 > 1: the bed lifts off the piston every cycle.

@@ -1,12 +1,16 @@
 // A complete DEM run of a scene (what `voidwave dem` does): create the particles, settle
-// them on the fixed base, start the piston with phase 0, run dem.duration, and write the
-// outputs of DESIGN.md "Outputs" into one directory:
+// them on the fixed base, with [fluid] fluidize them at U on the still base for
+// dem.fluidize_time (CFD-DEM, coupling.hpp), start the piston with phase 0, run
+// dem.duration, and write the outputs of DESIGN.md "Outputs" into one directory:
 //   snapshots/snapshot_NNNNNN.vtp + particles.pvd   VTK for ParaView (every snapshot_interval)
 //   energies.csv, contacts.csv                       commented header (scene hash, units,
 //                                                    columns), a row every statistics_interval
 //                                                    and one at the end
 //   png/snapshot_NNNNNN.png                          through gnuplot if it is on PATH
 //   dem.ckpt (+ dem.ckpt.json)                       every checkpoint_interval and at the end
+//                                                    (CFD-DEM: the fluid state inside)
+//   fluid.csv, fluid/snapshot_NNNNNN.vti + fluid.pvd CFD-DEM: row-mean profiles (every
+//                                                    field_interval) and the grid (ParaView)
 // Every file is written atomically. The output schedule counts steps from the piston start
 // S (event k at production step round(k·interval/dt)), so a run restarted from a checkpoint
 // writes the same rows and files as the uninterrupted run, and its final state is bitwise
@@ -20,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/scene.hpp"
 #include "voidwave/dem/system.hpp"
@@ -32,6 +37,7 @@ struct RunProgress {
   double time = 0.0;            // simulated time since the start [s]
   double kinetic_energy = 0.0;  // [J], settle phase only
   double end_time = 0.0;        // simulated time at the end of the run [s], production only
+  bool fluidizing = false;      // CFD-DEM fluidize phase (fraction: of dem.fluidize_time)
 };
 using ProgressCallback = std::function<void(const RunProgress&)>;
 
@@ -50,6 +56,17 @@ struct RunReport {
   ContactStatistics contacts;        // final state
   std::int64_t particles = 0;
   std::vector<std::string> warnings;
+  double simulated_seconds_per_wall_second = 0.0;  // production phase of this invocation
+  // CFD-DEM (the scene has [fluid]).
+  bool fluid = false;
+  std::int64_t fluidize_steps = 0;
+  CouplingTimers timers;             // wall time split of this invocation [s]
+  std::int64_t fluid_steps = 0;
+  int substeps = 0, fluid_cells_x = 0, fluid_cells_z = 0;
+  double fluid_time_step = 0.0;
+  double max_drag_stability_number = 0.0;  // max dt_f beta_p/m_p (stable below 1)
+  MomentumBalance momentum_balance;        // the last exchange
+  double fluid_mass_residual = 0.0;        // [1/s]
 };
 
 // `preamble`: comment lines for the CSV headers (scene source and hash). `restart`: empty,

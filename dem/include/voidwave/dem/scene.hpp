@@ -11,6 +11,7 @@
 #include <string>
 
 #include "voidwave/common/scene.hpp"
+#include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/parameters.hpp"
 
@@ -42,11 +43,15 @@ struct DemScene {
   std::vector<double> probe_heights{0.05};  // probe band centres [m]
   double probe_thickness = 5.0e-3;       // [m]
   double slab_depth = 1.0e-3;            // W of the 2D bed (channel.depth, default d) [m]
+  // CFD-DEM (the scene has [fluid]): the fluid coupling of dem/coupling.hpp.
+  bool fluid = false;
+  CouplingRequest coupling;              // fluid.*, W = slab_depth
+  double fluidize_time = 3.0;            // at U on the still base before the piston [s]
 };
 
-// Throws InputError unless the scene is a dry DEM scene: [fluid] needs the CFD-DEM coupling
-// (issue 5), which does not exist yet; no [dem] section is not a DEM scene.
-void require_dry_dem_scene(const Scene& scene);
+// Throws InputError unless the scene is a DEM scene ([dem] present); with [fluid] it is a
+// CFD-DEM scene.
+void require_dem_scene(const Scene& scene);
 
 // Maps and validates (library validation included, messages in scene keys). Throws
 // InputError. Does not require a dry scene (the fluid coupling will reuse it).
