@@ -11,6 +11,7 @@
 #include "cli.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
+#include "voidwave/dem/initial_conditions.hpp"
 
 namespace voidwave::dem {
 namespace {
@@ -23,6 +24,58 @@ TEST(CoarseGrain, SphereSlabVolumesAddUpToTheSphere) {
   EXPECT_NEAR(sum, sphere, 1e-14 * sphere);
   EXPECT_NEAR(sphere_slab_volume(r, zc, zc, 1.0), 0.5 * sphere, 1e-14 * sphere);
   EXPECT_EQ(sphere_slab_volume(r, zc, zc + r, 1.0), 0.0);
+}
+
+TEST(CoarseGrain, KineticStressOfTwoOpposedBeads) {
+  // Two beads in the middle of one 4 mm slab moving at +-v: mean 0, sigma_zz^k = -2 m v^2 / V.
+  ParticleSet p;
+  p.add(5e-3, 2e-3);
+  p.add(10e-3, 2e-3);
+  p.velocity_z = {0.01, -0.01};
+  const double d = 1e-3, rho = 2500.0, w = 0.02, depth = 1e-3, dz = 4e-3;
+  const auto profile = slab_profile(p, d, w, depth, dz, 8e-3);
+  const auto k = slab_kinetic_stress_zz(p, d, rho, w, depth, dz, profile);
+  const double m = rho * std::numbers::pi * d * d * d / 6.0;
+  ASSERT_EQ(k.size(), 2u);
+  EXPECT_NEAR(profile[0].particle_velocity, 0.0, 1e-18);
+  EXPECT_NEAR(k[0], -2.0 * m * 1e-4 / (w * depth * dz), 1e-12 * m * 1e-4 / (w * depth * dz));
+  EXPECT_EQ(k[1], 0.0);
+}
+
+// The contact virial of a settled frictionless bed (PHYSICS.md §8): in static equilibrium the
+// virial theorem gives sum_c f_z l_z = sum_i m g (z_i - z_b) (no wall can carry weight
+// without friction), so sum_j (-sigma^c_zz,j) V = m g sum_i (z_i - z_b); and the stress at
+// mid-height is the weight of the beads above per area (the slab containing the mid plane
+// within the spread of one bead layer).
+TEST(CoarseGrain, ContactStressOfASettledBedCarriesItsWeight) {
+  DemParameters par;
+  par.contact.normal_stiffness = 1000.0;
+  par.contact.restitution = 0.5;
+  par.contact.friction_coefficient = 0.0;
+  par.container.width = 0.02;
+  par.container.height = 0.05;
+  LatticeParameters lat;
+  lat.count = 320;
+  DemSystem bed(par, loose_lattice(lat), {1, 100});
+  const SettleReport r = settle(bed, {1e-12, 20000, 40});
+  ASSERT_TRUE(r.settled);
+  const double dz = 2e-3, depth = 1e-3;
+  const std::size_t slabs = 25;
+  const std::vector<double> s = bed.contact_stress_zz(dz, slabs, depth);
+  const double volume = par.container.width * depth * dz;
+  const ParticleSet p = bed.particles();
+  const double m = par.particles.density * std::numbers::pi * 1e-9 / 6.0, g = 9.81;
+  double virial = 0.0, expected = 0.0;
+  for (double v : s) virial += -v * volume;
+  for (double z : p.z) expected += m * g * z;  // z_b = 0
+  // The residual kinetic energy (< 1e-12 J) leaves the bed in equilibrium to ~1e-4.
+  EXPECT_NEAR(virial, expected, 1e-3 * expected);
+  // Slab 5 (10-12 mm): the beads above its centre weigh -sigma_zz there, to a bead layer.
+  double above = 0.0;
+  for (double z : p.z) above += z > 11e-3 ? m * g : 0.0;
+  const double per_area = above / (par.container.width * depth);
+  const double layer = m * g * 16 / (par.container.width * depth);  // 16 beads per row
+  EXPECT_NEAR(-s[5], per_area, layer) << "weight above " << per_area << " Pa";
 }
 
 TEST(CoarseGrain, SlabProfileOfALatticeConservesVolumeAndVelocity) {

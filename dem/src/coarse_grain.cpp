@@ -47,4 +47,24 @@ std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, dou
   return out;
 }
 
+std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density, double width,
+                                           double depth, double dz, const std::vector<BandAverage>& profile) {
+  const int n = static_cast<int>(profile.size());
+  const double r = 0.5 * diameter;
+  const double volume_p = std::numbers::pi * diameter * diameter * diameter / 6.0;
+  const double mass = density * volume_p;
+  std::vector<double> sum(n, 0.0);
+  for (std::size_t i = 0; i < p.z.size(); ++i) {
+    const int lo = std::max(0, static_cast<int>(std::floor((p.z[i] - r) / dz)));
+    const int hi = std::min(n - 1, static_cast<int>(std::floor((p.z[i] + r) / dz)));
+    for (int j = lo; j <= hi; ++j) {
+      const double share = sphere_slab_volume(r, p.z[i], j * dz, (j + 1) * dz) / volume_p;
+      const double fluctuation = p.velocity_z[i] - profile[j].particle_velocity;
+      if (share > 0.0) sum[j] += share * mass * fluctuation * fluctuation;
+    }
+  }
+  for (double& v : sum) v = -v / (width * depth * dz);
+  return sum;
+}
+
 }  // namespace voidwave::dem

@@ -100,8 +100,10 @@ std::string fields_header(const std::string& preamble) {
          "width x depth W, every dem.field_interval after the settle phase\n"
          "# units: step -; time s since the piston started (its phase time); height m (slab "
          "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
-         "(volume-weighted vertical)\n"
-         "step,time,height,solid_fraction,particle_velocity\n";
+         "(volume-weighted vertical); stress_zz_kinetic, stress_zz_contact Pa (particle stress "
+         "sigma_zz of PHYSICS.md §8, negative in compression: -sigma_zz is the particle "
+         "pressure)\n"
+         "step,time,height,solid_fraction,particle_velocity,stress_zz_kinetic,stress_zz_contact\n";
 }
 
 std::string probes_header(const std::string& preamble) {
@@ -120,9 +122,12 @@ void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start, s
   const double t = static_cast<double>(s.step() - start) * s.constants().time_step;
   char buf[256];
   const std::vector<BandAverage> slabs = slab_profile(p, d, w, scene.slab_depth, dz, par.container.height);
+  const std::vector<double> kinetic =
+      slab_kinetic_stress_zz(p, d, par.particles.density, w, scene.slab_depth, dz, slabs);
+  const std::vector<double> contact = s.contact_stress_zz(dz, slabs.size(), scene.slab_depth);
   for (std::size_t j = 0; j < slabs.size(); ++j) {
-    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(s.step()), t,
-                  (j + 0.5) * dz, slabs[j].solid_fraction, slabs[j].particle_velocity);
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(s.step()), t,
+                  (j + 0.5) * dz, slabs[j].solid_fraction, slabs[j].particle_velocity, kinetic[j], contact[j]);
     fields.push_back(buf);
   }
   for (double h : scene.probe_heights) {

@@ -827,6 +827,44 @@ ContactStatistics DemSystem::contact_statistics() const {
   return s;
 }
 
+std::vector<double> DemSystem::contact_stress_zz(double dz, std::size_t slabs, double depth) const {
+  std::vector<double> sum(slabs, 0.0);
+  // f_z l_z of one contact spread over [z_lo, z_hi] in proportion to the length in each slab.
+  auto add = [&](double z_lo, double z_hi, double work) {
+    if (!(z_hi > z_lo)) {  // a horizontal branch: all in the slab of its height
+      const auto j = static_cast<long>(std::floor(z_lo / dz));
+      if (j >= 0 && static_cast<std::size_t>(j) < slabs) sum[static_cast<std::size_t>(j)] += work;
+      return;
+    }
+    const long lo = std::max(0L, static_cast<long>(std::floor(z_lo / dz)));
+    const long hi = std::min(static_cast<long>(slabs) - 1, static_cast<long>(std::floor(z_hi / dz)));
+    for (long j = lo; j <= hi; ++j) {
+      const double a = std::max(z_lo, static_cast<double>(j) * dz);
+      const double b = std::min(z_hi, static_cast<double>(j + 1) * dz);
+      if (b > a) sum[static_cast<std::size_t>(j)] += work * (b - a) / (z_hi - z_lo);
+    }
+  };
+  for (std::size_t i = 0; i < size(); ++i)
+    for (auto k = row_begin_[i]; k < row_begin_[i + 1]; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      const auto j = static_cast<std::size_t>(partner_[kk]);
+      if (reaction_x_[kk] == 0.0 && reaction_z_[kk] == 0.0) continue;
+      // reaction = force on j from i; branch l = z_j − z_i: f_z l_z is symmetric in i, j.
+      add(std::min(z_[i], z_[j]), std::max(z_[i], z_[j]), reaction_z_[kk] * (z_[j] - z_[i]));
+    }
+  const double zb = base_position_at(step_), vb = base_velocity_at(step_);
+  for (std::size_t i = 0; i < size(); ++i) {
+    const double ob = zb + radius_ - z_[i];
+    if (ob > 0.0) {
+      const double f = constants_.normal_stiffness * ob + constants_.normal_damping_wall * (vb - vz_[i]);
+      add(zb, z_[i], f * (z_[i] - zb));  // force on the bead from the piston, branch up to it
+    }
+  }
+  const double volume = params_.container.width * depth * dz;
+  for (double& v : sum) v = -v / volume;
+  return sum;
+}
+
 bool DemSystem::bitwise_equal(const DemSystem& o) const {
   return step_ == o.step_ && same_bits(id_, o.id_) && same_bits(x_, o.x_) && same_bits(z_, o.z_) &&
          same_bits(vx_, o.vx_) && same_bits(vz_, o.vz_) && same_bits(spin_, o.spin_) &&

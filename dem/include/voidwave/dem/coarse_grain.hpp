@@ -24,4 +24,11 @@ BandAverage band_average(const ParticleSet& p, double diameter, double width, do
 std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width, double depth, double dz,
                                       double top);
 
+// Kinetic part of the particle stress in the same slabs (PHYSICS.md §8):
+// σ^k_zz = −Σ_i w_ij m (v_z,i − v̄_j)² / V_j, w_ij the share of sphere i's volume in slab j,
+// v̄_j the slab's volume-weighted mean of profile (slab_profile); V_j = width depth dz [Pa].
+// Negative: −σ_zz is the (positive) particle pressure.
+std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density, double width,
+                                           double depth, double dz, const std::vector<BandAverage>& profile);
+
 }  // namespace voidwave::dem

@@ -119,6 +119,14 @@ class DemSystem {
 
   ParticleSet particles() const;
   Energies energies() const;
+  // Contact part of the particle stress σ_zz (PHYSICS.md §8, the virial) in the horizontal
+  // slabs [j dz, (j+1) dz), j < slabs: −(1/V) Σ_c f_z l_z over the particle–particle and
+  // piston contacts of the last step (f the force on the upper body, l the branch vector
+  // from the lower centre, or the contact point on the piston, to the upper centre), each
+  // split over the slabs in proportion to the length of its branch vector in them;
+  // V = width × depth × dz [Pa]. Negative in compression. Zero before the first step after
+  // construction or a checkpoint load (the pair forces are not stored).
+  std::vector<double> contact_stress_zz(double dz, std::size_t slabs, double depth) const;
   ContactStatistics contact_statistics() const;
 
   // Bitwise comparison of the complete dynamic state (tests, restart checks).
