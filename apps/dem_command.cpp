@@ -102,10 +102,10 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   int last_decile = 0, last_percent = -1;
   auto progress = [&](const dem::RunProgress& p) {
     if (p.fluidizing) {
-      const int percent = static_cast<int>(100 * p.fraction + 1e-9);
+      const int percent = static_cast<int>(100 * p.fraction + 1e-6);
       if (tty)
         err << "\r  fluidizing: t = " << fmt(p.time) << " s (" << percent << " %)   " << std::flush;
-      else if (percent % 20 == 0 && percent != last_percent)
+      else if (percent / 20 > last_percent / 20)
         err << "  fluidizing: t = " << fmt(p.time) << " s (" << percent << " %)\n";
       last_percent = percent;
       return;

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# CFD-DEM sensitivity (issue 5): the vibrated U = 0.030 m/s seed scene
+# (scenes/seed-dem-u030-vibrated.toml) with one numerical parameter changed at a time,
+# three values each (the default in the middle or at the cheap end):
+#   fluid.cell_size        2.0, 2.5 (default), 4.0 mm
+#   fluid.smoothing_width  1.5, 2.0 (default), 3.0 mm
+#   dem.steps_per_collision (DEM dt = t_c/N)  30, 50 (default), 80
+#   dem.normal_stiffness   200 (default), 500, 1000 N/m
+# Each run: dry settle, 3 s fluidization, 5 s (10 cycles) of the vibrated bed; then
+# `voidwave analyze --discard 1`: mean bed height (bed expansion), the 2 Hz harmonic of the
+# solid fraction versus height (spatial growth rate, phase speed), and the 5 cm probe's peak
+# frequency; wall time per run. summarize.py makes table.md, sensitivity.csv and sensitivity.png.
+# usage: results/cfd-dem-sensitivity/run.sh [--smoke] [-P jobs]   (needs build/apps/voidwave)
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
+scene="$here/../../scenes/seed-dem-u030-vibrated.toml"
+out="$here/out"
+duration=5 jobs=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --smoke) duration=0.5; shift ;;
+    -P) jobs="$2"; shift 2 ;;
+    *) echo "usage: $0 [--smoke] [-P jobs]" >&2; exit 2 ;;
+  esac
+done
+mkdir -p "$out"
+cat > "$out/cases.txt" <<CASES
+default
+cell-2.0mm fluid.cell_size=2.0e-3
+cell-4.0mm fluid.cell_size=4.0e-3
+sigma-1.5mm fluid.smoothing_width=1.5e-3
+sigma-3.0mm fluid.smoothing_width=3.0e-3
+N-30 dem.steps_per_collision=30
+N-80 dem.steps_per_collision=80
+kn-500 dem.normal_stiffness=500
+kn-1000 dem.normal_stiffness=1000
+CASES
+run_case() {
+  name="$1"; shift
+  sets=(--set dem.duration="$duration" --set dem.snapshot_interval=0 --set dem.png_interval=0 --set dem.threads=1)
+  for kv in "$@"; do sets+=(--set "$kv"); done
+  start=$(date +%s.%N)
+  "$bin" dem "$scene" "${sets[@]}" --out "$out/$name" --json > "$out/$name.json" 2> "$out/$name.log"
+  end=$(date +%s.%N)
+  awk -v a="$start" -v b="$end" -v n="$name" 'BEGIN { printf "%s %.3f\n", n, b - a }' > "$out/$name.wall"
+  "$bin" analyze "$out/$name" --discard 1 --json > "$out/$name.analysis.json" 2>> "$out/$name.log" || true
+}
+export -f run_case
+export bin scene out duration
+xargs -P "$jobs" -L 1 bash -c 'run_case "$@"' _ < "$out/cases.txt"
+python3 "$here/summarize.py" "$out" "$here"
