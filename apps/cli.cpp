@@ -10,6 +10,7 @@
 #include <numbers>
 #include <optional>
 #include <ostream>
+#include <sstream>
 
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
@@ -402,6 +403,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   an->add_option("run", run_dir, "run directory (fields.csv, probes.csv, scene.toml)")->required();
   an->add_option("--discard", ao.discard, "initial transient left out [s] (default 2)");
   an->add_option("--bins", ao.phase_bins, "phase bins per forcing cycle (default 20)");
+  an->add_option("--frequency", ao.frequency,
+                 "reference frequency [Hz] (default: base.frequency; needed for a still bed)");
+  an->add_option("--dispersion-lags", ao.dispersion_min_lag,
+                 "shortest lag of the dispersion fit [s] (default 1; the longest is a third of the record)");
+  std::string frames;
+  an->add_option("--frames", frames,
+                 "START:STEP:COUNT: write the snapshots nearest to these times (s after the first) as "
+                 "analysis/frame_K.csv, for figures");
   an->add_flag("--json", analyze_json, "print the summary as JSON");
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
@@ -417,6 +426,16 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (st->parsed()) return stability(so, frequencies, out, err);
     if (tf->parsed()) return twofluid(to, out, err);
     if (an->parsed()) {
+      if (!frames.empty()) {
+        char c1 = 0, c2 = 0;
+        std::istringstream fs(frames);
+        if (!(fs >> ao.frames_start >> c1 >> ao.frames_step >> c2 >> ao.frames_count) || c1 != ':' ||
+            c2 != ':' || ao.frames_count < 1 || !(ao.frames_step > 0.0) || ao.frames_start < 0.0)
+          throw InputError("--frames " + frames +
+                           ": expected START:STEP:COUNT with START >= 0 s, STEP > 0 s, COUNT >= 1");
+      }
+      if (ao.frequency < 0.0)
+        throw InputError("--frequency " + std::to_string(ao.frequency) + ": must be > 0 Hz");
       const nlohmann::json j = analyze_run(run_dir, ao);
       if (analyze_json) {
         out << j.dump(2) << "\n";

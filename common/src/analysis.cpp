@@ -1,7 +1,9 @@
 #include "voidwave/common/analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,8 @@
 #include "voidwave/common/scene.hpp"
 
 namespace voidwave {
+
+void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o, nlohmann::json& summary);
 
 int CsvTable::column(const std::string& name, const std::string& file) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
@@ -42,11 +46,107 @@ CsvTable read_csv(const std::filesystem::path& path) {
   return t;
 }
 
+namespace {
+
+struct Snapshot {
+  double time;
+  std::vector<double> x, z, vx, vz;
+};
+
+// The ASCII DataArray after `name` (Points, or a named PointData array) of a voidwave .vtp.
+std::vector<double> vtp_array(const std::string& text, const std::string& marker, const std::string& file) {
+  const std::size_t at = text.find(marker);
+  if (at == std::string::npos) throw InputError(file + ": no " + marker + " (not a voidwave particle snapshot)");
+  const std::size_t begin = text.find('>', text.find("<DataArray", at)) + 1;
+  const std::size_t end = text.find("</DataArray>", begin);
+  std::istringstream in(text.substr(begin, end - begin));
+  std::vector<double> v;
+  for (double x; in >> x;) v.push_back(x);
+  return v;
+}
+
+Snapshot read_vtp(const std::filesystem::path& file, double time) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open the snapshot listed in particles.pvd");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const std::vector<double> pts = vtp_array(text, "<Points>", file.string());
+  const std::vector<double> vel = vtp_array(text, "Name=\"velocity\"", file.string());
+  Snapshot s{time, {}, {}, {}, {}};
+  for (std::size_t i = 0; i + 2 < pts.size(); i += 3) s.x.push_back(pts[i]), s.z.push_back(pts[i + 2]);
+  for (std::size_t i = 0; i + 2 < vel.size(); i += 3) s.vx.push_back(vel[i]), s.vz.push_back(vel[i + 2]);
+  return s;
+}
+
+}  // namespace
+
+// Dispersion and figure frames from the snapshots of a DEM run (particles.pvd).
+void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o, nlohmann::json& summary) {
+  std::ifstream pvd(dir / "particles.pvd");
+  std::vector<std::pair<double, std::string>> entries;
+  for (std::string line; std::getline(pvd, line);) {
+    const std::size_t t = line.find("timestep=\""), f = line.find("file=\"");
+    if (t == std::string::npos || f == std::string::npos) continue;
+    const double time = std::strtod(line.c_str() + t + 10, nullptr);
+    const std::size_t fe = line.find('"', f + 6);
+    entries.emplace_back(time, line.substr(f + 6, fe - f - 6));
+  }
+  if (entries.size() < 2) return;
+  // The run's clock: the fields' time is since the piston start; the pvd's is the system's.
+  // Both advance together, so lags and frame offsets are taken from the first snapshot.
+  const double t0 = entries.front().first;
+  const std::filesystem::path out = dir / "analysis";
+  for (int k = 0; k < o.frames_count; ++k) {
+    const double want = t0 + o.frames_start + k * o.frames_step;
+    const auto best = std::min_element(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+      return std::abs(a.first - want) < std::abs(b.first - want);
+    });
+    const Snapshot s = read_vtp(dir / best->second, best->first);
+    std::ostringstream c;
+    c << "# voidwave analyze: particles at t = " << std::setprecision(9) << best->first - t0
+      << " s after the first snapshot (" << best->second << ")\nid,x,z,velocity_x,velocity_z\n";
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      c << i << ',' << s.x[i] << ',' << s.z[i] << ',' << s.vx[i] << ',' << s.vz[i] << '\n';
+    write_file_atomically(out / ("frame_" + std::to_string(k) + ".csv"), c.str());
+  }
+  // Dispersion over the snapshots after the discard, relative to the bed's centre of mass.
+  std::vector<Snapshot> snaps;
+  for (const auto& [time, file] : entries)
+    if (time - t0 >= o.discard) snaps.push_back(read_vtp(dir / file, time));
+  if (snaps.size() < 8) return;
+  const double dt = (snaps.back().time - snaps.front().time) / (snaps.size() - 1);
+  const std::size_t n = snaps.front().x.size();
+  std::vector<std::vector<double>> px(n, std::vector<double>(snaps.size())), pz = px;
+  for (std::size_t k = 0; k < snaps.size(); ++k) {
+    double mx = 0.0, mz = 0.0;
+    for (std::size_t i = 0; i < n; ++i) mx += snaps[k].x[i], mz += snaps[k].z[i];
+    mx /= n, mz /= n;
+    for (std::size_t i = 0; i < n; ++i) px[i][k] = snaps[k].x[i] - mx, pz[i][k] = snaps[k].z[i] - mz;
+  }
+  const double record = snaps.back().time - snaps.front().time;
+  const double max_lag = o.dispersion_max_lag > 0.0 ? o.dispersion_max_lag : record / 3.0;
+  const double min_lag = std::min(o.dispersion_min_lag, 0.5 * max_lag);
+  const Dispersion dx = dispersion(px, dt, min_lag, max_lag), dz = dispersion(pz, dt, min_lag, max_lag);
+  std::ostringstream c;
+  c << "# voidwave analyze: mean-square displacement relative to the bed's centre of mass, " << n
+    << " particles, " << snaps.size() << " snapshots dt = " << dt << " s\nlag,msd_x,msd_z\n" << std::setprecision(9);
+  for (std::size_t k = 0; k < dx.lag.size(); ++k) c << dx.lag[k] << ',' << dx.msd[k] << ',' << dz.msd[k] << '\n';
+  write_file_atomically(out / "dispersion.csv", c.str());
+  summary["dispersion"] = {{"particles", n},
+                           {"snapshots", snaps.size()},
+                           {"fit_lags", {min_lag, max_lag}},
+                           {"coefficient_x", dx.coefficient},
+                           {"coefficient_z", dz.coefficient}};
+}
+
 nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptions& o) {
   const Scene scene = Scene::from_file(dir / "scene.toml");
-  if (!scene.has_section("base"))
-    throw InputError((dir / "scene.toml").string() + ": no [base]: nothing is forced, no forcing harmonic to analyse");
-  const double f = scene.number("base.frequency");
+  if (!scene.has_section("base") && !(o.frequency > 0.0))
+    throw InputError((dir / "scene.toml").string() +
+                     ": no [base]: nothing is forced; give a reference frequency (--frequency F) to "
+                     "measure the still bed's content at F");
+  const double f = o.frequency > 0.0 ? o.frequency : scene.number("base.frequency");
   const std::filesystem::path out = dir / "analysis";
   nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
 
@@ -81,9 +181,18 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
     tag << std::fixed << std::setprecision(3) << height;
     write_file_atomically(out / ("spectrum_" + tag.str() + "m.csv"), s1.str());
     write_file_atomically(out / ("phase_average_" + tag.str() + "m.csv"), s2.str());
+    double mean = 0.0, var = 0.0;
+    for (double x : phi) mean += x;
+    mean /= phi.size();
+    for (double x : phi) var += (x - mean) * (x - mean);
+    const Harmonic hp = fit_harmonic(t, phi, f);
     probe_json.push_back({{"height", height}, {"peak_frequency_solid_fraction", sp.peak_frequency(0.1)},
                           {"peak_frequency_particle_velocity", sv.peak_frequency(0.1)},
-                          {"cycles_averaged", ap.cycles}, {"spectral_resolution", sp.resolution()}});
+                          {"cycles_averaged", ap.cycles}, {"spectral_resolution", sp.resolution()},
+                          {"mean_solid_fraction", mean},
+                          {"solid_fraction_rms", std::sqrt(var / phi.size())},
+                          {"harmonic_amplitude", std::abs(hp.amplitude)},
+                          {"harmonic_amplitude_error", hp.amplitude_error}});
   }
   summary["probes"] = probe_json;
 
@@ -130,6 +239,21 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
                                {"wavenumber", w.wavenumber}, {"wavenumber_error", w.wavenumber_error},
                                {"phase_speed", w.phase_speed}, {"phase_speed_error", w.phase_speed_error}};
   }
+  // Space-time field for gnuplot pm3d: a blank line between times.
+  {
+    const int f_step_t = f_t;
+    std::ostringstream st;
+    st << "# voidwave analyze: solid fraction versus time and height (pm3d order)\ntime,height,solid_fraction\n"
+       << std::setprecision(9);
+    double last = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& r : fields.rows) {
+      if (r[f_step_t] != last && std::isfinite(last)) st << '\n';
+      last = r[f_step_t];
+      st << r[f_t] << ',' << r[f_h] << ',' << (std::isfinite(r[f_phi]) ? r[f_phi] : 0.0) << '\n';
+    }
+    write_file_atomically(out / "spacetime.csv", st.str());
+  }
+  if (std::filesystem::exists(dir / "particles.pvd")) analyze_particles(dir, o, summary);
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   return summary;
 }

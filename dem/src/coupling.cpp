@@ -128,6 +128,7 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
       }(),
              Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
   start_step_ = bed.step();
+  threads_ = bed.threads();
   const DemParameters& dp = bed.parameters();
   suspension_ = params_.fluid.suspension;
   suspension_.particle_diameter = dp.particles.diameter;
@@ -158,6 +159,7 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
 CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
                                const std::string& bytes)
     : params_(params),
+      threads_(bed.threads()),
       fluid_([&] {
         validate(bed);
         return params.fluid;
@@ -314,10 +316,8 @@ void CfdDemCoupling::axis_weights(double s, double low, double length, int cells
     sum += out.w[k];
     lower = upper;
   }
-  if (!(sum > 0.0))
-    throw NumericalError("CFD-DEM coupling: a particle at " + format(s) +
-                         " m from the grid edge has no kernel weight on the grid (outside it?)");
-  const double inv = 1.0 / sum;
+  // sum > 0 for a particle inside the grid (checked by compute_weights before).
+  const double inv = sum > 0.0 ? 1.0 / sum : 0.0;
   for (int k = 0; k < out.count; ++k) out.w[k] *= inv;
 }
 
@@ -327,12 +327,19 @@ void CfdDemCoupling::compute_weights(const ParticleSet& p, double base) {
   const double low = base - params_.grid_bottom;  // the piston reflects the kernel
   weights_.resize(p.size());
   for (std::size_t k = 0; k < p.size(); ++k) {
+    const double sz = p.z[k] - params_.grid_bottom;
+    if (!(sz > low && sz < lz) || !(p.x[k] > 0.0 && p.x[k] < lx))
+      throw NumericalError("CFD-DEM coupling: particle " + std::to_string(k) + " at (x, z) = (" +
+                           format(p.x[k]) + ", " + format(p.z[k]) + ") m is outside the fluid grid [0, " +
+                           format(lx) + "] x [" + format(params_.grid_bottom) + ", " +
+                           format(params_.grid_bottom + lz) + "] m above the piston at " +
+                           format(base) + " m; raise dem.container_height");
+  }
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::int64_t kk = 0; kk < n; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const double sx = p.x[k], sz = p.z[k] - params_.grid_bottom;
-    if (!(sz > low && sz < lz))
-      throw NumericalError("CFD-DEM coupling: particle " + std::to_string(k) + " at z = " +
-                           format(p.z[k]) + " m is outside the fluid grid [" +
-                           format(params_.grid_bottom) + ", " + format(params_.grid_bottom + lz) +
-                           "] m above the piston at " + format(base) + " m; raise dem.container_height");
     ParticleWeights& w = weights_[k];
     axis_weights(sx, 0.0, lx, f.cells_x, false, w.cx);
     axis_weights(sx, 0.0, lx, f.cells_x, true, w.fx);
@@ -417,9 +424,11 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
                              Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf)};
   beta_.assign(n, 0.0);
   const double inv_cell = 1.0 / cell_volume_;
-  double worst_stability = 0.0;
-  std::size_t worst_particle = 0;
-  for (std::size_t k = 0; k < n; ++k) {
+  const auto count = static_cast<std::int64_t>(n);
+  // Interpolation and drag coefficients: independent per particle.
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::int64_t kk = 0; kk < count; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const ParticleWeights& pw = weights_[k];
     double eps_p = 0.0, ux = 0.0, uz = 0.0;
     for (int b = 0; b < pw.cz.count; ++b) {
@@ -439,8 +448,14 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
       uz += pw.fz.w[b] * acc;
     }
     const double slip = std::hypot(ux - p.velocity_x[k], uz - p.velocity_z[k]);
-    const double beta = drag_coefficient(suspension_, eps_p, slip);
-    beta_[k] = beta;
+    beta_[k] = drag_coefficient(suspension_, eps_p, slip);
+  }
+  // Deposition onto the faces, in particle order (a fixed order: bitwise reproducible).
+  double worst_stability = 0.0;
+  std::size_t worst_particle = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const ParticleWeights& pw = weights_[k];
+    const double beta = beta_[k];
     const double stability = f.time_step * beta / particle_mass_;
     if (stability > worst_stability) {
       worst_stability = stability;
@@ -498,7 +513,10 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
   drag_x_.assign(n, 0.0);
   drag_z_.assign(n, 0.0);
   const double dx = f.cell_width, dz = f.cell_height;
-  for (std::size_t k = 0; k < n; ++k) {
+  std::vector<double> pressure_z(n, 0.0);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::int64_t kk = 0; kk < count; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const ParticleWeights& pw = weights_[k];
     double ux = 0.0, uz = 0.0, gx = 0.0, gz = 0.0;
     for (int b = 0; b < pw.cz.count; ++b) {
@@ -525,13 +543,16 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
     }
     drag_x_[k] = beta_[k] * (ux - p.velocity_x[k]);
     drag_z_[k] = beta_[k] * (uz - p.velocity_z[k]);
-    balance_.particles_x += drag_x_[k];
-    balance_.particles_z += drag_z_[k];
     const double px = params_.pressure_gradient_force ? -particle_volume_ * gx : 0.0;
     const double pz = params_.pressure_gradient_force ? -particle_volume_ * gz : 0.0;
-    balance_.pressure_z += pz;
+    pressure_z[k] = pz;
     force_x_[k] = drag_x_[k] + px;
     force_z_[k] = drag_z_[k] + pz;
+  }
+  for (std::size_t k = 0; k < n; ++k) {  // sums in particle order
+    balance_.particles_x += drag_x_[k];
+    balance_.particles_z += drag_z_[k];
+    balance_.pressure_z += pressure_z[k];
   }
   bed.set_external_forces(force_x_, force_z_);
   (void)nz;

@@ -121,6 +121,27 @@ TEST(CfdDem, DragReactionBalancesAtEveryStepAndVolumeIsConserved) {
   EXPECT_LT(coupling.fluid().mass_residual(), 1e-10);  // 1/s: the projection's round-off
 }
 
+// Threads change nothing (issue 9: determinism): the per-particle passes are parallel, the
+// deposition serial in particle order, the DEM bitwise thread-independent.
+TEST(CfdDem, OneAndTwoThreadsGiveTheSameBits) {
+  std::string state[2];
+  vd::ParticleSet after[2];
+  for (int t = 0; t < 2; ++t) {
+    vd::DemParameters p = bead_parameters(0.02, 0.06, 100.0);
+    vd::LatticeParameters lat;
+    lat.count = 200;
+    vd::DemSystem bed(p, vd::loose_lattice(lat), {t + 1, 100});
+    bed.run(2000);
+    vd::CfdDemCoupling coupling(bed, vd::coupling_parameters(p, bed.constants().time_step, request(0.03, 1e-3)));
+    coupling.advance(bed, 20 * coupling.parameters().substeps + 7);
+    state[t] = coupling.serialize();
+    after[t] = bed.particles();
+  }
+  EXPECT_EQ(state[0], state[1]);
+  EXPECT_EQ(after[0].z, after[1].z);
+  EXPECT_EQ(after[0].velocity_z, after[1].velocity_z);
+}
+
 // Homogeneous beds (issue 5): the bed-averaged solid fraction against the Di Felice
 // equilibrium phi0(U) and Richardson-Zaki; the pressure drop across the bed against its
 // buoyant weight per area. 500 beads (a 2.5-3 cm bed), 2.5 s: fluidized after 1 s, the

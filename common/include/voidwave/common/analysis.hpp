@@ -18,11 +18,23 @@ struct AnalysisOptions {
   int phase_bins = 20;          // bins per forcing cycle
   double fit_bottom = 0.02;     // height range of the spatial wave fit [m]
   double fit_top_fraction = 0.8;  // ... up to this fraction of the mean bed height
+  double frequency = 0.0;       // reference frequency [Hz]; 0: base.frequency (unforced
+                                // runs need one: the 2 Hz content of a still bed is its noise)
+  // DEM runs with snapshots (particles.pvd): particle dispersion, the mean-square
+  // displacement relative to the bed's centre of mass, D fitted over lags in
+  // [dispersion_min_lag, dispersion_max_lag] (0: a third of the record after discard).
+  double dispersion_min_lag = 1.0, dispersion_max_lag = 0.0;  // [s]
+  // Frames for figures: the snapshots nearest to start + k step, k < count, written as
+  // analysis/frame_K.csv (id, x, z, velocity_x, velocity_z); count 0: none.
+  double frames_start = 0.0, frames_step = 0.05;
+  int frames_count = 0;
 };
 
 // Reads RUN_DIR, writes analysis/ inside it (spectra, phase averages, harmonic versus
-// height as CSV) and returns the summary (peak frequencies, cycles averaged, spatial growth
-// rate and phase speed with errors). Throws InputError naming the missing file or column.
+// height, the space-time field of the solid fraction, and for DEM runs with snapshots the
+// dispersion and figure frames, as CSV) and returns the summary (peak frequencies, cycles
+// averaged, rms and forcing harmonic at each probe, spatial growth rate and phase speed with
+// errors, dispersion coefficients). Throws InputError naming the missing file or column.
 nlohmann::json analyze_run(const std::filesystem::path& run_dir, const AnalysisOptions& options);
 
 // A CSV with '#' comments and one header line, as voidwave writes them.

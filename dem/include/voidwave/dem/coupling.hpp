@@ -138,6 +138,7 @@ class CfdDemCoupling {
   void exchange(DemSystem& bed, bool step_fluid);
 
   CouplingParameters params_;
+  int threads_ = 1;  // the bed's OpenMP threads (per-particle passes; deposition is serial)
   FluidSolver fluid_;
   std::int64_t start_step_ = 0;
   double particle_volume_ = 0.0, particle_mass_ = 0.0, cell_volume_ = 0.0, half_width_ = 0.0;
