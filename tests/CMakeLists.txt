@@ -31,3 +31,9 @@ target_link_libraries(voidwave_regression_tests PRIVATE voidwave_cli GTest::gtes
 target_compile_definitions(voidwave_regression_tests PRIVATE
   VOIDWAVE_REGRESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression")
 gtest_discover_tests(voidwave_regression_tests PROPERTIES LABELS regression)
+
+# The seed study end to end in its --smoke size (issue 6: the whole pipeline in CI in under
+# 3 minutes): four CFD-DEM runs of 300 beads, `voidwave analyze`, the gnuplot figures.
+add_test(NAME seed_study_smoke COMMAND ${PROJECT_SOURCE_DIR}/results/seed/run.sh --smoke)
+set_tests_properties(seed_study_smoke PROPERTIES LABELS verification TIMEOUT 600
+  ENVIRONMENT "VOIDWAVE_BIN=$<TARGET_FILE:voidwave>")

@@ -20,17 +20,18 @@ for c in cases:
     for line in open(os.path.join(out, c, "analysis", "harmonic_vs_height.csv")):
         if line[0].isdigit():
             z, m, a, ph, e = map(float, line.split(","))
-            harm[z] = a
+            harm[z] = (a, e)
+    z2 = min(harm, key=lambda z: abs(z - 0.02))
     z5 = min(harm, key=lambda z: abs(z - 0.05))
     rows.append((c, {
-        "bed height [mm]": 1e3 * ana["mean_bed_height"],
+        "bed height [mm]": (1e3 * ana["mean_bed_height"], None),
+        "2 Hz amplitude at 2 cm [-]": harm[z2],
         "2 Hz amplitude at 5 cm [-]": harm[z5],
-        "spatial growth [1/m]": wave.get("spatial_growth_rate", float("nan")),
-        "phase speed [m/s]": wave.get("phase_speed", float("nan")),
-        "peak frequency at 5 cm [Hz]": probe["peak_frequency_solid_fraction"],
-        "sim s / wall s": run.get("simulated_seconds_per_wall_second", float("nan")),
+        "spatial growth [1/m]": (wave.get("spatial_growth_rate", float("nan")), wave.get("spatial_growth_rate_error")),
+        "phase speed [m/s]": (wave.get("phase_speed", float("nan")), wave.get("phase_speed_error")),
+        "sim s / wall s": (run.get("simulated_seconds_per_wall_second", float("nan")), None),
     }, wall, None))
-base = dict(rows)[cases[0]] if rows and rows[0][1] else None
+base = rows[0][1] if rows and rows[0][0] == cases[0] else None
 keys = list(base.keys()) if base else []
 with open(os.path.join(here, "table.md"), "w") as t, open(os.path.join(here, "sensitivity.csv"), "w") as csv:
     t.write("| case | " + " | ".join(keys) + " | wall [s] |\n|---|" + "---|" * (len(keys) + 1) + "\n")
@@ -42,9 +43,10 @@ with open(os.path.join(here, "table.md"), "w") as t, open(os.path.join(here, "se
         cells = []
         rel = []
         for k in keys:
-            r = (v[k] - base[k]) / abs(base[k]) if base[k] else float("nan")
+            x, e = v[k]
+            r = (x - base[k][0]) / abs(base[k][0]) if base[k][0] else float("nan")
             rel.append(r)
-            cells.append(f"{v[k]:.4g}" + ("" if c == cases[0] else f" ({100 * r:+.1f} %)"))
+            cells.append(f"{x:.4g}" + (f" ± {e:.2g}" if e else "") + ("" if c == cases[0] else f" ({100 * r:+.1f} %)"))
         t.write(f"| {c} | " + " | ".join(cells) + f" | {wall:.0f} |\n")
         csv.write(c + "," + ",".join(f"{r:.6g}" for r in rel) + "\n")
 print(open(os.path.join(here, "table.md")).read())
