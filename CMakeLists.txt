@@ -27,12 +27,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Ceres 2.1 REQUIRED)  # ceres::Jet for closure derivatives; fitting/ later
+find_package(Ceres 2.1 REQUIRED)  # ceres::Jet for closure derivatives; fitting/
 find_package(OpenMP REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(twofluid)
 add_subdirectory(linear-stability)
+add_subdirectory(fitting)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()

@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include "dem_command.hpp"
+#include "fit_command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
+#include "voidwave/fitting/fit.hpp"
 #include "voidwave/stability/global.hpp"
 #include "voidwave/stability/local.hpp"
 #include "voidwave/stability/map.hpp"
@@ -31,6 +33,7 @@ struct SceneOptions {
   std::vector<std::string> overrides;
   bool json = false;
   std::string out_dir;
+  std::string closures_path;  // --closures: a closures.toml from voidwave fit
 };
 
 void add_scene_options(CLI::App& app, SceneOptions& o) {
@@ -41,9 +44,15 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_flag("--json", o.json, "print one JSON object on stdout (logs go to stderr)");
 }
 
+void add_closures_option(CLI::App& app, SceneOptions& o) {
+  app.add_option("--closures", o.closures_path, "closures.toml from voidwave fit: replaces the scene's closures keys (--set still wins)");
+}
+
 Scene load_scene(const SceneOptions& o, std::ostream& err) {
-  Scene scene = o.scene_path.empty() ? Scene::builtin_seed(o.overrides)
-                                     : Scene::from_file(o.scene_path, o.overrides);
+  std::vector<std::string> overrides;
+  if (!o.closures_path.empty()) overrides = fitting::closures_file_overrides(o.closures_path);
+  overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+  Scene scene = o.scene_path.empty() ? Scene::builtin_seed(overrides) : Scene::from_file(o.scene_path, overrides);
   err << "# resolved scene: " << scene.source() << " (hash " << scene.hash() << ")\n"
       << scene.to_toml() << "\n\n";
   return scene;
@@ -365,6 +374,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   CLI::App* st = app.add_subcommand(
       "stability", "local linear stability of the uniformly fluidized bed (PHYSICS.md §6)");
   add_scene_options(*st, so);
+  add_closures_option(*st, so);
   st->add_option("--frequencies", frequencies, "forcing frequencies [Hz], e.g. 1,2 (default: base.frequency)")
       ->delimiter(',');
   st->add_option("--out", so.out_dir, "also write stability.json into this directory");
@@ -373,12 +383,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   int mode_count = 6;
   CLI::App* gl = st->add_subcommand("global", "global modes and forced response of the finite piston bed (PHYSICS.md §6)");
   add_scene_options(*gl, go);
+  add_closures_option(*gl, go);
   gl->add_option("--frequencies", frequencies, "forcing frequencies [Hz] (default: base.frequency)")->delimiter(',');
   gl->add_option("--modes", mode_count, "number of least stable global modes to report (0: none)");
   gl->add_option("--out", go.out_dir, "output directory (default global-out)");
 
   CLI::App* map = st->add_subcommand("map", "classification and forced spatial growth over two scene keys");
   add_scene_options(*map, mo);
+  add_closures_option(*map, mo);
   map->add_option("--x", xs, "KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:100")->required();
   map->add_option("--y", ys, "KEY=LO:HI:N, e.g. base.frequency=0.5:5:100")->required();
   map->add_option("--out", mo.out_dir, "output directory (map.csv, scene.toml)")->required();
@@ -386,6 +398,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   SceneOptions to;
   CLI::App* tf = app.add_subcommand("twofluid", "run the 1D two-fluid model (PHYSICS.md §5) on a scene");
   add_scene_options(*tf, to);
+  add_closures_option(*tf, to);
   tf->add_option("--out", to.out_dir, "output directory (default twofluid-out)");
 
   SceneOptions dmo;
@@ -403,6 +416,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   an->add_option("--discard", ao.discard, "initial transient left out [s] (default 2)");
   an->add_option("--bins", ao.phase_bins, "phase bins per forcing cycle (default 20)");
   an->add_flag("--json", analyze_json, "print the summary as JSON");
+
+  FitCommand fit;
+  add_fit_command(app, fit);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -434,6 +450,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       }
       return 0;
     }
+    if (fit.app->parsed()) return run_fit_command(fit, out, err);
     if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";

@@ -31,3 +31,9 @@ target_link_libraries(voidwave_regression_tests PRIVATE voidwave_cli GTest::gtes
 target_compile_definitions(voidwave_regression_tests PRIVATE
   VOIDWAVE_REGRESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression")
 gtest_discover_tests(voidwave_regression_tests PROPERTIES LABELS regression)
+
+# fitting/ (issue 7): bad input and closures files (unit), recovery of known closures
+# from synthetic data (verification).
+add_executable(voidwave_fitting_tests fitting_verification_test.cpp)
+target_link_libraries(voidwave_fitting_tests PRIVATE voidwave_fitting GTest::gtest_main)
+gtest_discover_tests(voidwave_fitting_tests PROPERTIES LABELS verification)

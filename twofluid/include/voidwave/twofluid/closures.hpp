@@ -4,6 +4,7 @@
 // twofluid, linear-stability and fitting; everything is templated on the scalar type so
 // that ceres::Jet differentiates it (STYLE.md habit 1). SI units.
 #include <cmath>
+#include <utility>
 #include <variant>
 
 #include <ceres/jet.h>
@@ -14,91 +15,109 @@
 namespace voidwave {
 class Scene;
 
+// Each closure family is a template on the type S of its parameters (double in model runs;
+// ceres::Jet when fitting/ differentiates a residual with respect to the parameters) and
+// its operator() on the type T of phi; the result has the type of S * T.
+template <class S, class T>
+using ClosureValue = decltype(std::declval<S>() * std::declval<T>());
+
 // --- particle pressure P_p(phi) [Pa] ---------------------------------------------------
 
 // P_p = P' phi: constant slope, for linear checks only (nothing stops phi passing packing).
-struct LinearPressure final {
-  double slope;  // P' [Pa]
+template <class S = double>
+struct BasicLinearPressure final {
+  S slope;  // P' [Pa]
   template <class T>
-  T operator()(const T& phi) const { return slope * phi; }
+  ClosureValue<S, T> operator()(const T& phi) const { return slope * phi; }
   template <class T>
-  T derivative(const T&) const { return T(slope); }
+  ClosureValue<S, T> derivative(const T&) const { return ClosureValue<S, T>(slope); }
 };
 
 // P_p = scale phi (1 - phi/phi_max)^exponent: a fluctuation ("kinetic") pressure that
 // rises with phi and dies as the beads lock at packing; maximum at
 // phi = phi_max/(1 + exponent), falling above it (the non-monotonic case).
-struct KineticPressure final {
-  double scale;     // [Pa]
-  double exponent;  // [-]
-  double packing;   // phi_max [-]
+template <class S = double>
+struct BasicKineticPressure final {
+  S scale;     // [Pa]
+  S exponent;  // [-]
+  S packing;   // phi_max [-]
   template <class T>
-  T operator()(const T& phi) const {
+  ClosureValue<S, T> operator()(const T& phi) const {
     using std::pow;
     return scale * phi * pow(1.0 - phi / packing, exponent);
   }
   template <class T>
-  T derivative(const T& phi) const {
+  ClosureValue<S, T> derivative(const T& phi) const {
     using std::pow;
-    const T gap = 1.0 - phi / packing;
+    const ClosureValue<S, T> gap = 1.0 - phi / packing;
     return scale * pow(gap, exponent - 1.0) * (gap - exponent * phi / packing);
   }
 };
 
 // P_p = contact_scale phi/(phi_max - phi): a contact pressure that diverges at packing,
 // so that nothing passes phi_max in nonlinear runs (PHYSICS.md §5).
-struct ContactPressure final {
-  double contact_scale;  // [Pa]
-  double packing;        // phi_max [-]
+template <class S = double>
+struct BasicContactPressure final {
+  S contact_scale;  // [Pa]
+  S packing;        // phi_max [-]
   template <class T>
-  T operator()(const T& phi) const { return contact_scale * phi / (packing - phi); }
+  ClosureValue<S, T> operator()(const T& phi) const { return contact_scale * phi / (packing - phi); }
   template <class T>
-  T derivative(const T& phi) const {
-    const T gap = packing - phi;
+  ClosureValue<S, T> derivative(const T& phi) const {
+    const ClosureValue<S, T> gap = packing - phi;
     return contact_scale * packing / (gap * gap);
   }
 };
 
 // Kinetic part plus the contact part: rises, may fall (kinetic part dying), then diverges.
-struct KineticContactPressure final {
-  KineticPressure kinetic;
-  ContactPressure contact;
+template <class S = double>
+struct BasicKineticContactPressure final {
+  BasicKineticPressure<S> kinetic;
+  BasicContactPressure<S> contact;
   template <class T>
-  T operator()(const T& phi) const { return kinetic(phi) + contact(phi); }
+  ClosureValue<S, T> operator()(const T& phi) const { return kinetic(phi) + contact(phi); }
   template <class T>
-  T derivative(const T& phi) const { return kinetic.derivative(phi) + contact.derivative(phi); }
+  ClosureValue<S, T> derivative(const T& phi) const { return kinetic.derivative(phi) + contact.derivative(phi); }
 };
 
+using LinearPressure = BasicLinearPressure<>;
+using KineticPressure = BasicKineticPressure<>;
+using ContactPressure = BasicContactPressure<>;
+using KineticContactPressure = BasicKineticContactPressure<>;
 using ParticlePressure =
     std::variant<LinearPressure, KineticPressure, ContactPressure, KineticContactPressure>;
 
 // --- particle viscosity mu_p(phi) [Pa s] -----------------------------------------------
 
-struct ConstantViscosity final {
-  double value;  // [Pa s]
+template <class S = double>
+struct BasicConstantViscosity final {
+  S value;  // [Pa s]
   template <class T>
-  T operator()(const T&) const { return T(value); }
+  ClosureValue<S, T> operator()(const T&) const { return ClosureValue<S, T>(value); }
   template <class T>
-  T derivative(const T&) const { return T(0.0); }
+  ClosureValue<S, T> derivative(const T&) const { return ClosureValue<S, T>(0.0); }
 };
 
 // mu_p = value (1 - phi/phi_max)^-exponent (exponent 2: Quemada 1977).
-struct DivergentViscosity final {
-  double value;     // phi -> 0 limit [Pa s]
-  double exponent;  // [-]
-  double packing;   // phi_max [-]
+template <class S = double>
+struct BasicDivergentViscosity final {
+  S value;     // phi -> 0 limit [Pa s]
+  S exponent;  // [-]
+  S packing;   // phi_max [-]
   template <class T>
-  T operator()(const T& phi) const {
+  ClosureValue<S, T> operator()(const T& phi) const {
     using std::pow;
     return value * pow(1.0 - phi / packing, -exponent);
   }
   template <class T>
-  T derivative(const T& phi) const {
+  ClosureValue<S, T> derivative(const T& phi) const {
     using std::pow;
     return value * exponent / packing * pow(1.0 - phi / packing, -exponent - 1.0);
   }
 };
 
+using ConstantViscosity = BasicConstantViscosity<>;
+using DivergentViscosity = BasicDivergentViscosity<>;
 using ParticleViscosity = std::variant<ConstantViscosity, DivergentViscosity>;
 
 // --- the set used by a model run ---------------------------------------------------------

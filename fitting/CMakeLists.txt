@@ -1,0 +1,7 @@
+# fitting: Ceres fits of P_p(phi) and mu_p(phi) to simulation data (stress, forced response,
+# waveform; PHYSICS.md §6–§8), writing closures.toml. Reads run directories (files), not
+# dem internals.
+add_library(voidwave_fitting src/family.cpp src/data.cpp src/solve.cpp src/result.cpp src/stress_fit.cpp
+  src/response_fit.cpp src/waveform_fit.cpp src/fit_runs.cpp)
+target_include_directories(voidwave_fitting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(voidwave_fitting PUBLIC voidwave_stability Ceres::ceres Eigen3::Eigen)

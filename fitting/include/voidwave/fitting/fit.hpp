@@ -1,0 +1,214 @@
+#pragma once
+// Fits of the particle pressure P_p(phi) and viscosity mu_p(phi) (PHYSICS.md §6–§8) with
+// Ceres, and what every fit reports: estimates with covariance and correlation (Ceres
+// Covariance), a residual summary, identifiability, the physical sanity of the fitted
+// model (PHYSICS.md §6) and the provenance of the data.
+//   stress    -sigma_zz = P_p(phi) - mu_p(phi) dv/dz over all slabs and times (PHYSICS.md §8),
+//             Huber loss, automatic differentiation through closures.hpp;
+//   response  amplitude and phase of the forcing harmonic versus height against the
+//             twofluid model's global linear response (PHYSICS.md §6): fixes P';
+//   waveform  phase-locked waveforms at the probe heights against time-integrated twofluid
+//             runs of the same scene (PHYSICS.md §7): brings in mu_p through wave shape.
+// Convergence failure is a NumericalError: a fit that did not converge returns nothing, so
+// no closures file is ever written from it.
+#include <complex>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "voidwave/common/scene.hpp"
+#include "voidwave/fitting/family.hpp"
+#include "voidwave/twofluid/run.hpp"
+
+namespace voidwave::fitting {
+
+// --- data ------------------------------------------------------------------------------
+
+// A run directory of `voidwave twofluid` or `voidwave dem`: scene.toml (the resolved
+// scene), fields.csv, probes.csv. InputError when scene.toml is missing or invalid.
+struct RunDirectory {
+  std::filesystem::path path;
+  Scene scene;
+  static RunDirectory read(const std::filesystem::path& path);
+};
+// InputError naming both runs and the key when runs of different beads or liquids are
+// mixed in one fit (particles.diameter, particles.density, fluid.density, fluid.viscosity).
+void require_same_suspension(const std::vector<RunDirectory>& runs);
+
+// --- options ---------------------------------------------------------------------------
+
+struct SolverOptions {
+  int max_iterations = 100;
+  double function_tolerance = 1e-10;   // relative cost change at convergence [-]
+  double parameter_tolerance = 1e-10;  // relative step at convergence [-]
+  double gradient_tolerance = 1e-12;   // [-]
+  // A parameter is "determined" when its standard error is below this fraction of its
+  // value: at 1/3 the 3-sigma interval excludes zero (one significant digit at least).
+  double identifiability_limit = 1.0 / 3.0;
+  bool verbose = false;
+  bool is_valid(std::string* error) const;
+};
+
+struct StressFitOptions {
+  SolverOptions solver;
+  double discard = 0.0;              // initial transient left out [s]
+  double min_solid_fraction = 0.05;  // slabs more dilute than this are left out [-]
+  double huber_threshold = 1.345;    // in robust standard deviations (95 % efficiency for Gaussian noise)
+  bool is_valid(std::string* error) const;
+};
+
+// Solver-based fits: each iteration costs 2 model solves per parameter, and the model
+// carries a noise floor (the steady base state stops at max |v| < 1e-8 m/s: relative
+// ~1e-5 in the cost) below which Ceres' steps are rejected at random. They stop when a
+// step moves the parameters by less than 1e-4 relative: far below the relative standard
+// errors these fits reach (>= 1e-3 in the tests), so the stop costs < 0.1 standard error.
+inline constexpr SolverOptions kSolverFitTolerances{100, 1e-6, 1e-4, 1e-10};
+
+struct ResponseFitOptions {
+  SolverOptions solver = kSolverFitTolerances;
+  double discard = 6.0;             // transient left out of the harmonic [s] (waves leave the bed)
+  double fit_bottom = 0.005;        // heights below are left out [m] (piston near field)
+  double fit_top_fraction = 0.7;    // ... and above this fraction of the mean bed height [-]
+  double relative_step = 1e-4;      // central-difference step, relative to each parameter [-]
+  IntegratorOptions base_state{TimeMethod::cvode_bdf, 1e-9, 1e-13};  // steady bed of the model
+  bool is_valid(std::string* error) const;
+};
+
+struct WaveformFitOptions {
+  SolverOptions solver = kSolverFitTolerances;
+  double discard = 2.0;        // transient left out of the phase averages [s]
+  int phase_bins = 20;         // per forcing cycle
+  double relative_step = 1e-3;  // central-difference step, relative to each parameter [-]
+  // Model runs: tolerance tight enough that the integration error (~1e-8 relative) is far
+  // below the finite-difference truncation (~step^2 ~ 1e-6) and the data noise.
+  IntegratorOptions model{TimeMethod::cvode_bdf, 1e-8, 1e-11};
+  bool is_valid(std::string* error) const;
+};
+
+// --- result ----------------------------------------------------------------------------
+
+struct ResidualSummary {
+  int count = 0;                 // residuals
+  double rms = 0.0;              // of the unweighted residuals [data units]
+  double scale = 0.0;            // noise scale the residuals were divided by (stress: robust)
+  double reduced_chi_square = 0.0;  // sum (r/scale)^2 / (count - parameters)
+  int outliers = 0;              // |r| > 3 scale
+  double initial_cost = 0.0, final_cost = 0.0;
+  int iterations = 0;
+  std::string units;
+  std::string termination;
+};
+
+// Uniform-state sanity of the fitted closures at one superficial velocity (PHYSICS.md §6).
+struct PhysicalSanity {
+  double superficial_velocity;    // U [m/s]
+  double solid_fraction;          // phi0 [-]
+  double pressure_slope;          // P'(phi0) of the fit [Pa]
+  double pressure_slope_error;    // its standard error [Pa] (NaN when not determined)
+  double absolute_boundary;       // P' below which the bed is absolutely unstable [Pa] (NaN: none)
+  double wallis_threshold;        // P' below which long waves grow [Pa]
+  double hyperbolicity_threshold; // P' below which the model is ill-posed [Pa]
+  bool hyperbolic;
+  std::string classification;     // stable, convective, absolute, ill-posed
+  std::string verdict;            // one sentence
+};
+
+struct FitResult {
+  std::string method;  // stress, response, waveform
+  ClosureFamily family;
+  std::vector<std::string> keys;   // scene keys of the parameters
+  std::vector<double> initial, values, standard_errors;  // standard error NaN: not determined
+  std::vector<bool> determined;
+  Eigen::MatrixXd covariance, correlation;  // NaN rows and columns for undetermined parameters
+  ResidualSummary residuals;
+  std::vector<PhysicalSanity> sanity;
+  std::vector<std::string> warnings;
+  std::vector<std::string> runs, scene_hashes;
+  std::string report_toml;  // method-specific tables (e.g. the stress parts) in TOML
+};
+
+// Physical sanity at every distinct superficial velocity of the runs; adds a warning per
+// velocity where the fitted P' is outside the convective window (absolute boundary,
+// Wallis threshold) or the model is not hyperbolic.
+void add_physical_sanity(FitResult& result, const std::vector<RunDirectory>& runs);
+
+// closures.toml: [closures] with the determined parameters only (a fit never claims more
+// than it found), then [fit] (estimates, covariance, correlation, residuals, warnings),
+// [[sanity]] and [provenance].
+std::string closures_toml(const FitResult& result);
+void write_closures_file(const std::filesystem::path& path, const FitResult& result);
+// The [closures] table of a closures.toml as scene overrides (key=TOML value), for
+// `--closures FILE`: the scene's closures keys are replaced by the file's.
+std::vector<std::string> closures_file_overrides(const std::filesystem::path& path);
+
+// --- stress fit (PHYSICS.md §8) ----------------------------------------------------------
+
+struct StressData {
+  std::vector<double> solid_fraction;     // phi [-]
+  std::vector<double> velocity_gradient;  // dv/dz [1/s], central differences in height
+  std::vector<double> kinetic_pressure;   // -sigma_zz kinetic part [Pa]
+  std::vector<double> contact_pressure;   // -sigma_zz contact part [Pa]
+  std::size_t size() const { return solid_fraction.size(); }
+};
+// fields.csv columns time,height,solid_fraction,particle_velocity,stress_zz_kinetic,
+// stress_zz_contact (any others ignored); InputError naming the file and the missing column.
+StressData read_stress_data(const RunDirectory& run, const StressFitOptions& options);
+FitResult fit_stress(const StressData& data, const ClosureFamily& family, const std::vector<double>& initial,
+                     const StressFitOptions& options);
+FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily& family,
+                     const std::vector<double>& initial, const StressFitOptions& options);
+
+// --- forced-response fit (PHYSICS.md §6) -----------------------------------------------
+
+struct ResponseData {
+  TwoFluidRun run;                 // the run's scene as the twofluid model reads it
+  double amplitude, frequency;     // piston A [m], f [Hz]
+  std::vector<double> heights;     // lab frame [m]
+  std::vector<std::complex<double>> harmonic;  // X: phi = mean + Re[X exp(-i 2 pi f t)]
+  std::vector<double> error;       // standard error of each component of X [-]
+};
+ResponseData read_response_data(const RunDirectory& run, const ResponseFitOptions& options);
+// The model's lab-frame harmonic at the data heights (global linear response).
+std::vector<std::complex<double>> response_model(const ResponseData& data, const ClosureFamily& family,
+                                                 const std::vector<double>& p, const ResponseFitOptions& options);
+FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamily& family,
+                       const std::vector<double>& initial, const ResponseFitOptions& options);
+
+// --- waveform fit (PHYSICS.md §7) --------------------------------------------------------
+
+struct WaveformData {
+  TwoFluidRun run;                       // scene of the run (end time, output interval, probes)
+  std::vector<double> probe_heights;     // [m]
+  // Per probe, per phase bin: phase-locked mean and its standard error, of phi [-] and v [m/s].
+  std::vector<std::vector<double>> solid_fraction, solid_fraction_error;
+  std::vector<std::vector<double>> particle_velocity, particle_velocity_error;
+};
+WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOptions& options);
+// Phase averages of the time-integrated twofluid model with parameters p (errors zero).
+WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
+                            const WaveformFitOptions& options);
+FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamily& family,
+                       const std::vector<double>& initial, const WaveformFitOptions& options);
+
+}  // namespace voidwave::fitting
+
+namespace voidwave::fitting {
+
+// --- run directories to closures (what `voidwave fit` calls) ----------------------------
+
+struct RunFitOptions {
+  std::string method = "stress";  // stress, response, waveform
+  std::string pressure_model;     // empty: the first run's scene's
+  std::string viscosity_model;    // empty: the first run's scene's
+  std::vector<std::string> start;  // "closures.particle_pressure.slope=3": starting values
+  StressFitOptions stress;
+  ResponseFitOptions response;
+  WaveformFitOptions waveform;
+};
+// Reads the runs (one suspension), fits, adds provenance and physical sanity.
+FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs, const RunFitOptions& options);
+
+}  // namespace voidwave::fitting

@@ -1,0 +1,56 @@
+#pragma once
+// Internal: a Ceres cost function whose residuals come from a solver run (the twofluid
+// model's global linear response, or its time integration), differentiated by central
+// differences with a step relative to each parameter. Step choice: truncation error
+// ~ step^2 relative, round-off ~ (solver tolerance)/step; at step 1e-3..1e-4 and solver
+// tolerances 1e-8..1e-9 both stay below 1e-5 of the derivative. A model that fails at a
+// trial point (no uniform state, the integrator gives up) makes Evaluate return false, so
+// that Ceres rejects the step and retries a shorter one (STYLE.md habit 4).
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+namespace voidwave::fitting::detail {
+
+using ResidualModel = std::function<void(const std::vector<double>& p, double* residuals)>;
+
+class SolverResidual final : public ceres::CostFunction {
+ public:
+  SolverResidual(int parameters, int residuals, ResidualModel model, double relative_step)
+      : model_(std::move(model)), step_(relative_step) {
+    for (int i = 0; i < parameters; ++i) mutable_parameter_block_sizes()->push_back(1);
+    set_num_residuals(residuals);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int n = static_cast<int>(parameter_block_sizes().size()), m = num_residuals();
+    std::vector<double> p(n);
+    for (int i = 0; i < n; ++i) p[i] = parameters[i][0];
+    try {
+      model_(p, residuals);
+      if (!jacobians) return true;
+      std::vector<double> plus(m), minus(m);
+      for (int j = 0; j < n; ++j) {
+        if (!jacobians[j]) continue;
+        const double h = step_ * std::abs(p[j]);
+        std::vector<double> q = p;
+        q[j] = p[j] + h;
+        model_(q, plus.data());
+        q[j] = p[j] - h;
+        model_(q, minus.data());
+        for (int i = 0; i < m; ++i) jacobians[j][i] = (plus[i] - minus[i]) / (2.0 * h);
+      }
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
+ private:
+  ResidualModel model_;
+  double step_;
+};
+
+}  // namespace voidwave::fitting::detail

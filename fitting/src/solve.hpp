@@ -1,0 +1,28 @@
+#pragma once
+// Internal: the one Ceres solve and uncertainty estimate all three fits share.
+#include <ceres/ceres.h>
+
+#include <vector>
+
+#include "voidwave/fitting/fit.hpp"
+
+namespace voidwave::fitting::detail {
+
+// `values[i]` is parameter block i (size 1) of `problem`; residuals are already divided by
+// their noise scale. Solves; throws NumericalError (naming the method and Ceres' report)
+// unless Ceres converged; fills r.values, standard errors, covariance and correlation (Ceres
+// Covariance, times max(1, reduced chi^2) when `inflate` — the noise scale was an
+// estimate), determined flags with a warning per undetermined parameter, and the
+// iteration and cost fields of r.residuals. Returns the raw (loss-free) scaled residuals.
+std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<double>& values,
+                                       const SolverOptions& options, bool inflate, FitResult& r);
+
+// Lower bound 0 on every parameter (every family's parameters are positive).
+void add_parameter_blocks(ceres::Problem& problem, std::vector<double>& values);
+
+FitResult empty_result(const std::string& method, const ClosureFamily& family, const std::vector<double>& initial);
+
+void check_options(const SolverOptions& o);
+void check_initial(const ClosureFamily& family, const std::vector<double>& initial);
+
+}  // namespace voidwave::fitting::detail

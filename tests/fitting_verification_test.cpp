@@ -1,0 +1,129 @@
+// Each fit recovers known closures from synthetic data made by voidwave's own 1D model and
+// closures with stated noise (issue 7): the estimates lie within 3 reported standard errors
+// of the truth (a 99.7 % interval for Gaussian noise; the noise is seeded, so each check is
+// deterministic), and the digits recovered are stated, as in Ceres' NIST tests.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+#include <random>
+
+#include "fitting_synthetic.hpp"
+#include "voidwave/common/error.hpp"
+#include "voidwave/fitting/fit.hpp"
+
+namespace voidwave {
+namespace {
+using fitting::ClosureFamily;
+using testing::digits;
+
+void report(const fitting::FitResult& r, const std::vector<double>& truth) {
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    std::cout << r.method << ": " << r.keys[i] << " = " << std::setprecision(8) << r.values[i] << " +- "
+              << std::setprecision(3) << r.standard_errors[i] << " (truth " << truth[i] << ", "
+              << (r.values[i] - truth[i]) / r.standard_errors[i] << " sigma, digits " << digits(r.values[i], truth[i])
+              << ")\n";
+  for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
+  std::cout << "  residuals " << r.residuals.count << ", rms " << r.residuals.rms << " " << r.residuals.units
+            << ", reduced chi^2 " << r.residuals.reduced_chi_square << ", iterations " << r.residuals.iterations << "\n";
+}
+
+TEST(FittingVerification, StressFitRecoversContactPressureAndDivergentViscosity) {
+  const ClosureFamily family("contact", "divergent", 0.64);
+  const std::vector<double> truth{0.2107, 0.3, 2.0};
+  const auto dir = std::filesystem::temp_directory_path() / "voidwave_fit_stress_verification";
+  const double noise = 0.02;  // Pa: ~3 % of the pressure at phi0
+  testing::write_stress_run(dir, family, truth, noise, "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.1\n");
+  const auto run = fitting::RunDirectory::read(dir);
+  const fitting::FitResult r = fitting::fit_stress({run}, family, {0.1, 1.0, 1.0}, {});
+  report(r, truth);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_TRUE(r.determined[i]) << r.keys[i];
+    EXPECT_LT(std::abs(r.values[i] - truth[i]), 3.0 * r.standard_errors[i]) << r.keys[i];
+  }
+  // The robust scale recovers the noise (MAD consistency; 7600 samples: ~1 % sampling error).
+  EXPECT_NEAR(r.residuals.scale, noise, 0.05 * noise);
+  // Outliers (|r| > 3 s): the spikes on interior slabs, plus ~0.27 % of Gaussian samples
+  // (20 of 7600, binomial spread ~4.5; 5 spreads allowed).
+  int spikes = 0;
+  for (int n = 0; n < 200; ++n)
+    for (int j = 1; j < 39; ++j) spikes += (n * 40 + j + 1) % 100 == 0;
+  EXPECT_GE(r.residuals.outliers, spikes);
+  EXPECT_LE(r.residuals.outliers, spikes + 20 + 23);
+  // Digits recovered (measured, stated in fitting/README.md): contact_scale 3, value 2, exponent 2.
+  EXPECT_GE(digits(r.values[0], truth[0]), 3.0);
+  EXPECT_GE(digits(r.values[1], truth[1]), 2.0);
+  EXPECT_GE(digits(r.values[2], truth[2]), 2.0);
+  std::filesystem::remove_all(dir);
+}
+
+// Small forced bed for the solver-based fits: 1000 beads (solid height 2.6 cm, a 6 cm bed
+// at phi0 = 0.428), 64 cells of 1.9 mm.
+Scene small_bed(const std::string& extra) {
+  return Scene::from_string(testing::synthetic_scene(extra), "<fitting test>",
+                            {"particles.count=1000", "twofluid.cells=64"});
+}
+
+TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
+  const ClosureFamily family("linear", "constant", 0.64);
+  const std::vector<double> truth{6.0, 1.0};
+  fitting::ResponseFitOptions o;
+  std::vector<fitting::ResponseData> data;
+  std::mt19937_64 rng(7);
+  for (const auto& [U, f] : std::vector<std::pair<double, double>>{{0.03, 1.0}, {0.03, 2.0}}) {
+    const Scene scene = small_bed("[closures.particle_pressure]\nmodel = \"linear\"\n[twofluid]\n");
+    fitting::ResponseData d{twofluid_run_from_scene(scene), 1e-4, f, {}, {}, {}};
+    d.run.column.superficial_velocity = U;
+    d.run.uniform_solid_fraction = uniform_solid_fraction(d.run.column.suspension, d.run.column.closures, U);
+    const double bed = d.run.solid_height / d.run.uniform_solid_fraction;
+    for (double z = 0.005; z < 0.7 * bed; z += 0.002) d.heights.push_back(z);
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<std::complex<double>> x = fitting::response_model(d, family, truth, o);
+    std::cout << "response model: " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
+    double scale = 0.0;
+    for (const auto& v : x) scale = std::max(scale, std::abs(v));
+    std::normal_distribution<double> gauss(0.0, 0.02 * scale);  // 2 % of the peak harmonic
+    for (const auto& v : x) d.harmonic.push_back(v + std::complex<double>(gauss(rng), gauss(rng))), d.error.push_back(0.02 * scale);
+    data.push_back(d);
+  }
+  const fitting::FitResult r = fitting::fit_response(data, family, {4.5, 0.75}, o);
+  report(r, truth);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_TRUE(r.determined[i]) << r.keys[i];
+    EXPECT_LT(std::abs(r.values[i] - truth[i]), 3.0 * r.standard_errors[i]) << r.keys[i];
+  }
+}
+
+TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
+  // Nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the probes), 4 s, phase
+  // averages over the last 2 s at three probes; noise 0.005 in phi and 0.5 mm/s in v per
+  // sample, i.e. errors of the bin means 0.005/sqrt(5) (5 samples per bin).
+  const ClosureFamily family("contact", "constant", 0.64);
+  const std::vector<double> truth{0.2107, 1.0};
+  const Scene scene = Scene::from_string(
+      testing::synthetic_scene("[twofluid]\ncells = 48\nend_time = 4.0\noutput_interval = 0.02\n"
+                               "probe_heights = [0.01, 0.02, 0.03]\n"
+                               "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.2107\n"),
+      "<waveform test>");
+  fitting::WaveformFitOptions o;
+  const auto start = std::chrono::steady_clock::now();
+  fitting::WaveformData d = fitting::waveform_model(twofluid_run_from_scene(scene), family, truth, o);
+  std::cout << "waveform model: " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
+  std::mt19937_64 rng(11);
+  const double per_bin = std::sqrt(100.0 / o.phase_bins);
+  std::normal_distribution<double> gp(0.0, 0.005 / per_bin), gv(0.0, 5e-4 / per_bin);
+  for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
+    for (int b = 0; b < o.phase_bins; ++b) {
+      d.solid_fraction[j][b] += gp(rng), d.solid_fraction_error[j][b] = 0.005 / per_bin;
+      d.particle_velocity[j][b] += gv(rng), d.particle_velocity_error[j][b] = 5e-4 / per_bin;
+    }
+  const fitting::FitResult r = fitting::fit_waveform({d}, family, {0.3, 0.7}, o);
+  report(r, truth);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_TRUE(r.determined[i]) << r.keys[i];
+    EXPECT_LT(std::abs(r.values[i] - truth[i]), 3.0 * r.standard_errors[i]) << r.keys[i];
+  }
+}
+
+}  // namespace
+}  // namespace voidwave
