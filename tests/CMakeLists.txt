@@ -34,6 +34,9 @@ gtest_discover_tests(voidwave_regression_tests PROPERTIES LABELS regression)
 
 # fitting/ (issue 7): bad input and closures files (unit), recovery of known closures
 # from synthetic data (verification).
+add_executable(voidwave_fitting_unit_tests fitting_test.cpp)
+target_link_libraries(voidwave_fitting_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
+gtest_discover_tests(voidwave_fitting_unit_tests PROPERTIES LABELS unit)
 add_executable(voidwave_fitting_tests fitting_verification_test.cpp)
 target_link_libraries(voidwave_fitting_tests PRIVATE voidwave_fitting GTest::gtest_main)
 gtest_discover_tests(voidwave_fitting_tests PROPERTIES LABELS verification)

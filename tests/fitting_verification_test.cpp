@@ -95,17 +95,18 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
 }
 
 TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
-  // Nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the probes), 4 s, phase
-  // averages over the last 2 s at three probes; noise 0.005 in phi and 0.5 mm/s in v per
+  // Nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the probes), 3 s on 32
+  // cells, phase averages over the last 2 s at three probes; noise 0.005 in phi and 0.5 mm/s in v per
   // sample, i.e. errors of the bin means 0.005/sqrt(5) (5 samples per bin).
   const ClosureFamily family("contact", "constant", 0.64);
   const std::vector<double> truth{0.2107, 1.0};
   const Scene scene = Scene::from_string(
-      testing::synthetic_scene("[twofluid]\ncells = 48\nend_time = 4.0\noutput_interval = 0.02\n"
+      testing::synthetic_scene("[twofluid]\ncells = 32\nend_time = 3.0\noutput_interval = 0.02\n"
                                "probe_heights = [0.01, 0.02, 0.03]\n"
                                "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.2107\n"),
       "<waveform test>");
   fitting::WaveformFitOptions o;
+  o.discard = 1.0;
   const auto start = std::chrono::steady_clock::now();
   fitting::WaveformData d = fitting::waveform_model(twofluid_run_from_scene(scene), family, truth, o);
   std::cout << "waveform model: " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";

@@ -145,22 +145,21 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
     }
     return true;
   };
+  // Null directions first (Ceres Covariance refuses a rank-deficient problem), then the
+  // covariance of the rest.
   std::vector<bool> usable = r.determined;
+  const std::vector<bool> null = null_space_parameters(problem, blocks, values);
+  for (int i = 0; i < n; ++i)
+    if (null[i] && usable[i]) {
+      usable[i] = false;
+      r.warnings.push_back(r.keys[i] + " is not determined: it lies along a null direction of the Jacobian (the "
+                                       "data do not constrain it, or only in a fixed combination with another parameter)");
+    }
   Eigen::MatrixXd cov;
   if (!compute(usable, cov)) {
-    for (double* b : blocks) problem.SetParameterBlockVariable(b);
-    const std::vector<bool> null = null_space_parameters(problem, blocks, values);
-    for (int i = 0; i < n; ++i)
-      if (null[i] && usable[i]) {
-        usable[i] = false;
-        r.warnings.push_back(r.keys[i] + " is not determined: it lies along a null direction of the Jacobian (the "
-                                         "data do not constrain it, or only in a fixed combination with another parameter)");
-      }
-    if (!compute(usable, cov)) {
-      for (int i = 0; i < n; ++i) usable[i] = false;
-      cov = Eigen::MatrixXd::Constant(n, n, kNaN);
-      r.warnings.push_back("Ceres Covariance failed: no parameter has a reliable uncertainty");
-    }
+    for (int i = 0; i < n; ++i) usable[i] = false;
+    cov = Eigen::MatrixXd::Constant(n, n, kNaN);
+    r.warnings.push_back("Ceres Covariance failed: no parameter has a reliable uncertainty");
   }
   for (double* b : blocks) problem.SetParameterBlockVariable(b);
   r.covariance = cov;
