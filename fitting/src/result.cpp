@@ -184,6 +184,37 @@ std::string closures_toml(const FitResult& r) {
     << "\noutliers = " << r.residuals.outliers << "\ninitial_cost = " << toml_number(r.residuals.initial_cost)
     << "\nfinal_cost = " << toml_number(r.residuals.final_cost) << "\niterations = " << r.residuals.iterations
     << "\ntermination = " << toml_string(r.residuals.termination) << "\n";
+  // P_p(phi), mu_p(phi) with standard errors by the delta method (var = g^T C g, g by
+  // central differences of relative step 1e-6) for plots with uncertainty bands.
+  std::vector<double> grid, pp, pe, mu, me;
+  for (int k = 0; k <= 40; ++k) {
+    const double phi = 0.05 + (0.95 * r.family.packing_fraction() - 0.05) * k / 40.0;
+    auto band = [&](auto&& f, std::vector<double>& value, std::vector<double>& error) {
+      value.push_back(f(r.values.data()));
+      std::vector<double> g(n);
+      bool known = true;
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<double> a = r.values, b = r.values;
+        const double h = 1e-6 * std::abs(r.values[i]) + 1e-300;
+        a[i] += h, b[i] -= h;
+        g[i] = (f(a.data()) - f(b.data())) / (2.0 * h);
+        known = known && (r.determined[i] || g[i] == 0.0);
+      }
+      double var = 0.0;
+      for (std::size_t i = 0; i < n && known; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+          if (g[i] != 0.0 && g[j] != 0.0) var += g[i] * r.covariance(i, j) * g[j];
+      error.push_back(known ? std::sqrt(var) : kNaN);
+    };
+    grid.push_back(phi);
+    band([&](const double* q) { return r.family.pressure(q, phi); }, pp, pe);
+    band([&](const double* q) { return r.family.viscosity(q, phi); }, mu, me);
+  }
+  auto list = [](const std::vector<double>& v) { return toml_array(v.size(), [&](std::size_t i) { return toml_number(v[i]); }); };
+  o << "\n# fitted P_p(phi) [Pa] and mu_p(phi) [Pa s] with standard errors (delta method; nan: not determined)\n"
+    << "[fit.curves]\nsolid_fraction = " << list(grid) << "\nparticle_pressure = " << list(pp)
+    << "\nparticle_pressure_error = " << list(pe) << "\nparticle_viscosity = " << list(mu)
+    << "\nparticle_viscosity_error = " << list(me) << "\n";
   for (const PhysicalSanity& p : r.sanity)
     o << "\n[[sanity]]\nsuperficial_velocity = " << toml_number(p.superficial_velocity)
       << "\nsolid_fraction = " << toml_number(p.solid_fraction) << "\npressure_slope = " << toml_number(p.pressure_slope)
