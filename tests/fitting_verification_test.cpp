@@ -92,6 +92,12 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
     EXPECT_TRUE(r.determined[i]) << r.keys[i];
     EXPECT_LT(std::abs(r.values[i] - truth[i]), 3.0 * r.standard_errors[i]) << r.keys[i];
   }
+  // Digits recovered (measured 2.5 and 2.5). On this 6 cm bed the piston's near field, where
+  // the evanescent branch is viscous, lets the response fix mu_p too (PHYSICS.md §6 speaks of
+  // the travelling branch of a long bed, k << k_c).
+  EXPECT_GE(digits(r.values[0], truth[0]), 2.0);
+  EXPECT_GE(digits(r.values[1], truth[1]), 2.0);
+  EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0, 3.0 * std::sqrt(2.0 / 74));  // 76 residuals, 2 parameters
 }
 
 TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
@@ -108,7 +114,8 @@ TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
   fitting::WaveformFitOptions o;
   o.discard = 1.0;
   const auto start = std::chrono::steady_clock::now();
-  fitting::WaveformData d = fitting::waveform_model(twofluid_run_from_scene(scene), family, truth, o);
+  const TwoFluidRun run = twofluid_run_from_scene(scene);
+  fitting::WaveformData d = fitting::waveform_model(run, family, truth, fitting::output_times(run, o.discard), o);
   std::cout << "waveform model: " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
   std::mt19937_64 rng(11);
   const double per_bin = std::sqrt(100.0 / o.phase_bins);
@@ -124,6 +131,10 @@ TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
     EXPECT_TRUE(r.determined[i]) << r.keys[i];
     EXPECT_LT(std::abs(r.values[i] - truth[i]), 3.0 * r.standard_errors[i]) << r.keys[i];
   }
+  // Digits recovered (measured 1.5 and 2.8): mu_p is fixed better than P_p by the wave shape.
+  EXPECT_GE(digits(r.values[0], truth[0]), 1.0);
+  EXPECT_GE(digits(r.values[1], truth[1]), 2.0);
+  EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0, 3.0 * std::sqrt(2.0 / 118));  // 120 residuals, 2 parameters
 }
 
 }  // namespace

@@ -67,7 +67,9 @@ FitResult empty_result(const std::string& method, const ClosureFamily& family, c
 void add_parameter_blocks(ceres::Problem& problem, std::vector<double>& values) {
   for (double& v : values) {
     problem.AddParameterBlock(&v, 1);
-    problem.SetParameterLowerBound(&v, 0, 0.0);
+    // Strictly positive: every family's parameters are, and a relative finite-difference
+    // step needs a non-zero value. 1e-6 of the start is far below any plausible value.
+    problem.SetParameterLowerBound(&v, 0, 1e-6 * v);
   }
 }
 
@@ -111,13 +113,19 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   r.residuals.count = static_cast<int>(residuals.size());
   r.residuals.reduced_chi_square = chi2 / dof;
   const double factor = inflate ? std::max(1.0, r.residuals.reduced_chi_square) : 1.0;
+  // Fits with stated data errors: chi^2/dof > 4 is beyond any noise fluctuation for dof >= 10
+  // (its spread is sqrt(2/dof)): the model does not describe the data within their errors.
+  if (inflate && r.residuals.reduced_chi_square > 4.0)
+    r.warnings.push_back("reduced chi^2 = " + number(r.residuals.reduced_chi_square) +
+                         ": the model misses the data by more than their errors (systematic misfit); the standard "
+                         "errors are inflated by sqrt(chi^2) but do not bound a model error");
 
   r.values = values;
   r.determined.assign(n, true);
   for (int i = 0; i < n; ++i)
-    if (!(values[i] > 0.0)) {
+    if (!(values[i] > 1.000001e-6 * r.initial[i])) {
       r.determined[i] = false;
-      r.warnings.push_back(r.keys[i] + " ended at its bound 0: not determined by these data");
+      r.warnings.push_back(r.keys[i] + " ended at its lower bound (1e-6 of the start): not determined by these data");
     }
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;

@@ -17,7 +17,7 @@ namespace voidwave::fitting::detail {
 std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<double>& values,
                                        const SolverOptions& options, bool inflate, FitResult& r);
 
-// Lower bound 0 on every parameter (every family's parameters are positive).
+// Lower bound 1e-6 x the starting value on every parameter (every family's are positive).
 void add_parameter_blocks(ceres::Problem& problem, std::vector<double>& values);
 
 FitResult empty_result(const std::string& method, const ClosureFamily& family, const std::vector<double>& initial);

@@ -37,7 +37,7 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
   const std::string scene_file = (run.path / "scene.toml").string();
   if (!run.scene.has_section("base"))
     throw InputError(scene_file + ": no [base]: the run is not forced, there is no phase-locked waveform");
-  WaveformData d{twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}};
+  WaveformData d{twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}, {}};
   const double f = run.scene.number("base.frequency");
   const std::filesystem::path path = run.path / "probes.csv";
   const CsvTable t = read_csv(path);
@@ -54,6 +54,10 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
       throw InputError(path.string() + ": probe at " + std::to_string(z) + " m has " + std::to_string(s[0].size()) +
                        " samples after " + std::to_string(o.discard) + " s; need >= 2 per phase bin (" +
                        std::to_string(2 * o.phase_bins) + ")");
+    if (d.probe_heights.empty()) d.times = s[0];
+    if (s[0] != d.times)
+      throw InputError(path.string() + ": the probe at " + std::to_string(z) +
+                       " m is sampled at other times than the first probe (the waveform fit needs one time base)");
     d.probe_heights.push_back(z);
     add_probe(d, f, s[0], s[1], s[2], o);
   }
@@ -63,8 +67,18 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
   return d;
 }
 
+std::vector<double> output_times(const TwoFluidRun& run, double discard) {
+  std::vector<double> t;
+  const long n_out = std::lround(run.end_time / run.output_interval);
+  for (long k = 0; k <= n_out; ++k) {  // the output times of run_twofluid
+    const double time = std::min(k * run.output_interval, run.end_time);
+    if (time >= discard) t.push_back(time);
+  }
+  return t;
+}
+
 WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
-                            const WaveformFitOptions& o) {
+                            const std::vector<double>& times, const WaveformFitOptions& o) {
   TwoFluidRun r = run;
   r.column.closures = family.apply(r.column.closures, p.data());
   r.integrator = o.model;
@@ -74,22 +88,17 @@ WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
   ColumnIntegrator in(column, y0, 0.0, r.integrator);
   const PistonMotion& piston = r.column.piston;
   const std::size_t probes = r.probe_heights.size();
-  std::vector<double> t;
   std::vector<std::vector<double>> phi(probes), v(probes);
-  const long n_out = std::lround(r.end_time / r.output_interval);
-  for (long k = 0; k <= n_out; ++k) {  // the output times of run_twofluid
-    const double time = std::min(k * r.output_interval, r.end_time);
-    if (k > 0) in.advance_to(time);
-    if (time < o.discard) continue;
-    t.push_back(time);
+  for (double time : times) {
+    if (time > 0.0) in.advance_to(time);
     const double zb = piston.position(time), vb = piston.velocity(time);
     for (std::size_t j = 0; j < probes; ++j) {
-      const auto [ph, vel] = sample_column(column, k > 0 ? in.state() : y0.data(), r.probe_heights[j] - zb);
+      const auto [ph, vel] = sample_column(column, time > 0.0 ? in.state() : y0.data(), r.probe_heights[j] - zb);
       phi[j].push_back(ph), v[j].push_back(vel + vb);
     }
   }
-  WaveformData d{run, r.probe_heights, {}, {}, {}, {}};
-  for (std::size_t j = 0; j < probes; ++j) add_probe(d, piston.frequency, t, phi[j], v[j], o);
+  WaveformData d{run, r.probe_heights, times, {}, {}, {}, {}};
+  for (std::size_t j = 0; j < probes; ++j) add_probe(d, piston.frequency, times, phi[j], v[j], o);
   return d;
 }
 
@@ -112,7 +121,7 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   auto model = [&](const std::vector<double>& p, double* res) {
     int k = 0;
     for (const WaveformData& d : data) {
-      const WaveformData w = waveform_model(d.run, family, p, o);
+      const WaveformData w = waveform_model(d.run, family, p, d.times, o);
       for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
         for (int b = 0; b < o.phase_bins; ++b) {
           res[k++] = (w.solid_fraction[j][b] - d.solid_fraction[j][b]) / sigma(d.solid_fraction_error[j][b]);

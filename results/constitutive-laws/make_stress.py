@@ -3,7 +3,7 @@
 
 Reads RUN/fields.csv (time,height,solid_fraction,particle_velocity), writes OUT/fields.csv with
 the DEM columns step,...,stress_zz_kinetic,stress_zz_contact [Pa] (PHYSICS.md §8) and copies
-scene.toml. Truth: contact pressure c phi/(phi_max - phi), c = 0.2107 Pa, phi_max = 0.64;
+scene.toml. Truth: contact pressure c phi/(phi_max - phi), c = 0.4214 Pa, phi_max = 0.64;
 mu_p = 1 Pa s. Noise: Gaussian, 0.02 Pa, seeded; split 30 % kinetic (with the viscous
 stress), 70 % contact. Standard library only.
 """
@@ -11,7 +11,7 @@ import random, shutil, sys
 from pathlib import Path
 
 run, out = Path(sys.argv[1]), Path(sys.argv[2])
-c, phi_max, mu, noise = 0.2107, 0.64, 1.0, 0.02
+c, phi_max, mu, noise = 0.4214, 0.64, 1.0, 0.02
 out.mkdir(parents=True, exist_ok=True)
 shutil.copy(run / "scene.toml", out / "scene.toml")
 rows = [l.strip().split(",") for l in open(run / "fields.csv") if l.strip() and not l.startswith("#")][1:]

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Constitutive laws from simulation (issue 7): the three fits of `voidwave fit` on
 # synthetic data made by voidwave's own 1D model with known closures (scene.toml: contact
-# P_p with c = 0.2107 Pa, mu_p = 1 Pa s), then the table and the figure.
+# P_p with c = 0.4214 Pa, mu_p = 1 Pa s), then the table and the figure.
 #   ./run.sh           full study (~2-4 min on one core)
 #   ./run.sh --smoke   CI size: shorter runs, the stress and waveform fits only (~30 s)
 # VOIDWAVE=path/to/voidwave overrides the binary (default ../../build/apps/voidwave).
@@ -12,7 +12,7 @@ SMOKE=0
 [ "${1:-}" = "--smoke" ] && SMOKE=1
 OUT=out
 rm -rf "$OUT" && mkdir -p "$OUT"
-START="--start closures.particle_pressure.contact_scale=0.12 --start closures.particle_viscosity.value=0.6"
+START="--start closures.particle_pressure.contact_scale=0.3 --start closures.particle_viscosity.value=0.7"
 
 # 1. The "truth": a forced nonlinear run (A = 1 mm, 2 Hz).
 END=6.0; [ $SMOKE = 1 ] && END=3.0
@@ -26,11 +26,11 @@ python3 make_stress.py "$OUT/truth" "$OUT/stress-run"
 "$VW" fit "$OUT/truth" --method waveform --discard $( [ $SMOKE = 1 ] && echo 1 || echo 2 ) $START \
   --out "$OUT/waveform.toml" > "$OUT/waveform.log"
 
-# 4. Forced response: small-amplitude runs (A = 0.1 mm) at 1, 2, 3 Hz against the global
+# 4. Forced response: small-amplitude runs (A = 0.03 mm) at 1, 2, 3 Hz against the global
 #    linear response.
 if [ $SMOKE = 0 ]; then
   for f in 1 2 3; do
-    "$VW" twofluid scene.toml --set base.amplitude=1e-4 --set base.frequency=$f --set twofluid.end_time=12 \
+    "$VW" twofluid scene.toml --set base.amplitude=3e-5 --set base.frequency=$f --set twofluid.end_time=12 \
       --out "$OUT/response-$f" 2>/dev/null
   done
   "$VW" fit "$OUT/response-1" "$OUT/response-2" "$OUT/response-3" --method response --discard 6 $START \

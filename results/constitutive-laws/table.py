@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Table of the three fits (closures.toml files in OUT) against the truth of scene.toml, and
 the gnuplot data: OUT/curves_<method>.dat (phi, P_p, err, mu_p, err) and OUT/stress_binned.dat
-(the stress data by solid-fraction bin). Digits = -log10 |estimate - truth| / |truth|."""
+(the stress data by solid-fraction bin), OUT/stress_samples.dat. Digits = -log10 |estimate - truth| / |truth|."""
 import math, sys, tomllib
 from pathlib import Path
 
 out = Path(sys.argv[1])
-truth = {"closures.particle_pressure.contact_scale": 0.2107, "closures.particle_viscosity.value": 1.0}
+truth = {"closures.particle_pressure.contact_scale": 0.4214, "closures.particle_viscosity.value": 1.0}
 print("| method | parameter | truth | estimate | std. error | (est - truth)/err | digits | determined | reduced chi^2 | P'(phi0) [Pa] | verdict |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for method in ("stress", "response", "waveform"):
@@ -27,6 +27,12 @@ for method in ("stress", "response", "waveform"):
         for row in zip(c["solid_fraction"], c["particle_pressure"], c["particle_pressure_error"],
                        c["particle_viscosity"], c["particle_viscosity_error"]):
             g.write(" ".join(repr(x) for x in row) + "\n")
+    if method == "stress":
+        rows = [l.split(",") for l in open(out / "stress-run" / "fields.csv") if l[0].isdigit()]
+        with open(out / "stress_samples.dat", "w") as g:  # every 13th slab sample: phi, -sigma_zz, contact part
+            for r in rows[::13]:
+                if r[3] != "nan" and float(r[3]) >= 0.05:
+                    g.write(f"{r[3]} {-(float(r[5]) + float(r[6]))!r} {-float(r[6])!r}\n")
     if method == "stress" and "stress_parts" in t:
         p = t["stress_parts"]
         with open(out / "stress_binned.dat", "w") as g:

@@ -180,16 +180,22 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
 // --- waveform fit (PHYSICS.md §7) --------------------------------------------------------
 
 struct WaveformData {
-  TwoFluidRun run;                       // scene of the run (end time, output interval, probes)
+  TwoFluidRun run;                       // scene of the run (forcing, probes, closures)
   std::vector<double> probe_heights;     // [m]
+  // Sample times after the discard [s], the same for every probe; the model is sampled at
+  // exactly these times, so that data and model fall into the same phase bins.
+  std::vector<double> times;
   // Per probe, per phase bin: phase-locked mean and its standard error, of phi [-] and v [m/s].
   std::vector<std::vector<double>> solid_fraction, solid_fraction_error;
   std::vector<std::vector<double>> particle_velocity, particle_velocity_error;
 };
 WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOptions& options);
-// Phase averages of the time-integrated twofluid model with parameters p (errors zero).
+// Phase averages of the time-integrated twofluid model with parameters p sampled at `times`
+// (errors zero).
 WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
-                            const WaveformFitOptions& options);
+                            const std::vector<double>& times, const WaveformFitOptions& options);
+// The sample times of a twofluid run of `run`: every output_interval from `discard` on.
+std::vector<double> output_times(const TwoFluidRun& run, double discard);
 FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamily& family,
                        const std::vector<double>& initial, const WaveformFitOptions& options);
 
