@@ -11,16 +11,27 @@ namespace voidwave {
 
 void add_fit_command(CLI::App& app, FitCommand& command) {
   FitCommand* c = &command;
-  c->app = app.add_subcommand("fit", "fit P_p(phi) and mu_p(phi) to run directories (PHYSICS.md §6–§8), write closures.toml");
-  c->app->add_option("runs", c->runs, "run directories (scene.toml, fields.csv, probes.csv)")->required();
-  c->app->add_option("--method", c->options.method, "stress (DEM stress, §8), response (forced harmonic, §6), waveform (§7)")
+  c->app = app.add_subcommand(
+      "fit",
+      "fit P_p(phi) and mu_p(phi) to run directories (PHYSICS.md §6–§8), write closures.toml");
+  c->app->add_option("runs", c->runs, "run directories (scene.toml, fields.csv, probes.csv)")
+      ->required();
+  c->app
+      ->add_option("--method", c->options.method,
+                   "stress (DEM stress, §8), response (forced harmonic, §6), waveform (§7)")
       ->check(CLI::IsMember({"stress", "response", "waveform"}));
   c->app->add_option("--out", c->out, "closures file to write (default closures.toml)");
-  c->app->add_option("--pressure", c->options.pressure_model, "P_p family: linear, contact, kinetic, kinetic-contact (default: the scene's)");
-  c->app->add_option("--viscosity", c->options.viscosity_model, "mu_p family: constant, divergent (default: the scene's)");
-  c->app->add_option("--start", c->options.start, "starting value KEY=VALUE, e.g. closures.particle_pressure.slope=3");
-  c->app->add_option("--discard", c->options.stress.discard, "initial transient left out [s] (stress 0, response 6, waveform 2)");
-  c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations, "Ceres iteration limit (default 100)");
+  c->app->add_option(
+      "--pressure", c->options.pressure_model,
+      "P_p family: linear, contact, kinetic, kinetic-contact (default: the scene's)");
+  c->app->add_option("--viscosity", c->options.viscosity_model,
+                     "mu_p family: constant, divergent (default: the scene's)");
+  c->app->add_option("--start", c->options.start,
+                     "starting value KEY=VALUE, e.g. closures.particle_pressure.slope=3");
+  c->app->add_option("--discard", c->options.stress.discard,
+                     "initial transient left out [s] (stress 0, response 6, waveform 2)");
+  c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,
+                     "Ceres iteration limit (default 100)");
   c->app->add_flag("--print", c->print, "also print the written closures.toml on stdout");
 }
 
@@ -28,7 +39,8 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   fitting::RunFitOptions o = c.options;
   // One --discard and --max-iterations for whichever method runs.
   if (c.app->count("--discard")) o.response.discard = o.waveform.discard = o.stress.discard;
-  o.response.solver.max_iterations = o.waveform.solver.max_iterations = o.stress.solver.max_iterations;
+  o.response.solver.max_iterations = o.waveform.solver.max_iterations =
+      o.stress.solver.max_iterations;
   err << "fit: method " << o.method << ", " << c.runs.size() << " run(s)\n";
   const fitting::FitResult r = fitting::fit_run_directories({c.runs.begin(), c.runs.end()}, o);
   fitting::write_closures_file(c.out, r);
@@ -36,13 +48,16 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
     out << fitting::closures_toml(r);
     return 0;
   }
-  out << "voidwave fit (" << r.method << "): " << r.family.pressure_name() << " P_p, " << r.family.viscosity_name()
-      << " mu_p; " << r.residuals.count << " residuals, " << r.residuals.iterations << " iterations, reduced chi^2 "
-      << std::setprecision(4) << r.residuals.reduced_chi_square << "\n";
+  out << "voidwave fit (" << r.method << "): " << r.family.pressure_name() << " P_p, "
+      << r.family.viscosity_name() << " mu_p; " << r.residuals.count << " residuals, "
+      << r.residuals.iterations << " iterations, reduced chi^2 " << std::setprecision(4)
+      << r.residuals.reduced_chi_square << "\n";
   for (std::size_t i = 0; i < r.values.size(); ++i)
-    out << "  " << std::left << std::setw(42) << r.keys[i] << std::setprecision(6) << r.values[i] << " +- "
-        << std::setprecision(3) << r.standard_errors[i] << (r.determined[i] ? "" : "  (not determined)") << "\n";
-  for (const fitting::PhysicalSanity& p : r.sanity) out << "  sanity at U = " << p.superficial_velocity << " m/s: " << p.verdict << "\n";
+    out << "  " << std::left << std::setw(42) << r.keys[i] << std::setprecision(6) << r.values[i]
+        << " +- " << std::setprecision(3) << r.standard_errors[i]
+        << (r.determined[i] ? "" : "  (not determined)") << "\n";
+  for (const fitting::PhysicalSanity& p : r.sanity)
+    out << "  sanity at U = " << p.superficial_velocity << " m/s: " << p.verdict << "\n";
   for (const std::string& w : r.warnings) out << "  warning: " << w << "\n";
   out << "wrote " << c.out << "\n";
   return 0;

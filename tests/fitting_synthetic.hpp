@@ -16,7 +16,8 @@ namespace voidwave::testing {
 inline std::string synthetic_scene(const std::string& closures, double diameter = 1.0e-3) {
   return "[particles]\ndiameter = " + std::to_string(diameter) +
          "\ndensity = 2500.0\ncount = 500\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n"
-         "superficial_velocity = 0.030\n[base]\namplitude = 1.0e-3\nfrequency = 2.0\n[channel]\nwidth = 0.02\n" +
+         "superficial_velocity = 0.030\n[base]\namplitude = 1.0e-3\nfrequency = "
+         "2.0\n[channel]\nwidth = 0.02\n" +
          closures;
 }
 
@@ -27,10 +28,12 @@ inline std::string synthetic_scene(const std::string& closures, double diameter 
 // part) and 70 % contact; every 100th sample carries an outlier spike of +40 noise
 // standard deviations (a contact spike), which the Huber loss must resist.
 inline void write_stress_run(const std::filesystem::path& dir, const fitting::ClosureFamily& family,
-                             const std::vector<double>& truth, double noise, const std::string& scene_closures,
-                             bool with_stress = true, double diameter = 1.0e-3) {
+                             const std::vector<double>& truth, double noise,
+                             const std::string& scene_closures, bool with_stress = true,
+                             double diameter = 1.0e-3) {
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "scene.toml") << "# resolved scene\n" << synthetic_scene(scene_closures, diameter);
+  std::ofstream(dir / "scene.toml") << "# resolved scene\n"
+                                    << synthetic_scene(scene_closures, diameter);
   std::ofstream f(dir / "fields.csv");
   f << "# synthetic DEM fields\nstep,time,height,solid_fraction,particle_velocity"
     << (with_stress ? ",stress_zz_kinetic,stress_zz_contact" : "") << "\n";
@@ -42,10 +45,14 @@ inline void write_stress_run(const std::filesystem::path& dir, const fitting::Cl
     const double t = 0.02 * n;
     for (int j = 0; j < 40; ++j) {
       const double z = (j + 0.5) * 0.0015, s = z / L;
-      const double phi = 0.42 + 0.12 * std::sin(2.0 * pi * (z / 0.03 - 2.0 * t)) + 0.03 * std::cos(1.4 * pi * t);
-      const double v = 0.08 * std::sin(4.0 * pi * t) * s * (1.0 - s) + 0.01 * std::cos(2.0 * pi * t) * s;
-      const double dvdz = (0.08 * std::sin(4.0 * pi * t) * (1.0 - 2.0 * s) + 0.01 * std::cos(2.0 * pi * t)) / L;
-      const double p = family.pressure(truth.data(), phi), viscous = family.viscosity(truth.data(), phi) * dvdz;
+      const double phi =
+          0.42 + 0.12 * std::sin(2.0 * pi * (z / 0.03 - 2.0 * t)) + 0.03 * std::cos(1.4 * pi * t);
+      const double v =
+          0.08 * std::sin(4.0 * pi * t) * s * (1.0 - s) + 0.01 * std::cos(2.0 * pi * t) * s;
+      const double dvdz =
+          (0.08 * std::sin(4.0 * pi * t) * (1.0 - 2.0 * s) + 0.01 * std::cos(2.0 * pi * t)) / L;
+      const double p = family.pressure(truth.data(), phi),
+                   viscous = family.viscosity(truth.data(), phi) * dvdz;
       const double spike = (++sample % 100 == 0) ? 40.0 * noise : 0.0;
       const double kinetic = -(0.3 * p - viscous + gauss(rng) / std::sqrt(2.0) + spike);
       const double contact = -(0.7 * p + gauss(rng) / std::sqrt(2.0));

@@ -1,6 +1,7 @@
 // fitting/ bad input, closures files and the `voidwave fit` command (issue 7): every failure
 // is a clear message, and a fit never writes a closures file that claims more than it found.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,11 +20,13 @@ namespace fs = std::filesystem;
 
 const ClosureFamily kContact("contact", "divergent", 0.64);
 const std::vector<double> kTruth{0.2107, 0.3, 2.0};
-const char* kSceneClosures = "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.1\n"
-                             "[closures.particle_viscosity]\nmodel = \"divergent\"\nvalue = 1.0\nexponent = 1.0\n";
+const char* kSceneClosures =
+    "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.1\n"
+    "[closures.particle_viscosity]\nmodel = \"divergent\"\nvalue = 1.0\nexponent = 1.0\n";
 
 fs::path temp(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("voidwave_fit_" + name);
+  const fs::path p =
+      fs::temp_directory_path() / ("voidwave_fit_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   return p;
 }
@@ -41,12 +44,14 @@ std::string message_of(const std::function<void()>& f) {
 TEST(Fitting, RunWithoutStressColumnsIsAnInputErrorNamingFileAndColumn) {
   const fs::path dir = temp("no_stress");
   testing::write_stress_run(dir, kContact, kTruth, 0.02, kSceneClosures, /*with_stress=*/false);
-  const std::string m = message_of<InputError>(
-      [&] { fitting::fit_stress({fitting::RunDirectory::read(dir)}, kContact, {0.1, 1.0, 1.0}, {}); });
+  const std::string m = message_of<InputError>([&] {
+    fitting::fit_stress({fitting::RunDirectory::read(dir)}, kContact, {0.1, 1.0, 1.0}, {});
+  });
   EXPECT_NE(m.find((dir / "fields.csv").string()), std::string::npos) << m;
   EXPECT_NE(m.find("no column 'stress_zz_kinetic'"), std::string::npos) << m;
   EXPECT_NE(m.find("PHYSICS.md §8"), std::string::npos) << m;
-  const std::string missing = message_of<InputError>([&] { fitting::RunDirectory::read(temp("absent")); });
+  const std::string missing =
+      message_of<InputError>([&] { fitting::RunDirectory::read(temp("absent")); });
   EXPECT_NE(missing.find("not a directory"), std::string::npos) << missing;
   fs::remove_all(dir);
 }
@@ -56,7 +61,8 @@ TEST(Fitting, RunsOfDifferentBeadsAreNotMixedInOneFit) {
   testing::write_stress_run(a, kContact, kTruth, 0.02, kSceneClosures);
   testing::write_stress_run(b, kContact, kTruth, 0.02, kSceneClosures, true, 2.0e-3);
   const std::string m = message_of<InputError>([&] {
-    fitting::fit_stress({fitting::RunDirectory::read(a), fitting::RunDirectory::read(b)}, kContact, {0.1, 1.0, 1.0}, {});
+    fitting::fit_stress({fitting::RunDirectory::read(a), fitting::RunDirectory::read(b)}, kContact,
+                        {0.1, 1.0, 1.0}, {});
   });
   EXPECT_NE(m.find("particles.diameter = 0.002 differs from 0.001"), std::string::npos) << m;
   EXPECT_NE(m.find((b / "scene.toml").string()), std::string::npos) << m;
@@ -67,7 +73,8 @@ TEST(Fitting, AFitThatDoesNotConvergeWritesNoClosuresFile) {
   const fs::path dir = temp("no_convergence"), out = temp("no_convergence.toml");
   testing::write_stress_run(dir, kContact, kTruth, 0.02, kSceneClosures);
   std::ostringstream o, e;
-  const int code = run_cli({"fit", dir.string(), "--out", out.string(), "--max-iterations", "1"}, o, e);
+  const int code =
+      run_cli({"fit", dir.string(), "--out", out.string(), "--max-iterations", "1"}, o, e);
   EXPECT_EQ(code, kExitNumericalError) << e.str();
   EXPECT_NE(e.str().find("did not converge"), std::string::npos) << e.str();
   EXPECT_NE(e.str().find("no closures file written"), std::string::npos) << e.str();
@@ -81,7 +88,8 @@ TEST(Fitting, AnUndeterminedParameterIsWarnedAboutAndLeftOutOfTheClosures) {
   for (int i = 0; i < 200; ++i) {
     const double phi = 0.3 + 0.25 * i / 199.0;
     d.solid_fraction.push_back(phi), d.velocity_gradient.push_back(0.0);
-    d.kinetic_pressure.push_back(0.0), d.contact_pressure.push_back(0.2107 * phi / (0.64 - phi) + 1e-3 * std::sin(i));
+    d.kinetic_pressure.push_back(0.0),
+        d.contact_pressure.push_back(0.2107 * phi / (0.64 - phi) + 1e-3 * std::sin(i));
   }
   const ClosureFamily family("contact", "constant", 0.64);
   const fitting::FitResult r = fitting::fit_stress(d, family, {0.1, 1.0}, {});
@@ -89,7 +97,8 @@ TEST(Fitting, AnUndeterminedParameterIsWarnedAboutAndLeftOutOfTheClosures) {
   EXPECT_TRUE(r.determined[0]);
   EXPECT_FALSE(r.determined[1]);
   ASSERT_FALSE(r.warnings.empty());
-  EXPECT_NE(r.warnings.front().find("closures.particle_viscosity.value is not determined"), std::string::npos);
+  EXPECT_NE(r.warnings.front().find("closures.particle_viscosity.value is not determined"),
+            std::string::npos);
   EXPECT_NEAR(r.values[0], 0.2107, 3.0 * r.standard_errors[0]);
   const fs::path file = temp("undetermined.toml");
   fitting::write_closures_file(file, r);
@@ -118,13 +127,15 @@ TEST(Fitting, ClosuresFileFromFitDrivesStabilityAndItsSanityMatchesTheLocalAnaly
   const nlohmann::json j = nlohmann::json::parse(so.str());
   const toml::table& sanity = *t["sanity"].as_array()->front().as_table();
   EXPECT_NEAR(j["pressure_slope"].get<double>(), *sanity["pressure_slope"].value<double>(), 1e-9);
-  EXPECT_NEAR(j["wallis_threshold"].get<double>(), *sanity["wallis_threshold"].value<double>(), 1e-9);
+  EXPECT_NEAR(j["wallis_threshold"].get<double>(), *sanity["wallis_threshold"].value<double>(),
+              1e-9);
   EXPECT_EQ(j["scene"]["closures"]["particle_viscosity"]["model"], "divergent");
   // The absolute boundary is where the local analysis' absolute growth rate changes sign.
   Closures c;
   c.particle_pressure = ContactPressure{scale, 0.64};
-  c.particle_viscosity = DivergentViscosity{*t.at_path("closures.particle_viscosity.value").value<double>(),
-                                            *t.at_path("closures.particle_viscosity.exponent").value<double>(), 0.64};
+  c.particle_viscosity =
+      DivergentViscosity{*t.at_path("closures.particle_viscosity.value").value<double>(),
+                         *t.at_path("closures.particle_viscosity.exponent").value<double>(), 0.64};
   UniformBed bed = uniform_bed(Suspension{}, c, 0.03);
   const double p_abs = *sanity["absolute_boundary"].value<double>();
   bed.pressure_slope = p_abs * (1.0 - 1e-6);
@@ -139,7 +150,8 @@ TEST(Fitting, ClosuresFileWithAnUnknownKeyIsRefused) {
   const fs::path file = temp("bad_closures.toml");
   std::ofstream(file) << "[closures.particle_pressure]\nmodel = \"linear\"\nslop = 3.0\n";
   const std::string m = message_of<InputError>([&] { fitting::closures_file_overrides(file); });
-  EXPECT_NE(m.find("unknown closures key 'closures.particle_pressure.slop'"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown closures key 'closures.particle_pressure.slop'"), std::string::npos)
+      << m;
   fs::remove(file);
 }
 

@@ -3,6 +3,7 @@
 // of the truth (a 99.7 % interval for Gaussian noise; the noise is seeded, so each check is
 // deterministic), and the digits recovered are stated, as in Ceres' NIST tests.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <iostream>
@@ -19,21 +20,25 @@ using testing::digits;
 
 void report(const fitting::FitResult& r, const std::vector<double>& truth) {
   for (std::size_t i = 0; i < truth.size(); ++i)
-    std::cout << r.method << ": " << r.keys[i] << " = " << std::setprecision(8) << r.values[i] << " +- "
-              << std::setprecision(3) << r.standard_errors[i] << " (truth " << truth[i] << ", "
-              << (r.values[i] - truth[i]) / r.standard_errors[i] << " sigma, digits " << digits(r.values[i], truth[i])
-              << ")\n";
+    std::cout << r.method << ": " << r.keys[i] << " = " << std::setprecision(8) << r.values[i]
+              << " +- " << std::setprecision(3) << r.standard_errors[i] << " (truth " << truth[i]
+              << ", " << (r.values[i] - truth[i]) / r.standard_errors[i] << " sigma, digits "
+              << digits(r.values[i], truth[i]) << ")\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
-  std::cout << "  residuals " << r.residuals.count << ", rms " << r.residuals.rms << " " << r.residuals.units
-            << ", reduced chi^2 " << r.residuals.reduced_chi_square << ", iterations " << r.residuals.iterations << "\n";
+  std::cout << "  residuals " << r.residuals.count << ", rms " << r.residuals.rms << " "
+            << r.residuals.units << ", reduced chi^2 " << r.residuals.reduced_chi_square
+            << ", iterations " << r.residuals.iterations << "\n";
 }
 
 TEST(FittingVerification, StressFitRecoversContactPressureAndDivergentViscosity) {
   const ClosureFamily family("contact", "divergent", 0.64);
   const std::vector<double> truth{0.2107, 0.3, 2.0};
-  const auto dir = std::filesystem::temp_directory_path() / "voidwave_fit_stress_verification";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("voidwave_fit_stress_verification_" + std::to_string(::getpid()));
   const double noise = 0.02;  // Pa: ~3 % of the pressure at phi0
-  testing::write_stress_run(dir, family, truth, noise, "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.1\n");
+  testing::write_stress_run(
+      dir, family, truth, noise,
+      "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.1\n");
   const auto run = fitting::RunDirectory::read(dir);
   const fitting::FitResult r = fitting::fit_stress({run}, family, {0.1, 1.0, 1.0}, {});
   report(r, truth);
@@ -74,16 +79,21 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
     const Scene scene = small_bed("[closures.particle_pressure]\nmodel = \"linear\"\n[twofluid]\n");
     fitting::ResponseData d{twofluid_run_from_scene(scene), 1e-4, f, {}, {}, {}};
     d.run.column.superficial_velocity = U;
-    d.run.uniform_solid_fraction = uniform_solid_fraction(d.run.column.suspension, d.run.column.closures, U);
+    d.run.uniform_solid_fraction =
+        uniform_solid_fraction(d.run.column.suspension, d.run.column.closures, U);
     const double bed = d.run.solid_height / d.run.uniform_solid_fraction;
     for (double z = 0.005; z < 0.7 * bed; z += 0.002) d.heights.push_back(z);
     const auto start = std::chrono::steady_clock::now();
     const std::vector<std::complex<double>> x = fitting::response_model(d, family, truth, o);
-    std::cout << "response model: " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
+    std::cout << "response model: "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+              << " s\n";
     double scale = 0.0;
     for (const auto& v : x) scale = std::max(scale, std::abs(v));
     std::normal_distribution<double> gauss(0.0, 0.02 * scale);  // 2 % of the peak harmonic
-    for (const auto& v : x) d.harmonic.push_back(v + std::complex<double>(gauss(rng), gauss(rng))), d.error.push_back(0.02 * scale);
+    for (const auto& v : x)
+      d.harmonic.push_back(v + std::complex<double>(gauss(rng), gauss(rng))),
+          d.error.push_back(0.02 * scale);
     data.push_back(d);
   }
   const fitting::FitResult r = fitting::fit_response(data, family, {4.5, 0.75}, o);
@@ -97,26 +107,31 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
   // the travelling branch of a long bed, k << k_c).
   EXPECT_GE(digits(r.values[0], truth[0]), 2.0);
   EXPECT_GE(digits(r.values[1], truth[1]), 2.0);
-  EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0, 3.0 * std::sqrt(2.0 / 74));  // 76 residuals, 2 parameters
+  EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0,
+              3.0 * std::sqrt(2.0 / 74));  // 76 residuals, 2 parameters
 }
 
 TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
   // Nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the probes), 3 s on 32
-  // cells, phase averages over the last 2 s at three probes; noise 0.005 in phi and 0.5 mm/s in v per
-  // sample, i.e. errors of the bin means 0.005/sqrt(5) (5 samples per bin).
+  // cells, phase averages over the last 2 s at three probes; noise 0.005 in phi and 0.5 mm/s in v
+  // per sample, i.e. errors of the bin means 0.005/sqrt(5) (5 samples per bin).
   const ClosureFamily family("contact", "constant", 0.64);
   const std::vector<double> truth{0.2107, 1.0};
   const Scene scene = Scene::from_string(
-      testing::synthetic_scene("[twofluid]\ncells = 32\nend_time = 3.0\noutput_interval = 0.02\n"
-                               "probe_heights = [0.01, 0.02, 0.03]\n"
-                               "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.2107\n"),
+      testing::synthetic_scene(
+          "[twofluid]\ncells = 32\nend_time = 3.0\noutput_interval = 0.02\n"
+          "probe_heights = [0.01, 0.02, 0.03]\n"
+          "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.2107\n"),
       "<waveform test>");
   fitting::WaveformFitOptions o;
   o.discard = 1.0;
   const auto start = std::chrono::steady_clock::now();
   const TwoFluidRun run = twofluid_run_from_scene(scene);
-  fitting::WaveformData d = fitting::waveform_model(run, family, truth, fitting::output_times(run, o.discard), o);
-  std::cout << "waveform model: " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
+  fitting::WaveformData d =
+      fitting::waveform_model(run, family, truth, fitting::output_times(run, o.discard), o);
+  std::cout << "waveform model: "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+            << " s\n";
   std::mt19937_64 rng(11);
   const double per_bin = std::sqrt(100.0 / o.phase_bins);
   std::normal_distribution<double> gp(0.0, 0.005 / per_bin), gv(0.0, 5e-4 / per_bin);
@@ -134,7 +149,8 @@ TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
   // Digits recovered (measured 1.5 and 2.8): mu_p is fixed better than P_p by the wave shape.
   EXPECT_GE(digits(r.values[0], truth[0]), 1.0);
   EXPECT_GE(digits(r.values[1], truth[1]), 2.0);
-  EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0, 3.0 * std::sqrt(2.0 / 118));  // 120 residuals, 2 parameters
+  EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0,
+              3.0 * std::sqrt(2.0 / 118));  // 120 residuals, 2 parameters
 }
 
 }  // namespace

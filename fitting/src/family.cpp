@@ -8,16 +8,24 @@
 
 namespace voidwave::fitting {
 
-ClosureFamily::ClosureFamily(const std::string& p, const std::string& v, double packing) : packing_(packing) {
-  if (p == "linear") pressure_ = PressureModel::linear;
-  else if (p == "contact") pressure_ = PressureModel::contact;
-  else if (p == "kinetic") pressure_ = PressureModel::kinetic;
-  else if (p == "kinetic-contact") pressure_ = PressureModel::kinetic_contact;
+ClosureFamily::ClosureFamily(const std::string& p, const std::string& v, double packing)
+    : packing_(packing) {
+  if (p == "linear")
+    pressure_ = PressureModel::linear;
+  else if (p == "contact")
+    pressure_ = PressureModel::contact;
+  else if (p == "kinetic")
+    pressure_ = PressureModel::kinetic;
+  else if (p == "kinetic-contact")
+    pressure_ = PressureModel::kinetic_contact;
   else
     throw InputError("closures.particle_pressure.model = \"" + p +
-                     "\" is not a fit family: choose one of \"linear\", \"contact\", \"kinetic\", \"kinetic-contact\"");
-  if (v == "constant") viscosity_ = ViscosityModel::constant;
-  else if (v == "divergent") viscosity_ = ViscosityModel::divergent;
+                     "\" is not a fit family: choose one of \"linear\", \"contact\", \"kinetic\", "
+                     "\"kinetic-contact\"");
+  if (v == "constant")
+    viscosity_ = ViscosityModel::constant;
+  else if (v == "divergent")
+    viscosity_ = ViscosityModel::divergent;
   else
     throw InputError("closures.particle_viscosity.model = \"" + v +
                      "\" is not a fit family: choose one of \"constant\", \"divergent\"");
@@ -29,16 +37,21 @@ ClosureFamily::ClosureFamily(const std::string& p, const std::string& v, double 
 }
 
 ClosureFamily ClosureFamily::from_scene(const Scene& scene) {
-  return ClosureFamily(scene.string("closures.particle_pressure.model"), scene.string("closures.particle_viscosity.model"),
+  return ClosureFamily(scene.string("closures.particle_pressure.model"),
+                       scene.string("closures.particle_viscosity.model"),
                        scene.number("closures.packing_fraction"));
 }
 
 std::string ClosureFamily::pressure_name() const {
   switch (pressure_) {
-    case PressureModel::linear: return "linear";
-    case PressureModel::contact: return "contact";
-    case PressureModel::kinetic: return "kinetic";
-    case PressureModel::kinetic_contact: return "kinetic-contact";
+    case PressureModel::linear:
+      return "linear";
+    case PressureModel::contact:
+      return "contact";
+    case PressureModel::kinetic:
+      return "kinetic";
+    case PressureModel::kinetic_contact:
+      return "kinetic-contact";
   }
   return "?";
 }
@@ -50,21 +63,32 @@ std::string ClosureFamily::viscosity_name() const {
 int ClosureFamily::pressure_parameters() const {
   switch (pressure_) {
     case PressureModel::linear:
-    case PressureModel::contact: return 1;
-    case PressureModel::kinetic: return 2;
-    case PressureModel::kinetic_contact: return 3;
+    case PressureModel::contact:
+      return 1;
+    case PressureModel::kinetic:
+      return 2;
+    case PressureModel::kinetic_contact:
+      return 3;
   }
   return 0;
 }
 
-int ClosureFamily::size() const { return pressure_parameters() + (viscosity_ == ViscosityModel::constant ? 1 : 2); }
+int ClosureFamily::size() const {
+  return pressure_parameters() + (viscosity_ == ViscosityModel::constant ? 1 : 2);
+}
 
 std::vector<std::string> ClosureFamily::parameter_keys() const {
   std::vector<std::string> k;
   switch (pressure_) {
-    case PressureModel::linear: k = {"closures.particle_pressure.slope"}; break;
-    case PressureModel::contact: k = {"closures.particle_pressure.contact_scale"}; break;
-    case PressureModel::kinetic: k = {"closures.particle_pressure.scale", "closures.particle_pressure.exponent"}; break;
+    case PressureModel::linear:
+      k = {"closures.particle_pressure.slope"};
+      break;
+    case PressureModel::contact:
+      k = {"closures.particle_pressure.contact_scale"};
+      break;
+    case PressureModel::kinetic:
+      k = {"closures.particle_pressure.scale", "closures.particle_pressure.exponent"};
+      break;
     case PressureModel::kinetic_contact:
       k = {"closures.particle_pressure.scale", "closures.particle_pressure.exponent",
            "closures.particle_pressure.contact_scale"};
@@ -79,13 +103,17 @@ std::vector<double> ClosureFamily::values_from_scene(const Scene& scene) const {
   if (scene.string("closures.particle_pressure.model") != pressure_name() ||
       scene.string("closures.particle_viscosity.model") != viscosity_name())
     throw InputError(scene.source() + ": closures.particle_pressure.model = \"" +
-                     scene.string("closures.particle_pressure.model") + "\", closures.particle_viscosity.model = \"" +
-                     scene.string("closures.particle_viscosity.model") + "\" differ from the fit family (\"" +
-                     pressure_name() + "\", \"" + viscosity_name() + "\")");
+                     scene.string("closures.particle_pressure.model") +
+                     "\", closures.particle_viscosity.model = \"" +
+                     scene.string("closures.particle_viscosity.model") +
+                     "\" differ from the fit family (\"" + pressure_name() + "\", \"" +
+                     viscosity_name() + "\")");
   std::vector<double> v;
   for (const std::string& key : parameter_keys()) {
-    if (scene.has(key)) v.push_back(scene.number(key));
-    else v.push_back(key.ends_with("exponent") ? 2.0 : 1.0);  // stated starting values
+    if (scene.has(key))
+      v.push_back(scene.number(key));
+    else
+      v.push_back(key.ends_with("exponent") ? 2.0 : 1.0);  // stated starting values
   }
   return v;
 }
@@ -97,9 +125,15 @@ double ClosureFamily::pressure_slope(const double* p, double phi) const {
 Closures ClosureFamily::apply(Closures c, const double* p) const {
   c.packing_fraction = packing_;
   switch (pressure_) {
-    case PressureModel::linear: c.particle_pressure = LinearPressure{p[0]}; break;
-    case PressureModel::contact: c.particle_pressure = ContactPressure{p[0], packing_}; break;
-    case PressureModel::kinetic: c.particle_pressure = KineticPressure{p[0], p[1], packing_}; break;
+    case PressureModel::linear:
+      c.particle_pressure = LinearPressure{p[0]};
+      break;
+    case PressureModel::contact:
+      c.particle_pressure = ContactPressure{p[0], packing_};
+      break;
+    case PressureModel::kinetic:
+      c.particle_pressure = KineticPressure{p[0], p[1], packing_};
+      break;
     case PressureModel::kinetic_contact:
       c.particle_pressure = KineticContactPressure{{p[0], p[1], packing_}, {p[2], packing_}};
       break;

@@ -5,23 +5,29 @@
 
 namespace voidwave::fitting {
 
-FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs, const RunFitOptions& o) {
+FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
+                              const RunFitOptions& o) {
   if (o.method != "stress" && o.method != "response" && o.method != "waveform")
     throw InputError("--method " + o.method + ": choose one of stress, response, waveform");
   std::vector<RunDirectory> runs;
   for (const auto& d : dirs) runs.push_back(RunDirectory::read(d));
   require_same_suspension(runs);
   const Scene& first = runs.front().scene;
-  const ClosureFamily family(o.pressure_model.empty() ? first.string("closures.particle_pressure.model") : o.pressure_model,
-                             o.viscosity_model.empty() ? first.string("closures.particle_viscosity.model") : o.viscosity_model,
-                             first.number("closures.packing_fraction"));
+  const ClosureFamily family(
+      o.pressure_model.empty() ? first.string("closures.particle_pressure.model")
+                               : o.pressure_model,
+      o.viscosity_model.empty() ? first.string("closures.particle_viscosity.model")
+                                : o.viscosity_model,
+      first.number("closures.packing_fraction"));
   std::vector<double> initial;
   const std::vector<std::string> keys = family.parameter_keys();
   const bool same = first.string("closures.particle_pressure.model") == family.pressure_name() &&
                     first.string("closures.particle_viscosity.model") == family.viscosity_name();
-  if (same) initial = family.values_from_scene(first);
+  if (same)
+    initial = family.values_from_scene(first);
   else
-    for (const std::string& k : keys) initial.push_back(k.ends_with("exponent") ? 2.0 : 1.0);  // stated starting values
+    for (const std::string& k : keys)
+      initial.push_back(k.ends_with("exponent") ? 2.0 : 1.0);  // stated starting values
   for (const std::string& s : o.start) {
     const std::size_t eq = s.find('=');
     const std::string key = s.substr(0, eq);
@@ -50,7 +56,8 @@ FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs, co
     return fit_waveform(data, family, initial, o.waveform);
   }();
   if (r.runs.empty()) {
-    for (const RunDirectory& run : runs) r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
+    for (const RunDirectory& run : runs)
+      r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
     add_physical_sanity(r, runs);
   }
   return r;

@@ -24,7 +24,8 @@ class SolverResidual final : public ceres::CostFunction {
     set_num_residuals(residuals);
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const int n = static_cast<int>(parameter_block_sizes().size()), m = num_residuals();
     std::vector<double> p(n);
     for (int i = 0; i < n; ++i) p[i] = parameters[i][0];

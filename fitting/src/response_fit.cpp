@@ -21,20 +21,28 @@ using C = std::complex<double>;
 
 // Runs that differ only in the forcing share one base state and one linear operator.
 bool same_bed(const ColumnParameters& a, const ColumnParameters& b) {
-  return a.superficial_velocity == b.superficial_velocity && a.cells == b.cells && a.length == b.length &&
-         a.scheme == b.scheme && a.dilute_floor == b.dilute_floor;
+  return a.superficial_velocity == b.superficial_velocity && a.cells == b.cells &&
+         a.length == b.length && a.scheme == b.scheme && a.dilute_floor == b.dilute_floor;
 }
 }  // namespace
 
 ResponseData read_response_data(const RunDirectory& run, const ResponseFitOptions& o) {
   const std::string scene_file = (run.path / "scene.toml").string();
   if (!run.scene.has_section("base"))
-    throw InputError(scene_file + ": no [base]: the run is not forced, it has no forcing harmonic (the response fit "
-                                  "needs small-amplitude forced runs)");
-  ResponseData d{twofluid_run_from_scene(run.scene), run.scene.number("base.amplitude"),
-                 run.scene.number("base.frequency"), {}, {}, {}};
+    throw InputError(
+        scene_file +
+        ": no [base]: the run is not forced, it has no forcing harmonic (the response fit "
+        "needs small-amplitude forced runs)");
+  ResponseData d{twofluid_run_from_scene(run.scene),
+                 run.scene.number("base.amplitude"),
+                 run.scene.number("base.frequency"),
+                 {},
+                 {},
+                 {}};
   if (d.run.column.boundary != Boundary::piston)
-    throw InputError(scene_file + ": twofluid.boundary = \"periodic\": the response fit needs the piston-forced bed");
+    throw InputError(
+        scene_file +
+        ": twofluid.boundary = \"periodic\": the response fit needs the piston-forced bed");
   const std::filesystem::path path = run.path / "fields.csv";
   const CsvTable t = read_csv(path);
   const int ct = t.column("time", path.string()), ch = t.column("height", path.string()),
@@ -50,30 +58,35 @@ ResponseData read_response_data(const RunDirectory& run, const ResponseFitOption
   }
   const double bed_height = d.run.solid_height / d.run.uniform_solid_fraction;
   for (const auto& [z, s] : series) {
-    if (!finite[z] || z < o.fit_bottom || z > o.fit_top_fraction * bed_height || s.first.size() < 16) continue;
+    if (!finite[z] || z < o.fit_bottom || z > o.fit_top_fraction * bed_height ||
+        s.first.size() < 16)
+      continue;
     const Harmonic h = fit_harmonic(s.first, s.second, d.frequency);
     d.heights.push_back(z);
     d.harmonic.push_back(h.amplitude);
     d.error.push_back(h.amplitude_error);
   }
   if (d.heights.size() < 3)
-    throw InputError(path.string() + ": fewer than 3 heights in [" + std::to_string(o.fit_bottom) + ", " +
-                     std::to_string(o.fit_top_fraction * bed_height) + "] m with " +
+    throw InputError(path.string() + ": fewer than 3 heights in [" + std::to_string(o.fit_bottom) +
+                     ", " + std::to_string(o.fit_top_fraction * bed_height) + "] m with " +
                      "16 or more finite samples after " + std::to_string(o.discard) + " s");
   return d;
 }
 
 namespace {
 // Lab-frame harmonics of every data set, one GlobalAnalysis per distinct bed.
-std::vector<std::vector<C>> response_models(const std::vector<ResponseData>& data, const ClosureFamily& family,
-                                            const std::vector<double>& p, const ResponseFitOptions& o) {
+std::vector<std::vector<C>> response_models(const std::vector<ResponseData>& data,
+                                            const ClosureFamily& family,
+                                            const std::vector<double>& p,
+                                            const ResponseFitOptions& o) {
   std::vector<std::vector<C>> out(data.size());
   std::vector<bool> done(data.size(), false);
   for (std::size_t a = 0; a < data.size(); ++a) {
     if (done[a]) continue;
     ColumnParameters col = data[a].run.column;
     col.closures = family.apply(col.closures, p.data());
-    const double phi0 = uniform_solid_fraction(col.suspension, col.closures, col.superficial_velocity);
+    const double phi0 =
+        uniform_solid_fraction(col.suspension, col.closures, col.superficial_velocity);
     const GlobalAnalysis g(col, phi0, data[a].run.solid_height, o.base_state);
     const TwoFluidColumn& c = g.column();
     const std::vector<double>& base = g.base_state();
@@ -98,8 +111,8 @@ std::vector<std::vector<C>> response_models(const std::vector<ResponseData>& dat
 }
 }  // namespace
 
-std::vector<C> response_model(const ResponseData& data, const ClosureFamily& family, const std::vector<double>& p,
-                              const ResponseFitOptions& o) {
+std::vector<C> response_model(const ResponseData& data, const ClosureFamily& family,
+                              const std::vector<double>& p, const ResponseFitOptions& o) {
   return response_models({data}, family, p, o).front();
 }
 
@@ -113,7 +126,10 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   for (const ResponseData& d : data) m += 2 * static_cast<int>(d.heights.size());
   for (const ResponseData& d : data)
     for (double e : d.error)
-      if (!(e > 0.0)) throw InputError("response fit: a harmonic with zero standard error (noise-free data need a stated error)");
+      if (!(e > 0.0))
+        throw InputError(
+            "response fit: a harmonic with zero standard error (noise-free data need a stated "
+            "error)");
   auto model = [&](const std::vector<double>& p, double* res) {
     const std::vector<std::vector<C>> x = response_models(data, family, p, o);
     int k = 0;
@@ -129,7 +145,8 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   detail::add_parameter_blocks(problem, values);
   std::vector<double*> blocks;
   for (double& v : values) blocks.push_back(&v);
-  problem.AddResidualBlock(new detail::SolverResidual(family.size(), m, model, o.relative_step), nullptr, blocks);
+  problem.AddResidualBlock(new detail::SolverResidual(family.size(), m, model, o.relative_step),
+                           nullptr, blocks);
   const std::vector<double> scaled = detail::solve_and_estimate(problem, values, o.solver, true, r);
   double ss = 0.0, es = 0.0;
   int k = 0;

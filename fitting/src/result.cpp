@@ -1,4 +1,7 @@
 // What every fit reports: physical sanity (PHYSICS.md §6) and the closures.toml file.
+#include <toml++/toml.h>
+
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -6,8 +9,6 @@
 #include <limits>
 #include <map>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
@@ -21,9 +22,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::string toml_number(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(17) << x;
-  std::string t = s.str();
+  char buf[32];
+  const auto end =
+      std::to_chars(buf, buf + sizeof buf, x).ptr;  // shortest text that reads back as x
+  std::string t(buf, end);
   if (t.find_first_of(".eE") == std::string::npos) t += ".0";  // a TOML float, not an integer
   return t;
 }
@@ -59,7 +61,8 @@ double absolute_boundary(UniformBed bed) {
     return LocalDispersion(bed).absolute_mode().frequency.imag();
   };
   const LocalDispersion d(bed);
-  double lo = std::max(d.hyperbolicity_threshold() * (1.0 + 1e-9), 1e-9), hi = std::max(d.wallis_threshold(), 2.0 * lo);
+  double lo = std::max(d.hyperbolicity_threshold() * (1.0 + 1e-9), 1e-9),
+         hi = std::max(d.wallis_threshold(), 2.0 * lo);
   if (!(absolute_growth(lo) > 0.0)) return kNaN;
   for (int i = 0; i < 60 && absolute_growth(hi) > 0.0; ++i) hi *= 2.0;
   for (int i = 0; i < 100 && hi - lo > 1e-12 * hi; ++i) {
@@ -73,9 +76,11 @@ double absolute_boundary(UniformBed bed) {
 void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
   std::map<double, const RunDirectory*> by_velocity;
   for (const RunDirectory& run : runs)
-    if (run.scene.has_section("fluid")) by_velocity.emplace(run.scene.number("fluid.superficial_velocity"), &run);
+    if (run.scene.has_section("fluid"))
+      by_velocity.emplace(run.scene.number("fluid.superficial_velocity"), &run);
   if (by_velocity.empty()) {
-    r.warnings.push_back("no run has a [fluid] section: no uniform fluidized state, physical sanity not checked");
+    r.warnings.push_back(
+        "no run has a [fluid] section: no uniform fluidized state, physical sanity not checked");
     return;
   }
   const int np = r.family.pressure_parameters();
@@ -104,7 +109,8 @@ void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
       std::vector<double> a = r.values, b = r.values;
       const double h = 1e-6 * std::abs(r.values[i]) + 1e-300;
       a[i] += h, b[i] -= h;
-      g[i] = (r.family.pressure_slope(a.data(), p.solid_fraction) - r.family.pressure_slope(b.data(), p.solid_fraction)) /
+      g[i] = (r.family.pressure_slope(a.data(), p.solid_fraction) -
+              r.family.pressure_slope(b.data(), p.solid_fraction)) /
              (2.0 * h);
     }
     for (int i = 0; i < np && known; ++i)
@@ -115,24 +121,29 @@ void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
     p.hyperbolic = d.hyperbolic();
     p.absolute_boundary = p.hyperbolic ? absolute_boundary(bed) : kNaN;
     p.classification = std::string(to_string(d.classify()));
-    const std::string at = "at U = " + fmt(U) + " m/s (phi0 = " + fmt(p.solid_fraction) + "): P' = " +
-                           fmt(p.pressure_slope) + " Pa";
+    const std::string at = "at U = " + fmt(U) + " m/s (phi0 = " + fmt(p.solid_fraction) +
+                           "): P' = " + fmt(p.pressure_slope) + " Pa";
     if (!p.hyperbolic) {
-      p.verdict = "ill-posed: P' is below the hyperbolicity threshold " + fmt(p.hyperbolicity_threshold) + " Pa";
-      r.warnings.push_back("the fitted model is not hyperbolic " + at + " < " + fmt(p.hyperbolicity_threshold) +
+      p.verdict = "ill-posed: P' is below the hyperbolicity threshold " +
+                  fmt(p.hyperbolicity_threshold) + " Pa";
+      r.warnings.push_back("the fitted model is not hyperbolic " + at + " < " +
+                           fmt(p.hyperbolicity_threshold) +
                            " Pa (PHYSICS.md §6): it cannot describe a real bed");
     } else if (p.pressure_slope < p.absolute_boundary) {
-      p.verdict = "absolutely unstable: P' is below the absolute/convective boundary " + fmt(p.absolute_boundary) +
-                  " Pa; a convective bed needs P' in (" + fmt(p.absolute_boundary) + ", " + fmt(p.wallis_threshold) +
-                  ") Pa";
-      r.warnings.push_back("the fitted model is absolutely unstable " + at + " < " + fmt(p.absolute_boundary) +
+      p.verdict = "absolutely unstable: P' is below the absolute/convective boundary " +
+                  fmt(p.absolute_boundary) + " Pa; a convective bed needs P' in (" +
+                  fmt(p.absolute_boundary) + ", " + fmt(p.wallis_threshold) + ") Pa";
+      r.warnings.push_back("the fitted model is absolutely unstable " + at + " < " +
+                           fmt(p.absolute_boundary) +
                            " Pa: observed beds are convective (PHYSICS.md §6), check the fit");
     } else if (p.pressure_slope < p.wallis_threshold) {
       p.verdict = "convective: P' lies between the absolute boundary " +
-                  (std::isnan(p.absolute_boundary) ? std::string("(none)") : fmt(p.absolute_boundary) + " Pa") +
+                  (std::isnan(p.absolute_boundary) ? std::string("(none)")
+                                                   : fmt(p.absolute_boundary) + " Pa") +
                   " and the Wallis threshold " + fmt(p.wallis_threshold) + " Pa";
     } else {
-      p.verdict = "stable: P' is above the Wallis threshold " + fmt(p.wallis_threshold) + " Pa (long waves decay)";
+      p.verdict = "stable: P' is above the Wallis threshold " + fmt(p.wallis_threshold) +
+                  " Pa (long waves decay)";
     }
     r.sanity.push_back(p);
   }
@@ -142,11 +153,14 @@ std::string closures_toml(const FitResult& r) {
   std::ostringstream o;
   const std::size_t n = r.values.size();
   const int np = r.family.pressure_parameters();
-  o << "# voidwave fit --method " << r.method << ": fitted closures P_p(phi), mu_p(phi) (PHYSICS.md §5)\n"
-    << "# [closures] holds only the parameters these data determine (see [fit].warnings); read it with\n"
+  o << "# voidwave fit --method " << r.method
+    << ": fitted closures P_p(phi), mu_p(phi) (PHYSICS.md §5)\n"
+    << "# [closures] holds only the parameters these data determine (see [fit].warnings); read it "
+       "with\n"
     << "# `voidwave twofluid|stability --closures FILE`: it replaces the scene's closures keys.\n\n"
     << "[closures]\npacking_fraction = " << toml_number(r.family.packing_fraction()) << "\n";
-  auto family_table = [&](const char* name, const std::string& model, std::size_t from, std::size_t to) {
+  auto family_table = [&](const char* name, const std::string& model, std::size_t from,
+                          std::size_t to) {
     bool any = false;
     for (std::size_t i = from; i < to; ++i) any = any || r.determined[i];
     if (!any) {
@@ -157,9 +171,11 @@ std::string closures_toml(const FitResult& r) {
     for (std::size_t i = from; i < to; ++i) {
       const std::string key = r.keys[i].substr(r.keys[i].rfind('.') + 1);
       if (r.determined[i])
-        o << key << " = " << toml_number(r.values[i]) << "  # +- " << fmt(r.standard_errors[i]) << "\n";
+        o << key << " = " << toml_number(r.values[i]) << "  # +- " << fmt(r.standard_errors[i])
+          << "\n";
       else
-        o << "# " << key << ": not determined (fit value " << fmt(r.values[i]) << "); the scene's value applies\n";
+        o << "# " << key << ": not determined (fit value " << fmt(r.values[i])
+          << "); the scene's value applies\n";
     }
   };
   family_table("particle_pressure", r.family.pressure_name(), 0, np);
@@ -168,21 +184,28 @@ std::string closures_toml(const FitResult& r) {
   auto row = [&](const Eigen::MatrixXd& m, std::size_t i) {
     return toml_array(n, [&](std::size_t j) { return toml_number(m(i, j)); });
   };
-  o << "\n[fit]\nmethod = " << toml_string(r.method) << "\npressure_model = " << toml_string(r.family.pressure_name())
+  o << "\n[fit]\nmethod = " << toml_string(r.method)
+    << "\npressure_model = " << toml_string(r.family.pressure_name())
     << "\nviscosity_model = " << toml_string(r.family.viscosity_name())
     << "\nparameters = " << toml_array(n, [&](std::size_t i) { return toml_string(r.keys[i]); })
     << "\ninitial = " << toml_array(n, [&](std::size_t i) { return toml_number(r.initial[i]); })
     << "\nvalues = " << toml_array(n, [&](std::size_t i) { return toml_number(r.values[i]); })
-    << "\nstandard_errors = " << toml_array(n, [&](std::size_t i) { return toml_number(r.standard_errors[i]); })
-    << "\ndetermined = " << toml_array(n, [&](std::size_t i) { return std::string(r.determined[i] ? "true" : "false"); })
+    << "\nstandard_errors = "
+    << toml_array(n, [&](std::size_t i) { return toml_number(r.standard_errors[i]); })
+    << "\ndetermined = "
+    << toml_array(n, [&](std::size_t i) { return std::string(r.determined[i] ? "true" : "false"); })
     << "\ncovariance = " << toml_array(n, [&](std::size_t i) { return row(r.covariance, i); })
     << "\ncorrelation = " << toml_array(n, [&](std::size_t i) { return row(r.correlation, i); })
-    << "\nwarnings = " << toml_array(r.warnings.size(), [&](std::size_t i) { return toml_string(r.warnings[i]); })
-    << "\n\n[fit.residuals]\ncount = " << r.residuals.count << "\nunits = " << toml_string(r.residuals.units)
-    << "\nrms = " << toml_number(r.residuals.rms) << "\nscale = " << toml_number(r.residuals.scale)
+    << "\nwarnings = "
+    << toml_array(r.warnings.size(), [&](std::size_t i) { return toml_string(r.warnings[i]); })
+    << "\n\n[fit.residuals]\ncount = " << r.residuals.count
+    << "\nunits = " << toml_string(r.residuals.units) << "\nrms = " << toml_number(r.residuals.rms)
+    << "\nscale = " << toml_number(r.residuals.scale)
     << "\nreduced_chi_square = " << toml_number(r.residuals.reduced_chi_square)
-    << "\noutliers = " << r.residuals.outliers << "\ninitial_cost = " << toml_number(r.residuals.initial_cost)
-    << "\nfinal_cost = " << toml_number(r.residuals.final_cost) << "\niterations = " << r.residuals.iterations
+    << "\noutliers = " << r.residuals.outliers
+    << "\ninitial_cost = " << toml_number(r.residuals.initial_cost)
+    << "\nfinal_cost = " << toml_number(r.residuals.final_cost)
+    << "\niterations = " << r.residuals.iterations
     << "\ntermination = " << toml_string(r.residuals.termination) << "\n";
   // P_p(phi), mu_p(phi) with standard errors by the delta method (var = g^T C g, g by
   // central differences of relative step 1e-6) for plots with uncertainty bands.
@@ -210,22 +233,30 @@ std::string closures_toml(const FitResult& r) {
     band([&](const double* q) { return r.family.pressure(q, phi); }, pp, pe);
     band([&](const double* q) { return r.family.viscosity(q, phi); }, mu, me);
   }
-  auto list = [](const std::vector<double>& v) { return toml_array(v.size(), [&](std::size_t i) { return toml_number(v[i]); }); };
-  o << "\n# fitted P_p(phi) [Pa] and mu_p(phi) [Pa s] with standard errors (delta method; nan: not determined)\n"
+  auto list = [](const std::vector<double>& v) {
+    return toml_array(v.size(), [&](std::size_t i) { return toml_number(v[i]); });
+  };
+  o << "\n# fitted P_p(phi) [Pa] and mu_p(phi) [Pa s] with standard errors (delta method; nan: not "
+       "determined)\n"
     << "[fit.curves]\nsolid_fraction = " << list(grid) << "\nparticle_pressure = " << list(pp)
     << "\nparticle_pressure_error = " << list(pe) << "\nparticle_viscosity = " << list(mu)
     << "\nparticle_viscosity_error = " << list(me) << "\n";
   for (const PhysicalSanity& p : r.sanity)
     o << "\n[[sanity]]\nsuperficial_velocity = " << toml_number(p.superficial_velocity)
-      << "\nsolid_fraction = " << toml_number(p.solid_fraction) << "\npressure_slope = " << toml_number(p.pressure_slope)
+      << "\nsolid_fraction = " << toml_number(p.solid_fraction)
+      << "\npressure_slope = " << toml_number(p.pressure_slope)
       << "\npressure_slope_error = " << toml_number(p.pressure_slope_error)
       << "\nabsolute_boundary = " << toml_number(p.absolute_boundary)
       << "\nwallis_threshold = " << toml_number(p.wallis_threshold)
       << "\nhyperbolicity_threshold = " << toml_number(p.hyperbolicity_threshold)
-      << "\nhyperbolic = " << (p.hyperbolic ? "true" : "false") << "\nclassification = " << toml_string(p.classification)
+      << "\nhyperbolic = " << (p.hyperbolic ? "true" : "false")
+      << "\nclassification = " << toml_string(p.classification)
       << "\nverdict = " << toml_string(p.verdict) << "\n";
-  o << "\n[provenance]\nruns = " << toml_array(r.runs.size(), [&](std::size_t i) { return toml_string(r.runs[i]); })
-    << "\nscene_hashes = " << toml_array(r.scene_hashes.size(), [&](std::size_t i) { return toml_string(r.scene_hashes[i]); })
+  o << "\n[provenance]\nruns = "
+    << toml_array(r.runs.size(), [&](std::size_t i) { return toml_string(r.runs[i]); })
+    << "\nscene_hashes = "
+    << toml_array(r.scene_hashes.size(),
+                  [&](std::size_t i) { return toml_string(r.scene_hashes[i]); })
     << "\n";
   if (!r.report_toml.empty()) o << "\n" << r.report_toml;
   return o.str();
@@ -240,31 +271,41 @@ std::vector<std::string> closures_file_overrides(const std::filesystem::path& pa
   try {
     t = toml::parse_file(path.string());
   } catch (const toml::parse_error& e) {
-    throw InputError(path.string() + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " +
-                     std::string(e.description()));
+    throw InputError(path.string() + ":" + std::to_string(e.source().begin.line) +
+                     ": malformed TOML: " + std::string(e.description()));
   }
   const toml::table* c = t["closures"].as_table();
-  if (!c) throw InputError(path.string() + ": no [closures] table (is this a closures.toml from voidwave fit?)");
+  if (!c)
+    throw InputError(path.string() +
+                     ": no [closures] table (is this a closures.toml from voidwave fit?)");
   std::vector<std::string> out;
   // Selectors first so that a model change drops the old model's keys before the new ones.
   std::vector<std::string> rest;
-  std::function<void(const toml::table&, const std::string&)> flatten = [&](const toml::table& table, const std::string& prefix) {
-    for (auto&& [k, v] : table) {
-      const std::string key = prefix + "." + std::string(k.str());
-      if (const toml::table* sub = v.as_table()) {
-        flatten(*sub, key);
-        continue;
-      }
-      if (!find_key(key))
-        throw InputError(path.string() + ":" + std::to_string(v.source().begin.line) + ": unknown closures key '" + key + "'");
-      std::string value;
-      if (v.is_string()) value = toml_string(*v.value<std::string>());
-      else if (v.is_boolean()) value = *v.value<bool>() ? "true" : "false";
-      else if (v.is_number()) value = toml_number(*v.value<double>());
-      else throw InputError(path.string() + ": closures key '" + key + "' must be a number, string or boolean");
-      (key.ends_with(".model") || key == "closures.drag" ? out : rest).push_back(key + "=" + value);
-    }
-  };
+  std::function<void(const toml::table&, const std::string&)> flatten =
+      [&](const toml::table& table, const std::string& prefix) {
+        for (auto&& [k, v] : table) {
+          const std::string key = prefix + "." + std::string(k.str());
+          if (const toml::table* sub = v.as_table()) {
+            flatten(*sub, key);
+            continue;
+          }
+          if (!find_key(key))
+            throw InputError(path.string() + ":" + std::to_string(v.source().begin.line) +
+                             ": unknown closures key '" + key + "'");
+          std::string value;
+          if (v.is_string())
+            value = toml_string(*v.value<std::string>());
+          else if (v.is_boolean())
+            value = *v.value<bool>() ? "true" : "false";
+          else if (v.is_number())
+            value = toml_number(*v.value<double>());
+          else
+            throw InputError(path.string() + ": closures key '" + key +
+                             "' must be a number, string or boolean");
+          (key.ends_with(".model") || key == "closures.drag" ? out : rest)
+              .push_back(key + "=" + value);
+        }
+      };
   flatten(*c, "closures");
   out.insert(out.end(), rest.begin(), rest.end());
   return out;

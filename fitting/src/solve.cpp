@@ -30,7 +30,8 @@ std::vector<bool> null_space_parameters(ceres::Problem& problem, const std::vect
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int row = 0; row < crs.num_rows; ++row)
     for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) j(row, crs.cols[k]) = crs.values[k];
-  for (int c = 0; c < j.cols(); ++c) j.col(c) *= std::abs(values[c]) > 0.0 ? std::abs(values[c]) : 1.0;
+  for (int c = 0; c < j.cols(); ++c)
+    j.col(c) *= std::abs(values[c]) > 0.0 ? std::abs(values[c]) : 1.0;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
   const Eigen::VectorXd s = svd.singularValues();
   std::vector<bool> null(values.size(), false);
@@ -51,16 +52,20 @@ void check_initial(const ClosureFamily& family, const std::vector<double>& initi
   const std::vector<std::string> keys = family.parameter_keys();
   if (initial.size() != keys.size())
     throw InputError("fit: " + std::to_string(initial.size()) + " starting values for the " +
-                     std::to_string(keys.size()) + " parameters of the family (" + family.pressure_name() + ", " +
-                     family.viscosity_name() + ")");
+                     std::to_string(keys.size()) + " parameters of the family (" +
+                     family.pressure_name() + ", " + family.viscosity_name() + ")");
   for (std::size_t i = 0; i < keys.size(); ++i)
     if (!(initial[i] > 0.0) || !std::isfinite(initial[i]))
-      throw InputError("fit: starting value " + keys[i] + " = " + number(initial[i]) + " is out of range: allowed (0, inf)");
+      throw InputError("fit: starting value " + keys[i] + " = " + number(initial[i]) +
+                       " is out of range: allowed (0, inf)");
 }
 
-FitResult empty_result(const std::string& method, const ClosureFamily& family, const std::vector<double>& initial) {
+FitResult empty_result(const std::string& method, const ClosureFamily& family,
+                       const std::vector<double>& initial) {
   check_initial(family, initial);
-  FitResult r{method, family, family.parameter_keys(), initial, initial, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  FitResult r{
+      method, family, family.parameter_keys(), initial, initial, {}, {}, {}, {}, {}, {}, {}, {},
+      {},     {}};
   return r;
 }
 
@@ -93,9 +98,10 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   if (summary.termination_type != ceres::CONVERGENCE) {
     std::ostringstream m;
     m << "the " << r.method << " fit did not converge (" << r.residuals.termination << " after "
-      << r.residuals.iterations << " iterations, cost " << summary.initial_cost << " -> " << summary.final_cost
-      << "): " << summary.message
-      << "; no closures file written. Check the starting values and the family, or raise the iteration limit";
+      << r.residuals.iterations << " iterations, cost " << summary.initial_cost << " -> "
+      << summary.final_cost << "): " << summary.message
+      << "; no closures file written. Check the starting values and the family, or raise the "
+         "iteration limit";
     throw NumericalError(m.str());
   }
   const int n = static_cast<int>(values.size());
@@ -116,16 +122,19 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   // Fits with stated data errors: chi^2/dof > 4 is beyond any noise fluctuation for dof >= 10
   // (its spread is sqrt(2/dof)): the model does not describe the data within their errors.
   if (inflate && r.residuals.reduced_chi_square > 4.0)
-    r.warnings.push_back("reduced chi^2 = " + number(r.residuals.reduced_chi_square) +
-                         ": the model misses the data by more than their errors (systematic misfit); the standard "
-                         "errors are inflated by sqrt(chi^2) but do not bound a model error");
+    r.warnings.push_back(
+        "reduced chi^2 = " + number(r.residuals.reduced_chi_square) +
+        ": the model misses the data by more than their errors (systematic misfit); the standard "
+        "errors are inflated by sqrt(chi^2) but do not bound a model error");
 
   r.values = values;
   r.determined.assign(n, true);
   for (int i = 0; i < n; ++i)
     if (!(values[i] > 1.000001e-6 * r.initial[i])) {
       r.determined[i] = false;
-      r.warnings.push_back(r.keys[i] + " ended at its lower bound (1e-6 of the start): not determined by these data");
+      r.warnings.push_back(
+          r.keys[i] +
+          " ended at its lower bound (1e-6 of the start): not determined by these data");
     }
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
@@ -134,8 +143,10 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   auto compute = [&](std::vector<bool>& usable, Eigen::MatrixXd& cov) {
     free.clear();
     for (int i = 0; i < n; ++i) {
-      if (usable[i]) free.push_back(blocks[i]);
-      else problem.SetParameterBlockConstant(blocks[i]);
+      if (usable[i])
+        free.push_back(blocks[i]);
+      else
+        problem.SetParameterBlockConstant(blocks[i]);
     }
     ceres::Covariance covariance(co);
     if (free.empty() || !covariance.Compute(free, &problem)) return false;
@@ -160,8 +171,10 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   for (int i = 0; i < n; ++i)
     if (null[i] && usable[i]) {
       usable[i] = false;
-      r.warnings.push_back(r.keys[i] + " is not determined: it lies along a null direction of the Jacobian (the "
-                                       "data do not constrain it, or only in a fixed combination with another parameter)");
+      r.warnings.push_back(
+          r.keys[i] +
+          " is not determined: it lies along a null direction of the Jacobian (the "
+          "data do not constrain it, or only in a fixed combination with another parameter)");
     }
   Eigen::MatrixXd cov;
   if (!compute(usable, cov)) {
@@ -179,13 +192,15 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
     r.standard_errors[i] = std::sqrt(cov(i, i));
     if (!(r.standard_errors[i] < o.identifiability_limit * std::abs(values[i]))) {
       r.determined[i] = false;
-      r.warnings.push_back(r.keys[i] + " is not determined: standard error " + number(r.standard_errors[i]) +
-                           " exceeds " + number(o.identifiability_limit) + " of its value " + number(values[i]));
+      r.warnings.push_back(r.keys[i] + " is not determined: standard error " +
+                           number(r.standard_errors[i]) + " exceeds " +
+                           number(o.identifiability_limit) + " of its value " + number(values[i]));
     }
   }
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b)
-      if (usable[a] && usable[b]) r.correlation(a, b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+      if (usable[a] && usable[b])
+        r.correlation(a, b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
   return residuals;
 }
 

@@ -28,12 +28,14 @@ struct StressResidual {
   bool operator()(T const* const* p, T* r) const {
     T q[kMaxParameters];
     for (int i = 0; i < family->size(); ++i) q[i] = p[i][0];
-    r[0] = (family->pressure(q, phi) - family->viscosity(q, phi) * velocity_gradient - pressure) / scale;
+    r[0] = (family->pressure(q, phi) - family->viscosity(q, phi) * velocity_gradient - pressure) /
+           scale;
     return true;
   }
 };
 
-int required_column(const CsvTable& t, const std::string& name, const std::string& file, const char* why) {
+int required_column(const CsvTable& t, const std::string& name, const std::string& file,
+                    const char* why) {
   for (std::size_t i = 0; i < t.columns.size(); ++i)
     if (t.columns[i] == name) return static_cast<int>(i);
   std::string have;
@@ -47,14 +49,15 @@ double median(std::vector<double> x) {
   return *mid;
 }
 
-void build(ceres::Problem& problem, std::vector<double>& values, const StressData& d, const ClosureFamily& family,
-           double scale, ceres::LossFunction* loss) {
+void build(ceres::Problem& problem, std::vector<double>& values, const StressData& d,
+           const ClosureFamily& family, double scale, ceres::LossFunction* loss) {
   detail::add_parameter_blocks(problem, values);
   std::vector<double*> blocks;
   for (double& v : values) blocks.push_back(&v);
   for (std::size_t i = 0; i < d.size(); ++i) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<StressResidual, 4>(new StressResidual{
-        &family, d.solid_fraction[i], d.velocity_gradient[i], d.kinetic_pressure[i] + d.contact_pressure[i], scale});
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<StressResidual, 4>(
+        new StressResidual{&family, d.solid_fraction[i], d.velocity_gradient[i],
+                           d.kinetic_pressure[i] + d.contact_pressure[i], scale});
     for (std::size_t k = 0; k < values.size(); ++k) cost->AddParameterBlock(1);
     cost->SetNumResiduals(1);
     problem.AddResidualBlock(cost, loss, blocks);
@@ -68,9 +71,12 @@ StressData read_stress_data(const RunDirectory& run, const StressFitOptions& o) 
   const std::string file = path.string();
   const CsvTable t = read_csv(path);
   const char* fields = "fields.csv of a run directory";
-  const char* stress = "the stress fit needs the coarse-grained DEM stress, PHYSICS.md §8: columns stress_zz_kinetic, "
-                       "stress_zz_contact [Pa]; twofluid runs do not carry them";
-  const int ct = required_column(t, "time", file, fields), ch = required_column(t, "height", file, fields),
+  const char* stress =
+      "the stress fit needs the coarse-grained DEM stress, PHYSICS.md §8: columns "
+      "stress_zz_kinetic, "
+      "stress_zz_contact [Pa]; twofluid runs do not carry them";
+  const int ct = required_column(t, "time", file, fields),
+            ch = required_column(t, "height", file, fields),
             cp = required_column(t, "solid_fraction", file, fields),
             cv = required_column(t, "particle_velocity", file, fields),
             ck = required_column(t, "stress_zz_kinetic", file, stress),
@@ -83,32 +89,36 @@ StressData read_stress_data(const RunDirectory& run, const StressFitOptions& o) 
     bool finite = true;
     for (const auto* r : {&a, &b, &c})
       for (int col : {ch, cp, cv}) finite = finite && std::isfinite((*r)[col]);
-    if (!finite || !std::isfinite(b[ck]) || !std::isfinite(b[cc]) || b[cp] < o.min_solid_fraction) continue;
+    if (!finite || !std::isfinite(b[ck]) || !std::isfinite(b[cc]) || b[cp] < o.min_solid_fraction)
+      continue;
     // dv/dz by the three-point formula on a possibly uneven grid (exact for quadratics).
     const double h1 = b[ch] - a[ch], h2 = c[ch] - b[ch];
     if (!(h1 > 0.0 && h2 > 0.0))
-      throw InputError(file + ": heights must increase within one time (time " + std::to_string(b[ct]) + " s)");
-    const double dvdz = (h1 * h1 * c[cv] - h2 * h2 * a[cv] + (h2 * h2 - h1 * h1) * b[cv]) / (h1 * h2 * (h1 + h2));
+      throw InputError(file + ": heights must increase within one time (time " +
+                       std::to_string(b[ct]) + " s)");
+    const double dvdz =
+        (h1 * h1 * c[cv] - h2 * h2 * a[cv] + (h2 * h2 - h1 * h1) * b[cv]) / (h1 * h2 * (h1 + h2));
     d.solid_fraction.push_back(b[cp]);
     d.velocity_gradient.push_back(dvdz);
     d.kinetic_pressure.push_back(-b[ck]);
     d.contact_pressure.push_back(-b[cc]);
   }
   if (d.size() < 10)
-    throw InputError(file + ": only " + std::to_string(d.size()) + " slab samples with phi >= min_solid_fraction = " +
+    throw InputError(file + ": only " + std::to_string(d.size()) +
+                     " slab samples with phi >= min_solid_fraction = " +
                      std::to_string(o.min_solid_fraction) + " after " + std::to_string(o.discard) +
                      " s (need >= 10 interior slabs with finite values)");
   return d;
 }
 
-FitResult fit_stress(const StressData& d, const ClosureFamily& family, const std::vector<double>& initial,
-                     const StressFitOptions& o) {
+FitResult fit_stress(const StressData& d, const ClosureFamily& family,
+                     const std::vector<double>& initial, const StressFitOptions& o) {
   std::string error;
   if (!o.is_valid(&error)) throw InputError("stress fit options: " + error);
   FitResult r = detail::empty_result("stress", family, initial);
   if (d.size() <= static_cast<std::size_t>(family.size()))
-    throw InputError("stress fit: " + std::to_string(d.size()) + " samples for " + std::to_string(family.size()) +
-                     " parameters");
+    throw InputError("stress fit: " + std::to_string(d.size()) + " samples for " +
+                     std::to_string(family.size()) + " parameters");
   // Stage 1: least squares in Pa from the starting values.
   std::vector<double> values = initial;
   {
@@ -133,7 +143,8 @@ FitResult fit_stress(const StressData& d, const ClosureFamily& family, const std
   ceres::HuberLoss huber(o.huber_threshold);
   ceres::Problem problem(po);
   build(problem, values, d, family, scale, &huber);
-  const std::vector<double> scaled = detail::solve_and_estimate(problem, values, o.solver, false, r);
+  const std::vector<double> scaled =
+      detail::solve_and_estimate(problem, values, o.solver, false, r);
   double ss = 0.0;
   for (double x : scaled) {
     ss += x * x * scale * scale;
@@ -149,12 +160,15 @@ FitResult fit_stress(const StressData& d, const ClosureFamily& family, const std
   std::vector<double> kin(bins, 0.0), con(bins, 0.0), phi(bins, 0.0);
   std::vector<int> count(bins, 0);
   for (std::size_t i = 0; i < d.size(); ++i) {
-    const int b = std::min(bins - 1, static_cast<int>(bins * (d.solid_fraction[i] - *lo) / (*hi - *lo + 1e-300)));
-    kin[b] += d.kinetic_pressure[i], con[b] += d.contact_pressure[i], phi[b] += d.solid_fraction[i], ++count[b];
+    const int b = std::min(
+        bins - 1, static_cast<int>(bins * (d.solid_fraction[i] - *lo) / (*hi - *lo + 1e-300)));
+    kin[b] += d.kinetic_pressure[i], con[b] += d.contact_pressure[i], phi[b] += d.solid_fraction[i],
+        ++count[b];
   }
   std::ostringstream t;
   t << std::setprecision(8)
-    << "# -sigma_zz by solid-fraction bin: mean kinetic (-sum m v'v'/V) and contact (virial) parts [Pa], PHYSICS.md §8\n"
+    << "# -sigma_zz by solid-fraction bin: mean kinetic (-sum m v'v'/V) and contact (virial) parts "
+       "[Pa], PHYSICS.md §8\n"
        "[stress_parts]\n";
   std::ostringstream sp, sk, sc, sn;
   for (int b = 0; b < bins; ++b) {
@@ -165,8 +179,8 @@ FitResult fit_stress(const StressData& d, const ClosureFamily& family, const std
     sc << sep << con[b] / count[b];
     sn << sep << count[b];
   }
-  t << "solid_fraction = [" << sp.str() << "]\nkinetic = [" << sk.str() << "]\ncontact = [" << sc.str()
-    << "]\nsamples = [" << sn.str() << "]\n";
+  t << "solid_fraction = [" << sp.str() << "]\nkinetic = [" << sk.str() << "]\ncontact = ["
+    << sc.str() << "]\nsamples = [" << sn.str() << "]\n";
   r.report_toml = t.str();
   return r;
 }
@@ -185,7 +199,8 @@ FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily&
     }
   }
   FitResult r = fit_stress(all, family, initial, o);
-  for (const RunDirectory& run : runs) r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
+  for (const RunDirectory& run : runs)
+    r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
   add_physical_sanity(r, runs);
   return r;
 }

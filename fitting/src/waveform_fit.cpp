@@ -17,10 +17,13 @@
 namespace voidwave::fitting {
 namespace {
 
-// Phase averages of series sampled at times t (one per probe); error = spread/sqrt(samples per bin).
-void add_probe(WaveformData& d, double frequency, const std::vector<double>& t, const std::vector<double>& phi,
-               const std::vector<double>& v, const WaveformFitOptions& o) {
-  const PhaseAverage ap = phase_average(t, phi, frequency, o.phase_bins), av = phase_average(t, v, frequency, o.phase_bins);
+// Phase averages of series sampled at times t (one per probe); error = spread/sqrt(samples per
+// bin).
+void add_probe(WaveformData& d, double frequency, const std::vector<double>& t,
+               const std::vector<double>& phi, const std::vector<double>& v,
+               const WaveformFitOptions& o) {
+  const PhaseAverage ap = phase_average(t, phi, frequency, o.phase_bins),
+                     av = phase_average(t, v, frequency, o.phase_bins);
   const double per_bin = static_cast<double>(t.size()) / o.phase_bins;
   std::vector<double> ep, ev;
   for (int b = 0; b < o.phase_bins; ++b) {
@@ -36,13 +39,15 @@ void add_probe(WaveformData& d, double frequency, const std::vector<double>& t, 
 WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOptions& o) {
   const std::string scene_file = (run.path / "scene.toml").string();
   if (!run.scene.has_section("base"))
-    throw InputError(scene_file + ": no [base]: the run is not forced, there is no phase-locked waveform");
+    throw InputError(scene_file +
+                     ": no [base]: the run is not forced, there is no phase-locked waveform");
   WaveformData d{twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}, {}};
   const double f = run.scene.number("base.frequency");
   const std::filesystem::path path = run.path / "probes.csv";
   const CsvTable t = read_csv(path);
   const int ct = t.column("time", path.string()), ch = t.column("probe_height", path.string()),
-            cp = t.column("solid_fraction", path.string()), cv = t.column("particle_velocity", path.string());
+            cp = t.column("solid_fraction", path.string()),
+            cv = t.column("particle_velocity", path.string());
   std::map<double, std::array<std::vector<double>, 3>> by_height;
   for (const auto& r : t.rows)
     if (r[ct] >= o.discard && std::isfinite(r[cp]) && std::isfinite(r[cv])) {
@@ -51,19 +56,24 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
     }
   for (const auto& [z, s] : by_height) {
     if (s[0].size() < static_cast<std::size_t>(2 * o.phase_bins))
-      throw InputError(path.string() + ": probe at " + std::to_string(z) + " m has " + std::to_string(s[0].size()) +
-                       " samples after " + std::to_string(o.discard) + " s; need >= 2 per phase bin (" +
-                       std::to_string(2 * o.phase_bins) + ")");
+      throw InputError(path.string() + ": probe at " + std::to_string(z) + " m has " +
+                       std::to_string(s[0].size()) + " samples after " + std::to_string(o.discard) +
+                       " s; need >= 2 per phase bin (" + std::to_string(2 * o.phase_bins) + ")");
     if (d.probe_heights.empty()) d.times = s[0];
     if (s[0] != d.times)
       throw InputError(path.string() + ": the probe at " + std::to_string(z) +
-                       " m is sampled at other times than the first probe (the waveform fit needs one time base)");
+                       " m is sampled at other times than the first probe (the waveform fit needs "
+                       "one time base)");
     d.probe_heights.push_back(z);
     add_probe(d, f, s[0], s[1], s[2], o);
   }
-  if (d.probe_heights.empty()) throw InputError(path.string() + ": no probe samples after " + std::to_string(o.discard) + " s");
+  if (d.probe_heights.empty())
+    throw InputError(path.string() + ": no probe samples after " + std::to_string(o.discard) +
+                     " s");
   if (d.run.column.piston.amplitude == 0.0)
-    throw InputError(scene_file + ": base.amplitude = 0: the run is not forced, there is no phase-locked waveform");
+    throw InputError(
+        scene_file +
+        ": base.amplitude = 0: the run is not forced, there is no phase-locked waveform");
   return d;
 }
 
@@ -77,12 +87,14 @@ std::vector<double> output_times(const TwoFluidRun& run, double discard) {
   return t;
 }
 
-WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
-                            const std::vector<double>& times, const WaveformFitOptions& o) {
+WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
+                            const std::vector<double>& p, const std::vector<double>& times,
+                            const WaveformFitOptions& o) {
   TwoFluidRun r = run;
   r.column.closures = family.apply(r.column.closures, p.data());
   r.integrator = o.model;
-  r.uniform_solid_fraction = uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
+  r.uniform_solid_fraction =
+      uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
   const TwoFluidColumn column(r.column);
   const std::vector<double> y0 = initial_state(column, r);
   ColumnIntegrator in(column, y0, 0.0, r.integrator);
@@ -93,7 +105,8 @@ WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
     if (time > 0.0) in.advance_to(time);
     const double zb = piston.position(time), vb = piston.velocity(time);
     for (std::size_t j = 0; j < probes; ++j) {
-      const auto [ph, vel] = sample_column(column, time > 0.0 ? in.state() : y0.data(), r.probe_heights[j] - zb);
+      const auto [ph, vel] =
+          sample_column(column, time > 0.0 ? in.state() : y0.data(), r.probe_heights[j] - zb);
       phi[j].push_back(ph), v[j].push_back(vel + vb);
     }
   }
@@ -111,7 +124,8 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   int m = 0;
   for (const WaveformData& d : data) {
     if (d.probe_heights != d.run.probe_heights)
-      throw InputError("waveform fit: the probes of the data (" + std::to_string(d.probe_heights.size()) +
+      throw InputError("waveform fit: the probes of the data (" +
+                       std::to_string(d.probe_heights.size()) +
                        ") differ from the scene's twofluid.probe_heights");
     m += 2 * static_cast<int>(d.probe_heights.size()) * o.phase_bins;
   }
@@ -124,8 +138,10 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
       const WaveformData w = waveform_model(d.run, family, p, d.times, o);
       for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
         for (int b = 0; b < o.phase_bins; ++b) {
-          res[k++] = (w.solid_fraction[j][b] - d.solid_fraction[j][b]) / sigma(d.solid_fraction_error[j][b]);
-          res[k++] = (w.particle_velocity[j][b] - d.particle_velocity[j][b]) / sigma(d.particle_velocity_error[j][b]);
+          res[k++] = (w.solid_fraction[j][b] - d.solid_fraction[j][b]) /
+                     sigma(d.solid_fraction_error[j][b]);
+          res[k++] = (w.particle_velocity[j][b] - d.particle_velocity[j][b]) /
+                     sigma(d.particle_velocity_error[j][b]);
         }
     }
   };
@@ -134,7 +150,8 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   detail::add_parameter_blocks(problem, values);
   std::vector<double*> blocks;
   for (double& v : values) blocks.push_back(&v);
-  problem.AddResidualBlock(new detail::SolverResidual(family.size(), m, model, o.relative_step), nullptr, blocks);
+  problem.AddResidualBlock(new detail::SolverResidual(family.size(), m, model, o.relative_step),
+                           nullptr, blocks);
   const std::vector<double> scaled = detail::solve_and_estimate(problem, values, o.solver, true, r);
   double ss = 0.0;
   for (double x : scaled) {

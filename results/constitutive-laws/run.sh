@@ -4,10 +4,12 @@
 # P_p with c = 0.4214 Pa, mu_p = 1 Pa s), then the table and the figure.
 #   ./run.sh           full study (~2-4 min on one core)
 #   ./run.sh --smoke   CI size: shorter runs, the stress and waveform fits only (~30 s)
-# VOIDWAVE=path/to/voidwave overrides the binary (default ../../build/apps/voidwave).
+# VOIDWAVE_BIN=path/to/voidwave overrides the binary (default ../../build/apps/voidwave).
+# The smoke run writes out/table.md only (the committed table.md and closures.png are the
+# full study's).
 set -eu
 cd "$(dirname "$0")"
-VW=${VOIDWAVE:-../../build/apps/voidwave}
+VW=${VOIDWAVE_BIN:-../../build/apps/voidwave}
 SMOKE=0
 [ "${1:-}" = "--smoke" ] && SMOKE=1
 OUT=out
@@ -37,6 +39,11 @@ if [ $SMOKE = 0 ]; then
     --out "$OUT/response.toml" > "$OUT/response.log"
 fi
 
+if [ $SMOKE = 1 ]; then
+  python3 table.py "$OUT" > "$OUT/table.md" && cat "$OUT/table.md"
+  exit 0
+fi
 python3 table.py "$OUT" > table.md
 cat table.md
+for m in stress response waveform; do cp "$OUT/$m.toml" "closures-$m.toml"; done
 if command -v gnuplot > /dev/null; then gnuplot closures.gp; else echo "warning: no gnuplot: no figure" >&2; fi

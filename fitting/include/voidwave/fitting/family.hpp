@@ -28,7 +28,8 @@ enum class ViscosityModel { constant, divergent };
 class ClosureFamily {
  public:
   // Names as in the scene ("linear", "kinetic-contact", "constant", ...); InputError otherwise.
-  ClosureFamily(const std::string& pressure_model, const std::string& viscosity_model, double packing_fraction);
+  ClosureFamily(const std::string& pressure_model, const std::string& viscosity_model,
+                double packing_fraction);
   // The scene's own models and packing fraction.
   static ClosureFamily from_scene(const Scene& scene);
 
@@ -52,9 +53,12 @@ class ClosureFamily {
   ClosureValue<S, T> pressure(const S* p, const T& phi) const {
     const S pm(packing_);
     switch (pressure_) {
-      case PressureModel::linear: return BasicLinearPressure<S>{p[0]}(phi);
-      case PressureModel::contact: return BasicContactPressure<S>{p[0], pm}(phi);
-      case PressureModel::kinetic: return BasicKineticPressure<S>{p[0], p[1], pm}(phi);
+      case PressureModel::linear:
+        return BasicLinearPressure<S>{p[0]}(phi);
+      case PressureModel::contact:
+        return BasicContactPressure<S>{p[0], pm}(phi);
+      case PressureModel::kinetic:
+        return BasicKineticPressure<S>{p[0], p[1], pm}(phi);
       case PressureModel::kinetic_contact:
         return BasicKineticContactPressure<S>{{p[0], p[1], pm}, {p[2], pm}}(phi);
     }
@@ -65,8 +69,10 @@ class ClosureFamily {
     const S* q = p + pressure_parameters();
     const S pm(packing_);
     switch (viscosity_) {
-      case ViscosityModel::constant: return BasicConstantViscosity<S>{q[0]}(phi);
-      case ViscosityModel::divergent: return BasicDivergentViscosity<S>{q[0], q[1], pm}(phi);
+      case ViscosityModel::constant:
+        return BasicConstantViscosity<S>{q[0]}(phi);
+      case ViscosityModel::divergent:
+        return BasicDivergentViscosity<S>{q[0], q[1], pm}(phi);
     }
     return ClosureValue<S, T>(0.0);
   }
@@ -77,7 +83,8 @@ class ClosureFamily {
   Closures apply(Closures base, const double* p) const;
   // Scene overrides ("closures.particle_pressure.model=\"contact\"", ...) that select this
   // family with parameters p; keys where `keep[i]` is false are left out.
-  std::vector<std::string> scene_overrides(const std::vector<double>& p, const std::vector<bool>& keep) const;
+  std::vector<std::string> scene_overrides(const std::vector<double>& p,
+                                           const std::vector<bool>& keep) const;
 
  private:
   PressureModel pressure_;

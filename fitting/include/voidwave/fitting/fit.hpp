@@ -11,13 +11,12 @@
 //             runs of the same scene (PHYSICS.md §7): brings in mu_p through wave shape.
 // Convergence failure is a NumericalError: a fit that did not converge returns nothing, so
 // no closures file is ever written from it.
+#include <Eigen/Dense>
 #include <complex>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "voidwave/common/scene.hpp"
 #include "voidwave/fitting/family.hpp"
@@ -56,7 +55,8 @@ struct StressFitOptions {
   SolverOptions solver;
   double discard = 0.0;              // initial transient left out [s]
   double min_solid_fraction = 0.05;  // slabs more dilute than this are left out [-]
-  double huber_threshold = 1.345;    // in robust standard deviations (95 % efficiency for Gaussian noise)
+  double huber_threshold =
+      1.345;  // in robust standard deviations (95 % efficiency for Gaussian noise)
   bool is_valid(std::string* error) const;
 };
 
@@ -69,18 +69,18 @@ inline constexpr SolverOptions kSolverFitTolerances{100, 1e-6, 1e-4, 1e-10};
 
 struct ResponseFitOptions {
   SolverOptions solver = kSolverFitTolerances;
-  double discard = 6.0;             // transient left out of the harmonic [s] (waves leave the bed)
-  double fit_bottom = 0.005;        // heights below are left out [m] (piston near field)
-  double fit_top_fraction = 0.7;    // ... and above this fraction of the mean bed height [-]
-  double relative_step = 1e-4;      // central-difference step, relative to each parameter [-]
+  double discard = 6.0;           // transient left out of the harmonic [s] (waves leave the bed)
+  double fit_bottom = 0.005;      // heights below are left out [m] (piston near field)
+  double fit_top_fraction = 0.7;  // ... and above this fraction of the mean bed height [-]
+  double relative_step = 1e-4;    // central-difference step, relative to each parameter [-]
   IntegratorOptions base_state{TimeMethod::cvode_bdf, 1e-9, 1e-13};  // steady bed of the model
   bool is_valid(std::string* error) const;
 };
 
 struct WaveformFitOptions {
   SolverOptions solver = kSolverFitTolerances;
-  double discard = 2.0;        // transient left out of the phase averages [s]
-  int phase_bins = 20;         // per forcing cycle
+  double discard = 2.0;         // transient left out of the phase averages [s]
+  int phase_bins = 20;          // per forcing cycle
   double relative_step = 1e-3;  // central-difference step, relative to each parameter [-]
   // Model runs: tolerance tight enough that the integration error (~1e-8 relative) is far
   // below the finite-difference truncation (~step^2 ~ 1e-6) and the data noise.
@@ -91,11 +91,11 @@ struct WaveformFitOptions {
 // --- result ----------------------------------------------------------------------------
 
 struct ResidualSummary {
-  int count = 0;                 // residuals
-  double rms = 0.0;              // of the unweighted residuals [data units]
-  double scale = 0.0;            // noise scale the residuals were divided by (stress: robust)
+  int count = 0;                    // residuals
+  double rms = 0.0;                 // of the unweighted residuals [data units]
+  double scale = 0.0;               // noise scale the residuals were divided by (stress: robust)
   double reduced_chi_square = 0.0;  // sum (r/scale)^2 / (count - parameters)
-  int outliers = 0;              // |r| > 3 scale
+  int outliers = 0;                 // |r| > 3 scale
   double initial_cost = 0.0, final_cost = 0.0;
   int iterations = 0;
   std::string units;
@@ -104,22 +104,22 @@ struct ResidualSummary {
 
 // Uniform-state sanity of the fitted closures at one superficial velocity (PHYSICS.md §6).
 struct PhysicalSanity {
-  double superficial_velocity;    // U [m/s]
-  double solid_fraction;          // phi0 [-]
-  double pressure_slope;          // P'(phi0) of the fit [Pa]
-  double pressure_slope_error;    // its standard error [Pa] (NaN when not determined)
-  double absolute_boundary;       // P' below which the bed is absolutely unstable [Pa] (NaN: none)
-  double wallis_threshold;        // P' below which long waves grow [Pa]
-  double hyperbolicity_threshold; // P' below which the model is ill-posed [Pa]
+  double superficial_velocity;     // U [m/s]
+  double solid_fraction;           // phi0 [-]
+  double pressure_slope;           // P'(phi0) of the fit [Pa]
+  double pressure_slope_error;     // its standard error [Pa] (NaN when not determined)
+  double absolute_boundary;        // P' below which the bed is absolutely unstable [Pa] (NaN: none)
+  double wallis_threshold;         // P' below which long waves grow [Pa]
+  double hyperbolicity_threshold;  // P' below which the model is ill-posed [Pa]
   bool hyperbolic;
-  std::string classification;     // stable, convective, absolute, ill-posed
-  std::string verdict;            // one sentence
+  std::string classification;  // stable, convective, absolute, ill-posed
+  std::string verdict;         // one sentence
 };
 
 struct FitResult {
   std::string method;  // stress, response, waveform
   ClosureFamily family;
-  std::vector<std::string> keys;   // scene keys of the parameters
+  std::vector<std::string> keys;                         // scene keys of the parameters
   std::vector<double> initial, values, standard_errors;  // standard error NaN: not determined
   std::vector<bool> determined;
   Eigen::MatrixXd covariance, correlation;  // NaN rows and columns for undetermined parameters
@@ -156,32 +156,34 @@ struct StressData {
 // fields.csv columns time,height,solid_fraction,particle_velocity,stress_zz_kinetic,
 // stress_zz_contact (any others ignored); InputError naming the file and the missing column.
 StressData read_stress_data(const RunDirectory& run, const StressFitOptions& options);
-FitResult fit_stress(const StressData& data, const ClosureFamily& family, const std::vector<double>& initial,
-                     const StressFitOptions& options);
+FitResult fit_stress(const StressData& data, const ClosureFamily& family,
+                     const std::vector<double>& initial, const StressFitOptions& options);
 FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily& family,
                      const std::vector<double>& initial, const StressFitOptions& options);
 
 // --- forced-response fit (PHYSICS.md §6) -----------------------------------------------
 
 struct ResponseData {
-  TwoFluidRun run;                 // the run's scene as the twofluid model reads it
-  double amplitude, frequency;     // piston A [m], f [Hz]
-  std::vector<double> heights;     // lab frame [m]
+  TwoFluidRun run;                             // the run's scene as the twofluid model reads it
+  double amplitude, frequency;                 // piston A [m], f [Hz]
+  std::vector<double> heights;                 // lab frame [m]
   std::vector<std::complex<double>> harmonic;  // X: phi = mean + Re[X exp(-i 2 pi f t)]
-  std::vector<double> error;       // standard error of each component of X [-]
+  std::vector<double> error;                   // standard error of each component of X [-]
 };
 ResponseData read_response_data(const RunDirectory& run, const ResponseFitOptions& options);
 // The model's lab-frame harmonic at the data heights (global linear response).
-std::vector<std::complex<double>> response_model(const ResponseData& data, const ClosureFamily& family,
-                                                 const std::vector<double>& p, const ResponseFitOptions& options);
+std::vector<std::complex<double>> response_model(const ResponseData& data,
+                                                 const ClosureFamily& family,
+                                                 const std::vector<double>& p,
+                                                 const ResponseFitOptions& options);
 FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamily& family,
                        const std::vector<double>& initial, const ResponseFitOptions& options);
 
 // --- waveform fit (PHYSICS.md §7) --------------------------------------------------------
 
 struct WaveformData {
-  TwoFluidRun run;                       // scene of the run (forcing, probes, closures)
-  std::vector<double> probe_heights;     // [m]
+  TwoFluidRun run;                    // scene of the run (forcing, probes, closures)
+  std::vector<double> probe_heights;  // [m]
   // Sample times after the discard [s], the same for every probe; the model is sampled at
   // exactly these times, so that data and model fall into the same phase bins.
   std::vector<double> times;
@@ -192,8 +194,9 @@ struct WaveformData {
 WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOptions& options);
 // Phase averages of the time-integrated twofluid model with parameters p sampled at `times`
 // (errors zero).
-WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
-                            const std::vector<double>& times, const WaveformFitOptions& options);
+WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
+                            const std::vector<double>& p, const std::vector<double>& times,
+                            const WaveformFitOptions& options);
 // The sample times of a twofluid run of `run`: every output_interval from `discard` on.
 std::vector<double> output_times(const TwoFluidRun& run, double discard);
 FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamily& family,
@@ -206,15 +209,16 @@ namespace voidwave::fitting {
 // --- run directories to closures (what `voidwave fit` calls) ----------------------------
 
 struct RunFitOptions {
-  std::string method = "stress";  // stress, response, waveform
-  std::string pressure_model;     // empty: the first run's scene's
-  std::string viscosity_model;    // empty: the first run's scene's
+  std::string method = "stress";   // stress, response, waveform
+  std::string pressure_model;      // empty: the first run's scene's
+  std::string viscosity_model;     // empty: the first run's scene's
   std::vector<std::string> start;  // "closures.particle_pressure.slope=3": starting values
   StressFitOptions stress;
   ResponseFitOptions response;
   WaveformFitOptions waveform;
 };
 // Reads the runs (one suspension), fits, adds provenance and physical sanity.
-FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs, const RunFitOptions& options);
+FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
+                              const RunFitOptions& options);
 
 }  // namespace voidwave::fitting
