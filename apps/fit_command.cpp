@@ -26,8 +26,10 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
       "P_p family: linear, contact, kinetic, kinetic-contact (default: the scene's)");
   c->app->add_option("--viscosity", c->options.viscosity_model,
                      "mu_p family: constant, divergent (default: the scene's)");
-  c->app->add_option("--start", c->options.start,
-                     "starting value KEY=VALUE, e.g. closures.particle_pressure.slope=3");
+  c->app
+      ->add_option("--start", c->options.start,
+                   "starting value KEY=VALUE, e.g. closures.particle_pressure.slope=3")
+      ->allow_extra_args(false);
   c->app->add_option("--discard", c->options.stress.discard,
                      "initial transient left out [s] (stress 0, response 6, waveform 2)");
   c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,

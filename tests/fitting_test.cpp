@@ -121,6 +121,12 @@ TEST(Fitting, ClosuresFileFromFitDrivesStabilityAndItsSanityMatchesTheLocalAnaly
   const double scale = *t.at_path("closures.particle_pressure.contact_scale").value<double>();
   EXPECT_NEAR(scale, 0.2107, 3e-4);  // 3 sigma of the verification fit of the same data
   EXPECT_EQ(t.at_path("provenance.scene_hashes").as_array()->size(), 1u);
+  // Hyperbolicity scanned over the data's solid fractions (0.27-0.57 by construction).
+  const toml::array& range = *t.at_path("fit.hyperbolicity.solid_fraction_range").as_array();
+  EXPECT_GE(*range[0].value<double>(), 0.27);
+  EXPECT_LE(*range[1].value<double>(), 0.57);
+  EXPECT_EQ(*t.at_path("fit.hyperbolicity.hyperbolic").value<bool>(),
+            *t.at_path("fit.hyperbolicity.min_margin").value<double>() >= 0.0);
   // The fitted closures replace the scene's: P'(phi0) of `stability --closures` is the fit's.
   std::ostringstream so, se;
   ASSERT_EQ(run_cli({"stability", "--closures", out.string(), "--json"}, so, se), 0) << se.str();

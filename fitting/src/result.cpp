@@ -71,6 +71,41 @@ double absolute_boundary(UniformBed bed) {
   }
   return 0.5 * (lo + hi);
 }
+// The superficial velocity that fluidizes the bed uniformly at solid fraction phi:
+// f(phi, U) = 1, f increasing in the slip (bisection on a doubling bracket).
+double fluidizing_velocity(const Suspension& s, const Closures& c, double phi) {
+  double lo = 0.0, hi = 1e-3;
+  for (int i = 0; i < 60 && c.normalized_drag(s, phi, hi) < 1.0; ++i) lo = hi, hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (c.normalized_drag(s, phi, mid) < 1.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void scan_hyperbolicity(FitResult& r, const Suspension& s, const Closures& c) {
+  HyperbolicityScan& h = r.hyperbolicity;
+  h.solid_fraction_lo = r.data_solid_fraction_lo;
+  h.solid_fraction_hi = std::min(r.data_solid_fraction_hi, 0.999 * c.packing_fraction);
+  h.min_margin = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 40; ++k) {
+    const double phi = h.solid_fraction_lo + (h.solid_fraction_hi - h.solid_fraction_lo) * k / 40.0;
+    try {
+      const LocalDispersion d(uniform_bed(s, c, fluidizing_velocity(s, c, phi)));
+      const double margin = d.bed().pressure_slope - d.hyperbolicity_threshold();
+      if (margin < h.min_margin)
+        h.min_margin = margin, h.at_solid_fraction = d.bed().solid_fraction;
+      h.checked = true;
+    } catch (const InputError&) {  // no uniform state at this phi: nothing to check
+    }
+  }
+  if (h.checked && !h.hyperbolic())
+    r.warnings.push_back(
+        "the fitted model is not hyperbolic inside the data's range of solid fraction: at phi = " +
+        fmt(h.at_solid_fraction) + " P' is " + fmt(-h.min_margin) +
+        " Pa below the hyperbolicity threshold (PHYSICS.md §6)");
+}
+
 }  // namespace
 
 void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
@@ -84,6 +119,11 @@ void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
     return;
   }
   const int np = r.family.pressure_parameters();
+  if (r.data_solid_fraction_hi > r.data_solid_fraction_lo) {
+    const Scene& scene = by_velocity.begin()->second->scene;
+    const Suspension s = suspension_from_scene(scene);
+    scan_hyperbolicity(r, s, r.family.apply(closures_from_scene(scene, s), r.values.data()));
+  }
   for (const auto& [U, run] : by_velocity) {
     const Suspension s = suspension_from_scene(run->scene);
     const Closures c = r.family.apply(closures_from_scene(run->scene, s), r.values.data());
@@ -241,6 +281,15 @@ std::string closures_toml(const FitResult& r) {
     << "[fit.curves]\nsolid_fraction = " << list(grid) << "\nparticle_pressure = " << list(pp)
     << "\nparticle_pressure_error = " << list(pe) << "\nparticle_viscosity = " << list(mu)
     << "\nparticle_viscosity_error = " << list(me) << "\n";
+  if (r.hyperbolicity.checked) {
+    const HyperbolicityScan& h = r.hyperbolicity;
+    o << "\n# hyperbolicity over the data's solid fractions: min of P'(phi) - rho1 rho2' "
+         "u0^2/rho_T [Pa]\n"
+      << "[fit.hyperbolicity]\nsolid_fraction_range = [" << toml_number(h.solid_fraction_lo) << ", "
+      << toml_number(h.solid_fraction_hi) << "]\nmin_margin = " << toml_number(h.min_margin)
+      << "\nat_solid_fraction = " << toml_number(h.at_solid_fraction)
+      << "\nhyperbolic = " << (h.hyperbolic() ? "true" : "false") << "\n";
+  }
   for (const PhysicalSanity& p : r.sanity)
     o << "\n[[sanity]]\nsuperficial_velocity = " << toml_number(p.superficial_velocity)
       << "\nsolid_fraction = " << toml_number(p.solid_fraction)

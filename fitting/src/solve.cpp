@@ -63,9 +63,12 @@ void check_initial(const ClosureFamily& family, const std::vector<double>& initi
 FitResult empty_result(const std::string& method, const ClosureFamily& family,
                        const std::vector<double>& initial) {
   check_initial(family, initial);
-  FitResult r{
-      method, family, family.parameter_keys(), initial, initial, {}, {}, {}, {}, {}, {}, {}, {},
-      {},     {}};
+  FitResult r{method,  family,  family.parameter_keys(),
+              initial, initial, {},
+              {},      {},      {},
+              {},      {},      {},
+              {},      {},      {},
+              0.0,     0.0,     {}};
   return r;
 }
 

@@ -156,6 +156,8 @@ FitResult fit_stress(const StressData& d, const ClosureFamily& family,
 
   // The kinetic and contact parts apart, by solid-fraction bin (PHYSICS.md §8).
   const auto [lo, hi] = std::minmax_element(d.solid_fraction.begin(), d.solid_fraction.end());
+  r.data_solid_fraction_lo = *lo;
+  r.data_solid_fraction_hi = *hi;
   const int bins = 10;
   std::vector<double> kin(bins, 0.0), con(bins, 0.0), phi(bins, 0.0);
   std::vector<int> count(bins, 0);

@@ -116,6 +116,17 @@ struct PhysicalSanity {
   std::string verdict;         // one sentence
 };
 
+// Hyperbolicity of the fitted model over the solid fractions the data cover (PHYSICS.md
+// §6): at each phi, the uniform bed fluidized at phi (U = U_eq(phi)) must have P'(phi) above
+// its hyperbolicity threshold rho1 rho2' u0^2/rho_T.
+struct HyperbolicityScan {
+  bool checked = false;
+  double solid_fraction_lo = 0.0, solid_fraction_hi = 0.0;  // range scanned [-]
+  double min_margin = 0.0;         // min over the range of P' - threshold [Pa]
+  double at_solid_fraction = 0.0;  // where the minimum is [-]
+  bool hyperbolic() const { return min_margin >= 0.0; }
+};
+
 struct FitResult {
   std::string method;  // stress, response, waveform
   ClosureFamily family;
@@ -128,11 +139,15 @@ struct FitResult {
   std::vector<std::string> warnings;
   std::vector<std::string> runs, scene_hashes;
   std::string report_toml;  // method-specific tables (e.g. the stress parts) in TOML
+  // Solid fractions the data cover (stress fit; else the runs' phi0 only) [-].
+  double data_solid_fraction_lo = 0.0, data_solid_fraction_hi = 0.0;
+  HyperbolicityScan hyperbolicity;
 };
 
 // Physical sanity at every distinct superficial velocity of the runs; adds a warning per
 // velocity where the fitted P' is outside the convective window (absolute boundary,
-// Wallis threshold) or the model is not hyperbolic.
+// Wallis threshold) or the model is not hyperbolic; and, when the data cover a range of
+// solid fractions, the hyperbolicity scan over it (a warning where it fails).
 void add_physical_sanity(FitResult& result, const std::vector<RunDirectory>& runs);
 
 // closures.toml: [closures] with the determined parameters only (a fit never claims more
