@@ -13,6 +13,7 @@
 
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/stability/global.hpp"
@@ -293,17 +294,33 @@ nlohmann::json stats_json(const IntegratorStats& s) {
           {"error_test_failures", s.error_test_failures}};
 }
 
-int twofluid(const SceneOptions& o, std::ostream& out, std::ostream& err) {
+// The command line that continues a run from `checkpoint` (printed on an interrupt).
+std::string restart_command(const SceneOptions& o, const std::filesystem::path& dir,
+                            const std::filesystem::path& checkpoint) {
+  auto quoted = [](const std::string& a) {
+    return a.find_first_of(" \"'$[]") == std::string::npos ? a : "'" + a + "'";
+  };
+  std::string c = "voidwave twofluid";
+  if (!o.scene_path.empty()) c += " " + quoted(o.scene_path);
+  for (const std::string& s : o.overrides) c += " --set " + quoted(s);
+  return c + " --out " + quoted(dir.string()) + " --restart " + quoted(checkpoint.string());
+}
+
+int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
   const TwoFluidRun run = twofluid_run_from_scene(scene);
   const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
   require_well_posed(d, scene);
-  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("twofluid-out") : std::filesystem::path(o.out_dir);
+  // A restart writes into the checkpoint's directory unless --out says otherwise.
+  const std::filesystem::path dir = !o.out_dir.empty() ? std::filesystem::path(o.out_dir)
+                                    : !restart.empty() ? std::filesystem::path(restart).parent_path()
+                                                       : std::filesystem::path("twofluid-out");
   err << "twofluid: " << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
       << run.column.cells << " cells over " << run.column.length << " m, " << to_string(run.column.scheme) << ", "
       << to_string(run.integrator.method) << ", phi0 = " << fmt(run.uniform_solid_fraction)
       << (run.column.boundary == Boundary::piston ? ", solid height " + fmt(run.solid_height) + " m" : "")
-      << ", to t = " << run.end_time << " s; output in " << dir.string() << "\n";
+      << ", to t = " << run.end_time << " s; output in " << dir.string()
+      << (restart.empty() ? "" : "; restart from " + restart) << "\n";
   const bool tty = ::isatty(2);
   const auto start = std::chrono::steady_clock::now();
   int last_decile = 0;
@@ -320,9 +337,15 @@ int twofluid(const SceneOptions& o, std::ostream& out, std::ostream& err) {
     }
   };
   const std::string header = "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
-  const TwoFluidResult r = run_twofluid(run, dir, header, progress);
+  install_interrupt_handlers();
+  const TwoFluidResult r = run_twofluid(run, TwoFluidFiles{dir, header, scene.to_toml(), restart}, progress);
   if (tty) err << "\n";
+  if (r.restarted && !r.restart_scheduled)
+    err << "note: restarted from a checkpoint written on an interrupt (t = " << r.restart_time
+        << " s, not a scheduled checkpoint time): the result equals an uninterrupted run to the integrator "
+           "tolerance, not bitwise\n";
   nlohmann::json j{{"command", "twofluid"},
+                   {"status", r.interrupted ? "interrupted" : "done"},
                    {"scene_source", scene.source()},
                    {"scene_hash", scene.hash()},
                    {"scene", scene.to_json()},
@@ -331,14 +354,27 @@ int twofluid(const SceneOptions& o, std::ostream& out, std::ostream& err) {
                    {"length", run.column.length},
                    {"cells", run.column.cells},
                    {"end_time", run.end_time},
+                   {"time_reached", r.end_time},
+                   {"restarted", r.restarted},
+                   {"restart_time", r.restart_time},
                    {"wall_seconds", r.wall_seconds},
                    {"particle_volume_drift", r.particle_volume_drift},
                    {"outputs", r.outputs},
+                   {"checkpoints", r.checkpoints},
+                   {"checkpoint", r.checkpoint.string()},
                    {"fields", (dir / "fields.csv").string()},
                    {"probes", (dir / "probes.csv").string()},
                    {"solver", stats_json(r.stats)}};
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " + scene.hash() + ")\n" + scene.to_toml() + "\n");
+  if (r.interrupted) {
+    err << "twofluid: stopped by " << interrupt_signal_name() << " at t = " << r.end_time << " s of "
+        << run.end_time << " s; wrote " << (dir / "fields.csv").string() << ", " << (dir / "probes.csv").string()
+        << " and the checkpoint " << r.checkpoint.string() << ". Continue with:\n  "
+        << restart_command(o, dir, r.checkpoint) << "\n";
+    if (o.json) out << j.dump(2) << "\n";
+    return kExitInterrupted;
+  }
   if (o.json) {
     out << j.dump(2) << "\n";
   } else {
@@ -386,7 +422,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   SceneOptions to;
   CLI::App* tf = app.add_subcommand("twofluid", "run the 1D two-fluid model (PHYSICS.md §5) on a scene");
   add_scene_options(*tf, to);
-  tf->add_option("--out", to.out_dir, "output directory (default twofluid-out)");
+  tf->add_option("--out", to.out_dir, "output directory (default twofluid-out; with --restart: the checkpoint's)");
+  std::string tf_restart;
+  tf->add_option("--restart", tf_restart, "continue from this checkpoint (twofluid.ckpt of an earlier run)");
 
   SceneOptions dmo;
   std::string restart;
@@ -415,7 +453,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (map->parsed()) return stability_map(mo, xs, ys, out, err);
     if (gl->parsed()) return stability_global(go, frequencies, mode_count, out, err);
     if (st->parsed()) return stability(so, frequencies, out, err);
-    if (tf->parsed()) return twofluid(to, out, err);
+    if (tf->parsed()) return twofluid(to, tf_restart, out, err);
     if (an->parsed()) {
       const nlohmann::json j = analyze_run(run_dir, ao);
       if (analyze_json) {

@@ -6,9 +6,14 @@ add_executable(voidwave_unit_tests
   spectra_test.cpp
   coarse_grain_test.cpp
   closures_test.cpp
-  cli_test.cpp)
+  cli_test.cpp
+  bad_input_test.cpp
+  checkpoint_test.cpp
+  fuzz/scene_fuzz_entry.cpp
+  fuzz/scene_fuzz_replay_test.cpp)
 target_link_libraries(voidwave_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
-target_compile_definitions(voidwave_unit_tests PRIVATE VOIDWAVE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+target_compile_definitions(voidwave_unit_tests PRIVATE VOIDWAVE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+  VOIDWAVE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
 
 add_executable(voidwave_verification_tests
@@ -31,3 +36,12 @@ target_link_libraries(voidwave_regression_tests PRIVATE voidwave_cli GTest::gtes
 target_compile_definitions(voidwave_regression_tests PRIVATE
   VOIDWAVE_REGRESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression")
 gtest_discover_tests(voidwave_regression_tests PROPERTIES LABELS regression)
+
+# Restart after kill -9 and SIGTERM/SIGINT, determinism: the built `voidwave` in child
+# processes (one run against another, hence verification).
+add_executable(voidwave_robustness_tests robustness_test.cpp)
+target_link_libraries(voidwave_robustness_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(voidwave_robustness_tests PRIVATE VOIDWAVE_BIN="$<TARGET_FILE:voidwave>"
+  VOIDWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(voidwave_robustness_tests voidwave)
+gtest_discover_tests(voidwave_robustness_tests PROPERTIES LABELS verification)

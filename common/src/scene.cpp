@@ -15,7 +15,9 @@ namespace voidwave {
 extern const char* const kBuiltinSeedScene;  // generated from scenes/seed.toml
 
 bool ValueRange::contains(double x) const {
-  if (std::isnan(x)) return false;
+  // Every scene number is a physical value: NaN and +-inf are never allowed, even where a
+  // bound is infinite (TOML can write them: nan, inf).
+  if (!std::isfinite(x)) return false;
   if (lo_open ? !(x > lo) : !(x >= lo)) return false;
   if (hi_open ? !(x < hi) : !(x <= hi)) return false;
   return true;
@@ -28,7 +30,8 @@ std::string ValueRange::describe() const {
     s << v;
     return s.str();
   };
-  return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  return std::string(lo_open || std::isinf(lo) ? "(" : "[") + num(lo) + ", " + num(hi) +
+         (hi_open || std::isinf(hi) ? ")" : "]");
 }
 
 const KeySpec* find_key(std::string_view path) {
@@ -175,7 +178,6 @@ void apply_override(toml::table& root, const std::string& arg, Origins& origins)
   const std::string text = arg.substr(eq + 1);
   if (!find_key(key))
     fail("--set " + arg, "unknown key '" + key + "'" + suggestion(key));
-  toml::node_view<toml::node> value;
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);

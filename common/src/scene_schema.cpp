@@ -107,6 +107,17 @@ std::vector<KeySpec> base_scene_keys() {
       {"twofluid.output_interval", ValueKind::number, "s",
        "field and probe output interval; default 0.01 s (50 samples per 2 Hz cycle)", "0.01", false,
        {0.0, 1e6, true, false}},
+      {"twofluid.checkpoint_interval", ValueKind::number, "s",
+       "checkpoint interval, a whole number of output intervals; 0: none. Each checkpoint "
+       "rewrites fields.csv and probes.csv (a kill loses at most one interval) and restarts "
+       "the integrator there (the price of a bitwise restart, twofluid/run.hpp). Default 1 s "
+       "(2 cycles at 2 Hz): on the seed bed about 3 % more steps and under 1 % more wall time "
+       "than no checkpoints, and a kill loses about 1/10 of the default 10 s run",
+       "1.0", false, non_negative},
+      {"twofluid.fixed_step", ValueKind::number, "s",
+       "ARKODE only: > 0 fixes the time step (order and stability studies; no error control); "
+       "default 0: adaptive steps from the tolerances",
+       "0.0", false, {0.0, 1.0, false, false}, {}, {"twofluid.method", {"arkode-imex", "arkode-erk"}}},
       {"twofluid.probe_heights", ValueKind::number_list, "m",
        "probe heights above the mean piston position (lab frame); default 5 cm, the seed's band",
        "[0.05]", false, {0.0, 100.0, false, false}},

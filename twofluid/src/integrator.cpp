@@ -3,6 +3,7 @@
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
+#include <cmath>
 #include <exception>
 #include <nvector/nvector_serial.h>
 #include <sstream>
@@ -90,6 +91,29 @@ struct ColumnIntegrator::Impl {
 
 namespace {
 using Impl = ColumnIntegrator::Impl;
+
+// Where the last accepted state is extreme, for failure messages: the smallest and largest
+// phi and the largest |v| with their cells and heights (piston frame), or the first
+// non-finite value.
+std::string state_summary(const TwoFluidColumn& c, const double* y, double t) {
+  std::ostringstream m;
+  int lo = 0, hi = 0, fast = 0;
+  for (int i = 0; i < c.cells(); ++i) {
+    for (int q = 0; q < 2; ++q)
+      if (!std::isfinite(y[2 * i + q])) {
+        m << "the state at t = " << t << " s has " << (q == 0 ? "phi" : "v") << " = " << y[2 * i + q] << " in cell "
+          << i << " (z = " << (q == 0 ? c.cell_centre(i) : c.face(i)) << " m)";
+        return m.str();
+      }
+    if (y[2 * i] < y[2 * lo]) lo = i;
+    if (y[2 * i] > y[2 * hi]) hi = i;
+    if (std::abs(y[2 * i + 1]) > std::abs(y[2 * fast + 1])) fast = i;
+  }
+  m << "the last accepted state (t = " << t << " s) has phi from " << y[2 * lo] << " (cell " << lo << ", z = "
+    << c.cell_centre(lo) << " m) to " << y[2 * hi] << " (cell " << hi << ", z = " << c.cell_centre(hi)
+    << " m) and its largest |v| = " << std::abs(y[2 * fast + 1]) << " m/s at z = " << c.face(fast) << " m";
+  return m.str();
+}
 int rhs_all(double t, N_Vector y, N_Vector yd, void* u) { return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::all); }
 int rhs_transport(double t, N_Vector y, N_Vector yd, void* u) {
   return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::transport);
@@ -189,6 +213,12 @@ void ColumnIntegrator::advance_to(double tout) {
            "closures.packing_fraction: with a linear particle pressure nothing stops phi passing "
            "packing, use a diverging family) or too coarse a grid for the gradients";
     if (flag == -1) m << ": more than max_steps steps (stiff or very long run)";
+    m << "; " << state_summary(s.column, N_VGetArrayPointer(s.y), s.t);
+    if (s.options.fixed_step > 0.0)
+      m << "; with the fixed step twofluid.fixed_step = " << s.options.fixed_step
+        << " s nothing can shrink the step to recover: it is probably above the stability limit of the "
+           "explicit method; lower twofluid.fixed_step (try " << s.options.fixed_step / 10.0
+        << " s) or set it to 0 for adaptive steps";
     throw NumericalError(m.str());
   }
 }

@@ -1,47 +1,236 @@
 #include "voidwave/twofluid/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 #include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 
 namespace voidwave {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A CSV written to NAME.tmp and renamed over NAME on commit().
-class PendingFile {
+// FNV-1a 64 (as Scene::hash): detects any changed, lost or added byte with probability
+// 1 - 2^-64; a checksum against accidents (a truncated copy, a flipped bit), not an attack.
+std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 14695981039346656037ull) {
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+IntegratorStats& operator+=(IntegratorStats& a, const IntegratorStats& b) {
+  a.steps += b.steps;
+  a.rhs_evaluations += b.rhs_evaluations;
+  a.implicit_rhs_evaluations += b.implicit_rhs_evaluations;
+  a.jacobian_evaluations += b.jacobian_evaluations;
+  a.linear_setups += b.linear_setups;
+  a.nonlinear_iterations += b.nonlinear_iterations;
+  a.nonlinear_failures += b.nonlinear_failures;
+  a.error_test_failures += b.error_test_failures;
+  return a;
+}
+
+// --- checkpoint file -------------------------------------------------------------------
+// Native byte order (checked on read): magic, uint32 version, uint32 byte-order mark, the
+// fields of TwoFluidCheckpoint in the order of encode(), uint64 FNV-1a of all bytes before it.
+constexpr char kMagic[8] = {'V', 'W', 'T', 'F', 'C', 'K', 'P', '1'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kByteOrder = 0x01020304u;
+
+struct TwoFluidCheckpoint {
+  std::string scene_toml;
+  bool scheduled = true;   // written at a scheduled checkpoint time (integrator restarted there)
+  std::int64_t output = 0;  // index k of the last output written, t = time_of(k)
+  double time = 0.0;
+  double volume0 = 0.0;
+  IntegratorStats stats;
+  std::uint64_t fields_bytes = 0, fields_hash = 0, probes_bytes = 0, probes_hash = 0;
+  std::vector<double> state;
+};
+
+class Encoder {
  public:
-  PendingFile(const std::filesystem::path& path, const std::string& header) : path_(path) {
-    if (path.empty()) return;
-    std::filesystem::create_directories(path.parent_path());
-    tmp_ = path.string() + ".tmp";
-    f_ = std::fopen(tmp_.c_str(), "w");
-    if (!f_) throw std::runtime_error(tmp_.string() + ": cannot create");
-    std::fputs(header.c_str(), f_);
+  template <class T>
+  void value(const T& v) {
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
-  ~PendingFile() {
-    if (f_) std::fclose(f_);
+  void text(const std::string& s) {
+    value(static_cast<std::uint64_t>(s.size()));
+    bytes_ += s;
   }
-  std::FILE* get() const { return f_; }
-  void commit() {
-    if (!f_) return;
-    const bool ok = std::fflush(f_) == 0;
-    std::fclose(f_);
-    f_ = nullptr;
-    if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0)
-      throw std::runtime_error(path_.string() + ": cannot write");
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Decoder {
+ public:
+  Decoder(std::string_view bytes, std::string name) : bytes_(bytes), name_(std::move(name)) {}
+  template <class T>
+  T value() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  std::string text() {
+    const auto n = value<std::uint64_t>();
+    if (n > bytes_.size() - pos_) corrupt("a string longer than the file");
+    std::string s(bytes_.substr(pos_, n));
+    pos_ += n;
+    return s;
+  }
+  void take(void* out, std::size_t n) {
+    if (n > bytes_.size() - pos_) corrupt("truncated");
+    if (n > 0) std::memcpy(out, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
+  bool at_end() const { return pos_ == bytes_.size(); }
+  [[noreturn]] void corrupt(const std::string& what) const {
+    throw InputError(name_ + ": corrupt twofluid checkpoint (" + what + ")");
   }
 
  private:
-  std::filesystem::path path_, tmp_;
-  std::FILE* f_ = nullptr;
+  std::string_view bytes_;
+  std::string name_;
+  std::size_t pos_ = 0;
 };
+
+template <class Coder, class Stats>
+void stats_fields(Stats& s, Coder&& f) {
+  for (auto* v : {&s.steps, &s.rhs_evaluations, &s.implicit_rhs_evaluations, &s.jacobian_evaluations,
+                  &s.linear_setups, &s.nonlinear_iterations, &s.nonlinear_failures, &s.error_test_failures})
+    f(*v);
+}
+
+std::string encode(const TwoFluidCheckpoint& c) {
+  Encoder e;
+  e.bytes().append(kMagic, sizeof kMagic);
+  e.value(kVersion);
+  e.value(kByteOrder);
+  e.text(c.scene_toml);
+  e.value(static_cast<std::uint8_t>(c.scheduled ? 1 : 0));
+  e.value(c.output);
+  e.value(c.time);
+  e.value(c.volume0);
+  IntegratorStats st = c.stats;
+  stats_fields(st, [&](long& v) { e.value(static_cast<std::int64_t>(v)); });
+  for (std::uint64_t v : {c.fields_bytes, c.fields_hash, c.probes_bytes, c.probes_hash}) e.value(v);
+  e.value(static_cast<std::uint64_t>(c.state.size()));
+  e.bytes().append(reinterpret_cast<const char*>(c.state.data()), c.state.size() * sizeof(double));
+  e.value(fnv1a(e.bytes()));
+  return std::move(e.bytes());
+}
+
+std::string read_whole_file(const std::filesystem::path& path, bool& ok) {
+  std::string text;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ok = f != nullptr;
+  if (!f) return text;
+  char buf[65536];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  ok = !std::ferror(f);
+  std::fclose(f);
+  return text;
+}
+
+TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
+  const std::string name = "--restart " + file.string();
+  bool ok = false;
+  const std::string bytes = read_whole_file(file, ok);
+  if (!ok) throw InputError(name + ": cannot read the checkpoint file");
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw InputError(name + ": not a voidwave twofluid checkpoint (no VWTFCKP1 magic at its start)");
+  Decoder d(bytes, name);
+  char magic[sizeof kMagic];
+  d.take(magic, sizeof magic);
+  if (const auto v = d.value<std::uint32_t>(); v != kVersion)
+    throw InputError(name + ": twofluid checkpoint format version " + std::to_string(v) + ", this build reads " +
+                     std::to_string(kVersion));
+  if (d.value<std::uint32_t>() != kByteOrder)
+    throw InputError(name + ": written on a machine of other byte order");
+  // The checksum before any field: a truncated or damaged file is named as such, not by
+  // whichever field happens to look wrong.
+  if (bytes.size() < sizeof kMagic + 8 + 8) d.corrupt("truncated");
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - 8)) != stored)
+    d.corrupt("checksum mismatch: the file is truncated or damaged; restart from an intact copy or run again "
+              "without --restart");
+  Decoder body(std::string_view(bytes).substr(0, bytes.size() - 8), name);
+  body.take(magic, sizeof magic);
+  body.value<std::uint32_t>();
+  body.value<std::uint32_t>();
+  TwoFluidCheckpoint c;
+  c.scene_toml = body.text();
+  c.scheduled = body.value<std::uint8_t>() != 0;
+  c.output = body.value<std::int64_t>();
+  c.time = body.value<double>();
+  c.volume0 = body.value<double>();
+  stats_fields(c.stats, [&](long& v) { v = static_cast<long>(body.value<std::int64_t>()); });
+  c.fields_bytes = body.value<std::uint64_t>();
+  c.fields_hash = body.value<std::uint64_t>();
+  c.probes_bytes = body.value<std::uint64_t>();
+  c.probes_hash = body.value<std::uint64_t>();
+  const auto n = body.value<std::uint64_t>();
+  if (n > (bytes.size() / sizeof(double))) body.corrupt("state size " + std::to_string(n));
+  c.state.resize(n);
+  body.take(c.state.data(), n * sizeof(double));
+  if (!body.at_end()) body.corrupt("trailing data");
+  return c;
+}
+
+// The keys a restart may change: the run length and the checkpoint schedule.
+bool restart_may_change(const std::string& flat_key) {
+  return flat_key == "/twofluid/end_time" || flat_key == "/twofluid/checkpoint_interval";
+}
+
+void require_same_scene(const TwoFluidCheckpoint& c, const std::string& scene_toml, const std::string& name) {
+  if (scene_toml.empty() || c.scene_toml == scene_toml) return;
+  const nlohmann::json have = Scene::from_string(c.scene_toml, name).to_json().flatten();
+  const nlohmann::json want = Scene::from_string(scene_toml, "scene").to_json().flatten();
+  auto text = [](const nlohmann::json& j, const std::string& key) {
+    return j.contains(key) ? j.at(key).dump() : std::string("(absent)");
+  };
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : have.items()) keys.push_back(k);
+  for (const auto& [k, v] : want.items())
+    if (!have.contains(k)) keys.push_back(k);
+  for (const std::string& k : keys) {
+    if (restart_may_change(k) || text(have, k) == text(want, k)) continue;
+    std::string dotted = k.substr(1);
+    std::replace(dotted.begin(), dotted.end(), '/', '.');
+    throw InputError(name + ": the checkpoint has " + dotted + " = " + text(have, k) + ", the scene " +
+                     text(want, k) +
+                     "; a restart continues the same run (only twofluid.end_time and "
+                     "twofluid.checkpoint_interval may change)");
+  }
+}
+
+// The CSV bytes of the run directory up to the checkpoint: the prefix it recorded.
+std::string recorded_prefix(const std::filesystem::path& csv, std::uint64_t bytes, std::uint64_t hash,
+                            const std::string& name) {
+  bool ok = false;
+  std::string text = read_whole_file(csv, ok);
+  if (!ok || text.size() < bytes || fnv1a(std::string_view(text).substr(0, bytes)) != hash)
+    throw InputError(name + ": " + csv.string() +
+                     (ok ? " does not start with the " + std::to_string(bytes) +
+                               " bytes the checkpoint recorded (another run's file?)"
+                         : " is missing") +
+                     "; restart in the directory of the run that wrote the checkpoint (--out DIR)");
+  text.resize(bytes);
+  return text;
+}
 }  // namespace
 
 TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
@@ -79,8 +268,30 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   o.method = time_method_from_name(scene.string("twofluid.method"));
   o.relative_tolerance = scene.number("twofluid.relative_tolerance");
   o.absolute_tolerance = scene.number("twofluid.absolute_tolerance");
+  if (scene.has("twofluid.fixed_step")) o.fixed_step = scene.number("twofluid.fixed_step");
   r.end_time = scene.number("twofluid.end_time");
   r.output_interval = scene.number("twofluid.output_interval");
+  r.checkpoint_interval = scene.number("twofluid.checkpoint_interval");
+  // Outputs at k output_interval up to end_time, checkpoints at output times: both must
+  // be whole multiples (to 1e-9 relative, decimal inputs such as 0.1 / 0.01 are inexact).
+  auto whole_multiple = [](double x, double unit) {
+    const double ratio = x / unit;
+    return std::round(ratio) >= 1.0 && std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio;
+  };
+  if (!whole_multiple(r.end_time, r.output_interval)) {
+    std::ostringstream m;
+    m << scene.source() << ": twofluid.end_time = " << r.end_time
+      << " s is not a whole number of twofluid.output_interval = " << r.output_interval
+      << " s (outputs are at multiples of the interval up to the end); allowed: end_time = n output_interval, n >= 1";
+    throw InputError(m.str());
+  }
+  if (r.checkpoint_interval > 0.0 && !whole_multiple(r.checkpoint_interval, r.output_interval)) {
+    std::ostringstream m;
+    m << scene.source() << ": twofluid.checkpoint_interval = " << r.checkpoint_interval
+      << " s is not a whole number of twofluid.output_interval = " << r.output_interval
+      << " s (checkpoints are taken at output times); allowed: 0 (none) or n output_interval, n >= 1";
+    throw InputError(m.str());
+  }
   r.probe_heights = scene.numbers("twofluid.probe_heights");
   r.initial_amplitude = scene.number("twofluid.initial_amplitude");
   r.initial_mode = static_cast<int>(scene.integer("twofluid.initial_mode"));
@@ -141,62 +352,163 @@ std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y
 
 TwoFluidResult run_twofluid(const TwoFluidRun& run, const std::filesystem::path& out_dir,
                             const std::string& csv_header, const std::function<void(double)>& progress) {
+  TwoFluidRun once = run;
+  once.checkpoint_interval = 0.0;
+  return run_twofluid(once, TwoFluidFiles{out_dir, csv_header, {}, {}}, progress);
+}
+
+TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
+                            const std::function<void(double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   const TwoFluidColumn column(run.column);
-  const std::vector<double> y0 = initial_state(column, run);
-  const double volume0 = column.particle_volume(y0.data());
-  ColumnIntegrator in(column, y0, 0.0, run.integrator);
   const PistonMotion& piston = run.column.piston;
-  PendingFile fields(out_dir.empty() ? out_dir : out_dir / "fields.csv",
-                     csv_header + "# time [s], height [m] above the mean piston position (lab frame), "
-                                  "solid_fraction [-], particle_velocity [m/s] (lab frame)\n"
-                                  "time,height,solid_fraction,particle_velocity\n");
-  PendingFile probes(out_dir.empty() ? out_dir : out_dir / "probes.csv",
-                     csv_header + "# time [s], probe_height [m] (lab frame), solid_fraction [-], "
-                                  "particle_velocity [m/s] (lab frame)\n"
-                                  "time,probe_height,solid_fraction,particle_velocity\n");
+  const bool to_files = !files.dir.empty();
+  const std::filesystem::path fields_path = files.dir / "fields.csv", probes_path = files.dir / "probes.csv",
+                              checkpoint_path = files.dir / kTwoFluidCheckpointName;
+  const long n_out = std::lround(run.end_time / run.output_interval);
+  // Checkpoints every `every` outputs (twofluid_run_from_scene checked the whole multiple).
+  const long every = run.checkpoint_interval > 0.0 ? std::lround(run.checkpoint_interval / run.output_interval) : 0;
+  auto time_of = [&](long k) { return std::min(static_cast<double>(k) * run.output_interval, run.end_time); };
+
   TwoFluidResult result;
+  std::string fields, probes;  // the CSV files' full contents so far
   auto write = [&](double t, const double* y) {
     const double zb = piston.position(t), vb = piston.velocity(t);
-    if (fields.get()) {
+    char line[128];
+    if (to_files) {
       for (int i = 0; i < column.cells(); ++i) {
         const double height = column.cell_centre(i);
         const auto [phi, v] = sample_column(column, y, height - zb);
-        std::fprintf(fields.get(), "%.6f,%.6e,%.9e,%.9e\n", t, height, phi, v + vb);
+        std::snprintf(line, sizeof line, "%.6f,%.6e,%.9e,%.9e\n", t, height, phi, v + vb);
+        fields += line;
       }
-      std::fputc('\n', fields.get());
-    }
-    if (probes.get())
+      fields += '\n';
       for (double hgt : run.probe_heights) {
         const auto [phi, v] = sample_column(column, y, hgt - zb);
-        std::fprintf(probes.get(), "%.6f,%.6e,%.9e,%.9e\n", t, hgt, phi, v + vb);
+        std::snprintf(line, sizeof line, "%.6f,%.6e,%.9e,%.9e\n", t, hgt, phi, v + vb);
+        probes += line;
       }
+    }
     ++result.outputs;
   };
-  write(0.0, y0.data());
-  const long n_out = std::lround(run.end_time / run.output_interval);
-  for (long k = 1; k <= n_out; ++k) {
-    const double t = std::min(k * run.output_interval, run.end_time);
-    in.advance_to(t);
+
+  std::vector<double> y;
+  double volume0 = 0.0;
+  long k0 = 0;
+  IntegratorStats finished;  // of the integrators before the current one
+  if (!files.restart.empty()) {
+    const std::string name = "--restart " + files.restart.string();
+    const TwoFluidCheckpoint c = load_checkpoint(files.restart);
+    require_same_scene(c, files.scene_toml, name);
+    if (static_cast<int>(c.state.size()) != column.size()) throw InputError(name + ": state size differs from the grid");
+    if (c.output > n_out || time_of(c.output) != c.time)
+      throw InputError(name + ": the checkpoint (t = " + std::to_string(c.time) +
+                       " s) lies beyond the end of the run (twofluid.end_time = " + std::to_string(run.end_time) +
+                       " s); raise twofluid.end_time");
+    if (to_files) {
+      fields = recorded_prefix(fields_path, c.fields_bytes, c.fields_hash, name);
+      probes = recorded_prefix(probes_path, c.probes_bytes, c.probes_hash, name);
+    }
+    y = c.state;
+    volume0 = c.volume0;
+    k0 = c.output;
+    finished = c.stats;
+    result.outputs = static_cast<int>(k0 + 1);
+    result.restarted = true;
+    result.restart_time = c.time;
+    result.restart_scheduled = c.scheduled;
+  } else {
+    y = initial_state(column, run);
+    volume0 = column.particle_volume(y.data());
+    fields = files.csv_header +
+             "# time [s], height [m] above the mean piston position (lab frame), "
+             "solid_fraction [-], particle_velocity [m/s] (lab frame)\n"
+             "time,height,solid_fraction,particle_velocity\n";
+    probes = files.csv_header +
+             "# time [s], probe_height [m] (lab frame), solid_fraction [-], "
+             "particle_velocity [m/s] (lab frame)\n"
+             "time,probe_height,solid_fraction,particle_velocity\n";
+    write(0.0, y.data());
+  }
+
+  auto save = [&](long k, bool scheduled, const IntegratorStats& stats, const std::vector<double>& state) {
+    if (!to_files) return;
+    write_file_atomically(fields_path, fields);
+    write_file_atomically(probes_path, probes);
+    TwoFluidCheckpoint c{files.scene_toml, scheduled, k, time_of(k), volume0, stats,
+                         fields.size(), fnv1a(fields), probes.size(), fnv1a(probes), state};
+    write_file_atomically(checkpoint_path, encode(c));
+    ++result.checkpoints;
+    result.checkpoint = checkpoint_path;
+  };
+  if (every > 0 && files.restart.empty()) save(0, true, finished, y);
+
+  auto in = std::make_unique<ColumnIntegrator>(column, y, time_of(k0), run.integrator);
+  long k = k0;
+  while (k < n_out) {
+    ++k;
+    const double t = time_of(k);
+    in->advance_to(t);
+    const double* state = in->state();
+    for (int i = 0; i < column.size(); ++i)  // guard: NaN/Inf (an unstable fixed step, a bug)
+      if (!std::isfinite(state[i])) {
+        std::ostringstream m;
+        m << "twofluid: at t = " << t << " s the solution is not finite: "
+          << (i % 2 == 0 ? "solid_fraction" : "particle_velocity") << " = " << state[i] << " in cell " << i / 2
+          << " (" << (i % 2 == 0 ? column.cell_centre(i / 2) : column.face(i / 2))
+          << " m above the piston); ";
+        if (run.integrator.fixed_step > 0.0)
+          m << "the fixed step twofluid.fixed_step = " << run.integrator.fixed_step
+            << " s is above the stability limit of the explicit method (a wave must not cross a cell of "
+            << column.cell_width() << " m in one step): lower twofluid.fixed_step (try "
+            << run.integrator.fixed_step / 10.0 << " s) or set it to 0 for adaptive steps";
+        else
+          m << "tighten twofluid.relative_tolerance or refine twofluid.cells";
+        throw NumericalError(m.str());
+      }
     if (run.column.boundary == Boundary::piston) {  // guard: the bed must not reach the lid
       const int top = column.cells() - std::max(1, column.cells() / 20);
       for (int i = top; i < column.cells(); ++i)
-        if (in.state()[2 * i] > 1e-3) {
+        if (state[2 * i] > 1e-3) {
           std::ostringstream m;
           m << "twofluid: at t = " << t << " s the bed reaches the top 5 % of the domain (phi = "
-            << in.state()[2 * i] << " at z = " << column.cell_centre(i)
+            << state[2 * i] << " at z = " << column.cell_centre(i)
             << " m): the bed would leave the domain; raise twofluid.length";
           throw NumericalError(m.str());
         }
     }
-    write(t, in.state());
+    write(t, state);
     if (progress) progress(t);
+    if (k == n_out) break;
+    if (every > 0 && k % every == 0) {
+      // Scheduled checkpoint: save, then restart the integrator from the saved state, as a
+      // restarted run does (run.hpp: bitwise restart).
+      finished += in->stats();
+      y = in->state_copy();
+      save(k, true, finished, y);
+      in = std::make_unique<ColumnIntegrator>(column, y, t, run.integrator);
+    }
+    if (interrupted()) {
+      IntegratorStats so_far = finished;
+      so_far += in->stats();
+      if (!(every > 0 && k % every == 0)) save(k, false, so_far, in->state_copy());
+      result.interrupted = true;
+      break;
+    }
   }
-  fields.commit();
-  probes.commit();
-  result.stats = in.stats();
-  result.final_state = in.state_copy();
-  result.particle_volume_drift = std::abs(column.particle_volume(in.state()) - volume0) / volume0;
+  result.stats = finished;
+  result.stats += in->stats();
+  result.final_state = in->state_copy();
+  result.end_time = time_of(k);
+  if (!result.interrupted) {
+    if (every > 0)
+      save(k, k % every == 0, result.stats, result.final_state);
+    else if (to_files) {
+      write_file_atomically(fields_path, fields);
+      write_file_atomically(probes_path, probes);
+    }
+  }
+  result.particle_volume_drift = std::abs(column.particle_volume(result.final_state.data()) - volume0) / volume0;
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

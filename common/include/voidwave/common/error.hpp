@@ -5,6 +5,10 @@
 //    (file:line or --set), the key, the value and the allowed range; exit code 2;
 //  - numerical trouble: NumericalError at library boundaries (a root that does not
 //    exist, a solver that failed), exit code 3.
+// A run stopped by SIGINT or SIGTERM (common/interrupt.hpp) after writing its final
+// checkpoint and outputs exits with code 4: not a failure of the run, and restartable
+// (the message says how). A process killed by a signal it did not handle (SIGKILL, a
+// second SIGINT) gets the shell's 128 + signal instead.
 #include <stdexcept>
 #include <string>
 
@@ -22,5 +26,6 @@ class NumericalError : public std::runtime_error {
 
 inline constexpr int kExitInputError = 2;
 inline constexpr int kExitNumericalError = 3;
+inline constexpr int kExitInterrupted = 4;
 
 }  // namespace voidwave

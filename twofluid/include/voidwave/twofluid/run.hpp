@@ -6,8 +6,30 @@
 //                cell centres of the grid), every output_interval; NaN below the piston;
 //                blank line between times (gnuplot pm3d order)
 //   probes.csv   time,probe_height,solid_fraction,particle_velocity
-// Both are written to NAME.tmp and renamed when the run ends: a killed run leaves no file
-// that looks complete.
+//   twofluid.ckpt  the checkpoint (below)
+// Both CSV files are rewritten atomically (common/io.hpp) at every checkpoint and at the
+// end: a killed run leaves the outputs of its last checkpoint, never a half-written file.
+//
+// Checkpoints and restart. Every twofluid.checkpoint_interval (a whole number of output
+// intervals; 0: none) and at t = 0 and the end, the run writes twofluid.ckpt atomically:
+// the state y, the output count, the time, the initial particle volume, the solver
+// statistics so far, the resolved scene, and the length and FNV-1a hash of the fields.csv
+// and probes.csv bytes written so far; a magic "VWTFCKP1", a format version and an FNV-1a
+// checksum of the whole file guard it (a corrupt or truncated file is refused, naming it).
+// A restart (run_twofluid with restart set) reloads the state, truncates the CSV files of
+// the run directory to the recorded bytes (refusing files that do not start with them) and
+// continues.
+//
+// Bitwise restart: CVODE/ARKODE keep internal history (BDF order and Nordsieck array, step
+// size) that the public API cannot restore. So the integrator is restarted at every
+// scheduled checkpoint time, in the uninterrupted run as in a restarted one: both then
+// compute the same floating-point operations and write the same bytes. The cost is one
+// integrator start-up (first order, small first step) per checkpoint: at the default 1 s
+// on the seed bed a few per cent more steps (see twofluid.checkpoint_interval in
+// common/src/scene_schema.cpp). A checkpoint written on SIGINT/SIGTERM is at an unscheduled
+// output time: a restart from it is exact to the integrator tolerance, not bitwise.
+// With checkpoint_interval = 0 the run neither restarts the integrator nor writes files
+// before the end (results then differ from a checkpointed run at the tolerance level).
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -25,6 +47,7 @@ struct TwoFluidRun {
   IntegratorOptions integrator;
   double end_time = 10.0;          // [s]
   double output_interval = 0.01;   // [s]
+  double checkpoint_interval = 1.0;  // [s], a whole number of output intervals; 0: none
   std::vector<double> probe_heights{0.05};  // [m], lab frame
   double initial_amplitude = 0.0;  // periodic cosine perturbation [-]
   int initial_mode = 1;
@@ -45,18 +68,39 @@ std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, doub
 std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run);
 
 struct TwoFluidResult {
-  IntegratorStats stats;
+  IntegratorStats stats;  // summed over the integrator restarts (and the runs before a restart)
   double wall_seconds = 0.0;
   double particle_volume_drift = 0.0;  // relative
   int outputs = 0;
   std::vector<double> final_state;
+  double end_time = 0.0;       // time reached [s] (< run.end_time when interrupted)
+  bool interrupted = false;    // stopped by SIGINT/SIGTERM (common/interrupt.hpp)
+  int checkpoints = 0;         // written by this process
+  std::filesystem::path checkpoint;  // the last one written (empty: none)
+  bool restarted = false;
+  double restart_time = 0.0;         // [s]
+  bool restart_scheduled = true;     // false: from an interrupt checkpoint (not bitwise)
 };
 
-// Runs to run.end_time. out_dir empty: no files. progress: called after each output with
-// the time reached.
+struct TwoFluidFiles {
+  std::filesystem::path dir;      // empty: no files, no checkpoints
+  std::string csv_header;         // first lines of fields.csv and probes.csv
+  std::string scene_toml;         // resolved scene, kept in checkpoints; a restart compares it
+  std::filesystem::path restart;  // continue from this checkpoint; empty: start at t = 0
+};
+
+// Runs to run.end_time, or until interrupted() (common/interrupt.hpp): then writes a final
+// checkpoint and the outputs and returns with interrupted set. progress: called after each
+// output with the time reached. Throws InputError for an unusable restart checkpoint (bad
+// magic, version or checksum, truncated, other physics, outputs that do not match).
+TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
+                            const std::function<void(double)>& progress = {});
+// No checkpoints read; out_dir empty: no files.
 TwoFluidResult run_twofluid(const TwoFluidRun& run, const std::filesystem::path& out_dir,
                             const std::string& csv_header,
                             const std::function<void(double)>& progress = {});
+
+inline constexpr const char* kTwoFluidCheckpointName = "twofluid.ckpt";
 
 // phi and lab-frame v sampled at piston-frame height z (linear interpolation); NaN outside.
 std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y, double z);

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Fuzzes the scene reader (Scene::from_string with --set overrides; tests/fuzz/) with
+# libFuzzer for a bounded time on one core, from a seed corpus of scenes/*.toml and the bad
+# inputs of tests/bad_input_test.cpp (tests/fuzz/seeds/), and prints executions and coverage.
+# Installs clang and libFuzzer (Debian: clang, libclang-rt-14-dev) when missing, as root or
+# with sudo; builds in its own directory (build-fuzz, clang, ASan + UBSan).
+#   usage: scripts/fuzz.sh [SECONDS]       (default 60)
+# A crash leaves crash-* in build-fuzz/artifacts/: copy it to tests/fuzz/regressions/ (the
+# unit test SceneFuzzReplay replays it with g++), fix the bug, and note it in tests/fuzz/README.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-60}"
+dir="${VOIDWAVE_FUZZ_DIR:-build-fuzz}"
+
+packages=(clang libclang-rt-14-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "fuzz: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
+fi
+
+if [ ! -f "$dir/CMakeCache.txt" ]; then
+  CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVOIDWAVE_FUZZ=ON -DVOIDWAVE_TESTS=OFF \
+    -DVOIDWAVE_BENCHMARKS=OFF \
+    -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" >&2
+fi
+cmake --build "$dir" -j1 --target scene_fuzzer >&2
+
+corpus="$dir/corpus"
+mkdir -p "$corpus" "$dir/artifacts"
+cp scenes/*.toml tests/fuzz/seeds/* "$corpus"/
+find tests/fuzz/regressions -type f ! -name README.md -exec cp {} "$corpus"/ \;
+# TOML words, section and key names: libFuzzer splices them into inputs.
+dict="$dir/scene.dict"
+{
+  for w in '[' ']' '=' '"' '.' ',' '#' 'true' 'false' 'inf' 'nan' '-inf' '1e308' '\n' '[[' ']]' '{' '}' "'''" '"""'; do
+    printf '"%s"\n' "$(printf '%s' "$w" | sed 's/\\/\\\\/g; s/"/\\"/g')"
+  done
+  sed -n 's/^ *{"\([a-z_.]*\)", *\(ValueKind\|true\|false\).*/\1/p' common/src/scene_schema.cpp common/src/scene_schema_dem.cpp |
+    sort -u | while read -r k; do printf '"%s"\n' "$k"; printf '"%s"\n' "${k##*.}"; done
+} > "$dict"
+
+echo "fuzz: $seconds s on one core, corpus $(ls "$corpus" | wc -l) files" >&2
+set +e
+"$dir/tests/fuzz/scene_fuzzer" -max_total_time="$seconds" -jobs=1 -workers=1 -print_final_stats=1 \
+  -dict="$dict" -max_len=4096 -timeout=10 -artifact_prefix="$dir/artifacts/" "$corpus" 2>&1 | tee "$dir/fuzz.log" |
+  grep -E "^#[0-9]+ +(INITED|DONE|pulse|NEW)|ERROR|SUMMARY|stat::|crash-|Done" | tail -n 40
+status=${PIPESTATUS[0]}
+set -e
+# -jobs=1 runs the fuzzer in a child whose log is fuzz-0.log.
+[ -f fuzz-0.log ] && mv fuzz-0.log "$dir/fuzz-0.log"
+log="$dir/fuzz.log"; [ -f "$dir/fuzz-0.log" ] && log="$dir/fuzz-0.log"
+last=$(grep -E "^#[0-9]+" "$log" | tail -n 1)
+echo "fuzz: last status: $last"
+grep -E "stat::number_of_executed_units|stat::new_units_added|stat::peak_rss_mb" "$log" || true
+ls "$dir/artifacts" | sed 's/^/fuzz: artifact /'
+exit "$status"

@@ -1,0 +1,199 @@
+// Damaged checkpoints are refused with a message naming the file, never taken for a fresh
+// start (issue 9), for twofluid (twofluid/run.hpp: magic, version, FNV-1a checksum) and dem
+// (dem/src/checkpoint.cpp: magic, version, lengths); and the numerical guard of the twofluid
+// run: an explicit method with too large a fixed step stops with the time, the place and the
+// fix.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace fs = std::filesystem;
+
+namespace voidwave {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = run_cli(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void put(const fs::path& f, const std::string& bytes) { std::ofstream(f, std::ios::binary) << bytes; }
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("voidwave_ckpt_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// A 0.4 s periodic run of 16 cells with outputs every 0.05 s and checkpoints every 0.1 s.
+const std::vector<std::string> kTwofluid{"twofluid", "--set", "twofluid.boundary=periodic", "--set",
+                                         "twofluid.cells=16", "--set", "twofluid.initial_amplitude=0.02",
+                                         "--set", "twofluid.end_time=0.4", "--set",
+                                         "twofluid.output_interval=0.05", "--set",
+                                         "twofluid.checkpoint_interval=0.1"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& extra) {
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+TEST(TwofluidCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
+  const fs::path dir = temp_dir("tf");
+  const fs::path ckpt = dir / "twofluid.ckpt", copy = dir / "damaged.ckpt";
+  ASSERT_EQ(run(with(kTwofluid, {"--out", dir.string()})).code, 0);
+  const std::string good = slurp(ckpt), fields = slurp(dir / "fields.csv");
+  ASSERT_GT(good.size(), 200u);
+  // The intact file restarts (at the end already: nothing more to do, the same outputs).
+  ASSERT_EQ(run(with(kTwofluid, {"--out", dir.string(), "--restart", ckpt.string()})).code, 0);
+  EXPECT_EQ(slurp(dir / "fields.csv"), fields);
+
+  std::string flipped = good, version = good, magic = good;
+  flipped[good.size() / 2] ^= 0x10;  // in the state vector
+  version[8] = 2;                    // uint32 version after the 8-byte magic
+  magic[0] = 'X';
+  const struct {
+    const char* what;
+    std::string bytes;
+    std::string fragment;
+  } cases[] = {
+      {"truncated to half", good.substr(0, good.size() / 2), "corrupt twofluid checkpoint (checksum mismatch"},
+      {"last byte lost", good.substr(0, good.size() - 1), "corrupt twofluid checkpoint (checksum mismatch"},
+      {"one bit flipped", flipped, "corrupt twofluid checkpoint (checksum mismatch"},
+      {"header only", good.substr(0, 12), "corrupt twofluid checkpoint (truncated)"},
+      {"empty", "", "not a voidwave twofluid checkpoint"},
+      {"other magic", magic, "not a voidwave twofluid checkpoint (no VWTFCKP1 magic at its start)"},
+      {"other version", version, "twofluid checkpoint format version 2, this build reads 1"},
+      {"a DEM checkpoint", "VWDEMCK1" + good.substr(8), "not a voidwave twofluid checkpoint"},
+  };
+  for (const auto& c : cases) {
+    put(copy, c.bytes);
+    const CliRun r = run(with(kTwofluid, {"--out", dir.string(), "--restart", copy.string()}));
+    EXPECT_EQ(r.code, 2) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("--restart " + copy.string() + ": " + c.fragment), std::string::npos)
+        << c.what << ": " << r.err;
+    EXPECT_EQ(slurp(dir / "fields.csv"), fields) << c.what << ": the outputs were touched";
+  }
+  const CliRun missing = run(with(kTwofluid, {"--out", dir.string(), "--restart", (dir / "none.ckpt").string()}));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find((dir / "none.ckpt").string() + ": cannot read the checkpoint file"), std::string::npos)
+      << missing.err;
+
+  // Intact file, but the wrong scene or the wrong run directory.
+  const CliRun physics =
+      run(with(kTwofluid, {"--set", "twofluid.cells=32", "--out", dir.string(), "--restart", ckpt.string()}));
+  EXPECT_EQ(physics.code, 2);
+  EXPECT_NE(physics.err.find("the checkpoint has twofluid.cells = 16, the scene 32"), std::string::npos)
+      << physics.err;
+  const CliRun shorter =
+      run(with(kTwofluid, {"--set", "twofluid.end_time=0.2", "--out", dir.string(), "--restart", ckpt.string()}));
+  EXPECT_EQ(shorter.code, 2);
+  EXPECT_NE(shorter.err.find("lies beyond the end of the run"), std::string::npos) << shorter.err;
+  put(dir / "fields.csv", "# another run\n" + fields);
+  const CliRun moved = run(with(kTwofluid, {"--out", dir.string(), "--restart", ckpt.string()}));
+  EXPECT_EQ(moved.code, 2);
+  EXPECT_NE(moved.err.find((dir / "fields.csv").string() + " does not start with the"), std::string::npos)
+      << moved.err;
+  const CliRun elsewhere = run(with(kTwofluid, {"--out", (dir / "new").string(), "--restart", ckpt.string()}));
+  EXPECT_EQ(elsewhere.code, 2);
+  EXPECT_NE(elsewhere.err.find("fields.csv is missing; restart in the directory of the run"), std::string::npos)
+      << elsewhere.err;
+  fs::remove_all(dir);
+}
+
+TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
+  // 64 beads, no settle phase, 0.002 s (1250 steps): a checkpoint at the end.
+  const fs::path dir = temp_dir("dem");
+  const fs::path scene = dir / "bed.toml", copy = dir / "damaged.ckpt";
+  fs::create_directories(dir);
+  put(scene, "[particles]\ncount = 64\n[channel]\nwidth = 0.01\n[base]\namplitude = 1.5e-3\nfrequency = 15.0\n"
+             "[dem]\ncontainer_height = 0.03\nsettle = false\nduration = 0.002\nsnapshot_interval = 0\n"
+             "png_interval = 0\nstatistics_interval = 0.001\ncheckpoint_interval = 0.001\nthreads = 1\n");
+  const std::vector<std::string> dem{"dem", scene.string(), "--out", dir.string()};
+  ASSERT_EQ(run(dem).code, 0);
+  const std::string good = slurp(dir / "dem.ckpt");
+  fs::copy_file(dir / "dem.ckpt.json", dir / "damaged.ckpt.json");
+  std::string magic = good, version = good;
+  magic[0] = 'X';
+  version[8] = 7;
+  const struct {
+    const char* what;
+    std::string bytes;
+    std::string fragment;
+  } cases[] = {
+      {"truncated to half", good.substr(0, good.size() / 2), "truncated"},
+      {"last byte lost", good.substr(0, good.size() - 1), "truncated"},
+      {"empty", "", "truncated file"},
+      {"other magic", magic, "is not a voidwave DEM checkpoint"},
+      {"other version", version, "format version 7, this build reads 1"},
+  };
+  for (const auto& c : cases) {
+    put(copy, c.bytes);
+    const CliRun r = run(with(dem, {"--restart", copy.string()}));
+    EXPECT_EQ(r.code, 2) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find(copy.string()), std::string::npos) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.what << ": " << r.err;
+  }
+  fs::remove_all(dir);
+}
+
+// Known gap, for dem/ (not edited here): the DEM checkpoint has no checksum, so a flipped
+// bit in the particle arrays is read as valid state. Enable once dem/src/checkpoint.cpp
+// checks one.
+TEST(DemCheckpoint, DISABLED_FlippedBitIsRefused) {
+  const fs::path dir = temp_dir("dem_flip");
+  fs::create_directories(dir);
+  put(dir / "bed.toml", "[particles]\ncount = 64\n[channel]\nwidth = 0.01\n[dem]\ncontainer_height = 0.03\n"
+                        "settle = false\nduration = 0.001\nsnapshot_interval = 0\npng_interval = 0\nthreads = 1\n");
+  const std::vector<std::string> dem{"dem", (dir / "bed.toml").string(), "--out", dir.string()};
+  ASSERT_EQ(run(dem).code, 0);
+  std::string bytes = slurp(dir / "dem.ckpt");
+  bytes[bytes.size() / 2] ^= 0x10;
+  put(dir / "dem.ckpt", bytes);
+  EXPECT_EQ(run(with(dem, {"--restart", (dir / "dem.ckpt").string()})).code, 2);
+  fs::remove_all(dir);
+}
+
+TEST(TwofluidGuard, UnstableFixedStepStopsWithTimePlaceAndFix) {
+  // ARKODE's explicit method at a fixed 1 ms step on a 64-cell periodic column: the drag
+  // relaxation (rate ~ g/V_t ~ 1e2-1e3 1/s) and the 0.8 mm cells need steps far below 1 ms;
+  // the solution oscillates cell to cell and leaves [0, phi_max) within 0.01 s.
+  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",
+                        "twofluid.initial_amplitude=0.02", "--set", "twofluid.end_time=0.5", "--set",
+                        "twofluid.method=arkode-erk", "--set", "twofluid.fixed_step=1e-3", "--out",
+                        temp_dir("unstable").string()});
+  EXPECT_EQ(r.code, 3) << r.err;
+  for (const char* part : {"numerical error: ERKStepEvolve failed", "the last accepted state (t = ", "(cell ",
+                           "z = ", "with the fixed step twofluid.fixed_step = 0.001 s",
+                           "lower twofluid.fixed_step (try 0.0001 s) or set it to 0 for adaptive steps"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
+  // A small enough fixed step runs (0.1 ms: 1000 steps to 0.1 s).
+  const CliRun ok = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",
+                         "twofluid.initial_amplitude=0.02", "--set", "twofluid.end_time=0.1", "--set",
+                         "twofluid.method=arkode-erk", "--set", "twofluid.fixed_step=1e-4", "--out",
+                         temp_dir("stable").string(), "--json"});
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  fs::remove_all(temp_dir("unstable"));
+  fs::remove_all(temp_dir("stable"));
+}
+
+}  // namespace
+}  // namespace voidwave
