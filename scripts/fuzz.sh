@@ -37,7 +37,7 @@ mkdir -p "$corpus" "$dir/artifacts"
 cp scenes/*.toml tests/fuzz/seeds/* "$corpus"/
 find tests/fuzz/regressions -type f ! -name README.md -exec cp {} "$corpus"/ \;
 # TOML words, section and key names: libFuzzer splices them into inputs.
-dict="$dir/scene.dict"
+dict="$dir/scene.dict"  # read as scene.dict from $dir below
 {
   for w in '[' ']' '=' '"' '.' ',' '#' 'true' 'false' 'inf' 'nan' '-inf' '1e308' '\n' '[[' ']]' '{' '}' "'''" '"""'; do
     printf '"%s"\n' "$(printf '%s' "$w" | sed 's/\\/\\\\/g; s/"/\\"/g')"
@@ -47,17 +47,19 @@ dict="$dir/scene.dict"
 } > "$dict"
 
 echo "fuzz: $seconds s on one core, corpus $(ls "$corpus" | wc -l) files" >&2
+# -jobs=1: one fuzzing process (one core) whose log is fuzz-0.log in the working directory.
 set +e
-"$dir/tests/fuzz/scene_fuzzer" -max_total_time="$seconds" -jobs=1 -workers=1 -print_final_stats=1 \
-  -dict="$dict" -max_len=4096 -timeout=10 -artifact_prefix="$dir/artifacts/" "$corpus" 2>&1 | tee "$dir/fuzz.log" |
-  grep -E "^#[0-9]+ +(INITED|DONE|pulse|NEW)|ERROR|SUMMARY|stat::|crash-|Done" | tail -n 40
-status=${PIPESTATUS[0]}
+(cd "$dir" && ./tests/fuzz/scene_fuzzer -max_total_time="$seconds" -jobs=1 -workers=1 -print_final_stats=1 \
+  -dict=scene.dict -max_len=4096 -timeout=10 -artifact_prefix=artifacts/ corpus > fuzz.log 2>&1)
+status=$?
 set -e
-# -jobs=1 runs the fuzzer in a child whose log is fuzz-0.log.
-[ -f fuzz-0.log ] && mv fuzz-0.log "$dir/fuzz-0.log"
-log="$dir/fuzz.log"; [ -f "$dir/fuzz-0.log" ] && log="$dir/fuzz-0.log"
+log="$dir/fuzz-0.log"
+[ -f "$log" ] || log="$dir/fuzz.log"
+grep -E "ERROR|SUMMARY|crash-|deadly signal" "$log" | head -n 20 || true
+edges=$(sed -n 's/.*Loaded 1 modules *(\([0-9]*\) inline 8-bit counters).*/\1/p' "$log" | head -n 1)
 last=$(grep -E "^#[0-9]+" "$log" | tail -n 1)
+echo "fuzz: instrumented edges: ${edges:-?}"
 echo "fuzz: last status: $last"
-grep -E "stat::number_of_executed_units|stat::new_units_added|stat::peak_rss_mb" "$log" || true
+grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added|stat::peak_rss_mb" "$log" || true
 ls "$dir/artifacts" | sed 's/^/fuzz: artifact /'
 exit "$status"

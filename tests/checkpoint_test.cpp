@@ -36,19 +36,30 @@ std::string slurp(const fs::path& f) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-void put(const fs::path& f, const std::string& bytes) { std::ofstream(f, std::ios::binary) << bytes; }
+void put(const fs::path& f, const std::string& bytes) {
+  std::ofstream(f, std::ios::binary) << bytes;
+}
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voidwave_ckpt_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("voidwave_ckpt_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
 
 // A 0.4 s periodic run of 16 cells with outputs every 0.05 s and checkpoints every 0.1 s.
-const std::vector<std::string> kTwofluid{"twofluid", "--set", "twofluid.boundary=periodic", "--set",
-                                         "twofluid.cells=16", "--set", "twofluid.initial_amplitude=0.02",
-                                         "--set", "twofluid.end_time=0.4", "--set",
-                                         "twofluid.output_interval=0.05", "--set",
+const std::vector<std::string> kTwofluid{"twofluid",
+                                         "--set",
+                                         "twofluid.boundary=periodic",
+                                         "--set",
+                                         "twofluid.cells=16",
+                                         "--set",
+                                         "twofluid.initial_amplitude=0.02",
+                                         "--set",
+                                         "twofluid.end_time=0.4",
+                                         "--set",
+                                         "twofluid.output_interval=0.05",
+                                         "--set",
                                          "twofluid.checkpoint_interval=0.1"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& extra) {
@@ -75,8 +86,10 @@ TEST(TwofluidCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
     std::string bytes;
     std::string fragment;
   } cases[] = {
-      {"truncated to half", good.substr(0, good.size() / 2), "corrupt twofluid checkpoint (checksum mismatch"},
-      {"last byte lost", good.substr(0, good.size() - 1), "corrupt twofluid checkpoint (checksum mismatch"},
+      {"truncated to half", good.substr(0, good.size() / 2),
+       "corrupt twofluid checkpoint (checksum mismatch"},
+      {"last byte lost", good.substr(0, good.size() - 1),
+       "corrupt twofluid checkpoint (checksum mismatch"},
       {"one bit flipped", flipped, "corrupt twofluid checkpoint (checksum mismatch"},
       {"header only", good.substr(0, 12), "corrupt twofluid checkpoint (truncated)"},
       {"empty", "", "not a voidwave twofluid checkpoint"},
@@ -92,31 +105,60 @@ TEST(TwofluidCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
         << c.what << ": " << r.err;
     EXPECT_EQ(slurp(dir / "fields.csv"), fields) << c.what << ": the outputs were touched";
   }
-  const CliRun missing = run(with(kTwofluid, {"--out", dir.string(), "--restart", (dir / "none.ckpt").string()}));
+  const CliRun missing =
+      run(with(kTwofluid, {"--out", dir.string(), "--restart", (dir / "none.ckpt").string()}));
   EXPECT_EQ(missing.code, 2);
-  EXPECT_NE(missing.err.find((dir / "none.ckpt").string() + ": cannot read the checkpoint file"), std::string::npos)
+  EXPECT_NE(missing.err.find((dir / "none.ckpt").string() + ": cannot read the checkpoint file"),
+            std::string::npos)
       << missing.err;
 
   // Intact file, but the wrong scene or the wrong run directory.
-  const CliRun physics =
-      run(with(kTwofluid, {"--set", "twofluid.cells=32", "--out", dir.string(), "--restart", ckpt.string()}));
+  const CliRun physics = run(with(kTwofluid, {"--set", "twofluid.cells=32", "--out", dir.string(),
+                                              "--restart", ckpt.string()}));
   EXPECT_EQ(physics.code, 2);
-  EXPECT_NE(physics.err.find("the checkpoint has twofluid.cells = 16, the scene 32"), std::string::npos)
+  EXPECT_NE(physics.err.find("the checkpoint has twofluid.cells = 16, the scene 32"),
+            std::string::npos)
       << physics.err;
-  const CliRun shorter =
-      run(with(kTwofluid, {"--set", "twofluid.end_time=0.2", "--out", dir.string(), "--restart", ckpt.string()}));
+  const CliRun shorter = run(with(kTwofluid, {"--set", "twofluid.end_time=0.2", "--out",
+                                              dir.string(), "--restart", ckpt.string()}));
   EXPECT_EQ(shorter.code, 2);
   EXPECT_NE(shorter.err.find("lies beyond the end of the run"), std::string::npos) << shorter.err;
   put(dir / "fields.csv", "# another run\n" + fields);
   const CliRun moved = run(with(kTwofluid, {"--out", dir.string(), "--restart", ckpt.string()}));
   EXPECT_EQ(moved.code, 2);
-  EXPECT_NE(moved.err.find((dir / "fields.csv").string() + " does not start with the"), std::string::npos)
+  EXPECT_NE(moved.err.find((dir / "fields.csv").string() + " does not start with the"),
+            std::string::npos)
       << moved.err;
-  const CliRun elsewhere = run(with(kTwofluid, {"--out", (dir / "new").string(), "--restart", ckpt.string()}));
+  const CliRun elsewhere =
+      run(with(kTwofluid, {"--out", (dir / "new").string(), "--restart", ckpt.string()}));
   EXPECT_EQ(elsewhere.code, 2);
-  EXPECT_NE(elsewhere.err.find("fields.csv is missing; restart in the directory of the run"), std::string::npos)
+  EXPECT_NE(elsewhere.err.find("fields.csv is missing; restart in the directory of the run"),
+            std::string::npos)
       << elsewhere.err;
   fs::remove_all(dir);
+}
+
+TEST(TwofluidCheckpoint, RestartDropsRowsWrittenAfterTheCheckpoint) {
+  // A run killed between rewriting fields.csv/probes.csv and the checkpoint leaves rows after
+  // the checkpoint time: here a 0.2 s run (its checkpoint at the end, a scheduled time) with
+  // junk appended, continued to 0.4 s. The rows equal the uninterrupted 0.4 s run's, byte for
+  // byte below the header (whose scene hash differs in twofluid.end_time).
+  const fs::path whole = temp_dir("whole"), split = temp_dir("split");
+  ASSERT_EQ(run(with(kTwofluid, {"--out", whole.string()})).code, 0);
+  ASSERT_EQ(run(with(kTwofluid, {"--set", "twofluid.end_time=0.2", "--out", split.string()})).code,
+            0);
+  for (const char* f : {"fields.csv", "probes.csv"})
+    put(split / f, slurp(split / f) + "0.250000,junk\n");
+  const CliRun r = run(
+      with(kTwofluid, {"--out", split.string(), "--restart", (split / "twofluid.ckpt").string()}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"fields.csv", "probes.csv"}) {
+    const std::string a = slurp(whole / f), b = slurp(split / f);
+    EXPECT_EQ(a.substr(a.find('\n')), b.substr(b.find('\n'))) << f;
+  }
+  EXPECT_EQ(slurp(whole / "twofluid.ckpt").size(), slurp(split / "twofluid.ckpt").size());
+  fs::remove_all(whole);
+  fs::remove_all(split);
 }
 
 TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
@@ -124,9 +166,11 @@ TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
   const fs::path dir = temp_dir("dem");
   const fs::path scene = dir / "bed.toml", copy = dir / "damaged.ckpt";
   fs::create_directories(dir);
-  put(scene, "[particles]\ncount = 64\n[channel]\nwidth = 0.01\n[base]\namplitude = 1.5e-3\nfrequency = 15.0\n"
-             "[dem]\ncontainer_height = 0.03\nsettle = false\nduration = 0.002\nsnapshot_interval = 0\n"
-             "png_interval = 0\nstatistics_interval = 0.001\ncheckpoint_interval = 0.001\nthreads = 1\n");
+  put(scene,
+      "[particles]\ncount = 64\n[channel]\nwidth = 0.01\n[base]\namplitude = 1.5e-3\nfrequency = "
+      "15.0\n"
+      "[dem]\ncontainer_height = 0.03\nsettle = false\nduration = 0.002\nsnapshot_interval = 0\n"
+      "png_interval = 0\nstatistics_interval = 0.001\ncheckpoint_interval = 0.001\nthreads = 1\n");
   const std::vector<std::string> dem{"dem", scene.string(), "--out", dir.string()};
   ASSERT_EQ(run(dem).code, 0);
   const std::string good = slurp(dir / "dem.ckpt");
@@ -161,8 +205,9 @@ TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
 TEST(DemCheckpoint, DISABLED_FlippedBitIsRefused) {
   const fs::path dir = temp_dir("dem_flip");
   fs::create_directories(dir);
-  put(dir / "bed.toml", "[particles]\ncount = 64\n[channel]\nwidth = 0.01\n[dem]\ncontainer_height = 0.03\n"
-                        "settle = false\nduration = 0.001\nsnapshot_interval = 0\npng_interval = 0\nthreads = 1\n");
+  put(dir / "bed.toml",
+      "[particles]\ncount = 64\n[channel]\nwidth = 0.01\n[dem]\ncontainer_height = 0.03\n"
+      "settle = false\nduration = 0.001\nsnapshot_interval = 0\npng_interval = 0\nthreads = 1\n");
   const std::vector<std::string> dem{"dem", (dir / "bed.toml").string(), "--out", dir.string()};
   ASSERT_EQ(run(dem).code, 0);
   std::string bytes = slurp(dir / "dem.ckpt");
@@ -176,20 +221,22 @@ TEST(TwofluidGuard, UnstableFixedStepStopsWithTimePlaceAndFix) {
   // ARKODE's explicit method at a fixed 1 ms step on a 64-cell periodic column: the drag
   // relaxation (rate ~ g/V_t ~ 1e2-1e3 1/s) and the 0.8 mm cells need steps far below 1 ms;
   // the solution oscillates cell to cell and leaves [0, phi_max) within 0.01 s.
-  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",
-                        "twofluid.initial_amplitude=0.02", "--set", "twofluid.end_time=0.5", "--set",
-                        "twofluid.method=arkode-erk", "--set", "twofluid.fixed_step=1e-3", "--out",
-                        temp_dir("unstable").string()});
+  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set",
+                        "twofluid.cells=64", "--set", "twofluid.initial_amplitude=0.02", "--set",
+                        "twofluid.end_time=0.5", "--set", "twofluid.method=arkode-erk", "--set",
+                        "twofluid.fixed_step=1e-3", "--out", temp_dir("unstable").string()});
   EXPECT_EQ(r.code, 3) << r.err;
-  for (const char* part : {"numerical error: ERKStepEvolve failed", "the last accepted state (t = ", "(cell ",
-                           "z = ", "with the fixed step twofluid.fixed_step = 0.001 s",
-                           "lower twofluid.fixed_step (try 0.0001 s) or set it to 0 for adaptive steps"})
+  for (const char* part :
+       {"numerical error: ERKStepEvolve failed", "the last accepted state (t = ", "(cell ",
+        "z = ", "with the fixed step twofluid.fixed_step = 0.001 s",
+        "lower twofluid.fixed_step (try 0.0001 s) or set it to 0 for adaptive steps"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   // A small enough fixed step runs (0.1 ms: 1000 steps to 0.1 s).
-  const CliRun ok = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",
-                         "twofluid.initial_amplitude=0.02", "--set", "twofluid.end_time=0.1", "--set",
-                         "twofluid.method=arkode-erk", "--set", "twofluid.fixed_step=1e-4", "--out",
-                         temp_dir("stable").string(), "--json"});
+  const CliRun ok =
+      run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",
+           "twofluid.initial_amplitude=0.02", "--set", "twofluid.end_time=0.1", "--set",
+           "twofluid.method=arkode-erk", "--set", "twofluid.fixed_step=1e-4", "--out",
+           temp_dir("stable").string(), "--json"});
   EXPECT_EQ(ok.code, 0) << ok.err;
   fs::remove_all(temp_dir("unstable"));
   fs::remove_all(temp_dir("stable"));

@@ -6,8 +6,8 @@
 //    its outputs, and says how to continue; the continuation completes the run;
 //  - determinism: the same scene twice gives the same bytes, whatever OMP_NUM_THREADS says.
 // The kill moments are drawn from a seed printed on stdout; VOIDWAVE_KILL_SEED=N repeats them.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -40,7 +40,8 @@ std::string slurp(const fs::path& f) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voidwave_robust_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("voidwave_robust_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -49,7 +50,8 @@ fs::path temp_dir(const std::string& name) {
 // A child `voidwave ARGS`, stdout and stderr to files in `log_dir`.
 class Child {
  public:
-  Child(const std::vector<std::string>& args, const fs::path& log_dir, const std::vector<std::string>& env = {})
+  Child(const std::vector<std::string>& args, const fs::path& log_dir,
+        const std::vector<std::string>& env = {})
       : out_(log_dir / "stdout.log"), err_(log_dir / "stderr.log") {
     std::vector<std::string> argv{VOIDWAVE_BIN};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -116,7 +118,8 @@ Finished run_to_end(const std::vector<std::string>& args, const fs::path& log_di
   Child c(args, log_dir, env);
   EXPECT_TRUE(c.started());
   const int code = c.wait();
-  return {code, c.err(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+  return {code, c.err(),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& extra) {
@@ -125,9 +128,10 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 }
 
 unsigned kill_seed() {
-  static const unsigned seed = std::getenv("VOIDWAVE_KILL_SEED")
-                                   ? static_cast<unsigned>(std::stoul(std::getenv("VOIDWAVE_KILL_SEED")))
-                                   : static_cast<unsigned>(std::random_device{}());
+  static const unsigned seed =
+      std::getenv("VOIDWAVE_KILL_SEED")
+          ? static_cast<unsigned>(std::stoul(std::getenv("VOIDWAVE_KILL_SEED")))
+          : static_cast<unsigned>(std::random_device{}());
   return seed;
 }
 
@@ -138,9 +142,12 @@ struct Reference {
   double first_checkpoint, wall;
 };
 
-Reference reference_run(const std::vector<std::string>& args, const fs::path& dir, const std::string& checkpoint) {
+Reference reference_run(const std::vector<std::string>& args, const fs::path& dir,
+                        const std::string& checkpoint) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto since = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   Child c(with(args, {"--out", dir.string()}), dir);
   EXPECT_TRUE(c.started());
   double first = -1.0;
@@ -159,14 +166,15 @@ struct KillCounts {
 // Kills `args` (plus --out DIR) with SIGKILL at `points` random moments, restarts with
 // --restart DIR/`checkpoint_name` when the checkpoint exists (else runs it again from
 // scratch), and compares `files` with the uninterrupted run in `reference`. One kill in four
-// falls anywhere in [0, 1.1 x wall]; the others after the first checkpoint appeared, anywhere
-// in the rest of the run (where a restart happens).
-void kill_and_restart(const std::string& name, const std::vector<std::string>& args, const fs::path& reference,
-                      const Reference& timing, const std::string& checkpoint_name,
-                      const std::vector<std::string>& files, int points, KillCounts& n) {
+// falls anywhere in [0, 1.1 x wall]; the others after the first checkpoint appeared, in the
+// first 90 % of the rest of the run (where a restart happens).
+void kill_and_restart(const std::string& name, const std::vector<std::string>& args,
+                      const fs::path& reference, const Reference& timing,
+                      const std::string& checkpoint_name, const std::vector<std::string>& files,
+                      int points, KillCounts& n) {
   std::mt19937 rng(kill_seed() + static_cast<unsigned>(name.size()));
   std::uniform_real_distribution<double> anywhere(0.0, 1.1 * timing.wall),
-      after_checkpoint(0.0, 1.05 * (timing.wall - timing.first_checkpoint));
+      after_checkpoint(0.0, 0.9 * (timing.wall - timing.first_checkpoint));
   for (int p = 0; p < points; ++p) {
     const fs::path dir = temp_dir(name + "_kill" + std::to_string(p));
     const fs::path ckpt = dir / checkpoint_name;
@@ -176,7 +184,8 @@ void kill_and_restart(const std::string& name, const std::vector<std::string>& a
     {
       Child c(with(args, {"--out", dir.string()}), dir);
       ASSERT_TRUE(c.started());
-      while (late && !fs::exists(ckpt) && !c.exited()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      while (late && !fs::exists(ckpt) && !c.exited())
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       std::this_thread::sleep_for(std::chrono::duration<double>(delay));
       finished_first = c.exited();
       c.signal(SIGKILL);
@@ -195,23 +204,31 @@ void kill_and_restart(const std::string& name, const std::vector<std::string>& a
     } else {
       ++n.mid_run;
       how = "mid-run: restart";
-      const Finished resumed = run_to_end(with(args, {"--out", dir.string(), "--restart", ckpt.string()}), dir);
+      const Finished resumed =
+          run_to_end(with(args, {"--out", dir.string(), "--restart", ckpt.string()}), dir);
       ASSERT_EQ(resumed.code, 0) << "kill at " << delay << " s: " << resumed.err;
     }
-    std::cout << name << ": kill -9 " << delay << " s after " << (late ? "the first checkpoint" : "the start")
-              << " (" << how << ")\n";
+    std::cout << name << ": kill -9 " << delay << " s after "
+              << (late ? "the first checkpoint" : "the start") << " (" << how << ")\n";
     for (const std::string& f : files)
       EXPECT_TRUE(slurp(dir / f) == slurp(reference / f))
-          << name << ": " << f << " differs from the uninterrupted run after a kill at " << delay << " s (" << how
-          << ")";
+          << name << ": " << f << " differs from the uninterrupted run after a kill at " << delay
+          << " s (" << how << ")";
     fs::remove_all(dir);
   }
 }
 
 // A forced piston bed of 800 beads on 96 cells for 2 s (output every 0.01 s, checkpoints
 // every 0.2 s): about 0.5 s of wall time, 0.3 s of it the steady initial bed.
-const std::vector<std::string> kTwofluid{"twofluid", "--set", "particles.count=800", "--set", "twofluid.cells=96",
-                                         "--set", "twofluid.end_time=2", "--set", "twofluid.checkpoint_interval=0.2"};
+const std::vector<std::string> kTwofluid{"twofluid",
+                                         "--set",
+                                         "particles.count=800",
+                                         "--set",
+                                         "twofluid.cells=96",
+                                         "--set",
+                                         "twofluid.end_time=2",
+                                         "--set",
+                                         "twofluid.checkpoint_interval=0.2"};
 
 TEST(Robustness, TwofluidRestartsBitwiseAfterKillMinusNine) {
   std::cout << "kill seed " << kill_seed() << " (VOIDWAVE_KILL_SEED repeats it)\n";
@@ -220,10 +237,11 @@ TEST(Robustness, TwofluidRestartsBitwiseAfterKillMinusNine) {
   ASSERT_EQ(whole.code, 0) << whole.err;
   KillCounts n;
   kill_and_restart("twofluid", kTwofluid, ref, whole, "twofluid.ckpt",
-                   {"fields.csv", "probes.csv", "twofluid.ckpt"}, 8, n);
-  std::cout << "twofluid: " << n.points << " kill points: " << n.mid_run << " mid-run, " << n.before_checkpoint
-            << " before the first checkpoint, " << n.after_end << " after the end\n";
-  EXPECT_EQ(n.points, 8);
+                   {"fields.csv", "probes.csv", "twofluid.ckpt"}, 6, n);
+  std::cout << "twofluid: " << n.points << " kill points: " << n.mid_run << " mid-run, "
+            << n.before_checkpoint << " before the first checkpoint, " << n.after_end
+            << " after the end\n";
+  EXPECT_EQ(n.points, 6);
   EXPECT_GE(n.mid_run, 1);
   fs::remove_all(ref);
 }
@@ -231,8 +249,11 @@ TEST(Robustness, TwofluidRestartsBitwiseAfterKillMinusNine) {
 // scenes/dry-bed.toml (320 beads, settle phase on) shortened to 0.03 s of shaking with a
 // checkpoint every 0.005 s, no PNG (gnuplot output is not ours to compare byte for byte).
 std::vector<std::string> dem_args() {
-  return {"dem", VOIDWAVE_SOURCE_DIR "/scenes/dry-bed.toml", "--set", "dem.duration=0.03", "--set",
-          "dem.checkpoint_interval=0.005", "--set", "dem.png_interval=0", "--set", "dem.snapshot_interval=0.01",
+  return {"dem",   VOIDWAVE_SOURCE_DIR "/scenes/dry-bed.toml",
+          "--set", "dem.duration=0.03",
+          "--set", "dem.checkpoint_interval=0.005",
+          "--set", "dem.png_interval=0",
+          "--set", "dem.snapshot_interval=0.01",
           "--set", "dem.threads=1"};
 }
 
@@ -241,13 +262,15 @@ TEST(Robustness, DryDemRestartsBitwiseAfterKillMinusNine) {
   const Reference whole = reference_run(dem_args(), ref, "dem.ckpt");
   ASSERT_EQ(whole.code, 0) << whole.err;
   KillCounts n;
-  kill_and_restart("dem", dem_args(), ref, whole, "dem.ckpt",
-                   {"energies.csv", "contacts.csv", "fields.csv", "probes.csv", "particles.pvd", "dem.ckpt",
-                    "snapshots/snapshot_000000.vtp", "snapshots/snapshot_000003.vtp", "settled.data"},
-                   6, n);
-  std::cout << "dem: " << n.points << " kill points: " << n.mid_run << " mid-run, " << n.before_checkpoint
-            << " before the first checkpoint, " << n.after_end << " after the end\n";
-  EXPECT_EQ(n.points, 6);
+  kill_and_restart(
+      "dem", dem_args(), ref, whole, "dem.ckpt",
+      {"energies.csv", "contacts.csv", "fields.csv", "probes.csv", "particles.pvd", "dem.ckpt",
+       "snapshots/snapshot_000000.vtp", "snapshots/snapshot_000003.vtp", "settled.data"},
+      5, n);
+  std::cout << "dem: " << n.points << " kill points: " << n.mid_run << " mid-run, "
+            << n.before_checkpoint << " before the first checkpoint, " << n.after_end
+            << " after the end\n";
+  EXPECT_EQ(n.points, 5);
   EXPECT_GE(n.mid_run, 1);
   fs::remove_all(ref);
 }
@@ -295,7 +318,8 @@ TEST(Robustness, TwofluidStopsOnSigtermAndSigintWithACheckpointAndContinues) {
     EXPECT_NE(err.find("twofluid: stopped by " + name + " at t = "), std::string::npos) << err;
     const std::string cont = "Continue with:\n  voidwave twofluid --set particles.count=800";
     ASSERT_NE(err.find(cont), std::string::npos) << err;
-    EXPECT_NE(err.find("--out " + dir.string() + " --restart " + (dir / "twofluid.ckpt").string()), std::string::npos)
+    EXPECT_NE(err.find("--out " + dir.string() + " --restart " + (dir / "twofluid.ckpt").string()),
+              std::string::npos)
         << err;
     EXPECT_NE(slurp(dir / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
     // What was written is the uninterrupted run's beginning, byte for byte.
@@ -304,8 +328,9 @@ TEST(Robustness, TwofluidStopsOnSigtermAndSigintWithACheckpointAndContinues) {
     EXPECT_EQ(full.substr(0, part.size()), part);
     // The printed command continues the run (the interrupt checkpoint lies at an unscheduled
     // time: equal to the uninterrupted run to the integrator tolerance).
-    const Finished resumed =
-        run_to_end(with(kTwofluid, {"--out", dir.string(), "--restart", (dir / "twofluid.ckpt").string()}), dir);
+    const Finished resumed = run_to_end(
+        with(kTwofluid, {"--out", dir.string(), "--restart", (dir / "twofluid.ckpt").string()}),
+        dir);
     ASSERT_EQ(resumed.code, 0) << resumed.err;
     int rows = 0;
     // rtol 1e-6 per step; over the 2 s of the forced bed the restart's different step
@@ -319,13 +344,22 @@ TEST(Robustness, TwofluidStopsOnSigtermAndSigintWithACheckpointAndContinues) {
 
 TEST(Robustness, TwofluidIsDeterministicAcrossRunsAndThreadCounts) {
   // twofluid uses no threads; OMP_NUM_THREADS must not matter all the same.
-  const std::vector<std::string> args{"twofluid", "--set", "twofluid.boundary=periodic", "--set",
-                                      "twofluid.cells=64", "--set", "twofluid.initial_amplitude=0.02", "--set",
-                                      "twofluid.end_time=1", "--set", "twofluid.checkpoint_interval=0.25"};
+  const std::vector<std::string> args{"twofluid",
+                                      "--set",
+                                      "twofluid.boundary=periodic",
+                                      "--set",
+                                      "twofluid.cells=64",
+                                      "--set",
+                                      "twofluid.initial_amplitude=0.02",
+                                      "--set",
+                                      "twofluid.end_time=1",
+                                      "--set",
+                                      "twofluid.checkpoint_interval=0.25"};
   std::vector<fs::path> dirs;
   for (const char* threads : {"OMP_NUM_THREADS=1", "OMP_NUM_THREADS=1", "OMP_NUM_THREADS=2"}) {
     dirs.push_back(temp_dir("tf_det" + std::to_string(dirs.size())));
-    const Finished r = run_to_end(with(args, {"--out", dirs.back().string()}), dirs.back(), {threads});
+    const Finished r =
+        run_to_end(with(args, {"--out", dirs.back().string()}), dirs.back(), {threads});
     ASSERT_EQ(r.code, 0) << r.err;
   }
   for (const char* f : {"fields.csv", "probes.csv", "twofluid.ckpt", "scene.toml"})

@@ -26,9 +26,12 @@ int interrupt_signal() { return received.load(std::memory_order_relaxed); }
 
 const char* interrupt_signal_name() {
   switch (interrupt_signal()) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    default: return "";
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return "";
   }
 }
 

@@ -111,8 +111,9 @@ std::vector<KeySpec> base_scene_keys() {
        "checkpoint interval, a whole number of output intervals; 0: none. Each checkpoint "
        "rewrites fields.csv and probes.csv (a kill loses at most one interval) and restarts "
        "the integrator there (the price of a bitwise restart, twofluid/run.hpp). Default 1 s "
-       "(2 cycles at 2 Hz): on the seed bed about 3 % more steps and under 1 % more wall time "
-       "than no checkpoints, and a kill loses about 1/10 of the default 10 s run",
+       "(2 cycles at 2 Hz): a kill loses at most a tenth of the default 10 s run; measured on "
+       "the seed scene against 0: 17642 steps instead of 17882 (restarts cost no steps here), "
+       "3.6 s of wall time instead of 3.3 s (the 11 rewrites of fields.csv, 13 MB at the end)",
        "1.0", false, non_negative},
       {"twofluid.fixed_step", ValueKind::number, "s",
        "ARKODE only: > 0 fixes the time step (order and stability studies; no error control); "

@@ -4,8 +4,9 @@
 //
 // Input: the TOML text up to the first NUL byte; every further NUL-separated chunk is a
 // --set override ("key=value"). Contract checked: Scene::from_string either throws
-// InputError or returns a scene whose to_toml() reads back to the same hash and whose
-// to_json() is valid JSON. Anything else (another exception, a crash, a sanitizer report)
+// InputError or returns a scene whose to_toml() reads back to the same hash, whose
+// to_json() is valid JSON, and whose every present key reads with the accessor of its kind
+// and holds a value in its range. Anything else (another exception, a crash, a sanitizer report)
 // is a bug: the exception escapes to the caller.
 #include <cstddef>
 #include <cstdint>

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -26,7 +26,8 @@ std::vector<std::filesystem::path> inputs(const std::filesystem::path& dir) {
 int replay(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return voidwave::fuzz_scene_input(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  return voidwave::fuzz_scene_input(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                    bytes.size());
 }
 
 TEST(SceneFuzzReplay, RegressionInputsAreRefusedOrReadCleanly) {

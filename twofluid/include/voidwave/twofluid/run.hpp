@@ -24,9 +24,11 @@
 // size) that the public API cannot restore. So the integrator is restarted at every
 // scheduled checkpoint time, in the uninterrupted run as in a restarted one: both then
 // compute the same floating-point operations and write the same bytes. The cost is one
-// integrator start-up (first order, small first step) per checkpoint: at the default 1 s
-// on the seed bed a few per cent more steps (see twofluid.checkpoint_interval in
-// common/src/scene_schema.cpp). A checkpoint written on SIGINT/SIGTERM is at an unscheduled
+// integrator start-up (first order, small first step) per checkpoint, plus rewriting the
+// CSV files (O(outputs so far) each time): at the default 1 s on the seed scene no more
+// steps (17642 against 17882 without checkpoints) and 8 % more wall time (the numbers:
+// twofluid.checkpoint_interval in common/src/scene_schema.cpp). Very short intervals on
+// long runs make the rewrites dominate. A checkpoint written on SIGINT/SIGTERM is at an unscheduled
 // output time: a restart from it is exact to the integrator tolerance, not bitwise.
 // With checkpoint_interval = 0 the run neither restarts the integrator nor writes files
 // before the end (results then differ from a checkpointed run at the tolerance level).
