@@ -7,6 +7,8 @@
 #   usage: scripts/fuzz.sh [SECONDS]       (default 60)
 # A crash leaves crash-* in build-fuzz/artifacts/: copy it to tests/fuzz/regressions/ (the
 # unit test SceneFuzzReplay replays it with g++), fix the bug, and note it in tests/fuzz/README.md.
+# To refresh the committed corpus after a run:
+#   rm tests/fuzz/corpus/*; build-fuzz/tests/fuzz/scene_fuzzer -merge=1 tests/fuzz/corpus build-fuzz/corpus
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -34,7 +36,7 @@ cmake --build "$dir" -j1 --target scene_fuzzer >&2
 
 corpus="$dir/corpus"
 mkdir -p "$corpus" "$dir/artifacts"
-cp scenes/*.toml tests/fuzz/seeds/* "$corpus"/
+cp scenes/*.toml tests/fuzz/seeds/* tests/fuzz/corpus/* "$corpus"/
 find tests/fuzz/regressions -type f ! -name README.md -exec cp {} "$corpus"/ \;
 # TOML words, section and key names: libFuzzer splices them into inputs.
 dict="$dir/scene.dict"  # read as scene.dict from $dir below

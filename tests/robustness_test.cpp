@@ -210,6 +210,10 @@ void kill_and_restart(const std::string& name, const std::vector<std::string>& a
     }
     std::cout << name << ": kill -9 " << delay << " s after "
               << (late ? "the first checkpoint" : "the start") << " (" << how << ")\n";
+    if (how == "mid-run: restart" && name == "twofluid") {  // a killed write's NAME.tmp.PID
+      for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    }
     for (const std::string& f : files)
       EXPECT_TRUE(slurp(dir / f) == slurp(reference / f))
           << name << ": " << f << " differs from the uninterrupted run after a kill at " << delay

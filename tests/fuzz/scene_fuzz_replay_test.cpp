@@ -1,6 +1,7 @@
 // Replays every input in tests/fuzz/regressions/ (crashes the fuzzer found, kept after the
-// fix) and tests/fuzz/seeds/ through the fuzzer's entry point: none may escape with anything
-// but a refusal (InputError, caught inside) or crash. Runs without clang.
+// fix), tests/fuzz/corpus/ (its minimised corpus) and tests/fuzz/seeds/ through the fuzzer's
+// entry point: none may escape with anything but a refusal (InputError, caught inside) or
+// crash. Runs without clang.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,6 +35,23 @@ TEST(SceneFuzzReplay, RegressionInputsAreRefusedOrReadCleanly) {
   const auto files = inputs(VOIDWAVE_FUZZ_DIR "/regressions");
   for (const auto& f : files) EXPECT_NO_THROW(replay(f)) << f;
   std::cout << files.size() << " regression inputs replayed\n";
+}
+
+TEST(SceneFuzzReplay, MinimisedCorpusReadsOrIsRefused) {
+  // tests/fuzz/corpus/: the fuzzer's corpus after the runs of tests/fuzz/README.md, minimised
+  // (libFuzzer -merge=1: the smallest set with the same coverage). Replayed here with g++,
+  // and under ASan + UBSan by scripts/sanitize.sh.
+  int valid = 0, refused = 0;
+  for (const auto& f : inputs(VOIDWAVE_FUZZ_DIR "/corpus")) {
+    int r = -1;
+    EXPECT_NO_THROW(r = replay(f)) << f;
+    (r == 1 ? valid : refused) += 1;
+  }
+  EXPECT_GE(valid + refused, 300);
+  EXPECT_GT(valid, 10);
+  EXPECT_GT(refused, 100);
+  std::cout << valid + refused << " corpus inputs: " << valid << " valid scenes, " << refused
+            << " refused\n";
 }
 
 TEST(SceneFuzzReplay, SeedCorpusReadsOrIsRefused) {

@@ -408,6 +408,13 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     if (to_files) {
       fields = recorded_prefix(fields_path, c.fields_bytes, c.fields_hash, name);
       probes = recorded_prefix(probes_path, c.probes_bytes, c.probes_hash, name);
+      // Temporary files of a killed write_file_atomically (NAME.tmp.PID): never complete.
+      std::error_code ec;
+      for (const auto& e : std::filesystem::directory_iterator(files.dir, ec)) {
+        const std::string f = e.path().filename().string();
+        for (const char* stem : {"fields.csv.tmp.", "probes.csv.tmp.", "twofluid.ckpt.tmp."})
+          if (f.starts_with(stem)) std::filesystem::remove(e.path(), ec);
+      }
     }
     y = c.state;
     volume0 = c.volume0;
