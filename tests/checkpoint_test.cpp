@@ -1,11 +1,13 @@
 // Damaged checkpoints are refused with a message naming the file, never taken for a fresh
 // start (issue 9), for twofluid (twofluid/run.hpp: magic, version, FNV-1a checksum) and dem
-// (dem/src/checkpoint.cpp: magic, version, lengths); and the numerical guard of the twofluid
-// run: an explicit method with too large a fixed step stops with the time, the place and the
-// fix.
+// (dem/src/checkpoint.cpp: magic, version, lengths); a restart over rows written after the
+// checkpoint; the interrupt flag (common/interrupt.hpp) and the stop path it triggers; and the
+// numerical guard of the twofluid run: an explicit method with too large a fixed step stops
+// with the time, the place and the fix.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "voidwave/common/interrupt.hpp"
 
 namespace fs = std::filesystem;
 
@@ -159,6 +162,46 @@ TEST(TwofluidCheckpoint, RestartDropsRowsWrittenAfterTheCheckpoint) {
   EXPECT_EQ(slurp(whole / "twofluid.ckpt").size(), slurp(split / "twofluid.ckpt").size());
   fs::remove_all(whole);
   fs::remove_all(split);
+}
+
+TEST(Interrupt, SignalsSetTheFlagAndTheRunStopsWithACheckpoint) {
+  install_interrupt_handlers();
+  EXPECT_FALSE(interrupted());
+  std::raise(SIGTERM);  // the handler re-arms the default action (SA_RESETHAND)
+  EXPECT_TRUE(interrupted());
+  EXPECT_EQ(interrupt_signal(), SIGTERM);
+  EXPECT_STREQ(interrupt_signal_name(), "SIGTERM");
+  std::signal(SIGTERM, SIG_DFL);
+  clear_interrupt();
+  EXPECT_FALSE(interrupted());
+
+  // The stop path without timing: the flag is set before the run, which then stops after its
+  // first output step (t = 0.05 s), writes the checkpoint and the outputs, says how to go on,
+  // and exits with 4; the printed continuation completes the run (9 outputs to t = 0.4 s).
+  const fs::path dir = temp_dir("interrupt");
+  request_interrupt(SIGINT);
+  const CliRun r = run(with(kTwofluid, {"--out", dir.string()}));
+  clear_interrupt();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("twofluid: stopped by SIGINT at t = 0.05 s of 0.4 s"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("Continue with:\n  voidwave twofluid --set twofluid.boundary=periodic"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--out " + dir.string() + " --restart " + (dir / "twofluid.ckpt").string()),
+            std::string::npos)
+      << r.err;
+  const CliRun resumed = run(with(
+      kTwofluid, {"--out", dir.string(), "--restart", (dir / "twofluid.ckpt").string(), "--json"}));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(
+      resumed.err.find("note: restarted from a checkpoint written on an interrupt (t = 0.05 s"),
+      std::string::npos)
+      << resumed.err;
+  EXPECT_NE(resumed.out.find("\"outputs\": 9"), std::string::npos) << resumed.out;
+  fs::remove_all(dir);
 }
 
 TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
