@@ -141,27 +141,31 @@ TEST(TwofluidCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
   fs::remove_all(dir);
 }
 
-TEST(TwofluidCheckpoint, RestartDropsRowsWrittenAfterTheCheckpoint) {
+TEST(TwofluidCheckpoint, RestartDropsRowsWrittenAfterTheCheckpointForEveryMethod) {
   // A run killed between rewriting fields.csv/probes.csv and the checkpoint leaves rows after
   // the checkpoint time: here a 0.2 s run (its checkpoint at the end, a scheduled time) with
   // junk appended, continued to 0.4 s. The rows equal the uninterrupted 0.4 s run's, byte for
-  // byte below the header (whose scene hash differs in twofluid.end_time).
-  const fs::path whole = temp_dir("whole"), split = temp_dir("split");
-  ASSERT_EQ(run(with(kTwofluid, {"--out", whole.string()})).code, 0);
-  ASSERT_EQ(run(with(kTwofluid, {"--set", "twofluid.end_time=0.2", "--out", split.string()})).code,
-            0);
-  for (const char* f : {"fields.csv", "probes.csv"})
-    put(split / f, slurp(split / f) + "0.250000,junk\n");
-  const CliRun r = run(
-      with(kTwofluid, {"--out", split.string(), "--restart", (split / "twofluid.ckpt").string()}));
-  ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"fields.csv", "probes.csv"}) {
-    const std::string a = slurp(whole / f), b = slurp(split / f);
-    EXPECT_EQ(a.substr(a.find('\n')), b.substr(b.find('\n'))) << f;
+  // byte below the header (whose scene hash differs in twofluid.end_time), with CVODE and
+  // both ARKODE methods (each restarts at the checkpoint times).
+  for (const char* method : {"cvode-bdf", "arkode-imex", "arkode-erk"}) {
+    const fs::path whole = temp_dir("whole"), split = temp_dir("split");
+    const auto args = with(kTwofluid, {"--set", std::string("twofluid.method=") + method});
+    ASSERT_EQ(run(with(args, {"--out", whole.string()})).code, 0) << method;
+    ASSERT_EQ(run(with(args, {"--set", "twofluid.end_time=0.2", "--out", split.string()})).code, 0)
+        << method;
+    for (const char* f : {"fields.csv", "probes.csv"})
+      put(split / f, slurp(split / f) + "0.250000,junk\n");
+    const CliRun r =
+        run(with(args, {"--out", split.string(), "--restart", (split / "twofluid.ckpt").string()}));
+    ASSERT_EQ(r.code, 0) << method << ": " << r.err;
+    for (const char* f : {"fields.csv", "probes.csv"}) {
+      const std::string a = slurp(whole / f), b = slurp(split / f);
+      EXPECT_EQ(a.substr(a.find('\n')), b.substr(b.find('\n'))) << method << " " << f;
+    }
+    EXPECT_EQ(slurp(whole / "twofluid.ckpt").size(), slurp(split / "twofluid.ckpt").size());
+    fs::remove_all(whole);
+    fs::remove_all(split);
   }
-  EXPECT_EQ(slurp(whole / "twofluid.ckpt").size(), slurp(split / "twofluid.ckpt").size());
-  fs::remove_all(whole);
-  fs::remove_all(split);
 }
 
 TEST(Interrupt, SignalsSetTheFlagAndTheRunStopsWithACheckpoint) {
