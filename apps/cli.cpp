@@ -312,9 +312,10 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
   const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
   require_well_posed(d, scene);
   // A restart writes into the checkpoint's directory unless --out says otherwise.
-  const std::filesystem::path dir = !o.out_dir.empty() ? std::filesystem::path(o.out_dir)
-                                    : !restart.empty() ? std::filesystem::path(restart).parent_path()
-                                                       : std::filesystem::path("twofluid-out");
+  std::filesystem::path dir = !o.out_dir.empty() ? std::filesystem::path(o.out_dir)
+                              : !restart.empty() ? std::filesystem::path(restart).parent_path()
+                                                 : std::filesystem::path("twofluid-out");
+  if (dir.empty()) dir = ".";
   err << "twofluid: " << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
       << run.column.cells << " cells over " << run.column.length << " m, " << to_string(run.column.scheme) << ", "
       << to_string(run.integrator.method) << ", phi0 = " << fmt(run.uniform_solid_fraction)
