@@ -12,6 +12,7 @@
 
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/parameters.hpp"
 #include "voidwave/dem/run.hpp"
@@ -139,6 +140,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   };
 
   dem::RunReport r;
+  install_interrupt_handlers();
   try {
     r = dem::run_scene(ds, dir, provenance, restart_checkpoint, progress, err);
   } catch (const dem::SimulationError& e) {
@@ -231,7 +233,17 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                   {"fluid_mass_residual", r.fluid_mass_residual},
                   {"fluid_csv", (dir / "fluid.csv").string()},
                   {"fluid_pvd", (dir / "fluid.pvd").string()}};
+  if (r.interrupted) j["status"] = "interrupted";
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
+  if (r.interrupted) {
+    err << "dem: stopped by " << interrupt_signal_name() << " at t = " << fmt(t_end, 6)
+        << " s (step " << r.end_step << "); wrote the outputs so far and the checkpoint "
+        << r.checkpoint.string() << ". Continue (bitwise the uninterrupted run) with:\n  voidwave dem "
+        << scene.source() << " [the same --set options] --out " << dir.string() << " --restart "
+        << r.checkpoint.string() << "\n";
+    if (json) out << j.dump(2) << "\n";
+    return kExitInterrupted;
+  }
   if (json) {
     out << j.dump(2) << "\n";
   } else {

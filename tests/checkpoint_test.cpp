@@ -249,7 +249,7 @@ TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
 // Known gap, for dem/ (not edited here): the DEM checkpoint has no checksum, so a flipped
 // bit in the particle arrays is read as valid state. Enable once dem/src/checkpoint.cpp
 // checks one.
-TEST(DemCheckpoint, DISABLED_FlippedBitIsRefused) {
+TEST(DemCheckpoint, FlippedBitIsRefused) {
   const fs::path dir = temp_dir("dem_flip");
   fs::create_directories(dir);
   put(dir / "bed.toml",
@@ -260,7 +260,9 @@ TEST(DemCheckpoint, DISABLED_FlippedBitIsRefused) {
   std::string bytes = slurp(dir / "dem.ckpt");
   bytes[bytes.size() / 2] ^= 0x10;
   put(dir / "dem.ckpt", bytes);
-  EXPECT_EQ(run(with(dem, {"--restart", (dir / "dem.ckpt").string()})).code, 2);
+  const CliRun r = run(with(dem, {"--restart", (dir / "dem.ckpt").string()}));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("checksum mismatch (the file is corrupt or truncated)"), std::string::npos) << r.err;
   fs::remove_all(dir);
 }
 

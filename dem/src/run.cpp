@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/coupling.hpp"
@@ -653,6 +654,11 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         s.run(next - k);
       k = next;
       events_at(k);
+      if (interrupted() && k < n_total) {  // SIGINT/SIGTERM: checkpoint here and stop
+        if (last_checkpoint_step != s.step()) save();
+        rep.interrupted = true;
+        break;
+      }
       emit_progress(
           {false, static_cast<double>(k) / static_cast<double>(std::max<std::int64_t>(n_total, 1)),
            s.time(), 0.0, static_cast<double>(end) * dt});

@@ -4,6 +4,8 @@
 #include "dem_command.hpp"
 
 #include <gtest/gtest.h>
+
+#include <csignal>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/run.hpp"
 #include "voidwave/dem/system.hpp"
@@ -429,6 +432,28 @@ TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
               std::string::npos)
         << e.what();
   }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+// SIGINT/SIGTERM (issue 9): the run stops at the next output event with a checkpoint, exit
+// code 4 and the restart command; the restart continues bitwise to the uninterrupted end.
+TEST(DemCommand, InterruptWritesACheckpointAndTheRestartIsBitwise) {
+  const fs::path a = temp_dir("int_whole"), b = temp_dir("int_split");
+  run(bed(), a);
+  std::ostringstream out, err;
+  voidwave::request_interrupt(SIGTERM);
+  const int code = voidwave::dem_command(bed(), b.string(), "", true, out, err);
+  voidwave::clear_interrupt();
+  EXPECT_EQ(code, voidwave::kExitInterrupted);
+  EXPECT_NE(err.str().find("dem: stopped by SIGTERM"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("--restart " + (b / "dem.ckpt").string()), std::string::npos) << err.str();
+  const nlohmann::json stopped = nlohmann::json::parse(out.str());
+  EXPECT_EQ(stopped["status"], "interrupted");
+  const nlohmann::json whole = nlohmann::json::parse(slurp(a / "summary.json"));
+  EXPECT_LT(stopped["end_step"].get<std::int64_t>(), whole["end_step"].get<std::int64_t>());
+  run(bed(), b, (b / "dem.ckpt").string());
+  EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt").bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt")));
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -43,6 +43,9 @@ using ProgressCallback = std::function<void(const RunProgress&)>;
 
 struct RunReport {
   bool restarted = false;
+  bool interrupted = false;                // SIGINT/SIGTERM (common/interrupt.hpp): stopped
+                                           // after a checkpoint at end_step; --restart
+                                           // continues bitwise
   std::int64_t restart_step = 0;           // step of the checkpoint restarted from
   SettleReport settle;                     // of the original run (kept in dem.ckpt.json)
   std::int64_t production_start_step = 0;  // S: the piston start [steps]
