@@ -50,3 +50,6 @@ with open(os.path.join(here, "table.md"), "w") as t, open(os.path.join(here, "se
         t.write(f"| {c} | " + " | ".join(cells) + f" | {wall:.0f} |\n")
         csv.write(c + "," + ",".join(f"{r:.6g}" for r in rel) + "\n")
 print(open(os.path.join(here, "table.md")).read())
+import shutil, subprocess
+if shutil.which("gnuplot"):
+    subprocess.run(["gnuplot", "-e", f"file='{os.path.join(here, 'sensitivity.csv')}'; outfile='{os.path.join(here, 'sensitivity.png')}'", os.path.join(here, "sensitivity.gp")], check=True)
