@@ -1,6 +1,6 @@
 // Damaged checkpoints are refused with a message naming the file, never taken for a fresh
 // start (issue 9), for twofluid (twofluid/run.hpp: magic, version, FNV-1a checksum) and dem
-// (dem/src/checkpoint.cpp: magic, version, lengths); a restart over rows written after the
+// (dem/src/checkpoint.cpp: magic, version, lengths, FNV-1a checksum); a restart over rows written after the
 // checkpoint; the interrupt flag (common/interrupt.hpp) and the stop path it triggers; and the
 // numerical guard of the twofluid run: an explicit method with too large a fixed step stops
 // with the time, the place and the fix.
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "cli_run.hpp"
 #include "voidwave/common/interrupt.hpp"
 
 namespace fs = std::filesystem;
@@ -23,16 +24,8 @@ namespace fs = std::filesystem;
 namespace voidwave {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = run_cli(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test_support::CliRun;
+using test_support::run;
 
 std::string slurp(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);
@@ -234,7 +227,7 @@ TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
       {"last byte lost", good.substr(0, good.size() - 1), "truncated"},
       {"empty", "", "truncated file"},
       {"other magic", magic, "is not a voidwave DEM checkpoint"},
-      {"other version", version, "format version 7, this build reads 1"},
+      {"other version", version, "format version 7, this build reads 1 and 2"},
   };
   for (const auto& c : cases) {
     put(copy, c.bytes);

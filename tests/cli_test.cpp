@@ -9,20 +9,13 @@
 #include <unistd.h>
 
 #include "cli.hpp"
+#include "cli_run.hpp"
 
 namespace voidwave {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = run_cli(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test_support::CliRun;
+using test_support::run;
 
 std::filesystem::path temp_file(const std::string& name, const std::string& text) {
   const auto dir = std::filesystem::temp_directory_path() / ("voidwave_cli_test_" + std::to_string(::getpid()));

@@ -189,6 +189,9 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
   if (bytes.size() >= sizeof kMagic + sizeof version &&
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0)
     std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
+  if (version != 0 && version != 1 && version != kVersion)
+    throw CheckpointError(file.string() + ": format version " + std::to_string(version) +
+                          ", this build reads 1 and " + std::to_string(kVersion));
   if (version >= 2) {
     std::uint64_t stored = 0;
     if (bytes.size() < sizeof kMagic + 8 + sizeof stored)

@@ -120,6 +120,17 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   return c;
 }
 
+void CfdDemCoupling::set_constants(const DemSystem& bed) {
+  const DemParameters& dp = bed.parameters();
+  suspension_ = params_.fluid.suspension;
+  suspension_.particle_diameter = dp.particles.diameter;
+  suspension_.particle_density = dp.particles.density;
+  particle_volume_ = suspension_.particle_volume();
+  particle_mass_ = suspension_.particle_mass();
+  cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
+  half_width_ = 3.0 * params_.smoothing_width;
+}
+
 CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
     : params_(params),
       fluid_([&] {
@@ -129,14 +140,7 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
              Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
   start_step_ = bed.step();
   threads_ = bed.threads();
-  const DemParameters& dp = bed.parameters();
-  suspension_ = params_.fluid.suspension;
-  suspension_.particle_diameter = dp.particles.diameter;
-  suspension_.particle_density = dp.particles.density;
-  particle_volume_ = suspension_.particle_volume();
-  particle_mass_ = suspension_.particle_mass();
-  cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
-  half_width_ = 3.0 * params_.smoothing_width;
+  set_constants(bed);
   const ParticleSet p = bed.particles();
   compute_weights(p, bed.piston_position());
   // Start from the bed's voidage: restore a plug-flow state on it.
@@ -165,14 +169,7 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
         return params.fluid;
       }(),
              Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
-  const DemParameters& dp = bed.parameters();
-  suspension_ = params_.fluid.suspension;
-  suspension_.particle_diameter = dp.particles.diameter;
-  suspension_.particle_density = dp.particles.density;
-  particle_volume_ = suspension_.particle_volume();
-  particle_mass_ = suspension_.particle_mass();
-  cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
-  half_width_ = 3.0 * params_.smoothing_width;
+  set_constants(bed);
   In in{bytes};
   if (in.value<std::uint64_t>() != kStateMagic)
     throw InputError("CFD-DEM checkpoint: no fluid state in it (a dry DEM checkpoint?)");

@@ -12,6 +12,8 @@
 #include <functional>
 #include <vector>
 
+#include "solve.hpp"
+
 namespace voidwave::fitting::detail {
 
 using ResidualModel = std::function<void(const std::vector<double>& p, double* residuals)>;
@@ -53,5 +55,21 @@ class SolverResidual final : public ceres::CostFunction {
   ResidualModel model_;
   double step_;
 };
+
+// The fits whose model is a solver (response, waveform): one residual block of `model`
+// with central differences over `values`, then solve_and_estimate (solve.hpp) with the
+// covariance inflated by the misfit. Returns the scaled residuals; `values` holds the fit.
+inline std::vector<double> solve_solver_model(std::vector<double>& values, int residuals,
+                                              ResidualModel model, double relative_step,
+                                              const SolverOptions& solver, FitResult& r) {
+  ceres::Problem problem;
+  add_parameter_blocks(problem, values);
+  std::vector<double*> blocks;
+  for (double& v : values) blocks.push_back(&v);
+  problem.AddResidualBlock(new SolverResidual(static_cast<int>(values.size()), residuals, std::move(model),
+                                              relative_step),
+                           nullptr, blocks);
+  return solve_and_estimate(problem, values, solver, true, r);
+}
 
 }  // namespace voidwave::fitting::detail

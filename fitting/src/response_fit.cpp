@@ -141,13 +141,8 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
       }
   };
   std::vector<double> values = initial;
-  ceres::Problem problem;
-  detail::add_parameter_blocks(problem, values);
-  std::vector<double*> blocks;
-  for (double& v : values) blocks.push_back(&v);
-  problem.AddResidualBlock(new detail::SolverResidual(family.size(), m, model, o.relative_step),
-                           nullptr, blocks);
-  const std::vector<double> scaled = detail::solve_and_estimate(problem, values, o.solver, true, r);
+  const std::vector<double> scaled =
+      detail::solve_solver_model(values, m, model, o.relative_step, o.solver, r);
   double ss = 0.0, es = 0.0;
   int k = 0;
   for (const ResponseData& d : data)

@@ -131,6 +131,7 @@ class CfdDemCoupling {
     Weights1D cx, fx, cz, fz;  // cells and faces in x; cells and faces in z
   };
   void validate(const DemSystem& bed) const;
+  void set_constants(const DemSystem& bed);
   void compute_weights(const ParticleSet& p, double base);
   void axis_weights(double s, double low, double length, int cells, bool faces, Weights1D& out) const;
   Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;
