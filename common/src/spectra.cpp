@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -64,9 +65,12 @@ double PowerSpectrum::peak_frequency(double min_frequency) const {
   std::size_t best = 0;
   for (std::size_t k = 1; k < density.size(); ++k)
     if (frequency[k] >= min_frequency && (best == 0 || density[k] > density[best])) best = k;
+  if (!(density[best] > 0.0)) return std::numeric_limits<double>::quiet_NaN();  // no signal
   if (best == 0 || best + 1 >= density.size()) return frequency[best];
   const double a = density[best - 1], b = density[best], c = density[best + 1];
-  const double shift = 0.5 * (a - c) / (a - 2.0 * b + c);
+  const double curvature = a - 2.0 * b + c;
+  if (!(curvature < 0.0)) return frequency[best];  // a plateau: no parabola to refine on
+  const double shift = std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
   return frequency[best] + shift * resolution();
 }
 
