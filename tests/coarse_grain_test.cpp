@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <random>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -11,6 +13,7 @@
 #include "cli.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
+#include "voidwave/dem/output.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 
 namespace voidwave::dem {
@@ -123,6 +126,69 @@ TEST(CoarseGrain, DemRunWritesFieldsAndProbes) {
     EXPECT_GT(r[phi], 0.3);
     EXPECT_LT(r[phi], 0.8);
   }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace voidwave::dem
+
+namespace voidwave::dem {
+namespace {
+
+// The dispersion pipeline of `voidwave analyze` on synthetic snapshots (issue 6): 400 random
+// walkers (steps of sigma = 30 um per 0.05 s frame, D = sigma^2 / (2 dt) = 9e-9 m^2/s per
+// axis) on a 4 mm lattice (rms excursion 0.4 mm: no two meet), the whole bed oscillating by 1.5 mm at 2 Hz (the piston's motion,
+// which the centre-of-mass reference removes) and moving at a known velocity (read back in
+// the frames). 200 frames, D fitted over lags 1-3 s: the MSD of 400 walkers over ~50
+// independent windows is within ~3 %; 10 % allowed.
+TEST(Analysis, DispersionOfRandomWalkersAndFramesFromSnapshots) {
+  const auto dir = std::filesystem::temp_directory_path() / ("voidwave_disp_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "snapshots");
+  DemParameters par;
+  par.contact.normal_stiffness = 1000.0;
+  par.container.width = 0.1;
+  par.container.height = 0.2;
+  par.integration.initial_overlap_tolerance = 4.9e-4;  // should two walkers meet
+  const int n = 400, frames = 200;
+  const double sigma = 30e-6, dt = 0.05;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> step(0.0, sigma);
+  std::vector<double> x(n), z(n);
+  for (int i = 0; i < n; ++i) x[i] = 10e-3 + 4e-3 * (i % 20), z[i] = 20e-3 + 4e-3 * (i / 20);
+  std::vector<std::pair<double, std::string>> pvd;
+  for (int k = 0; k < frames; ++k) {
+    ParticleSet p;
+    const double offset = 1.5e-3 * std::sin(2.0 * std::numbers::pi * 2.0 * k * dt);
+    for (int i = 0; i < n; ++i) {
+      p.add(x[i], z[i] + offset);
+      p.velocity_x.back() = 0.001 * i;
+      p.velocity_z.back() = -0.002;
+      x[i] += step(rng), z[i] += step(rng);
+    }
+    DemSystem frame(par, p, {1, 100});
+    const std::string name = "snapshots/s" + std::to_string(k) + ".vtp";
+    std::ofstream(dir / name) << particles_vtp(frame);
+    pvd.emplace_back(k * dt, name);
+  }
+  std::ofstream(dir / "particles.pvd") << pvd_collection(pvd);
+  AnalysisOptions o;
+  o.discard = 0.0;
+  o.dispersion_min_lag = 1.0;
+  o.dispersion_max_lag = 3.0;
+  o.frames_start = 0.5;
+  o.frames_step = 0.05;
+  o.frames_count = 2;
+  nlohmann::json summary;
+  analyze_particles(dir, o, summary);
+  const double d = sigma * sigma / (2.0 * dt);
+  EXPECT_NEAR(summary["dispersion"]["coefficient_x"].get<double>(), d, 0.1 * d);
+  EXPECT_NEAR(summary["dispersion"]["coefficient_z"].get<double>(), d, 0.1 * d);
+  // Frame 1: the snapshot at 0.55 s, with the velocities as written.
+  const CsvTable f = read_csv(dir / "analysis" / "frame_1.csv");
+  ASSERT_EQ(f.rows.size(), static_cast<std::size_t>(n));
+  EXPECT_DOUBLE_EQ(f.rows[7][f.column("velocity_x", "frame_1.csv")], 0.007);
+  EXPECT_DOUBLE_EQ(f.rows[7][f.column("velocity_z", "frame_1.csv")], -0.002);
   std::filesystem::remove_all(dir);
 }
 

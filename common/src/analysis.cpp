@@ -15,8 +15,6 @@
 
 namespace voidwave {
 
-void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o, nlohmann::json& summary);
-
 int CsvTable::column(const std::string& name, const std::string& file) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
     if (columns[i] == name) return static_cast<int>(i);
@@ -57,7 +55,10 @@ struct Snapshot {
 std::vector<double> vtp_array(const std::string& text, const std::string& marker, const std::string& file) {
   const std::size_t at = text.find(marker);
   if (at == std::string::npos) throw InputError(file + ": no " + marker + " (not a voidwave particle snapshot)");
-  const std::size_t begin = text.find('>', text.find("<DataArray", at)) + 1;
+  // A named array: the marker is inside its own <DataArray ...> tag; a section (<Points>):
+  // the first array after it.
+  const std::size_t tag = marker[0] == '<' ? text.find("<DataArray", at) : text.rfind("<DataArray", at);
+  const std::size_t begin = text.find('>', tag) + 1;
   const std::size_t end = text.find("</DataArray>", begin);
   std::istringstream in(text.substr(begin, end - begin));
   std::vector<double> v;

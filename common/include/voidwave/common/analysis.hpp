@@ -37,6 +37,11 @@ struct AnalysisOptions {
 // errors, dispersion coefficients). Throws InputError naming the missing file or column.
 nlohmann::json analyze_run(const std::filesystem::path& run_dir, const AnalysisOptions& options);
 
+// The particle part of analyze_run for a run directory with particles.pvd (DEM): the
+// frames and the dispersion (analysis/dispersion.csv); adds "dispersion" to `summary`.
+void analyze_particles(const std::filesystem::path& run_dir, const AnalysisOptions& options,
+                       nlohmann::json& summary);
+
 // A CSV with '#' comments and one header line, as voidwave writes them.
 struct CsvTable {
   std::vector<std::string> columns;
