@@ -279,6 +279,41 @@ TEST(Robustness, DryDemRestartsBitwiseAfterKillMinusNine) {
   fs::remove_all(ref);
 }
 
+// CFD-DEM (issue 5 + 9): the vibrated U = 0.030 seed scene shrunk to 200 beads, a short
+// fluidize phase and 0.06 s of shaking with a checkpoint every 0.01 s: the fluid state is in
+// the checkpoint, so every output file, the fluid's included, matches byte for byte.
+std::vector<std::string> cfd_dem_args() {
+  return {"dem",   VOIDWAVE_SOURCE_DIR "/scenes/seed-dem-u030-vibrated.toml",
+          "--set", "particles.count=200",
+          "--set", "dem.container_height=0.05",
+          "--set", "dem.settle_max_time=0.3",
+          "--set", "dem.fluidize_time=0.2",
+          "--set", "dem.duration=0.06",
+          "--set", "dem.checkpoint_interval=0.01",
+          "--set", "dem.png_interval=0",
+          "--set", "dem.snapshot_interval=0.02",
+          "--set", "dem.field_interval=0.005",
+          "--set", "dem.probe_heights=[0.005]",
+          "--set", "dem.threads=1"};
+}
+
+TEST(Robustness, CfdDemRestartsBitwiseAfterKillMinusNine) {
+  const fs::path ref = temp_dir("cfd_dem_reference");
+  const Reference whole = reference_run(cfd_dem_args(), ref, "dem.ckpt");
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  KillCounts n;
+  kill_and_restart("cfd-dem", cfd_dem_args(), ref, whole, "dem.ckpt",
+                   {"energies.csv", "fields.csv", "probes.csv", "fluid.csv", "particles.pvd",
+                    "fluid.pvd", "dem.ckpt", "snapshots/snapshot_000001.vtp",
+                    "fluid/snapshot_000001.vti"},
+                   4, n);
+  std::cout << "cfd-dem: " << n.points << " kill points: " << n.mid_run << " mid-run, "
+            << n.before_checkpoint << " before the first checkpoint, " << n.after_end
+            << " after the end\n";
+  EXPECT_EQ(n.points, 4);
+  fs::remove_all(ref);
+}
+
 // Max |a - b| over the numeric columns 3 and 4 of two CSV files with the same rows.
 double max_difference(const std::string& a, const std::string& b, int& rows) {
   std::istringstream sa(a), sb(b);
