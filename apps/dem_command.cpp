@@ -66,9 +66,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   if (ds.fluid) {
     const dem::CouplingParameters cp =
         dem::coupling_parameters(ds.parameters, k.time_step, ds.coupling);
-    Suspension su = ds.coupling.fluid;
-    su.particle_diameter = ds.parameters.particles.diameter;
-    su.particle_density = ds.parameters.particles.density;
+    const Suspension& su = cp.fluid.suspension;  // the liquid and the bed's beads
     const double vt = difelice_terminal_velocity(su);
     err << "dem: CFD-DEM (dem/coupling.hpp): U = " << fmt(ds.coupling.superficial_velocity)
         << " m/s, fluid grid " << cp.fluid.cells_x << " x " << cp.fluid.cells_z << " cells of "

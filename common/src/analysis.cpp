@@ -242,14 +242,13 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
   }
   // Space-time field for gnuplot pm3d: a blank line between times.
   {
-    const int f_step_t = f_t;
     std::ostringstream st;
     st << "# voidwave analyze: solid fraction versus time and height (pm3d order)\ntime,height,solid_fraction\n"
        << std::setprecision(9);
     double last = std::numeric_limits<double>::quiet_NaN();
     for (const auto& r : fields.rows) {
-      if (r[f_step_t] != last && std::isfinite(last)) st << '\n';
-      last = r[f_step_t];
+      if (r[f_t] != last && std::isfinite(last)) st << '\n';
+      last = r[f_t];
       st << r[f_t] << ',' << r[f_h] << ',' << (std::isfinite(r[f_phi]) ? r[f_phi] : 0.0) << '\n';
     }
     write_file_atomically(out / "spacetime.csv", st.str());

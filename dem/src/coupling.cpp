@@ -48,11 +48,8 @@ struct Out {
   void value(const T& v) {
     bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
-  void vector(const Eigen::VectorXd& v) {
-    value(static_cast<std::int64_t>(v.size()));
-    bytes.append(reinterpret_cast<const char*>(v.data()), sizeof(double) * v.size());
-  }
-  void vector(const std::vector<double>& v) {
+  template <class V>  // Eigen::VectorXd or std::vector<double>
+  void vector(const V& v) {
     value(static_cast<std::int64_t>(v.size()));
     bytes.append(reinterpret_cast<const char*>(v.data()), sizeof(double) * v.size());
   }
@@ -85,6 +82,13 @@ constexpr std::uint64_t kStateMagic = 0x564443464c554944ull;  // "VDCFLUID"
 
 }  // namespace
 
+Suspension bead_suspension(const Suspension& fluid, const ParticleProperties& beads) {
+  Suspension s = fluid;
+  s.particle_diameter = beads.diameter;
+  s.particle_density = beads.density;
+  return s;
+}
+
 double coupling_time_step_bound(const Suspension& s, double superficial_velocity) {
   const double mass = s.particle_mass();
   const double packed_voidage = 0.4;
@@ -98,9 +102,7 @@ double coupling_time_step_bound(const Suspension& s, double superficial_velocity
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& r) {
   CouplingParameters c;
-  c.fluid.suspension = r.fluid;
-  c.fluid.suspension.particle_diameter = bed.particles.diameter;
-  c.fluid.suspension.particle_density = bed.particles.density;
+  c.fluid.suspension = bead_suspension(r.fluid, bed.particles);
   c.fluid.superficial_velocity = r.superficial_velocity;
   c.fluid.side_walls = r.side_walls;
   c.fluid.gravity = bed.integration.gravity;
@@ -121,10 +123,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
 }
 
 void CfdDemCoupling::set_constants(const DemSystem& bed) {
-  const DemParameters& dp = bed.parameters();
-  suspension_ = params_.fluid.suspension;
-  suspension_.particle_diameter = dp.particles.diameter;
-  suspension_.particle_density = dp.particles.density;
+  suspension_ = bead_suspension(params_.fluid.suspension, bed.parameters().particles);
   particle_volume_ = suspension_.particle_volume();
   particle_mass_ = suspension_.particle_mass();
   cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
@@ -157,7 +156,7 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
       st.z_velocity[fluid_.z_face_index(i, j)] =
           params_.fluid.superficial_velocity / st.face_z[fluid_.z_face_index(i, j)];
   fluid_.restore(st);
-  exchange(bed, true);
+  exchange(bed);
 }
 
 CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
@@ -270,10 +269,8 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
   const double dt_dem = bed.constants().time_step;
   if (std::abs(f.time_step - params_.substeps * dt_dem) > 1e-9 * f.time_step)
     fail("fluid.time_step", f.time_step, "must equal substeps x DEM time step = " + format(params_.substeps * dt_dem) + " s");
-  Suspension s = f.suspension;
-  s.particle_diameter = d;
-  s.particle_density = dp.particles.density;
-  const double bound = coupling_time_step_bound(s, f.superficial_velocity);
+  const double bound =
+      coupling_time_step_bound(bead_suspension(f.suspension, dp.particles), f.superficial_velocity);
   if (f.time_step > bound)
     fail("fluid.time_step", f.time_step, "exceeds the coupling stability bound of the explicit particle drag, m_p/beta_p = " + format(bound) + " s (a packed bed at the inflow slip and a bead at its terminal slip); lower fluid.time_step");
 }
@@ -381,26 +378,17 @@ FluidSolver::FaceVoidage CfdDemCoupling::deposit_face_voidage(const ParticleSet&
   return {Eigen::VectorXd::Ones(sx.size()) - sx, Eigen::VectorXd::Ones(sz.size()) - sz};
 }
 
-Eigen::VectorXd CfdDemCoupling::voidage_of(const ParticleSet& p, double base) const {
-  CfdDemCoupling& self = const_cast<CfdDemCoupling&>(*this);
-  std::vector<ParticleWeights> saved = weights_;
-  self.compute_weights(p, base);
-  Eigen::VectorXd eps = deposit_voidage(p);
-  self.weights_ = std::move(saved);
-  return eps;
-}
-
 double CfdDemCoupling::row_mean(const Eigen::VectorXd& cells, int j) const {
   const int nx = params_.fluid.cells_x;
   return cells.segment(Eigen::Index(j) * nx, nx).mean();
 }
 
-void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
+void CfdDemCoupling::exchange(DemSystem& bed) {
   const auto t0 = Clock::now();
   const ParticleSet p = bed.particles();
   const std::size_t n = p.size();
   const FluidParameters& f = params_.fluid;
-  const int nx = f.cells_x, nz = f.cells_z;
+  const int nx = f.cells_x;
   compute_weights(p, bed.piston_position());
   const Eigen::VectorXd eps = deposit_voidage(p);
   {
@@ -488,7 +476,7 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
         " s; lower fluid.time_step below " + format(f.time_step / worst_stability) + " s");
   timers_.coupling += seconds_since(t0);
 
-  if (step_fluid) {
+  {  // the face voidages are timed with the fluid step (results/cfd-dem-speed/)
     const auto t1 = Clock::now();
     const FluidSolver::FaceVoidage faces = deposit_face_voidage(p);
     fluid_.step(eps, drag, &faces);
@@ -552,7 +540,6 @@ void CfdDemCoupling::exchange(DemSystem& bed, bool step_fluid) {
     balance_.pressure_z += pressure_z[k];
   }
   bed.set_external_forces(force_x_, force_z_);
-  (void)nz;
   timers_.coupling += seconds_since(t2);
 }
 
@@ -565,7 +552,7 @@ void CfdDemCoupling::advance(DemSystem& bed, std::int64_t steps) {
     bed.run(chunk);
     timers_.dem += seconds_since(t0);
     steps -= chunk;
-    if ((bed.step() - start_step_) % n == 0) exchange(bed, true);
+    if ((bed.step() - start_step_) % n == 0) exchange(bed);
   }
 }
 

@@ -192,10 +192,8 @@ DemScene dem_scene_from_scene(const Scene& scene) {
                       number_text(p.container.width) +
                       " m; the allowed range is (0, channel.width / 3]");
     {
-      Suspension su = c.fluid;
-      su.particle_diameter = d;
-      su.particle_density = p.particles.density;
-      const double bound = coupling_time_step_bound(su, c.superficial_velocity);
+      const double bound =
+          coupling_time_step_bound(bead_suspension(c.fluid, p.particles), c.superficial_velocity);
       if (c.fluid_time_step > bound)
         fail(scene, "fluid.time_step = " + number_text(c.fluid_time_step) +
                         " s exceeds the coupling stability bound of the explicit particle drag, "

@@ -117,8 +117,6 @@ class CfdDemCoupling {
   const std::vector<double>& drag_x() const { return drag_x_; }
   const std::vector<double>& drag_z() const { return drag_z_; }
 
-  // The voidage of particle positions (kernel above), per cell, without touching the state.
-  Eigen::VectorXd voidage_of(const ParticleSet& p, double base) const;
   // The mean over a horizontal row j of the cell field (profiles).
   double row_mean(const Eigen::VectorXd& cells, int j) const;
 
@@ -136,7 +134,7 @@ class CfdDemCoupling {
   void axis_weights(double s, double low, double length, int cells, bool faces, Weights1D& out) const;
   Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;
   FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;
-  void exchange(DemSystem& bed, bool step_fluid);
+  void exchange(DemSystem& bed);
 
   CouplingParameters params_;
   int threads_ = 1;  // the bed's OpenMP threads (per-particle passes; deposition is serial)
@@ -167,6 +165,10 @@ struct CouplingRequest {
 };
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& request);
+
+// The liquid of `fluid` (ρ_f, μ_f) with the beads of the DEM (d, ρ_p): the suspension the
+// drag law needs.
+Suspension bead_suspension(const Suspension& fluid, const ParticleProperties& beads);
 
 // The explicit-drag bound for the particles: the largest β_p/m_p of a bead in the
 // fluidized states the scene can reach (a packed bed at φ = 0.6 with the interstitial slip
