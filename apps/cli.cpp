@@ -2,6 +2,7 @@
 
 #include "dem_command.hpp"
 #include "fit_command.hpp"
+#include "pipeline_command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -457,6 +458,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   an->add_option("--bins", ao.phase_bins, "phase bins per forcing cycle (default 20)");
   an->add_option("--frequency", ao.frequency,
                  "reference frequency [Hz] (default: base.frequency; needed for a still bed)");
+  an->add_option("--fit-bottom", ao.fit_bottom,
+                 "lowest height of the spatial wave fit [m] (default 0.02: above the piston's near field)");
   an->add_option("--dispersion-lags", ao.dispersion_min_lag,
                  "shortest lag of the dispersion fit [s] (default 1; the longest is a third of the record)");
   std::string frames;
@@ -467,6 +470,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   FitCommand fit;
   add_fit_command(app, fit);
+  PipelineCommand pipe;
+  add_pipeline_command(app, pipe);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -509,6 +514,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return 0;
     }
     if (fit.app->parsed()) return run_fit_command(fit, out, err);
+    if (pipe.app->parsed()) return run_pipeline_command(pipe, out, err);
     if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";

@@ -1,6 +1,8 @@
 # common: properties, drag law, scene reading. Used by every module.
 file(READ ${PROJECT_SOURCE_DIR}/scenes/seed.toml VOIDWAVE_SEED_SCENE)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/seed.toml)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/seed-dem-u030-vibrated.toml VOIDWAVE_SEED_DEM_SCENE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/seed.toml
+  ${PROJECT_SOURCE_DIR}/scenes/seed-dem-u030-vibrated.toml)
 configure_file(src/builtin_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp @ONLY)
 
 add_library(voidwave_common

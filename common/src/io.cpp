@@ -1,6 +1,7 @@
 #include "voidwave/common/io.hpp"
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -23,6 +24,14 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   if (std::fclose(f) != 0 || !written || !flushed) fail("cannot write");
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename into place");
+}
+
+std::string fnv1a_hex(std::string_view text) {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
 }
 
 }  // namespace voidwave

@@ -9,10 +9,12 @@
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
 
 namespace voidwave {
 
-extern const char* const kBuiltinSeedScene;  // generated from scenes/seed.toml
+extern const char* const kBuiltinSeedScene;     // generated from scenes/seed.toml
+extern const char* const kBuiltinSeedDemScene;  // ... and scenes/seed-dem-u030-vibrated.toml
 
 bool ValueRange::contains(double x) const {
   // Every scene number is a physical value: NaN and +-inf are never allowed, even where a
@@ -383,6 +385,12 @@ Scene Scene::builtin_seed(const std::vector<std::string>& overrides) {
   return from_string(kBuiltinSeedScene, "<built-in seed scene>", overrides);
 }
 
+Scene Scene::builtin_seed_dem(const std::vector<std::string>& overrides) {
+  return from_string(kBuiltinSeedDemScene, "<built-in CFD-DEM seed scene>", overrides);
+}
+
+std::string_view Scene::builtin_seed_dem_text() { return kBuiltinSeedDemScene; }
+
 const toml::node& Scene::leaf(std::string_view key) const {
   const toml::node* n = table_.at_path(key).node();
   if (!n) throw std::logic_error("scene key '" + std::string(key) + "' is absent (a bug: check has())");
@@ -416,12 +424,6 @@ nlohmann::json Scene::to_json() const {
   return nlohmann::json::parse(s.str());
 }
 
-std::string Scene::hash() const {
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
-  for (unsigned char c : to_toml()) h = (h ^ c) * 1099511628211ull;
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
+std::string Scene::hash() const { return fnv1a_hex(to_toml()); }
 
 }  // namespace voidwave

@@ -70,6 +70,9 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
   if (d.probe_heights.empty())
     throw InputError(path.string() + ": no probe samples after " + std::to_string(o.discard) +
                      " s");
+  // The model is sampled where the data were: the probe heights of probes.csv (a DEM run's
+  // dem.probe_heights, a twofluid run's twofluid.probe_heights), both above the mean piston.
+  d.run.probe_heights = d.probe_heights;
   if (d.run.column.piston.amplitude == 0.0)
     throw InputError(
         scene_file +

@@ -70,6 +70,10 @@ class Scene {
                            const std::vector<std::string>& overrides = {});
   // The built-in seed case (scenes/seed.toml, compiled in): PHYSICS.md §1, U = 0.030 m/s.
   static Scene builtin_seed(const std::vector<std::string>& overrides = {});
+  // The seed's CFD-DEM case (scenes/seed-dem-u030-vibrated.toml, compiled in): the
+  // pipeline's default scene.
+  static Scene builtin_seed_dem(const std::vector<std::string>& overrides = {});
+  static std::string_view builtin_seed_dem_text();
 
   double number(std::string_view key) const;
   std::int64_t integer(std::string_view key) const;
