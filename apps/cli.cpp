@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include "dem_command.hpp"
+#include "demo_command.hpp"
 #include "fit_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -467,6 +468,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   FitCommand fit;
   add_fit_command(app, fit);
+  DemoCommand demo;
+  add_demo_command(app, demo);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -509,6 +512,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return 0;
     }
     if (fit.app->parsed()) return run_fit_command(fit, out, err);
+    if (demo.app->parsed()) return run_demo_command(demo, out, err);
     if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
