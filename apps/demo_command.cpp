@@ -36,6 +36,12 @@ std::string fmt(double x, int precision = 4) {
   return s.str();
 }
 
+std::string fixed(double x, int decimals) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << x;
+  return s.str();
+}
+
 // Runs a gnuplot script file; false if gnuplot failed (its messages go to `log`).
 bool run_gnuplot(const fs::path& script, const fs::path& log) {
   const std::string cmd = "gnuplot '" + script.string() + "' > '" + log.string() + "' 2>&1";
@@ -155,9 +161,7 @@ std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overri
     o.push_back("fluid.superficial_velocity=" + fmt(u, 17));
     const Scene scene = Scene::builtin_seed(o);
     const TwoFluidRun run = twofluid_run_from_scene(scene);
-    std::ostringstream name;
-    name << "u" << std::fixed << std::setprecision(3) << u;
-    const fs::path run_dir = dir / name.str();
+    const fs::path run_dir = dir / ("u" + fixed(u, 3));
     err << "demo forced-bed: U = " << u << " m/s, " << run.column.cells << " cells, " << run.end_time
         << " s into " << run_dir.string() << "\n";
     const std::string header = "# voidwave demo forced-bed, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
@@ -174,7 +178,9 @@ std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overri
     runs.push_back({u, a["spatial_wave"]["spatial_growth_rate"].get<double>(),
                     a["spatial_wave"]["spatial_growth_rate_error"].get<double>(),
                     a["spatial_wave"]["phase_speed"].get<double>(),
-                    local.downstream_wavenumber(omega).spatial_growth_rate(), r.wall_seconds, run_dir});
+                    local.downstream_wavenumber(omega).spatial_growth_rate(),
+                    a["mean_bed_height"].get<double>(), a["probes"][0]["mean_solid_fraction"].get<double>(),
+                    a["probes"][0]["solid_fraction_rms"].get<double>(), r.wall_seconds, run_dir});
   }
   return runs;
 }
@@ -278,7 +284,7 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
 
   const auto& bc = s.convective.dispersion.bed();
   out << "voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), seed bed U = "
-      << fmt(bc.superficial_velocity) << " m/s, phi0 = " << fmt(bc.solid_fraction) << "\n"
+      << fixed(bc.superficial_velocity, 3) << " m/s, phi0 = " << fmt(bc.solid_fraction) << "\n"
       << "  (a) " << caption(s.convective) << "; max temporal growth "
       << fmt(s.convective.dispersion.max_temporal_growth().rate, 3) << " 1/s\n"
       << "  (b) " << caption(s.absolute) << ": halfway between the hyperbolicity threshold "
@@ -291,9 +297,10 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
       << fmt(log_slope(ha.time, ha.source_envelope, t0, t1), 3) << " 1/s (Im omega0 = "
       << fmt(s.absolute.absolute.frequency.imag(), 3) << " 1/s, less the t^-1/2 of the saddle): it grows in place\n";
   if (gif)
-    out << "  look at " << (dir / "convective.gif").string()
-        << ": top, the packet runs up and leaves the source (dashed) behind, empty;\n"
-        << "    bottom, it sits on the source and spreads both ways. Each frame is scaled to its own maximum (printed).\n";
+    out << "  look at " << (dir / "convective.gif").string() << " (log10 of the packet envelope):\n"
+        << "    top, the packet runs up and the level at the source (dashed) sinks: convective;\n"
+        << "    bottom, the peak also runs up, but the level at the source rises and the tail spreads below it:\n"
+        << "    absolute, the whole bed is eventually invaded\n";
   out << "  wrote " << (dir / "convective.csv").string() << " (envelope max and source amplitude vs time)\n";
   return 0;
 }
@@ -315,9 +322,15 @@ int forced_bed(const DemoCommand& c, std::ostream& out, std::ostream& err) {
        << "set terminal pngcairo size 1400,600\nset output '" << (dir / "forced-bed.png").string() << "'\n"
        << "set multiplot layout 1," << runs.size() << "\nset view map\nset xlabel 't [s]'\n"
        << "set ylabel 'height above the mean piston position [m]'\nset cblabel 'solid fraction'\n"
-       << "set palette rgb 33,13,10\nset yrange [0:0.16]\n";
+       << "set palette rgb 33,13,10\n";
+    // One colour half-width for both panels, from the larger probe rms: the forcing is the
+    // same, so saturation marks where the harmonic is larger than at the probe (5 cm).
+    double spread = 0.0;
+    for (const demo::ForcedBedRun& r : runs) spread = std::max(spread, 2.5 * r.probe_rms);
     for (const demo::ForcedBedRun& r : runs)
-      gp << "set title \"U = " << fmt(r.superficial_velocity, 3) << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3)
+      gp << "set yrange [0:" << 0.95 * r.bed_height << "]\nset cbrange [" << r.probe_solid_fraction - spread << ":"
+         << r.probe_solid_fraction + spread << "]\n"
+         << "set title \"U = " << fixed(r.superficial_velocity, 3) << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3)
          << " 1/m (" << (r.spatial_growth_rate > 0 ? "grows" : "decays") << " up the bed)\"\n"
          << "splot '" << (r.dir / "analysis" / "spacetime.csv").string() << "' using 1:2:3 with pm3d notitle\n";
     gp << "unset multiplot\n";
@@ -331,12 +344,16 @@ int forced_bed(const DemoCommand& c, std::ostream& out, std::ostream& err) {
       << "  spatial growth of the forcing harmonic, fitted over the bed after " << demo::ForcedBedSize{}.discard
       << " s (voidwave analyze):\n";
   for (const demo::ForcedBedRun& r : runs)
-    out << "    U = " << fmt(r.superficial_velocity, 3) << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3) << " +- "
+    out << "    U = " << fixed(r.superficial_velocity, 3) << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3) << " +- "
         << fmt(r.spatial_growth_rate_error, 2) << " 1/m (local theory -Im k+ = " << fmt(r.local_growth_rate, 3)
         << " 1/m), phase speed " << fmt(r.phase_speed, 3) << " m/s, " << fmt(r.wall_seconds, 2) << " s wall\n";
-  if (png)
-    out << "  look at " << (dir / "forced-bed.png").string()
-        << ": left, the bands born at the piston strengthen as they climb; right, they fade within a few cm\n";
+  if (png) {
+    out << "  look at " << (dir / "forced-bed.png").string() << " (phi(z,t), one colour scale half-width):\n";
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      out << "    " << (i == 0 ? "left" : "right") << ", U = " << fixed(runs[i].superficial_velocity, 3)
+          << " m/s: the bands born at the piston " << (runs[i].spatial_growth_rate > 0 ? "strengthen" : "weaken")
+          << " as they climb, by e every " << fmt(100.0 / std::abs(runs[i].spatial_growth_rate), 2) << " cm\n";
+  }
   out << "  runs (fields.csv, analysis/) in " << (dir / "forced-bed").string() << "\n";
   return 0;
 }

@@ -70,6 +70,9 @@ struct ForcedBedRun {
   double spatial_growth_rate_error;  // its standard error [1/m]
   double phase_speed;                // measured [m/s]
   double local_growth_rate;          // -Im k+ of the local theory at the forcing frequency [1/m]
+  double bed_height;                 // mean bed height [m]
+  double probe_solid_fraction;       // mean phi at the probe (5 cm) [-]
+  double probe_rms;                  // rms of phi at the probe [-]
   double wall_seconds;
   std::filesystem::path dir;         // the run directory (analysis/spacetime.csv inside)
 };

@@ -1,0 +1,155 @@
+// `voidwave demo` (issue 8): the linearised 2x2 system of stability/impulse.hpp against the
+// dispersion relation (D) it is derived from (PHYSICS.md §6), the impulse response against
+// the Briggs–Bers classification (convective: the source empties; absolute: it grows at
+// Im omega0), the forced two-fluid bed's spatial growth against the seed's regimes (§1, §5).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
+
+#include "cli_run.hpp"
+#include "demo_command.hpp"
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/scene.hpp"
+#include "voidwave/stability/impulse.hpp"
+
+namespace voidwave {
+namespace {
+
+// Least-squares slope of ln y over t [1/s].
+double log_slope(const std::vector<double>& t, const std::vector<double>& y) {
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double l = std::log(y[i]);
+    n += 1, st += t[i], sy += l, stt += t[i] * t[i], sty += t[i] * l;
+  }
+  return (n * sty - st * sy) / (n * stt - st * st);
+}
+
+// The second half of the shown time, 41 samples.
+std::vector<double> late_times(const demo::ConvectiveSetup& s) {
+  std::vector<double> t;
+  for (int i = 0; i <= 40; ++i) t.push_back(s.end_time * (0.5 + 0.5 * i / 40.0));
+  return t;
+}
+
+const demo::ConvectiveSetup& setup() {
+  static const demo::ConvectiveSetup s = demo::convective_setup({});
+  return s;
+}
+
+TEST(DemoConvective, LinearisedOperatorEigenvaluesAreTheDispersionRelation) {
+  // Both beds of the demo, long to short waves across k_c (531 1/m at the seed), both signs.
+  // The eigenvalues come from Eigen's QR iteration and frequencies(k) from the quadratic
+  // formula: both backward stable, so they agree to a few ulps of the largest |omega|;
+  // 1e-10 relative leaves room for the conditioning of the 2x2 problem.
+  for (const demo::ImpulseCase* c : {&setup().convective, &setup().absolute}) {
+    const LocalDispersion& d = c->dispersion;
+    for (double k : {0.0, 1.0, 30.0, 282.7, 531.0, 2000.0, 2e4, -300.0}) {
+      const Eigen::ComplexEigenSolver<Eigen::Matrix2cd> eig(linearised_operator(d, k));
+      ASSERT_EQ(eig.info(), Eigen::Success);
+      std::array<complex, 2> omega{complex(0.0, 1.0) * eig.eigenvalues()(0),
+                                   complex(0.0, 1.0) * eig.eigenvalues()(1)};  // omega = i lambda
+      if (omega[1].imag() > omega[0].imag()) std::swap(omega[0], omega[1]);
+      const std::array<complex, 2> expected = d.frequencies(k);
+      const double scale = std::max(std::abs(expected[0]), std::abs(expected[1]));
+      for (int b = 0; b < 2; ++b)
+        EXPECT_LT(std::abs(omega[b] - expected[b]), 1e-10 * scale)
+            << c->label << ", k = " << k << ", branch " << b << ": " << omega[b] << " vs " << expected[b];
+    }
+  }
+}
+
+TEST(DemoConvective, AbsoluteBoundaryIsWhereImOmega0ChangesSign) {
+  // Bisection to 1e-12 relative: 1e-6 of P' on either side is already on the right side.
+  const demo::ConvectiveSetup& s = setup();
+  const UniformBed& bed = s.convective.dispersion.bed();
+  EXPECT_GT(s.absolute_boundary, s.hyperbolicity_threshold);
+  EXPECT_LT(s.absolute_boundary, bed.pressure_slope);
+  EXPECT_EQ(LocalDispersion(with_pressure_slope(bed, s.absolute_boundary * (1 - 1e-6))).classify(),
+            Classification::absolute);
+  EXPECT_EQ(LocalDispersion(with_pressure_slope(bed, s.absolute_boundary * (1 + 1e-6))).classify(),
+            Classification::convective);
+  EXPECT_EQ(s.convective.classification, Classification::convective);
+  EXPECT_EQ(s.absolute.classification, Classification::absolute);
+}
+
+TEST(DemoConvective, ConvectivePacketGrowsWhileTheSourceEmpties) {
+  const demo::ConvectiveSetup& s = setup();
+  const ImpulseResponse r(s.convective.dispersion, s.grid);
+  const std::vector<double> t = late_times(s);
+  const demo::ImpulseHistory h = demo::impulse_history(r, t);
+  // The maximum grows (towards the largest temporal growth 0.31 1/s, less spreading) at every
+  // step of the second half. The amplitude at the source falls on average: it is modulated
+  // (~5 % over ~0.7 s, the beating of the slowly decaying saddle with the waves still
+  // draining off the source), so the check is the fitted rate, which must be below the
+  // saddle's Im omega0 - t^-1/2 term within 10 %, and the drop between the first and last
+  // 2 s (averages) of the second half.
+  EXPECT_GT(log_slope(t, h.envelope_max), 0.5 * s.convective.dispersion.max_temporal_growth().rate);
+  const double saddle = std::log(t.back() / t.front()) / (2.0 * (t.back() - t.front()));
+  const double omega0_i = s.convective.absolute.frequency.imag();
+  ASSERT_LT(omega0_i, 0.0);
+  EXPECT_LT(log_slope(t, h.source_envelope), 0.0);
+  EXPECT_NEAR(log_slope(t, h.source_envelope), omega0_i - saddle, 0.1 * std::abs(omega0_i - saddle));
+  for (std::size_t i = 1; i < t.size(); ++i) EXPECT_GT(h.envelope_max[i], h.envelope_max[i - 1]) << "t = " << t[i];
+  double first = 0.0, last = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t.front() + 2.0) first += h.source_envelope[i], ++count;
+    if (t[i] > t.back() - 2.0) last += h.source_envelope[i];
+  }
+  EXPECT_LT(last, 0.8 * first) << "count " << count;
+  EXPECT_GT(h.envelope_max.back(), 100.0 * h.source_envelope.back());
+}
+
+TEST(DemoConvective, AbsolutePacketGrowsAtTheSourceAtImOmega0) {
+  // At a fixed point the impulse response is the Briggs–Bers saddle: A(t) ~ C exp(Im omega0 t)
+  // t^-1/2 (1 + c/t + ...). Over [t0, t1] the log slope is Im omega0 - ln(t1/t0)/(2(t1-t0))
+  // + O(1/(t0 t1)); the t^-1/2 term is corrected for, the remaining O(1/(t0 t1)) ~ 1/(10 s x
+  // 20 s) times an O(1) c is a few 1e-3 1/s: 5 % of Im omega0 (0.14 1/s) bounds it.
+  const demo::ConvectiveSetup& s = setup();
+  const ImpulseResponse r(s.absolute.dispersion, s.grid);
+  const std::vector<double> t = late_times(s);
+  const demo::ImpulseHistory h = demo::impulse_history(r, t);
+  const double rate = log_slope(t, h.source_envelope);
+  const double saddle = std::log(t.back() / t.front()) / (2.0 * (t.back() - t.front()));
+  const double expected = s.absolute.absolute.frequency.imag();
+  ASSERT_GT(expected, 0.0);
+  EXPECT_NEAR(rate + saddle, expected, 0.05 * expected) << "raw rate " << rate;
+  EXPECT_GT(h.source_envelope.back(), h.source_envelope.front());
+}
+
+TEST(DemoCli, UnknownDemoIsAnInputErrorListingTheNames) {
+  const test_support::CliRun r = test_support::run({"demo", "nope"});
+  EXPECT_EQ(r.code, kExitInputError);
+  EXPECT_NE(r.err.find("convective"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("forced-bed"), std::string::npos) << r.err;
+}
+
+TEST(DemoForcedBed, SeedVelocityGrowsMoreThanTheLowOne) {
+  // The demo's grid (coarser grids damp the 2.7 cm forced wavelength numerically: at 96
+  // cells both rates are negative), 6 s instead of 8 (3 s after the transit transient).
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("voidwave-demo-test-" + std::to_string(::getpid()));
+  std::ostringstream log;
+  const double u_seed = Scene::builtin_seed().number("fluid.superficial_velocity");
+  const std::vector<demo::ForcedBedRun> runs =
+      demo::forced_bed_runs({}, {u_seed, 0.018}, demo::ForcedBedSize{256, 6.0, 3.0}, dir, log);
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(runs.size(), 2u);
+  const double error = std::hypot(runs[0].spatial_growth_rate_error, runs[1].spatial_growth_rate_error);
+  // Three standard errors of the harmonic fits apart, and the signs of the local theory:
+  // waves grow up the bed at 0.030 m/s and decay at 0.018 m/s (PHYSICS.md §1, §6).
+  EXPECT_GT(runs[0].spatial_growth_rate, runs[1].spatial_growth_rate + 3.0 * error);
+  EXPECT_GT(runs[0].spatial_growth_rate, 0.0);
+  EXPECT_LT(runs[1].spatial_growth_rate, 0.0);
+  EXPECT_GT(runs[0].local_growth_rate, 0.0);
+  EXPECT_LT(runs[1].local_growth_rate, 0.0);
+}
+
+}  // namespace
+}  // namespace voidwave
