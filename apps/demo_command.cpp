@@ -67,7 +67,8 @@ demo::ImpulseCase impulse_case(std::string label, const UniformBed& bed) {
 }
 
 std::string caption(const demo::ImpulseCase& c) {
-  return "P' = " + fmt(c.dispersion.bed().pressure_slope, 3) + " Pa, " + std::string(to_string(c.classification)) +
+  return "P' = " + fmt(c.dispersion.bed().pressure_slope, 3) + " Pa, " +
+         std::string(to_string(c.classification)) +
          ", Im omega0 = " + fmt(c.absolute.frequency.imag(), 3) + " 1/s";
 }
 
@@ -81,17 +82,23 @@ ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, doub
   const UniformBed bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
   const LocalDispersion d(bed);
   if (d.classify() != Classification::convective)
-    throw InputError(scene.source() + ": demo convective starts from a convectively unstable bed; at U = " +
-                     fmt(bed.superficial_velocity) + " m/s, P' = " + fmt(bed.pressure_slope) + " Pa it is " +
-                     std::string(to_string(d.classify())) + " (PHYSICS.md §6)");
+    throw InputError(scene.source() +
+                     ": demo convective starts from a convectively unstable bed; at U = " +
+                     fmt(bed.superficial_velocity) + " m/s, P' = " + fmt(bed.pressure_slope) +
+                     " Pa it is " + std::string(to_string(d.classify())) + " (PHYSICS.md §6)");
   const double boundary = absolute_boundary_pressure_slope(bed);
   const double threshold = d.hyperbolicity_threshold();
-  ConvectiveSetup s{impulse_case("seed bed", bed),
-                    impulse_case("P' lowered", with_pressure_slope(bed, 0.5 * (threshold + boundary))),
-                    threshold, boundary, ImpulseGrid{}, 0.0};
+  ConvectiveSetup s{
+      impulse_case("seed bed", bed),
+      impulse_case("P' lowered", with_pressure_slope(bed, 0.5 * (threshold + boundary))),
+      threshold,
+      boundary,
+      ImpulseGrid{},
+      0.0};
   if (s.absolute.classification != Classification::absolute)
-    throw NumericalError("demo convective: P' = " + fmt(s.absolute.dispersion.bed().pressure_slope) +
-                         " Pa below the absolute boundary is " + std::string(to_string(s.absolute.classification)));
+    throw NumericalError(
+        "demo convective: P' = " + fmt(s.absolute.dispersion.bed().pressure_slope) +
+        " Pa below the absolute boundary is " + std::string(to_string(s.absolute.classification)));
   // Six e-foldings of the most unstable temporal mode (x 400): the packet is clearly grown
   // and has clearly left the source.
   s.end_time = end_time_scale * 6.0 / d.max_temporal_growth().rate;
@@ -101,7 +108,8 @@ ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, doub
   double speed = 0.0;
   for (const ImpulseCase* ic : {&s.convective, &s.absolute})
     speed = std::max({speed, std::abs(ic->dispersion.dynamic_wave_speed_plus()),
-                      std::abs(ic->dispersion.dynamic_wave_speed_minus()), ic->dispersion.bed().kinematic_wave_speed});
+                      std::abs(ic->dispersion.dynamic_wave_speed_minus()),
+                      ic->dispersion.bed().kinematic_wave_speed});
   // Packets spread at most at the characteristic speeds plus viscous tails: start at 4 x the
   // distance, the source a quarter up (packets travel up), then double until |phi'| on the
   // quarter of the line opposite the source stays below 1e-6 of its maximum in both cases (no
@@ -124,7 +132,9 @@ ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, doub
       wraps = wraps || far > 1e-6 * all;
     }
     if (!wraps) break;
-    if (attempt == 4) throw NumericalError("demo convective: the packet wraps even on a " + fmt(s.grid.length) + " m line");
+    if (attempt == 4)
+      throw NumericalError("demo convective: the packet wraps even on a " + fmt(s.grid.length) +
+                           " m line");
     s.grid.length *= 2.0;
   }
   return s;
@@ -145,41 +155,49 @@ ImpulseHistory impulse_history(const ImpulseResponse& r, const std::vector<doubl
 
 std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overrides,
                                           const std::vector<double>& superficial_velocities,
-                                          const ForcedBedSize& size, const fs::path& dir, std::ostream& err) {
+                                          const ForcedBedSize& size, const fs::path& dir,
+                                          std::ostream& err) {
   for (const std::string& o : overrides)
     if (o.rfind("fluid.superficial_velocity", 0) == 0)
-      throw InputError("--set " + o + ": demo forced-bed sets fluid.superficial_velocity itself (0.030 and 0.018 m/s)");
+      throw InputError(
+          "--set " + o +
+          ": demo forced-bed sets fluid.superficial_velocity itself (0.030 and 0.018 m/s)");
   // A fifth of the seed's piston amplitude: at 1.5 mm the flux swings by +-63 % (PHYSICS.md
   // §4) and the harmonic saturates; the demo measures linear spatial growth.
   const double amplitude = Scene::builtin_seed().number("base.amplitude") / 5.0;
   std::vector<ForcedBedRun> runs;
   for (double u : superficial_velocities) {
     std::vector<std::string> o{"twofluid.cells=" + std::to_string(size.cells),
-                               "twofluid.end_time=" + fmt(size.end_time, 17), "twofluid.checkpoint_interval=0",
+                               "twofluid.end_time=" + fmt(size.end_time, 17),
+                               "twofluid.checkpoint_interval=0",
                                "base.amplitude=" + fmt(amplitude, 17)};
     o.insert(o.end(), overrides.begin(), overrides.end());
     o.push_back("fluid.superficial_velocity=" + fmt(u, 17));
     const Scene scene = Scene::builtin_seed(o);
     const TwoFluidRun run = twofluid_run_from_scene(scene);
     const fs::path run_dir = dir / ("u" + fixed(u, 3));
-    err << "demo forced-bed: U = " << u << " m/s, " << run.column.cells << " cells, " << run.end_time
-        << " s into " << run_dir.string() << "\n";
-    const std::string header = "# voidwave demo forced-bed, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
+    err << "demo forced-bed: U = " << u << " m/s, " << run.column.cells << " cells, "
+        << run.end_time << " s into " << run_dir.string() << "\n";
+    const std::string header =
+        "# voidwave demo forced-bed, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
     const TwoFluidResult r = run_twofluid(run, run_dir, header);
-    write_file_atomically(run_dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
-                                                       scene.hash() + ")\n" + scene.to_toml() + "\n");
+    write_file_atomically(run_dir / "scene.toml", "# resolved scene: " + scene.source() +
+                                                      " (hash " + scene.hash() + ")\n" +
+                                                      scene.to_toml() + "\n");
     AnalysisOptions ao;
     ao.discard = size.discard;
     const nlohmann::json a = analyze_run(run_dir, ao);
     if (!a.contains("spatial_wave"))
-      throw NumericalError("demo forced-bed: too few heights in the fit range at U = " + fmt(u) + " m/s");
+      throw NumericalError("demo forced-bed: too few heights in the fit range at U = " + fmt(u) +
+                           " m/s");
     const LocalDispersion local(uniform_bed(run.column.suspension, run.column.closures, u));
     const double omega = 2.0 * std::numbers::pi * scene.number("base.frequency");
     runs.push_back({u, a["spatial_wave"]["spatial_growth_rate"].get<double>(),
                     a["spatial_wave"]["spatial_growth_rate_error"].get<double>(),
                     a["spatial_wave"]["phase_speed"].get<double>(),
                     local.downstream_wavenumber(omega).spatial_growth_rate(),
-                    a["mean_bed_height"].get<double>(), a["probes"][0]["mean_solid_fraction"].get<double>(),
+                    a["mean_bed_height"].get<double>(),
+                    a["probes"][0]["mean_solid_fraction"].get<double>(),
                     a["probes"][0]["solid_fraction_rms"].get<double>(), r.wall_seconds, run_dir});
   }
   return runs;
@@ -196,25 +214,33 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
   constexpr int samples = 401, frames = 61;
   std::vector<double> times;
   for (int i = 0; i < samples; ++i) times.push_back(s.end_time * i / (samples - 1));
-  const demo::ImpulseHistory hc = demo::impulse_history(conv, times), ha = demo::impulse_history(abs, times);
+  const demo::ImpulseHistory hc = demo::impulse_history(conv, times),
+                             ha = demo::impulse_history(abs, times);
 
   std::ostringstream csv;
-  csv << "# voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), seed scene\n"
-      << "# Gaussian pulse in phi (sigma = " << s.grid.pulse_width << " m, peak 1: amplitudes relative to it), v = 0,\n"
-      << "# periodic line L = " << s.grid.length << " m, N = " << s.grid.points << ", source at z = " << s.grid.source << " m\n"
-      << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute) << "\n"
-      << "# envelope: modulus of the analytic signal (mean mode left out); source: at the pulse centre\n"
-      << "time,convective_envelope_max,convective_source_envelope,absolute_envelope_max,absolute_source_envelope\n"
+  csv << "# voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), "
+         "seed scene\n"
+      << "# Gaussian pulse in phi (sigma = " << s.grid.pulse_width
+      << " m, peak 1: amplitudes relative to it), v = 0,\n"
+      << "# periodic line L = " << s.grid.length << " m, N = " << s.grid.points
+      << ", source at z = " << s.grid.source << " m\n"
+      << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute)
+      << "\n"
+      << "# envelope: modulus of the analytic signal (mean mode left out); source: at the pulse "
+         "centre\n"
+      << "time,convective_envelope_max,convective_source_envelope,absolute_envelope_max,absolute_"
+         "source_envelope\n"
       << std::setprecision(9);
   for (int i = 0; i < samples; ++i)
-    csv << times[i] << ',' << hc.envelope_max[i] << ',' << hc.source_envelope[i] << ',' << ha.envelope_max[i] << ','
-        << ha.source_envelope[i] << '\n';
+    csv << times[i] << ',' << hc.envelope_max[i] << ',' << hc.source_envelope[i] << ','
+        << ha.envelope_max[i] << ',' << ha.source_envelope[i] << '\n';
   write_file_atomically(dir / "convective.csv", csv.str());
 
   // What happened: late-time rates (second half), where the convective packet went.
   const double t0 = 0.5 * s.end_time, t1 = s.end_time;
   const ImpulseSnapshot last = conv.at(s.end_time);
-  const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) - last.envelope.begin());
+  const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) -
+                                    last.envelope.begin());
   const double travelled = conv.height(peak) - s.grid.source;
 
   // The picture: log10 of both envelopes (the pulse peak is 0), on a window around the source
@@ -225,7 +251,8 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
   int lo = s.grid.points, hi = 0;
   for (const ImpulseSnapshot* snap : {&last, &last_abs})
     for (int j = 0; j < s.grid.points; ++j)
-      if (snap->envelope[j] > 1e-3 * snap->envelope_max()) lo = std::min(lo, j), hi = std::max(hi, j);
+      if (snap->envelope[j] > 1e-3 * snap->envelope_max())
+        lo = std::min(lo, j), hi = std::max(hi, j);
   const int margin = (hi - lo) / 10;
   lo = std::max(0, lo - margin), hi = std::min(s.grid.points - 1, hi + margin);
   const int stride = std::max(1, (hi - lo) / 1000);
@@ -239,34 +266,39 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
     const double t = s.end_time * f / (frames - 1);
     const ImpulseSnapshot a = conv.at(t), b = abs.at(t);
     for (int j = lo; j <= hi; j += stride)
-      data << conv.height(j) - s.grid.source << ' ' << log_level(a.envelope[j]) << ' ' << log_level(b.envelope[j])
-           << '\n';
+      data << conv.height(j) - s.grid.source << ' ' << log_level(a.envelope[j]) << ' '
+           << log_level(b.envelope[j]) << '\n';
     data << "\n\n";
     const int k = f + 1, js = conv.source_index();
-    captions << "t[" << k << "] = " << t << "; ma[" << k << "] = " << a.envelope_max() << "; mb[" << k
-             << "] = " << b.envelope_max() << "; sa[" << k << "] = " << a.envelope[js] << "; sb[" << k
-             << "] = " << b.envelope[js] << "\n";
+    captions << "t[" << k << "] = " << t << "; ma[" << k << "] = " << a.envelope_max() << "; mb["
+             << k << "] = " << b.envelope_max() << "; sa[" << k << "] = " << a.envelope[js]
+             << "; sb[" << k << "] = " << b.envelope[js] << "\n";
   }
   write_file_atomically(dir / "convective-frames.dat", data.str());
   std::ostringstream gp;
   gp << "# voidwave demo convective: the frames of convective.gif (data: convective-frames.dat)\n"
      << "set terminal gif animate delay 10 loop 0 size 960,720\n"
      << "set output 'convective.gif'\n"
-     << "array t[" << frames << "]; array ma[" << frames << "]; array mb[" << frames << "]; array sa[" << frames
-     << "]; array sb[" << frames << "]\n"
-     << captions.str() << "set xrange [" << conv.height(lo) - s.grid.source << ":" << conv.height(hi) - s.grid.source
-     << "]\nset yrange [" << floor_log << ":" << top_log << "]\nset xlabel 'z - z_{source} [m]'\n"
-     << "set ylabel \"log_{10} envelope of phi' (pulse = 0)\"\nset grid ytics\nset style fill transparent solid 0.35\n"
-     << "set arrow 1 from 0," << floor_log << " to 0," << top_log << " nohead dt 2 lw 2 lc rgb 'black'\n"
+     << "array t[" << frames << "]; array ma[" << frames << "]; array mb[" << frames
+     << "]; array sa[" << frames << "]; array sb[" << frames << "]\n"
+     << captions.str() << "set xrange [" << conv.height(lo) - s.grid.source << ":"
+     << conv.height(hi) - s.grid.source << "]\nset yrange [" << floor_log << ":" << top_log
+     << "]\nset xlabel 'z - z_{source} [m]'\n"
+     << "set ylabel \"log_{10} envelope of phi' (pulse = 0)\"\nset grid ytics\nset style fill "
+        "transparent solid 0.35\n"
+     << "set arrow 1 from 0," << floor_log << " to 0," << top_log
+     << " nohead dt 2 lw 2 lc rgb 'black'\n"
      << "set label 1 'source' at 0," << top_log - 0.3 << " offset 0.5,0\n"
      << "do for [f=1:" << frames << "] {\n"
      << "  set multiplot layout 2,1\n"
      << "  set title sprintf(\"(a) seed bed: " << caption(s.convective)
-     << "\\nt = %.1f s: max %.3g, at the source %.2g x pulse: grows while it travels away\", t[f], ma[f], sa[f])\n"
+     << "\\nt = %.1f s: max %.3g, at the source %.2g x pulse: grows while it travels away\", t[f], "
+        "ma[f], sa[f])\n"
      << "  plot 'convective-frames.dat' index f-1 using 1:2 with filledcurves y1=" << floor_log
      << " lc rgb '#1f77b4' notitle, '' index f-1 using 1:2 w l lw 2 lc rgb '#1f77b4' notitle\n"
-     << "  set title sprintf(\"(b) P' lowered past the absolute boundary (" << fmt(s.absolute_boundary, 3)
-     << " Pa): " << caption(s.absolute) << "\\nt = %.1f s: max %.3g, at the source %.2g x pulse: grows in place, "
+     << "  set title sprintf(\"(b) P' lowered past the absolute boundary ("
+     << fmt(s.absolute_boundary, 3) << " Pa): " << caption(s.absolute)
+     << "\\nt = %.1f s: max %.3g, at the source %.2g x pulse: grows in place, "
         "spreads both ways\", t[f], mb[f], sb[f])\n"
      << "  plot 'convective-frames.dat' index f-1 using 1:3 with filledcurves y1=" << floor_log
      << " lc rgb '#d62728' notitle, '' index f-1 using 1:3 w l lw 2 lc rgb '#d62728' notitle\n"
@@ -274,34 +306,44 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
   write_file_atomically(dir / "convective.gp", gp.str());
   bool gif = false;
   if (!dem::on_path("gnuplot")) {
-    err << "warning: gnuplot is not on PATH: wrote " << (dir / "convective.csv").string() << ", no GIF\n";
+    err << "warning: gnuplot is not on PATH: wrote " << (dir / "convective.csv").string()
+        << ", no GIF\n";
   } else {
     // gnuplot reads the data file relative to its working directory: run it in DIR.
-    const std::string cmd = "cd '" + dir.string() + "' && gnuplot convective.gp > convective-gnuplot.log 2>&1";
+    const std::string cmd =
+        "cd '" + dir.string() + "' && gnuplot convective.gp > convective-gnuplot.log 2>&1";
     gif = std::system(cmd.c_str()) == 0;
-    if (!gif) err << "warning: gnuplot failed (see " << (dir / "convective-gnuplot.log").string() << "): no GIF\n";
+    if (!gif)
+      err << "warning: gnuplot failed (see " << (dir / "convective-gnuplot.log").string()
+          << "): no GIF\n";
   }
 
   const auto& bc = s.convective.dispersion.bed();
-  out << "voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), seed bed U = "
+  out << "voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), seed "
+         "bed U = "
       << fixed(bc.superficial_velocity, 3) << " m/s, phi0 = " << fmt(bc.solid_fraction) << "\n"
       << "  (a) " << caption(s.convective) << "; max temporal growth "
       << fmt(s.convective.dispersion.max_temporal_growth().rate, 3) << " 1/s\n"
       << "  (b) " << caption(s.absolute) << ": halfway between the hyperbolicity threshold "
-      << fmt(s.hyperbolicity_threshold) << " Pa and the absolute boundary " << fmt(s.absolute_boundary) << " Pa\n"
+      << fmt(s.hyperbolicity_threshold) << " Pa and the absolute boundary "
+      << fmt(s.absolute_boundary) << " Pa\n"
       << "  over " << fmt(s.end_time, 3) << " s, late-time rates (second half):\n"
-      << "    (a) packet max " << fmt(log_slope(hc.time, hc.envelope_max, t0, t1), 3) << " 1/s, at the source "
-      << fmt(log_slope(hc.time, hc.source_envelope, t0, t1), 3) << " 1/s; the packet's peak travelled "
-      << fmt(travelled, 3) << " m (" << fmt(travelled / s.end_time, 3) << " m/s): it grows while it leaves the source\n"
-      << "    (b) packet max " << fmt(log_slope(ha.time, ha.envelope_max, t0, t1), 3) << " 1/s, at the source "
-      << fmt(log_slope(ha.time, ha.source_envelope, t0, t1), 3) << " 1/s (Im omega0 = "
-      << fmt(s.absolute.absolute.frequency.imag(), 3) << " 1/s, less the t^-1/2 of the saddle): it grows in place\n";
+      << "    (a) packet max " << fmt(log_slope(hc.time, hc.envelope_max, t0, t1), 3)
+      << " 1/s, at the source " << fmt(log_slope(hc.time, hc.source_envelope, t0, t1), 3)
+      << " 1/s; the packet's peak travelled " << fmt(travelled, 3) << " m ("
+      << fmt(travelled / s.end_time, 3) << " m/s): it grows while it leaves the source\n"
+      << "    (b) packet max " << fmt(log_slope(ha.time, ha.envelope_max, t0, t1), 3)
+      << " 1/s, at the source " << fmt(log_slope(ha.time, ha.source_envelope, t0, t1), 3)
+      << " 1/s (Im omega0 = " << fmt(s.absolute.absolute.frequency.imag(), 3)
+      << " 1/s, less the t^-1/2 of the saddle): it grows in place\n";
   if (gif)
     out << "  look at " << (dir / "convective.gif").string() << " (log10 of the packet envelope):\n"
         << "    top, the packet runs up and the level at the source (dashed) sinks: convective;\n"
-        << "    bottom, the peak also runs up, but the level at the source rises and the tail spreads below it:\n"
+        << "    bottom, the peak also runs up, but the level at the source rises and the tail "
+           "spreads below it:\n"
         << "    absolute, the whole bed is eventually invaded\n";
-  out << "  wrote " << (dir / "convective.csv").string() << " (envelope max and source amplitude vs time)\n";
+  out << "  wrote " << (dir / "convective.csv").string()
+      << " (envelope max and source amplitude vs time)\n";
   return 0;
 }
 
@@ -309,17 +351,18 @@ int forced_bed(const DemoCommand& c, std::ostream& out, std::ostream& err) {
   const fs::path dir(c.out);
   const double u_seed = Scene::builtin_seed().number("fluid.superficial_velocity");
   const std::vector<demo::ForcedBedRun> runs =
-      demo::forced_bed_runs(c.overrides, {u_seed, kDecayingSuperficialVelocity}, demo::ForcedBedSize{},
-                            dir / "forced-bed", err);
+      demo::forced_bed_runs(c.overrides, {u_seed, kDecayingSuperficialVelocity},
+                            demo::ForcedBedSize{}, dir / "forced-bed", err);
   bool png = false;
   if (!dem::on_path("gnuplot")) {
-    err << "warning: gnuplot is not on PATH: no forced-bed.png (the runs are in " << (dir / "forced-bed").string()
-        << ")\n";
+    err << "warning: gnuplot is not on PATH: no forced-bed.png (the runs are in "
+        << (dir / "forced-bed").string() << ")\n";
   } else {
     std::ostringstream gp;
     gp << "# voidwave demo forced-bed: space-time diagrams of phi(z,t)\n"
        << "set datafile separator ','\nset datafile columnheaders\n"
-       << "set terminal pngcairo size 1400,600\nset output '" << (dir / "forced-bed.png").string() << "'\n"
+       << "set terminal pngcairo size 1400,600\nset output '" << (dir / "forced-bed.png").string()
+       << "'\n"
        << "set multiplot layout 1," << runs.size() << "\nset view map\nset xlabel 't [s]'\n"
        << "set ylabel 'height above the mean piston position [m]'\nset cblabel 'solid fraction'\n"
        << "set palette rgb 33,13,10\n";
@@ -328,31 +371,41 @@ int forced_bed(const DemoCommand& c, std::ostream& out, std::ostream& err) {
     double spread = 0.0;
     for (const demo::ForcedBedRun& r : runs) spread = std::max(spread, 2.5 * r.probe_rms);
     for (const demo::ForcedBedRun& r : runs)
-      gp << "set yrange [0:" << 0.95 * r.bed_height << "]\nset cbrange [" << r.probe_solid_fraction - spread << ":"
-         << r.probe_solid_fraction + spread << "]\n"
-         << "set title \"U = " << fixed(r.superficial_velocity, 3) << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3)
-         << " 1/m (" << (r.spatial_growth_rate > 0 ? "grows" : "decays") << " up the bed)\"\n"
-         << "splot '" << (r.dir / "analysis" / "spacetime.csv").string() << "' using 1:2:3 with pm3d notitle\n";
+      gp << "set yrange [0:" << 0.95 * r.bed_height << "]\nset cbrange ["
+         << r.probe_solid_fraction - spread << ":" << r.probe_solid_fraction + spread << "]\n"
+         << "set title \"U = " << fixed(r.superficial_velocity, 3)
+         << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3) << " 1/m ("
+         << (r.spatial_growth_rate > 0 ? "grows" : "decays") << " up the bed)\"\n"
+         << "splot '" << (r.dir / "analysis" / "spacetime.csv").string()
+         << "' using 1:2:3 with pm3d notitle\n";
     gp << "unset multiplot\n";
     write_file_atomically(dir / "forced-bed.gp", gp.str());
     png = run_gnuplot(dir / "forced-bed.gp", dir / "forced-bed-gnuplot.log");
-    if (!png) err << "warning: gnuplot failed (see " << (dir / "forced-bed-gnuplot.log").string() << ")\n";
+    if (!png)
+      err << "warning: gnuplot failed (see " << (dir / "forced-bed-gnuplot.log").string() << ")\n";
   }
-  out << "voidwave demo forced-bed: the piston-forced two-fluid bed (PHYSICS.md §4–§5), seed scene, A = "
+  out << "voidwave demo forced-bed: the piston-forced two-fluid bed (PHYSICS.md §4–§5), seed "
+         "scene, A = "
       << fmt(Scene::builtin_seed().number("base.amplitude") / 5.0 * 1e3, 3) << " mm (linear), "
       << demo::ForcedBedSize{}.cells << " cells, " << demo::ForcedBedSize{}.end_time << " s\n"
-      << "  spatial growth of the forcing harmonic, fitted over the bed after " << demo::ForcedBedSize{}.discard
-      << " s (voidwave analyze):\n";
+      << "  spatial growth of the forcing harmonic, fitted over the bed after "
+      << demo::ForcedBedSize{}.discard << " s (voidwave analyze):\n";
   for (const demo::ForcedBedRun& r : runs)
-    out << "    U = " << fixed(r.superficial_velocity, 3) << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3) << " +- "
-        << fmt(r.spatial_growth_rate_error, 2) << " 1/m (local theory -Im k+ = " << fmt(r.local_growth_rate, 3)
-        << " 1/m), phase speed " << fmt(r.phase_speed, 3) << " m/s, " << fmt(r.wall_seconds, 2) << " s wall\n";
+    out << "    U = " << fixed(r.superficial_velocity, 3)
+        << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3) << " +- "
+        << fmt(r.spatial_growth_rate_error, 2)
+        << " 1/m (local theory -Im k+ = " << fmt(r.local_growth_rate, 3) << " 1/m), phase speed "
+        << fmt(r.phase_speed, 3) << " m/s, " << fmt(r.wall_seconds, 2) << " s wall\n";
   if (png) {
-    out << "  look at " << (dir / "forced-bed.png").string() << " (phi(z,t), one colour scale half-width):\n";
+    out << "  look at " << (dir / "forced-bed.png").string()
+        << " (phi(z,t), one colour scale half-width):\n";
     for (std::size_t i = 0; i < runs.size(); ++i)
-      out << "    " << (i == 0 ? "left" : "right") << ", U = " << fixed(runs[i].superficial_velocity, 3)
-          << " m/s: the bands born at the piston " << (runs[i].spatial_growth_rate > 0 ? "strengthen" : "weaken")
-          << " as they climb, by e every " << fmt(100.0 / std::abs(runs[i].spatial_growth_rate), 2) << " cm\n";
+      out << "    " << (i == 0 ? "left" : "right")
+          << ", U = " << fixed(runs[i].superficial_velocity, 3)
+          << " m/s: the bands born at the piston "
+          << (runs[i].spatial_growth_rate > 0 ? "strengthen" : "weaken")
+          << " as they climb, by e every " << fmt(100.0 / std::abs(runs[i].spatial_growth_rate), 2)
+          << " cm\n";
   }
   out << "  runs (fields.csv, analysis/) in " << (dir / "forced-bed").string() << "\n";
   return 0;
@@ -362,10 +415,16 @@ int forced_bed(const DemoCommand& c, std::ostream& out, std::ostream& err) {
 
 void add_demo_command(CLI::App& app, DemoCommand& command) {
   DemoCommand* c = &command;
-  c->app = app.add_subcommand("demo", "teaching demos (under a minute each): convective, forced-bed");
-  c->app->add_option("name", c->name, "convective (impulse response, PHYSICS.md §6) or forced-bed (§5)")->required();
+  c->app =
+      app.add_subcommand("demo", "teaching demos (under a minute each): convective, forced-bed");
+  c->app
+      ->add_option("name", c->name,
+                   "convective (impulse response, PHYSICS.md §6) or forced-bed (§5)")
+      ->required();
   c->app->add_option("--out", c->out, "output directory (default demo-out)");
-  c->app->add_option("--set", c->overrides, "override a seed scene key, e.g. --set closures.particle_viscosity.value=0.5")
+  c->app
+      ->add_option("--set", c->overrides,
+                   "override a seed scene key, e.g. --set closures.particle_viscosity.value=0.5")
       ->take_all()
       ->allow_extra_args(false);
 }

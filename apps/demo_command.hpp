@@ -38,27 +38,28 @@ namespace demo {
 // --- convective ------------------------------------------------------------------------
 
 struct ImpulseCase {
-  std::string label;        // "seed bed" / "P' lowered"
+  std::string label;  // "seed bed" / "P' lowered"
   LocalDispersion dispersion;
   Classification classification;
-  AbsoluteMode absolute;    // omega0, k0
+  AbsoluteMode absolute;  // omega0, k0
 };
 
 struct ConvectiveSetup {
-  ImpulseCase convective;             // the scene's bed (must be convective)
-  ImpulseCase absolute;               // P' halfway between hyperbolicity and the boundary
-  double hyperbolicity_threshold;     // [Pa]
-  double absolute_boundary;           // P' where Im omega0 = 0 [Pa]
-  ImpulseGrid grid;                   // long enough that neither packet wraps by end_time
-  double end_time;                    // [s]
+  ImpulseCase convective;          // the scene's bed (must be convective)
+  ImpulseCase absolute;            // P' halfway between hyperbolicity and the boundary
+  double hyperbolicity_threshold;  // [Pa]
+  double absolute_boundary;        // P' where Im omega0 = 0 [Pa]
+  ImpulseGrid grid;                // long enough that neither packet wraps by end_time
+  double end_time;                 // [s]
 };
 // From a scene's uniform state; end_time_scale scales the shown time (tests use < 1).
-ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, double end_time_scale = 1.0);
+ConvectiveSetup convective_setup(const std::vector<std::string>& overrides,
+                                 double end_time_scale = 1.0);
 
 struct ImpulseHistory {
-  std::vector<double> time;            // [s]
-  std::vector<double> envelope_max;    // max over z of the packet envelope [-]
-  std::vector<double> source_envelope; // the envelope at the source [-]
+  std::vector<double> time;             // [s]
+  std::vector<double> envelope_max;     // max over z of the packet envelope [-]
+  std::vector<double> source_envelope;  // the envelope at the source [-]
 };
 ImpulseHistory impulse_history(const ImpulseResponse& r, const std::vector<double>& times);
 
@@ -74,18 +75,18 @@ struct ForcedBedRun {
   double probe_solid_fraction;       // mean phi at the probe (5 cm) [-]
   double probe_rms;                  // rms of phi at the probe [-]
   double wall_seconds;
-  std::filesystem::path dir;         // the run directory (analysis/spacetime.csv inside)
+  std::filesystem::path dir;  // the run directory (analysis/spacetime.csv inside)
 };
 struct ForcedBedSize {
-  int cells = 256;          // default muscl grid: 1.2 mm, ~20 cells per forced wavelength
-  double end_time = 8.0;    // [s]
-  double discard = 3.0;     // [s] the waves' transit time up the bed
+  int cells = 256;        // default muscl grid: 1.2 mm, ~20 cells per forced wavelength
+  double end_time = 8.0;  // [s]
+  double discard = 3.0;   // [s] the waves' transit time up the bed
 };
 // Runs the seed bed at each U (overrides after the demo's own keys) into dir/u0.0XX.
 std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overrides,
                                           const std::vector<double>& superficial_velocities,
-                                          const ForcedBedSize& size, const std::filesystem::path& dir,
-                                          std::ostream& err);
+                                          const ForcedBedSize& size,
+                                          const std::filesystem::path& dir, std::ostream& err);
 
 }  // namespace demo
 }  // namespace voidwave

@@ -3,13 +3,13 @@
 // the Briggs–Bers classification (convective: the source empties; absolute: it grows at
 // Im omega0), the forced two-fluid bed's spatial growth against the seed's regimes (§1, §5).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
-#include <unistd.h>
 
 #include "cli_run.hpp"
 #include "demo_command.hpp"
@@ -59,7 +59,8 @@ TEST(DemoConvective, LinearisedOperatorEigenvaluesAreTheDispersionRelation) {
       const double scale = std::max(std::abs(expected[0]), std::abs(expected[1]));
       for (int b = 0; b < 2; ++b)
         EXPECT_LT(std::abs(omega[b] - expected[b]), 1e-10 * scale)
-            << c->label << ", k = " << k << ", branch " << b << ": " << omega[b] << " vs " << expected[b];
+            << c->label << ", k = " << k << ", branch " << b << ": " << omega[b] << " vs "
+            << expected[b];
     }
   }
 }
@@ -94,8 +95,10 @@ TEST(DemoConvective, ConvectivePacketGrowsWhileTheSourceEmpties) {
   const double omega0_i = s.convective.absolute.frequency.imag();
   ASSERT_LT(omega0_i, 0.0);
   EXPECT_LT(log_slope(t, h.source_envelope), 0.0);
-  EXPECT_NEAR(log_slope(t, h.source_envelope), omega0_i - saddle, 0.1 * std::abs(omega0_i - saddle));
-  for (std::size_t i = 1; i < t.size(); ++i) EXPECT_GT(h.envelope_max[i], h.envelope_max[i - 1]) << "t = " << t[i];
+  EXPECT_NEAR(log_slope(t, h.source_envelope), omega0_i - saddle,
+              0.1 * std::abs(omega0_i - saddle));
+  for (std::size_t i = 1; i < t.size(); ++i)
+    EXPECT_GT(h.envelope_max[i], h.envelope_max[i - 1]) << "t = " << t[i];
   double first = 0.0, last = 0.0;
   int count = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -141,7 +144,8 @@ TEST(DemoForcedBed, SeedVelocityGrowsMoreThanTheLowOne) {
       demo::forced_bed_runs({}, {u_seed, 0.018}, demo::ForcedBedSize{256, 6.0, 3.0}, dir, log);
   std::filesystem::remove_all(dir);
   ASSERT_EQ(runs.size(), 2u);
-  const double error = std::hypot(runs[0].spatial_growth_rate_error, runs[1].spatial_growth_rate_error);
+  const double error =
+      std::hypot(runs[0].spatial_growth_rate_error, runs[1].spatial_growth_rate_error);
   // Three standard errors of the harmonic fits apart, and the signs of the local theory:
   // waves grow up the bed at 0.030 m/s and decay at 0.018 m/s (PHYSICS.md §1, §6).
   EXPECT_GT(runs[0].spatial_growth_rate, runs[1].spatial_growth_rate + 3.0 * error);

@@ -34,13 +34,17 @@ double absolute_boundary_pressure_slope(const UniformBed& bed) {
   if (d.classify() != Classification::convective)
     throw NumericalError("absolute boundary: the bed is " + std::string(to_string(d.classify())) +
                          " at P' = " + std::to_string(bed.pressure_slope) + " Pa, not convective");
-  auto growth = [&](double p) { return LocalDispersion(with_pressure_slope(bed, p)).absolute_mode().frequency.imag(); };
+  auto growth = [&](double p) {
+    return LocalDispersion(with_pressure_slope(bed, p)).absolute_mode().frequency.imag();
+  };
   double lo = d.hyperbolicity_threshold(), hi = bed.pressure_slope;
   // Just above the threshold (at it, a^2 = b: the inviscid model is degenerate).
   lo *= 1.0 + 1e-9;
   if (!(growth(lo) > 0.0))
-    throw NumericalError("absolute boundary: the bed is not absolutely unstable just above the "
-                         "hyperbolicity threshold " + std::to_string(lo) + " Pa: no boundary to bracket");
+    throw NumericalError(
+        "absolute boundary: the bed is not absolutely unstable just above the "
+        "hyperbolicity threshold " +
+        std::to_string(lo) + " Pa: no boundary to bracket");
   while (hi - lo > 1e-12 * hi) {
     const double mid = 0.5 * (lo + hi);
     (growth(mid) > 0.0 ? lo : hi) = mid;
@@ -59,12 +63,15 @@ void ImpulseGrid::validate() const {
   if (!(source >= 0.0 && source < length)) fail("source", source, "must lie in [0, length)");
   // Four points per sigma resolve the pulse's spectrum exp(-k^2 sigma^2/2) to its
   // exp(-(pi/ (L/N) sigma)^2/2) ~ 1e-34 tail at the Nyquist wavenumber.
-  if (!(pulse_width >= 4.0 * spacing())) fail("pulse_width", pulse_width, "must be >= 4 grid spacings");
+  if (!(pulse_width >= 4.0 * spacing()))
+    fail("pulse_width", pulse_width, "must be >= 4 grid spacings");
   if (!(pulse_width * 20.0 <= length)) fail("pulse_width", pulse_width, "must be <= length/20");
   if (!(pulse_amplitude > 0.0)) fail("pulse_amplitude", pulse_amplitude, "must be > 0");
 }
 
-double ImpulseSnapshot::envelope_max() const { return *std::max_element(envelope.begin(), envelope.end()); }
+double ImpulseSnapshot::envelope_max() const {
+  return *std::max_element(envelope.begin(), envelope.end());
+}
 
 // RAII complex FFTW plans of fixed size (forward and backward share the buffer).
 struct ImpulseResponse::Fft {
@@ -87,8 +94,7 @@ struct ImpulseResponse::Fft {
   fftw_plan forward, backward;
 };
 
-ImpulseResponse::ImpulseResponse(const LocalDispersion& d, const ImpulseGrid& grid)
-    : grid_(grid) {
+ImpulseResponse::ImpulseResponse(const LocalDispersion& d, const ImpulseGrid& grid) : grid_(grid) {
   grid_.validate();
   const int n = grid_.points;
   fft_ = std::make_unique<Fft>(n);
@@ -108,7 +114,8 @@ ImpulseResponse::ImpulseResponse(const LocalDispersion& d, const ImpulseGrid& gr
     const complex phi_hat = complex(fft_->data[j][0], fft_->data[j][1]) / static_cast<double>(n);
     const Eigen::ComplexEigenSolver<Eigen::Matrix2cd> eig(linearised_operator(d, k));
     if (eig.info() != Eigen::Success)
-      throw NumericalError("impulse response: eigen-decomposition failed at k = " + std::to_string(k));
+      throw NumericalError("impulse response: eigen-decomposition failed at k = " +
+                           std::to_string(k));
     const Eigen::Matrix2cd& v = eig.eigenvectors();
     // Distinct eigenvalues for every real k unless (D) has a double root on the real k
     // axis; there V is singular and the closed form below does not apply.
@@ -132,7 +139,8 @@ ImpulseSnapshot ImpulseResponse::at(double t) const {
   // Analytic signal: 2 x the k > 0 half; k = 0 (the conserved mean) and k < 0 left out.
   for (int j = 0; j < n; ++j) fft_->data[j][0] = fft_->data[j][1] = 0.0;
   for (int j = 1; j < half; ++j) {
-    const complex x = 2.0 * (c1_[j] * std::exp(lambda1_[j] * t) + c2_[j] * std::exp(lambda2_[j] * t));
+    const complex x =
+        2.0 * (c1_[j] * std::exp(lambda1_[j] * t) + c2_[j] * std::exp(lambda2_[j] * t));
     fft_->data[j][0] = x.real(), fft_->data[j][1] = x.imag();
   }
   fftw_execute(fft_->backward);

@@ -43,11 +43,11 @@ UniformBed with_pressure_slope(UniformBed bed, double pressure_slope);
 Eigen::Matrix2cd linearised_operator(const LocalDispersion& d, double wavenumber);
 
 struct ImpulseGrid {
-  double length = 4.0;           // L: period of the line [m]
-  int points = 16384;            // N: grid points (even)
-  double source = 1.0;           // z_s: centre of the initial pulse [m], in [0, L)
-  double pulse_width = 2e-3;     // sigma of the Gaussian [m]
-  double pulse_amplitude = 1e-6; // its peak phi' [-] (linear: only ratios matter)
+  double length = 4.0;            // L: period of the line [m]
+  int points = 16384;             // N: grid points (even)
+  double source = 1.0;            // z_s: centre of the initial pulse [m], in [0, L)
+  double pulse_width = 2e-3;      // sigma of the Gaussian [m]
+  double pulse_amplitude = 1e-6;  // its peak phi' [-] (linear: only ratios matter)
   // Throws InputError naming the field, its value and the rule broken.
   void validate() const;
   double spacing() const { return length / points; }
