@@ -71,6 +71,7 @@ class ImpulseResponse {
   const ImpulseGrid& grid() const { return grid_; }
   double height(int j) const { return j * grid_.spacing(); }  // z_j [m]
   int source_index() const;
+  // Uses the object's FFTW buffer: one call at a time per object (not thread-safe).
   ImpulseSnapshot at(double time) const;
 
  private:
