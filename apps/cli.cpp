@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include "dem_command.hpp"
+#include "demo_command.hpp"
 #include "fit_command.hpp"
 #include "pipeline_command.hpp"
 
@@ -472,6 +473,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   add_fit_command(app, fit);
   PipelineCommand pipe;
   add_pipeline_command(app, pipe);
+  DemoCommand demo;
+  add_demo_command(app, demo);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -515,6 +518,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
     if (fit.app->parsed()) return run_fit_command(fit, out, err);
     if (pipe.app->parsed()) return run_pipeline_command(pipe, out, err);
+    if (demo.app->parsed()) return run_demo_command(demo, out, err);
     if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
