@@ -25,6 +25,7 @@
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/run.hpp"
 #include "voidwave/fitting/fit.hpp"
+#include "voidwave/twofluid/run.hpp"
 
 #ifdef VOIDWAVE_HAVE_MPI
 #include <mpi.h>
@@ -51,6 +52,12 @@ double number_of(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
 
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
 // --- study sizes -------------------------------------------------------------------------
 
 // What --size changes, on top of the scene. The DEM keys shrink the bed and the record; the
@@ -63,6 +70,7 @@ struct StudySize {
   double discard;                     // transient left out of analyses and fits [s]
   double fit_bottom;                  // lowest height of the spatial wave fit [m]
   int map_points;                     // stability map resolution per axis
+  int fit_iterations;                 // Ceres iteration limit of the response and waveform fits
   std::string description;
 };
 
@@ -75,7 +83,7 @@ StudySize study_size(const std::string& size) {
                                "dem.duration=2.0",           "dem.probe_heights=[0.004, 0.008, 0.012]",
                                "dem.checkpoint_interval=0.5"};
     s.insert(s.end(), lean.begin(), lean.end());
-    return {s, {2.0, 3.0, 4.0}, 1, false, 0.5, 0.003, 16,
+    return {s, {2.0, 3.0, 4.0}, 1, false, 0.5, 0.003, 16, 4,
             "smoke (CI): 300 beads (a 2 cm bed), 0.5 s fluidize, 2 s forced, one member per "
             "frequency; checks the plumbing, not the physics"};
   }
@@ -84,12 +92,12 @@ StudySize study_size(const std::string& size) {
                                "dem.fluidize_time=2.0", "dem.duration=6.0",
                                "dem.probe_heights=[0.01, 0.02, 0.03, 0.04]"};
     s.insert(s.end(), lean.begin(), lean.end());
-    return {s, {1.0, 2.0, 3.0}, 1, false, 1.0, 0.01, 60,
+    return {s, {1.0, 2.0, 3.0}, 1, false, 1.0, 0.01, 60, 25,
             "quick: 1000 beads (a 6 cm bed), 2 s fluidize, 6 s forced, one member per "
             "frequency (6-18 cycles)"};
   }
   if (size == "full")
-    return {lean, {1.0, 2.0, 3.0}, 6, true, 1.0, 0.02, 100,
+    return {lean, {1.0, 2.0, 3.0}, 6, true, 1.0, 0.02, 100, 100,
             "full: the scene's bed (the seed: 2500 beads, 10 s forced), six members per (U, f) "
             "(120 cycles at 2 Hz, the experiment's ensemble), at U0 and 0.6 U0"};
   throw InputError("--size " + size + ": allowed smoke, quick, full");
@@ -182,9 +190,10 @@ class Steps {
         std::ifstream in(marker);
         const json j = json::parse(in);
         if (j.value("key", "") == key) {
-          o.cached = true, o.code = 0, o.seconds = j.value("seconds", 0.0);
+          o.cached = true, o.code = j.value("exit", 0), o.seconds = j.value("seconds", 0.0);
           o.output = j.value("output", json());
-          err_ << prefix() << label << ": done earlier (" << dir.string() << ")\n";
+          o.last_error = j.value("error", "");
+          err_ << prefix() << label << (o.code == 0 ? ": done earlier (" : ": failed earlier (") << dir.string() << ")\n";
           record(label, o);
           return o;
         }
@@ -195,26 +204,41 @@ class Steps {
     }
     fs::create_directories(dir);
     err_ << prefix() << label << ": running (log " << (dir / "step.log").string() << ")\n" << std::flush;
-    std::ostringstream out, log;
+    // The log is written as the step goes (a DEM run's progress and ETA are in it).
+    std::ostringstream out;
+    std::string log_text;
     const auto t0 = std::chrono::steady_clock::now();
-    o.code = run_cli(args, out, log);
+    {
+      std::ofstream log(dir / "step.log");
+      log << "# voidwave " << join(args, " ") << "\n" << std::flush;
+      o.code = run_cli(args, out, log);
+    }
     o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_file_atomically(dir / "step.log", log.str());
+    {
+      std::ifstream in(dir / "step.log");
+      log_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
     write_file_atomically(dir / "step.out", out.str());
     try {
       o.output = json::parse(out.str());
     } catch (const json::exception&) {
       o.output = json();
     }
-    if (o.code == 0) {
-      json m{{"key", key}, {"command", args}, {"seconds", o.seconds}, {"output", o.output}};
-      write_file_atomically(marker, m.dump(2) + "\n");
-      err_ << prefix() << label << ": done in " << num(o.seconds, 3) << " s\n";
-    } else {
-      o.last_error = last_line_with(log.str(), "error");
+    if (o.code != 0) {
+      o.last_error = last_line_with(log_text, "error");
       if (o.last_error.empty()) o.last_error = "exit code " + std::to_string(o.code);
-      err_ << prefix() << label << ": failed (exit " << o.code << "): " << o.last_error << "\n";
     }
+    // A failure is a result too (the same inputs fail the same way): kept, except an
+    // interrupt, which the rerun continues.
+    if (o.code != kExitInterrupted) {
+      json m{{"key", key}, {"command", args}, {"seconds", o.seconds}, {"output", o.output}, {"exit", o.code},
+             {"error", o.last_error}};
+      write_file_atomically(marker, m.dump(2) + "\n");
+    }
+    if (o.code == 0)
+      err_ << prefix() << label << ": done in " << num(o.seconds, 3) << " s\n";
+    else
+      err_ << prefix() << label << ": failed (exit " << o.code << "): " << o.last_error << "\n";
     record(label, o);
     return o;
   }
@@ -475,11 +499,6 @@ std::vector<std::string> with_sets(std::vector<std::string> args, const std::vec
   return args;
 }
 
-std::string join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
 
 std::string probe_tag(double z) {
   char b[32];
@@ -496,7 +515,21 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   // The base scene: the user's (or the built-in CFD-DEM seed), the size's keys, --set last.
   std::vector<std::string> base_sets = size.dem_sets;
   base_sets.insert(base_sets.end(), c.overrides.begin(), c.overrides.end());
-  const Scene base = c.scene_path.empty() ? Scene::builtin_seed_dem(base_sets) : Scene::from_file(c.scene_path, base_sets);
+  auto resolve = [&](const std::vector<std::string>& sets) {
+    return c.scene_path.empty() ? Scene::builtin_seed_dem(sets) : Scene::from_file(c.scene_path, sets);
+  };
+  Scene base = resolve(base_sets);
+  // The fits' and models' twofluid grid: cells of about one bead over the domain (twice the
+  // bed), as twofluid.cells' default is for the seed bed; a smaller DEM bed would otherwise
+  // get cells of a fraction of a bead and a stiff, slow model. --set twofluid.cells wins.
+  const bool cells_set = std::any_of(c.overrides.begin(), c.overrides.end(),
+                                     [](const std::string& o) { return o.rfind("twofluid.cells", 0) == 0; });
+  if (!cells_set && base.has_section("dem") && base.has_section("fluid")) {
+    const TwoFluidRun tf = twofluid_run_from_scene(base);
+    const long cells = std::max(32L, std::lround(tf.column.length / base.number("particles.diameter")));
+    base_sets.insert(base_sets.begin(), "twofluid.cells=" + std::to_string(cells));
+    base = resolve(base_sets);
+  }
   if (!base.has_section("dem") || !base.has_section("fluid") || !base.has_section("base"))
     throw InputError(base.source() + ": the pipeline needs a CFD-DEM scene with a vibrated piston: [dem], [fluid] "
                      "and [base] sections (e.g. scenes/seed-dem-u030-vibrated.toml)");
@@ -616,11 +649,19 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     if (r.frequency != held) fit_dirs.push_back(r.dir.string()), fit_hashes.push_back(r.hash);
   std::map<std::string, FitSummary> fits;
   for (const std::string method : {"stress", "response", "waveform"}) {
-    const std::string key = fnv1a_hex(method + join(fit_hashes, ",") + tag(size.discard));
+    const std::string key = fnv1a_hex(method + join(fit_hashes, ",") + tag(size.discard) + "contact,constant" +
+                                      std::to_string(std::string(method) == "stress" ? 100 : size.fit_iterations));
     const fs::path dir = root / "fits" / (method + "-" + key);
     std::vector<std::string> args{"fit"};
     args.insert(args.end(), fit_dirs.begin(), fit_dirs.end());
-    args.insert(args.end(), {"--method", method, "--discard", tag(size.discard), "--out", (dir / "closures.toml").string()});
+    // P_p = c phi/(phi_max - phi): a family that diverges at packing, which the nonlinear
+    // twofluid runs of the forced bed need (PHYSICS.md §5; a linear P_p lets phi pass packing).
+    // The solver fits (each iteration integrates the model) are capped by the size; the
+    // stress fit (automatic differentiation, milliseconds) keeps fit's own limit.
+    const int iterations = std::string(method) == "stress" ? 100 : size.fit_iterations;
+    args.insert(args.end(), {"--method", method, "--pressure", "contact", "--viscosity", "constant", "--discard",
+                             tag(size.discard), "--max-iterations", std::to_string(iterations),
+                             "--out", (dir / "closures.toml").string()});
     const StepOutcome o = steps.run("fit " + method, dir, key, args);
     if (o.code == kExitInterrupted) require_done(o, "fit " + method, dir);
     FitSummary f;
@@ -632,10 +673,22 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     }
     fits[method] = f;
   }
-  if (!fits[c.closures_from].ok)
-    throw PipelineStop{kExitNumericalError, "the " + c.closures_from + " fit, whose closures the models use (--closures-from), failed: " +
-                                                fits[c.closures_from].failure + "; try --closures-from with another method"};
-  const FitSummary& primary = fits[c.closures_from];
+  // The models use the --closures-from fit; if it failed, the first converged of stress,
+  // response, waveform (the report says so).
+  std::string used = c.closures_from, fallback_note;
+  if (!fits[used].ok) {
+    for (const std::string m : {"stress", "response", "waveform"})
+      if (fits[m].ok) {
+        fallback_note = "the " + used + " fit (--closures-from) failed (" + fits[used].failure + "); the models use the " + m + " fit instead";
+        used = m;
+        break;
+      }
+    if (fallback_note.empty())
+      throw PipelineStop{kExitNumericalError, "no fit converged (" + c.closures_from + ": " + fits[c.closures_from].failure +
+                                                  "): nothing to run the models with; see the fits' step.log under " + (root / "fits").string()};
+    err << "pipeline: " << fallback_note << "\n";
+  }
+  const FitSummary& primary = fits[used];
 
   // 4. Models with the fitted closures: twofluid runs (analysed like the DEM), local and
   //    global linear stability, at every (U, f) with the primary closures and at the held-out
@@ -791,6 +844,8 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   std::vector<std::string> pngs;
   if (!gnuplot) err << "pipeline: warning: gnuplot not found: the figures' data are in " << figures.string() << ", no PNG drawn\n";
   auto rel = [&](const fs::path& p) { return fs::relative(p, figures).string(); };
+  double bed_top = 0.0;  // 1.1 x the highest mean bed height of the DEM runs [m]
+  for (const DemRun& r : runs) bed_top = std::max(bed_top, 1.1 * r.analysis.value("mean_bed_height", 0.0));
   std::vector<const Case*> u0_cases;
   for (const Case& k : cases)
     if (k.velocity == velocities.front()) u0_cases.push_back(&k);
@@ -801,14 +856,17 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "set output 'harmonic.png'\nset datafile separator ','\nset datafile columnheaders\n"
          "set multiplot layout " << u0_cases.size() << ",2 title 'forcing harmonic of the solid fraction, U = "
       << num(velocities.front()) << " m/s (DEM: ensemble mean +- error; models: " << primary.method << " closures)'\n"
-      << "set key top right\nset xlabel 'height above the mean piston [m]'\n";
+      << "set key top right\nset xlabel 'height above the mean piston [m]'\n"
+      // The bed only (above it the models' dilute layer has amplitudes of 1e-100), and
+      // the amplitude down to 1e-5 (the DEM's noise floor is ~1e-3).
+      << "set xrange [0:" << bed_top << "]\nset yrange [*:*]\n";
     for (const Case* k : u0_cases) {
       const std::string t = num(k->frequency) + " Hz" + (k->held_out ? " (held out of the fits)" : "");
-      g << "set logscale y\nset ylabel 'amplitude |X|'\nset title '" << t << "'\nplot '" << rel(k->profile)
+      g << "set logscale y\nset yrange [1e-5:1]\nset ylabel 'amplitude |X|'\nset title '" << t << "'\nplot '" << rel(k->profile)
         << "' using 1:2:4 with yerrorbars pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
       if (!k->twofluid_profile.empty()) g << ", '" << rel(k->twofluid_profile) << "' using 1:2 with lines lw 2 lc rgb '#d95f02' title 'twofluid'";
       if (!k->global_profile.empty()) g << ", '" << rel(k->global_profile) << "' using 1:2 with lines lw 2 dt 2 lc rgb '#1b9e77' title 'global linear'";
-      g << "\nunset logscale y\nset ylabel 'phase [rad]'\nplot '" << rel(k->profile) << "' using 1:3 with points pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
+      g << "\nunset logscale y\nset yrange [*:*]\nset ylabel 'phase [rad]'\nplot '" << rel(k->profile) << "' using 1:3 with points pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
       if (!k->twofluid_profile.empty()) g << ", '" << rel(k->twofluid_profile) << "' using 1:3 with lines lw 2 lc rgb '#d95f02' title 'twofluid'";
       if (!k->global_profile.empty()) g << ", '" << rel(k->global_profile) << "' using 1:3 with lines lw 2 dt 2 lc rgb '#1b9e77' title 'global linear'";
       g << "\n";
@@ -874,6 +932,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "set multiplot layout 1,2 title 'stability of the uniform bed, " << primary.method << " closures; "
          "DEM cases: circle = agree, cross = disagree (linear -Im k+ against DEM)'\n"
          "set xlabel 'superficial velocity U [m/s]'\nset ylabel 'forcing frequency f [Hz]'\nset view map\n"
+         "stats '" << rel(map_csv) << "' using 6 nooutput\nlim = STATS_max > 0 ? 1.5 * STATS_max : abs(STATS_min)\n"
          "stats '" << rel(map_csv) << "' using 1:2 nooutput\nset xrange [STATS_min_x:STATS_max_x]\nset yrange [STATS_min_y:STATS_max_y]\n"
          "set title 'classification'\nset palette maxcolors 5\n"
          "set palette defined (0 '#9ecae1', 1 '#9ecae1', 1 '#fdae6b', 2 '#fdae6b', 2 '#de2d26', 3 '#de2d26', 3 '#969696', 4 '#969696', 4 '#ffffff', 5 '#ffffff')\n"
@@ -882,7 +941,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "'map-points.csv' using 1:($5 > 0 ? 1/0 : $2) with points pt 2 ps 2 lw 2 lc rgb 'black' title 'disagree'\n"
          "set title 'spatial growth rate -Im k_+ [1/m] of the forced wave'\nset palette maxcolors 0\n"
          "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nunset cbtics\nset cbtics auto\n"
-         "stats '" << rel(map_csv) << "' using 6 nooutput\nlim = STATS_max > 0 ? 1.5 * STATS_max : abs(STATS_min)\nset cbrange [-lim:lim]\n"
+         "set cbrange [-lim:lim]\n"
          "plot '" << rel(map_csv) << "' using 1:2:($6 < -lim ? -lim : $6) with image notitle, 'map-points.csv' using 1:2:(sprintf('%.3g', $3)) with labels offset 0,1 notitle, "
          "'map-points.csv' using 1:2 with points pt 7 ps 1 lc rgb 'black' title 'DEM case (label: DEM -Im k [1/m])'\nunset multiplot\n";
     write_file_atomically(figures / "map.gp", g.str());
@@ -900,7 +959,10 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
                       {"twofluid_agrees", {{"spatial_growth_rate", k.twofluid_verdict.growth_ok}, {"phase_speed", k.twofluid_verdict.speed_ok}}},
                       {"linear_agrees", {{"spatial_growth_rate", k.linear_verdict.growth_ok}, {"phase_speed", k.linear_verdict.speed_ok}}}});
   json jfits = json::object();
-  for (const auto& [m, f] : fits) jfits[m] = fit_json(f);
+  for (const auto& [m, f] : fits) {
+    jfits[m] = fit_json(f);
+    if (f.ok) jfits[m]["closures"] = fs::relative(f.file, root).string();
+  }
   json jpred = json::array();
   for (const Prediction& p : predictions)
     jpred.push_back({{"closures", p.method}, {"model", p.model}, {"superficial_velocity", p.k->velocity}, {"frequency", p.k->frequency},
@@ -909,12 +971,14 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
                      {"growth_within_20_percent", std::isfinite(p.v.growth_error) && std::abs(p.v.growth_error) <= 0.2},
                      {"speed_within_10_percent", std::isfinite(p.v.speed_error) && std::abs(p.v.speed_error) <= 0.1}});
   json jruns = json::array();
-  for (const DemRun& r : runs) jruns.push_back({{"directory", r.dir.string()}, {"scene_hash", r.hash}, {"wave", wave_json(wave_of(r.analysis))}});
+  // Paths relative to the output directory: the same study gives the same summary wherever it ran.
+  for (const DemRun& r : runs)
+    jruns.push_back({{"directory", fs::relative(r.dir, root).string()}, {"scene_hash", r.hash}, {"wave", wave_json(wave_of(r.analysis))}});
   json failures = json::object();
   for (const auto& [k, v] : model_failures) failures[k] = v;
   const json results{{"scene", base.source()}, {"scene_hash", base.hash()}, {"size", c.size},
                      {"velocities", velocities}, {"frequencies", freqs}, {"held_out_frequency", held},
-                     {"members", members}, {"closures_from", primary.method}, {"runs", jruns}, {"cases", jcases},
+                     {"members", members}, {"closures_from", primary.method}, {"closures_fallback", fallback_note}, {"runs", jruns}, {"cases", jcases},
                      {"fits", jfits}, {"held_out", jpred}, {"map", {{"x", xaxis}, {"y", yaxis}, {"counts", map_counts}}},
                      {"model_failures", failures}};
   const json summary{{"command", "pipeline"}, {"results", results}, {"figures", pngs},
@@ -931,7 +995,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     << " Hz, " << members << " member(s) each; analysis and fits leave out the first " << num(size.discard)
     << " s. The fits use every run except those at the held-out frequency " << num(held) << " Hz; the models "
     << "(twofluid, local and global linear stability) use the **" << primary.method << "** fit's closures "
-    << "(`--closures-from`). Every number below is read from the modules' outputs (`summary.json` holds them all).\n\n";
+    << "(`--closures-from`" << (fallback_note.empty() ? "" : "; " + fallback_note) << "). Every number below is read from the modules' outputs (`summary.json` holds them all).\n\n";
   r << "## Summary: forcing harmonic of the solid fraction\n\n"
     << "Spatial growth rate −Im k [1/m] (positive: the wave grows as it travels up) and phase speed [m/s] of the "
        "forcing harmonic, fitted over the bed (`voidwave analyze`); linear: the local downstream branch k+ (PHYSICS.md §6). "
@@ -1027,6 +1091,11 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
   c->app->add_option("--members", c->members, "ensemble members per (U, f) (default: the size's)");
   c->app->add_option("--closures-from", c->closures_from, "the fit whose closures the models use: stress, response (default), waveform");
   c->app->add_flag("--json", c->json, "print the summary as JSON on stdout");
+#ifdef VOIDWAVE_HAVE_MPI
+  c->app->footer("MPI: yes (mpirun -np N voidwave pipeline ... deals the CFD-DEM runs over the ranks)");
+#else
+  c->app->footer("MPI: no (built without Open MPI: one process)");
+#endif
 }
 
 int run_pipeline_command(const PipelineCommand& c, std::ostream& out, std::ostream& err) {

@@ -43,6 +43,12 @@ add_test(NAME seed_study_smoke COMMAND ${PROJECT_SOURCE_DIR}/results/seed/run.sh
 set_tests_properties(seed_study_smoke PROPERTIES LABELS verification TIMEOUT 600
   ENVIRONMENT "VOIDWAVE_BIN=$<TARGET_FILE:voidwave>")
 
+# The pipeline (issue 8) at its smoke size: report and numbers, a rerun that recomputes
+# nothing, and mpirun -np 2 giving the one-process result (tests/pipeline/).
+add_test(NAME pipeline_smoke COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/pipeline_test.sh
+  $<TARGET_FILE:voidwave> ${CMAKE_CURRENT_BINARY_DIR}/pipeline-smoke)
+set_tests_properties(pipeline_smoke PROPERTIES LABELS verification TIMEOUT 900)
+
 # fitting/ (issue 7): bad input and closures files (unit), recovery of known closures
 # from synthetic data (verification).
 add_executable(voidwave_fitting_unit_tests fitting_test.cpp)
