@@ -813,8 +813,12 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
 
   // 5. The stability map over (U, f) from the primary closures, the DEM cases on it.
   const double fmax = *std::max_element(freqs.begin(), freqs.end());
-  const std::string xaxis = "fluid.superficial_velocity=" + tag(0.4 * u0) + ":" + tag(1.8 * u0) + ":" + std::to_string(size.map_points);
-  const std::string yaxis = "base.frequency=" + tag(0.25) + ":" + tag(2.0 * fmax) + ":" + std::to_string(size.map_points);
+  const std::string xaxis = !c.map_x.empty() ? c.map_x
+                            : "fluid.superficial_velocity=" + tag(0.4 * u0) + ":" + tag(1.8 * u0) + ":" + std::to_string(size.map_points);
+  const std::string yaxis = !c.map_y.empty() ? c.map_y
+                            : "base.frequency=" + tag(0.25) + ":" + tag(2.0 * fmax) + ":" + std::to_string(size.map_points);
+  // The DEM cases go on the map when its axes are U and f.
+  const bool map_has_cases = xaxis.rfind("fluid.superficial_velocity=", 0) == 0 && yaxis.rfind("base.frequency=", 0) == 0;
   json map_counts;
   fs::path map_csv;
   {
@@ -931,19 +935,25 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "set datafile separator ','\nset datafile missing 'nan'\nset datafile columnheaders\n"
          "set multiplot layout 1,2 title 'stability of the uniform bed, " << primary.method << " closures; "
          "DEM cases: circle = agree, cross = disagree (linear -Im k+ against DEM)'\n"
-         "set xlabel 'superficial velocity U [m/s]'\nset ylabel 'forcing frequency f [Hz]'\nset view map\n"
+         "set xlabel '" << xaxis.substr(0, xaxis.find('=')) << "'\nset ylabel '" << yaxis.substr(0, yaxis.find('=')) << "'\nset view map\n"
          "stats '" << rel(map_csv) << "' using 6 nooutput\nlim = STATS_max > 0 ? 1.5 * STATS_max : abs(STATS_min)\n"
          "stats '" << rel(map_csv) << "' using 1:2 nooutput\nset xrange [STATS_min_x:STATS_max_x]\nset yrange [STATS_min_y:STATS_max_y]\n"
          "set title 'classification'\nset palette maxcolors 5\n"
          "set palette defined (0 '#9ecae1', 1 '#9ecae1', 1 '#fdae6b', 2 '#fdae6b', 2 '#de2d26', 3 '#de2d26', 3 '#969696', 4 '#969696', 4 '#ffffff', 5 '#ffffff')\n"
          "set cbrange [-0.5:4.5]\nset cbtics ('stable' 0, 'convective' 1, 'absolute' 2, 'ill-posed' 3, 'no uniform state' 4)\n"
-         "plot '" << rel(map_csv) << "' using 1:2:3 with image notitle, 'map-points.csv' using 1:($5 > 0 ? $2 : 1/0) with points pt 6 ps 2 lw 2 lc rgb 'black' title 'agree', "
-         "'map-points.csv' using 1:($5 > 0 ? 1/0 : $2) with points pt 2 ps 2 lw 2 lc rgb 'black' title 'disagree'\n"
+         "plot '" << rel(map_csv) << "' using 1:2:3 with image notitle"
+      << (map_has_cases ? ", 'map-points.csv' using 1:($5 > 0 ? $2 : 1/0) with points pt 6 ps 2 lw 2 lc rgb 'black' title 'agree', "
+                          "'map-points.csv' using 1:($5 > 0 ? 1/0 : $2) with points pt 2 ps 2 lw 2 lc rgb 'black' title 'disagree'"
+                        : "")
+      << "\n"
          "set title 'spatial growth rate -Im k_+ [1/m] of the forced wave'\nset palette maxcolors 0\n"
          "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nunset cbtics\nset cbtics auto\n"
          "set cbrange [-lim:lim]\n"
-         "plot '" << rel(map_csv) << "' using 1:2:($6 < -lim ? -lim : $6) with image notitle, 'map-points.csv' using 1:2:(sprintf('%.3g', $3)) with labels offset 0,1 notitle, "
-         "'map-points.csv' using 1:2 with points pt 7 ps 1 lc rgb 'black' title 'DEM case (label: DEM -Im k [1/m])'\nunset multiplot\n";
+         "plot '" << rel(map_csv) << "' using 1:2:($6 < -lim ? -lim : $6) with image notitle"
+      << (map_has_cases ? ", 'map-points.csv' using 1:2:(sprintf('%.3g', $3)) with labels offset 0,1 notitle, "
+                          "'map-points.csv' using 1:2 with points pt 7 ps 1 lc rgb 'black' title 'DEM case (label: DEM -Im k [1/m])'"
+                        : "")
+      << "\nunset multiplot\n";
     write_file_atomically(figures / "map.gp", g.str());
     if (gnuplot && run_gnuplot(figures / "map.gp", err)) pngs.push_back("map.png");
   }
@@ -1090,6 +1100,8 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
   c->app->add_option("--velocities", c->velocities, "superficial velocities [m/s] (default: the scene's; full adds 0.6 U)")->delimiter(',');
   c->app->add_option("--members", c->members, "ensemble members per (U, f) (default: the size's)");
   c->app->add_option("--closures-from", c->closures_from, "the fit whose closures the models use: stress, response (default), waveform");
+  c->app->add_option("--map-x", c->map_x, "stability map x axis KEY=LO:HI:N (default fluid.superficial_velocity around the study)");
+  c->app->add_option("--map-y", c->map_y, "stability map y axis KEY=LO:HI:N (default base.frequency up to twice the highest)");
   c->app->add_flag("--json", c->json, "print the summary as JSON on stdout");
 #ifdef VOIDWAVE_HAVE_MPI
   c->app->footer("MPI: yes (mpirun -np N voidwave pipeline ... deals the CFD-DEM runs over the ranks)");

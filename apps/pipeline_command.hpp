@@ -38,6 +38,7 @@ struct PipelineCommand {
   std::vector<double> velocities;   // superficial velocities [m/s]; empty: the size's
   int members = 0;                  // ensemble members per (U, f); 0: the size's
   std::string closures_from = "response";  // the fit whose closures the models use
+  std::string map_x, map_y;  // stability map axes KEY=LO:HI:N; empty: U and f around the study
   bool json = false;
 };
 
