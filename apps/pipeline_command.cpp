@@ -58,6 +58,15 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   return s;
 }
 
+// A step key from its command line, without the output directory in it: the same study
+// run into another (or a moved) directory has the same keys.
+std::string key_of(const std::vector<std::string>& args, const std::filesystem::path& root) {
+  std::string line = join(args, " ");
+  const std::string r = root.string();
+  for (std::size_t at; !r.empty() && (at = line.find(r)) != std::string::npos;) line.erase(at, r.size());
+  return fnv1a_hex(line);
+}
+
 // --- study sizes -------------------------------------------------------------------------
 
 // What --size changes, on top of the scene. The DEM keys shrink the bed and the record; the
@@ -726,7 +735,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     for (double f : freqs) fl += (fl.empty() ? "" : ",") + tag(f);
     std::vector<std::string> args{"stability", scene_file.string(), "--closures", fit.file.string(),
                                   "--set", "fluid.superficial_velocity=" + tag(u), "--frequencies", fl, "--json"};
-    const std::string key = fnv1a_hex(join(args, " ") + fit.file.parent_path().filename().string());
+    const std::string key = fnv1a_hex(key_of(args, root) + base.hash());  // with the fit's key (its directory)
     const fs::path dir = root / "stability" / (fit.method + "-U" + tag(u) + "-" + key);
     const std::string label = "stability (" + fit.method + " closures) U=" + tag(u);
     const StepOutcome o = steps.run(label, dir, key, args);
@@ -824,7 +833,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   {
     const std::vector<std::string> args0{"stability", "map", scene_file.string(), "--closures", primary.file.string(),
                                          "--x", xaxis, "--y", yaxis};
-    const std::string key = fnv1a_hex(join(args0, " ") + primary.file.parent_path().filename().string() + base.hash());
+    const std::string key = fnv1a_hex(key_of(args0, root) + base.hash());
     const fs::path dir = root / "map" / (primary.method + "-" + key);
     std::vector<std::string> args = args0;
     args.insert(args.end(), {"--out", dir.string(), "--json"});
@@ -866,11 +875,11 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
       << "set xrange [0:" << bed_top << "]\nset yrange [*:*]\n";
     for (const Case* k : u0_cases) {
       const std::string t = num(k->frequency) + " Hz" + (k->held_out ? " (held out of the fits)" : "");
-      g << "set logscale y\nset yrange [1e-5:1]\nset ylabel 'amplitude |X|'\nset title '" << t << "'\nplot '" << rel(k->profile)
+      g << "set logscale y\nset format y '10^{%T}'\nset yrange [1e-5:1]\nset ylabel 'amplitude |X|'\nset title '" << t << "'\nplot '" << rel(k->profile)
         << "' using 1:2:4 with yerrorbars pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
       if (!k->twofluid_profile.empty()) g << ", '" << rel(k->twofluid_profile) << "' using 1:2 with lines lw 2 lc rgb '#d95f02' title 'twofluid'";
       if (!k->global_profile.empty()) g << ", '" << rel(k->global_profile) << "' using 1:2 with lines lw 2 dt 2 lc rgb '#1b9e77' title 'global linear'";
-      g << "\nunset logscale y\nset yrange [*:*]\nset ylabel 'phase [rad]'\nplot '" << rel(k->profile) << "' using 1:3 with points pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
+      g << "\nunset logscale y\nset format y '%g'\nset yrange [*:*]\nset ylabel 'phase [rad]'\nplot '" << rel(k->profile) << "' using 1:3 with points pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
       if (!k->twofluid_profile.empty()) g << ", '" << rel(k->twofluid_profile) << "' using 1:3 with lines lw 2 lc rgb '#d95f02' title 'twofluid'";
       if (!k->global_profile.empty()) g << ", '" << rel(k->global_profile) << "' using 1:3 with lines lw 2 dt 2 lc rgb '#1b9e77' title 'global linear'";
       g << "\n";
@@ -935,7 +944,8 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "set datafile separator ','\nset datafile missing 'nan'\nset datafile columnheaders\n"
          "set multiplot layout 1,2 title 'stability of the uniform bed, " << primary.method << " closures; "
          "DEM cases: circle = agree, cross = disagree (linear -Im k+ against DEM)'\n"
-         "set xlabel '" << xaxis.substr(0, xaxis.find('=')) << "'\nset ylabel '" << yaxis.substr(0, yaxis.find('=')) << "'\nset view map\n"
+         "set xlabel '" << xaxis.substr(0, xaxis.find('=')) << "' noenhanced\nset ylabel '" << yaxis.substr(0, yaxis.find('='))
+      << "' noenhanced\nset view map\n"
          "stats '" << rel(map_csv) << "' using 6 nooutput\nlim = STATS_max > 0 ? 1.5 * STATS_max : abs(STATS_min)\n"
          "stats '" << rel(map_csv) << "' using 1:2 nooutput\nset xrange [STATS_min_x:STATS_max_x]\nset yrange [STATS_min_y:STATS_max_y]\n"
          "set title 'classification'\nset palette maxcolors 5\n"

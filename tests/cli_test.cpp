@@ -237,5 +237,23 @@ TEST(CliAnalyze, TwofluidRunGivesTheForcingFrequencyAndAWave) {
   expect_input_error(run({"analyze", dir.string()}), "cannot open");
 }
 
+
+// voidwave pipeline (issue 8): bad study arguments are refused before any run starts, and
+// nothing is written (the output directory is not created).
+TEST(Cli, PipelineRefusesBadStudiesBeforeAnyRun) {
+  const auto out = std::filesystem::temp_directory_path() / ("voidwave_pipeline_bad_" + std::to_string(::getpid()));
+  expect_input_error(run({"pipeline", "--held-out", "5", "--out", out.string()}), "--held-out 5 Hz is not among");
+  expect_input_error(run({"pipeline", "--frequencies", "2", "--out", out.string()}), "need at least two");
+  expect_input_error(run({"pipeline", "--frequencies", "2,-1", "--held-out", "2", "--out", out.string()}),
+                     "-1 Hz is out of range");
+  expect_input_error(run({"pipeline", "--size", "huge", "--out", out.string()}), "--size");
+  expect_input_error(run({"pipeline", "--closures-from", "guess", "--out", out.string()}), "allowed stress, response, waveform");
+  // A scene that is not CFD-DEM with a piston (the 1D seed scene has no [dem]).
+  const auto scene = temp_file("twofluid-only.toml", "[particles]\ndiameter = 1.0e-3\ndensity = 2500.0\n[fluid]\n"
+                                                     "density = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n");
+  expect_input_error(run({"pipeline", scene.string(), "--out", out.string()}), "needs a CFD-DEM scene");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace voidwave
