@@ -114,7 +114,7 @@ StudySize study_size(const std::string& size) {
 
 // --- MPI: optional, only under mpirun ---------------------------------------------------------
 
-bool launched_by_mpirun() {
+[[maybe_unused]] bool launched_by_mpirun() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
     if (std::getenv(v)) return true;
   return false;
@@ -166,6 +166,12 @@ class Ranks {
   bool owner_ = false;
 };
 
+// Stops the pipeline on an interrupt or a failed step that everything after it needs.
+struct PipelineStop {
+  int code;
+  std::string message;
+};
+
 // --- steps -------------------------------------------------------------------------------------
 
 struct StepOutcome {
@@ -190,15 +196,20 @@ class Steps {
  public:
   Steps(std::ostream& err, int rank) : err_(err), rank_(rank) {}
 
+  // keep_failure: a failed step is read back as failed (the same inputs fail the same way);
+  // false for the DEM runs, which a rerun tries again (from their checkpoint).
   StepOutcome run(const std::string& label, const fs::path& dir, const std::string& key,
-                  std::vector<std::string> args) {
+                  std::vector<std::string> args, bool keep_failure = true) {
     StepOutcome o;
+    if (stop_on_interrupt_ && interrupted())
+      throw PipelineStop{kExitInterrupted, "stopped by " + std::string(interrupt_signal_name()) + " before " + label +
+                                               "; the finished steps are kept: run the same command again to continue"};
     const fs::path marker = dir / "step.json";
     if (fs::exists(marker)) {
       try {
         std::ifstream in(marker);
         const json j = json::parse(in);
-        if (j.value("key", "") == key) {
+        if (j.value("key", "") == key && (keep_failure || j.value("exit", 0) == 0)) {
           o.cached = true, o.code = j.value("exit", 0), o.seconds = j.value("seconds", 0.0);
           o.output = j.value("output", json());
           o.last_error = j.value("error", "");
@@ -239,7 +250,7 @@ class Steps {
     }
     // A failure is a result too (the same inputs fail the same way): kept, except an
     // interrupt, which the rerun continues.
-    if (o.code != kExitInterrupted) {
+    if (o.code != kExitInterrupted && (keep_failure || o.code == 0)) {
       json m{{"key", key}, {"command", args}, {"seconds", o.seconds}, {"output", o.output}, {"exit", o.code},
              {"error", o.last_error}};
       write_file_atomically(marker, m.dump(2) + "\n");
@@ -252,6 +263,9 @@ class Steps {
     return o;
   }
 
+  // After the DEM phase (whose ranks must all reach the status exchange), a signal stops
+  // the pipeline before its next step.
+  void stop_on_interrupt() { stop_on_interrupt_ = true; }
   const json& timings() const { return timings_; }
   double computed_seconds() const { return computed_; }
 
@@ -263,15 +277,11 @@ class Steps {
   }
   std::ostream& err_;
   int rank_;
+  bool stop_on_interrupt_ = false;
   json timings_ = json::array();
   double computed_ = 0.0;
 };
 
-// Stops the pipeline on an interrupt or a failed step that everything after it needs.
-struct PipelineStop {
-  int code;
-  std::string message;
-};
 
 void require_done(const StepOutcome& o, const std::string& label, const fs::path& dir) {
   if (o.code == kExitInterrupted)
@@ -605,7 +615,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     if (fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json"))
       args.push_back("--restart"), args.push_back((r.dir / "dem.ckpt").string());
     args.insert(args.end(), {"--out", r.dir.string(), "--json"});
-    const StepOutcome o = steps.run(r.label, r.dir, r.hash, args);
+    const StepOutcome o = steps.run(r.label, r.dir, r.hash, args, false);
     if (o.code != 0) status = o.code, failure = r.label + ": " + o.last_error + " (log " + (r.dir / "step.log").string() + ")";
     if (interrupted()) status = kExitInterrupted;
   }
@@ -619,6 +629,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     return all;
   }
 
+  steps.stop_on_interrupt();
   // 2. Analysis of every member, the ensemble of every (U, f).
   const std::vector<std::string> analysis_opts{"--discard", tag(size.discard), "--fit-bottom", tag(size.fit_bottom), "--json"};
   const std::string analysis_key = join(analysis_opts, " ");

@@ -40,3 +40,6 @@ done
 "$bin" fit "$forced/dem-u030-a05" --method response --pressure contact --viscosity constant --discard $discard --out "$out/u030/response-a05.toml" \
   > "$out/u030/response-a05.log" 2>&1 || echo "u030 response on A = 0.5 mm: fit failed"
 python3 "$here/table-dem.py" "$out" > "$out/table.md" && cat "$out/table.md"
+# The figure: the U = 0.030 fits with their bands beside the DEM stress (closures-dem.png).
+python3 "$here/curves-dem.py" "$out" "$forced" u030 "$here/data"
+if command -v gnuplot > /dev/null; then (cd "$here" && gnuplot closures-dem.gp); else echo "warning: no gnuplot: no figure" >&2; fi
