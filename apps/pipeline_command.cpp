@@ -92,9 +92,9 @@ StudySize study_size(const std::string& size) {
                                "dem.duration=2.0",           "dem.probe_heights=[0.004, 0.008, 0.012]",
                                "dem.checkpoint_interval=0.5"};
     s.insert(s.end(), lean.begin(), lean.end());
-    return {s, {2.0, 3.0, 4.0}, 1, false, 0.5, 0.003, 16, 4,
+    return {s, {2.0, 3.0, 4.0}, 1, false, 0.5, 0.003, 16, 2,
             "smoke (CI): 300 beads (a 2 cm bed), 0.5 s fluidize, 2 s forced, one member per "
-            "frequency; checks the plumbing, not the physics"};
+            "frequency, the solver fits capped at 2 iterations; checks the plumbing, not the physics"};
   }
   if (size == "quick") {
     std::vector<std::string> s{"particles.count=1000", "dem.container_height=0.12",
@@ -103,7 +103,7 @@ StudySize study_size(const std::string& size) {
     s.insert(s.end(), lean.begin(), lean.end());
     return {s, {1.0, 2.0, 3.0}, 1, false, 1.0, 0.01, 60, 25,
             "quick: 1000 beads (a 6 cm bed), 2 s fluidize, 6 s forced, one member per "
-            "frequency (6-18 cycles)"};
+            "frequency (4-14 whole cycles at 1-3 Hz after the 1 s discard)"};
   }
   if (size == "full")
     return {lean, {1.0, 2.0, 3.0}, 6, true, 1.0, 0.02, 100, 100,
