@@ -3,6 +3,7 @@
 #include "dem_command.hpp"
 #include "demo_command.hpp"
 #include "fit_command.hpp"
+#include "format.hpp"
 #include "pipeline_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -62,15 +63,6 @@ Scene load_scene(const SceneOptions& o, std::ostream& err) {
   return scene;
 }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-
-std::string fmt(double x, int precision = 6) {
-  if (std::isnan(x)) return "n/a";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(precision) << x;
-  return s.str();
-}
 
 // Every command that works at the uniform state refuses an ill-posed model (PHYSICS.md §6).
 void require_well_posed(const LocalDispersion& d, const Scene& scene) {

@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "cli.hpp"
+#include "format.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
@@ -37,17 +38,8 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-std::string num(double x, int precision = 6) {
-  if (!std::isfinite(x)) return "n/a";
-  std::ostringstream s;
-  s << std::setprecision(precision) << x;
-  return s.str();
-}
-
 // A number as a TOML/--set value and as a directory-name tag (same digits both ways).
-std::string tag(double x) { return num(x, 6); }
-
-json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(); }
+std::string tag(double x) { return fmt(x, 6); }
 double number_of(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
@@ -256,7 +248,7 @@ class Steps {
       write_file_atomically(marker, m.dump(2) + "\n");
     }
     if (o.code == 0)
-      err_ << prefix() << label << ": done in " << num(o.seconds, 3) << " s\n";
+      err_ << prefix() << label << ": done in " << fmt(o.seconds, 3) << " s\n";
     else
       err_ << prefix() << label << ": failed (exit " << o.code << "): " << o.last_error << "\n";
     record(label, o);
@@ -519,12 +511,6 @@ std::vector<std::string> with_sets(std::vector<std::string> args, const std::vec
 }
 
 
-std::string probe_tag(double z) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3fm", z);
-  return b;
-}
-
 int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   const auto start = std::chrono::steady_clock::now();
   const Ranks ranks;
@@ -558,15 +544,15 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   const std::vector<double> freqs = c.frequencies.empty() ? size.frequencies : c.frequencies;
   const double held = c.held_out > 0.0 ? c.held_out : base.number("base.frequency");
   if (std::find(freqs.begin(), freqs.end(), held) == freqs.end())
-    throw InputError("--held-out " + num(held) + " Hz is not among the forcing frequencies " +
-                     join([&] { std::vector<std::string> s; for (double f : freqs) s.push_back(num(f)); return s; }(), ",") +
+    throw InputError("--held-out " + fmt(held) + " Hz is not among the forcing frequencies " +
+                     join([&] { std::vector<std::string> s; for (double f : freqs) s.push_back(fmt(f)); return s; }(), ",") +
                      " Hz: the held-out check predicts one of the study's DEM runs");
   if (freqs.size() < 2)
     throw InputError("--frequencies: need at least two (one held out, the others fitted)");
   for (double f : freqs)
-    if (!(f > 0.0)) throw InputError("--frequencies: " + num(f) + " Hz is out of range: allowed (0, inf)");
+    if (!(f > 0.0)) throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
   for (double u : velocities)
-    if (!(u > 0.0)) throw InputError("--velocities: " + num(u) + " m/s is out of range: allowed (0, inf)");
+    if (!(u > 0.0)) throw InputError("--velocities: " + fmt(u) + " m/s is out of range: allowed (0, inf)");
   const int members = c.members > 0 ? c.members : size.members;
   const std::int64_t seed0 = base.integer("dem.seed");
   const double duration = base.number("dem.duration");
@@ -659,7 +645,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
       combine(s, se, k.dem.speed, k.dem.speed_error);
       k.profile = figures / ("dem-U" + tag(u) + "-f" + tag(f) + ".csv");
       write_file_atomically(k.profile, profile_csv(mean_profile(profiles), "CFD-DEM ensemble of " + std::to_string(profiles.size()) + " member(s)"));
-      k.dem_spectrum = k.members.front()->dir / "analysis" / ("spectrum_" + probe_tag(probes.front()) + ".csv");
+      k.dem_spectrum = k.members.front()->dir / "analysis" / ("spectrum_" + probe_tag(probes.front()) + "m.csv");
       cases.push_back(k);
     }
 
@@ -741,9 +727,9 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     return true;
   };
   // Local stability (PHYSICS.md §6) at U for all frequencies: k+ per frequency, classification.
+  std::string fl;  // the frequencies as --frequencies takes them
+  for (double f : freqs) fl += (fl.empty() ? "" : ",") + tag(f);
   auto local_of = [&](const FitSummary& fit, double u, json& result) {
-    std::string fl;
-    for (double f : freqs) fl += (fl.empty() ? "" : ",") + tag(f);
     std::vector<std::string> args{"stability", scene_file.string(), "--closures", fit.file.string(),
                                   "--set", "fluid.superficial_velocity=" + tag(u), "--frequencies", fl, "--json"};
     const std::string key = fnv1a_hex(key_of(args, root) + base.hash());  // with the fit's key (its directory)
@@ -771,8 +757,6 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   // Global forced response of the finite bed (PHYSICS.md §6), primary closures.
   std::map<double, json> primary_global;
   for (double u : velocities) {
-    std::string fl;
-    for (double f : freqs) fl += (fl.empty() ? "" : ",") + tag(f);
     const std::string key = fnv1a_hex("global" + tag(u) + fl + primary.file.parent_path().filename().string() + base.hash());
     const fs::path dir = root / "global" / (primary.method + "-U" + tag(u) + "-" + key);
     const std::vector<std::string> args{"stability", "global", scene_file.string(), "--closures", primary.file.string(),
@@ -790,7 +774,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
       k.twofluid_profile = figures / ("twofluid-U" + tag(k.velocity) + "-f" + tag(k.frequency) + ".csv");
       write_file_atomically(k.twofluid_profile, profile_csv(read_profile(tf_dir / "analysis" / "harmonic_vs_height.csv", "amplitude", "phase", "amplitude_error"),
                                                             "twofluid model, " + primary.method + " closures"));
-      k.twofluid_spectrum = tf_dir / "analysis" / ("spectrum_" + probe_tag(probes.front()) + ".csv");
+      k.twofluid_spectrum = tf_dir / "analysis" / ("spectrum_" + probe_tag(probes.front()) + "m.csv");
     }
     if (primary_local.count(k.velocity)) {
       k.linear = local_wave(primary_local[k.velocity], k.frequency);
@@ -879,13 +863,13 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "set terminal pngcairo size 1300," << 330 * u0_cases.size() + 80 << " font 'DejaVu Sans,10'\n"
          "set output 'harmonic.png'\nset datafile separator ','\nset datafile columnheaders\n"
          "set multiplot layout " << u0_cases.size() << ",2 title 'forcing harmonic of the solid fraction, U = "
-      << num(velocities.front()) << " m/s (DEM: ensemble mean +- error; models: " << primary.method << " closures)'\n"
+      << fmt(velocities.front()) << " m/s (DEM: ensemble mean +- error; models: " << primary.method << " closures)'\n"
       << "set key top right\nset xlabel 'height above the mean piston [m]'\n"
       // The bed only (above it the models' dilute layer has amplitudes of 1e-100), and
       // the amplitude down to 1e-5 (the DEM's noise floor is ~1e-3).
       << "set xrange [0:" << bed_top << "]\nset yrange [*:*]\n";
     for (const Case* k : u0_cases) {
-      const std::string t = num(k->frequency) + " Hz" + (k->held_out ? " (held out of the fits)" : "");
+      const std::string t = fmt(k->frequency) + " Hz" + (k->held_out ? " (held out of the fits)" : "");
       g << "set logscale y\nset format y '10^{%T}'\nset yrange [1e-5:1]\nset ylabel 'amplitude |X|'\nset title '" << t << "'\nplot '" << rel(k->profile)
         << "' using 1:2:4 with yerrorbars pt 7 ps 0.5 lc rgb '#303030' title 'CFD-DEM'";
       if (!k->twofluid_profile.empty()) g << ", '" << rel(k->twofluid_profile) << "' using 1:2 with lines lw 2 lc rgb '#d95f02' title 'twofluid'";
@@ -908,8 +892,8 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
          "set terminal pngcairo size 900,500 font 'DejaVu Sans,10'\nset output 'spectra.png'\n"
          "set datafile separator ','\nset datafile columnheaders\nset logscale y\nset xrange [0:"
       << 3.0 * fmax << "]\nset xlabel 'frequency [Hz]'\nset ylabel 'PSD of the solid fraction [1/Hz]'\n"
-      << "set title 'Welch spectra at " << num(probes.front()) << " m, U = " << num(held_case->velocity) << " m/s, forced at "
-      << num(held_case->frequency) << " Hz'\nplot '" << rel(held_case->dem_spectrum)
+      << "set title 'Welch spectra at " << fmt(probes.front()) << " m, U = " << fmt(held_case->velocity) << " m/s, forced at "
+      << fmt(held_case->frequency) << " Hz'\nplot '" << rel(held_case->dem_spectrum)
       << "' using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#303030' title 'CFD-DEM (member 0)'";
     if (!held_case->twofluid_spectrum.empty())
       g << ", '" << rel(held_case->twofluid_spectrum) << "' using 1:2 with lines lw 2 lc rgb '#d95f02' title 'twofluid (" << primary.method << ")'";
@@ -1021,10 +1005,10 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   r << "# voidwave pipeline report\n\n"
     << "Scene: `" << base.source() << "` (resolved in `scene.toml`, hash " << base.hash() << "), size **" << c.size
     << "**: " << size.description << ". " << runs.size() << " CFD-DEM runs: U = "
-    << join([&] { std::vector<std::string> s; for (double u : velocities) s.push_back(num(u)); return s; }(), ", ")
-    << " m/s, f = " << join([&] { std::vector<std::string> s; for (double f : freqs) s.push_back(num(f)); return s; }(), ", ")
-    << " Hz, " << members << " member(s) each; analysis and fits leave out the first " << num(size.discard)
-    << " s. The fits use every run except those at the held-out frequency " << num(held) << " Hz; the models "
+    << join([&] { std::vector<std::string> s; for (double u : velocities) s.push_back(fmt(u)); return s; }(), ", ")
+    << " m/s, f = " << join([&] { std::vector<std::string> s; for (double f : freqs) s.push_back(fmt(f)); return s; }(), ", ")
+    << " Hz, " << members << " member(s) each; analysis and fits leave out the first " << fmt(size.discard)
+    << " s. The fits use every run except those at the held-out frequency " << fmt(held) << " Hz; the models "
     << "(twofluid, local and global linear stability) use the **" << primary.method << "** fit's closures "
     << "(`--closures-from`" << (fallback_note.empty() ? "" : "; " + fallback_note) << "). Every number below is read from the modules' outputs (`summary.json` holds them all).\n\n";
   r << "## Summary: forcing harmonic of the solid fraction\n\n"
@@ -1034,10 +1018,10 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     << "| U [m/s] | f [Hz] | cycles | DEM −Im k | twofluid | linear | DEM speed | twofluid | linear | twofluid vs DEM | linear vs DEM | class (linear) |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Case& k : cases)
-    r << "| " << num(k.velocity) << " | " << num(k.frequency) << (k.held_out ? " (held out)" : "") << " | " << k.cycles << " | "
-      << num(k.dem.growth, 3) << " ± " << num(k.dem.growth_error, 2) << " | " << num(k.twofluid.growth, 3) << " | "
-      << num(k.linear.growth, 3) << " | " << num(k.dem.speed, 3) << " ± " << num(k.dem.speed_error, 2) << " | "
-      << num(k.twofluid.speed, 3) << " | " << num(k.linear.speed, 3) << " | "
+    r << "| " << fmt(k.velocity) << " | " << fmt(k.frequency) << (k.held_out ? " (held out)" : "") << " | " << k.cycles << " | "
+      << fmt(k.dem.growth, 3) << " ± " << fmt(k.dem.growth_error, 2) << " | " << fmt(k.twofluid.growth, 3) << " | "
+      << fmt(k.linear.growth, 3) << " | " << fmt(k.dem.speed, 3) << " ± " << fmt(k.dem.speed_error, 2) << " | "
+      << fmt(k.twofluid.speed, 3) << " | " << fmt(k.linear.speed, 3) << " | "
       << yes_no(k.twofluid_verdict.growth_ok, k.twofluid.valid() && k.dem.valid()) << " / "
       << yes_no(k.twofluid_verdict.speed_ok, k.twofluid.valid() && k.dem.valid()) << " | "
       << yes_no(k.linear_verdict.growth_ok, k.linear.valid() && k.dem.valid()) << " / "
@@ -1051,22 +1035,22 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
       continue;
     }
     r << "| " << m << (m == primary.method ? " (models)" : "") << " | " << f.pressure_model << ", " << f.viscosity_model << " | "
-      << num(f.pressure_slope, 4) << " ± " << num(f.pressure_slope_error, 2) << " | " << num(f.viscosity, 4) << " ± "
-      << num(f.viscosity_error, 2) << " | " << num(f.reduced_chi_square, 3) << " | " << num(f.absolute_boundary, 4) << " | "
-      << num(f.wallis_threshold, 4) << " | " << f.classification << " |\n";
+      << fmt(f.pressure_slope, 4) << " ± " << fmt(f.pressure_slope_error, 2) << " | " << fmt(f.viscosity, 4) << " ± "
+      << fmt(f.viscosity_error, 2) << " | " << fmt(f.reduced_chi_square, 3) << " | " << fmt(f.absolute_boundary, 4) << " | "
+      << fmt(f.wallis_threshold, 4) << " | " << f.classification << " |\n";
   }
   bool any_warning = false;
   for (const auto& [m, f] : fits)
     for (const std::string& w : f.warnings) r << (any_warning ? "" : "\nFit warnings:\n\n") << "- " << m << ": " << w << "\n", any_warning = true;
-  r << "\n## Held-out prediction\n\nClosures fitted without the " << num(held)
+  r << "\n## Held-out prediction\n\nClosures fitted without the " << fmt(held)
     << " Hz runs predict them. Goal (issue 7): spatial growth rate within 20 %, phase speed within 10 %.\n\n"
     << "| closures | model | U [m/s] | −Im k predicted | DEM | error | speed predicted | DEM | error | goal met |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Prediction& p : predictions) {
     const bool g = std::isfinite(p.v.growth_error) && std::abs(p.v.growth_error) <= 0.2;
     const bool s = std::isfinite(p.v.speed_error) && std::abs(p.v.speed_error) <= 0.1;
-    r << "| " << p.method << " | " << p.model << " | " << num(p.k->velocity) << " | " << num(p.w.growth, 3) << " | "
-      << num(p.k->dem.growth, 3) << " | " << num(100.0 * p.v.growth_error, 3) << " % | " << num(p.w.speed, 3) << " | "
-      << num(p.k->dem.speed, 3) << " | " << num(100.0 * p.v.speed_error, 3) << " % | " << (g && s ? "yes" : g ? "growth only" : s ? "speed only" : "**no**")
+    r << "| " << p.method << " | " << p.model << " | " << fmt(p.k->velocity) << " | " << fmt(p.w.growth, 3) << " | "
+      << fmt(p.k->dem.growth, 3) << " | " << fmt(100.0 * p.v.growth_error, 3) << " % | " << fmt(p.w.speed, 3) << " | "
+      << fmt(p.k->dem.speed, 3) << " | " << fmt(100.0 * p.v.speed_error, 3) << " % | " << (g && s ? "yes" : g ? "growth only" : s ? "speed only" : "**no**")
       << " |\n";
   }
   if (!model_failures.empty()) {
@@ -1078,11 +1062,11 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   if (pngs.empty()) r << "(no gnuplot: the figures' data and scripts are in figures/)\n\n";
   if (!map_counts.is_null())
     r << "Stability map (" << primary.method << " closures): " << xaxis << " by " << yaxis << ": " << map_counts.dump() << ".\n\n";
-  r << "## Run times\n\n" << "Pipeline wall time " << num(wall, 4) << " s on " << ranks.size() << " rank(s); steps computed in this invocation: "
-    << num(steps.computed_seconds(), 4) << " s (cached steps keep the time of the run that computed them).\n\n"
+  r << "## Run times\n\n" << "Pipeline wall time " << fmt(wall, 4) << " s on " << ranks.size() << " rank(s); steps computed in this invocation: "
+    << fmt(steps.computed_seconds(), 4) << " s (cached steps keep the time of the run that computed them).\n\n"
     << "| step | seconds | cached |\n|---|---|---|\n";
   for (const json& t : steps.timings())
-    r << "| " << t["step"].get<std::string>() << " | " << num(t["seconds"].get<double>(), 4) << " | " << (t["cached"].get<bool>() ? "yes" : "") << " |\n";
+    r << "| " << t["step"].get<std::string>() << " | " << fmt(t["seconds"].get<double>(), 4) << " | " << (t["cached"].get<bool>() ? "yes" : "") << " |\n";
   r << "\nReproduce: `voidwave pipeline" << (c.scene_path.empty() ? "" : " " + c.scene_path) << " --size " << c.size
     << (c.out_dir == "pipeline-out" ? "" : " --out " + c.out_dir) << "` (rerun to continue a stopped pipeline).\n";
   write_file_atomically(root / "report.md", r.str());
@@ -1091,11 +1075,11 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     out << summary.dump(2) << "\n";
   } else {
     out << "voidwave pipeline (" << c.size << "): " << runs.size() << " CFD-DEM runs, " << fits.size() << " fits, "
-        << num(wall, 4) << " s\n";
+        << fmt(wall, 4) << " s\n";
     for (const Case& k : cases)
-      out << "  U = " << num(k.velocity) << " m/s, f = " << num(k.frequency) << " Hz" << (k.held_out ? " (held out)" : "")
-          << ": -Im k DEM " << num(k.dem.growth, 3) << ", twofluid " << num(k.twofluid.growth, 3) << ", linear "
-          << num(k.linear.growth, 3) << " 1/m\n";
+      out << "  U = " << fmt(k.velocity) << " m/s, f = " << fmt(k.frequency) << " Hz" << (k.held_out ? " (held out)" : "")
+          << ": -Im k DEM " << fmt(k.dem.growth, 3) << ", twofluid " << fmt(k.twofluid.growth, 3) << ", linear "
+          << fmt(k.linear.growth, 3) << " 1/m\n";
     out << "wrote " << (root / "report.md").string() << "\n";
   }
   return 0;

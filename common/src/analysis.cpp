@@ -141,6 +141,12 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
                            {"coefficient_z", dz.coefficient}};
 }
 
+std::string probe_tag(double height) {
+  std::ostringstream tag;
+  tag << std::fixed << std::setprecision(3) << height;
+  return tag.str();
+}
+
 nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptions& o) {
   const Scene scene = Scene::from_file(dir / "scene.toml");
   if (!scene.has_section("base") && !(o.frequency > 0.0))
@@ -178,10 +184,8 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
        << std::setprecision(9);
     for (std::size_t b = 0; b < ap.phase.size(); ++b)
       s2 << ap.phase[b] << ',' << ap.mean[b] << ',' << ap.spread[b] << ',' << av.mean[b] << ',' << av.spread[b] << '\n';
-    std::ostringstream tag;
-    tag << std::fixed << std::setprecision(3) << height;
-    write_file_atomically(out / ("spectrum_" + tag.str() + "m.csv"), s1.str());
-    write_file_atomically(out / ("phase_average_" + tag.str() + "m.csv"), s2.str());
+    write_file_atomically(out / ("spectrum_" + probe_tag(height) + "m.csv"), s1.str());
+    write_file_atomically(out / ("phase_average_" + probe_tag(height) + "m.csv"), s2.str());
     double mean = 0.0, var = 0.0;
     for (double x : phi) mean += x;
     mean /= phi.size();

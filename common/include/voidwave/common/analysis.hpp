@@ -35,6 +35,10 @@ struct AnalysisOptions {
 // dispersion and figure frames, as CSV) and returns the summary (peak frequencies, cycles
 // averaged, rms and forcing harmonic at each probe, spatial growth rate and phase speed with
 // errors, dispersion coefficients). Throws InputError naming the missing file or column.
+// The height tag of a probe's files in analysis/ (spectrum_<tag>m.csv,
+// phase_average_<tag>m.csv): the height in m with three decimals, "0.050".
+std::string probe_tag(double height);
+
 nlohmann::json analyze_run(const std::filesystem::path& run_dir, const AnalysisOptions& options);
 
 // The particle part of analyze_run for a run directory with particles.pvd (DEM): the
