@@ -437,7 +437,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   SceneOptions dmo;
   std::string restart;
-  CLI::App* dm = app.add_subcommand("dem", "run a dry DEM scene (PHYSICS.md §2): settle, vibrate, outputs, checkpoints");
+  CLI::App* dm = app.add_subcommand("dem", "run a DEM or CFD-DEM scene (PHYSICS.md §2-§4): settle, fluidize (with [fluid]), vibrate, outputs, checkpoints");
   add_scene_options(*dm, dmo);
   dm->add_option("--out", dmo.out_dir, "output directory (default dem-out)");
   dm->add_option("--restart", restart, "continue from this checkpoint (dem.ckpt of an earlier run)");

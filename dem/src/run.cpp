@@ -363,6 +363,27 @@ bool on_path(const std::string& name) {
   return false;
 }
 
+void fill_fluid_report(RunReport& rep, const CfdDemCoupling& coupling) {
+  rep.fluid = true;
+  rep.timers = coupling.timers();
+  rep.fluid_steps = coupling.fluid_steps();
+  rep.substeps = coupling.parameters().substeps;
+  rep.fluid_time_step = coupling.parameters().fluid.time_step;
+  rep.max_drag_stability_number = coupling.max_drag_stability_number();
+  rep.momentum_balance = coupling.momentum_balance();
+  rep.fluid_mass_residual = coupling.fluid().mass_residual();
+  rep.fluid_cells_x = coupling.parameters().fluid.cells_x;
+  rep.fluid_cells_z = coupling.parameters().fluid.cells_z;
+}
+
+// "; the last checkpoint F (step S, t = T s) is kept" or "; no checkpoint was written".
+std::string kept_checkpoint(const fs::path& checkpoint, std::int64_t step, double dt) {
+  return step >= 0 ? "; the last checkpoint " + checkpoint.string() + " (step " +
+                         std::to_string(step) + ", t = " +
+                         number_text(static_cast<double>(step) * dt) + " s) is kept"
+                   : "; no checkpoint was written";
+}
+
 RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::string& preamble,
                     const fs::path& restart, const ProgressCallback& progress, std::ostream& log) {
   RunReport rep;
@@ -420,38 +441,24 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                number_text(scene.settle_kinetic_energy) + " J; the piston starts anyway");
       }
       if (scene.fluid) {
-        // Fluidize: the inflow U on the still base for dem.fluidize_time.
+        // Fluidize: the inflow U on the still base for dem.fluidize_time (run and
+        // checkpointed below, like the production phase).
         try {
           coupling.emplace(*sys, coupling_parameters(scene.parameters, sys->constants().time_step,
                                                      scene.coupling));
         } catch (const InputError& e) {
           throw InputError(coupling_in_scene_terms(e.what()));
         }
-        const double dt = sys->constants().time_step;
-        const std::int64_t steps = std::llround(scene.fluidize_time / dt);
-        const std::int64_t chunk = std::max<std::int64_t>(1, steps / 50);
-        for (std::int64_t done_steps = 0; done_steps < steps;) {
-          const std::int64_t n = std::min(chunk, steps - done_steps);
-          coupling->advance(*sys, n);
-          done_steps += n;
-          RunProgress p;
-          p.fluidizing = true;
-          p.fraction = static_cast<double>(done_steps) / static_cast<double>(steps);
-          p.time = sys->time();
-          p.end_time = scene.fluidize_time;
-          emit_progress(p);
-        }
-        rep.fluidize_steps = steps;
+        rep.fluidize_steps = std::llround(scene.fluidize_time / sys->constants().time_step);
       }
-      start = sys->step();
+      start = sys->step() + rep.fluidize_steps;
       if (scene.settle) {
         write_file_atomically(
             out_dir / "settled.data",
             lammps_data(*sys, "voidwave dem: bed after the settle phase, step " +
-                                  std::to_string(start) + ", t = " + number_text(sys->time()) +
+                                  std::to_string(sys->step()) + ", t = " + number_text(sys->time()) +
                                   " s; " + preamble.substr(0, preamble.find('\n'))));
       }
-      if (piston_on) sys->start_piston(scene.parameters.piston);
       meta = {{"format", kMetaFormat},
               {"production_start_step", start},
               {"fluid", scene.fluid ? coupling_json(coupling->parameters()) : nlohmann::json()},
@@ -504,10 +511,6 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
             number_text(meta.at("piston_amplitude").get<double>()) +
             " m, base.frequency = " + number_text(meta.at("piston_frequency").get<double>()) +
             " Hz) differs from the scene's");
-      if (sys->step() < start)
-        throw InputError("--restart " + restart.string() + ": checkpoint step " +
-                         std::to_string(sys->step()) + " precedes the piston start " +
-                         std::to_string(start));
       if (scene.fluid != !attachment.empty())
         throw InputError("--restart " + restart.string() + ": the checkpoint is of a " +
                          (attachment.empty() ? "dry DEM" : "CFD-DEM") + " run, the scene " +
@@ -526,6 +529,11 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         }
         rep.fluidize_steps = meta.value("fluidize_steps", std::int64_t{0});
       }
+      if (sys->step() < start - rep.fluidize_steps)
+        throw InputError("--restart " + restart.string() + ": checkpoint step " +
+                         std::to_string(sys->step()) + " precedes the fluidize phase (steps " +
+                         std::to_string(start - rep.fluidize_steps) + " to " +
+                         std::to_string(start) + ")");
       first_step = sys->step();
       last_checkpoint_step = first_step;
       rep.restarted = true;
@@ -546,6 +554,60 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                      std::to_string(end) + "); raise dem.duration");
   write_file_atomically(meta_file, meta.dump(2) + "\n");
 
+  // The fluidize phase (CFD-DEM), steps start − fluidize_steps to start: checkpointed every
+  // dem.checkpoint_interval (counted from its first step) and on SIGINT/SIGTERM, as the
+  // production phase is, so a kill during it loses at most one interval and a restart
+  // continues it bitwise (the fluid steps fall at fixed DEM step numbers).
+  const bool production_here = s.step() <= start && !(rep.restarted && s.step() == start);
+  if (coupling && s.step() < start) {
+    const std::int64_t begin = start - rep.fluidize_steps;
+    const Schedule fckpt(scene.checkpoint_interval, dt);
+    const std::int64_t chunk = std::max<std::int64_t>(1, rep.fluidize_steps / 50);
+    const std::string phase = " (during the fluidize phase";
+    try {
+      for (std::int64_t k = s.step() - begin; k < rep.fluidize_steps;) {
+        const std::int64_t next =
+            std::min({(k / chunk + 1) * chunk, fckpt.next_after(k), rep.fluidize_steps});
+        coupling->advance(s, next - k);
+        k = next;
+        const bool stop = interrupted() && k < rep.fluidize_steps;
+        if ((fckpt.index_at(k) >= 0 && k < rep.fluidize_steps) || stop) {
+          s.save_checkpoint(checkpoint, coupling->serialize());
+          last_checkpoint_step = s.step();
+          ++rep.checkpoints;
+        }
+        if (stop) {
+          rep.interrupted = true;
+          break;
+        }
+        RunProgress p;
+        p.fluidizing = true;
+        p.fraction = static_cast<double>(k) / static_cast<double>(rep.fluidize_steps);
+        p.time = s.time();
+        p.end_time = static_cast<double>(start) * dt;
+        emit_progress(p);
+      }
+    } catch (const NumericalError& e) {
+      throw NumericalError(std::string(e.what()) + phase + kept_checkpoint(checkpoint, last_checkpoint_step, dt) + ")");
+    } catch (const SimulationError& e) {
+      throw SimulationError(std::string(e.what()) + phase + kept_checkpoint(checkpoint, last_checkpoint_step, dt) + ")",
+                            e.step(), e.particle_id());
+    }
+    if (rep.interrupted) {
+      rep.wall_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      rep.production_start_step = start;
+      rep.end_step = s.step();
+      rep.checkpoint = checkpoint;
+      rep.energies = s.energies();
+      rep.contacts = s.contact_statistics();
+      rep.particles = static_cast<std::int64_t>(s.size());
+      fill_fluid_report(rep, *coupling);
+      return rep;
+    }
+  }
+  if (piston_on && production_here) s.start_piston(scene.parameters.piston);
+
   const Schedule snap(scene.snapshot_interval, dt), stat(scene.statistics_interval, dt),
       png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt), fld(scene.field_interval, dt);
   const Schedule ticks(static_cast<double>(std::max<std::int64_t>(1, n_total / 100)),
@@ -562,7 +624,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   const std::string fl_header = fluid_header(preamble);
   const std::string f_header = fields_header(preamble), p_header = probes_header(preamble);
   std::vector<std::pair<double, std::string>> pvd, fluid_pvd;
-  if (rep.restarted) {
+  if (!production_here) {
     e_rows = existing_rows(out_dir / "energies.csv", start, stat, s.step(), end);
     c_rows = existing_rows(out_dir / "contacts.csv", start, stat, s.step(), end);
     f_rows = existing_rows(out_dir / "fields.csv", start, fld, s.step(), end);
@@ -644,7 +706,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
 
   const auto run_start = std::chrono::steady_clock::now();
   try {
-    if (!rep.restarted) events_at(0);
+    if (production_here) events_at(0);
     for (std::int64_t k = done; k < n_total;) {
       const std::int64_t next = std::min({stat.next_after(k), snap.next_after(k), png.next_after(k),
                                           ckpt.next_after(k), fld.next_after(k), ticks.next_after(k), n_total});
@@ -666,23 +728,13 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     if (last_checkpoint_step != s.step()) save();  // e.g. a restart at the very end
   } catch (const NumericalError& e) {
     flush();
-    throw NumericalError(std::string(e.what()) +
-                         (last_checkpoint_step >= 0
-                              ? "; the last checkpoint " + checkpoint.string() + " (step " +
-                                    std::to_string(last_checkpoint_step) + ") is kept"
-                              : "; no checkpoint was written") +
+    throw NumericalError(std::string(e.what()) + kept_checkpoint(checkpoint, last_checkpoint_step, dt) +
                          "; outputs so far are in " + out_dir.string());
   } catch (const SimulationError& e) {
     flush();
-    const std::string kept = last_checkpoint_step >= 0
-                                 ? "; the last checkpoint " + checkpoint.string() + " (step " +
-                                       std::to_string(last_checkpoint_step) + ", t = " +
-                                       number_text(static_cast<double>(last_checkpoint_step) * dt) +
-                                       " s) is kept"
-                                 : "; no checkpoint was written";
-    throw SimulationError(
-        std::string(e.what()) + kept + "; outputs up to the blow-up are in " + out_dir.string(),
-        e.step(), e.particle_id());
+    throw SimulationError(std::string(e.what()) + kept_checkpoint(checkpoint, last_checkpoint_step, dt) +
+                              "; outputs up to the blow-up are in " + out_dir.string(),
+                          e.step(), e.particle_id());
   }
   flush();
   const auto now = std::chrono::steady_clock::now();
@@ -691,7 +743,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   rep.particle_steps_per_second =
       run_seconds > 0
           ? static_cast<double>(s.size()) *
-                static_cast<double>(s.step() - (rep.restarted ? first_step : start)) / run_seconds
+                static_cast<double>(s.step() - (production_here ? start : first_step)) / run_seconds
           : 0.0;
   rep.production_start_step = start;
   rep.end_step = s.step();
@@ -701,20 +753,9 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   rep.energies = s.energies();
   rep.contacts = s.contact_statistics();
   rep.particles = static_cast<std::int64_t>(s.size());
-  if (coupling) {
-    rep.fluid = true;
-    rep.timers = coupling->timers();
-    rep.fluid_steps = coupling->fluid_steps();
-    rep.substeps = coupling->parameters().substeps;
-    rep.fluid_time_step = coupling->parameters().fluid.time_step;
-    rep.max_drag_stability_number = coupling->max_drag_stability_number();
-    rep.momentum_balance = coupling->momentum_balance();
-    rep.fluid_mass_residual = coupling->fluid().mass_residual();
-    rep.fluid_cells_x = coupling->parameters().fluid.cells_x;
-    rep.fluid_cells_z = coupling->parameters().fluid.cells_z;
-  }
+  if (coupling) fill_fluid_report(rep, *coupling);
   rep.simulated_seconds_per_wall_second =
-      run_seconds > 0 ? static_cast<double>(s.step() - (rep.restarted ? first_step : start)) * dt / run_seconds : 0.0;
+      run_seconds > 0 ? static_cast<double>(s.step() - (production_here ? start : first_step)) * dt / run_seconds : 0.0;
   return rep;
 }
 

@@ -436,6 +436,47 @@ TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
   fs::remove_all(b);
 }
 
+// The fluidize phase is checkpointed too (issue 5): SIGTERM before the run stops it in
+// its first fluidize chunk with a checkpoint before the piston start; the restart finishes
+// the fluidize phase, starts the piston and ends bitwise where the uninterrupted run ends,
+// every output row included.
+TEST(DemCommand, CfdDemStoppedWhileFluidizingContinuesBitwise) {
+  const std::vector<std::string> o = {"base.frequency=2", "dem.fluidize_time=0.02",
+                                      "dem.field_interval=0.005", "dem.duration=0.01"};
+  const Scene scene = Scene::from_string(kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml", o);
+  const fs::path a = temp_dir("fl_whole"), b = temp_dir("fl_split");
+  const nlohmann::json whole = run(scene, a);
+  std::ostringstream out, err;
+  voidwave::request_interrupt(SIGTERM);
+  const int code = voidwave::dem_command(scene, b.string(), "", true, out, err);
+  voidwave::clear_interrupt();
+  ASSERT_EQ(code, voidwave::kExitInterrupted) << err.str();
+  const nlohmann::json stopped = nlohmann::json::parse(out.str());
+  const std::int64_t start = whole["production_start_step"].get<std::int64_t>();
+  const std::int64_t fluidize = whole["fluid"]["fluidize_steps"].get<std::int64_t>();
+  ASSERT_GT(fluidize, 0);
+  // Stopped after the first of the phase's 50 chunks, before the piston start.
+  EXPECT_EQ(stopped["end_step"].get<std::int64_t>(), start - fluidize + fluidize / 50);
+  EXPECT_FALSE(fs::exists(b / "energies.csv"));
+  const nlohmann::json resumed = run(scene, b, (b / "dem.ckpt").string());
+  EXPECT_TRUE(resumed["restarted"].get<bool>());
+  EXPECT_EQ(resumed["end_step"], whole["end_step"]);
+  std::string fa, fb;
+  EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt", {}, &fa)
+                  .bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt", {}, &fb)));
+  EXPECT_EQ(fa, fb);
+  for (const char* name : {"energies.csv", "fields.csv", "fluid.csv"}) {  // rows as text
+    auto rows = [](const fs::path& f) {
+      std::string t = slurp(f);
+      return t.substr(t.find("\nstep,"));
+    };
+    EXPECT_GT(rows(a / name).size(), 100u) << name;
+    EXPECT_EQ(rows(a / name), rows(b / name)) << name;
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 // SIGINT/SIGTERM (issue 9): the run stops at the next output event with a checkpoint, exit
 // code 4 and the restart command; the restart continues bitwise to the uninterrupted end.
 TEST(DemCommand, InterruptWritesACheckpointAndTheRestartIsBitwise) {
