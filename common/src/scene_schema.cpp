@@ -137,7 +137,8 @@ std::vector<KeySpec> base_scene_keys() {
        "", true, {0.0, 20.0, true, false}, {}, {"closures.drag", {"richardson-zaki"}}},
       {"closures.added_mass", ValueKind::number, "",
        "added-mass coefficient C; default 0: model A of the seed carries none (PHYSICS.md §3 "
-       "makes it optional; 0.5 is the isolated-sphere value)",
+       "makes it optional; 0.5 is the isolated-sphere value); the CFD-DEM, twofluid and the "
+       "linear stability use the same C (common/fluid_forces.hpp: m_a = C rho_f V_p / eps)",
        "0.0", false, {0.0, 10.0, false, false}},
       {"closures.fluid_inertia", ValueKind::boolean, "",
        "keep the fluid inertia terms (rho_2' of PHYSICS.md §6); false: rho_2' = 0", "true"},

@@ -167,6 +167,11 @@ std::vector<KeySpec> dem_scene_keys() {
        "CFD-DEM: fluid condition on the side walls; default no_slip (the channel's glass "
        "walls); free_slip removes the wall shear",
        "\"no_slip\"", false, {}, {"no_slip", "free_slip"}},
+      {"fluid.saffman_lift", ValueKind::boolean, "",
+       "CFD-DEM: the Saffman lift with Mei's correction on each bead (PHYSICS.md §3 makes it "
+       "optional; common/fluid_forces.hpp); default false: model A of the seed has none, and "
+       "the 1D models, which have no lateral direction, cannot carry it",
+       "false", false},
       {"dem.duration", ValueKind::number, "s",
        "simulated time after the settle phase (piston on); default 10 s, as twofluid.end_time "
        "(20 cycles at 2 Hz), so that the models compare",

@@ -8,6 +8,7 @@
 // of everything before it, so a corrupt or truncated file is refused, never half-read.
 // Everything a step reads is stored, so a restarted run performs the same floating-point
 // operations in the same order as the original one. Version 1 files are still read.
+#include <algorithm>
 #include <unistd.h>
 
 #include <cstdio>
@@ -149,10 +150,18 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file, const std::st
   w.array(row_begin_);
   w.array(partner_);
   w.array(xi_pair_);
-  w.value(static_cast<std::uint8_t>(has_external_ ? 1 : 0));
+  // 0: no external force; 1: forces (m_a = 0); 2: forces and per-particle inertia.
+  const bool inertia = has_external_ && std::any_of(ext_gravity_factor_.begin(),
+                                                    ext_gravity_factor_.end(),
+                                                    [](double f) { return f != 1.0; });
+  w.value(static_cast<std::uint8_t>(!has_external_ ? 0 : inertia ? 2 : 1));
   if (has_external_) {
     w.array(ext_fx_);
     w.array(ext_fz_);
+  }
+  if (inertia) {
+    w.array(ext_inv_mass_);
+    w.array(ext_gravity_factor_);
   }
   w.value(static_cast<std::uint64_t>(attachment.size()));
   w.raw(attachment.data(), attachment.size());
@@ -233,10 +242,18 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
   s.row_begin_ = r.array<std::int32_t>(n + 1);
   s.partner_ = r.array_any<std::int32_t>();
   s.xi_pair_ = r.array<double>(s.partner_.size());
-  s.has_external_ = r.value<std::uint8_t>() != 0;
+  const auto external = r.value<std::uint8_t>();
+  s.has_external_ = external != 0;
   if (s.has_external_) {
     s.ext_fx_ = r.array<double>(n);
     s.ext_fz_ = r.array<double>(n);
+  }
+  if (external == 2) {
+    s.ext_inv_mass_ = r.array<double>(n);
+    s.ext_gravity_factor_ = r.array<double>(n);
+  } else if (s.has_external_) {
+    s.ext_inv_mass_.assign(n, s.inv_mass_);
+    s.ext_gravity_factor_.assign(n, 1.0);
   }
   std::string extra;
   if (version >= 2) {

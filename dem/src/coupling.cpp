@@ -9,6 +9,7 @@
 
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/fluid_forces.hpp"
 
 namespace voidwave::dem {
 namespace {
@@ -39,6 +40,20 @@ double triweight_primitive(double t) {
 double drag_coefficient(const Suspension& s, double voidage, double slip_speed) {
   const double speed = std::max(slip_speed, 1e-12);
   return DiFeliceDrag::particle_force(s, voidage, speed) / speed;
+}
+
+// Σ_b wz_b Σ_a wx_a field[(wz.first + b) stride + wx.first + a]: a field on cells, faces or
+// nodes at one particle, with its 1D weights along x and z.
+template <class W>
+double interpolate(const double* field, int stride, const W& wx, const W& wz) {
+  double v = 0.0;
+  for (int b = 0; b < wz.count; ++b) {
+    const double* row = field + Eigen::Index(wz.first + b) * stride + wx.first;
+    double acc = 0.0;
+    for (int a = 0; a < wx.count; ++a) acc += wx.w[a] * row[a];
+    v += wz.w[b] * acc;
+  }
+  return v;
 }
 
 // Byte stream helpers for serialize().
@@ -119,6 +134,8 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   c.smoothing_width = r.smoothing_width;
   c.substeps = std::max(1, static_cast<int>(std::lround(r.fluid_time_step / dem_time_step)));
   c.fluid.time_step = c.substeps * dem_time_step;
+  c.added_mass = r.added_mass;
+  c.saffman_lift = r.saffman_lift;
   return c;
 }
 
@@ -206,6 +223,17 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
   balance_.fluid_z = in.value<double>();
   balance_.pressure_z = in.value<double>();
   max_stability_ = in.value<double>();
+  if (extras_on()) {
+    const auto np = static_cast<std::int64_t>(bed.size());
+    previous_ux_ = in.vector<Eigen::VectorXd>(xf);
+    previous_uz_ = in.vector<Eigen::VectorXd>(zf);
+    for (auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
+      *v = in.vector<std::vector<double>>(np);
+    for (double* b : {&balance_.extra_particles_x, &balance_.extra_particles_z,
+                      &balance_.implicit_added_mass_x, &balance_.implicit_added_mass_z,
+                      &balance_.extra_fluid_x, &balance_.extra_fluid_z})
+      *b = in.value<double>();
+  }
   if (in.at != bytes.size()) throw InputError("CFD-DEM checkpoint: trailing data after the fluid state");
   fluid_.restore(st);
 }
@@ -237,6 +265,16 @@ std::string CfdDemCoupling::serialize() const {
   out.value(balance_.fluid_z);
   out.value(balance_.pressure_z);
   out.value(max_stability_);
+  if (extras_on()) {  // only then: checkpoints of model-A runs keep their layout
+    out.vector(previous_ux_);
+    out.vector(previous_uz_);
+    for (const auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
+      out.vector(*v);
+    for (double b : {balance_.extra_particles_x, balance_.extra_particles_z,
+                     balance_.implicit_added_mass_x, balance_.implicit_added_mass_z,
+                     balance_.extra_fluid_x, balance_.extra_fluid_z})
+      out.value(b);
+  }
   return out.bytes;
 }
 
@@ -266,6 +304,8 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
   if (2.0 * h / std::min(f.cell_width, f.cell_height) + 3.0 > 60.0)
     fail("smoothing_width", params_.smoothing_width, "spans more than 60 cells; raise the cell size or lower the width");
   if (params_.substeps < 1) fail("substeps", params_.substeps, "must be >= 1");
+  if (!(params_.added_mass >= 0.0 && params_.added_mass <= 10.0))
+    fail("added_mass", params_.added_mass, "must lie in [0, 10] (0.5: an isolated sphere)");
   const double dt_dem = bed.constants().time_step;
   if (std::abs(f.time_step - params_.substeps * dt_dem) > 1e-9 * f.time_step)
     fail("fluid.time_step", f.time_step, "must equal substeps x DEM time step = " + format(params_.substeps * dt_dem) + " s");
@@ -383,6 +423,87 @@ double CfdDemCoupling::row_mean(const Eigen::VectorXd& cells, int j) const {
   return cells.segment(Eigen::Index(j) * nx, nx).mean();
 }
 
+void CfdDemCoupling::extra_forces(const ParticleSet& p, const std::vector<double>& ux_at,
+                                  const std::vector<double>& uz_at, const std::vector<double>& eps_at,
+                                  std::vector<double>& source_x, std::vector<double>& source_z) {
+  const FluidParameters& f = params_.fluid;
+  const int nx = f.cells_x, nz = f.cells_z;
+  const double dx = f.cell_width, dz = f.cell_height, dt = f.time_step;
+  const Eigen::VectorXd& u = fluid_.x_velocity();
+  const Eigen::VectorXd& w = fluid_.z_velocity();
+  const std::size_t n = p.size();
+  if (previous_ux_.size() != u.size()) {  // the first exchange: no history yet
+    previous_ux_ = u;
+    previous_uz_ = w;
+    previous_vx_ = p.velocity_x;
+    previous_vz_ = p.velocity_z;
+    added_mass_.assign(n, 0.0);
+  }
+  // The velocity gradients of u^n: ∂u_x/∂x, ∂u_z/∂z on the cells; ∂u_x/∂z, ∂u_z/∂x on the
+  // interior nodes (i, j), 1 ≤ i < nx, 1 ≤ j < nz, laid out with stride nx + 1.
+  Eigen::VectorXd dxux(Eigen::Index(nx) * nz), dzuz(Eigen::Index(nx) * nz);
+  Eigen::VectorXd dzux = Eigen::VectorXd::Zero(Eigen::Index(nx + 1) * (nz + 1));
+  Eigen::VectorXd dxuz = Eigen::VectorXd::Zero(Eigen::Index(nx + 1) * (nz + 1));
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Index c = Eigen::Index(j) * nx + i, xf = Eigen::Index(j) * (nx + 1) + i;
+      dxux[c] = (u[xf + 1] - u[xf]) / dx;
+      dzuz[c] = (w[c + nx] - w[c]) / dz;
+    }
+  for (int j = 1; j < nz; ++j)
+    for (int i = 1; i < nx; ++i) {
+      const Eigen::Index node = Eigen::Index(j) * (nx + 1) + i, zf = Eigen::Index(j) * nx + i;
+      dzux[node] = (u[node] - u[node - (nx + 1)]) / dz;
+      dxuz[node] = (w[zf] - w[zf - 1]) / dx;
+    }
+  const double c_am = params_.added_mass;
+  am_x_.assign(n, 0.0);
+  am_z_.assign(n, 0.0);
+  lift_x_.assign(n, 0.0);
+  lift_z_.assign(n, 0.0);
+  implicit_x_.assign(n, 0.0);
+  implicit_z_.assign(n, 0.0);
+  source_x.assign(n, 0.0);
+  source_z.assign(n, 0.0);
+  std::vector<double> mass(n, 0.0);
+  const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::int64_t kk = 0; kk < count; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
+    const ParticleWeights& pw = weights_[k];
+    const double ux = ux_at[k], uz = uz_at[k];
+    const double dux_dz = interpolate(dzux.data(), nx + 1, pw.fx, pw.fz);
+    const double duz_dx = interpolate(dxuz.data(), nx + 1, pw.fx, pw.fz);
+    if (c_am > 0.0) {
+      const double dux_dx = interpolate(dxux.data(), nx, pw.cx, pw.cz);
+      const double duz_dz = interpolate(dzuz.data(), nx, pw.cx, pw.cz);
+      const double ax = (ux - interpolate(previous_ux_.data(), nx + 1, pw.fx, pw.cz)) / dt +
+                        ux * dux_dx + uz * dux_dz;
+      const double az = (uz - interpolate(previous_uz_.data(), nx, pw.cx, pw.fz)) / dt +
+                        ux * duz_dx + uz * duz_dz;
+      mass[k] = particle_volume_ * added_mass_density(c_am, suspension_.fluid_density, eps_at[k]);
+      am_x_[k] = mass[k] * ax;
+      am_z_[k] = mass[k] * az;
+      // The impulse the implicit part took from the bead over the last fluid step.
+      implicit_x_[k] = added_mass_[k] * (p.velocity_x[k] - previous_vx_[k]) / dt;
+      implicit_z_[k] = added_mass_[k] * (p.velocity_z[k] - previous_vz_[k]) / dt;
+    }
+    if (params_.saffman_lift) {
+      const PlaneForce l = saffman_mei_lift(suspension_, ux - p.velocity_x[k],
+                                            uz - p.velocity_z[k], dux_dz - duz_dx);
+      lift_x_[k] = l.x;
+      lift_z_[k] = l.z;
+    }
+    source_x[k] = implicit_x_[k] - am_x_[k] - lift_x_[k];
+    source_z[k] = implicit_z_[k] - am_z_[k] - lift_z_[k];
+  }
+  added_mass_ = std::move(mass);
+  previous_ux_ = u;
+  previous_uz_ = w;
+  previous_vx_ = p.velocity_x;
+  previous_vz_ = p.velocity_z;
+}
+
 void CfdDemCoupling::exchange(DemSystem& bed) {
   const auto t0 = Clock::now();
   const ParticleSet p = bed.particles();
@@ -408,6 +529,8 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   FluidSolver::FaceDrag drag{Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf),
                              Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf)};
   beta_.assign(n, 0.0);
+  const bool extras = extras_on();
+  std::vector<double> eps_at(extras ? n : 0), ux_at(extras ? n : 0), uz_at(extras ? n : 0);
   const double inv_cell = 1.0 / cell_volume_;
   const auto count = static_cast<std::int64_t>(n);
   // Interpolation and drag coefficients: independent per particle.
@@ -434,8 +557,20 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     }
     const double slip = std::hypot(ux - p.velocity_x[k], uz - p.velocity_z[k]);
     beta_[k] = drag_coefficient(suspension_, eps_p, slip);
+    if (extras) {
+      eps_at[k] = eps_p;
+      ux_at[k] = ux;
+      uz_at[k] = uz;
+    }
   }
+  std::vector<double> source_x, source_z;  // the optional forces' source on the fluid [N]
+  if (extras) extra_forces(p, ux_at, uz_at, eps_at, source_x, source_z);
   // Deposition onto the faces, in particle order (a fixed order: bitwise reproducible).
+  Eigen::VectorXd source_faces_x, source_faces_z;
+  if (extras) {
+    source_faces_x = Eigen::VectorXd::Zero(nxf);
+    source_faces_z = Eigen::VectorXd::Zero(nzf);
+  }
   double worst_stability = 0.0;
   std::size_t worst_particle = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -465,6 +600,22 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
         drag.momentum_z[base + a] += c * p.velocity_z[k];
       }
     }
+    if (extras) {  // −(B u* − M) takes the source as part of M
+      for (int b = 0; b < pw.cz.count; ++b) {
+        const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
+        const double wb = source_x[k] * inv_cell * pw.cz.w[b];
+        for (int a = 0; a < pw.fx.count; ++a) source_faces_x[base + a] += wb * pw.fx.w[a];
+      }
+      for (int b = 0; b < pw.fz.count; ++b) {
+        const Eigen::Index base = Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
+        const double wb = source_z[k] * inv_cell * pw.fz.w[b];
+        for (int a = 0; a < pw.cx.count; ++a) source_faces_z[base + a] += wb * pw.cx.w[a];
+      }
+    }
+  }
+  if (extras) {
+    drag.momentum_x += source_faces_x;
+    drag.momentum_z += source_faces_z;
   }
   max_stability_ = std::max(max_stability_, worst_stability);
   if (worst_stability > 1.0)
@@ -493,6 +644,20 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     balance_.fluid_x += cell_volume_ * (drag.coefficient_x[k] * us[k] - drag.momentum_x[k]);
   for (Eigen::Index k = 0; k < nzf; ++k)
     balance_.fluid_z += cell_volume_ * (drag.coefficient_z[k] * ws[k] - drag.momentum_z[k]);
+  if (extras) {  // the drag part alone, and the source the fluid took (with its sign)
+    balance_.extra_fluid_x = cell_volume_ * source_faces_x.sum();
+    balance_.extra_fluid_z = cell_volume_ * source_faces_z.sum();
+    balance_.fluid_x += balance_.extra_fluid_x;
+    balance_.fluid_z += balance_.extra_fluid_z;
+    balance_.extra_particles_x = balance_.extra_particles_z = 0.0;
+    balance_.implicit_added_mass_x = balance_.implicit_added_mass_z = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      balance_.extra_particles_x += am_x_[k] + lift_x_[k];
+      balance_.extra_particles_z += am_z_[k] + lift_z_[k];
+      balance_.implicit_added_mass_x += implicit_x_[k];
+      balance_.implicit_added_mass_z += implicit_z_[k];
+    }
+  }
   force_x_.assign(n, 0.0);
   force_z_.assign(n, 0.0);
   drag_x_.assign(n, 0.0);
@@ -533,13 +698,17 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     pressure_z[k] = pz;
     force_x_[k] = drag_x_[k] + px;
     force_z_[k] = drag_z_[k] + pz;
+    if (extras) {
+      force_x_[k] += am_x_[k] + lift_x_[k];
+      force_z_[k] += am_z_[k] + lift_z_[k];
+    }
   }
   for (std::size_t k = 0; k < n; ++k) {  // sums in particle order
     balance_.particles_x += drag_x_[k];
     balance_.particles_z += drag_z_[k];
     balance_.pressure_z += pressure_z[k];
   }
-  bed.set_external_forces(force_x_, force_z_);
+  bed.set_external_forces(force_x_, force_z_, params_.added_mass > 0.0 ? &added_mass_ : nullptr);
   timers_.coupling += seconds_since(t2);
 }
 

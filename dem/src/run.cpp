@@ -320,7 +320,7 @@ std::string number_text(double v) {
 }
 
 nlohmann::json coupling_json(const CouplingParameters& c) {
-  return {{"superficial_velocity", c.fluid.superficial_velocity},
+  nlohmann::json j = {{"superficial_velocity", c.fluid.superficial_velocity},
           {"fluid_density", c.fluid.suspension.fluid_density},
           {"fluid_viscosity", c.fluid.suspension.fluid_viscosity},
           {"cells_x", c.fluid.cells_x},
@@ -332,6 +332,10 @@ nlohmann::json coupling_json(const CouplingParameters& c) {
           {"substeps", c.substeps},
           {"fluid_time_step", c.fluid.time_step},
           {"side_walls", c.fluid.side_walls == SideWallCondition::no_slip ? "no_slip" : "free_slip"}};
+  // The optional forces only when on: model-A run files keep their form.
+  if (c.added_mass != 0.0) j["added_mass"] = c.added_mass;
+  if (c.saffman_lift) j["saffman_lift"] = true;
+  return j;
 }
 
 // Coupling messages in scene keys.

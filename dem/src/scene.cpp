@@ -176,6 +176,8 @@ DemScene dem_scene_from_scene(const Scene& scene) {
     c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip
                                                                    : SideWallCondition::no_slip;
     c.slab_depth = s.slab_depth;
+    c.added_mass = scene.number("closures.added_mass");  // the C the 1D models use too
+    c.saffman_lift = scene.boolean("fluid.saffman_lift");
     s.fluidize_time = scene.number("dem.fluidize_time");
     if (c.cell_size < d)
       fail(scene, "fluid.cell_size = " + number_text(c.cell_size) +
@@ -201,10 +203,6 @@ DemScene dem_scene_from_scene(const Scene& scene) {
                         " s (a packed bed, eps = 0.4, at the inflow slip, and a bead at its terminal "
                         "slip); the allowed range is (0, " + number_text(bound) + "] s");
     }
-    if (scene.number("closures.added_mass") != 0.0)
-      fail(scene, "closures.added_mass = " + number_text(scene.number("closures.added_mass")) +
-                      ": the DEM has no added-mass force yet (PHYSICS.md §3 makes it optional); "
-                      "the allowed value for a CFD-DEM scene is 0");
   }
   return s;
 }

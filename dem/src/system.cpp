@@ -242,21 +242,35 @@ void DemSystem::start_piston(const PistonParameters& piston) {
   piston_on_time_ = time();
 }
 
-void DemSystem::set_external_forces(const std::vector<double>& fx, const std::vector<double>& fz) {
-  if (fx.size() != size() || fz.size() != size()) {
+void DemSystem::set_external_forces(const std::vector<double>& fx, const std::vector<double>& fz,
+                                    const std::vector<double>* added_mass) {
+  if (fx.size() != size() || fz.size() != size() || (added_mass && added_mass->size() != size())) {
     throw ParameterError("set_external_forces: " + std::to_string(fx.size()) + " / " +
-                         std::to_string(fz.size()) + " forces for " + std::to_string(size()) +
-                         " particles");
+                         std::to_string(fz.size()) + " forces" +
+                         (added_mass ? " / " + std::to_string(added_mass->size()) + " added masses" : std::string()) +
+                         " for " + std::to_string(size()) + " particles");
   }
   if (!has_external_) {
     ext_fx_.assign(size(), 0.0);
     ext_fz_.assign(size(), 0.0);
   }
+  ext_inv_mass_.assign(size(), inv_mass_);
+  ext_gravity_factor_.assign(size(), 1.0);
   for (std::size_t i = 0; i < size(); ++i) {
     const auto k = static_cast<std::size_t>(id_[i]);
     if (!std::isfinite(fx[k]) || !std::isfinite(fz[k])) {
       throw ParameterError("set_external_forces: non-finite force on particle " +
                            std::to_string(k));
+    }
+    if (added_mass) {
+      const double ma = (*added_mass)[k];
+      if (!(ma >= 0.0) || !std::isfinite(ma))
+        throw ParameterError("set_external_forces: added mass " + std::to_string(ma) +
+                             " kg on particle " + std::to_string(k) + " (must be >= 0 and finite)");
+      if (ma > 0.0) {
+        ext_inv_mass_[i] = 1.0 / (mass_ + ma);
+        ext_gravity_factor_[i] = mass_ / (mass_ + ma);
+      }
     }
     // The next half kick uses the total force of the current time: keep it consistent.
     fx_[i] += fx[k] - ext_fx_[i];
@@ -275,6 +289,8 @@ void DemSystem::clear_external_forces() {
   }
   ext_fx_.clear();
   ext_fz_.clear();
+  ext_inv_mass_.clear();
+  ext_gravity_factor_.clear();
   has_external_ = false;
 }
 
@@ -343,6 +359,8 @@ void DemSystem::rebuild_neighbour_list() {
     if (has_external_) {
       permute(ext_fx_, order, tmp);
       permute(ext_fz_, order, tmp);
+      permute(ext_inv_mass_, order, tmp);
+      permute(ext_gravity_factor_, order, tmp);
     }
     std::vector<std::int64_t> tmp_id;
     permute(id_, order, tmp_id);
@@ -587,8 +605,13 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, do
     out_fz[i] = fz;
     out_t[i] = tq;
     if constexpr (kKick) {
-      vx[i] += h * (fx * inv_m);
-      vz[i] += h * (fz * inv_m - g);
+      if constexpr (kExternal) {  // per-particle inertia (added mass); 1/m and 1 without
+        vx[i] += h * (fx * ext_inv_mass_[i]);
+        vz[i] += h * (fz * ext_inv_mass_[i] - g * ext_gravity_factor_[i]);
+      } else {
+        vx[i] += h * (fx * inv_m);
+        vz[i] += h * (fz * inv_m - g);
+      }
       if constexpr (kTangential) w[i] += h * (tq * inv_i);
     }
   }
@@ -637,12 +660,19 @@ void DemSystem::run_steps(std::int64_t steps) {
         const double* __restrict fx = fx_.data();
         const double* __restrict fz = fz_.data();
         const double* __restrict tq = torque_.data();
+        const double* __restrict inv_mx = ext_inv_mass_.data();
+        const double* __restrict gfx = ext_gravity_factor_.data();
         const double* __restrict x0 = x_ref_.data();
         const double* __restrict z0 = z_ref_.data();
         double max_d2 = 0.0;
         for (std::size_t i = range.begin; i < range.end; ++i) {
-          vx[i] += h * (fx[i] * inv_m);
-          vz[i] += h * (fz[i] * inv_m - g);
+          if constexpr (kExternal) {
+            vx[i] += h * (fx[i] * inv_mx[i]);
+            vz[i] += h * (fz[i] * inv_mx[i] - g * gfx[i]);
+          } else {
+            vx[i] += h * (fx[i] * inv_m);
+            vz[i] += h * (fz[i] * inv_m - g);
+          }
           if constexpr (kTangential) w[i] += h * (tq[i] * inv_i);
           x[i] += dt * vx[i];
           z[i] += dt * vz[i];
@@ -872,7 +902,10 @@ bool DemSystem::bitwise_equal(const DemSystem& o) const {
          same_bits(xi_left_, o.xi_left_) && same_bits(xi_right_, o.xi_right_) &&
          same_bits(xi_base_, o.xi_base_) && same_bits(row_begin_, o.row_begin_) &&
          same_bits(partner_, o.partner_) && same_bits(xi_pair_, o.xi_pair_) &&
-         same_bits(x_ref_, o.x_ref_) && same_bits(z_ref_, o.z_ref_);
+         same_bits(x_ref_, o.x_ref_) && same_bits(z_ref_, o.z_ref_) &&
+         same_bits(ext_fx_, o.ext_fx_) && same_bits(ext_fz_, o.ext_fz_) &&
+         same_bits(ext_inv_mass_, o.ext_inv_mass_) &&
+         same_bits(ext_gravity_factor_, o.ext_gravity_factor_);
 }
 
 }  // namespace voidwave::dem

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "voidwave/common/fluid_forces.hpp"
+
 namespace voidwave {
 namespace {
 
@@ -64,8 +66,9 @@ UniformBed uniform_bed(const Suspension& s, const Closures& c, double U) {
   bed.interstitial_velocity = U / eps0;
   bed.kinematic_wave_speed = slopes.kinematic_wave_speed;
   bed.slip_exponent = slopes.slip_exponent;
-  bed.rho1 = s.particle_density + c.added_mass * s.fluid_density / eps0;
-  bed.rho2 = c.fluid_inertia ? s.fluid_density * (1.0 + c.added_mass / eps0) * phi0 / eps0 : 0.0;
+  const double added = added_mass_density(c.added_mass, s.fluid_density, eps0);  // PHYSICS.md §6
+  bed.rho1 = s.particle_density + added;
+  bed.rho2 = c.fluid_inertia ? (s.fluid_density + added) * phi0 / eps0 : 0.0;
   bed.pressure_slope = c.pressure_slope(phi0);
   bed.particle_viscosity = c.viscosity(phi0);
   bed.density_difference = s.density_difference();

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <numeric>
 
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/fluid_forces.hpp"
 #include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/system.hpp"
@@ -70,6 +72,71 @@ TEST(CfdDem, SingleBeadReachesTheDiFeliceTerminalVelocity) {
               1e-3 * buoyant_weight);
 }
 
+// Added mass (PHYSICS.md §3, closures.added_mass = C = 0.5): the same bead released at rest.
+// Over the first fluid step the fluid is at rest and the bead's slip is zero, so the held
+// force is the buoyancy alone and the bead accelerates at −Δρ g V_p/(m + m_a) with
+// m_a = C ρ_f V_p/ε_p: its velocity after that step is m/(m + m_a) = 2500/(2500 + 500/ε_p)
+// of the C = 0 bead's (ε_p = 1 − 5e-4 in the 40 d slab, so 0.8334; the velocity Verlet
+// integrates a constant force exactly, hence 1e-9). The added mass slows the approach,
+// not the end: the terminal velocity is V_t within the 2 % of issue 5.
+TEST(CfdDem, AddedMassSlowsTheReleaseAndKeepsTheTerminalVelocity) {
+  const vd::DemParameters p = bead_parameters(0.04, 0.20, 1000.0);
+  double first[2] = {0.0, 0.0}, at20ms[2] = {0.0, 0.0}, last[2] = {0.0, 0.0}, eps_p = 0.0;
+  for (int c = 0; c < 2; ++c) {
+    vd::ParticleSet one;
+    one.add(0.02, 0.18);
+    vd::DemSystem bed(p, one, {1, 100});
+    vd::CouplingRequest r = request(0.0, 40e-3);
+    r.added_mass = c == 0 ? 0.0 : 0.5;
+    const vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, r);
+    vd::CfdDemCoupling coupling(bed, cp);
+    if (c == 1) {
+      ASSERT_EQ(coupling.added_mass().size(), 1u);
+      eps_p = cp.fluid.suspension.fluid_density * cp.fluid.suspension.particle_volume() * 0.5 /
+              coupling.added_mass()[0];
+    }
+    coupling.advance(bed, cp.substeps);
+    first[c] = bed.particles().velocity_z[0];
+    coupling.advance(bed, 39 * cp.substeps);  // 20 ms
+    at20ms[c] = bed.particles().velocity_z[0];
+    coupling.advance(bed, std::llround(0.48 / bed.constants().time_step));
+    last[c] = bed.particles().velocity_z[0];
+  }
+  EXPECT_GT(eps_p, 0.999);
+  EXPECT_LT(eps_p, 1.0);
+  EXPECT_NEAR(first[1] / first[0], 2500.0 / (2500.0 + 500.0 / eps_p), 1e-9);
+  EXPECT_LT(std::abs(at20ms[1]), 0.95 * std::abs(at20ms[0]));  // measured 0.839
+  const double vt = voidwave::difelice_terminal_velocity(
+      vd::bead_suspension(vd::CouplingRequest{}.fluid, p.particles));
+  EXPECT_NEAR(-last[1], vt, 0.02 * vt);
+  EXPECT_NEAR(last[1], last[0], 2e-3 * vt);
+  std::cout << "added mass: first-step ratio " << first[1] / first[0] << ", v(20 ms) ratio "
+            << at20ms[1] / at20ms[0] << ", terminal " << -last[1] << " vs V_t " << vt << "\n";
+}
+
+// The Saffman-Mei lift (common/fluid_forces.hpp) against the literature formula evaluated by
+// hand for a 1 mm bead in water, slip 0.01 m/s up, shear du_z/dx = 10 1/s (ω_y = −10 1/s):
+// Re_s = 10, β = 0.5, Mei's f = (1 − 0.3314 √0.5) e^−1 + 0.3314 √0.5 = 0.516008,
+// F_x = 1.615 d² √(ρμ/|ω|) f |u_r||ω| = 2.63529e-8 N, towards the faster fluid (+x); and
+// at Re_s = 60 (Mei's second branch, f = 0.0524 √(βRe_s) = 0.117170) 3.59038e-8 N. A bead
+// that leads the fluid drifts the other way; no shear or no slip, no lift.
+TEST(CfdDem, SaffmanMeiLiftMatchesTheFormulaAndPointsToTheFasterFluid) {
+  voidwave::Suspension s;
+  s.particle_diameter = 1e-3;
+  s.fluid_density = 1000.0;
+  s.fluid_viscosity = 1e-3;
+  const voidwave::PlaneForce lag = voidwave::saffman_mei_lift(s, 0.0, 0.01, -10.0);
+  EXPECT_NEAR(lag.x, 2.63529e-8, 1e-5 * 2.63529e-8);
+  EXPECT_EQ(lag.z, 0.0);
+  const voidwave::PlaneForce fast = voidwave::saffman_mei_lift(s, 0.0, 0.06, -10.0);
+  EXPECT_NEAR(fast.x, 3.59038e-8, 1e-5 * 3.59038e-8);
+  EXPECT_LT(voidwave::saffman_mei_lift(s, 0.0, -0.01, -10.0).x, 0.0);  // leading bead
+  EXPECT_EQ(voidwave::saffman_mei_lift(s, 0.0, 0.01, 0.0).x, 0.0);
+  EXPECT_EQ(voidwave::saffman_mei_lift(s, 0.0, 0.0, -10.0).x, 0.0);
+  // Horizontal slip in a shear: the lift is vertical, u_rx ω_y.
+  EXPECT_LT(voidwave::saffman_mei_lift(s, 0.01, 0.0, -10.0).z, 0.0);
+}
+
 namespace {
 
 // A small bed: `count` seed beads from the loose lattice of the LAMMPS anchor, settled dry
@@ -119,6 +186,53 @@ TEST(CfdDem, DragReactionBalancesAtEveryStepAndVolumeIsConserved) {
   EXPECT_LT(worst, 1e-13 * drag_scale) << "drag scale " << drag_scale;
   EXPECT_LT(worst_volume, 1e-13 * volume);
   EXPECT_LT(coupling.fluid().mass_residual(), 1e-10);  // 1/s: the projection's round-off
+}
+
+// With added mass and lift on, the fluid takes exactly what the particles get: the source
+// it summed over the faces equals −(explicit forces − implicit added-mass impulse rate)
+// summed over the particles, to round-off (the face weights of each bead sum to one), and
+// the drag balance holds as before. A restart from serialize() continues bitwise.
+TEST(CfdDem, AddedMassAndLiftReachTheFluidAndRestartBitwise) {
+  SmallBed b(200, 0.06);
+  vd::CouplingRequest r = request(0.030, 1e-3);
+  r.added_mass = 0.5;
+  r.saffman_lift = true;
+  const vd::CouplingParameters cp = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
+  vd::CfdDemCoupling coupling(b.bed, cp);
+  double worst = 0.0, worst_drag = 0.0, scale = 0.0, lift = 0.0, implicit = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    coupling.advance(b.bed, cp.substeps);
+    const vd::MomentumBalance& m = coupling.momentum_balance();
+    const double px = m.extra_particles_x - m.implicit_added_mass_x;
+    const double pz = m.extra_particles_z - m.implicit_added_mass_z;
+    scale = std::max({scale, std::abs(m.extra_particles_z), std::abs(m.implicit_added_mass_z)});
+    worst = std::max({worst, std::abs(m.extra_fluid_x + px), std::abs(m.extra_fluid_z + pz)});
+    worst_drag = std::max(worst_drag, std::abs(m.particles_z - m.fluid_z));
+    implicit = std::max(implicit, std::abs(m.implicit_added_mass_z));
+    for (std::size_t i = 0; i < 200; ++i) lift = std::max(lift, std::hypot(coupling.lift_x()[i], coupling.lift_z()[i]));
+  }
+  EXPECT_GT(scale, 0.0);
+  EXPECT_GT(implicit, 0.0);  // the expanding bed accelerates: the implicit part acts
+  EXPECT_GT(lift, 0.0);      // the wall shear of the no-slip channel
+  EXPECT_LT(worst, 1e-12 * scale) << "scale " << scale;
+  EXPECT_LT(worst_drag, 1e-12 * std::abs(coupling.momentum_balance().particles_z));
+  // Every added mass is C ρ_f V_p/ε_p with ε_p in the bed's range.
+  const double vp = cp.fluid.suspension.particle_volume();
+  for (double ma : coupling.added_mass()) {
+    EXPECT_GT(ma, 0.5 * 1000.0 * vp);
+    EXPECT_LT(ma, 0.5 * 1000.0 * vp / 0.35);
+  }
+  // Restart: the coupling's bytes and the bed's checkpoint continue bitwise.
+  const fs::path ckpt = fs::temp_directory_path() / "voidwave_added_mass.ckpt";
+  b.bed.save_checkpoint(ckpt, coupling.serialize());
+  std::string bytes;
+  vd::DemSystem again = vd::DemSystem::load_checkpoint(ckpt, {1, 100}, &bytes);
+  vd::CfdDemCoupling resumed(again, cp, bytes);
+  coupling.advance(b.bed, 10 * cp.substeps + 3);
+  resumed.advance(again, 10 * cp.substeps + 3);
+  EXPECT_TRUE(again.bitwise_equal(b.bed));
+  EXPECT_EQ(resumed.serialize(), coupling.serialize());
+  fs::remove(ckpt);
 }
 
 // Threads change nothing (issue 9: determinism): the per-particle passes are parallel, the

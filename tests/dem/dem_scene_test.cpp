@@ -278,9 +278,18 @@ TEST(DemSceneErrors, FluidStepBeyondTheCouplingBound) {
   EXPECT_CONTAINS(m, "m_p/beta_p = 0.0074");  // a packed bed (eps = 0.4) at U = 0.03
 }
 
-TEST(DemSceneErrors, AddedMassIsNotInTheDem) {
-  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"closures.added_mass=0.5"}, kFluid)); });
-  EXPECT_CONTAINS(m, "closures.added_mass = 0.5: the DEM has no added-mass force yet");
+// The optional forces of PHYSICS.md §3 reach the coupling from the same keys the 1D models
+// read (closures.added_mass) and from fluid.saffman_lift; both are off by default (model A).
+TEST(DemScene, AddedMassAndLiftKeysReachTheCoupling) {
+  const vd::DemScene off = vd::dem_scene_from_scene(tiny({}, kFluid));
+  EXPECT_EQ(off.coupling.added_mass, 0.0);
+  EXPECT_FALSE(off.coupling.saffman_lift);
+  const vd::DemScene on =
+      vd::dem_scene_from_scene(tiny({"closures.added_mass=0.5", "fluid.saffman_lift=true"}, kFluid));
+  EXPECT_EQ(on.coupling.added_mass, 0.5);
+  EXPECT_TRUE(on.coupling.saffman_lift);
+  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"closures.added_mass=-1"}, kFluid)); });
+  EXPECT_CONTAINS(m, "closures.added_mass");
 }
 
 TEST(DemSceneErrors, SuperficialVelocityAboveTerminalWarnsOfWashOut) {

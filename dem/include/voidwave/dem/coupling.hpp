@@ -29,11 +29,25 @@
 //              the step), u*_p the predicted fluid velocity at which the fluid took the
 //              reaction;
 //   pressure   −V_p ∇p, ∇p interpolated from the face gradients of the projection's p
-//              (which holds the hydrostatic part: the buoyancy is in it).
+//              (which holds the hydrostatic part: the buoyancy is in it);
+//   optional (PHYSICS.md §3, common/fluid_forces.hpp), from the fluid state u^n before the
+//   step, held over the next N DEM steps like the rest:
+//   added mass m_a (D_f u/Dt − dv/dt), m_a = C ρ_f V_p/ε_p (closures.added_mass = C):
+//              the −m_a dv/dt part is implicit, an inertia m + m_a in the DEM's
+//              translation (DemSystem::set_external_forces); the explicit part m_a D_f u/Dt
+//              with D_f u/Dt = (u_p(u^n) − u_p(u^{n−1}))/dt_f + (u_p·∇)u at the particle;
+//   lift       Saffman–Mei (fluid.saffman_lift), with the vorticity ω_y = ∂u_x/∂z − ∂u_z/∂x
+//              at the particle.
+//   The velocity gradients: ∂u_x/∂x, ∂u_z/∂z on the cells, ∂u_x/∂z, ∂u_z/∂x on the interior
+//   grid nodes (both exact differences of the MAC faces), interpolated with the cell and the
+//   face weights (a node sits on an x-face column and a z-face row).
 // Reaction on the fluid per face: −(B_f u*_f − M_f) with B_f = Σ_p w_pf β_p / V_c and
 // M_f = Σ_p w_pf β_p v_p / V_c (V_c = Δx Δz W), implicit in u* (fluid.hpp), so that
 //   Σ_p F_p = Σ_f V_c (B_f u*_f − M_f)   to round-off at every fluid step
-// (momentum_balance() returns both sides).
+// (momentum_balance() returns both sides). The optional forces go to the fluid as an
+// explicit source in the same step: −(m_a D_f u/Dt + F_L), plus the impulse the implicit
+// added mass took from the bead over the last fluid step, m_a (v^n − v^{n−1})/dt_f (a lag of
+// one fluid step, impulse for impulse).
 //
 // Time stepping (sub-cycling). One fluid step of dt_f = N dt_DEM per N DEM steps:
 //   1. the DEM runs N steps with the fluid forces held (explicit for the particles:
@@ -69,6 +83,8 @@ struct CouplingParameters {
   double smoothing_width = 2e-3;  // σ of the kernel [m] (support ±3σ)
   int substeps = 50;              // N DEM steps per fluid step
   bool pressure_gradient_force = true;  // −V_p ∇p (model A); off only for tests
+  double added_mass = 0.0;        // C (closures.added_mass; 0: none, model A)
+  bool saffman_lift = false;      // Saffman–Mei lift (fluid.saffman_lift)
 };
 
 // Time split of a coupled run [s of wall clock].
@@ -82,6 +98,12 @@ struct MomentumBalance {
   double particles_x = 0.0, particles_z = 0.0;  // Σ_p F_p (drag) [N]
   double fluid_x = 0.0, fluid_z = 0.0;          // Σ_f V_c (B_f u*_f − M_f) [N]
   double pressure_z = 0.0;                      // Σ_p −V_p ∂p/∂z [N]
+  // Optional forces: on the particles Σ_p (m_a D_f u/Dt + F_L) (explicit parts) and
+  // Σ_p m_a (v^n − v^{n−1})/dt_f (the implicit part's impulse rate over the last step); the
+  // fluid took their difference with the opposite sign.
+  double extra_particles_x = 0.0, extra_particles_z = 0.0;  // [N]
+  double implicit_added_mass_x = 0.0, implicit_added_mass_z = 0.0;  // [N]
+  double extra_fluid_x = 0.0, extra_fluid_z = 0.0;  // [N]
 };
 
 class CfdDemCoupling {
@@ -116,6 +138,13 @@ class CfdDemCoupling {
   const std::vector<double>& force_z() const { return force_z_; }
   const std::vector<double>& drag_x() const { return drag_x_; }
   const std::vector<double>& drag_z() const { return drag_z_; }
+  // The optional forces (id order) [N]: explicit added mass m_a D_f u/Dt and lift; the
+  // added mass m_a [kg] of each particle (empty without closures.added_mass).
+  const std::vector<double>& added_mass_force_x() const { return am_x_; }
+  const std::vector<double>& added_mass_force_z() const { return am_z_; }
+  const std::vector<double>& lift_x() const { return lift_x_; }
+  const std::vector<double>& lift_z() const { return lift_z_; }
+  const std::vector<double>& added_mass() const { return added_mass_; }
 
   // The mean over a horizontal row j of the cell field (profiles).
   double row_mean(const Eigen::VectorXd& cells, int j) const;
@@ -135,6 +164,12 @@ class CfdDemCoupling {
   Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;
   FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;
   void exchange(DemSystem& bed);
+  // The optional forces from u^n at the particles (u_p, ε_p given): am_x_/am_z_, lift_x_/
+  // lift_z_, the implicit added mass's impulse rate and the source on the fluid per
+  // particle; then the history for the next exchange.
+  void extra_forces(const ParticleSet& p, const std::vector<double>& ux_at,
+                    const std::vector<double>& uz_at, const std::vector<double>& eps_at,
+                    std::vector<double>& source_x, std::vector<double>& source_z);
 
   CouplingParameters params_;
   int threads_ = 1;  // the bed's OpenMP threads (per-particle passes; deposition is serial)
@@ -145,6 +180,12 @@ class CfdDemCoupling {
   std::vector<ParticleWeights> weights_;
   std::vector<double> beta_;  // β_p of the last exchange [kg/s]
   std::vector<double> force_x_, force_z_, drag_x_, drag_z_;
+  // Optional forces (extras_on()): the fluid velocity before the last step (for ∂u/∂t), the
+  // particles' velocity and added mass at the last exchange, the explicit forces.
+  bool extras_on() const { return params_.added_mass > 0.0 || params_.saffman_lift; }
+  Eigen::VectorXd previous_ux_, previous_uz_;
+  std::vector<double> previous_vx_, previous_vz_, added_mass_, am_x_, am_z_, lift_x_, lift_z_;
+  std::vector<double> implicit_x_, implicit_z_;  // m_a (v^n − v^{n−1})/dt_f [N]
   CouplingTimers timers_;
   MomentumBalance balance_;
   double max_stability_ = 0.0;
@@ -162,6 +203,8 @@ struct CouplingRequest {
   double smoothing_width = 2e-3;  // σ [m]
   double fluid_time_step = 1e-4;  // requested dt_f [s]
   SideWallCondition side_walls = SideWallCondition::no_slip;
+  double added_mass = 0.0;        // C
+  bool saffman_lift = false;
 };
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& request);

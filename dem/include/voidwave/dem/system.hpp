@@ -103,7 +103,12 @@ class DemSystem {
   // Extra force on each particle (id order) [N], held until the next call, e.g. the
   // fluid force f_fluid of PHYSICS.md §2 eq. (1) set by a coupling between run() calls.
   // Without a call (or after clear_external_forces) the term is compiled out.
-  void set_external_forces(const std::vector<double>& force_x, const std::vector<double>& force_z);
+  // `added_mass` (id order) [kg], if given, is the implicit added mass m_a of each particle
+  // (PHYSICS.md §3): its translation then obeys (m + m_a) dv/dt = f_c + m g + f_ext (the
+  // explicit part m_a Du_f/Dt belongs in f_ext); rotation is unchanged (a sphere's added
+  // moment of inertia is zero). Without it m_a = 0, bitwise the same as before.
+  void set_external_forces(const std::vector<double>& force_x, const std::vector<double>& force_z,
+                           const std::vector<double>* added_mass = nullptr);
   void clear_external_forces();
 
   double time() const { return static_cast<double>(step_) * constants_.time_step; }  // [s]
@@ -172,6 +177,9 @@ class DemSystem {
   std::vector<double> xi_left_, xi_right_, xi_base_;  // wall tangential history [m]
   bool has_external_ = false;
   std::vector<double> ext_fx_, ext_fz_;  // external force, storage order [N]
+  // With external forces: 1/(m + m_a) [1/kg] and m/(m + m_a) [-] per particle (storage
+  // order); 1/m and exactly 1 without added mass, so the kick is bitwise unchanged.
+  std::vector<double> ext_inv_mass_, ext_gravity_factor_;
 
   // Half neighbour list (CSR by row i, partners j > i) and per-pair data.
   std::vector<std::int32_t> row_begin_, partner_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "voidwave/common/fluid_forces.hpp"
+
 namespace voidwave {
 
 namespace detail {
@@ -34,8 +36,10 @@ T momentum_rate(const Suspension& s, const Closures& c, const Drive<T>& d, const
                 RhsPart part, double dilute_floor) {
   const T eps = 1.0 - f.phi;
   const T phi_den = (f.phi > 0.0 ? f.phi : T(0.0)) + dilute_floor;
-  const T rho1 = s.particle_density + c.added_mass * s.fluid_density / eps;
-  const T rho2f = c.fluid_inertia ? s.fluid_density * (1.0 + c.added_mass / eps) : T(0.0);
+  // PHYSICS.md §5: ρ_p + Cρ_f/(1−φ) and ρ_f[1 + C/(1−φ)] (common/fluid_forces.hpp).
+  const T added = added_mass_density(c.added_mass, s.fluid_density, eps);
+  const T rho1 = s.particle_density + added;
+  const T rho2f = c.fluid_inertia ? s.fluid_density + added : T(0.0);
   const T mass = rho1 + rho2f * f.phi / eps;
   T r(0.0);
   if (part != RhsPart::transport) {
