@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <numbers>
 #include <numeric>
 
 #include "voidwave/common/drag.hpp"
@@ -160,6 +161,48 @@ struct SmallBed {
 };
 
 }  // namespace
+
+// A uniform bed deposits a uniform voidage (coupling.hpp): a square lattice of touching
+// beads (spacing d) filling the 2 cm channel, 20 columns by 30 rows on the piston, is a
+// solid fraction π/6 = 0.5236 in the W = d slab, in every fluid cell of the bed's interior,
+// the cells at the walls and on the piston included. The kernel reflected at the walls and
+// the piston continues the lattice across them (a bead touching the wall has its image d
+// away, one lattice spacing), so no wall cell reads dilute: every cell within 0.1 %, and
+// the particle volume to round-off. (A kernel placed on centres mapped from [d/2, L − d/2]
+// onto [0, L], tried on 2026-12-15 as a cure for the dilute wall columns of the still seed
+// bed, reads the wall columns 12 % dense and the core 3 % dilute here: the wall columns
+// the seed bed shows are in the beads, not in the kernel; results/cfd-dem-homogeneity/.)
+TEST(CfdDem, UniformBedDepositsAUniformVoidageUpToTheWalls) {
+  vd::DemParameters p = bead_parameters(0.02, 0.06, 1000.0);
+  p.integration.initial_overlap_tolerance = 1e-12;  // the lattice's round-off contacts
+  const double d = p.particles.diameter;
+  vd::ParticleSet lattice;
+  for (int j = 0; j < 30; ++j)
+    for (int i = 0; i < 20; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+  const double exact = std::numbers::pi / 6.0;
+  vd::DemSystem bed(p, lattice, {1, 100});
+  const vd::CouplingParameters cp =
+      vd::coupling_parameters(p, bed.constants().time_step, request(0.0, d));
+  vd::CfdDemCoupling coupling(bed, cp);
+  const Eigen::VectorXd& eps = coupling.fluid().voidage();
+  const int nx = cp.fluid.cells_x;
+  const double h = cp.fluid.cell_height;
+  // Rows whose cells lie in [0, 2 cm] above the piston (the bed is 3 cm: away from its top,
+  // where the kernel spreads the surface over ±6 mm).
+  double worst = 0.0;
+  int cells = 0;
+  for (int j = 0; j < cp.fluid.cells_z; ++j) {
+    const double z0 = cp.grid_bottom + j * h;
+    if (z0 < -1e-12 || z0 + h > 0.02 + 1e-12) continue;
+    for (int i = 0; i < nx; ++i, ++cells)
+      worst = std::max(worst, std::abs((1.0 - eps[j * nx + i]) / exact - 1.0));
+  }
+  EXPECT_EQ(cells, 8 * 8);
+  EXPECT_LT(worst, 1e-3);
+  const double cell = cp.fluid.cell_width * h * cp.slab_depth;
+  EXPECT_NEAR((1.0 - eps.array()).sum() * cell, 600 * cp.fluid.suspension.particle_volume(),
+              1e-12 * 600 * cp.fluid.suspension.particle_volume());
+}
 
 // The exchange is equal and opposite at every fluid step (coupling.hpp): the drag summed
 // over the particles equals the reaction summed over the grid to round-off; the voidage
