@@ -231,6 +231,11 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                   {"fluid_mass_residual", r.fluid_mass_residual},
                   {"fluid_csv", (dir / "fluid.csv").string()},
                   {"fluid_pvd", (dir / "fluid.pvd").string()}};
+  if (r.fluid && (r.momentum_balance.extra_particles_z != 0.0 || r.momentum_balance.implicit_added_mass_z != 0.0)) {
+    j["fluid"]["optional_forces_on_particles_z"] = r.momentum_balance.extra_particles_z;
+    j["fluid"]["implicit_added_mass_rate_z"] = r.momentum_balance.implicit_added_mass_z;
+    j["fluid"]["optional_forces_source_on_fluid_z"] = r.momentum_balance.extra_fluid_z;
+  }
   if (r.interrupted) j["status"] = "interrupted";
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   if (r.interrupted) {

@@ -225,8 +225,6 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
   max_stability_ = in.value<double>();
   if (extras_on()) {
     const auto np = static_cast<std::int64_t>(bed.size());
-    previous_ux_ = in.vector<Eigen::VectorXd>(xf);
-    previous_uz_ = in.vector<Eigen::VectorXd>(zf);
     for (auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
       *v = in.vector<std::vector<double>>(np);
     for (double* b : {&balance_.extra_particles_x, &balance_.extra_particles_z,
@@ -266,8 +264,6 @@ std::string CfdDemCoupling::serialize() const {
   out.value(balance_.pressure_z);
   out.value(max_stability_);
   if (extras_on()) {  // only then: checkpoints of model-A runs keep their layout
-    out.vector(previous_ux_);
-    out.vector(previous_uz_);
     for (const auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
       out.vector(*v);
     for (double b : {balance_.extra_particles_x, balance_.extra_particles_z,
@@ -432,9 +428,7 @@ void CfdDemCoupling::extra_forces(const ParticleSet& p, const std::vector<double
   const Eigen::VectorXd& u = fluid_.x_velocity();
   const Eigen::VectorXd& w = fluid_.z_velocity();
   const std::size_t n = p.size();
-  if (previous_ux_.size() != u.size()) {  // the first exchange: no history yet
-    previous_ux_ = u;
-    previous_uz_ = w;
+  if (previous_vx_.size() != n) {  // the first exchange: no history yet
     previous_vx_ = p.velocity_x;
     previous_vz_ = p.velocity_z;
     added_mass_.assign(n, 0.0);
@@ -477,13 +471,11 @@ void CfdDemCoupling::extra_forces(const ParticleSet& p, const std::vector<double
     if (c_am > 0.0) {
       const double dux_dx = interpolate(dxux.data(), nx, pw.cx, pw.cz);
       const double duz_dz = interpolate(dzuz.data(), nx, pw.cx, pw.cz);
-      const double ax = (ux - interpolate(previous_ux_.data(), nx + 1, pw.fx, pw.cz)) / dt +
-                        ux * dux_dx + uz * dux_dz;
-      const double az = (uz - interpolate(previous_uz_.data(), nx, pw.cx, pw.fz)) / dt +
-                        ux * duz_dx + uz * duz_dz;
+      // The convective part (u·∇)u of D_f u/Dt; the ∂u/∂t part is implicit in the fluid's
+      // step (its inertia A) and added after it (exchange()).
       mass[k] = particle_volume_ * added_mass_density(c_am, suspension_.fluid_density, eps_at[k]);
-      am_x_[k] = mass[k] * ax;
-      am_z_[k] = mass[k] * az;
+      am_x_[k] = mass[k] * (ux * dux_dx + uz * dux_dz);
+      am_z_[k] = mass[k] * (ux * duz_dx + uz * duz_dz);
       // The impulse the implicit part took from the bead over the last fluid step.
       implicit_x_[k] = added_mass_[k] * (p.velocity_x[k] - previous_vx_[k]) / dt;
       implicit_z_[k] = added_mass_[k] * (p.velocity_z[k] - previous_vz_[k]) / dt;
@@ -498,8 +490,6 @@ void CfdDemCoupling::extra_forces(const ParticleSet& p, const std::vector<double
     source_z[k] = implicit_z_[k] - am_z_[k] - lift_z_[k];
   }
   added_mass_ = std::move(mass);
-  previous_ux_ = u;
-  previous_uz_ = w;
   previous_vx_ = p.velocity_x;
   previous_vz_ = p.velocity_z;
 }
@@ -527,7 +517,7 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   const Eigen::VectorXd& w = fluid_.z_velocity();
   const Eigen::Index nxf = u.size(), nzf = w.size();
   FluidSolver::FaceDrag drag{Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf),
-                             Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf)};
+                             Eigen::VectorXd::Zero(nxf), Eigen::VectorXd::Zero(nzf), {}, {}};
   beta_.assign(n, 0.0);
   const bool extras = extras_on();
   std::vector<double> eps_at(extras ? n : 0), ux_at(extras ? n : 0), uz_at(extras ? n : 0);
@@ -571,6 +561,10 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     source_faces_x = Eigen::VectorXd::Zero(nxf);
     source_faces_z = Eigen::VectorXd::Zero(nzf);
   }
+  if (params_.added_mass > 0.0) {
+    drag.inertia_x = Eigen::VectorXd::Zero(nxf);
+    drag.inertia_z = Eigen::VectorXd::Zero(nzf);
+  }
   double worst_stability = 0.0;
   std::size_t worst_particle = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -598,6 +592,17 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
         const double c = wb * pw.cx.w[a];
         drag.coefficient_z[base + a] += c;
         drag.momentum_z[base + a] += c * p.velocity_z[k];
+      }
+    }
+    if (params_.added_mass > 0.0) {  // the fluid's implicit added-mass inertia A (fluid.hpp)
+      const double av = added_mass_[k] * inv_cell;
+      for (int b = 0; b < pw.cz.count; ++b) {
+        const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
+        for (int a = 0; a < pw.fx.count; ++a) drag.inertia_x[base + a] += av * pw.cz.w[b] * pw.fx.w[a];
+      }
+      for (int b = 0; b < pw.fz.count; ++b) {
+        const Eigen::Index base = Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
+        for (int a = 0; a < pw.cx.count; ++a) drag.inertia_z[base + a] += av * pw.fz.w[b] * pw.cx.w[a];
       }
     }
     if (extras) {  // −(B u* − M) takes the source as part of M
@@ -630,6 +635,10 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   {  // the face voidages are timed with the fluid step (results/cfd-dem-speed/)
     const auto t1 = Clock::now();
     const FluidSolver::FaceVoidage faces = deposit_face_voidage(p);
+    if (params_.added_mass > 0.0) {  // u^n, for the fluid's share −A (u^{n+1} − u^n)/dt
+      before_x_ = u;
+      before_z_ = w;
+    }
     fluid_.step(eps, drag, &faces);
     timers_.fluid += seconds_since(t1);
   }
@@ -645,17 +654,15 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   for (Eigen::Index k = 0; k < nzf; ++k)
     balance_.fluid_z += cell_volume_ * (drag.coefficient_z[k] * ws[k] - drag.momentum_z[k]);
   if (extras) {  // the drag part alone, and the source the fluid took (with its sign)
-    balance_.extra_fluid_x = cell_volume_ * source_faces_x.sum();
+    balance_.extra_fluid_x = cell_volume_ * source_faces_x.sum();  // the explicit part, in M
     balance_.extra_fluid_z = cell_volume_ * source_faces_z.sum();
     balance_.fluid_x += balance_.extra_fluid_x;
     balance_.fluid_z += balance_.extra_fluid_z;
-    balance_.extra_particles_x = balance_.extra_particles_z = 0.0;
-    balance_.implicit_added_mass_x = balance_.implicit_added_mass_z = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      balance_.extra_particles_x += am_x_[k] + lift_x_[k];
-      balance_.extra_particles_z += am_z_[k] + lift_z_[k];
-      balance_.implicit_added_mass_x += implicit_x_[k];
-      balance_.implicit_added_mass_z += implicit_z_[k];
+    if (params_.added_mass > 0.0) {  // the implicit −A (u^{n+1} − u^n)/dt
+      const Eigen::VectorXd& un = fluid_.x_velocity();
+      const Eigen::VectorXd& wn = fluid_.z_velocity();
+      balance_.extra_fluid_x -= cell_volume_ * (drag.inertia_x.array() * (un - before_x_).array()).sum() / f.time_step;
+      balance_.extra_fluid_z -= cell_volume_ * (drag.inertia_z.array() * (wn - before_z_).array()).sum() / f.time_step;
     }
   }
   force_x_.assign(n, 0.0);
@@ -698,9 +705,28 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     pressure_z[k] = pz;
     force_x_[k] = drag_x_[k] + px;
     force_z_[k] = drag_z_[k] + pz;
+    if (params_.added_mass > 0.0) {  // + m_a ∂u/∂t, with the step the fluid took
+      const Eigen::VectorXd& un = fluid_.x_velocity();
+      const Eigen::VectorXd& wn = fluid_.z_velocity();
+      const double inv_dt = 1.0 / f.time_step;
+      am_x_[k] += added_mass_[k] * (interpolate(un.data(), nx + 1, pw.fx, pw.cz) -
+                                    interpolate(before_x_.data(), nx + 1, pw.fx, pw.cz)) * inv_dt;
+      am_z_[k] += added_mass_[k] * (interpolate(wn.data(), nx, pw.cx, pw.fz) -
+                                    interpolate(before_z_.data(), nx, pw.cx, pw.fz)) * inv_dt;
+    }
     if (extras) {
       force_x_[k] += am_x_[k] + lift_x_[k];
       force_z_[k] += am_z_[k] + lift_z_[k];
+    }
+  }
+  if (extras) {
+    balance_.extra_particles_x = balance_.extra_particles_z = 0.0;
+    balance_.implicit_added_mass_x = balance_.implicit_added_mass_z = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      balance_.extra_particles_x += am_x_[k] + lift_x_[k];
+      balance_.extra_particles_z += am_z_[k] + lift_z_[k];
+      balance_.implicit_added_mass_x += implicit_x_[k];
+      balance_.implicit_added_mass_z += implicit_z_[k];
     }
   }
   for (std::size_t k = 0; k < n; ++k) {  // sums in particle order

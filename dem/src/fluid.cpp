@@ -210,7 +210,7 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
                      " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
                      " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
   FaceDrag explicit_drag{Eigen::VectorXd::Zero(drag_x.size()), Eigen::VectorXd::Zero(drag_z.size()),
-                         -drag_x, -drag_z};
+                         -drag_x, -drag_z, {}, {}};
   step(next_voidage, explicit_drag, nullptr);
 }
 
@@ -241,6 +241,11 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                      "/" + std::to_string(drag.coefficient_z.size()) +
                      " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
                      " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
+  const bool inertia = drag.inertia_x.size() > 0 || drag.inertia_z.size() > 0;
+  if (inertia && (drag.inertia_x.size() != x_velocity_.size() || drag.inertia_z.size() != z_velocity_.size()))
+    throw InputError("FluidSolver: the face inertia fields have " + std::to_string(drag.inertia_x.size()) +
+                     "/" + std::to_string(drag.inertia_z.size()) + " values, the grid " +
+                     std::to_string(x_velocity_.size()) + "/" + std::to_string(z_velocity_.size()) + " faces");
 
   const int nx = params_.cells_x, nz = params_.cells_z;
   const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
@@ -341,6 +346,10 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                        (dz * dz));
       flux_x[f] = (mu[f] + dt * (-advection + viscous + drag.momentum_x[f] / rho)) /
                   (1.0 + dt * drag.coefficient_x[f] / (rho * new_f.x[x_face_index(i, j)]));
+      if (inertia)  // the same, with the added mass's A (u* − u^n) on the left
+        flux_x[f] = (mu[f] + dt * (-advection + viscous + drag.momentum_x[f] / rho) +
+                     drag.inertia_x[f] / rho * uf) /
+                    (1.0 + (dt * drag.coefficient_x[f] + drag.inertia_x[f]) / (rho * new_f.x[f]));
     }
 
   // z-momentum on the interior z-faces.
@@ -367,6 +376,10 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
       flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[z_face_index(i, j)] * g +
                                  drag.momentum_z[f] / rho)) /
                   (1.0 + dt * drag.coefficient_z[f] / (rho * new_f.z[z_face_index(i, j)]));
+      if (inertia)
+        flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g + drag.momentum_z[f] / rho) +
+                     drag.inertia_z[f] / rho * wf) /
+                    (1.0 + (dt * drag.coefficient_z[f] + drag.inertia_z[f]) / (rho * new_f.z[f]));
     }
   drag_velocity_x_ = Eigen::VectorXd::Zero(u.size());
   drag_velocity_z_ = Eigen::VectorXd::Zero(w.size());
@@ -382,8 +395,16 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
     const double w_below = flux_z[z_face_index(i, nz - 1)] / new_f.z[z_face_index(i, nz - 1)];
     flux_z[z_face_index(i, nz)] = new_f.z[z_face_index(i, nz)] * w_below;
   }
-  // Pressure Poisson: −∇·(ε_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt.
-  if (!same_faces(new_f, factorised_faces_)) assemble_poisson(new_f);
+  // Pressure Poisson: −∇·(κ_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt, κ_f = ε_f (with added
+  // mass ε_f²/(ε_f + A/ρ) on the faces that carry it).
+  FaceVoidage kappa = new_f;
+  if (inertia) {
+    for (Eigen::Index f = 0; f < kappa.x.size(); ++f)
+      if (drag.inertia_x[f] > 0.0) kappa.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
+    for (Eigen::Index f = 0; f < kappa.z.size(); ++f)
+      if (drag.inertia_z[f] > 0.0) kappa.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
+  }
+  if (!same_faces(kappa, factorised_faces_)) assemble_poisson(kappa);
   Eigen::VectorXd rhs(nx * nz);
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -402,7 +423,7 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
     for (int i = 1; i < nx; ++i) {
       const int f = x_face_index(i, j);
       const double eps_f = new_f.x[x_face_index(i, j)];
-      flux_x[f] -= dt * eps_f * (phi[cell_index(i, j)] - phi[cell_index(i - 1, j)]) / dx;
+      flux_x[f] -= dt * kappa.x[f] * (phi[cell_index(i, j)] - phi[cell_index(i - 1, j)]) / dx;
       x_velocity_[f] = flux_x[f] / eps_f;
     }
   for (int j = 1; j <= nz; ++j)
@@ -411,7 +432,7 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
       const double eps_f = new_f.z[z_face_index(i, j)];
       const double above = j == nz ? -phi[cell_index(i, nz - 1)] / (0.5 * dz)
                                    : (phi[cell_index(i, j)] - phi[cell_index(i, j - 1)]) / dz;
-      flux_z[f] -= dt * eps_f * above;
+      flux_z[f] -= dt * kappa.z[f] * above;
       z_velocity_[f] = flux_z[f] / eps_f;
     }
   for (int i = 0; i < nx; ++i)

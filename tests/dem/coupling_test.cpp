@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
 #include <numeric>
@@ -77,8 +78,9 @@ TEST(CfdDem, SingleBeadReachesTheDiFeliceTerminalVelocity) {
 // Over the first fluid step the fluid is at rest and the bead's slip is zero, so the held
 // force is the buoyancy alone and the bead accelerates at −Δρ g V_p/(m + m_a) with
 // m_a = C ρ_f V_p/ε_p: its velocity after that step is m/(m + m_a) = 2500/(2500 + 500/ε_p)
-// of the C = 0 bead's (ε_p = 1 − 5e-4 in the 40 d slab, so 0.8334; the velocity Verlet
-// integrates a constant force exactly, hence 1e-9). The added mass slows the approach,
+// of the C = 0 bead's (ε_p = 1 − 2e-4 in the 40 d slab, so 0.83330). To 1e-6: the fluid of
+// the slab, which took the bead's added mass as inertia, moves a little in the first step
+// and adds m_a ∂u/∂t (measured 1.5e-7 of the ratio). The added mass slows the approach,
 // not the end: the terminal velocity is V_t within the 2 % of issue 5.
 TEST(CfdDem, AddedMassSlowsTheReleaseAndKeepsTheTerminalVelocity) {
   const vd::DemParameters p = bead_parameters(0.04, 0.20, 1000.0);
@@ -105,13 +107,14 @@ TEST(CfdDem, AddedMassSlowsTheReleaseAndKeepsTheTerminalVelocity) {
   }
   EXPECT_GT(eps_p, 0.999);
   EXPECT_LT(eps_p, 1.0);
-  EXPECT_NEAR(first[1] / first[0], 2500.0 / (2500.0 + 500.0 / eps_p), 1e-9);
+  EXPECT_NEAR(first[1] / first[0], 2500.0 / (2500.0 + 500.0 / eps_p), 1e-6);
   EXPECT_LT(std::abs(at20ms[1]), 0.95 * std::abs(at20ms[0]));  // measured 0.839
   const double vt = voidwave::difelice_terminal_velocity(
       vd::bead_suspension(vd::CouplingRequest{}.fluid, p.particles));
   EXPECT_NEAR(-last[1], vt, 0.02 * vt);
   EXPECT_NEAR(last[1], last[0], 2e-3 * vt);
-  std::cout << "added mass: first-step ratio " << first[1] / first[0] << ", v(20 ms) ratio "
+  std::cout << std::setprecision(10) << "added mass: first-step ratio " << first[1] / first[0] << " (expected "
+            << 2500.0 / (2500.0 + 500.0 / eps_p) << "), v(20 ms) ratio "
             << at20ms[1] / at20ms[0] << ", terminal " << -last[1] << " vs V_t " << vt << "\n";
 }
 
@@ -242,22 +245,34 @@ TEST(CfdDem, AddedMassAndLiftReachTheFluidAndRestartBitwise) {
   r.saffman_lift = true;
   const vd::CouplingParameters cp = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
   vd::CfdDemCoupling coupling(b.bed, cp);
-  double worst = 0.0, worst_drag = 0.0, scale = 0.0, lift = 0.0, implicit = 0.0;
+  double worst = 0.0, worst_drag = 0.0, scale = 0.0, lift = 0.0, implicit = 0.0, late = 0.0;
   for (int k = 0; k < 200; ++k) {
     coupling.advance(b.bed, cp.substeps);
     const vd::MomentumBalance& m = coupling.momentum_balance();
     const double px = m.extra_particles_x - m.implicit_added_mass_x;
     const double pz = m.extra_particles_z - m.implicit_added_mass_z;
     scale = std::max({scale, std::abs(m.extra_particles_z), std::abs(m.implicit_added_mass_z)});
+    if (k >= 100)
+      late = std::max({late, std::abs(m.extra_particles_z), std::abs(m.implicit_added_mass_z)});
     worst = std::max({worst, std::abs(m.extra_fluid_x + px), std::abs(m.extra_fluid_z + pz)});
     worst_drag = std::max(worst_drag, std::abs(m.particles_z - m.fluid_z));
     implicit = std::max(implicit, std::abs(m.implicit_added_mass_z));
     for (std::size_t i = 0; i < 200; ++i) lift = std::max(lift, std::hypot(coupling.lift_x()[i], coupling.lift_z()[i]));
   }
   EXPECT_GT(scale, 0.0);
+  // Stability: the fluid's ∂u/∂t is implicit in its step (fluid.hpp), so once the start-up
+  // (the flow switched on under a settled bed, which the added mass resists with up to 0.4
+  // of the bed's weight in the first steps) has passed, the summed added-mass forces are a
+  // small share of the weight: below 1 % over the last 100 steps (measured 0.3 %).
+  // Explicit, the fluid oscillated with period two steps at ±0.2 m/s and the summed force
+  // stayed at six times the bed's weight.
+  const double weight = 200 * cp.fluid.suspension.particle_mass() * voidwave::kGravity;
+  EXPECT_LT(late, 0.01 * weight) << "weight " << weight;
   EXPECT_GT(implicit, 0.0);  // the expanding bed accelerates: the implicit part acts
   EXPECT_GT(lift, 0.0);      // the wall shear of the no-slip channel
   EXPECT_LT(worst, 1e-12 * scale) << "scale " << scale;
+  std::printf("added mass + lift, 200 beads: summed optional forces up to %.2g of the weight, %.2g "
+              "over the last 100 steps\n", scale / weight, late / weight);
   EXPECT_LT(worst_drag, 1e-12 * std::abs(coupling.momentum_balance().particles_z));
   // Every added mass is C ρ_f V_p/ε_p with ε_p in the bed's range.
   const double vp = cp.fluid.suspension.particle_volume();

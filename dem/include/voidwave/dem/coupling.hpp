@@ -34,8 +34,10 @@
 //   step, held over the next N DEM steps like the rest:
 //   added mass m_a (D_f u/Dt − dv/dt), m_a = C ρ_f V_p/ε_p (closures.added_mass = C):
 //              the −m_a dv/dt part is implicit, an inertia m + m_a in the DEM's
-//              translation (DemSystem::set_external_forces); the explicit part m_a D_f u/Dt
-//              with D_f u/Dt = (u_p(u^n) − u_p(u^{n−1}))/dt_f + (u_p·∇)u at the particle;
+//              translation (DemSystem::set_external_forces); the m_a D_f u/Dt part with
+//              D_f u/Dt = (u_p(u^{n+1}) − u_p(u^n))/dt_f + (u_p·∇)u^n at the particle, its
+//              ∂u/∂t implicit in the fluid step, whose inertia gains A = Σ m_a w/V_c per face
+//              (fluid.hpp; explicit, it is unstable where C φ/ε² > 1);
 //   lift       Saffman–Mei (fluid.saffman_lift), with the vorticity ω_y = ∂u_x/∂z − ∂u_z/∂x
 //              at the particle.
 //   The velocity gradients: ∂u_x/∂x, ∂u_z/∂z on the cells, ∂u_x/∂z, ∂u_z/∂x on the interior
@@ -44,10 +46,10 @@
 // Reaction on the fluid per face: −(B_f u*_f − M_f) with B_f = Σ_p w_pf β_p / V_c and
 // M_f = Σ_p w_pf β_p v_p / V_c (V_c = Δx Δz W), implicit in u* (fluid.hpp), so that
 //   Σ_p F_p = Σ_f V_c (B_f u*_f − M_f)   to round-off at every fluid step
-// (momentum_balance() returns both sides). The optional forces go to the fluid as an
-// explicit source in the same step: −(m_a D_f u/Dt + F_L), plus the impulse the implicit
-// added mass took from the bead over the last fluid step, m_a (v^n − v^{n−1})/dt_f (a lag of
-// one fluid step, impulse for impulse).
+// (momentum_balance() returns both sides). The optional forces go to the fluid in the same
+// step: −A (u^{n+1} − u^n)/dt_f implicitly, −(m_a (u·∇)u + F_L) as an explicit source, plus
+// the impulse the implicit added mass took from the bead over the last fluid step,
+// m_a (v^n − v^{n−1})/dt_f (a lag of one fluid step, impulse for impulse).
 //
 // Time stepping (sub-cycling). One fluid step of dt_f = N dt_DEM per N DEM steps:
 //   1. the DEM runs N steps with the fluid forces held (explicit for the particles:
@@ -180,10 +182,10 @@ class CfdDemCoupling {
   std::vector<ParticleWeights> weights_;
   std::vector<double> beta_;  // β_p of the last exchange [kg/s]
   std::vector<double> force_x_, force_z_, drag_x_, drag_z_;
-  // Optional forces (extras_on()): the fluid velocity before the last step (for ∂u/∂t), the
-  // particles' velocity and added mass at the last exchange, the explicit forces.
+  // Optional forces (extras_on()): the particles' velocity and added mass at the last
+  // exchange, the forces.
   bool extras_on() const { return params_.added_mass > 0.0 || params_.saffman_lift; }
-  Eigen::VectorXd previous_ux_, previous_uz_;
+  Eigen::VectorXd before_x_, before_z_;  // u^n during an exchange (added mass)
   std::vector<double> previous_vx_, previous_vz_, added_mass_, am_x_, am_z_, lift_x_, lift_z_;
   std::vector<double> implicit_x_, implicit_z_;  // m_a (v^n − v^{n−1})/dt_f [N]
   CouplingTimers timers_;

@@ -104,9 +104,19 @@ class FluidSolver {
   // the drag relaxation time ρ_f ε/β does not limit dt. The explicit step above is β = 0,
   // m = −F. The u* of the last step (drag_velocity_x/_z) is what the coupling gives back
   // to the particles, so that the exchange is equal and opposite to round-off.
+  //
+  // Added mass (optional, coupling.hpp): the particles' added mass per volume A = Σ m_a w/V
+  // [kg/m³] on each face adds to the fluid's inertia, implicit in the predictor and in the
+  // projection: (ρ ε^{n+1}_f u* − ρ ε^n_f u^n + A (u* − u^n))/dt = …, and the correction
+  // ε_f u^{n+1} = ε_f u* − dt ε_f²/(ε_f + A/ρ) ∇φ (the Poisson operator's face coefficient
+  // becomes ε_f²/(ε_f + A/ρ)). The fluid thus takes −A (u^{n+1} − u^n)/dt, which the coupling
+  // gives the particles back. Explicit, this exchange is unstable where C φ/ε² > 1 (a period-2
+  // oscillation of the fluid: the added-mass instability of partitioned coupling). Empty
+  // inertia fields: none.
   struct FaceDrag {
     Eigen::VectorXd coefficient_x, coefficient_z;  // β on x-faces / z-faces [kg/(m³ s)]
     Eigen::VectorXd momentum_x, momentum_z;        // m on x-faces / z-faces [N/m³]
+    Eigen::VectorXd inertia_x, inertia_z;          // A on x-faces / z-faces [kg/m³]; optional
   };
   //
   // Face voidages: by default the mean of the two cells (a boundary face takes its cell's).
