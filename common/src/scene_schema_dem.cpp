@@ -167,6 +167,14 @@ std::vector<KeySpec> dem_scene_keys() {
        "CFD-DEM: fluid condition on the side walls; default no_slip (the channel's glass "
        "walls); free_slip removes the wall shear",
        "\"no_slip\"", false, {}, {"no_slip", "free_slip"}},
+      {"fluid.projection", ValueKind::string, "",
+       "CFD-DEM: the fluid's projection method (dem/fluid.hpp); default incremental: the "
+       "predictor carries the old pressure gradient, so the drag taken at the predicted "
+       "velocity is the drag at the new one to O(dt^2); non-incremental: Chorin's form, whose "
+       "predicted velocity lags by dt grad(p)/rho_f and leaves the seed bed about 5 % too "
+       "dense at fluid.time_step = 5e-4 s (results/cfd-dem-homogeneity/); it reproduces the "
+       "runs made before 2026-12-15",
+       "\"incremental\"", false, {}, {"incremental", "non-incremental"}},
       {"fluid.saffman_lift", ValueKind::boolean, "",
        "CFD-DEM: the Saffman lift with Mei's correction on each bead (PHYSICS.md §3 makes it "
        "optional; common/fluid_forces.hpp); default false: model A of the seed has none, and "

@@ -120,6 +120,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   c.fluid.suspension = bead_suspension(r.fluid, bed.particles);
   c.fluid.superficial_velocity = r.superficial_velocity;
   c.fluid.side_walls = r.side_walls;
+  c.fluid.incremental_projection = r.incremental_projection;
   c.fluid.gravity = bed.integration.gravity;
   const double width = bed.container.width;
   c.fluid.cells_x = std::max(1, static_cast<int>(std::lround(width / r.cell_size)));

@@ -286,6 +286,10 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   const FaceVoidage new_f = faces_for(new_eps, next_faces);
   const Eigen::VectorXd& u = x_velocity_;
   const Eigen::VectorXd& w = z_velocity_;
+  // p^n [Pa] in the predictor (incremental projection), or none (non-incremental).
+  const Eigen::VectorXd pn = params_.incremental_projection
+                                 ? pressure_
+                                 : Eigen::VectorXd(Eigen::VectorXd::Zero(pressure_.size()));
 
   // Old mass fluxes ε^n_f u^n on every face.
   Eigen::VectorXd mu(u.size()), mw(w.size());
@@ -344,10 +348,12 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                    (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
                                     eps_corner(i, j) * (uf - u_at(i, j - 1))) /
                                        (dz * dz));
-      flux_x[f] = (mu[f] + dt * (-advection + viscous + drag.momentum_x[f] / rho)) /
+      // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ.
+      const double grad_old = new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx);
+      flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho)) /
                   (1.0 + dt * drag.coefficient_x[f] / (rho * new_f.x[x_face_index(i, j)]));
       if (inertia)  // the same, with the added mass's A (u* − u^n) on the left
-        flux_x[f] = (mu[f] + dt * (-advection + viscous + drag.momentum_x[f] / rho) +
+        flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
                      drag.inertia_x[f] / rho * uf) /
                     (1.0 + (dt * drag.coefficient_x[f] + drag.inertia_x[f]) / (rho * new_f.x[f]));
     }
@@ -373,11 +379,13 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                    (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
                                     eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
                                        (dz * dz));
-      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[z_face_index(i, j)] * g +
+      const double grad_old = new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz);
+      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[z_face_index(i, j)] * g - grad_old +
                                  drag.momentum_z[f] / rho)) /
                   (1.0 + dt * drag.coefficient_z[f] / (rho * new_f.z[z_face_index(i, j)]));
       if (inertia)
-        flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g + drag.momentum_z[f] / rho) +
+        flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g - grad_old +
+                                   drag.momentum_z[f] / rho) +
                      drag.inertia_z[f] / rho * wf) /
                     (1.0 + (dt * drag.coefficient_z[f] + drag.inertia_z[f]) / (rho * new_f.z[f]));
     }
@@ -441,7 +449,10 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   const Eigen::VectorXd previous = voidage_;
   voidage_ = new_eps;
   faces_ = new_f;
-  pressure_ = rho * phi;
+  if (params_.incremental_projection)
+    pressure_ += rho * phi;  // p^{n+1} = p^n + ρ δφ
+  else
+    pressure_ = rho * phi;
   time_ += dt;
   ++steps_;
   mass_residual_ = mass_residual(previous);

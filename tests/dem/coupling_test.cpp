@@ -61,8 +61,9 @@ TEST(CfdDem, SingleBeadReachesTheDiFeliceTerminalVelocity) {
     const vd::ParticleSet s = bed.particles();
     v = s.velocity_z[0];
   }
-  // Issue 5: within 2 %. Measured 0.47 % fast: the bead drags the fluid of its 40 d slab
-  // down with it (the fluid at the bead moves at about -6e-4 m/s).
+  // Issue 5: within 2 %. Measured 0.019 % fast (0.13413 against 0.13410 m/s); 0.47 % fast
+  // with the non-incremental projection used before 2026-12-15, whose predicted velocity,
+  // at which the drag is taken, lagged the projected one (dem/fluid.hpp).
   EXPECT_NEAR(-v, vt, 0.02 * vt);
   // In its terminal state the drag balances the buoyant weight (the pressure-gradient force
   // carries the buoyancy, PHYSICS.md §3): to 1e-4 relative after 0.5 s (10 relaxation times).
@@ -319,14 +320,15 @@ TEST(CfdDem, OneAndTwoThreadsGiveTheSameBits) {
 // buoyant weight per area. 500 beads (a 2.5-3 cm bed), 2.5 s: fluidized after 1 s, the
 // averages over the last 1.5 s.
 //
-// Measured (this test's output, 2026-12-15): U = 0.030 m/s, friction 0.3: phi = 0.432
-// (+0.9 % / +2.5 % against Di Felice / R-Z); dp = 190.4 Pa against 192.6 Pa, the piston
-// carrying 2.6 Pa (the bottom layer straddles the fluid cell at the piston: a boundary
-// share that falls as dz/H) and the walls 0.1 Pa. U = 0.018: with friction 0.3 the bed
-// stays at 0.557 (+7.6 %), held by wall friction (4.1 Pa) - in the W = d slab Di Felice's
-// 0.518 is a disc area fraction of 0.78, where frictional discs jam; without friction 0.535
-// (+3.3 %). The 3 % of the issue is met at U = 0.030 only; the U = 0.018 case asserts 5 %
-// frictionless, and the issue note names the shortfall.
+// Measured (this test's output, 2026-12-15, incremental projection, dem/fluid.hpp):
+// U = 0.030 m/s, friction 0.3: phi = 0.4270 (−0.2 % / +1.4 % against Di Felice / R-Z);
+// dp = 190.8 Pa against 192.6 Pa, the piston carrying 2.3 Pa (the bottom layer straddles
+// the fluid cell at the piston: a boundary share that falls as dz/H) and the walls −0.1 Pa.
+// U = 0.018, frictionless: 0.5290 (+2.1 % / +1.8 %), within the issue's 3 %. U = 0.018 with
+// friction 0.3: 0.5381 (+3.8 %), the piston carrying 4.1 Pa and the walls −1.5 Pa: in the
+// W = d slab Di Felice's 0.518 is a disc area fraction of 0.78, where frictional discs
+// jam, so this case asserts 5 % and the issue note names it. (With the non-incremental
+// projection used before, 0.432, 0.535 and 0.557: its drag lagged, results/cfd-dem-homogeneity/.)
 struct BedCase {
   double superficial_velocity, friction, difelice, richardson_zaki, tolerance;
 };
@@ -391,4 +393,5 @@ TEST_P(HomogeneousBed, ExpandsToTheDiFeliceEquilibriumAndCarriesItsWeight) {
 INSTANTIATE_TEST_SUITE_P(
     CfdDem, HomogeneousBed,
     ::testing::Values(BedCase{0.030, 0.3, 0.428005, 1.0 - std::pow(0.030 / 0.134104, 1.0 / 2.7389), 0.03},
-                      BedCase{0.018, 0.0, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.05}));
+                      BedCase{0.018, 0.0, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.03},
+                      BedCase{0.018, 0.3, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.05}));

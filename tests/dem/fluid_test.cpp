@@ -245,6 +245,33 @@ TEST(Fluid, DragSourceBalancesItsPressureGradientInAUniformColumn) {
   EXPECT_LT((fluid.z_velocity().array() - p.superficial_velocity / eps).abs().maxCoeff(), 1e-12);
 }
 
+// The velocity the coupling takes the drag at (the predicted u*, drag_velocity_z) against
+// the projected one, in the same steady column with its drag source: with the incremental
+// projection (the default) the predictor carries the old pressure gradient, so u* = u^{n+1}
+// once the pressure is steady (to round-off); Chorin's non-incremental predictor lacks the
+// pressure gradient for a whole step, u* = u^{n+1} + dt (∂p/∂z)/ρ_f = u^{n+1} − dt (g − f/(ρ_f ε))
+// (dem/fluid.hpp), which biased the drag of the CFD-DEM beds.
+TEST(Fluid, IncrementalProjectionTakesTheDragAtTheNewVelocity) {
+  for (bool incremental : {true, false}) {
+    vd::FluidParameters p = seed_grid();
+    p.side_walls = vd::SideWallCondition::free_slip;
+    p.incremental_projection = incremental;
+    const double eps = 0.5, f = 3000.0;
+    vd::FluidSolver fluid(p, uniform(p, eps));
+    const Eigen::VectorXd zx = Eigen::VectorXd::Zero(fluid.x_velocity().size());
+    const Eigen::VectorXd fz = Eigen::VectorXd::Constant(fluid.z_velocity().size(), -f);
+    for (int k = 0; k < 20; ++k) fluid.step(uniform(p, eps), zx, fz);
+    const int face = fluid.z_face_index(3, 40);
+    const double lag = fluid.z_velocity()[face] - fluid.drag_velocity_z()[face];
+    if (incremental) {
+      EXPECT_LT(std::abs(lag), 1e-12);
+    } else {
+      const double expected = p.time_step * (p.gravity - f / (p.suspension.fluid_density * eps));
+      EXPECT_NEAR(lag, expected, 1e-9 * expected);
+    }
+  }
+}
+
 TEST(Fluid, BadParametersNameFieldValueAndRule) {
   const Eigen::VectorXd eps = uniform(seed_grid(), 0.6);
   {

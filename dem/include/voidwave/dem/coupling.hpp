@@ -207,6 +207,7 @@ struct CouplingRequest {
   SideWallCondition side_walls = SideWallCondition::no_slip;
   double added_mass = 0.0;        // C
   bool saffman_lift = false;
+  bool incremental_projection = true;  // fluid.projection (fluid.hpp)
 };
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& request);

@@ -13,15 +13,23 @@
 // (w = 0) or free-slip (∂w/∂x = 0); uniform superficial inflow U through z = 0 (εw = U,
 // u = 0); outflow at z = nz dz (zero normal gradient of u and w, reference pressure p = 0).
 //
-// Time step (projection method, Chorin, non-incremental):
+// Time step (projection method, incremental: van Kan 1986):
 //   1. predictor, explicit (forward Euler) in advection (conservative fluxes of εuu with
 //      the hybrid scheme: central where the cell Péclet number |εu|Δ/ν ≤ 2, upwind
 //      where it is larger, as in the seed's liquid beds, Pe ≈ 100), viscous term, gravity,
-//      and the old voidage; the coupling's drag semi-implicit (step with FaceDrag):
-//        ε^{n+1}_f u* = ε^n_f u^n + dt [−∇·(ε^n u^n u^n) + ν ∇·(ε^n ∇u^n) + ε^n_f g − F/ρ_f],
+//      the old pressure gradient and the old voidage; the coupling's drag semi-implicit
+//      (step with FaceDrag):
+//        ε^{n+1}_f u* = ε^n_f u^n + dt [−∇·(ε^n u^n u^n) + ν ∇·(ε^n ∇u^n) + ε^n_f g
+//                                       − ε^{n+1}_f ∇p^n/ρ_f − F/ρ_f],
 //      ν = μ_f/ρ_f, ε_f the face voidage (mean of the two cells, a boundary face its cell's,
-//      or given by the coupling);
-//   2. ε-weighted pressure Poisson for φ = p/ρ_f (kinematic pressure) at t^{n+1}:
+//      or given by the coupling). With the old pressure gradient in it, u* differs from
+//      u^{n+1} by dt ∇(p^{n+1} − p^n) only, so the drag the coupling evaluates at u* is the
+//      drag at the new velocity to O(dt²); without it (Chorin's non-incremental form, used
+//      before 2026-12-15, FluidParameters::incremental_projection = false) u* lagged
+//      u^{n+1} by dt |∂p/∂z|/ρ_f over (1 + dt β/(ρ_f ε)), about 1 cm/s in the seed bed at
+//      dt = 5e-4 s (|∂p/∂z| = ρ_f g + φ Δρ g/ε ≈ 2.1 ρ_f g), a fifth of the slip, and the
+//      beds came out 5–8 % denser (results/cfd-dem-homogeneity/);
+//   2. ε-weighted pressure Poisson for the increment φ = (p^{n+1} − p^n)/ρ_f:
 //        ∇·(ε^{n+1}_f ∇φ) = [∇·(ε^{n+1}_f u*) + (ε^{n+1} − ε^n)/dt] / dt,
 //      Neumann on walls and inlet, Dirichlet φ = 0 on the outlet face; solved with Eigen's
 //      SimplicialLDLT, whose symbolic analysis (AMD ordering, elimination tree) is done
@@ -66,6 +74,9 @@ struct FluidParameters {
   SideWallCondition side_walls = SideWallCondition::no_slip;
   double time_step = 1.0e-4;  // dt [s], > 0 and within both stability bounds
   double gravity = kGravity;  // g [m/s²] along −z, ≥ 0
+  // The old pressure gradient in the predictor (incremental projection, the default);
+  // false: Chorin's non-incremental form, which the runs before 2026-12-15 used.
+  bool incremental_projection = true;
 };
 
 // The two bounds of the explicit predictor for these parameters [s] (header comment).
