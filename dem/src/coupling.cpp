@@ -56,6 +56,23 @@ double interpolate(const double* field, int stride, const W& wx, const W& wz) {
   return v;
 }
 
+// Adds a particle's per-volume quantity to the face fields with its face weights:
+// value_x w_z w_x on the x-faces (cz ⊗ fx), value_z w_z w_x on the z-faces (fz ⊗ cx).
+template <class P>
+void deposit_on_faces(const P& pw, int nx, double value_x, double value_z, Eigen::VectorXd& out_x,
+                      Eigen::VectorXd& out_z) {
+  for (int b = 0; b < pw.cz.count; ++b) {
+    const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
+    const double wb = value_x * pw.cz.w[b];
+    for (int a = 0; a < pw.fx.count; ++a) out_x[base + a] += wb * pw.fx.w[a];
+  }
+  for (int b = 0; b < pw.fz.count; ++b) {
+    const Eigen::Index base = Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
+    const double wb = value_z * pw.fz.w[b];
+    for (int a = 0; a < pw.cx.count; ++a) out_z[base + a] += wb * pw.cx.w[a];
+  }
+}
+
 // Byte stream helpers for serialize().
 struct Out {
   std::string bytes;
@@ -529,23 +546,9 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   for (std::int64_t kk = 0; kk < count; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
     const ParticleWeights& pw = weights_[k];
-    double eps_p = 0.0, ux = 0.0, uz = 0.0;
-    for (int b = 0; b < pw.cz.count; ++b) {
-      const double* row = eps.data() + Eigen::Index(pw.cz.first + b) * nx + pw.cx.first;
-      double acc = 0.0;
-      for (int a = 0; a < pw.cx.count; ++a) acc += pw.cx.w[a] * row[a];
-      eps_p += pw.cz.w[b] * acc;
-      const double* urow = u.data() + Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
-      acc = 0.0;
-      for (int a = 0; a < pw.fx.count; ++a) acc += pw.fx.w[a] * urow[a];
-      ux += pw.cz.w[b] * acc;
-    }
-    for (int b = 0; b < pw.fz.count; ++b) {
-      const double* wrow = w.data() + Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
-      double acc = 0.0;
-      for (int a = 0; a < pw.cx.count; ++a) acc += pw.cx.w[a] * wrow[a];
-      uz += pw.fz.w[b] * acc;
-    }
+    const double eps_p = interpolate(eps.data(), nx, pw.cx, pw.cz);
+    const double ux = interpolate(u.data(), nx + 1, pw.fx, pw.cz);
+    const double uz = interpolate(w.data(), nx, pw.cx, pw.fz);
     const double slip = std::hypot(ux - p.velocity_x[k], uz - p.velocity_z[k]);
     beta_[k] = drag_coefficient(suspension_, eps_p, slip);
     if (extras) {
@@ -597,27 +600,11 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     }
     if (params_.added_mass > 0.0) {  // the fluid's implicit added-mass inertia A (fluid.hpp)
       const double av = added_mass_[k] * inv_cell;
-      for (int b = 0; b < pw.cz.count; ++b) {
-        const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
-        for (int a = 0; a < pw.fx.count; ++a) drag.inertia_x[base + a] += av * pw.cz.w[b] * pw.fx.w[a];
-      }
-      for (int b = 0; b < pw.fz.count; ++b) {
-        const Eigen::Index base = Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
-        for (int a = 0; a < pw.cx.count; ++a) drag.inertia_z[base + a] += av * pw.fz.w[b] * pw.cx.w[a];
-      }
+      deposit_on_faces(pw, nx, av, av, drag.inertia_x, drag.inertia_z);
     }
-    if (extras) {  // −(B u* − M) takes the source as part of M
-      for (int b = 0; b < pw.cz.count; ++b) {
-        const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
-        const double wb = source_x[k] * inv_cell * pw.cz.w[b];
-        for (int a = 0; a < pw.fx.count; ++a) source_faces_x[base + a] += wb * pw.fx.w[a];
-      }
-      for (int b = 0; b < pw.fz.count; ++b) {
-        const Eigen::Index base = Eigen::Index(pw.fz.first + b) * nx + pw.cx.first;
-        const double wb = source_z[k] * inv_cell * pw.fz.w[b];
-        for (int a = 0; a < pw.cx.count; ++a) source_faces_z[base + a] += wb * pw.cx.w[a];
-      }
-    }
+    if (extras)  // −(B u* − M) takes the source as part of M
+      deposit_on_faces(pw, nx, source_x[k] * inv_cell, source_z[k] * inv_cell, source_faces_x,
+                       source_faces_z);
   }
   if (extras) {
     drag.momentum_x += source_faces_x;

@@ -286,10 +286,8 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   const FaceVoidage new_f = faces_for(new_eps, next_faces);
   const Eigen::VectorXd& u = x_velocity_;
   const Eigen::VectorXd& w = z_velocity_;
-  // p^n [Pa] in the predictor (incremental projection), or none (non-incremental).
-  const Eigen::VectorXd pn = params_.incremental_projection
-                                 ? pressure_
-                                 : Eigen::VectorXd(Eigen::VectorXd::Zero(pressure_.size()));
+  const Eigen::VectorXd& pn = pressure_;  // p^n [Pa]
+  const bool incremental = params_.incremental_projection;
 
   // Old mass fluxes ε^n_f u^n on every face.
   Eigen::VectorXd mu(u.size()), mw(w.size());
@@ -348,14 +346,15 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                    (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
                                     eps_corner(i, j) * (uf - u_at(i, j - 1))) /
                                        (dz * dz));
-      // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ.
-      const double grad_old = new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx);
-      flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho)) /
-                  (1.0 + dt * drag.coefficient_x[f] / (rho * new_f.x[x_face_index(i, j)]));
-      if (inertia)  // the same, with the added mass's A (u* − u^n) on the left
-        flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
-                     drag.inertia_x[f] / rho * uf) /
-                    (1.0 + (dt * drag.coefficient_x[f] + drag.inertia_x[f]) / (rho * new_f.x[f]));
+      // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ; the added
+      // mass's A (u* − u^n) on the left (A = 0 without: the same bits as the formula
+      // without it).
+      const double grad_old =
+          incremental ? new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx) : 0.0;
+      const double added = inertia ? drag.inertia_x[f] : 0.0;
+      flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
+                   added / rho * uf) /
+                  (1.0 + (dt * drag.coefficient_x[f] + added) / (rho * new_f.x[f]));
     }
 
   // z-momentum on the interior z-faces.
@@ -379,15 +378,12 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                                    (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
                                     eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
                                        (dz * dz));
-      const double grad_old = new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz);
-      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[z_face_index(i, j)] * g - grad_old +
-                                 drag.momentum_z[f] / rho)) /
-                  (1.0 + dt * drag.coefficient_z[f] / (rho * new_f.z[z_face_index(i, j)]));
-      if (inertia)
-        flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g - grad_old +
-                                   drag.momentum_z[f] / rho) +
-                     drag.inertia_z[f] / rho * wf) /
-                    (1.0 + (dt * drag.coefficient_z[f] + drag.inertia_z[f]) / (rho * new_f.z[f]));
+      const double grad_old =
+          incremental ? new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz) : 0.0;
+      const double added = inertia ? drag.inertia_z[f] : 0.0;
+      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g - grad_old + drag.momentum_z[f] / rho) +
+                   added / rho * wf) /
+                  (1.0 + (dt * drag.coefficient_z[f] + added) / (rho * new_f.z[f]));
     }
   drag_velocity_x_ = Eigen::VectorXd::Zero(u.size());
   drag_velocity_z_ = Eigen::VectorXd::Zero(w.size());
@@ -405,13 +401,15 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   }
   // Pressure Poisson: −∇·(κ_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt, κ_f = ε_f (with added
   // mass ε_f²/(ε_f + A/ρ) on the faces that carry it).
-  FaceVoidage kappa = new_f;
+  FaceVoidage with_inertia;
   if (inertia) {
-    for (Eigen::Index f = 0; f < kappa.x.size(); ++f)
-      if (drag.inertia_x[f] > 0.0) kappa.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
-    for (Eigen::Index f = 0; f < kappa.z.size(); ++f)
-      if (drag.inertia_z[f] > 0.0) kappa.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
+    with_inertia = new_f;
+    for (Eigen::Index f = 0; f < new_f.x.size(); ++f)
+      if (drag.inertia_x[f] > 0.0) with_inertia.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
+    for (Eigen::Index f = 0; f < new_f.z.size(); ++f)
+      if (drag.inertia_z[f] > 0.0) with_inertia.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
   }
+  const FaceVoidage& kappa = inertia ? with_inertia : new_f;
   if (!same_faces(kappa, factorised_faces_)) assemble_poisson(kappa);
   Eigen::VectorXd rhs(nx * nz);
   for (int j = 0; j < nz; ++j)

@@ -332,9 +332,9 @@ nlohmann::json coupling_json(const CouplingParameters& c) {
           {"substeps", c.substeps},
           {"fluid_time_step", c.fluid.time_step},
           {"side_walls", c.fluid.side_walls == SideWallCondition::no_slip ? "no_slip" : "free_slip"}};
-  // The optional forces only when on: model-A run files keep their form.
   // Absent in run files before 2026-12-15 (non-incremental): a restart of one is refused.
   j["projection"] = c.fluid.incremental_projection ? "incremental" : "non-incremental";
+  // The optional forces only when on: model-A run files keep their form.
   if (c.added_mass != 0.0) j["added_mass"] = c.added_mass;
   if (c.saffman_lift) j["saffman_lift"] = true;
   return j;
