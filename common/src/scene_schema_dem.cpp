@@ -175,6 +175,16 @@ std::vector<KeySpec> dem_scene_keys() {
        "dense at fluid.time_step = 5e-4 s (results/cfd-dem-homogeneity/); it reproduces the "
        "runs made before 2026-12-15",
        "\"incremental\"", false, {}, {"incremental", "non-incremental"}},
+      {"fluid.wall_kernel", ValueKind::string, "",
+       "CFD-DEM: how the voidage kernel meets the side walls (dem/coupling.hpp); default "
+       "reflected: the kernel is mirrored at the wall, so a wall cell holds the beads' exact "
+       "volume (PHYSICS.md §4), and with bead centres spread uniformly over the width they can "
+       "reach, [d/2, width - d/2], a wall cell of 2.5 d reads 20 % dilute (the wall's excluded "
+       "layer); accessible: the kernel is placed at the centre mapped from [d/2, width - d/2] "
+       "onto [0, width], so that such a suspension reads uniform up to the walls (the excluded "
+       "layer is left out of the voidage the drag sees; total solid volume unchanged); a "
+       "sub-grid wall model outside PHYSICS.md, results/cfd-dem-homogeneity/",
+       "\"reflected\"", false, {}, {"reflected", "accessible"}},
       {"fluid.saffman_lift", ValueKind::boolean, "",
        "CFD-DEM: the Saffman lift with Mei's correction on each bead (PHYSICS.md §3 makes it "
        "optional; common/fluid_forces.hpp); default false: model A of the seed has none, and "

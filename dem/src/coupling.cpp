@@ -154,6 +154,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   c.fluid.time_step = c.substeps * dem_time_step;
   c.added_mass = r.added_mass;
   c.saffman_lift = r.saffman_lift;
+  c.accessible_wall_kernel = r.accessible_wall_kernel;
   return c;
 }
 
@@ -163,6 +164,7 @@ void CfdDemCoupling::set_constants(const DemSystem& bed) {
   particle_mass_ = suspension_.particle_mass();
   cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
   half_width_ = 3.0 * params_.smoothing_width;
+  diameter_ = bed.parameters().particles.diameter;
 }
 
 CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
@@ -384,10 +386,16 @@ void CfdDemCoupling::compute_weights(const ParticleSet& p, double base) {
                            format(base) + " m; raise dem.container_height");
   }
   const auto n = static_cast<std::int64_t>(p.size());
+  // fluid.wall_kernel = "accessible": the centre's reachable range [d/2, L − d/2] mapped
+  // onto [0, L] (a bead pressed into a wall by its overlap maps onto the wall).
+  const double r = 0.5 * diameter_;
+  const bool mapped = params_.accessible_wall_kernel;
+  const double stretch = lx / (lx - 2.0 * r);
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (std::int64_t kk = 0; kk < n; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
-    const double sx = p.x[k], sz = p.z[k] - params_.grid_bottom;
+    const double sx = mapped ? std::clamp((p.x[k] - r) * stretch, 0.0, lx) : p.x[k];
+    const double sz = p.z[k] - params_.grid_bottom;
     ParticleWeights& w = weights_[k];
     axis_weights(sx, 0.0, lx, f.cells_x, false, w.cx);
     axis_weights(sx, 0.0, lx, f.cells_x, true, w.fx);

@@ -334,7 +334,8 @@ nlohmann::json coupling_json(const CouplingParameters& c) {
           {"side_walls", c.fluid.side_walls == SideWallCondition::no_slip ? "no_slip" : "free_slip"}};
   // Absent in run files before 2026-12-15 (non-incremental): a restart of one is refused.
   j["projection"] = c.fluid.incremental_projection ? "incremental" : "non-incremental";
-  // The optional forces only when on: model-A run files keep their form.
+  // The optional forces and the wall model only when on: model-A run files keep their form.
+  if (c.accessible_wall_kernel) j["wall_kernel"] = "accessible";
   if (c.added_mass != 0.0) j["added_mass"] = c.added_mass;
   if (c.saffman_lift) j["saffman_lift"] = true;
   return j;

@@ -179,6 +179,7 @@ DemScene dem_scene_from_scene(const Scene& scene) {
     c.added_mass = scene.number("closures.added_mass");  // the C the 1D models use too
     c.saffman_lift = scene.boolean("fluid.saffman_lift");
     c.incremental_projection = scene.string("fluid.projection") == "incremental";
+    c.accessible_wall_kernel = scene.string("fluid.wall_kernel") == "accessible";
     s.fluidize_time = scene.number("dem.fluidize_time");
     if (c.cell_size < d)
       fail(scene, "fluid.cell_size = " + number_text(c.cell_size) +

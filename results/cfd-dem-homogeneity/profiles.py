@@ -11,8 +11,11 @@ piston stays still; the clock starts after the 3 s fluidization):
   - the vertical profile of fields.csv's solid fraction;
   - the rms of the probe bands' solid fraction (probes.csv), a measure of band structure;
   - the lateral profile over the fluid grid's columns (fluid/*.vti, rows inside the same
-    interior band): solid fraction and superficial fluid flux eps*w.
-Writes DEST_DIR/summary.csv, vertical.csv, lateral.csv and table.md.
+    interior band): solid fraction and superficial fluid flux eps*w;
+  - the wall layer from the particle snapshots (snapshots/*.vtp, the same band): the number
+    of bead centres per bin of d/4 across the channel, relative to the channel's mean,
+    and the beads' mean vertical velocity in each bin (the time-mean circulation).
+Writes DEST_DIR/summary.csv, vertical.csv, lateral.csv, wall_layer.csv and table.md.
 """
 import csv
 import glob
@@ -80,6 +83,42 @@ def case_profiles(d):
                 phi_acc[i] += 1.0 - e
                 flux_acc[i] += e * vel[3 * (j * nx + i) + 1]
             n += 1
+    # The wall layer: bead centres and vertical velocities from the snapshots, whose clock
+    # (simulation time) runs ahead of fields.csv's (time since the piston start) by t_start.
+    import json
+    t_start = json.load(open(os.path.join(d, 'summary.json')))['end_time'] - max(by_time)
+    width = float(re.search(r'\[channel\]\s*width\s*=\s*([0-9.eE+-]+)',
+                                  open(os.path.join(d, 'scene.toml')).read()).group(1))
+    snaps = sorted(glob.glob(os.path.join(d, 'snapshots', '*.vtp')))
+    bins = None
+    for f in snaps:
+        s = open(f).read()
+        t = float(re.search(r'Name="TIME"[^>]*>([^<]*)<', s).group(1))
+        if t < t_start + T_SKIP:
+            continue
+        arrays = dict(re.findall(r'<DataArray[^>]*Name="(\w+)"[^>]*>(.*?)</DataArray>', s, re.S))
+        pts = [float(x) for x in re.search(r'<Points><DataArray[^>]*>(.*?)</DataArray>', s, re.S).group(1).split()]
+        vel = [float(x) for x in arrays['velocity'].split()]
+        diam = float(arrays['diameter'].split()[0])
+        if bins is None:
+            nb = int(round(4 * width / diam))
+            bins = [[0, 0.0] for _ in range(nb)]
+        for i in range(len(pts) // 3):
+            z = pts[3 * i + 2]
+            if 0.4 * mean_z <= z < 1.6 * mean_z:
+                # A bead pressed into the wall (overlap ~1e-7 m) counts as touching it.
+                x = min(max(pts[3 * i], 0.5 * diam), width - 0.5 * diam)
+                b = min(len(bins) - 1, int(x / width * len(bins)))
+                bins[b][0] += 1
+                bins[b][1] += vel[3 * i + 2]
+    wall_layer = []
+    if bins:
+        # Relative to the mean over the bins a centre can reach (at least d/2 from a wall).
+        dx = width / len(bins)
+        reach = [b for k, b in enumerate(bins) if min(k * dx, width - (k + 1) * dx) >= 0.5 * diam - 1e-12]
+        mean_count = sum(b[0] for b in reach) / len(reach)
+        wall_layer = [((k + 0.5) * dx, b[0] / mean_count, b[1] / b[0] if b[0] else float('nan'))
+                      for k, b in enumerate(bins)]
     lateral = []
     if n:
         dx = spacing[0]
@@ -90,13 +129,33 @@ def case_profiles(d):
         'vertical': sorted((z, sum(v) / len(v)) for z, v in vertical.items()),
         'rms': rms,
         'lateral': lateral,
+        'wall_layer': wall_layer,
+        'width': width,
+        'diameter': diam if bins else float('nan'),
+    }
+
+
+def wall_summary(p):
+    """The wall columns' bead centres and their beads' mean vertical velocity: the bins a
+    centre can reach within one fluid cell (2.5 mm) of either wall, the centres against the
+    channel's mean over its reachable bins (1 for centres spread uniformly), the velocity
+    beside the core's (the middle fifth of the channel)."""
+    near = [(n, v) for x, n, v in p['wall_layer']
+            if 0.5 * p['diameter'] < min(x, p['width'] - x) < 2.5e-3 and n > 0]
+    core = [(x, n, v) for x, n, v in p['wall_layer'] if abs(x / p['width'] - 0.5) < 0.1 and n > 0]
+    if not near:
+        return {'wall_centres_rel': float('nan'), 'vz_wall_mm_s': float('nan'), 'vz_core_mm_s': float('nan')}
+    return {
+        'wall_centres_rel': round(sum(n for n, _ in near) / len(near), 3),
+        'vz_wall_mm_s': round(1e3 * sum(n * v for n, v in near) / sum(n for n, _ in near), 2),
+        'vz_core_mm_s': round(1e3 * sum(n * v for x, n, v in core) / sum(n for _, n, _ in core), 2),
     }
 
 
 def main():
     out, dest = sys.argv[1], sys.argv[2]
     cases = [line.split()[0] for line in open(os.path.join(out, 'cases.txt')) if line.strip()]
-    summary, vertical, lateral = [], [], []
+    summary, vertical, lateral, wall_layer = [], [], [], []
     for c in cases:
         d = os.path.join(out, c)
         summary_json = os.path.join(d, 'summary.json')
@@ -120,11 +179,14 @@ def main():
             'lateral_phi_min': round(min(phis), 3),
             'lateral_phi_max': round(max(phis), 3),
             'flux_wall_over_min': round(wall_flux / core_flux, 2),
+            **wall_summary(p),
         })
         vertical += [(c, round(1e3 * z, 2), round(phi, 4)) for z, phi in p['vertical']]
         width = lat[-1][0] + lat[0][0]  # the last cell centre plus half a cell
         lateral += [(c, round(1e3 * x, 3), round(x / width, 4), round(phi, 4), round(q, 5))
                     for x, phi, q in lat]
+        wall_layer += [(c, round(1e3 * x, 3), round(x / p['width'], 5), round(1e3 * min(x, p['width'] - x), 3),
+                        round(n, 4), round(1e3 * v, 3)) for x, n, v in p['wall_layer']]
     with open(os.path.join(dest, 'summary.csv'), 'w', newline='') as f:
         w = csv.DictWriter(f, fieldnames=list(summary[0].keys()))
         w.writeheader()
@@ -137,15 +199,22 @@ def main():
         w = csv.writer(f)
         w.writerow(['case', 'x_mm', 'x_over_width', 'solid_fraction', 'superficial_flux_m_per_s'])
         w.writerows(lateral)
+    with open(os.path.join(dest, 'wall_layer.csv'), 'w', newline='') as f:
+        w = csv.writer(f)
+        w.writerow(['case', 'x_mm', 'x_over_width', 'distance_from_wall_mm', 'centres_over_uniform',
+                    'particle_vz_mm_per_s'])
+        w.writerows(wall_layer)
     with open(os.path.join(dest, 'table.md'), 'w') as f:
         f.write('| case | bed height [mm] | interior φ | vs Di Felice 0.428 | vs R–Z 0.421 | '
-                'rms φ at 2 cm | rms φ at 11 cm | lateral φ min–max | wall flux / min flux |\n')
-        f.write('|---|---|---|---|---|---|---|---|---|\n')
+                'rms φ at 2 cm | rms φ at 11 cm | lateral φ min–max | wall flux / min flux | '
+                'wall-cell centres / uniform | bead v_z at the walls, in the core [mm/s] |\n')
+        f.write('|---|---|---|---|---|---|---|---|---|---|---|\n')
         for s in summary:
             f.write(f"| {s['case']} | {s['bed_height_mm']} | {s['phi_interior']} | "
                     f"{s['vs_difelice_pct']:+} % | {s['vs_rz_pct']:+} % | {s['rms_2cm']} | "
                     f"{s['rms_11cm']} | {s['lateral_phi_min']}–{s['lateral_phi_max']} | "
-                    f"{s['flux_wall_over_min']} |\n")
+                    f"{s['flux_wall_over_min']} | {s['wall_centres_rel']} | "
+                    f"{s['vz_wall_mm_s']:+}, {s['vz_core_mm_s']:+} |\n")
     print(open(os.path.join(dest, 'table.md')).read())
 
 

@@ -10,6 +10,11 @@
 #   width-4cm          a channel twice as wide with twice the beads (the same bed height):
 #                      the walls' share of the bed halves
 #   dt-fluid-2.5e-4/-1e-4  fluid.time_step 2.5e-4 and 1e-4 s instead of 5e-4 s
+#   cell-4mm           fluid.cell_size = 4 mm instead of 2.5 mm (5 columns across instead of 8)
+#   sigma-3mm          fluid.smoothing_width = 3 mm instead of 2 mm: a smoother voidage that
+#                      would damp a lateral structure made by the grid
+#   wall-accessible    fluid.wall_kernel = accessible: the voidage leaves out the walls'
+#                      excluded layer (coupling.hpp), the test of the wall-channelling cause
 # Each run: dry settle, 3 s fluidization, 6 s of the still bed, one thread (a finished
 # case is not rerun);
 # profiles.py then measures the interior solid fraction, the vertical and lateral profiles
@@ -39,6 +44,9 @@ added-mass-lift closures.added_mass=0.5 fluid.saffman_lift=true
 width-4cm channel.width=0.04 particles.count=5000
 dt-fluid-2.5e-4 fluid.time_step=2.5e-4
 dt-fluid-1e-4 fluid.time_step=1e-4
+cell-4mm fluid.cell_size=4.0e-3
+sigma-3mm fluid.smoothing_width=3.0e-3
+wall-accessible fluid.wall_kernel=accessible
 CASES
 run_case() {
   name="$1"; shift

@@ -6,6 +6,8 @@
 #   fluid.smoothing_width  1.5, 2.0 (default), 3.0 mm
 #   dem.steps_per_collision (DEM dt = t_c/N)  30, 50 (default), 80
 #   dem.normal_stiffness   200 (default), 500, 1000 N/m
+#   fluid.time_step        5e-4 (default), 2.5e-4, 1e-4 s (the coupling step, which the
+#                          non-incremental projection was sensitive to: results/cfd-dem-homogeneity/)
 # Each run: dry settle, 3 s fluidization, 5 s (10 cycles) of the vibrated bed; then
 # `voidwave analyze --discard 1`: mean bed height (bed expansion), the 2 Hz harmonic of the
 # solid fraction versus height (spatial growth rate, phase speed), and the 5 cm probe's peak
@@ -35,6 +37,8 @@ N-30 dem.steps_per_collision=30
 N-80 dem.steps_per_collision=80
 kn-500 dem.normal_stiffness=500
 kn-1000 dem.normal_stiffness=1000
+dtf-2.5e-4 fluid.time_step=2.5e-4
+dtf-1e-4 fluid.time_step=1e-4
 CASES
 run_case() {
   name="$1"; shift

@@ -172,10 +172,10 @@ struct SmallBed {
 // the cells at the walls and on the piston included. The kernel reflected at the walls and
 // the piston continues the lattice across them (a bead touching the wall has its image d
 // away, one lattice spacing), so no wall cell reads dilute: every cell within 0.1 %, and
-// the particle volume to round-off. (A kernel placed on centres mapped from [d/2, L − d/2]
-// onto [0, L], tried on 2026-12-15 as a cure for the dilute wall columns of the still seed
-// bed, reads the wall columns 12 % dense and the core 3 % dilute here: the wall columns
-// the seed bed shows are in the beads, not in the kernel; results/cfd-dem-homogeneity/.)
+// the particle volume to round-off. (The accessible kernel of fluid.wall_kernel, placed on
+// centres mapped from [d/2, L − d/2] onto [0, L], reads this lattice 10 % dense at the
+// walls and 5 % dilute in the core: it is made for beads spread uniformly over the width
+// they can reach, the next test, which is what the seed bed's are.)
 TEST(CfdDem, UniformBedDepositsAUniformVoidageUpToTheWalls) {
   vd::DemParameters p = bead_parameters(0.02, 0.06, 1000.0);
   p.integration.initial_overlap_tolerance = 1e-12;  // the lattice's round-off contacts
@@ -206,6 +206,59 @@ TEST(CfdDem, UniformBedDepositsAUniformVoidageUpToTheWalls) {
   const double cell = cp.fluid.cell_width * h * cp.slab_depth;
   EXPECT_NEAR((1.0 - eps.array()).sum() * cell, 600 * cp.fluid.suspension.particle_volume(),
               1e-12 * 600 * cp.fluid.suspension.particle_volume());
+}
+
+// The side walls' excluded layer (coupling.hpp, fluid.wall_kernel): bead centres spread
+// uniformly over the width they can reach, [d/2, L − d/2] (rows of 10 beads 1.9 d apart,
+// each row offset by the golden-ratio sequence over one spacing), hold the core's solid
+// fraction over L − d only: the reflected kernel (the exact bead volume) reads the channel
+// short of the core by an excluded width Σ_i (1 − φ_i/φ_core) Δx = d (d/2 at each wall),
+// most of it in the wall columns (the still seed bed's dilute wall columns,
+// results/cfd-dem-homogeneity/); the accessible kernel reads every column at the core's.
+// Tolerance 2 % (of d and of φ_core): 200 rows give each column ~170 beads per 2 cm, and
+// the golden-ratio offsets spread them to a discrepancy of order 1/200. The total solid
+// volume is the beads' in both.
+TEST(CfdDem, AccessibleWallKernelReadsUniformlySpreadCentresUniform) {
+  vd::DemParameters p = bead_parameters(0.02, 0.24, 1000.0);
+  const double d = p.particles.diameter, spacing = 1.9 * d;
+  vd::ParticleSet beads;
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int j = 0; j < 200; ++j) {
+    const double offset = spacing * std::fmod(j * golden, 1.0);
+    for (int i = 0; i < 10; ++i) beads.add(0.5 * d + offset + i * spacing, 0.5 * d + j * 1.05 * d);
+  }
+  double ratio[2], excluded[2], worst[2];
+  for (int accessible = 0; accessible < 2; ++accessible) {
+    vd::DemSystem bed(p, beads, {1, 100});
+    vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, request(0.0, d));
+    cp.accessible_wall_kernel = accessible == 1;
+    vd::CfdDemCoupling coupling(bed, cp);
+    const Eigen::VectorXd& eps = coupling.fluid().voidage();
+    const int nx = cp.fluid.cells_x;
+    const double h = cp.fluid.cell_height;
+    ASSERT_EQ(nx, 8);
+    std::vector<double> column(nx, 0.0);
+    for (int j = 0; j < cp.fluid.cells_z; ++j) {
+      const double z0 = cp.grid_bottom + j * h;
+      if (z0 < 0.01 || z0 + h > 0.20) continue;  // inside the 21 cm stack, away from its ends
+      for (int i = 0; i < nx; ++i) column[i] += 1.0 - eps[j * nx + i];
+    }
+    const double core = (column[3] + column[4]) / 2.0;  // 7.5-12.5 mm: beyond the kernel's reach of the walls
+    ratio[accessible] = (column[0] + column[nx - 1]) / (2.0 * core);
+    excluded[accessible] = 0.0;
+    for (int i = 0; i < nx; ++i) excluded[accessible] += (1.0 - column[i] / core) * cp.fluid.cell_width;
+    worst[accessible] = 0.0;
+    for (int i = 0; i < nx; ++i) worst[accessible] = std::max(worst[accessible], std::abs(column[i] / core - 1.0));
+    const double cell = cp.fluid.cell_width * h * cp.slab_depth;
+    EXPECT_NEAR((1.0 - eps.array()).sum() * cell, 2000 * cp.fluid.suspension.particle_volume(),
+                1e-12 * 2000 * cp.fluid.suspension.particle_volume());
+  }
+  std::printf("wall columns / core: reflected %.4f, accessible %.4f; excluded width / d: %.4f, %.4f\n",
+              ratio[0], ratio[1], excluded[0] / d, excluded[1] / d);
+  EXPECT_NEAR(excluded[0], d, 0.02 * d);
+  EXPECT_LT(ratio[0], 0.9);  // the wall columns read dilute ...
+  EXPECT_NEAR(excluded[1], 0.0, 0.02 * d);
+  EXPECT_LT(worst[1], 0.02);  // ... or, accessible, every column at the core's
 }
 
 // The exchange is equal and opposite at every fluid step (coupling.hpp): the drag summed

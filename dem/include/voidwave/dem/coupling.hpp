@@ -87,6 +87,15 @@ struct CouplingParameters {
   bool pressure_gradient_force = true;  // −V_p ∇p (model A); off only for tests
   double added_mass = 0.0;        // C (closures.added_mass; 0: none, model A)
   bool saffman_lift = false;      // Saffman–Mei lift (fluid.saffman_lift)
+  // fluid.wall_kernel: false (reflected, the default): the kernel sits on the bead centre,
+  // mirrored at the side walls: the exact bead volume per cell (PHYSICS.md §4), which
+  // leaves out the walls' excluded layers (no centre within d/2 of a wall): centres spread
+  // uniformly over [d/2, L − d/2] read the channel short of the core's solid fraction by a
+  // width d, most of it in the wall columns (0.85 of the core at Δx = 2.5 d, σ = 2 d).
+  // true (accessible): the kernel sits at x' = (x − d/2) L/(L − d), the centre mapped onto
+  // [0, L], so such beads read uniform up to the walls; the same weights interpolate the
+  // fluid to the bead (the exchange stays conservative), the total solid volume is unchanged.
+  bool accessible_wall_kernel = false;
 };
 
 // Time split of a coupled run [s of wall clock].
@@ -178,6 +187,7 @@ class CfdDemCoupling {
   FluidSolver fluid_;
   std::int64_t start_step_ = 0;
   double particle_volume_ = 0.0, particle_mass_ = 0.0, cell_volume_ = 0.0, half_width_ = 0.0;
+  double diameter_ = 0.0;
   Suspension suspension_;
   std::vector<ParticleWeights> weights_;
   std::vector<double> beta_;  // β_p of the last exchange [kg/s]
@@ -208,6 +218,7 @@ struct CouplingRequest {
   double added_mass = 0.0;        // C
   bool saffman_lift = false;
   bool incremental_projection = true;  // fluid.projection (fluid.hpp)
+  bool accessible_wall_kernel = false;  // fluid.wall_kernel = "accessible"
 };
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& request);
