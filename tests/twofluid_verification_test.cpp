@@ -10,6 +10,7 @@
 #include "voidwave/stability/local.hpp"
 #include "voidwave/twofluid/column.hpp"
 #include "voidwave/twofluid/integrator.hpp"
+#include "voidwave/twofluid/run.hpp"
 
 namespace voidwave {
 namespace {
@@ -66,6 +67,33 @@ TEST(TwoFluid, ParticleVolumeConservedInTheForcedPistonBed) {
   in.advance_to(2.0);
   const double v0 = col.particle_volume(y0.data()), v1 = col.particle_volume(in.state());
   EXPECT_LT(std::abs(v1 - v0) / v0, 1e-12);
+}
+
+// The steady bed a piston run starts from (run.hpp), with the stiff closures of the
+// response fit on the CFD-DEM seed runs (results/constitutive-laws/dem/: contact P_p with
+// scale 7.296 Pa, P'(phi0) = 104 Pa, mu_p = 0.806 Pa s) in the seed scene's column (256
+// cells over 0.3058 m, 0.06545 m of solid). The relaxation fails CVODE's error test at the
+// bed surface at t = 70.35 s, while the beads are within 1.8e-8 m/s of rest and only the
+// freeboard (phi ~ 0) still moves at 4e-5 m/s; it now returns the last whole second's
+// state. Asserted: a state, at rest where the beads are (phi/phi0-weighted |v| below the
+// 1e-7 m/s it accepts), holding the solid volume to 1e-9 (the integrator's tolerance).
+TEST(TwoFluid, SteadyBedOfAStiffFittedPressureSettles) {
+  ColumnParameters p;
+  p.closures.particle_pressure = ContactPressure{7.296273402392902, 0.64};
+  p.closures.particle_viscosity = ConstantViscosity{0.80577011812449106};
+  const double phi0 = uniform_solid_fraction(p.suspension, p.closures, 0.03);
+  // As twofluid_run_from_scene: 2500 beads in the 2 cm x d slab, the column twice the bed.
+  const double solid = 2500 * p.suspension.particle_volume() / (0.02 * p.suspension.particle_diameter);
+  p.length = 2.0 * solid / phi0;
+  p.cells = 256;
+  const TwoFluidColumn col(p);
+  std::vector<double> y;
+  ASSERT_NO_THROW(y = steady_bed(col, phi0, solid, {}));
+  double beads = 0.0;
+  for (int i = 0; i < col.cells(); ++i)
+    beads = std::max(beads, std::min(1.0, y[2 * i] / phi0) * std::abs(y[2 * i + 1]));
+  EXPECT_LT(beads, 1e-7);
+  EXPECT_NEAR(col.particle_volume(y.data()), col.particle_volume(col.bed_state(phi0, solid).data()), 1e-9 * solid);
 }
 
 TEST(TwoFluid, LinearPressurePassingPackingStopsWithAClearMessage) {

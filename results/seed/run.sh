@@ -11,17 +11,25 @@
 #                          all four cases
 #   spacetime.png          phi(z, t), U = 0.030 vibrated
 #   dispersion.png         mean-square displacement versus lag, U = 0.030 vibrated
-# usage: results/seed/run.sh [--smoke]
-#   full:  runs the scenes into out/ (hours on one core; SEED_RUNS=DIR reuses finished runs
-#          DIR/seed-<case>), writes the PNGs here and out/summary-<case>.json
+# usage: results/seed/run.sh [--smoke] [-P jobs]
+#   full:  runs the scenes into out/ (~8 min each on one core; -P 2 runs two at a time, each
+#          on one thread; the vibrated ones run 12 s, 24 cycles, so that 22 remain after the
+#          1 s discard; SEED_RUNS=DIR reuses finished runs DIR/seed-<case>), writes the PNGs
+#          here and out/summary-<case>.json
 #   smoke: 300 beads, 1.5 s per case (CI, about a minute): the same pipeline into out/smoke,
 #          PNGs there too (the committed PNGs are the full study's)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scenes="$here/../../scenes"
-smoke=0
-[ "${1:-}" = "--smoke" ] && smoke=1
+smoke=0 jobs=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --smoke) smoke=1; shift ;;
+    -P) jobs="$2"; shift 2 ;;
+    *) echo "usage: $0 [--smoke] [-P jobs]" >&2; exit 2 ;;
+  esac
+done
 if [ $smoke = 1 ]; then
   out="$here/out/smoke" figs="$here/out/smoke" probe=0.010 discard=0.25 window_z=0.008
   sets=(--set particles.count=300 --set dem.container_height=0.06 --set dem.settle_max_time=0.5
@@ -32,13 +40,31 @@ else
   sets=()
 fi
 mkdir -p "$out"
-for c in u030-vibrated u018-vibrated u030-still u018-still; do
-  run="$out/seed-$c"
-  if [ $smoke = 0 ] && [ -n "${SEED_RUNS:-}" ] && [ -f "$SEED_RUNS/seed-$c/summary.json" ]; then
-    run="$SEED_RUNS/seed-$c"
+cases=(u030-vibrated u018-vibrated u030-still u018-still)
+run_dir() {  # where case $1's DEM run is (or goes)
+  if [ $smoke = 0 ] && [ -n "${SEED_RUNS:-}" ] && [ -f "$SEED_RUNS/seed-$1/summary.json" ]; then
+    echo "$SEED_RUNS/seed-$1"
   else
-    "$bin" dem "$scenes/seed-dem-$c.toml" "${sets[@]}" --out "$run" --json > "$out/run-$c.json" 2> "$out/run-$c.log"
+    echo "$out/seed-$1"
   fi
+}
+run_case() {  # the DEM run of case $1, unless it is there already
+  local c="$1" run
+  run="$(run_dir "$c")"
+  if [ -f "$run/summary.json" ] && ! grep -q '"interrupted"' "$run/summary.json"; then return 0; fi
+  local extra=()
+  [ $jobs -gt 1 ] && extra+=(--set dem.threads=1)
+  case $c in *vibrated) [ $smoke = 0 ] && extra+=(--set dem.duration=12) ;; esac
+  "$bin" dem "$scenes/seed-dem-$c.toml" "${sets[@]}" "${extra[@]}" --out "$run" --json \
+    > "$out/run-$c.json" 2> "$out/run-$c.log"
+}
+export -f run_case run_dir
+export bin scenes out smoke jobs SEED_RUNS
+export sets_str="$(printf '%s\n' "${sets[@]}")"  # one option word a line
+printf '%s\n' "${cases[@]}" |
+  xargs -P "$jobs" -I{} bash -c 'sets=(); [ -n "$sets_str" ] && mapfile -t sets <<< "$sets_str"; run_case {}'
+for c in "${cases[@]}"; do
+  run="$(run_dir "$c")"
   freq=()
   case $c in *still) freq=(--frequency 2) ;; esac
   "$bin" analyze "$run" --discard "$discard" "${freq[@]}" --json > "$out/summary-$c.json"

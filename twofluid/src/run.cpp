@@ -309,13 +309,30 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
                                const IntegratorOptions& options) {
   ColumnIntegrator in(unforced, unforced.bed_state(phi0, solid_height), 0.0, options);
+  std::vector<double> last = in.state_copy();  // at the last whole second reached
+  double beads = std::numeric_limits<double>::infinity();
   for (double t = 1.0; t <= 200.0; t += 1.0) {
-    in.advance_to(t);
+    try {
+      in.advance_to(t);
+    } catch (const NumericalError&) {
+      // A stiff P_p can fail the error test at the bed surface while the freeboard's v,
+      // which no bead follows (φ at the dilute floor), still drifts (a fitted P' ≈ 100 Pa:
+      // at t = 70.35 s, repeatably, the freeboard at 4e-5 m/s, the beads' velocity weighted
+      // by φ/φ0 at 1.8e-8 m/s). A bed within 10 times the criterion is steady for any run
+      // (2e-8 m/s moves it 0.2 um in 10 s): keep the last whole second's state.
+      if (beads < 1e-7) break;
+      throw;
+    }
+    last = in.state_copy();
     double vmax = 0.0;
-    for (int i = 0; i < unforced.cells(); ++i) vmax = std::max(vmax, std::abs(in.state()[2 * i + 1]));
+    beads = 0.0;
+    for (int i = 0; i < unforced.cells(); ++i) {
+      vmax = std::max(vmax, std::abs(last[2 * i + 1]));
+      beads = std::max(beads, std::min(1.0, last[2 * i] / phi0) * std::abs(last[2 * i + 1]));
+    }
     if (vmax < 1e-8) break;
   }
-  return in.state_copy();
+  return last;
 }
 
 std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run) {

@@ -56,10 +56,16 @@ for u, label in (("u030", "0.030"), ("u018", "0.018")):
         mu = t["closures"].get("particle_viscosity", {}).get("value")
         fit = t["fit"]
         mu_err = None
+        mu_cell = None
         if "closures.particle_viscosity.value" in fit["parameters"]:
-            mu_err = fit["standard_errors"][fit["parameters"].index("closures.particle_viscosity.value")]
+            k = fit["parameters"].index("closures.particle_viscosity.value")
+            mu_err = fit["standard_errors"][k]
+            if mu is None:  # not determined by these data: the fit's value, flagged
+                mu_cell = f"not determined ({g(fit['values'][k], 2)} ± {g(mu_err, 2)})"
+        if mu_cell is None:
+            mu_cell = f"{g(mu, 3)} ± {g(mu_err, 2)}"
         row = f"| {m if m != 'response-a05' else 'response, A = 0.5 mm at 2 Hz alone'} | {g(s['pressure_slope'], 4)} ± {g(s['pressure_slope_error'], 2)} | "
-        row += f"{g(mu, 3)} ± {g(mu_err, 2)} | {g(fit['residuals']['reduced_chi_square'], 3)} | {s['classification']} | "
+        row += f"{mu_cell} | {g(fit['residuals']['reduced_chi_square'], 3)} | {s['classification']} | "
         pw = wave(load_json(os.path.join(d, f"heldout-{m}.json")))
         if pw and held:
             row += f"{g(pw[0])} ({g(held[0])}) | {100 * (pw[0] - held[0]) / abs(held[0]):.0f} % | {g(pw[2])} ({g(held[2])}) | {100 * (pw[2] - held[2]) / abs(held[2]):.0f} % |"

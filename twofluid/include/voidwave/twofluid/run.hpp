@@ -63,7 +63,10 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene);
 // Steady state of the unforced piston bed holding `solid_height`, by integrating the same
 // right-hand side without forcing from a uniform bed until max |v| < 1e-8 m/s (or 200 s):
 // 10 nm/s moves a bead by 10 um over the bed's slowest relaxation time (~1000 s, the
-// least stable global mode), far below a cell.
+// least stable global mode), far below a cell. If the integrator fails on the way while
+// the beads (|v| weighted by φ/φ0, which leaves out the bead-free freeboard) are within
+// 1e-7 m/s of rest, the last whole second's state is returned (a stiff P_p fails at the
+// bed surface so; tests/twofluid_verification_test.cpp); otherwise the failure is thrown.
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
                                const IntegratorOptions& options);
 
