@@ -15,7 +15,10 @@ piston stays still; the clock starts after the 3 s fluidization):
   - the wall layer from the particle snapshots (snapshots/*.vtp, the same band): the number
     of bead centres per bin of d/4 across the channel, relative to the channel's mean,
     and the beads' mean vertical velocity in each bin (the time-mean circulation).
-Writes DEST_DIR/summary.csv, vertical.csv, lateral.csv, wall_layer.csv and table.md.
+  - the cells' voidage spread per row (fluid/*.vti) and the excess solid fraction a bed
+    of parallel Richardson-Zaki columns with that spread would need (heterogeneity()).
+Writes DEST_DIR/summary.csv, vertical.csv, lateral.csv, wall_layer.csv, heterogeneity.csv
+and table.md.
 """
 import csv
 import glob
@@ -26,6 +29,7 @@ import sys
 
 PHI0_DIFELICE = 0.428  # PHYSICS.md §1 at U = 0.030 m/s
 PHI0_RZ = 0.421        # Richardson-Zaki with n(Re_t) (tests/dem/coupling_test.cpp)
+RZ_EXPONENT = 2.7389   # n = 4.45 Re_t^-0.1 at Re_t = 134 (the same)
 T_SKIP = 2.0           # s after the piston start
 
 
@@ -62,6 +66,7 @@ def case_profiles(d):
     files = sorted(glob.glob(os.path.join(d, 'fluid', '*.vti')))
     files = files[len(files) // 3:]  # the last 4 s of 6
     phi_acc = flux_acc = None
+    rows_acc = {}  # per row of cells: count, sum and sum of squares of the voidage
     n = 0
     for f in files:
         s = open(f).read()
@@ -76,6 +81,11 @@ def case_profiles(d):
             phi_acc, flux_acc = [0.0] * nx, [0.0] * nx
         for j in range(nz):
             z = origin[1] + (j + 0.5) * spacing[1]
+            row = rows_acc.setdefault(round(z, 6), [0, 0.0, 0.0])
+            for e in eps[j * nx:(j + 1) * nx]:
+                row[0] += 1
+                row[1] += e
+                row[2] += e * e
             if not (0.4 * mean_z <= z < 1.6 * mean_z):
                 continue
             for i in range(nx):
@@ -130,9 +140,27 @@ def case_profiles(d):
         'rms': rms,
         'lateral': lateral,
         'wall_layer': wall_layer,
+        'heterogeneity': heterogeneity(rows_acc, mean_z),
         'width': width,
         'diameter': diam if bins else float('nan'),
     }
+
+
+def heterogeneity(rows_acc, mean_z):
+    """Per row of cells inside the bed (0 < z < 1.8 mean z): the time-mean solid fraction,
+    the rms of the cells' voidage about the row's mean (over columns and time), and the
+    excess solid fraction a bed of parallel columns with that spread needs to pass U when
+    each column's beads are carried by Richardson-Zaki, U_i = V_t eps_i^n: <eps^n> = U/V_t
+    lowers the mean voidage by (n - 1)/2 var(eps)/eps to second order."""
+    out = []
+    for z in sorted(rows_acc):
+        c, s1, s2 = rows_acc[z]
+        if not (0.0 < z < 1.8 * mean_z):
+            continue
+        m = s1 / c
+        var = max(s2 / c - m * m, 0.0)
+        out.append((z, 1.0 - m, math.sqrt(var), (RZ_EXPONENT - 1.0) / 2.0 * var / m))
+    return out
 
 
 def wall_summary(p):
@@ -155,7 +183,7 @@ def wall_summary(p):
 def main():
     out, dest = sys.argv[1], sys.argv[2]
     cases = [line.split()[0] for line in open(os.path.join(out, 'cases.txt')) if line.strip()]
-    summary, vertical, lateral, wall_layer = [], [], [], []
+    summary, vertical, lateral, wall_layer, hetero = [], [], [], [], []
     for c in cases:
         d = os.path.join(out, c)
         summary_json = os.path.join(d, 'summary.json')
@@ -185,6 +213,8 @@ def main():
         width = lat[-1][0] + lat[0][0]  # the last cell centre plus half a cell
         lateral += [(c, round(1e3 * x, 3), round(x / width, 4), round(phi, 4), round(q, 5))
                     for x, phi, q in lat]
+        hetero += [(c, round(1e3 * z, 2), round(phi, 4), round(rms, 4), round(dphi, 5))
+                   for z, phi, rms, dphi in p['heterogeneity']]
         wall_layer += [(c, round(1e3 * x, 3), round(x / p['width'], 5), round(1e3 * min(x, p['width'] - x), 3),
                         round(n, 4), round(1e3 * v, 3)) for x, n, v in p['wall_layer']]
     with open(os.path.join(dest, 'summary.csv'), 'w', newline='') as f:
@@ -199,6 +229,10 @@ def main():
         w = csv.writer(f)
         w.writerow(['case', 'x_mm', 'x_over_width', 'solid_fraction', 'superficial_flux_m_per_s'])
         w.writerows(lateral)
+    with open(os.path.join(dest, 'heterogeneity.csv'), 'w', newline='') as f:
+        w = csv.writer(f)
+        w.writerow(['case', 'height_mm', 'solid_fraction', 'rms_cell_voidage', 'parallel_column_excess_phi'])
+        w.writerows(hetero)
     with open(os.path.join(dest, 'wall_layer.csv'), 'w', newline='') as f:
         w = csv.writer(f)
         w.writerow(['case', 'x_mm', 'x_over_width', 'distance_from_wall_mm', 'centres_over_uniform',

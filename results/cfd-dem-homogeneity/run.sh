@@ -62,3 +62,4 @@ export bin scene out
 xargs -P "$jobs" -L 1 bash -c 'run_case "$@"' _ < "$out/cases.txt"
 python3 "$here/profiles.py" "$out" "$here"
 gnuplot -e "dir='$here'" "$here/homogeneity.gp"
+gnuplot -e "dir='$here'" "$here/heterogeneity.gp"
