@@ -2,10 +2,12 @@
 # CFD-DEM sensitivity (issue 5): the vibrated U = 0.030 m/s seed scene
 # (scenes/seed-dem-u030-vibrated.toml) with one numerical parameter changed at a time,
 # three values each (the default in the middle or at the cheap end):
-#   fluid.cell_size        2.0, 2.5 (default), 4.0 mm
+#   fluid.cell_size        1.5, 2.0, 2.5 (default), 4.0 mm
 #   fluid.smoothing_width  1.5, 2.0 (default), 3.0 mm
 #   dem.steps_per_collision (DEM dt = t_c/N)  30, 50 (default), 80
 #   dem.normal_stiffness   200 (default), 500, 1000 N/m
+#   dem.seed               a second realisation (another lattice jitter) of the default and
+#                          of the 2 mm cell: the run-to-run scatter the changes compare with
 #   fluid.time_step        5e-4 (default), 2.5e-4, 1e-4 s (the coupling step, which the
 #                          non-incremental projection was sensitive to: results/cfd-dem-homogeneity/)
 # Each run: dry settle, 3 s fluidization, 5 s (10 cycles) of the vibrated bed; then
@@ -29,6 +31,7 @@ done
 mkdir -p "$out"
 cat > "$out/cases.txt" <<CASES
 default
+cell-1.5mm fluid.cell_size=1.5e-3
 cell-2.0mm fluid.cell_size=2.0e-3
 cell-4.0mm fluid.cell_size=4.0e-3
 sigma-1.5mm fluid.smoothing_width=1.5e-3
@@ -39,9 +42,16 @@ kn-500 dem.normal_stiffness=500
 kn-1000 dem.normal_stiffness=1000
 dtf-2.5e-4 fluid.time_step=2.5e-4
 dtf-1e-4 fluid.time_step=1e-4
+seed2 dem.seed=2
+cell-2.0mm-seed2 fluid.cell_size=2.0e-3 dem.seed=2
 CASES
 run_case() {
   name="$1"; shift
+  if [ -f "$out/$name.analysis.json" ] && [ -f "$out/$name/summary.json" ] &&
+     ! grep -q '"interrupted"' "$out/$name/summary.json" &&
+     grep -q "^duration = $duration\b" "$out/$name/scene.toml" 2>/dev/null; then
+    return 0  # done at this duration (delete out/NAME to rerun it)
+  fi
   sets=(--set dem.duration="$duration" --set dem.snapshot_interval=0 --set dem.png_interval=0 --set dem.threads=1)
   for kv in "$@"; do sets+=(--set "$kv"); done
   start=$(date +%s.%N)
