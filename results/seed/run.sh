@@ -51,7 +51,10 @@ run_dir() {  # where case $1's DEM run is (or goes)
 run_case() {  # the DEM run of case $1, unless it is there already
   local c="$1" run
   run="$(run_dir "$c")"
-  if [ -f "$run/summary.json" ] && ! grep -q '"interrupted"' "$run/summary.json"; then return 0; fi
+  # A finished full run is kept; the smoke runs always run (they are the CI's check).
+  if [ $smoke = 0 ] && [ -f "$run/summary.json" ] && ! grep -q '"interrupted"' "$run/summary.json"; then
+    return 0
+  fi
   local extra=()
   [ $jobs -gt 1 ] && extra+=(--set dem.threads=1)
   case $c in *vibrated) [ $smoke = 0 ] && extra+=(--set dem.duration=12) ;; esac
