@@ -12,7 +12,7 @@
 #   spacetime.png          phi(z, t), U = 0.030 vibrated
 #   dispersion.png         mean-square displacement versus lag, U = 0.030 vibrated
 # usage: results/seed/run.sh [--smoke] [-P jobs]
-#   full:  runs the scenes into out/ (~8 min each on one core; -P 2 runs two at a time, each
+#   full:  runs the scenes into out/ (4-8 min each on one core; -P 2 runs two at a time, each
 #          on one thread; the vibrated ones run 12 s, 24 cycles, so that 22 remain after the
 #          1 s discard; SEED_RUNS=DIR reuses finished runs DIR/seed-<case>), writes the PNGs
 #          here and out/summary-<case>.json
