@@ -164,7 +164,6 @@ void CfdDemCoupling::set_constants(const DemSystem& bed) {
   particle_mass_ = suspension_.particle_mass();
   cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
   half_width_ = 3.0 * params_.smoothing_width;
-  diameter_ = bed.parameters().particles.diameter;
 }
 
 CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
@@ -388,7 +387,7 @@ void CfdDemCoupling::compute_weights(const ParticleSet& p, double base) {
   const auto n = static_cast<std::int64_t>(p.size());
   // fluid.wall_kernel = "accessible": the centre's reachable range [d/2, L − d/2] mapped
   // onto [0, L] (a bead pressed into a wall by its overlap maps onto the wall).
-  const double r = 0.5 * diameter_;
+  const double r = 0.5 * suspension_.particle_diameter;
   const bool mapped = params_.accessible_wall_kernel;
   const double stretch = lx / (lx - 2.0 * r);
 #pragma omp parallel for num_threads(threads_) schedule(static)

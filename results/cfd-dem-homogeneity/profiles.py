@@ -22,6 +22,7 @@ and table.md.
 """
 import csv
 import glob
+import json
 import math
 import os
 import re
@@ -95,7 +96,6 @@ def case_profiles(d):
             n += 1
     # The wall layer: bead centres and vertical velocities from the snapshots, whose clock
     # (simulation time) runs ahead of fields.csv's (time since the piston start) by t_start.
-    import json
     t_start = json.load(open(os.path.join(d, 'summary.json')))['end_time'] - max(by_time)
     width = float(re.search(r'\[channel\]\s*width\s*=\s*([0-9.eE+-]+)',
                                   open(os.path.join(d, 'scene.toml')).read()).group(1))

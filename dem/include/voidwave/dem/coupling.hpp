@@ -187,7 +187,6 @@ class CfdDemCoupling {
   FluidSolver fluid_;
   std::int64_t start_step_ = 0;
   double particle_volume_ = 0.0, particle_mass_ = 0.0, cell_volume_ = 0.0, half_width_ = 0.0;
-  double diameter_ = 0.0;
   Suspension suspension_;
   std::vector<ParticleWeights> weights_;
   std::vector<double> beta_;  // β_p of the last exchange [kg/s]
