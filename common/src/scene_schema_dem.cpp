@@ -151,6 +151,18 @@ std::vector<KeySpec> dem_scene_keys() {
        "number of them); absent: 2.5 particles.diameter, PHYSICS.md §4 (cells >= 2-3 d); "
        "smaller than a bead is refused",
        "", true, {0.0, 1.0, true, false}},
+      {"fluid.cell_height", ValueKind::number, "m",
+       "CFD-DEM: height of the fluid cells (rectangular cells, PHYSICS.md §4 'Grid': the "
+       "seed's Eulerian cells were 10 mm wide and 10-15 mm high); absent: the cell width "
+       "(square cells); the allowed range is [particles.diameter, channel.height / 2]",
+       "", true, {0.0, 1.0, true, false}},
+      {"fluid.face_voidage", ValueKind::string, "",
+       "CFD-DEM: how the fluid's face voidages are deposited (dem/coupling.hpp); default "
+       "exact: the beads' volume in each face's own control volume; interior-normalised: the "
+       "face weights normalised over the interior faces, which puts the wall half cells' "
+       "volume on the first interior face (1.5x its solid fraction with 8 columns, a "
+       "negative voidage with 2); it reproduces the runs made before 2026-12-17",
+       "\"exact\"", false, {}, {"exact", "interior-normalised"}},
       {"fluid.smoothing_width", ValueKind::number, "m",
        "CFD-DEM: standard deviation sigma of the voidage kernel (triweight, support 3 sigma, "
        "dem/coupling.hpp); absent: 2 particles.diameter: the kernel's full width at half "

@@ -142,7 +142,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   const double width = bed.container.width;
   c.fluid.cells_x = std::max(1, static_cast<int>(std::lround(width / r.cell_size)));
   c.fluid.cell_width = width / c.fluid.cells_x;
-  c.fluid.cell_height = c.fluid.cell_width;
+  c.fluid.cell_height = r.cell_height > 0.0 ? r.cell_height : c.fluid.cell_width;
   const double h = c.fluid.cell_height;
   // At least one cell of liquid below the piston's lowest position: the lowest face the
   // kernel reaches is then an interior face (face weights never need renormalising).
@@ -155,6 +155,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   c.added_mass = r.added_mass;
   c.saffman_lift = r.saffman_lift;
   c.accessible_wall_kernel = r.accessible_wall_kernel;
+  c.exact_face_voidage = r.exact_face_voidage;
   return c;
 }
 
@@ -367,6 +368,10 @@ void CfdDemCoupling::axis_weights(double s, double low, double length, int cells
   }
   // sum > 0 for a particle inside the grid (checked by compute_weights before).
   const double inv = sum > 0.0 ? 1.0 / sum : 0.0;
+  // The kernel's whole mass on [low, length] (one, to round-off, for the cells, whose
+  // control volumes tile it).
+  const double total = primitive_sum(hi) - primitive_sum(lo);
+  out.interior = faces && total > 0.0 ? sum / total : 1.0;
   for (int k = 0; k < out.count; ++k) out.w[k] *= inv;
 }
 
@@ -423,15 +428,20 @@ FluidSolver::FaceVoidage CfdDemCoupling::deposit_face_voidage(const ParticleSet&
   Eigen::VectorXd sx = Eigen::VectorXd::Zero(Eigen::Index(nx + 1) * nz);
   Eigen::VectorXd sz = Eigen::VectorXd::Zero(Eigen::Index(nx) * (nz + 1));
   const double scale = particle_volume_ / cell_volume_;
+  const bool exact = params_.exact_face_voidage;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const ParticleWeights& w = weights_[k];
+    // The volume in each face's own control volume (exact) or the interior-normalised
+    // weights (the runs before 2026-12-17).
+    const double share_x = exact ? scale * w.fx.interior : scale;
+    const double share_z = exact ? scale * w.fz.interior : scale;
     for (int b = 0; b < w.cz.count; ++b) {
-      const double wz = scale * w.cz.w[b];
+      const double wz = share_x * w.cz.w[b];
       double* row = sx.data() + Eigen::Index(w.cz.first + b) * (nx + 1) + w.fx.first;
       for (int a = 0; a < w.fx.count; ++a) row[a] += wz * w.fx.w[a];
     }
     for (int b = 0; b < w.fz.count; ++b) {
-      const double wz = scale * w.fz.w[b];
+      const double wz = share_z * w.fz.w[b];
       double* row = sz.data() + Eigen::Index(w.fz.first + b) * nx + w.cx.first;
       for (int a = 0; a < w.cx.count; ++a) row[a] += wz * w.cx.w[a];
     }

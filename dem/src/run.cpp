@@ -334,8 +334,11 @@ nlohmann::json coupling_json(const CouplingParameters& c) {
           {"side_walls", c.fluid.side_walls == SideWallCondition::no_slip ? "no_slip" : "free_slip"}};
   // Absent in run files before 2026-12-15 (non-incremental): a restart of one is refused.
   j["projection"] = c.fluid.incremental_projection ? "incremental" : "non-incremental";
+  // Absent in run files before 2026-12-17 (interior-normalised): a restart of one is refused.
+  j["face_voidage"] = c.exact_face_voidage ? "exact" : "interior-normalised";
   // The optional forces and the wall model only when on: model-A run files keep their form.
   if (c.accessible_wall_kernel) j["wall_kernel"] = "accessible";
+  if (c.fluid.cell_height != c.fluid.cell_width) j["cell_height"] = c.fluid.cell_height;
   if (c.added_mass != 0.0) j["added_mass"] = c.added_mass;
   if (c.saffman_lift) j["saffman_lift"] = true;
   return j;
@@ -347,7 +350,7 @@ std::string coupling_in_scene_terms(std::string m) {
       {"CouplingParameters.fluid.time_step", "fluid.time_step"},
       {"CouplingParameters.smoothing_width", "fluid.smoothing_width"},
       {"CouplingParameters.fluid.cell_width", "fluid.cell_size"},
-      {"CouplingParameters.fluid.cell_height", "fluid.cell_size"},
+      {"CouplingParameters.fluid.cell_height", "fluid.cell_height"},
       {"CouplingParameters.slab_depth", "channel.depth"},
       {"CouplingParameters.grid top", "fluid grid top"}};
   for (const auto& [from, to] : map)

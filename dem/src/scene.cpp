@@ -171,6 +171,8 @@ DemScene dem_scene_from_scene(const Scene& scene) {
     c.fluid.fluid_viscosity = scene.number("fluid.viscosity");
     c.superficial_velocity = scene.number("fluid.superficial_velocity");
     c.cell_size = scene.has("fluid.cell_size") ? scene.number("fluid.cell_size") : 2.5 * d;
+    c.cell_height = scene.has("fluid.cell_height") ? scene.number("fluid.cell_height") : 0.0;
+    c.exact_face_voidage = scene.string("fluid.face_voidage") == "exact";
     c.smoothing_width = scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
     c.fluid_time_step = scene.number("fluid.time_step");
     c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip
@@ -190,6 +192,12 @@ DemScene dem_scene_from_scene(const Scene& scene) {
       fail(scene, "fluid.cell_size = " + number_text(c.cell_size) + " m leaves fewer than 2 cells "
                       "across channel.width = " + number_text(p.container.width) +
                       " m; the allowed range is [particles.diameter, channel.width / 2]");
+    if (scene.has("fluid.cell_height") &&
+        (c.cell_height < d || c.cell_height > 0.5 * p.container.height))
+      fail(scene, "fluid.cell_height = " + number_text(c.cell_height) +
+                      " m: the allowed range is [particles.diameter, dem.container_height / 2] = [" +
+                      number_text(d) + ", " + number_text(0.5 * p.container.height) +
+                      "] m (a cell holds beads; at least two rows of cells)");
     if (3.0 * c.smoothing_width > p.container.width)
       fail(scene, "fluid.smoothing_width = " + number_text(c.smoothing_width) +
                       " m: its kernel support 3 sigma exceeds channel.width = " +

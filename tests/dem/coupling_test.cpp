@@ -208,6 +208,74 @@ TEST(CfdDem, UniformBedDepositsAUniformVoidageUpToTheWalls) {
               1e-12 * 600 * cp.fluid.suspension.particle_volume());
 }
 
+// The seed's coarse grid (PHYSICS.md §4 "Grid"; issue 16): 10 mm cells, two across the
+// 2 cm channel, with 10 and 15 mm high cells, and kernels from σ = d up to the widest the
+// scene allows (3σ = the channel width). The same touching-bead lattice (π/6 in the W = d
+// slab) must read π/6 on every cell and every interior face inside the bed, and the cells
+// must hold the beads' exact volume. Before the exact face deposition the interior face
+// took the wall half cells' volume too (its weights normalised over the interior faces
+// only): 2 π/6 = 1.05 on a two-column grid, a negative voidage (the seed grid's failure,
+// -0.126 at σ = 3 mm); the interior-normalised switch still shows it. Tolerance 1e-3 as
+// above: the lattice is continued exactly by the reflections, the rest is the kernel's
+// integration over a discrete lattice (0.05 % at σ = d).
+TEST(CfdDem, SeedGridDepositsTheExactVolumeOnCellsAndFaces) {
+  vd::DemParameters p = bead_parameters(0.02, 0.12, 1000.0);
+  p.integration.initial_overlap_tolerance = 1e-12;
+  const double d = p.particles.diameter;
+  vd::ParticleSet lattice;
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < 20; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+  const double exact = std::numbers::pi / 6.0;
+  vd::DemSystem bed(p, lattice, {1, 100});
+  for (const double cell_height : {10e-3, 15e-3})
+    for (const double sigma : {1e-3, 3e-3, 4e-3, 0.02 / 3.0}) {
+      SCOPED_TRACE("cell height " + std::to_string(cell_height) + " sigma " + std::to_string(sigma));
+      vd::CouplingRequest r = request(0.0, d);
+      r.cell_size = 10e-3;
+      r.cell_height = cell_height;
+      r.smoothing_width = sigma;
+      const vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, r);
+      ASSERT_EQ(cp.fluid.cells_x, 2);
+      ASSERT_DOUBLE_EQ(cp.fluid.cell_height, cell_height);
+      vd::CfdDemCoupling coupling(bed, cp);
+      const Eigen::VectorXd& eps = coupling.fluid().voidage();
+      const auto& faces = coupling.fluid().face_voidage();
+      const int nx = cp.fluid.cells_x, nz = cp.fluid.cells_z;
+      const double h = cp.fluid.cell_height, top = 80 * d - 3.0 * sigma;
+      double worst_cell = 0.0, worst_face = 0.0;
+      for (int j = 0; j < nz; ++j) {
+        const double z0 = cp.grid_bottom + j * h;
+        for (int i = 0; i <= nx; ++i) {
+          const double e = faces.x[j * (nx + 1) + i];
+          EXPECT_TRUE(e > 0.0 && e <= 1.0) << "x-face " << i << ", " << j << ": " << e;
+          if (i > 0 && i < nx && z0 >= -1e-12 && z0 + h <= top)
+            worst_face = std::max(worst_face, std::abs((1.0 - e) / exact - 1.0));
+        }
+        for (int i = 0; i < nx; ++i)
+          if (z0 >= -1e-12 && z0 + h <= top)
+            worst_cell = std::max(worst_cell, std::abs((1.0 - eps[j * nx + i]) / exact - 1.0));
+      }
+      for (int j = 1; j < nz; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const double e = faces.z[j * nx + i];
+          EXPECT_TRUE(e > 0.0 && e <= 1.0) << "z-face " << i << ", " << j << ": " << e;
+        }
+      EXPECT_LT(worst_cell, 1e-3);
+      EXPECT_LT(worst_face, 1e-3);
+      const double cell = cp.fluid.cell_width * h * cp.slab_depth;
+      EXPECT_NEAR((1.0 - eps.array()).sum() * cell, 1600 * cp.fluid.suspension.particle_volume(),
+                  1e-12 * 1600 * cp.fluid.suspension.particle_volume());
+    }
+  // The interior-normalised face deposition (runs before 2026-12-17) doubles the interior
+  // x-face's solid fraction on this grid: the failure the exact deposition removes.
+  vd::CouplingRequest r = request(0.0, d);
+  r.cell_size = 10e-3;
+  r.smoothing_width = 3e-3;
+  r.exact_face_voidage = false;
+  const vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, r);
+  EXPECT_THROW(vd::CfdDemCoupling(bed, cp), voidwave::InputError);
+}
+
 // The side walls' excluded layer (coupling.hpp, fluid.wall_kernel): bead centres spread
 // uniformly over the width they can reach, [d/2, L − d/2] (rows of 10 beads 1.9 d apart,
 // each row offset by the golden-ratio sequence over one spacing), hold the core's solid

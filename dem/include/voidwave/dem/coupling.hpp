@@ -96,6 +96,13 @@ struct CouplingParameters {
   // [0, L], so such beads read uniform up to the walls; the same weights interpolate the
   // fluid to the bead (the exchange stays conservative), the total solid volume is unchanged.
   bool accessible_wall_kernel = false;
+  // fluid.face_voidage: true (exact, the default): a face's voidage is the particle volume
+  // in its own control volume (the boundary faces' half cells keep theirs); false
+  // (interior-normalised): the face weights normalised over the interior faces, which moves
+  // the volume of the wall half cells onto the first interior face (1.5× its solid
+  // fraction with 8 columns, 2× with 2 columns: a negative face voidage on the seed's
+  // 10 mm grid); it reproduces the runs made before 2026-12-17.
+  bool exact_face_voidage = true;
 };
 
 // Time split of a coupled run [s of wall clock].
@@ -164,6 +171,10 @@ class CfdDemCoupling {
   struct Weights1D {  // one particle's weights along one axis
     int first = 0, count = 0;
     double w[64];
+    // Faces: the share of the kernel inside the interior faces' control volumes (the
+    // weights w sum to one over them, for the momentum exchange; the volume deposited on
+    // the faces is w × interior, the rest lies in the boundary faces' half cells). Cells: 1.
+    double interior = 1.0;
   };
   struct ParticleWeights {
     Weights1D cx, fx, cz, fz;  // cells and faces in x; cells and faces in z
@@ -202,14 +213,15 @@ class CfdDemCoupling {
   double max_stability_ = 0.0;
 };
 
-// The grid and sub-cycling for a bed: square cells of about `cell_size` fitting the width
-// exactly, the bottom at the first multiple of the cell below the piston's lowest
+// The grid and sub-cycling for a bed: cells of about `cell_size` wide fitting the width
+// exactly and `cell_height` high (0: square cells), the bottom at the first multiple of the cell below the piston's lowest
 // position −A, the top at or above the container height; N = round(fluid_time_step /
 // dt_DEM) ≥ 1 and fluid.time_step = N dt_DEM exactly.
 struct CouplingRequest {
   Suspension fluid;               // ρ_f, μ_f (the particle fields are the bed's)
   double superficial_velocity = 0.030;  // U [m/s]
   double cell_size = 2.5e-3;      // [m]
+  double cell_height = 0.0;       // [m]; 0: the cell width (square cells)
   double slab_depth = 1.0e-3;     // W [m]
   double smoothing_width = 2e-3;  // σ [m]
   double fluid_time_step = 1e-4;  // requested dt_f [s]
@@ -218,6 +230,7 @@ struct CouplingRequest {
   bool saffman_lift = false;
   bool incremental_projection = true;  // fluid.projection (fluid.hpp)
   bool accessible_wall_kernel = false;  // fluid.wall_kernel = "accessible"
+  bool exact_face_voidage = true;       // fluid.face_voidage = "exact"
 };
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& request);
