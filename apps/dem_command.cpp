@@ -181,7 +181,10 @@ int dem_command(const Scene& scene, const std::string& out_dir,
                     {{"enabled", ds.settle},
                      {"settled", r.settle.settled},
                      {"steps", r.settle.steps},
-                     {"kinetic_energy", r.settle.kinetic_energy}}},
+                     {"kinetic_energy", r.settle.kinetic_energy},
+                     {"solid_fraction", std::isfinite(r.settled_solid_fraction)
+                                            ? nlohmann::json(r.settled_solid_fraction)
+                                            : nlohmann::json()}}},
                    {"restarted", r.restarted},
                    {"restart_step", r.restart_step},
                    {"production_start_step", r.production_start_step},

@@ -30,6 +30,11 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
       ->add_option("--start", c->options.start,
                    "starting value KEY=VALUE, e.g. closures.particle_pressure.slope=3")
       ->allow_extra_args(false);
+  c->app
+      ->add_option("--packing", c->options.packing,
+                   "phi_max of the closures: measured (default: the DEM runs' settled packing, "
+                   "PHYSICS.md §4) or scene (closures.packing_fraction)")
+      ->check(CLI::IsMember({"measured", "scene"}));
   c->app->add_option("--discard", c->options.stress.discard,
                      "initial transient left out [s] (stress 0, response 6, waveform 2)");
   c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,

@@ -69,6 +69,30 @@ TEST(Fitting, RunsOfDifferentBeadsAreNotMixedInOneFit) {
   fs::remove_all(a), fs::remove_all(b);
 }
 
+// One φ definition (PHYSICS.md §4): a DEM fit's φ_max is its runs' own settled packing
+// (summary.json settle.solid_fraction), the mean over the runs that measured one; runs
+// without one (twofluid) and --packing scene take the scene's closures.packing_fraction.
+TEST(Fitting, PackingFractionIsTheDemRunsOwnSettledPacking) {
+  const fs::path a = temp("packing_a"), b = temp("packing_b"), c = temp("packing_c");
+  for (const fs::path& d : {a, b, c}) testing::write_stress_run(d, kContact, kTruth, 0.02, kSceneClosures);
+  std::ofstream(a / "summary.json") << R"({"settle": {"solid_fraction": 0.544}})";
+  std::ofstream(b / "summary.json") << R"({"settle": {"solid_fraction": 0.548}})";
+  std::ofstream(c / "summary.json") << R"({"settle": {"solid_fraction": null}})";
+  using fitting::RunDirectory;
+  const std::vector<RunDirectory> runs{RunDirectory::read(a), RunDirectory::read(b), RunDirectory::read(c)};
+  const double scene = runs.front().scene.number("closures.packing_fraction");
+  const auto [measured, why] = fitting::choose_packing_fraction(runs, "measured");
+  EXPECT_DOUBLE_EQ(measured, 0.5 * (0.544 + 0.548));
+  EXPECT_NE(why.find("mean of 2 of 3 run(s)"), std::string::npos) << why;
+  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction(runs, "scene").first, scene);
+  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction({RunDirectory::read(c)}, "measured").first, scene);
+  fitting::RunFitOptions o;
+  o.packing = "densest";
+  const std::string m = message_of<InputError>([&] { fitting::fit_run_directories({a}, o); });
+  EXPECT_NE(m.find("--packing densest: choose one of measured, scene"), std::string::npos) << m;
+  for (const fs::path& d : {a, b, c}) fs::remove_all(d);
+}
+
 TEST(Fitting, AFitThatDoesNotConvergeWritesNoClosuresFile) {
   const fs::path dir = temp("no_convergence"), out = temp("no_convergence.toml");
   testing::write_stress_run(dir, kContact, kTruth, 0.02, kSceneClosures);

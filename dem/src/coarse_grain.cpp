@@ -26,6 +26,12 @@ BandAverage band_average(const ParticleSet& p, double diameter, double width, do
           volume > 0.0 ? momentum / volume : std::numeric_limits<double>::quiet_NaN()};
 }
 
+double settled_solid_fraction(const ParticleSet& p, double diameter, double width, double depth) {
+  if (p.z.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double top = *std::max_element(p.z.begin(), p.z.end()) + 0.5 * diameter;
+  return band_average(p, diameter, width, depth, 0.2 * top, 0.8 * top).solid_fraction;
+}
+
 std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width, double depth, double dz,
                                       double top) {
   const int n = static_cast<int>(std::floor(top / dz));

@@ -450,6 +450,10 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                number_text(rep.settle.kinetic_energy) + " J > dem.settle_kinetic_energy = " +
                number_text(scene.settle_kinetic_energy) + " J; the piston starts anyway");
       }
+      if (scene.settle)
+        rep.settled_solid_fraction =
+            settled_solid_fraction(sys->particles(), scene.parameters.particles.diameter,
+                                   scene.parameters.container.width, scene.slab_depth);
       if (scene.fluid) {
         // Fluidize: the inflow U on the still base for dem.fluidize_time (run and
         // checkpointed below, like the production phase).
@@ -479,7 +483,10 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
               {"settle",
                {{"settled", rep.settle.settled},
                 {"steps", rep.settle.steps},
-                {"kinetic_energy", rep.settle.kinetic_energy}}}};
+                {"kinetic_energy", rep.settle.kinetic_energy},
+                {"solid_fraction", std::isfinite(rep.settled_solid_fraction)
+                                       ? nlohmann::json(rep.settled_solid_fraction)
+                                       : nlohmann::json()}}}};
     } else {
       const fs::path restart_meta = restart.string() + ".json";
       std::ifstream in(restart_meta);
@@ -493,6 +500,8 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         rep.settle.settled = meta.at("settle").at("settled").get<bool>();
         rep.settle.steps = meta.at("settle").at("steps").get<std::int64_t>();
         rep.settle.kinetic_energy = meta.at("settle").at("kinetic_energy").get<double>();
+        const nlohmann::json& phi = meta.at("settle").value("solid_fraction", nlohmann::json());
+        if (phi.is_number()) rep.settled_solid_fraction = phi.get<double>();
       } catch (const std::exception& e) {
         throw InputError("--restart " + restart.string() + ": " + restart_meta.string() +
                          " is not a voidwave dem run file (" + e.what() + ")");

@@ -1,3 +1,6 @@
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
@@ -5,20 +8,63 @@
 
 namespace voidwave::fitting {
 
+namespace {
+
+// The settled packing a DEM run measured (summary.json settle.solid_fraction), NaN when
+// the run has none.
+double measured_packing(const RunDirectory& run) {
+  std::ifstream in(run.path / "summary.json");
+  if (!in) return std::nan("");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json& phi = j.at("settle").at("solid_fraction");
+    return phi.is_number() ? phi.get<double>() : std::nan("");
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
+}
+
+}  // namespace
+
+std::pair<double, std::string> choose_packing_fraction(const std::vector<RunDirectory>& runs,
+                                                       const std::string& mode) {
+  const double scene = runs.front().scene.number("closures.packing_fraction");
+  std::ostringstream what;
+  what.precision(4);
+  if (mode == "measured") {
+    double sum = 0.0;
+    int n = 0;
+    for (const RunDirectory& r : runs)
+      if (const double phi = measured_packing(r); std::isfinite(phi)) sum += phi, ++n;
+    if (n > 0) {
+      what << "measured: the settled DEM bed's interior solid fraction, mean of " << n << " of "
+           << runs.size() << " run(s) (W-slab definition)";
+      return {sum / n, what.str()};
+    }
+    what << "scene closures.packing_fraction (no run measured a settled packing)";
+    return {scene, what.str()};
+  }
+  what << "scene closures.packing_fraction (--packing scene)";
+  return {scene, what.str()};
+}
+
 FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
                               const RunFitOptions& o) {
   if (o.method != "stress" && o.method != "response" && o.method != "waveform")
     throw InputError("--method " + o.method + ": choose one of stress, response, waveform");
+  if (o.packing != "measured" && o.packing != "scene")
+    throw InputError("--packing " + o.packing + ": choose one of measured, scene");
   std::vector<RunDirectory> runs;
   for (const auto& d : dirs) runs.push_back(RunDirectory::read(d));
   require_same_suspension(runs);
   const Scene& first = runs.front().scene;
+  const auto [packing, packing_source] = choose_packing_fraction(runs, o.packing);
   const ClosureFamily family(
       o.pressure_model.empty() ? first.string("closures.particle_pressure.model")
                                : o.pressure_model,
       o.viscosity_model.empty() ? first.string("closures.particle_viscosity.model")
                                 : o.viscosity_model,
-      first.number("closures.packing_fraction"));
+      packing);
   std::vector<double> initial;
   const std::vector<std::string> keys = family.parameter_keys();
   const bool same = first.string("closures.particle_pressure.model") == family.pressure_name() &&
@@ -55,6 +101,7 @@ FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
     for (const RunDirectory& run : runs) data.push_back(read_waveform_data(run, o.waveform));
     return fit_waveform(data, family, initial, o.waveform);
   }();
+  r.packing_source = packing_source;
   if (r.runs.empty()) {
     for (const RunDirectory& run : runs)
       r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());

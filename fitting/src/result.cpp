@@ -307,6 +307,8 @@ std::string closures_toml(const FitResult& r) {
     << toml_array(r.scene_hashes.size(),
                   [&](std::size_t i) { return toml_string(r.scene_hashes[i]); })
     << "\n";
+  if (!r.packing_source.empty())
+    o << "packing_fraction = " << toml_string(r.packing_source) << "\n";
   if (!r.report_toml.empty()) o << "\n" << r.report_toml;
   return o.str();
 }

@@ -191,9 +191,18 @@ FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily&
                      const std::vector<double>& initial, const StressFitOptions& o) {
   require_same_suspension(runs);
   StressData all;
+  // Slab samples at or above the closures' packing (a diverging P_p is negative there; a
+  // 2 mm slab of a fluidized bed touches the settled packing only in a passing dense band)
+  // are left out, and counted in a warning.
+  const double limit = family.packing_fraction();
+  std::size_t dropped = 0;
   for (const RunDirectory& run : runs) {
     const StressData d = read_stress_data(run, o);
     for (std::size_t i = 0; i < d.size(); ++i) {
+      if (!(d.solid_fraction[i] < limit)) {
+        ++dropped;
+        continue;
+      }
       all.solid_fraction.push_back(d.solid_fraction[i]);
       all.velocity_gradient.push_back(d.velocity_gradient[i]);
       all.kinetic_pressure.push_back(d.kinetic_pressure[i]);
@@ -201,6 +210,9 @@ FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily&
     }
   }
   FitResult r = fit_stress(all, family, initial, o);
+  if (dropped > 0)
+    r.warnings.push_back(std::to_string(dropped) + " slab sample(s) at or above the packing " +
+                         "fraction " + std::to_string(limit) + " left out of the stress fit");
   for (const RunDirectory& run : runs)
     r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
   add_physical_sanity(r, runs);

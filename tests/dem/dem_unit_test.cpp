@@ -9,8 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 #include <string>
 
+#include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/contact_law.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/output.hpp"
@@ -381,4 +383,26 @@ TEST(DemRun, NonFiniteStateStopsAndLastCheckpointSurvives) {
   std::filesystem::remove(file);
   EXPECT_TRUE(reloaded.bitwise_equal(saved));
   EXPECT_EQ(reloaded.step(), 20);
+}
+
+// The settled packing (coarse_grain.hpp, PHYSICS.md §4 "One definition of φ"): a square
+// lattice of touching beads, 20 across a 2 cm channel and 50 high, is π/6 in the W = d slab;
+// its band 0.2-0.8 of the bed height (10 d to 40 d, 30 whole rows) reads exactly that. A
+// hexagonal lattice (rows of 20 and 19 beads, √3/2 d apart) is π/(3√3) × 19.5/20 in the
+// slab; its band cuts two rows of ~40, whose partial volumes are off by at most half a
+// row's share each way: 1.5 % relative.
+TEST(CoarseGrain, SettledSolidFractionIsTheInteriorPackingInTheSlabDefinition) {
+  const double d = 1e-3, width = 0.02;
+  vd::ParticleSet square;
+  for (int j = 0; j < 50; ++j)
+    for (int i = 0; i < 20; ++i) square.add(0.5 * d + i * d, 0.5 * d + j * d);
+  EXPECT_NEAR(vd::settled_solid_fraction(square, d, width, d), std::numbers::pi / 6.0, 1e-12);
+  vd::ParticleSet hex;
+  const double dz = 0.5 * std::sqrt(3.0) * d;
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < (j % 2 == 0 ? 20 : 19); ++i)
+      hex.add((j % 2 == 0 ? 0.5 : 1.0) * d + i * d, 0.5 * d + j * dz);
+  const double expected = std::numbers::pi / (3.0 * std::sqrt(3.0)) * 19.5 / 20.0;
+  EXPECT_NEAR(vd::settled_solid_fraction(hex, d, width, d), expected, 1.5e-2 * expected);
+  EXPECT_TRUE(std::isnan(vd::settled_solid_fraction(vd::ParticleSet{}, d, width, d)));
 }

@@ -20,6 +20,12 @@ struct BandAverage {
 };
 BandAverage band_average(const ParticleSet& p, double diameter, double width, double depth, double z1, double z2);
 
+// The packing of a settled bed in the same φ definition (PHYSICS.md §4 "One definition of
+// φ"): the solid fraction of the band between 0.2 and 0.8 of the bed's height (the top of
+// its highest bead above z = 0), away from the base's and the surface's layers. The
+// closures' φ_max of a DEM fit is this number of the DEM's own settled bed.
+double settled_solid_fraction(const ParticleSet& p, double diameter, double width, double depth);
+
 // Slabs [j dz, (j+1) dz) for j = 0 .. floor(top/dz) - 1.
 std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width, double depth, double dz,
                                       double top);

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -48,6 +49,10 @@ struct RunReport {
                                            // continues bitwise
   std::int64_t restart_step = 0;           // step of the checkpoint restarted from
   SettleReport settle;                     // of the original run (kept in dem.ckpt.json)
+  // The settled bed's interior solid fraction (coarse_grain.hpp settled_solid_fraction, in
+  // the W-slab definition of the fields): the DEM's own packing, φ_max of its fits. NaN
+  // without a settle phase (or in a run file written before 2026-12-17).
+  double settled_solid_fraction = std::numeric_limits<double>::quiet_NaN();
   std::int64_t production_start_step = 0;  // S: the piston start [steps]
   std::int64_t end_step = 0;
   double wall_seconds = 0.0;

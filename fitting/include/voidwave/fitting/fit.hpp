@@ -142,6 +142,7 @@ struct FitResult {
   // Solid fractions the data cover (stress fit; else the runs' phi0 only) [-].
   double data_solid_fraction_lo = 0.0, data_solid_fraction_hi = 0.0;
   HyperbolicityScan hyperbolicity;
+  std::string packing_source;  // where φ_max came from (RunFitOptions::packing)
 };
 
 // Physical sanity at every distinct superficial velocity of the runs; adds a warning per
@@ -228,10 +229,20 @@ struct RunFitOptions {
   std::string pressure_model;      // empty: the first run's scene's
   std::string viscosity_model;     // empty: the first run's scene's
   std::vector<std::string> start;  // "closures.particle_pressure.slope=3": starting values
+  // φ_max of the fitted closures (PHYSICS.md §4 "One definition of φ"): "measured" (the
+  // default) takes the DEM runs' own settled packing (summary.json settle.solid_fraction,
+  // the mean over the runs, in the W-slab definition of their fields) and falls back to the
+  // scene's closures.packing_fraction for runs without one (twofluid, no settle phase);
+  // "scene" always takes the scene's.
+  std::string packing = "measured";
   StressFitOptions stress;
   ResponseFitOptions response;
   WaveformFitOptions waveform;
 };
+// φ_max for a fit of `runs` (RunFitOptions::packing: "measured" or "scene") and a sentence
+// saying where it came from (closures.toml [provenance] packing_fraction).
+std::pair<double, std::string> choose_packing_fraction(const std::vector<RunDirectory>& runs,
+                                                       const std::string& mode);
 // Reads the runs (one suspension), fits, adds provenance and physical sanity.
 FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
                               const RunFitOptions& options);
