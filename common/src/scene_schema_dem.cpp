@@ -163,6 +163,13 @@ std::vector<KeySpec> dem_scene_keys() {
        "volume on the first interior face (1.5x its solid fraction with 8 columns, a "
        "negative voidage with 2); it reproduces the runs made before 2026-12-17",
        "\"exact\"", false, {}, {"exact", "interior-normalised"}},
+      {"fluid.voidage", ValueKind::string, "",
+       "CFD-DEM: the voidage the fluid and the drag see (PHYSICS.md §4, common/voidage_map.hpp); "
+       "default slab: 1 - phi in the slab of depth W, the definition every DEM output uses; "
+       "mapped: 1 - phi_3D with phi_3D = (2/sqrt(pi sqrt 3)) (3 phi W/(2 d))^(3/2) (Hoomans et al. "
+       "1996), each bead's drag reaction weighted by phi_3D/phi; the fields, probes, stresses "
+       "and settled packing are then written in phi_3D (stresses per 3D volume)",
+       "\"slab\"", false, {}, {"slab", "mapped"}},
       {"fluid.smoothing_width", ValueKind::number, "m",
        "CFD-DEM: standard deviation sigma of the voidage kernel (triweight, support 3 sigma, "
        "dem/coupling.hpp); absent: 2 particles.diameter: the kernel's full width at half "

@@ -1,6 +1,8 @@
 // CFD-DEM coupling (coupling.hpp states the scheme; PHYSICS.md §3–§4).
 #include "voidwave/dem/coupling.hpp"
 
+#include "voidwave/common/voidage_map.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -156,6 +158,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
   c.saffman_lift = r.saffman_lift;
   c.accessible_wall_kernel = r.accessible_wall_kernel;
   c.exact_face_voidage = r.exact_face_voidage;
+  c.mapped_voidage = r.mapped_voidage;
   return c;
 }
 
@@ -180,7 +183,7 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
   const ParticleSet p = bed.particles();
   compute_weights(p, bed.piston_position());
   // Start from the bed's voidage: restore a plug-flow state on it.
-  const Eigen::VectorXd eps = deposit_voidage(p);
+  const Eigen::VectorXd eps = deposit_voidage(p).unaryExpr([this](double e) { return fluid_voidage(e); });
   FluidSolver::State st = fluid_.state();
   st.voidage = eps;
   const FluidSolver::FaceVoidage faces = deposit_face_voidage(p);
@@ -320,6 +323,8 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
   if (2.0 * h / std::min(f.cell_width, f.cell_height) + 3.0 > 60.0)
     fail("smoothing_width", params_.smoothing_width, "spans more than 60 cells; raise the cell size or lower the width");
   if (params_.substeps < 1) fail("substeps", params_.substeps, "must be >= 1");
+  if (params_.mapped_voidage && extras_on())
+    fail("added_mass", params_.added_mass, "(or fluid.saffman_lift) cannot be combined with fluid.voidage = mapped yet: their reactions are not weighted by the 3D number density; use fluid.voidage = slab");
   if (!(params_.added_mass >= 0.0 && params_.added_mass <= 10.0))
     fail("added_mass", params_.added_mass, "must lie in [0, 10] (0.5: an isolated sphere)");
   const double dt_dem = bed.constants().time_step;
@@ -446,7 +451,20 @@ FluidSolver::FaceVoidage CfdDemCoupling::deposit_face_voidage(const ParticleSet&
       for (int a = 0; a < w.cx.count; ++a) row[a] += wz * w.cx.w[a];
     }
   }
-  return {Eigen::VectorXd::Ones(sx.size()) - sx, Eigen::VectorXd::Ones(sz.size()) - sz};
+  FluidSolver::FaceVoidage faces{Eigen::VectorXd::Ones(sx.size()) - sx,
+                                 Eigen::VectorXd::Ones(sz.size()) - sz};
+  if (params_.mapped_voidage) {
+    const auto map = [this](double e) { return fluid_voidage(e); };
+    faces.x = faces.x.unaryExpr(map);
+    faces.z = faces.z.unaryExpr(map);
+  }
+  return faces;
+}
+
+double CfdDemCoupling::fluid_voidage(double slab_voidage) const {
+  if (!params_.mapped_voidage) return slab_voidage;
+  return 1.0 - bulk_solid_fraction(1.0 - slab_voidage,
+                                   params_.slab_depth / suspension_.particle_diameter);
 }
 
 double CfdDemCoupling::row_mean(const Eigen::VectorXd& cells, int j) const {
@@ -536,9 +554,10 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   const FluidParameters& f = params_.fluid;
   const int nx = f.cells_x;
   compute_weights(p, bed.piston_position());
-  const Eigen::VectorXd eps = deposit_voidage(p);
+  const Eigen::VectorXd slab = deposit_voidage(p);
   {
     Eigen::Index worst = 0;
+    const Eigen::VectorXd& eps = slab;
     if (eps.minCoeff(&worst) < 0.25)
       throw NumericalError(
           "CFD-DEM coupling at t = " + format(bed.time()) + " s (DEM step " +
@@ -548,6 +567,11 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
           " m) exceeds 0.75: beads overlap far beyond packing (dem.normal_stiffness too soft or "
           "the DEM step too large) or channel.depth is thinner than the beads");
   }
+  const bool mapped = params_.mapped_voidage;
+  const Eigen::VectorXd eps = mapped ? Eigen::VectorXd(slab.unaryExpr([this](double e) { return fluid_voidage(e); }))
+                                     : slab;
+  const double w_over_d = params_.slab_depth / suspension_.particle_diameter;
+  reaction_weight_.assign(mapped ? n : 0, 1.0);
   const Eigen::VectorXd& u = fluid_.x_velocity();
   const Eigen::VectorXd& w = fluid_.z_velocity();
   const Eigen::Index nxf = u.size(), nzf = w.size();
@@ -564,6 +588,9 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     const auto k = static_cast<std::size_t>(kk);
     const ParticleWeights& pw = weights_[k];
     const double eps_p = interpolate(eps.data(), nx, pw.cx, pw.cz);
+    if (mapped)  // the 3D number density this bead stands for (voidage_map.hpp)
+      reaction_weight_[k] =
+          bulk_number_weight(1.0 - interpolate(slab.data(), nx, pw.cx, pw.cz), w_over_d);
     const double ux = interpolate(u.data(), nx + 1, pw.fx, pw.cz);
     const double uz = interpolate(w.data(), nx, pw.cx, pw.fz);
     const double slip = std::hypot(ux - p.velocity_x[k], uz - p.velocity_z[k]);
@@ -596,7 +623,7 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
       worst_stability = stability;
       worst_particle = k;
     }
-    const double bv = beta * inv_cell;
+    const double bv = (mapped ? beta * reaction_weight_[k] : beta) * inv_cell;
     for (int b = 0; b < pw.cz.count; ++b) {
       const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
       const double wb = bv * pw.cz.w[b];
@@ -735,8 +762,9 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
     }
   }
   for (std::size_t k = 0; k < n; ++k) {  // sums in particle order
-    balance_.particles_x += drag_x_[k];
-    balance_.particles_z += drag_z_[k];
+    const double wk = mapped ? reaction_weight_[k] : 1.0;
+    balance_.particles_x += wk * drag_x_[k];
+    balance_.particles_z += wk * drag_z_[k];
     balance_.pressure_z += pressure_z[k];
   }
   bed.set_external_forces(force_x_, force_z_, params_.added_mass > 0.0 ? &added_mass_ : nullptr);

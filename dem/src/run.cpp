@@ -17,6 +17,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/common/voidage_map.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/output.hpp"
@@ -126,16 +127,23 @@ void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start, s
   const std::vector<double> kinetic =
       slab_kinetic_stress_zz(p, d, par.particles.density, w, scene.slab_depth, dz, slabs);
   const std::vector<double> contact = s.contact_stress_zz(dz, slabs.size(), scene.slab_depth);
+  // fluid.voidage = mapped: φ_3D and the stress per 3D volume (the number density a bead
+  // stands for, w = φ_3D/φ_slab: common/voidage_map.hpp), the definition the drag used.
+  const bool mapped = scene.fluid && scene.coupling.mapped_voidage;
+  const double w_over_d = scene.slab_depth / d;
+  const auto phi_out = [&](double phi) { return mapped ? bulk_solid_fraction(phi, w_over_d) : phi; };
+  const auto weight = [&](double phi) { return mapped ? bulk_number_weight(phi, w_over_d) : 1.0; };
   for (std::size_t j = 0; j < slabs.size(); ++j) {
+    const double phi = slabs[j].solid_fraction, wj = weight(phi);
     std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(s.step()), t,
-                  (j + 0.5) * dz, slabs[j].solid_fraction, slabs[j].particle_velocity, kinetic[j], contact[j]);
+                  (j + 0.5) * dz, phi_out(phi), slabs[j].particle_velocity, wj * kinetic[j], wj * contact[j]);
     fields.push_back(buf);
   }
   for (double h : scene.probe_heights) {
     const BandAverage b = band_average(p, d, w, scene.slab_depth, h - 0.5 * scene.probe_thickness,
                                        h + 0.5 * scene.probe_thickness);
     std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(s.step()), t, h,
-                  b.solid_fraction, b.particle_velocity);
+                  phi_out(b.solid_fraction), b.particle_velocity);
     probes.push_back(buf);
   }
 }
@@ -339,6 +347,7 @@ nlohmann::json coupling_json(const CouplingParameters& c) {
   // The optional forces and the wall model only when on: model-A run files keep their form.
   if (c.accessible_wall_kernel) j["wall_kernel"] = "accessible";
   if (c.fluid.cell_height != c.fluid.cell_width) j["cell_height"] = c.fluid.cell_height;
+  if (c.mapped_voidage) j["voidage"] = "mapped";
   if (c.added_mass != 0.0) j["added_mass"] = c.added_mass;
   if (c.saffman_lift) j["saffman_lift"] = true;
   return j;
@@ -454,6 +463,9 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         rep.settled_solid_fraction =
             settled_solid_fraction(sys->particles(), scene.parameters.particles.diameter,
                                    scene.parameters.container.width, scene.slab_depth);
+      if (scene.fluid && scene.coupling.mapped_voidage)  // in the definition the drag uses
+        rep.settled_solid_fraction = bulk_solid_fraction(
+            rep.settled_solid_fraction, scene.slab_depth / scene.parameters.particles.diameter);
       if (scene.fluid) {
         // Fluidize: the inflow U on the still base for dem.fluidize_time (run and
         // checkpointed below, like the production phase).

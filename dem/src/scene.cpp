@@ -173,6 +173,7 @@ DemScene dem_scene_from_scene(const Scene& scene) {
     c.cell_size = scene.has("fluid.cell_size") ? scene.number("fluid.cell_size") : 2.5 * d;
     c.cell_height = scene.has("fluid.cell_height") ? scene.number("fluid.cell_height") : 0.0;
     c.exact_face_voidage = scene.string("fluid.face_voidage") == "exact";
+    c.mapped_voidage = scene.string("fluid.voidage") == "mapped";
     c.smoothing_width = scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
     c.fluid_time_step = scene.number("fluid.time_step");
     c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip

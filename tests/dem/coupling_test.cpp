@@ -12,6 +12,7 @@
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
+#include "voidwave/common/voidage_map.hpp"
 #include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/system.hpp"
@@ -354,6 +355,63 @@ TEST(CfdDem, DragReactionBalancesAtEveryStepAndVolumeIsConserved) {
   EXPECT_LT(worst, 1e-13 * drag_scale) << "drag scale " << drag_scale;
   EXPECT_LT(worst_volume, 1e-13 * volume);
   EXPECT_LT(coupling.fluid().mass_residual(), 1e-10);  // 1/s: the projection's round-off
+}
+
+// fluid.voidage = mapped (PHYSICS.md §4 (b), common/voidage_map.hpp): the touching-bead
+// lattice (π/6 in the W = d slab, a disc area fraction π/4) reads φ_3D = (2/√(π√3))(π/4)^{3/2}
+// = 0.5985 in every interior cell and face (the same 1e-3 as the slab test above: the map
+// is smooth, its slope 1.5 φ_3D/φ, so the slab's 1e-3 becomes 1.5e-3); on the expanding bed
+// the fluid takes Σ_p w_p F_p to round-off (as the slab balance above) with w_p = φ_3D/φ_slab
+// at each bead. The optional forces are refused with it (their reactions are not weighted).
+TEST(CfdDem, MappedVoidageReadsTheBulkSolidFractionAndBalancesTheWeightedReaction) {
+  {
+    vd::DemParameters p = bead_parameters(0.02, 0.06, 1000.0);
+    p.integration.initial_overlap_tolerance = 1e-12;
+    const double d = p.particles.diameter;
+    vd::ParticleSet lattice;
+    for (int j = 0; j < 30; ++j)
+      for (int i = 0; i < 20; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+    vd::DemSystem bed(p, lattice, {1, 100});
+    vd::CouplingRequest r = request(0.0, d);
+    r.mapped_voidage = true;
+    const vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, r);
+    vd::CfdDemCoupling coupling(bed, cp);
+    const double exact = 2.0 / std::sqrt(std::numbers::pi * std::sqrt(3.0)) *
+                         std::pow(std::numbers::pi / 4.0, 1.5);
+    EXPECT_NEAR(voidwave::bulk_solid_fraction(std::numbers::pi / 6.0, 1.0), exact, 1e-15);
+    EXPECT_NEAR(voidwave::bulk_solid_fraction(2.0 * 0.82 / 3.0, 1.0), 0.6366, 1e-4);  // §4: 0.64
+    const Eigen::VectorXd& eps = coupling.fluid().voidage();
+    const auto& faces = coupling.fluid().face_voidage();
+    const int nx = cp.fluid.cells_x;
+    const double h = cp.fluid.cell_height;
+    double worst = 0.0;
+    for (int j = 0; j < cp.fluid.cells_z; ++j) {
+      const double z0 = cp.grid_bottom + j * h;
+      if (z0 < -1e-12 || z0 + h > 0.02 + 1e-12) continue;
+      for (int i = 0; i < nx; ++i) worst = std::max(worst, std::abs((1.0 - eps[j * nx + i]) / exact - 1.0));
+      for (int i = 1; i < nx; ++i)
+        worst = std::max(worst, std::abs((1.0 - faces.x[j * (nx + 1) + i]) / exact - 1.0));
+    }
+    EXPECT_LT(worst, 1.5e-3);
+  }
+  SmallBed b(200, 0.06);
+  vd::CouplingRequest r = request(0.030, 1e-3);
+  r.mapped_voidage = true;
+  const vd::CouplingParameters cp = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
+  vd::CfdDemCoupling coupling(b.bed, cp);
+  double worst = 0.0, drag_scale = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    coupling.advance(b.bed, cp.substeps);
+    const vd::MomentumBalance& m = coupling.momentum_balance();
+    drag_scale = std::max(drag_scale, std::abs(m.particles_z));
+    worst = std::max({worst, std::abs(m.particles_z - m.fluid_z), std::abs(m.particles_x - m.fluid_x)});
+  }
+  EXPECT_GT(drag_scale, 0.0);
+  EXPECT_LT(worst, 1e-13 * drag_scale) << "drag scale " << drag_scale;
+  // Not combined with the optional forces (their reactions are not weighted).
+  r.added_mass = 0.5;
+  const vd::CouplingParameters bad = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
+  EXPECT_THROW(vd::CfdDemCoupling(b.bed, bad), voidwave::InputError);
 }
 
 // With added mass and lift on, the fluid takes exactly what the particles get: the source

@@ -103,6 +103,12 @@ struct CouplingParameters {
   // fraction with 8 columns, 2× with 2 columns: a negative face voidage on the seed's
   // 10 mm grid); it reproduces the runs made before 2026-12-17.
   bool exact_face_voidage = true;
+  // fluid.voidage: false (slab, the default): the fluid's voidage is 1 − φ_slab of the
+  // kernel deposition; true (mapped, PHYSICS.md §4 (b), common/voidage_map.hpp): the
+  // fluid's cells and faces hold ε = 1 − φ_3D(φ_slab), each bead feels the drag at its
+  // interpolated ε and −V_p ∇p, and its drag reaction on the fluid is weighted by
+  // w = φ_3D/φ_slab at the bead, so that Σ_p w_p F_p is the fluid's source to round-off.
+  bool mapped_voidage = false;
 };
 
 // Time split of a coupled run [s of wall clock].
@@ -113,7 +119,7 @@ struct CouplingTimers {
 };
 
 struct MomentumBalance {
-  double particles_x = 0.0, particles_z = 0.0;  // Σ_p F_p (drag) [N]
+  double particles_x = 0.0, particles_z = 0.0;  // Σ_p w_p F_p (drag; w_p = 1 but mapped) [N]
   double fluid_x = 0.0, fluid_z = 0.0;          // Σ_f V_c (B_f u*_f − M_f) [N]
   double pressure_z = 0.0;                      // Σ_p −V_p ∂p/∂z [N]
   // Optional forces: on the particles Σ_p (m_a D_f u/Dt + F_L) (explicit parts) and
@@ -183,8 +189,10 @@ class CfdDemCoupling {
   void set_constants(const DemSystem& bed);
   void compute_weights(const ParticleSet& p, double base);
   void axis_weights(double s, double low, double length, int cells, bool faces, Weights1D& out) const;
-  Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;
-  FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;
+  Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;  // slab: 1 − φ_slab
+  FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;  // the fluid's
+  // The fluid's voidage of a slab voidage (fluid.voidage; the identity for slab).
+  double fluid_voidage(double slab_voidage) const;
   void exchange(DemSystem& bed);
   // The optional forces from u^n at the particles (u_p, ε_p given): am_x_/am_z_, lift_x_/
   // lift_z_, the implicit added mass's impulse rate and the source on the fluid per
@@ -201,6 +209,7 @@ class CfdDemCoupling {
   Suspension suspension_;
   std::vector<ParticleWeights> weights_;
   std::vector<double> beta_;  // β_p of the last exchange [kg/s]
+  std::vector<double> reaction_weight_;  // w_p of the last exchange (mapped; else empty)
   std::vector<double> force_x_, force_z_, drag_x_, drag_z_;
   // Optional forces (extras_on()): the particles' velocity and added mass at the last
   // exchange, the forces.
@@ -231,6 +240,7 @@ struct CouplingRequest {
   bool incremental_projection = true;  // fluid.projection (fluid.hpp)
   bool accessible_wall_kernel = false;  // fluid.wall_kernel = "accessible"
   bool exact_face_voidage = true;       // fluid.face_voidage = "exact"
+  bool mapped_voidage = false;          // fluid.voidage = "mapped"
 };
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& request);
