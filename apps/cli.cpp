@@ -442,11 +442,28 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   dm->add_option("--out", dmo.out_dir, "output directory (default dem-out)");
   dm->add_option("--restart", restart, "continue from this checkpoint (dem.ckpt of an earlier run)");
 
-  std::string run_dir;
+  std::vector<std::string> run_dirs;
   bool analyze_json = false;
   AnalysisOptions ao;
-  CLI::App* an = app.add_subcommand("analyze", "spectra, phase-locked averages, forcing harmonic versus height of a run directory");
-  an->add_option("run", run_dir, "run directory (fields.csv, probes.csv, scene.toml)")->required();
+  std::string noise_run, ensemble_out;
+  CLI::App* an = app.add_subcommand(
+      "analyze",
+      "spectra, phase-locked averages, forcing harmonic versus height of run directories "
+      "(several: the members of an ensemble)");
+  an->add_option("runs", run_dirs,
+                 "run directories (fields.csv, probes.csv, scene.toml); several: each is analysed, "
+                 "then combined as an ensemble")
+      ->required();
+  an->add_option("--noise", noise_run,
+                 "a still bed's run directory (the same scene without [base]): the noise reference "
+                 "of the \"not above noise\" verdict");
+  an->add_option(
+      "--ensemble-out", ensemble_out,
+      "where ensemble_summary.json and ensemble_harmonic_vs_height.csv go (default, with "
+      "several runs: DIR/ensemble beside the first run, DIR its parent directory)");
+  an->add_option("--cycles-per-block", ao.statistics.cycles_per_block,
+                 "whole forcing cycles per block of the block bootstrap (default 2)");
+  an->add_option("--resamples", ao.statistics.resamples, "block-bootstrap resamples (default 200)");
   an->add_option("--discard", ao.discard, "initial transient left out [s] (default 2)");
   an->add_option("--bins", ao.phase_bins, "phase bins per forcing cycle (default 20)");
   an->add_option("--frequency", ao.frequency,
@@ -491,20 +508,67 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       }
       if (ao.frequency < 0.0)
         throw InputError("--frequency " + std::to_string(ao.frequency) + ": must be > 0 Hz");
-      const nlohmann::json j = analyze_run(run_dir, ao);
+      std::string why;
+      if (!ao.statistics.is_valid(&why)) {
+        if (why.starts_with("cycles_per_block")) throw InputError("--cycles-per-block: " + why);
+        if (why.starts_with("resamples")) throw InputError("--resamples: " + why);
+        throw InputError(why);
+      }
+      ao.noise_run = noise_run;
+      std::vector<nlohmann::json> summaries;
+      std::vector<std::filesystem::path> dirs(run_dirs.begin(), run_dirs.end());
+      for (const auto& dir : dirs) summaries.push_back(analyze_run(dir, ao));
+      const bool ensemble = dirs.size() > 1 || !ensemble_out.empty();
+      std::filesystem::path ensemble_dir = ensemble_out;
+      if (ensemble && ensemble_dir.empty()) {
+        const std::filesystem::path first =
+            std::filesystem::absolute(dirs.front()).lexically_normal();
+        ensemble_dir =
+            (first.has_filename() ? first : first.parent_path()).parent_path() / "ensemble";
+      }
+      const nlohmann::json e =
+          ensemble ? analyze_ensemble(dirs, summaries, ensemble_dir) : nlohmann::json();
       if (analyze_json) {
-        out << j.dump(2) << "\n";
-      } else {
+        out << (ensemble ? e : summaries.front()).dump(2) << "\n";
+        return 0;
+      }
+      auto num = [](const nlohmann::json& v, int precision = 6) {
+        return v.is_number() ? fmt(v.get<double>(), precision) : std::string("n/a");
+      };
+      for (std::size_t m = 0; m < dirs.size(); ++m) {
+        const nlohmann::json& j = summaries[m];
+        if (dirs.size() > 1) out << dirs[m].string() << ":\n";
         for (const auto& p : j["probes"])
           out << "probe " << fmt(p["height"]) << " m: peak frequency " << fmt(p["peak_frequency_solid_fraction"])
               << " Hz (solid fraction), " << fmt(p["peak_frequency_particle_velocity"]) << " Hz (velocity), "
               << p["cycles_averaged"].get<int>() << " cycles averaged\n";
-        if (j.contains("spatial_wave"))
-          out << "forcing harmonic vs height: -Im k = " << fmt(j["spatial_wave"]["spatial_growth_rate"]) << " +- "
-              << fmt(j["spatial_wave"]["spatial_growth_rate_error"], 2) << " 1/m, phase speed "
-              << fmt(j["spatial_wave"]["phase_speed"]) << " +- " << fmt(j["spatial_wave"]["phase_speed_error"], 2)
-              << " m/s\n";
-        out << "wrote " << (std::filesystem::path(run_dir) / "analysis").string() << "/\n";
+        if (j.contains("spatial_wave")) {
+          const auto& w = j["spatial_wave"];
+          out << "forcing harmonic vs height over [" << num(w["fit_range"][0]) << ", "
+              << num(w["fit_range"][1]) << "] m: -Im k = " << num(w["spatial_growth_rate"])
+              << " +- " << num(w["spatial_growth_rate_error"], 2) << " 1/m, phase speed "
+              << num(w["phase_speed"]) << " +- " << num(w["phase_speed_error"], 2) << " m/s ("
+              << w["error_method"].get<std::string>() << "; formal +- "
+              << num(w["formal_spatial_growth_rate_error"], 2) << " 1/m, +- "
+              << num(w["formal_phase_speed_error"], 2) << " m/s); band speed "
+              << num(w["band_speed"]) << " +- " << num(w["band_speed_error"], 2) << " m/s\n";
+          if (w["near_field_top"].is_number())
+            out << "piston near field up to " << num(w["near_field_top"]) << " m\n";
+        }
+        out << "noise: " << j["noise"]["verdict"].get<std::string>() << "\n";
+        if (j.contains("dispersion") && j["dispersion"].contains("skipped"))
+          out << "warning: dispersion skipped: " << j["dispersion"]["skipped"].get<std::string>()
+              << "\n";
+        out << "wrote " << (dirs[m] / "analysis").string() << "/\n";
+      }
+      if (ensemble) {
+        out << "ensemble of " << dirs.size() << " (" << e["error_method"].get<std::string>()
+            << "): -Im k = " << num(e["spatial_growth_rate"]) << " +- "
+            << num(e["spatial_growth_rate_error"], 2) << " 1/m, phase speed "
+            << num(e["phase_speed"]) << " +- " << num(e["phase_speed_error"], 2)
+            << " m/s, band speed " << num(e["band_speed"]) << " +- "
+            << num(e["band_speed_error"], 2) << " m/s\n"
+            << "wrote " << ensemble_dir.string() << "/\n";
       }
       return 0;
     }

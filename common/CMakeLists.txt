@@ -11,6 +11,7 @@ add_library(voidwave_common
   src/interrupt.cpp
   src/spectra.cpp
   src/analysis.cpp
+  src/wave_statistics.cpp
   src/scene.cpp
   src/scene_schema.cpp
   src/scene_schema_dem.cpp

@@ -16,6 +16,13 @@ target_compile_definitions(voidwave_unit_tests PRIVATE VOIDWAVE_SCENES_DIR="${PR
   VOIDWAVE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
 
+# Wave statistics (issue 16): block bootstrap, near field, weighting, coherence, noise verdict,
+# band speed, ensembles on synthetic fields with known answers; `voidwave analyze`'s library
+# side on synthetic run directories. Needs only voidwave_common.
+add_executable(voidwave_statistics_tests wave_statistics_test.cpp)
+target_link_libraries(voidwave_statistics_tests PRIVATE voidwave_common GTest::gtest_main)
+gtest_discover_tests(voidwave_statistics_tests PROPERTIES LABELS unit)
+
 add_executable(voidwave_verification_tests
   drag_verification_test.cpp
   stability_verification_test.cpp)

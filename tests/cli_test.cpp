@@ -1,14 +1,16 @@
 // The `voidwave` command in-process: exit codes, messages, the JSON contract.
-#include <gtest/gtest.h>
+#include "cli.hpp"
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
-#include <unistd.h>
-
-#include "cli.hpp"
 #include "cli_run.hpp"
 
 namespace voidwave {
@@ -237,6 +239,63 @@ TEST(CliAnalyze, TwofluidRunGivesTheForcingFrequencyAndAWave) {
   expect_input_error(run({"analyze", dir.string()}), "cannot open");
 }
 
+// A synthetic run directory (scene.toml, fields.csv, probes.csv): phi = 0.55 + 0.01 exp(10 z)
+// cos(125.66 z - 4 pi t) + white noise 0.01 at 40 heights, 8 s sampled at 100 Hz; without
+// `forced`, noise only and no [base] (a still bed).
+void write_synthetic_run(const std::filesystem::path& dir, unsigned seed, bool forced) {
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "scene.toml")
+      << "[particles]\ndiameter = 1.0e-3\ndensity = 2500.0\n[fluid]\ndensity = 1000.0\n"
+         "viscosity = 1.0e-3\nsuperficial_velocity = 0.03\n"
+      << (forced ? "[base]\namplitude = 1.5e-3\nfrequency = 2.0\n" : "");
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::ofstream fields(dir / "fields.csv"), probes(dir / "probes.csv");
+  fields << "# synthetic\ntime,height,solid_fraction,particle_velocity\n";
+  probes << "# synthetic\ntime,probe_height,solid_fraction,particle_velocity\n";
+  for (int n = 0; n < 800; ++n)
+    for (int i = 0; i < 40; ++i) {
+      const double t = 0.01 * n, z = 0.0025 * (i + 0.5);
+      const double phi =
+          0.55 +
+          (forced ? 0.01 * std::exp(10.0 * z) * std::cos(125.66 * z - 4.0 * M_PI * t) : 0.0) +
+          noise(rng);
+      fields << t << ',' << z << ',' << phi << ",0\n";
+      if (i == 20) probes << t << ',' << z << ',' << phi << ",0\n";
+    }
+}
+
+// Several run directories are the members of an ensemble (issue 16): each is analysed,
+// ensemble_summary.json goes to the sibling ensemble/ by default, errors are the members'
+// scatter; --noise gives each member its verdict; bad bootstrap options are input errors.
+TEST(CliAnalyze, SeveralRunsAreAnEnsembleWithANoiseReference) {
+  const auto root = std::filesystem::temp_directory_path() /
+                    ("voidwave_cli_ensemble_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(root);
+  write_synthetic_run(root / "m1", 1, true);
+  write_synthetic_run(root / "m2", 2, true);
+  write_synthetic_run(root / "still", 3, false);
+  CliRun r = run({"analyze", (root / "m1").string(), "--discard", "1", "--fit-bottom", "0.005"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("(block-bootstrap; formal +-"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("noise: no noise reference"), std::string::npos) << r.out;
+  r = run({"analyze", (root / "m1").string(), (root / "m2").string(), "--discard", "1",
+           "--fit-bottom", "0.005", "--noise", (root / "still").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto e = nlohmann::json::parse(r.out);
+  EXPECT_EQ(e["error_method"], "member-scatter");
+  EXPECT_EQ(e["member_count"], 2);
+  EXPECT_EQ(e["members"][1]["noise_verdict"], "above noise");
+  EXPECT_NEAR(e["spatial_growth_rate"].get<double>(), 10.0,
+              3.0 * e["spatial_growth_rate_error"].get<double>() + 1.0);
+  EXPECT_TRUE(std::filesystem::exists(root / "ensemble" / "ensemble_summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(root / "ensemble" / "ensemble_harmonic_vs_height.csv"));
+  expect_input_error(run({"analyze", (root / "m1").string(), "--cycles-per-block", "0"}),
+                     "--cycles-per-block: cycles_per_block = 0: allowed >= 1");
+  expect_input_error(run({"analyze", (root / "m1").string(), "--noise", (root / "none").string()}),
+                     "cannot open");
+  std::filesystem::remove_all(root);
+}
 
 // voidwave pipeline (issue 8): bad study arguments are refused before any run starts, and
 // nothing is written (the output directory is not created).

@@ -15,6 +15,46 @@
 
 namespace voidwave {
 
+namespace {
+
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+std::string number_text(double x) {
+  std::ostringstream s;
+  s << std::setprecision(6) << x;
+  return s.str();
+}
+
+// fields.csv as phi(z, t) from `discard` on: the heights with `min_samples` finite values.
+SpaceTimeField space_time_field(const CsvTable& t, const std::string& file, double discard,
+                                std::size_t min_samples) {
+  const int c_t = t.column("time", file), c_h = t.column("height", file),
+            c_phi = t.column("solid_fraction", file);
+  std::map<double, std::size_t> times, heights;
+  for (const auto& r : t.rows)
+    if (r[c_t] >= discard) times.emplace(r[c_t], 0), heights.emplace(r[c_h], 0);
+  SpaceTimeField f;
+  for (auto& [time, index] : times) index = f.time.size(), f.time.push_back(time);
+  std::vector<std::vector<double>> value(heights.size(),
+                                         std::vector<double>(times.size(), std::nan("")));
+  std::size_t k = 0;
+  for (auto& [height, index] : heights) index = k++;
+  for (const auto& r : t.rows)
+    if (r[c_t] >= discard) value[heights[r[c_h]]][times[r[c_t]]] = r[c_phi];
+  for (const auto& [height, index] : heights) {
+    const auto finite = std::count_if(value[index].begin(), value[index].end(),
+                                      [](double v) { return std::isfinite(v); });
+    if (static_cast<std::size_t>(finite) < min_samples) continue;
+    f.height.push_back(height);
+    f.value.push_back(std::move(value[index]));
+  }
+  return f;
+}
+
+}  // namespace
+
 int CsvTable::column(const std::string& name, const std::string& file) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
     if (columns[i] == name) return static_cast<int>(i);
@@ -42,6 +82,11 @@ CsvTable read_csv(const std::filesystem::path& path) {
   }
   if (t.columns.empty()) throw InputError(path.string() + ": no header line");
   return t;
+}
+
+SpaceTimeField read_space_time_field(const std::filesystem::path& fields_csv, double discard,
+                                     std::size_t min_samples) {
+  return space_time_field(read_csv(fields_csv), fields_csv.string(), discard, min_samples);
 }
 
 namespace {
@@ -112,11 +157,31 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
     write_file_atomically(out / ("frame_" + std::to_string(k) + ".csv"), c.str());
   }
   // Dispersion over the snapshots after the discard, relative to the bed's centre of mass.
+  // Its fit needs 3 lags or more in [min_lag, max_lag] (dispersion() takes lags k dt,
+  // 1 <= k < snapshots / 2): too few snapshots skip it with the reason, not the analysis.
+  std::vector<std::pair<double, std::string>> kept;
+  for (const auto& entry : entries)
+    if (entry.first - t0 >= o.discard) kept.push_back(entry);
+  const std::size_t count = kept.size();
+  const double record = count > 1 ? kept.back().first - kept.front().first : 0.0;
+  const double dt = count > 1 ? record / static_cast<double>(count - 1) : 0.0;
+  const double max_lag = o.dispersion_max_lag > 0.0 ? o.dispersion_max_lag : record / 3.0;
+  const double min_lag = std::min(o.dispersion_min_lag, 0.5 * max_lag);
+  int fit_lags = 0;
+  for (std::size_t lag = 1; lag < count / 2; ++lag)
+    if (lag * dt >= min_lag && lag * dt <= max_lag) ++fit_lags;
+  if (count < 8 || fit_lags < 3) {
+    std::ostringstream why;
+    why << "only " << count << " snapshots " << number_text(dt) << " s apart after the "
+        << number_text(o.discard) << " s discard: " << fit_lags << " lag(s) in the fit range ["
+        << number_text(min_lag) << ", " << number_text(max_lag)
+        << "] s, need at least 3 lags (and 8 snapshots); write snapshots more often "
+        << "(dem.snapshot_interval) or run longer";
+    summary["dispersion"] = {{"skipped", why.str()}, {"snapshots", count}};
+    return;
+  }
   std::vector<Snapshot> snaps;
-  for (const auto& [time, file] : entries)
-    if (time - t0 >= o.discard) snaps.push_back(read_vtp(dir / file, time));
-  if (snaps.size() < 8) return;
-  const double dt = (snaps.back().time - snaps.front().time) / (snaps.size() - 1);
+  for (const auto& [time, file] : kept) snaps.push_back(read_vtp(dir / file, time));
   const std::size_t n = snaps.front().x.size();
   std::vector<std::vector<double>> px(n, std::vector<double>(snaps.size())), pz = px;
   for (std::size_t k = 0; k < snaps.size(); ++k) {
@@ -125,9 +190,6 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
     mx /= n, mz /= n;
     for (std::size_t i = 0; i < n; ++i) px[i][k] = snaps[k].x[i] - mx, pz[i][k] = snaps[k].z[i] - mz;
   }
-  const double record = snaps.back().time - snaps.front().time;
-  const double max_lag = o.dispersion_max_lag > 0.0 ? o.dispersion_max_lag : record / 3.0;
-  const double min_lag = std::min(o.dispersion_min_lag, 0.5 * max_lag);
   const Dispersion dx = dispersion(px, dt, min_lag, max_lag), dz = dispersion(pz, dt, min_lag, max_lag);
   std::ostringstream c;
   c << "# voidwave analyze: mean-square displacement relative to the bed's centre of mass, " << n
@@ -201,48 +263,140 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
   }
   summary["probes"] = probe_json;
 
-  // Fields: forcing harmonic versus height, spatial growth and phase speed.
+  // Fields: forcing harmonic versus height, spatial growth and phase speed with their
+  // block-bootstrap errors, band speed, noise verdict (wave_statistics.hpp).
   const CsvTable fields = read_csv(dir / "fields.csv");
   const std::string ff = (dir / "fields.csv").string();
-  const int f_t = fields.column("time", ff), f_h = fields.column("height", ff), f_phi = fields.column("solid_fraction", ff);
-  std::map<double, std::pair<std::vector<double>, std::vector<double>>> series;
-  for (const auto& r : fields.rows)
-    if (r[f_t] >= o.discard && std::isfinite(r[f_phi])) series[r[f_h]].first.push_back(r[f_t]), series[r[f_h]].second.push_back(r[f_phi]);
-  double mean_volume = 0.0;
-  std::vector<double> zs, mean_phi;
-  std::vector<std::complex<double>> xs;
-  std::vector<double> errs;
-  for (const auto& [h, s] : series) {
-    if (s.first.size() < 16) continue;
-    double m = 0.0;
-    for (double p : s.second) m += p;
-    m /= s.second.size();
-    const Harmonic hm = fit_harmonic(s.first, s.second, f);
-    zs.push_back(h), mean_phi.push_back(m), xs.push_back(hm.amplitude), errs.push_back(hm.amplitude_error);
-  }
-  if (zs.size() < 4) throw InputError(ff + ": too few heights with data after " + std::to_string(o.discard) + " s");
+  const int f_t = fields.column("time", ff), f_h = fields.column("height", ff),
+            f_phi = fields.column("solid_fraction", ff);
+  const SpaceTimeField field = space_time_field(fields, ff, o.discard, 16);
+  if (field.height.size() < 4)
+    throw InputError(ff + ": too few heights with data after " + std::to_string(o.discard) + " s");
+  const HarmonicProfile hp = harmonic_profile(field, f, o.statistics.cycles_per_block);
+  const std::vector<double>& zs = hp.height;
+  const std::vector<double>& mean_phi = hp.mean;
   // Mean bed height: solid height / the solid fraction deep in the bed.
+  double mean_volume = 0.0;
   for (std::size_t i = 0; i + 1 < zs.size(); ++i) mean_volume += mean_phi[i] * (zs[i + 1] - zs[i]);
   const double phi_bed = mean_phi[std::min<std::size_t>(mean_phi.size() - 1, mean_phi.size() / 10)];
   const double bed_height = mean_volume / phi_bed;
+  summary["mean_bed_height"] = bed_height;
+  const WaveAnalysis wave =
+      analyze_wave(field, hp, o.fit_bottom, o.fit_top_fraction * bed_height, o.statistics);
+  std::vector<double> noise_amplitude(zs.size(), std::nan(""));
+  std::vector<int> above_noise(zs.size(), -1);
+  if (!o.noise_run.empty()) {
+    const std::filesystem::path still = o.noise_run / "fields.csv";
+    const SpaceTimeField sf = read_space_time_field(still, o.discard);
+    const HarmonicProfile sp = harmonic_profile(sf, f, o.statistics.cycles_per_block);
+    if (sp.blocks.count < 2)
+      throw InputError("--noise " + o.noise_run.string() + ": " + still.string() + " holds " +
+                       std::to_string(sp.blocks.count) + " block(s) of " +
+                       std::to_string(o.statistics.cycles_per_block) + " cycles of " +
+                       std::to_string(f) + " Hz after the " + std::to_string(o.discard) +
+                       " s discard: need at least 2 for the noise's rms over blocks");
+    const NoiseReference nr = noise_reference(sp, hp.record_duration);
+    const std::size_t first = wave.fitted ? wave.first : 0,
+                      last = wave.fitted ? wave.last : zs.size() - 1;
+    const NoiseVerdict v = noise_verdict(hp, nr, first, last, o.statistics);
+    noise_amplitude = v.noise_amplitude, above_noise = v.above_noise;
+    summary["noise"] = {{"reference", o.noise_run.string()},
+                        {"verdict", v.verdict},
+                        {"heights_above_noise", v.heights_above},
+                        {"heights_in_fit_window", v.heights_in_window},
+                        {"still_blocks", nr.blocks},
+                        {"still_record", sf.duration()},
+                        {"criterion", v.criterion}};
+  } else {
+    summary["noise"] = {{"verdict", "no noise reference"},
+                        {"criterion", "give the still bed's run directory (--noise RUN_DIR)"}};
+  }
   std::ostringstream hv;
-  hv << "# voidwave analyze: forcing harmonic (" << f << " Hz) of the solid fraction versus height; phi = mean + "
-        "Re[X exp(-i 2 pi f t)]\nheight,mean_solid_fraction,amplitude,phase,amplitude_error\n" << std::setprecision(9);
-  std::vector<double> fz;
-  std::vector<std::complex<double>> fx;
+  hv << "# voidwave analyze: forcing harmonic (" << f
+     << " Hz) of the solid fraction versus height; phi = mean + "
+        "Re[X exp(-i 2 pi f t)]; amplitude_error formal, block_amplitude_error from "
+     << hp.blocks.count << " blocks of " << hp.blocks.cycles_per_block
+     << " cycles; coherence with the piston "
+        "over the blocks; above_noise 1/0, -1 unknown\n"
+        "height,mean_solid_fraction,amplitude,phase,amplitude_error,block_amplitude_error,"
+        "coherence,"
+        "noise_amplitude,above_noise,in_fit_window\n"
+     << std::setprecision(9);
   for (std::size_t i = 0; i < zs.size(); ++i) {
-    hv << zs[i] << ',' << mean_phi[i] << ',' << std::abs(xs[i]) << ',' << std::arg(xs[i]) << ',' << errs[i] << '\n';
-    if (zs[i] >= o.fit_bottom && zs[i] <= o.fit_top_fraction * bed_height) fz.push_back(zs[i]), fx.push_back(xs[i]);
+    const bool in_window = wave.fitted && i >= wave.first && i <= wave.last;
+    hv << zs[i] << ',' << mean_phi[i] << ',' << std::abs(hp.amplitude[i]) << ','
+       << std::arg(hp.amplitude[i]) << ',' << hp.formal_error[i] << ',' << hp.block_error[i] << ','
+       << hp.coherence[i] << ',' << noise_amplitude[i] << ',' << above_noise[i] << ','
+       << (in_window ? 1 : 0) << '\n';
   }
   write_file_atomically(out / "harmonic_vs_height.csv", hv.str());
-  summary["mean_bed_height"] = bed_height;
-  if (fz.size() >= 3) {
-    const SpatialWave w = fit_spatial_wave(fz, fx, f);
-    summary["spatial_wave"] = {{"fit_range", {fz.front(), fz.back()}},
-                               {"spatial_growth_rate", w.spatial_growth_rate},
-                               {"spatial_growth_rate_error", w.spatial_growth_rate_error},
-                               {"wavenumber", w.wavenumber}, {"wavenumber_error", w.wavenumber_error},
-                               {"phase_speed", w.phase_speed}, {"phase_speed_error", w.phase_speed_error}};
+  if (wave.fitted) {
+    const WaveStatisticsOptions& so = o.statistics;
+    const NearField& nf = wave.near_field;
+    std::ostringstream criterion;
+    criterion << "local weighted fits over " << so.near_field_window
+              << " m windows in the lower half of the candidate range; near field where the local "
+                 "decay rate of ln|X| or wavenumber differs from the window fit's by more than "
+              << so.near_field_sigmas << " bootstrap errors and by more than "
+              << so.near_field_tolerance << " |Re k| (a near field above ~"
+              << 100 * so.near_field_tolerance
+              << " % of the wave), or the local phase speed is above " << so.near_field_speed_factor
+              << " x the window's by more than " << so.near_field_sigmas
+              << " errors, in a chain of such windows from fit_bottom up (gaps shorter than a "
+                 "window); the fit starts at the first height above the chain";
+    std::string near_field_note;
+    if (!nf.found) near_field_note = "none found: the fit starts at fit_bottom";
+    if (!wave.bootstrapped)
+      near_field_note =
+          "not searched for without a block bootstrap (its test needs honest "
+          "errors): the fit starts at fit_bottom";
+    if (nf.fills_window)
+      near_field_note = "the near field fills the window: the fit keeps the top " +
+                        std::to_string(so.min_fit_heights) + " heights";
+    const double speed_interval[2] = {wave.phase_speed_low, wave.phase_speed_high};
+    summary["spatial_wave"] = {
+        {"fit_range", {zs[wave.first], zs[wave.last]}},
+        {"fit_heights", wave.last - wave.first + 1},
+        {"candidate_range", {zs[wave.candidate_first], zs[wave.candidate_last]}},
+        {"fit_bottom", o.fit_bottom},
+        {"near_field_top", nf.found ? nlohmann::json(nf.top) : nlohmann::json()},
+        {"near_field_criterion", criterion.str()},
+        {"fit_method",
+         "weighted least squares on ln|X| and the unwrapped arg X, weights |X|^2/sigma^2 with "
+         "sigma the harmonic's white-noise error at each height (first-order equivalent of the "
+         "complex fit weighted by 1/sigma^2)"},
+        {"spatial_growth_rate", wave.fit.spatial_growth_rate},
+        {"spatial_growth_rate_error", finite_or_null(wave.spatial_growth_rate_error)},
+        {"formal_spatial_growth_rate_error", finite_or_null(wave.fit.spatial_growth_rate_error)},
+        {"wavenumber", wave.fit.wavenumber},
+        {"wavenumber_error", finite_or_null(wave.wavenumber_error)},
+        {"formal_wavenumber_error", finite_or_null(wave.fit.wavenumber_error)},
+        {"phase_speed", wave.fit.phase_speed},
+        {"phase_speed_error", finite_or_null(wave.phase_speed_error)},
+        {"formal_phase_speed_error", finite_or_null(wave.fit.phase_speed_error)},
+        {"phase_speed_interval",
+         {finite_or_null(speed_interval[0]), finite_or_null(speed_interval[1])}},
+        {"error_method", wave.error_method},
+        {"bootstrap",
+         {{"blocks", hp.blocks.count},
+          {"cycles_per_block", hp.blocks.cycles_per_block},
+          {"resamples", wave.bootstrapped ? so.resamples : 0},
+          {"seed", so.seed}}},
+        {"unweighted",
+         {{"spatial_growth_rate", wave.unweighted.spatial_growth_rate},
+          {"formal_spatial_growth_rate_error",
+           finite_or_null(wave.unweighted.spatial_growth_rate_error)},
+          {"phase_speed", wave.unweighted.phase_speed},
+          {"formal_phase_speed_error", finite_or_null(wave.unweighted.phase_speed_error)}}},
+        {"band_speed", finite_or_null(wave.band.speed)},
+        {"band_speed_error", finite_or_null(wave.band.speed_error)},
+        {"band_pairs", wave.band.pairs},
+        {"band_method",
+         "cross-correlation of phi - mean between z and the height nearest z + " +
+             number_text(so.band_separation) +
+             " m over lags within half a period, maximum refined by a parabola; speed = 1 / median "
+             "over the window of lag / separation; error: block bootstrap"}};
+    if (!near_field_note.empty()) summary["spatial_wave"]["near_field_note"] = near_field_note;
   }
   // Space-time field for gnuplot pm3d: a blank line between times.
   {
@@ -260,6 +414,74 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
   if (std::filesystem::exists(dir / "particles.pvd")) analyze_particles(dir, o, summary);
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   return summary;
+}
+
+nlohmann::json analyze_ensemble(const std::vector<std::filesystem::path>& runs,
+                                const std::vector<nlohmann::json>& summaries,
+                                const std::filesystem::path& out_dir) {
+  if (runs.empty() || runs.size() != summaries.size())
+    throw InputError("ensemble: " + std::to_string(runs.size()) + " run directories for " +
+                     std::to_string(summaries.size()) +
+                     " summaries: need one summary per run, at least one");
+  auto value = [](const nlohmann::json& j, const char* key) {
+    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+  };
+  nlohmann::json members = nlohmann::json::array();
+  std::vector<MemberProfile> profiles;
+  const char* keys[] = {"spatial_growth_rate", "phase_speed", "band_speed"};
+  std::vector<std::vector<MemberEstimate>> estimates(3);
+  for (std::size_t m = 0; m < runs.size(); ++m) {
+    const nlohmann::json w = summaries[m].contains("spatial_wave") ? summaries[m]["spatial_wave"]
+                                                                   : nlohmann::json::object();
+    nlohmann::json member{{"run", runs[m].string()}};
+    for (int q = 0; q < 3; ++q) {
+      const std::string error_key = std::string(keys[q]) + "_error";
+      const MemberEstimate e{value(w, keys[q]), value(w, error_key.c_str())};
+      estimates[q].push_back(e);
+      member[keys[q]] = finite_or_null(e.value), member[error_key] = finite_or_null(e.error);
+    }
+    if (summaries[m].contains("noise"))
+      member["noise_verdict"] = summaries[m]["noise"].value("verdict", "");
+    members.push_back(member);
+    const std::filesystem::path csv = runs[m] / "analysis" / "harmonic_vs_height.csv";
+    const CsvTable t = read_csv(csv);
+    const int ch = t.column("height", csv.string()),
+              cm = t.column("mean_solid_fraction", csv.string()),
+              ca = t.column("amplitude", csv.string()), cp = t.column("phase", csv.string()),
+              ce = t.column("block_amplitude_error", csv.string());
+    MemberProfile p;
+    for (const auto& r : t.rows) {
+      p.height.push_back(r[ch]), p.mean.push_back(r[cm]),
+          p.amplitude.push_back(std::polar(r[ca], r[cp]));
+      p.error.push_back(r[ce]);
+    }
+    profiles.push_back(std::move(p));
+  }
+  const EnsembleProfile ep = combine_profiles(profiles);
+  nlohmann::json e{
+      {"members", members}, {"member_count", runs.size()}, {"error_method", ep.error_method}};
+  for (int q = 0; q < 3; ++q) {
+    const EnsembleEstimate c = combine_members(estimates[q]);
+    const std::string k = keys[q];
+    e[k] = finite_or_null(c.mean), e[k + "_error"] = finite_or_null(c.error);
+    e[k + "_scatter"] = finite_or_null(c.scatter), e[k + "_members"] = c.members;
+  }
+  e["error_definition"] = runs.size() > 1
+                              ? "member scatter: the members' sample standard deviation / sqrt(n)"
+                              : "block bootstrap: the one member's own error";
+  e["profile"] = "ensemble_harmonic_vs_height.csv";
+  std::ostringstream c;
+  c << "# voidwave analyze: ensemble of " << runs.size()
+    << " member(s), complex mean of the forcing harmonic X versus height; amplitude_error per "
+       "component, "
+    << ep.error_method << "\nheight,mean_solid_fraction,amplitude,phase,amplitude_error,members\n"
+    << std::setprecision(9);
+  for (std::size_t i = 0; i < ep.height.size(); ++i)
+    c << ep.height[i] << ',' << ep.mean[i] << ',' << std::abs(ep.amplitude[i]) << ','
+      << std::arg(ep.amplitude[i]) << ',' << ep.error[i] << ',' << ep.members << '\n';
+  write_file_atomically(out_dir / "ensemble_harmonic_vs_height.csv", c.str());
+  write_file_atomically(out_dir / "ensemble_summary.json", e.dump(2) + "\n");
+  return e;
 }
 
 }  // namespace voidwave
