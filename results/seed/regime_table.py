@@ -9,12 +9,16 @@ t > DISCARD (1 s; 0.25 s for 300-bead smoke runs):
   - homogeneity from fields.csv (2 mm slabs, the DEM's φ: the W = d slab definition of
     PHYSICS.md §4): the time-mean φ and its rms at each height, reported at 2, 5, 8, 11 cm;
   - the lateral spread from the bead centres (snapshots), grid-independent: the channel cut
-    into 8 columns of 2.5 mm and rows of 1 cm; per row the standard deviation over the
-    columns of the column's solid fraction (centres counted, V_p each, over Δx Δz W), its
-    time mean, relative to the row's mean; at the same heights;
+    into 8 columns of 2.5 mm and rows of 1 cm; per row the variance over the columns of the
+    column's solid fraction (centres counted, V_p each, over Δx Δz W) relative to the row's
+    mean squared, less the counting noise of independent centres (var n = n), time-averaged,
+    its square root: the relative lateral spread beyond counting noise (0 for a laterally
+    uniform random bed; the walls' excluded layer alone, 15 % fewer centres in the wall
+    columns, gives 0.07);
   - the 2 Hz harmonic's spatial growth −Im k and phase speed (analysis.json
-    "spatial_wave"), the band speed of the space-time ridges ("band_speed", when the
-    analysis has it), the fit window and the noise verdict.
+    "spatial_wave", fitted above the near field, weighted by signal-to-noise), the band
+    speed of the space-time ridges ("band_speed"), the fit window and the noise verdict
+    ("noise": the forced harmonic against the still member's of the same seed and grid).
 The ensemble value of each statistic is the members' mean and its error the members'
 scatter, s/√n (PHYSICS.md §6 "Statistics"); n is given. Writes DEST_DIR/regimes-table.csv
 and DEST_DIR/regimes-table.md.
@@ -90,14 +94,19 @@ def lateral_spread(d, discard):
             m = sum(phis) / ncol
             if m < 0.2:  # above the bed's surface
                 continue
-            sd = math.sqrt(sum((p - m) ** 2 for p in phis) / ncol)
-            a = acc.setdefault(row, [0.0, 0])
-            a[0] += sd / m
+            var = sum((p - m) ** 2 for p in phis) / ncol
+            a = acc.setdefault(row, [0.0, 0, 0.0])
+            a[0] += var / (m * m)
             a[1] += 1
+            a[2] += vp_area / m  # counting noise: var(n) = n, var(φ)/φ² = V_p/(φ Δx Δz W)
     out = {}
     for h in HEIGHTS:
         row = int(h / dz)
-        out[h] = acc[row][0] / acc[row][1] if row in acc and acc[row][1] else float('nan')
+        if row in acc and acc[row][1]:
+            a = acc[row]
+            out[h] = math.sqrt(max(a[0] - a[2], 0.0) / a[1])
+        else:
+            out[h] = float('nan')
     return out
 
 
@@ -146,11 +155,8 @@ def main():
                 w = a.get('spatial_wave', {})
                 stats.setdefault('growth', []).append(w.get('spatial_growth_rate'))
                 stats.setdefault('speed', []).append(w.get('phase_speed'))
-                band = a.get('band_speed', a.get('band_tracking', {}))
-                if isinstance(band, dict):
-                    band = band.get('speed', band.get('band_speed'))
-                stats.setdefault('band', []).append(band)
-                stats.setdefault('verdict', []).append(str(a.get('noise_verdict', a.get('verdict', ''))))
+                stats.setdefault('band', []).append(w.get('band_speed'))
+                stats.setdefault('verdict', []).append(str(a.get('noise', {}).get('verdict', '')))
                 stats.setdefault('window', []).append(w.get('fit_range'))
             row = {'case': case, 'grid': grid, 'members': len(members)}
             for k, v in stats.items():
