@@ -13,7 +13,10 @@
 # discard), still runs 10 s. A finished member is not rerun.
 # Then `voidwave analyze` on each member (still beds at the 2 Hz reference frequency, the
 # vibrated ones with the still bed of the same U and grid and member as noise reference)
-# and regime_table.py writes regimes-table.md / regimes-table.csv here.
+# then each (grid, case) as an ensemble (`voidwave analyze m1 m2 ... --ensemble-out`, its
+# profile copied here as grid-<grid>-<case>.csv), regime_table.py writes regimes-table.md /
+# regimes-table.csv here and grids.gp draws grids.png.
+# --analyze-only: skip the runs (analyse the members that are there).
 # usage: results/seed/ensemble.sh [--smoke] [-P jobs] [--members N] [--grids "seed fine"]
 #                                 [--cases "u030-vibrated u030-still ..."]
 #   full (default): 2500 beads, 4 members, both grids, the four cases (~5 min a member on
@@ -23,7 +26,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scenes="$here/../../scenes"
-smoke=0 jobs=2 members=4 grids="seed fine"
+smoke=0 jobs=2 members=4 grids="seed fine" analyze_only=0
 cases="u030-vibrated u030-still u018-vibrated u018-still"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -32,6 +35,7 @@ while [ $# -gt 0 ]; do
     --members) members="$2"; shift 2 ;;
     --grids) grids="$2"; shift 2 ;;
     --cases) cases="$2"; shift 2 ;;
+    --analyze-only) analyze_only=1; shift ;;
     *) echo "usage: $0 [--smoke] [-P jobs] [--members N] [--grids \"seed fine\"] [--cases \"...\"]" >&2; exit 2 ;;
   esac
 done
@@ -73,8 +77,9 @@ run_member() {  # grid case member
 export -f run_member grid_sets
 export bin scenes out jobs still_duration vibrated_duration
 export common_str="$(printf '%s\n' "${common[@]}")"
-for c in $cases; do for g in $grids; do for m in $(seq 1 "$members"); do echo "$g $c $m"; done; done; done |
-  xargs -P "$jobs" -L 1 bash -c 'mapfile -t common <<< "$common_str"; run_member "$0" "$1" "$2"'
+for c in $cases; do for g in $grids; do for m in $(seq 1 "$members"); do
+  [ $analyze_only = 1 ] || echo "$g $c $m"; done; done; done |
+  xargs -r -P "$jobs" -L 1 bash -c 'mapfile -t common <<< "$common_str"; run_member "$0" "$1" "$2"'
 # Analysis of every member (still beds first: they are the forced ones' noise reference).
 for g in $grids; do
   for c in $cases; do
@@ -85,11 +90,33 @@ for g in $grids; do
       case $c in
         *still) args+=(--frequency 2) ;;
         *vibrated) still="$out/$g/${c%-vibrated}-still/m$m"
-                   [ -f "$still/fields.csv" ] && args+=(--noise "$still") ;;
+                   # (smoke runs hold too few cycles for a noise reference)
+                   [ $smoke = 0 ] && [ -f "$still/fields.csv" ] && args+=(--noise "$still") ;;
       esac
       "$bin" analyze "$dir" "${args[@]}" --json > "$dir/analysis.json" 2> "$dir/analysis.log" ||
         echo "ensemble: analyze $dir failed ($dir/analysis.log)" >&2
     done
   done
 done
-python3 "$here/regime_table.py" "$out" "$( [ $smoke = 1 ] && echo "$out" || echo "$here")"
+dest="$( [ $smoke = 1 ] && echo "$out" || echo "$here")"
+# The ensembles: complex mean of the 2 Hz harmonic with the members' scatter (grids.png).
+for g in $grids; do
+  for c in $cases; do
+    members_dirs=()
+    for m in $(seq 1 "$members"); do
+      [ -f "$out/$g/$c/m$m/summary.json" ] && members_dirs+=("$out/$g/$c/m$m")
+    done
+    [ ${#members_dirs[@]} -gt 0 ] || continue
+    args=(--discard "$discard")
+    case $c in *still) args+=(--frequency 2) ;; esac
+    "$bin" analyze "${members_dirs[@]}" "${args[@]}" --ensemble-out "$out/$g/$c/ensemble" --json \
+      > "$out/$g/$c/ensemble.json" 2> "$out/$g/$c/ensemble.log" &&
+      cp "$out/$g/$c/ensemble/ensemble_harmonic_vs_height.csv" "$dest/grid-$g-$c.csv" ||
+      echo "ensemble: analyze of $g $c failed ($out/$g/$c/ensemble.log)" >&2
+  done
+done
+python3 "$here/regime_table.py" "$out" "$dest"
+if command -v gnuplot > /dev/null && [ -f "$dest/grid-seed-u030-vibrated.csv" ] && [ -f "$dest/grid-fine-u030-vibrated.csv" ] &&
+   [ -f "$dest/grid-seed-u030-still.csv" ] && [ -f "$dest/grid-fine-u030-still.csv" ]; then
+  gnuplot -e "dir='$dest'" "$here/grids.gp"
+fi

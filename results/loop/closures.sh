@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Closures of the seed ensembles with the DEM's own packing (issue 16, PHYSICS.md §4 "One
+# definition of φ", §8): for each fluid grid of results/seed/ensemble.sh,
+#   - `voidwave fit --method stress` on every U = 0.030 member (vibrated and still) with
+#     --packing measured: φ_max is the members' settled packing (summary.json
+#     settle.solid_fraction, W-slab), contact P_p, constant μ_p (as
+#     results/constitutive-laws/dem/);
+#   - the same with --packing scene (φ_max = 0.64, the 3D number used before), to show what
+#     the definition changes;
+#   - stress_slopes.py: the binned DEM −σ_zz(φ) and its slope P' with member scatter;
+#   - `voidwave stability --closures` of each fit at 1, 2, 3 Hz (the local k+ branch);
+#   - noise_amplifier.py on the still members (PHYSICS.md §6 "Noise amplifier").
+# usage: results/loop/closures.sh [ENSEMBLE_DIR]   (default results/seed/out/ensemble)
+# Writes out/ (closures files, logs, JSON) and the small CSV tables here.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
+ens="${1:-$here/../seed/out/ensemble}"
+out="$here/out"
+mkdir -p "$out"
+for g in seed fine; do
+  vib=() still=()
+  for d in "$ens/$g/u030-vibrated"/m*/; do [ -f "$d/summary.json" ] && vib+=("${d%/}"); done
+  for d in "$ens/$g/u030-still"/m*/; do [ -f "$d/summary.json" ] && still+=("${d%/}"); done
+  runs=("${vib[@]}" "${still[@]}")
+  [ ${#runs[@]} -gt 0 ] || continue
+  for packing in measured scene; do
+    f="$out/stress-$g-$packing.toml"
+    if "$bin" fit "${runs[@]}" --method stress --pressure contact --viscosity constant --discard 1 \
+         --packing $packing --out "$f" > "$out/stress-$g-$packing.log" 2>&1; then
+      "$bin" stability --closures "$f" --frequencies 1,2,3 --json > "$out/stability-$g-$packing.json" \
+        2> "$out/stability-$g-$packing.log" || echo "closures: stability with $f failed" >&2
+    else
+      echo "closures: stress fit $g $packing failed ($out/stress-$g-$packing.log)" >&2
+    fi
+  done
+  python3 "$here/stress_slopes.py" "$here/stress-slopes-$g.csv" "${runs[@]}"
+  [ ${#still[@]} -gt 0 ] && python3 "$here/noise_amplifier.py" "$here/noise-amplifier-$g.csv" "${still[@]}"
+done
+python3 "$here/summarize_closures.py" "$out" "$here"
