@@ -9,11 +9,12 @@ add_executable(voidwave_unit_tests
   cli_test.cpp
   bad_input_test.cpp
   checkpoint_test.cpp
+  accepted_scene_test.cpp
   fuzz/scene_fuzz_entry.cpp
   fuzz/scene_fuzz_replay_test.cpp)
 target_link_libraries(voidwave_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
 target_compile_definitions(voidwave_unit_tests PRIVATE VOIDWAVE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
-  VOIDWAVE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+  VOIDWAVE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz" VOIDWAVE_STRESS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/stress")
 gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
 
 # Wave statistics (issue 16): block bootstrap, near field, weighting, coherence, noise verdict,
@@ -32,6 +33,9 @@ gtest_discover_tests(voidwave_verification_tests PROPERTIES LABELS verification)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()
+
+# Schema-driven stress test of `voidwave stability` (issue 19): tests/stress/README.md.
+add_subdirectory(stress)
 
 add_executable(voidwave_twofluid_tests twofluid_verification_test.cpp global_verification_test.cpp
   twofluid_convergence_test.cpp)

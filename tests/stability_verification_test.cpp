@@ -229,3 +229,123 @@ TEST(LocalStability, AgreesWithTheScipyAnchorClosedForm) {
 
 }  // namespace
 }  // namespace voidwave
+
+namespace voidwave {
+namespace {
+
+// Issue 19, found by the stress test of `voidwave stability` (tests/stress/README.md): the
+// double-root cubic, the growth maximum and the k+ continuation as nu -> 0.
+
+// Roots of a cubic with three scales at once (1e-3, 1, 1e12: the shape of the double-root
+// cubic at small nu), each to round-off relative to itself.
+TEST(LocalStability, CubicRootsWithDisparateScales) {
+  const complex r1(1e-3, 2e-3), r2(-1.0, 0.5), r3(3e11, -1e12);
+  const complex lead(0.0, -4e-9);  // c3 = -4i nu, as in (D)
+  const complex c2 = -lead * (r1 + r2 + r3), c1 = lead * (r1 * r2 + r1 * r3 + r2 * r3),
+                c0 = -lead * r1 * r2 * r3;
+  const std::array<complex, 3> r = cubic_roots(lead, c2, c1, c0);
+  EXPECT_LT(std::abs(r[0] - r2), 1e-12 * std::abs(r2));  // sorted by Im: r2, r1, r3
+  EXPECT_LT(std::abs(r[1] - r1), 1e-12 * std::abs(r1));
+  EXPECT_LT(std::abs(r[2] - r3), 1e-12 * std::abs(r3));
+  const std::array<complex, 3> q =
+      cubic_roots(0.0, 1.0, -complex(1.0, 1.0), complex(0.0, 1.0));  // c3 = 0
+  EXPECT_LT(std::abs(q[0] - complex(0.0, 1.0)), 1e-15);
+  EXPECT_LT(std::abs(q[1] - 1.0), 1e-15);
+  EXPECT_EQ(q[2].imag(), -std::numeric_limits<double>::infinity());
+}
+
+// The seed bed as mu_p -> 0 (P' = 3 Pa: the inviscid model is hyperbolic, b < 0): omega0,
+// k0 and the growth maximum tend to the inviscid values, smoothly. Before: Re omega0 of the
+// wrong sign at 1e-12 Pa s, "absolute" at 1e-20, growth rate 0 at 1e-30 (the scan window
+// around k_s = 1/sqrt(nu tau) alone), the k+ continuation stalled at 1e-200 (w^2 overflow).
+// Reference: mu_p = 1e-30 Pa s. omega0, k0 and k+ differ from it by < 1e-9 relative from
+// 1e-12 Pa s down (measured: 4e-10 at 1e-12); the growth maximum, set at k ~ k_s where
+// viscosity cuts the plateau off, converges more slowly (4e-5 relative at 1e-12, 4e-7 at
+// 1e-16), so it is compared from 1e-40 down, where only round-off remains.
+TEST(LocalStability, InviscidLimitIsSmooth) {
+  const auto with_mu = [](double mu) {
+    std::ostringstream s;
+    s << std::setprecision(17) << "closures.particle_viscosity.value=" << mu;
+    return seed({s.str()});
+  };
+  const LocalDispersion ref = with_mu(1e-30);
+  const AbsoluteMode m0 = ref.absolute_mode();
+  const double g0 = ref.max_temporal_growth().rate;
+  const complex kp0 = ref.downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber;
+  for (double mu : {1e-12, 1e-16, 1e-40, 1e-100, 1e-200, 1e-300}) {
+    const LocalDispersion d = with_mu(mu);
+    const AbsoluteMode m = d.absolute_mode();
+    EXPECT_LT(std::abs(m.frequency - m0.frequency), 1e-9 * std::abs(m0.frequency)) << mu;
+    EXPECT_LT(std::abs(m.wavenumber - m0.wavenumber), 1e-9 * std::abs(m0.wavenumber)) << mu;
+    EXPECT_LT(std::abs(d.residual(m.frequency, m.wavenumber)), 1e-9 * std::norm(m.frequency)) << mu;
+    EXPECT_EQ(d.classify(), Classification::convective) << mu;
+    if (mu < 1e-30) {
+      EXPECT_NEAR(d.max_temporal_growth().rate, g0, 1e-9 * g0) << mu;
+    }
+    const complex kp = d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber;
+    EXPECT_LT(std::abs(kp - kp0), 1e-9 * std::abs(kp0)) << mu;
+  }
+  // Independently: Im omega0 from the saddle search at 1e-12 Pa s (its grid spans the
+  // viscous scale k_s, which at 1e-30 lies beyond its reach).
+  const LocalDispersion small = with_mu(1e-12);
+  EXPECT_NEAR(small.absolute_mode().frequency.imag(), absolute_growth_rate_by_saddle_search(small),
+              1e-6 / small.tau());
+}
+
+// A stiff contact pressure near packing and a small mu_p (P'(phi0) = 1.6e6 Pa, mu_p =
+// 1.2e-6 Pa s; the stress test's draw, shrunk to its closures): Cardano gave Im omega0 =
+// -30 1/s, not a double root; the saddle search finds -3.4e-4 1/s.
+TEST(LocalStability, DoubleRootOfAStiffPressureWithSmallViscosity) {
+  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(
+      {"fluid.superficial_velocity=0.0403694433057257", "closures.added_mass=4.08859263720308",
+       "closures.fluid_inertia=false", "closures.particle_pressure.model=kinetic-contact",
+       "closures.particle_pressure.scale=812067.3520164125",
+       "closures.particle_pressure.exponent=0.30461520321282887",
+       "closures.particle_pressure.contact_scale=146360.39591925286",
+       "closures.particle_viscosity.value=1.1622595433545968e-06"}));
+  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const AbsoluteMode m = d.absolute_mode();
+  const auto k = d.wavenumbers(m.frequency);
+  EXPECT_LT(std::abs(k[0] - k[1]), 1e-6 * std::abs(m.wavenumber));
+  const double search = absolute_growth_rate_by_saddle_search(d);
+  std::cout << "P' = " << d.bed().pressure_slope << " Pa: Im omega0 cubic " << m.frequency.imag()
+            << ", saddle search " << search << " 1/s\n";
+  EXPECT_NEAR(m.frequency.imag(), search, 1e-6 / d.tau());
+}
+
+}  // namespace
+}  // namespace voidwave
+
+namespace voidwave {
+namespace {
+
+// Two maxima of Im omega(k) (the stress test's draw 3171 of seed 2026): an interior peak
+// at k = 190 1/m and, with b > 0, the short-wave limit b/nu 0.5 % below it. The scan
+// refined only its largest point, which was the last one (the limit), and reported b/nu.
+// Now: the interior peak, checked against a dense scan (2000 points across 4 decades:
+// spacing 0.5 %, so the scan's best lies within ~1e-5 of the true peak, below it).
+TEST(LocalStability, GrowthMaximumWithAnInteriorPeakAboveTheShortWaveLimit) {
+  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(
+      {"particles.diameter=0.0008138105985824451", "particles.density=2186.4633470802382",
+       "fluid.density=1199.6305274084702", "fluid.viscosity=0.0009606041878189751",
+       "closures.added_mass=1.3538184023331383", "closures.packing_fraction=0.5910933032522516",
+       "closures.particle_pressure.model=linear",
+       "closures.particle_pressure.slope=2.5001818903101807"}));
+  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  ASSERT_GT(d.b(), 0.0);
+  const GrowthMaximum g = d.max_temporal_growth();
+  double scan = -1.0;
+  for (int j = 0; j <= 2000; ++j)
+    scan = std::max(scan, d.temporal_growth_rate(std::pow(10.0, 1.0 + 4.0 * j / 2000)));
+  std::cout << "max growth " << g.rate << " 1/s at k = " << g.wavenumber
+            << " 1/m; short-wave limit b/nu = " << d.b() / d.nu() << " 1/s; dense scan " << scan
+            << " 1/s\n";
+  EXPECT_GT(g.rate, 1.001 * d.b() / d.nu());
+  EXPECT_GE(g.rate, scan);
+  EXPECT_NEAR(g.rate, scan, 1e-5 * scan);
+  EXPECT_NEAR(g.wavenumber, 190.0, 5.0);
+  EXPECT_NEAR(d.temporal_growth_rate(g.wavenumber), g.rate, 1e-12 * g.rate);
+}
+
+}  // namespace
+}  // namespace voidwave

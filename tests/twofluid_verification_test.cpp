@@ -314,3 +314,60 @@ TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
 
 }  // namespace
 }  // namespace voidwave
+
+namespace voidwave {
+namespace {
+
+// Issue 19: the ring colouring (band_colouring) on small odd periodic grids, where the ring
+// closes on blocks of unequal length (19, 29, 31, 37 cells) or is a complete graph (9, 13,
+// 17: every cell a colour of its own; central4 on 17 cells takes two Jet passes). The
+// coloured Jacobian against a dense central-difference Jacobian of the same rhs, entry by
+// entry (tolerance as JacobianMatchesFiniteDifferences above), and nothing outside the
+// sparsity pattern.
+TEST(TwoFluid, ColouredJacobianMatchesDenseFiniteDifferencesOnOddRings) {
+  for (int cells : {9, 13, 17, 19, 29, 31, 37}) {
+    for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
+      ColumnParameters p = periodic_case(0.02, cells, s);
+      const TwoFluidColumn col(p);
+      std::vector<double> y = col.cosine_state(0.43, 0.03, 1);
+      for (int i = 0; i < col.cells(); ++i) {
+        y[2 * i] += 0.01 * std::sin(7.0 * i);
+        y[2 * i + 1] = 1e-3 * std::cos(3.0 * i);
+      }
+      const double t = 0.1;
+      const int m = col.size();
+      std::vector<double> values(col.jacobian_row_indices().size());
+      ASSERT_EQ(col.jacobian(t, y.data(), values.data()), 0);
+      std::vector<double> coloured(m * m, 0.0);
+      std::vector<bool> in_pattern(m * m, false);
+      const auto& cp = col.jacobian_column_starts();
+      const auto& ri = col.jacobian_row_indices();
+      for (int q = 0; q < m; ++q)
+        for (int k = cp[q]; k < cp[q + 1]; ++k)
+          coloured[ri[k] * m + q] = values[k], in_pattern[ri[k] * m + q] = true;
+      std::vector<double> fp(m), fm(m);
+      for (int q = 0; q < m; ++q) {
+        const double h = 1e-7 * std::max(1e-3, std::abs(y[q]));
+        std::vector<double> yp = y, ym = y;
+        yp[q] += h, ym[q] -= h;
+        ASSERT_EQ(col.rhs(t, yp.data(), fp.data()), 0);
+        ASSERT_EQ(col.rhs(t, ym.data(), fm.data()), 0);
+        double colmax = 0.0;
+        for (int r = 0; r < m; ++r) colmax = std::max(colmax, std::abs((fp[r] - fm[r]) / (2 * h)));
+        for (int r = 0; r < m; ++r) {
+          const double fd = (fp[r] - fm[r]) / (2 * h);
+          if (!in_pattern[r * m + q]) {
+            ASSERT_EQ(fd, 0.0) << to_string(s) << " " << cells << " cells: row " << r << " col "
+                               << q << " outside the pattern";
+            continue;
+          }
+          ASSERT_NEAR(coloured[r * m + q], fd, 1e-5 * colmax + 1e-9)
+              << to_string(s) << " " << cells << " cells: row " << r << " col " << q;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace voidwave

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <string>
 #include <vector>
 
+#include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
 
 namespace voidwave {
@@ -46,6 +51,60 @@ double golden_max(F&& g, double lo, double hi, int iterations, double* argmax) {
 
 }  // namespace
 
+// Roots of c3 z^3 + c2 z^2 + c1 z + c0, larger Im first. The double-root cubic of (D) is a
+// singular perturbation in nu: with Pi = nu/(c^2 tau) small (a small particle viscosity or
+// a stiff particle pressure) one root is huge, ~ -c2/c3, and two stay O(1/tau). Cardano's
+// formula loses them to cancellation (measured on the seed bed: Re omega0 of the wrong sign
+// at mu_p = 1e-12 Pa s, a spurious absolute instability at 1e-20; with P' ~ 2e6 Pa and
+// mu_p ~ 1e-6 Pa s, a stiff contact pressure near packing, Im omega0 = -30 1/s instead of
+// -3.4e-4: not a double root at all). Instead: Laguerre's method from z = 0, which
+// converges (cubically) to a root of smallest modulus; forward deflation by it, stable for
+// the smallest root; the quadratic left by the cancellation-free formula; Newton polishing
+// of each root on the original cubic, kept where it lowers |p|. With c3 = 0 (nu below the
+// smallest double) the third root is at infinity, returned as -i inf (never the largest Im).
+std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c0) {
+  const auto p = [&](complex z) { return ((c3 * z + c2) * z + c1) * z + c0; };
+  if (c3 == complex(0.0)) {
+    const std::array<complex, 2> q = quadratic_roots(c2, c1, c0);
+    return {q[0], q[1], complex(0.0, -kInf)};
+  }
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  complex z(0.0);
+  for (int it = 0; it < 200; ++it) {
+    const complex f = p(z);
+    if (f == complex(0.0)) break;
+    const complex g = ((3.0 * c3 * z + 2.0 * c2) * z + c1) / f;
+    const complex h = g * g - (6.0 * c3 * z + 2.0 * c2) / f;
+    const complex root = std::sqrt(2.0 * (3.0 * h - g * g));
+    const complex den = std::abs(g + root) >= std::abs(g - root) ? g + root : g - root;
+    // A zero denominator (a stationary point): a kick of the iterate's size, as in
+    // Numerical Recipes' laguer.
+    const complex step =
+        den == complex(0.0) ? (1.0 + std::abs(z)) * std::polar(1.0, double(it)) : 3.0 / den;
+    z -= step;
+    if (std::abs(step) <= 4.0 * eps * std::abs(z)) break;
+  }
+  // p(x) = (x - z)(c3 x^2 + q1 x + q0): forward deflation.
+  const complex q1 = c2 + z * c3, q0 = c1 + z * q1;
+  const std::array<complex, 2> rest = quadratic_roots(c3, q1, q0);
+  std::array<complex, 3> r{z, rest[0], rest[1]};
+  for (complex& x : r) {
+    for (int it = 0; it < 4; ++it) {
+      const complex f = p(x), df = (3.0 * c3 * x + 2.0 * c2) * x + c1;
+      if (f == complex(0.0) || df == complex(0.0)) break;
+      const complex next = x - f / df;
+      if (!(std::isfinite(next.real()) && std::isfinite(next.imag())) ||
+          !(std::abs(p(next)) < std::abs(f)))
+        break;
+      x = next;
+    }
+  }
+  for (complex& x : r)  // the huge root overflowed (c3 in the subnormal range): at infinity
+    if (!(std::isfinite(x.real()) && std::isfinite(x.imag()))) x = complex(0.0, -kInf);
+  std::sort(r.begin(), r.end(), [](complex x, complex y) { return x.imag() > y.imag(); });
+  return r;
+}
+
 std::string_view to_string(Classification c) {
   switch (c) {
     case Classification::stable: return "stable";
@@ -72,7 +131,42 @@ UniformBed uniform_bed(const Suspension& s, const Closures& c, double U) {
   bed.pressure_slope = c.pressure_slope(phi0);
   bed.particle_viscosity = c.viscosity(phi0);
   bed.density_difference = s.density_difference();
+  require_computable(bed);
   return bed;
+}
+
+void require_computable(const UniformBed& bed) {
+  // (D) needs finite coefficients and nu, tau > 0: the viscous and drag scales k_s, k_d, the
+  // double-root cubic and the continuation divide by them. Only inputs far outside any
+  // physical bed break this (an underflow: mu_p(phi0) below ~1e-300 Pa s, U ~ 1e-320 m/s;
+  // an overflow of the drag law's slopes: fluid.viscosity in the subnormal range).
+  const double rho_t = bed.rho_total();
+  const double nu = bed.particle_viscosity / (bed.solid_fraction * rho_t);
+  const double tau =
+      rho_t * bed.superficial_velocity / (bed.slip_exponent * bed.density_difference * kGravity);
+  const auto normal = [](double x) {
+    return std::isfinite(x) && x >= std::numeric_limits<double>::min();
+  };
+  std::string what;
+  if (!normal(nu))
+    what = "the particle viscosity per unit mass nu = mu_p(phi0)/(phi0 rho_T) is not representable";
+  else if (!normal(tau) || !std::isfinite(bed.kinematic_wave_speed) ||
+           !std::isfinite(bed.slip_exponent))
+    what = "the drag law's slopes at the uniform state are not representable";
+  else if (!std::isfinite(bed.pressure_slope) || !std::isfinite(rho_t) ||
+           !std::isfinite(bed.interstitial_velocity))
+    what = "the closures at the uniform state are not finite";
+  if (what.empty()) return;
+  std::ostringstream m;
+  m << std::setprecision(6) << "the uniform state at phi0 = " << bed.solid_fraction
+    << " (U = " << bed.superficial_velocity << " m/s) cannot be analysed: " << what
+    << " in double precision (mu_p(phi0) = " << bed.particle_viscosity << " Pa s, nu = " << nu
+    << " m^2/s; drag relaxation time tau = " << tau << " s, c_k = " << bed.kinematic_wave_speed
+    << " m/s, slip exponent m = " << bed.slip_exponent << "; P'(phi0) = " << bed.pressure_slope
+    << " Pa). Such values lie far outside any physical bed: check fluid.superficial_velocity, "
+       "fluid.viscosity and "
+       "closures.particle_viscosity.*";
+  throw InputError(m.str());
 }
 
 LocalDispersion::LocalDispersion(const UniformBed& bed) : bed_(bed) {
@@ -97,8 +191,13 @@ std::array<complex, 2> LocalDispersion::frequencies(complex k) const {
 }
 
 std::array<complex, 2> LocalDispersion::wavenumbers(complex w) const {
+  // Coefficients divided by max(1, |w|): the roots are unchanged and w^2 cannot overflow
+  // where the Briggs-Bers continuation starts (Im w up to ~ c^2/nu, huge for a small nu).
   const complex i(0.0, 1.0);
-  return quadratic_roots(b_ + i * nu_ * w, -2.0 * a_ * w - i * ck_ / tau_, w * w + i * w / tau_);
+  const double scale = std::max(1.0, std::abs(w));
+  const complex ws = w / scale;
+  return quadratic_roots((b_ + i * nu_ * w) / scale, -2.0 * a_ * ws - i * (ck_ / tau_) / scale,
+                         ws * w + i * ws / tau_);
 }
 
 double LocalDispersion::hyperbolicity_threshold() const {
@@ -127,23 +226,34 @@ double LocalDispersion::neutral_wavenumber() const {
 double LocalDispersion::temporal_growth_rate(double k) const { return frequencies(k)[0].imag(); }
 
 GrowthMaximum LocalDispersion::max_temporal_growth() const {
-  // Scan 12 decades around the viscous-drag scale k_s = 1/sqrt(nu tau), then refine.
+  // Scan, ten points a decade, from 6 decades below to 6 above the two scales of (D): the
+  // drag wavenumber k_d = 1/(c tau) (c the largest wave speed: where the kinematic waves
+  // start to grow) and the viscous-drag wavenumber k_s = 1/sqrt(nu tau) (where viscosity
+  // cuts the growth off); refine every local maximum of the scan, and compare with the two
+  // limits: Im omega -> 0 as k -> 0, and -> b/nu as k -> inf. (Before: a window around k_s
+  // alone, which for a small nu started on the growth plateau and read "maximum at the
+  // first point" as long waves neutral, rate 0; and only the scan's largest point refined,
+  // which with b > 0 took the short-wave limit b/nu for the maximum where an interior peak
+  // 0.5 % higher fell between two points of the scan.)
   const double ks = 1.0 / std::sqrt(nu_ * tau_);
-  constexpr int n = 121;
-  const double lo = std::log(ks) - 6.0 * std::log(10.0), hi = std::log(ks) + 6.0 * std::log(10.0);
+  const double kd = 1.0 / (std::max({std::abs(ck_), std::abs(a_), std::sqrt(std::abs(b_))}) * tau_);
+  const double lo = std::log(std::min(ks, kd)) - 6.0 * std::log(10.0);
+  const double hi = std::log(std::max(ks, kd)) + 6.0 * std::log(10.0);
+  const int n = static_cast<int>(std::ceil(10.0 * (hi - lo) / std::log(10.0))) + 1;
   const double dx = (hi - lo) / (n - 1);
-  int best = 0;
-  double best_rate = -kInf;
-  for (int j = 0; j < n; ++j) {
-    const double r = temporal_growth_rate(std::exp(lo + j * dx));
-    if (r > best_rate) best_rate = r, best = j;
+  std::vector<double> r(n);
+  for (int j = 0; j < n; ++j) r[j] = temporal_growth_rate(std::exp(lo + j * dx));
+  GrowthMaximum best{0.0, 0.0};  // long waves: sup 0 approached as k -> 0
+  if (b_ > 0.0 && b_ / nu_ > best.rate)
+    best = {b_ / nu_, kInf};  // short waves grow: sup at k -> inf
+  for (int j = 1; j + 1 < n; ++j) {
+    if (!(r[j] >= r[j - 1] && r[j] >= r[j + 1]) || !(r[j] > 0.0)) continue;
+    double x = 0.0;
+    const double rate = golden_max([&](double y) { return temporal_growth_rate(std::exp(y)); },
+                                   lo + (j - 1) * dx, lo + (j + 1) * dx, 60, &x);
+    if (rate > best.rate) best = {rate, std::exp(x)};
   }
-  if (best == n - 1 && b_ > 0.0) return {b_ / nu_, kInf};  // short waves grow: sup at k -> inf
-  if (best == 0) return {0.0, 0.0};  // long waves neutral-stable: sup 0 approached as k -> 0
-  double x = 0.0;
-  const double rate = golden_max([&](double y) { return temporal_growth_rate(std::exp(y)); },
-                                 lo + (best - 1) * dx, lo + (best + 1) * dx, 60, &x);
-  return {rate, std::exp(x)};
+  return best;
 }
 
 SpatialMode LocalDispersion::downstream_wavenumber(double omega) const {
@@ -157,7 +267,21 @@ SpatialMode LocalDispersion::downstream_wavenumber(double omega) const {
   complex k = wavenumbers(omega + i * s)[0];
   double h = 0.5 * s;
   bool pinched = false;
-  while (s > 0.0) {
+  // Measured: ~10 steps on the seed bed, ~90 from top = 1e300 (mu_p = 1e-300 Pa s), at most
+  // ~220 on the stress test's reproducers (tests/stress/). 2e5 steps, or a k+ that is not
+  // finite, is a stall (steps forced at 1e-13 top where the roots are not finite), not a
+  // slow continuation: a NumericalError instead of an endless loop.
+  for (long steps = 0; s > 0.0; ++steps) {
+    if (steps > 200000 || !std::isfinite(std::abs(k))) {
+      std::ostringstream m;
+      m << std::setprecision(6)
+        << "downstream_wavenumber: the Briggs-Bers continuation from Im omega = " << top
+        << " 1/s stalled at Im omega = " << s << " 1/s after " << steps << " steps (k+ = " << k
+        << " 1/m) at omega = " << omega << " rad/s; coefficients of (D): a = " << a_
+        << " m/s, b = " << b_ << " m^2/s^2, nu = " << nu_ << " m^2/s, tau = " << tau_
+        << " s, c_k = " << ck_ << " m/s";
+      throw NumericalError(m.str());
+    }
     h = std::min(h, s);
     const std::array<complex, 2> r = wavenumbers(omega + i * (s - h));
     const int near = std::abs(r[0] - k) <= std::abs(r[1] - k) ? 0 : 1;
@@ -178,30 +302,14 @@ std::array<complex, 3> LocalDispersion::double_root_frequencies() const {
   // disc_k = B^2 - 4AC = 0, A = b + i nu w, B = -(2 a w + i c_k/tau), C = w^2 + i w/tau:
   // -4i nu w^3 + 4(a^2 - b + nu/tau) w^2 + 4i(a c_k - b)/tau w - c_k^2/tau^2 = 0.
   const complex i(0.0, 1.0);
-  const complex c3 = -4.0 * i * nu_, c2 = 4.0 * (a_ * a_ - b_ + nu_ / tau_),
-                c1 = 4.0 * i * (a_ * ck_ - b_) / tau_, c0 = -ck_ * ck_ / (tau_ * tau_);
-  // Cardano on the monic depressed cubic, then Newton polishing on the original.
-  const complex p = c2 / c3, q = c1 / c3, r = c0 / c3;
-  const complex P = q - p * p / 3.0, Q = 2.0 * p * p * p / 27.0 - p * q / 3.0 + r;
-  const complex root = std::sqrt(Q * Q / 4.0 + P * P * P / 27.0);
-  complex u = -Q / 2.0 + root;
-  if (std::abs(-Q / 2.0 - root) > std::abs(u)) u = -Q / 2.0 - root;
-  const complex C = std::pow(u, 1.0 / 3.0);
-  const complex xi(-0.5, std::sqrt(3.0) / 2.0);
-  std::array<complex, 3> w;
-  complex rot(1.0);
-  for (int j = 0; j < 3; ++j, rot *= xi) {
-    const complex t = C == complex(0.0) ? complex(0.0) : C * rot - P / (3.0 * C * rot);
-    complex z = t - p / 3.0;
-    for (int it = 0; it < 3; ++it) {
-      const complex f = ((c3 * z + c2) * z + c1) * z + c0;
-      const complex df = (3.0 * c3 * z + 2.0 * c2) * z + c1;
-      if (df == complex(0.0)) break;
-      z -= f / df;
-    }
-    w[j] = z;
-  }
-  std::sort(w.begin(), w.end(), [](complex x, complex y) { return x.imag() > y.imag(); });
+  std::array<complex, 3> w =
+      cubic_roots(-4.0 * i * nu_, 4.0 * (a_ * a_ - b_ + nu_ / tau_),
+                  4.0 * i * (a_ * ck_ - b_) / tau_, complex(-ck_ * ck_ / (tau_ * tau_)));
+  // The coefficients alternate imaginary and real, so roots come in pairs w, -conj(w) of
+  // equal Im: of a tied pair the one with Re >= 0 comes first.
+  if (std::abs(w[0].imag() - w[1].imag()) <= 1e-12 * (std::abs(w[0]) + std::abs(w[1])) &&
+      w[1].real() > w[0].real())
+    std::swap(w[0], w[1]);
   return w;
 }
 

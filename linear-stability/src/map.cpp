@@ -1,10 +1,14 @@
 #include "voidwave/stability/map.hpp"
 
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <iomanip>
 #include <numbers>
-#include <omp.h>
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
@@ -22,6 +26,7 @@ namespace {
 void refresh_derived(LocalInputs& in) {
   if (auto* rz = std::get_if<RichardsonZakiDrag>(&in.closures.drag)) {
     const Suspension& s = in.suspension;
+    require_representable(s);  // before the terminal velocity's Newton iteration
     rz->terminal_velocity = difelice_terminal_velocity(s);
     if (in.derived_richardson_zaki_exponent)
       rz->exponent = richardson_zaki_exponent(s.fluid_density * s.particle_diameter *
@@ -136,13 +141,15 @@ MapAxis parse_map_axis(std::string_view spec, std::string_view flag) {
 MapPoint evaluate_map_point(LocalInputs in, const MapAxis& x, int i, const MapAxis& y, int j) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   MapPoint p{x.value(i), y.value(j), kNoUniformState, nan, nan, nan, nan, nan, nan};
-  set_number(in, x.key, p.x, "--x");
-  set_number(in, y.key, p.y, "--y");
   UniformBed bed;
   try {
+    set_number(in, x.key, p.x, "--x");  // the keys apply (stability_map checked them first)
+    set_number(in, y.key, p.y, "--y");
     bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
   } catch (const InputError&) {
-    return p;  // U outside (U_mf, V_t): no uniformly fluidized state at this point
+    // U outside (U_mf, V_t): no uniformly fluidized state at this point (or beads and flow
+    // outside what the drag law can evaluate, require_representable / require_computable)
+    return p;
   }
   p.solid_fraction = bed.solid_fraction;
   const LocalDispersion d(bed);
@@ -162,11 +169,44 @@ MapPoint evaluate_map_point(LocalInputs in, const MapAxis& x, int i, const MapAx
   return p;
 }
 
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+void require_map_fits(const MapAxis& x, const MapAxis& y, double memory_limit_bytes) {
+  const double points = static_cast<double>(x.count) * static_cast<double>(y.count);
+  const double bytes = points * kMapBytesPerPoint;
+  const bool too_many = points > kMapMaxPoints;
+  const bool too_big = memory_limit_bytes > 0.0 && bytes > memory_limit_bytes;
+  if (!too_many && !too_big) return;
+  constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
+  std::ostringstream m;
+  m << std::setprecision(3) << "stability map: --x " << x.key << " (" << x.count
+    << " values) x --y " << y.key << " (" << y.count << " values) = " << points
+    << " points would need ~" << bytes / GiB << " GiB of memory (" << kMapBytesPerPoint
+    << " B a point: the results and map.csv, " << points * kMapCsvBytesPerPoint / GiB
+    << " GiB on disk) and ~";
+  const double core_seconds = points / kMapPointsPerCoreSecond;
+  if (core_seconds < 3600.0)
+    m << core_seconds << " core-seconds";
+  else
+    m << core_seconds / 3600.0 << " core-hours";
+  m << "; the limit is " << kMapMaxPoints << " points";
+  if (memory_limit_bytes > 0.0)
+    m << " and " << memory_limit_bytes / GiB << " GiB of memory (half the physical memory)";
+  m << "; use fewer points (a smaller N in KEY=LO:HI:N, e.g. " << std::min(x.count, 3000) << " x "
+    << std::min(y.count, 3000) << ")";
+  throw InputError(m.str());
+}
+
 MapResult compute_map(const LocalInputs& base, const MapAxis& x, const MapAxis& y) {
+  require_map_fits(x, y, 0.5 * physical_memory_bytes());
   MapResult r;
   r.points.resize(static_cast<std::size_t>(x.count) * y.count);
   const auto t0 = std::chrono::steady_clock::now();
   int threads = 1;
+  std::exception_ptr error;
 #pragma omp parallel
   {
 #pragma omp single
@@ -174,9 +214,17 @@ MapResult compute_map(const LocalInputs& base, const MapAxis& x, const MapAxis& 
 #pragma omp for schedule(dynamic, 64)
     for (long n = 0; n < static_cast<long>(r.points.size()); ++n) {
       const int i = static_cast<int>(n / y.count), j = static_cast<int>(n % y.count);
-      r.points[n] = evaluate_map_point(base, x, i, y, j);
+      // An exception must not leave the parallel region (std::terminate): keep the first,
+      // rethrow it after the loop.
+      try {
+        r.points[n] = evaluate_map_point(base, x, i, y, j);
+      } catch (...) {
+#pragma omp critical(voidwave_map_error)
+        if (!error) error = std::current_exception();
+      }
     }
   }
+  if (error) std::rethrow_exception(error);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.threads = threads;
   return r;

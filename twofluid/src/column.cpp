@@ -29,32 +29,43 @@ std::string_view to_string(Scheme s) {
   return "?";
 }
 
+std::vector<int> band_colouring(int cells, int conflict_distance, bool periodic) {
+  const int n = cells, span = conflict_distance + 1;  // any `span` consecutive cells conflict
+  std::vector<int> colour(n);
+  if (!periodic || n <= 2 * conflict_distance + 1) {
+    // Open band: i mod span. A periodic ring this short is a complete graph (every
+    // circular distance is <= conflict_distance): one colour per cell.
+    const int c = periodic ? n : span;
+    for (int i = 0; i < n; ++i) colour[i] = i % c;
+    return colour;
+  }
+  // Ring: q = floor(n/span) blocks of lengths floor(n/q) or ceil(n/q), each >= span, each
+  // coloured 0, 1, 2, ... from its start. A window of `span` cells with k cells in the tail
+  // of a block of length L (colours L-k ... L-1) and span-k in the head of the next
+  // (colours 0 ... span-k-1) has distinct colours since L >= span: ceil(n/q) colours, the
+  // chromatic number of the ring's power graph (span + ceil((n mod span)/q), Prowse &
+  // Woodall 2003); below 1.5 span for q >= 2 and tending to span as n grows. (A greedy
+  // colouring in cell order closes the ring badly: 512 cells of central4 needed > 16.)
+  const int q = n / span;
+  const int longer = n % q;  // blocks of length n/q + 1 first, then n/q
+  int i = 0;
+  for (int b = 0; b < q; ++b) {
+    const int length = n / q + (b < longer ? 1 : 0);
+    for (int k = 0; k < length; ++k) colour[i++] = k;
+  }
+  return colour;
+}
+
 TwoFluidColumn::TwoFluidColumn(ColumnParameters p) : p_(std::move(p)) {
   const int n = p_.cells;
   if (n < 8) throw InputError("twofluid.cells = " + std::to_string(n) + " is out of range: allowed [8, 1000000]");
   h_ = p_.length / n;
   radius_ = p_.scheme == Scheme::central4 ? 4 : 3;
   const bool periodic = p_.boundary == Boundary::periodic;
-  auto distance = [&](int i, int j) {
-    const int d = std::abs(i - j);
-    return periodic ? std::min(d, n - d) : d;
-  };
-  // Greedy colouring of cells: two cells whose Jacobian columns share a row (distance
-  // <= 2 radius) get different colours.
-  std::vector<int> cell_colour(n, -1);
-  int max_colour = 0;
-  for (int i = 0; i < n; ++i) {
-    std::vector<bool> used(2 * radius_ + 2 + 2 * radius_, false);
-    for (int j = 0; j < n; ++j)
-      if (cell_colour[j] >= 0 && distance(i, j) <= 2 * radius_) used[cell_colour[j]] = true;
-    int c = 0;
-    while (used[c]) ++c;
-    cell_colour[i] = c;
-    max_colour = std::max(max_colour, c);
-  }
-  colours_ = 2 * (max_colour + 1);
-  if (colours_ > kMaxColours)
-    throw std::logic_error("TwoFluidColumn: Jacobian colouring needs more than 32 colours");
+  // Two cells whose Jacobian columns share a row (distance <= 2 radius) get different
+  // colours; phi and v of one cell get colours 2c and 2c + 1.
+  const std::vector<int> cell_colour = band_colouring(n, 2 * radius_, periodic);
+  colours_ = 2 * (*std::max_element(cell_colour.begin(), cell_colour.end()) + 1);
   colour_.resize(2 * n);
   for (int i = 0; i < n; ++i) colour_[2 * i] = 2 * cell_colour[i], colour_[2 * i + 1] = 2 * cell_colour[i] + 1;
   // Sparsity: unknowns of cell c reach the rows of cells within the stencil radius.
@@ -91,16 +102,23 @@ int TwoFluidColumn::rhs(double t, const double* y, double* ydot, RhsPart part) c
 int TwoFluidColumn::jacobian(double t, const double* y, double* values, RhsPart part) const {
   const int m = size();
   std::vector<JacobianJet> yj(m), fj(m);
-  for (int q = 0; q < m; ++q) {
-    yj[q] = JacobianJet(y[q]);
-    yj[q].v[colour_[q]] = 1.0;
-  }
   const Drive<double> d = p_.drive(t);
   const Drive<JacobianJet> dj{JacobianJet(d.flux), JacobianJet(d.flux_rate), JacobianJet(d.gravity)};
-  const int rc = rhs(dj, yj.data(), fj.data(), part);
-  if (rc != 0) return rc;
-  for (int q = 0; q < m; ++q)
-    for (int k = col_ptr_[q]; k < col_ptr_[q + 1]; ++k) values[k] = fj[row_idx_[k]].v[colour_[q]];
+  // One pass per kMaxColours colours: one pass on every grid but the shortest periodic
+  // rings (central4 on 17 cells: 34 colours, a complete graph).
+  for (int first = 0; first < colours_; first += kMaxColours) {
+    for (int q = 0; q < m; ++q) {
+      yj[q] = JacobianJet(y[q]);
+      if (const int c = colour_[q] - first; c >= 0 && c < kMaxColours) yj[q].v[c] = 1.0;
+    }
+    const int rc = rhs(dj, yj.data(), fj.data(), part);
+    if (rc != 0) return rc;
+    for (int q = 0; q < m; ++q) {
+      const int c = colour_[q] - first;
+      if (c < 0 || c >= kMaxColours) continue;
+      for (int k = col_ptr_[q]; k < col_ptr_[q + 1]; ++k) values[k] = fj[row_idx_[k]].v[c];
+    }
+  }
   return 0;
 }
 

@@ -241,6 +241,16 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   p.superficial_velocity = scene.number("fluid.superficial_velocity");
   p.boundary = scene.string("twofluid.boundary") == "periodic" ? Boundary::periodic : Boundary::piston;
   p.scheme = scheme_from_name(scene.string("twofluid.scheme"));
+  // Central point values of phi at the faces are not bounded: at the free surface of a
+  // piston bed (phi0 ~ 0.43 below, phi ~ 0 above) the mass flux pulls phi below zero in
+  // the first microseconds (measured on the seed bed, central2 and central4 on 64 to 1024
+  // cells: CVODE stops at t = 3e-6 to 1e-5 s with phi at -1e-8 in the first cell above the
+  // bed, in the steady-bed start-up). Refused before any work.
+  if (p.boundary == Boundary::piston && p.scheme != Scheme::muscl)
+    throw InputError(
+        scene.source() + ": twofluid.scheme = \"" + std::string(to_string(p.scheme)) +
+        "\": central schemes are not bounded at the free surface of a piston bed (phi -> 0 "
+        "above it); use twofluid.scheme = \"muscl\", or twofluid.boundary = \"periodic\"");
   p.cells = static_cast<int>(scene.integer("twofluid.cells"));
   p.dilute_floor = scene.number("twofluid.dilute_floor");
   if (p.boundary == Boundary::piston && scene.has_section("base"))
@@ -304,6 +314,23 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
     throw InputError(m.str());
   }
   return r;
+}
+
+double check_particle_volume(double t, double volume, double volume0) {
+  const double drift = std::abs(volume - volume0) / volume0;
+  if (!(drift <= kParticleVolumeDriftBound)) {
+    std::ostringstream m;
+    m << "twofluid: at t = " << t << " s the total particle volume has drifted by "
+      << std::setprecision(3) << drift << " relative (" << volume << " m against " << volume0
+      << " m at the start, per unit cross-section); the bound is " << kParticleVolumeDriftBound
+      << ": the scheme conserves it to round-off whatever the tolerance (PHYSICS.md §5), so "
+         "conservation broke (a state changed outside the integrator, or a non-conservative "
+         "change to the mass flux): tightening twofluid.relative_tolerance will not help; rerun "
+         "from the last checkpoint with a shorter twofluid.checkpoint_interval to locate it, and "
+         "report the scene";
+    throw NumericalError(m.str());
+  }
+  return drift;
 }
 
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
@@ -501,6 +528,7 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
           throw NumericalError(m.str());
         }
     }
+    check_particle_volume(t, column.particle_volume(state), volume0);
     write(t, state);
     if (progress) progress(t);
     if (k == n_out) break;

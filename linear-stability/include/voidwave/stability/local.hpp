@@ -34,8 +34,13 @@ struct UniformBed {
   double rho_total() const { return rho1 + rho2; }
 };
 
-// phi0, c_k, m, rho1, rho2', P', mu_p of a suspension at superficial velocity U.
+// phi0, c_k, m, rho1, rho2', P', mu_p of a suspension at superficial velocity U. Throws
+// InputError when there is no uniform state (uniform_solid_fraction) or its coefficients
+// cannot be computed (require_computable).
 UniformBed uniform_bed(const Suspension& s, const Closures& c, double superficial_velocity);
+// Throws InputError, naming the coefficients, unless nu = mu_p/(phi0 rho_T) and the drag
+// relaxation time tau are positive normal doubles and c_k, m, P', rho_T, u0 are finite.
+void require_computable(const UniformBed& bed);
 
 enum class Classification { stable, convective, absolute, ill_posed };
 std::string_view to_string(Classification c);
@@ -95,6 +100,11 @@ class LocalDispersion {
   UniformBed bed_;
   double a_, b_, nu_, tau_, ck_;
 };
+
+// Roots of c3 z^3 + c2 z^2 + c1 z + c0, largest Im first (Laguerre, deflation, polishing:
+// accurate when one root is far larger than the others; a root at infinity when c3 = 0 or
+// it overflows is returned as -i inf).
+std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c0);
 
 // Independent check of the absolute growth rate (slow; for tests and diagnostics):
 // min over Im k of max over Re k of Im omega(k), searched on a grid and refined.

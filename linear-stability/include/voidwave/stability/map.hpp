@@ -55,6 +55,24 @@ struct MapResult {
   double seconds;                // wall time of the sweep
   int threads;
 };
+// Refuses maps too large to hold, before any work (compute_map calls it first).
+// Memory: the MapPoint results (72 B a point) and map.csv (<= 150 B a point: nine numbers
+// of 9 significant digits), held up to three times while it is built and copied: ~520 B a
+// point at the peak, an upper bound (measured on the seed's (U, f) map of 10^6 points:
+// 246 MiB peak, 87.5 B a point of map.csv). Work: 1.4e5 to 2e5 points/s per core (measured,
+// same map, 2 threads). Limits: kMapMaxPoints (10^7 points: up to 1.5 GB of map.csv, about
+// a minute of one core) and half the machine's physical memory.
+inline constexpr double kMapMaxPoints = 1e7;
+inline constexpr double kMapBytesPerPoint = 72.0 + 3.0 * 150.0;  // peak memory [B]
+inline constexpr double kMapCsvBytesPerPoint = 150.0;            // map.csv, at most [B]
+inline constexpr double kMapPointsPerCoreSecond = 1.4e5;         // measured, seed scene
+double physical_memory_bytes();  // sysconf(_SC_PHYS_PAGES) * page size; 0 if unknown
+// Throws InputError with the estimate ("... 1e+10 points would need ~4.8e+03 GiB ...; the
+// limit is ...; use fewer points") when x.count * y.count exceeds kMapMaxPoints or the
+// memory estimate exceeds memory_limit_bytes (<= 0: no memory limit).
+void require_map_fits(const MapAxis& x, const MapAxis& y, double memory_limit_bytes);
+
+// Throws InputError (require_map_fits, with half the physical memory) before any work.
 MapResult compute_map(const LocalInputs& base, const MapAxis& x, const MapAxis& y);
 
 std::string map_csv(const MapResult& r, const MapAxis& x, const MapAxis& y, const Scene& scene);

@@ -78,6 +78,12 @@ struct ColumnParameters {
 // averages) and S_v (face point values) at time t.
 using ManufacturedSource = std::function<void(double t, double* s_phi, double* s_v)>;
 
+// Colours of `cells` cells in a row (periodic: a ring) such that cells at most
+// `conflict_distance` apart (circularly if periodic) differ: the Jacobian colouring (two
+// cells whose columns share a row, i.e. within twice the stencil radius, must differ).
+// Open rows: i mod (conflict_distance + 1); rings: the fewest colours for any length.
+std::vector<int> band_colouring(int cells, int conflict_distance, bool periodic);
+
 class TwoFluidColumn {
  public:
   explicit TwoFluidColumn(ColumnParameters p);
@@ -97,7 +103,9 @@ class TwoFluidColumn {
   int rhs(double t, const double* y, double* ydot, RhsPart part = RhsPart::all) const;
 
   // Jacobian d(ydot)/dy in compressed sparse column form, by forward-mode automatic
-  // differentiation (ceres::Jet) of the same rhs, one pass per colour group.
+  // differentiation (ceres::Jet) of the same rhs: each Jet component carries one colour
+  // (band_colouring), one rhs pass per 32 colours (one pass except central4 on a ring of 17
+  // cells: a complete graph of 17 cells, 34 colours).
   const std::vector<int>& jacobian_column_starts() const { return col_ptr_; }
   const std::vector<int>& jacobian_row_indices() const { return row_idx_; }
   int jacobian(double t, const double* y, double* values, RhsPart part = RhsPart::all) const;
@@ -116,7 +124,7 @@ class TwoFluidColumn {
   double h_;
   int radius_;  // stencil radius in cells of one row of the Jacobian
   std::vector<int> colour_;  // per unknown
-  int colours_;
+  int colours_;              // Jet components needed: 2 per cell colour
   std::vector<int> col_ptr_, row_idx_;
   ManufacturedSource source_;
 };

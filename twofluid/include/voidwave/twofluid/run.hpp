@@ -107,6 +107,24 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const std::filesystem::path&
 
 inline constexpr const char* kTwoFluidCheckpointName = "twofluid.ckpt";
 
+// Particle-volume guard. The mass update is conservative (column.hpp: flux differences,
+// zero flux through the piston, the lid and a periodic seam), and so is every step of
+// every method: BDF Newton corrections solve with a Jacobian whose phi rows sum to zero
+// column by column, ERK/IMEX stages are sums of rhs values. The total particle volume
+// sum(phi_i) h is therefore conserved to round-off whatever the integrator tolerance
+// (PHYSICS.md §5); only round-off accumulates, with the number of steps. Measured, the
+// largest drift at any output time: the seed scene (piston, forced, 10 s, 17642 CVODE
+// steps) 2.5e-15 (1.1e-15 at the end); the same at relative tolerance 1e-3 (4639 steps)
+// 1.1e-15 and at 1e-10 (137223 steps) 4.2e-15, on 1024 cells 3.0e-15; a periodic column
+// (contact P_p, 10 s) 2.1e-15: the round-off of the sum itself, hardly growing with the
+// steps. The bound, 1e-8, leaves a factor 2e6 above that, for runs up to the 1e6 s the
+// schema allows. A drift above it is broken conservation (a defect), not an accuracy issue.
+inline constexpr double kParticleVolumeDriftBound = 1e-8;  // relative [-]
+
+// |volume - volume0| / volume0; throws NumericalError naming the time t, the drift, the
+// bound and what to do when it exceeds kParticleVolumeDriftBound.
+double check_particle_volume(double t, double volume, double volume0);
+
 // phi and lab-frame v sampled at piston-frame height z (linear interpolation); NaN outside.
 std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y, double z);
 

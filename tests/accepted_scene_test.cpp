@@ -1,0 +1,318 @@
+// Issue 19, "every accepted scene runs or is refused up front": scenes the reader accepts
+// that used to fail after the start (exit 3), crash (exit 1) or run out of memory, each now
+// refused before any work with exit code 2 and a message naming key, value and fix, or
+// made to run; and the particle-volume guard of twofluid (exit 3 when it trips).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+#include "voidwave/common/error.hpp"
+#include "voidwave/stability/map.hpp"
+#include "voidwave/twofluid/column.hpp"
+#include "voidwave/twofluid/run.hpp"
+
+namespace voidwave {
+namespace {
+
+using test_support::CliRun;
+using test_support::run;
+
+std::filesystem::path temp_dir(const std::string& stem) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / (stem + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// --- 1. central schemes on a piston bed ---------------------------------------------------
+
+// They failed on the seed bed at t ~ 3e-6 to 1e-5 s (phi at -1e-8 above the free surface,
+// CVODE flag -10, exit 3) on every grid; now refused by the scene-to-run check, before the
+// steady-bed start-up: no run header on stderr, no file written.
+TEST(AcceptedScene, CentralSchemeOnAPistonBedIsRefusedUpFront) {
+  const auto dir = temp_dir("voidwave_central_piston");
+  for (const std::string scheme : {"central2", "central4"}) {
+    for (const std::string command : {"twofluid", "global"}) {
+      std::vector<std::string> args{"twofluid"};
+      if (command == "global") args = {"stability", "global"};
+      args.insert(args.end(), {"--set", "twofluid.scheme=" + scheme, "--out", dir.string()});
+      const CliRun r = run(args);
+      EXPECT_EQ(r.code, kExitInputError) << command << " " << scheme << ": " << r.err;
+      EXPECT_NE(
+          r.err.find("twofluid.scheme = \"" + scheme +
+                     "\": central schemes are not bounded at the free surface of a piston bed "
+                     "(phi -> 0 above it); use twofluid.scheme = \"muscl\", or twofluid.boundary = "
+                     "\"periodic\""),
+          std::string::npos)
+          << r.err;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+      EXPECT_EQ(r.err.find("twofluid: piston bed"), std::string::npos)
+          << "the run started: " << r.err;
+      EXPECT_EQ(r.err.find("base state of the unforced bed"), std::string::npos)
+          << "the run started: " << r.err;
+      EXPECT_FALSE(std::filesystem::exists(dir)) << "work started: " << dir;
+    }
+  }
+}
+
+TEST(AcceptedScene, CentralSchemesStillRunAPeriodicColumn) {
+  const auto dir = temp_dir("voidwave_central_periodic");
+  for (const std::string scheme : {"central2", "central4"}) {
+    const CliRun r = run({"twofluid", "--set", "twofluid.scheme=" + scheme, "--set",
+                          "twofluid.boundary=periodic", "--set", "twofluid.initial_amplitude=0.01",
+                          "--set", "twofluid.end_time=0.1", "--out", dir.string(), "--json"});
+    ASSERT_EQ(r.code, 0) << scheme << ": " << r.err;
+    EXPECT_GT(nlohmann::json::parse(r.out)["solver"]["steps"].get<long>(), 0);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// --- 2. the Jacobian colouring of periodic columns ----------------------------------------
+
+// The colours band_colouring promises: proper (cells at most d apart, circularly on a
+// ring, differ) and as few as the graph allows: min(n, d + 1) on an open row; on a ring
+// n if n <= 2d + 1 (a complete graph), else ceil(n / floor(n / (d + 1))), the chromatic
+// number of the ring's d-th power. Every length up to 1100 cells, the stencils of muscl and
+// central2 (d = 6) and central4 (d = 8). The greedy colouring it replaces needed more than
+// 16 colours (32 Jet components) on 512 and 800 cells of central4.
+TEST(AcceptedScene, BandColouringIsProperAndMinimalOnEveryGrid) {
+  for (int d : {6, 8}) {
+    for (bool periodic : {false, true}) {
+      for (int n = 8; n <= 1100; ++n) {
+        const std::vector<int> c = band_colouring(n, d, periodic);
+        ASSERT_EQ(static_cast<int>(c.size()), n);
+        for (int i = 0; i < n; ++i)
+          for (int o = 1; o <= d; ++o) {
+            const int j = periodic ? (i + o) % n : i + o;
+            if (j >= n || j == i) continue;
+            ASSERT_NE(c[i], c[j]) << "n = " << n << ", d = " << d << (periodic ? " ring" : " row")
+                                  << ": cells " << i << " and " << j;
+          }
+        const int colours = *std::max_element(c.begin(), c.end()) + 1;
+        const int q = n / (d + 1);
+        const int fewest = !periodic ? std::min(n, d + 1) : n <= 2 * d + 1 ? n : (n + q - 1) / q;
+        ASSERT_EQ(colours, fewest) << "n = " << n << ", d = " << d << (periodic ? " ring" : " row");
+      }
+    }
+  }
+}
+
+// The grids that failed with "Jacobian colouring needs more than 32 colours" (exit 1), and
+// the 17-cell ring (34 colours: two Jacobian passes): a few time steps each.
+TEST(AcceptedScene, PeriodicCentral4RunsOnAnyGrid) {
+  const auto dir = temp_dir("voidwave_central4_grids");
+  for (int cells : {512, 800, 17}) {
+    const CliRun r =
+        run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.scheme=central4",
+             "--set", "twofluid.length=0.04", "--set", "twofluid.initial_amplitude=0.01", "--set",
+             "twofluid.cells=" + std::to_string(cells), "--set", "twofluid.end_time=0.01", "--set",
+             "twofluid.output_interval=0.01", "--out", dir.string(), "--json"});
+    ASSERT_EQ(r.code, 0) << cells << " cells: " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["solver"]["steps"].get<long>(), 2) << cells;
+    EXPECT_GE(j["solver"]["jacobian_evaluations"].get<long>(), 1) << cells;
+    EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-12) << cells;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// --- 3. stability maps too large to hold --------------------------------------------------
+
+// 10^5 x 10^5 points died of std::bad_alloc (exit 1) after allocating; now refused with the
+// estimate before any work.
+TEST(AcceptedScene, MapTooLargeIsRefusedWithTheEstimate) {
+  const auto dir = temp_dir("voidwave_huge_map");
+  const CliRun r = run({"stability", "map", "--x", "fluid.superficial_velocity=0.01:0.05:100000",
+                        "--y", "base.frequency=0.5:5:100000", "--out", dir.string()});
+  EXPECT_EQ(r.code, kExitInputError) << r.err;
+  for (const std::string fragment : {"--x fluid.superficial_velocity (100000 values) x --y "
+                                     "base.frequency (100000 values) = 1e+10 points would "
+                                     "need ~4.86e+03 GiB of memory",
+                                     "the limit is 1e+07 points", "use fewer points"})
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << fragment << "\n" << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "map.csv"));
+}
+
+TEST(AcceptedScene, MapBudgetLimits) {
+  const MapAxis u{"fluid.superficial_velocity", 0.01, 0.05, 3162},
+      f{"base.frequency", 0.5, 5.0, 3162};
+  EXPECT_NO_THROW(require_map_fits(u, f, 0.0));  // 9.998e6 points: under the cap
+  MapAxis f2 = f;
+  f2.count = 3163;  // 1.0001e7 points
+  EXPECT_THROW(require_map_fits(u, f2, 0.0), InputError);
+  // The memory bound, here 100 MB: 10^6 points need 522 MB.
+  const MapAxis a{"fluid.superficial_velocity", 0.01, 0.05, 1000},
+      b{"base.frequency", 0.5, 5.0, 1000};
+  EXPECT_NO_THROW(require_map_fits(a, b, 1e9));
+  try {
+    require_map_fits(a, b, 1e8);
+    FAIL() << "10^6 points in 100 MB";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1e+06 points would need ~0.486 GiB of memory"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("and 0.0931 GiB of memory (half the physical memory)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_GT(physical_memory_bytes(), 1e8);  // sysconf works here
+}
+
+// --- 4. the particle-volume guard -------------------------------------------------------
+
+TEST(AcceptedScene, ParticleVolumeGuardTripsAboveItsBound) {
+  // A doctored state: the seed-like periodic column with one cell's phi raised by 1e-6,
+  // a relative change of the total 1e-6 / (0.428 * 64) = 3.7e-8 > 1e-8.
+  ColumnParameters p;
+  p.boundary = Boundary::periodic;
+  p.length = 0.05;
+  p.cells = 64;
+  const TwoFluidColumn col(p);
+  std::vector<double> y = col.cosine_state(0.428, 0.01, 1);
+  const double v0 = col.particle_volume(y.data());
+  EXPECT_EQ(check_particle_volume(0.5, v0, v0), 0.0);
+  y[20] += 1e-9;  // 3.7e-11 relative: round-off would be 1e-15, far below, still passes
+  EXPECT_LT(check_particle_volume(0.5, col.particle_volume(y.data()), v0),
+            kParticleVolumeDriftBound);
+  y[20] += 1e-6;
+  try {
+    check_particle_volume(1.5, col.particle_volume(y.data()), v0);
+    FAIL() << "a drift of 3.7e-8 passed";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    for (const char* fragment :
+         {"at t = 1.5 s the total particle volume has drifted by 3.65e-08 relative",
+          "the bound is 1e-08", "conservation broke", "report the scene"})
+      EXPECT_NE(m.find(fragment), std::string::npos) << fragment << "\n" << m;
+  }
+  EXPECT_THROW(check_particle_volume(1.0, std::nan(""), v0), NumericalError);
+}
+
+// The seed scene run (piston, forced at 2 Hz, 10 s): the guard checks every output; the
+// drift at the end is ~1e-15 (run.hpp: the round-off of the sum), 1e-7 of the bound.
+TEST(AcceptedScene, SeedRunDriftIsFarBelowTheGuard) {
+  const auto dir = temp_dir("voidwave_seed_drift");
+  const CliRun r = run({"twofluid", "--out", dir.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double drift = nlohmann::json::parse(r.out)["particle_volume_drift"].get<double>();
+  EXPECT_LT(drift, 1e-5 * kParticleVolumeDriftBound);
+  std::filesystem::remove_all(dir);
+}
+
+// --- 5. found by the stress test of `voidwave stability` (tests/stress/README.md) --------
+
+// Scenes inside the schema's ranges whose suspension or uniform state is beyond double
+// precision: exit 3 (the terminal velocity's Newton iteration), NaN in the JSON (exit 0),
+// or a stalled k+ continuation (timeout) before; now refused up front with the values.
+TEST(AcceptedScene, SuspensionsBeyondDoublePrecisionAreRefused) {
+  const struct {
+    std::vector<std::string> sets;
+    std::string fragment;
+  } cases[] = {
+      {{"fluid.viscosity=5e-324"},  // was: exit 0, NaN in c_k, m, tau, omega0
+       "fluid.viscosity = 4.94066e-324 Pa s: the beads' weight 7.70476e-06 N, Stokes velocity inf "
+       "m/s, viscous "
+       "velocity mu_f/(rho_f d) 4.94066e-324 m/s and Archimedes number inf must each lie in "
+       "[1e-150, 1e150]"},
+      {{"fluid.density=5e-324"},  // was: exit 3, difelice_terminal_velocity: Newton did not
+                                  // converge
+       "fluid.density = 4.94066e-324 kg/m^3, fluid.viscosity = 0.001 Pa s: the beads' weight"},
+      {{"particles.diameter=1e-300"},  // was: exit 3, the same
+       "particles.diameter = 1e-300 m, particles.density = 2500 kg/m^3"},
+      {{"closures.particle_viscosity.value=5e-324"},  // was: a timeout (k+ continuation from Im w =
+                                                      // inf)
+       "cannot be analysed: the particle viscosity per unit mass nu = mu_p(phi0)/(phi0 rho_T) is "
+       "not representable "
+       "in double precision (mu_p(phi0) = 4.94066e-324 Pa s, nu = 0 m^2/s"},
+      {{"fluid.superficial_velocity=5e-324", "closures.packing_fraction=0.9999999999999999",
+        "closures.particle_pressure.model=linear"},  // was: a timeout
+       "(U = 4.94066e-324 m/s) cannot be analysed: the drag law's slopes at the uniform state are "
+       "not representable"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args{"stability", "--json"};
+    for (const std::string& set : c.sets) args.insert(args.end(), {"--set", set});
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, kExitInputError) << c.sets[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.fragment << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+// The finite-precision limit of small viscosities now runs: mu_p = 1e-200 Pa s stalled the
+// k+ continuation (w^2 overflowed, the continuation crept by 1e-13 of its start).
+TEST(AcceptedScene, TinyParticleViscosityRuns) {
+  const CliRun r =
+      run({"stability", "--json", "--set", "closures.particle_viscosity.value=1e-200"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["classification"], "convective");
+  EXPECT_TRUE(j["forcing"][0]["spatial_growth_rate"].is_number());
+  EXPECT_TRUE(j["absolute_frequency_im"].is_number());
+}
+
+// A map whose axis reaches such values marks those points "no uniform state" (code 4)
+// instead of stopping the process: d = 1e-300 m threw a NumericalError inside the OpenMP
+// loop (std::terminate, exit 134), and mu_p = 1e-300 Pa s stalled the continuation.
+TEST(AcceptedScene, MapThroughDegenerateSuspensions) {
+  const auto dir = temp_dir("voidwave_degenerate_map");
+  const CliRun r =
+      run({"stability", "map", "--x", "particles.diameter=1e-300:1e-3:2", "--y",
+           "closures.particle_viscosity.value=1e-300:1:2", "--out", dir.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"].get<int>(), 4);
+  EXPECT_EQ(j["counts"]["no uniform state"].get<int>(), 2);  // d = 1e-300 m
+  EXPECT_EQ(j["counts"]["convective"].get<int>(), 2);  // the seed beads, mu_p = 1e-300 and 1 Pa s
+  std::filesystem::remove_all(dir);
+}
+
+// Every reproducer the stress test saved (tests/stress/regressions/) now passes the same
+// contract in-process: exit 0 with finite JSON numbers (null only where documented), or
+// exit 2 with a message and nothing on stdout.
+TEST(AcceptedScene, StressReproducersRunOrAreRefused) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(VOIDWAVE_STRESS_DIR "/regressions")) {
+    if (e.path().extension() != ".toml") continue;
+    ++n;
+    std::vector<std::string> args{"stability", e.path().string(), "--json"};
+    std::ifstream f(e.path());
+    for (std::string line; std::getline(f, line);)
+      if (line.starts_with("# args: ")) {
+        for (const auto& a : nlohmann::json::parse(line.substr(8)))
+          args.push_back(a.get<std::string>());
+        break;
+      }
+    const CliRun r = run(args);
+    ASSERT_TRUE(r.code == 0 || r.code == kExitInputError) << e.path() << ": exit " << r.code << "\n"
+                                                          << r.err;
+    if (r.code == kExitInputError) {
+      EXPECT_NE(r.err.find("error: "), std::string::npos) << e.path();
+      EXPECT_TRUE(r.out.empty()) << e.path();
+      continue;
+    }
+    const auto j = nlohmann::json::parse(r.out);
+    for (const auto& [key, value] : j.items()) {
+      if (key == "scene" || key == "forcing") continue;
+      if (value.is_null()) {
+        EXPECT_TRUE(key == "wavenumber_at_max_growth" || key == "neutral_wavenumber")
+            << e.path() << ": " << key;
+      }
+    }
+    for (const auto& f : j["forcing"])
+      for (const auto& [key, value] : f.items())
+        EXPECT_FALSE(value.is_null()) << e.path() << ": forcing " << key;
+  }
+  EXPECT_GT(n, 0);
+}
+
+}  // namespace
+}  // namespace voidwave
