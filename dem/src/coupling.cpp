@@ -568,8 +568,10 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
           "the DEM step too large) or channel.depth is thinner than the beads");
   }
   const bool mapped = params_.mapped_voidage;
-  const Eigen::VectorXd eps = mapped ? Eigen::VectorXd(slab.unaryExpr([this](double e) { return fluid_voidage(e); }))
-                                     : slab;
+  const Eigen::VectorXd bulk =
+      mapped ? Eigen::VectorXd(slab.unaryExpr([this](double e) { return fluid_voidage(e); }))
+             : Eigen::VectorXd();
+  const Eigen::VectorXd& eps = mapped ? bulk : slab;  // the fluid's voidage
   const double w_over_d = params_.slab_depth / suspension_.particle_diameter;
   reaction_weight_.assign(mapped ? n : 0, 1.0);
   const Eigen::VectorXd& u = fluid_.x_velocity();

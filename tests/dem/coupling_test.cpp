@@ -39,6 +39,15 @@ vd::CouplingRequest request(double U, double W) {
   return r;
 }
 
+// A square lattice of touching beads (spacing d), `columns` across from the left wall and
+// `rows` high from the piston: π/6 in the W = d slab.
+vd::ParticleSet touching_lattice(int columns, int rows, double d) {
+  vd::ParticleSet lattice;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+  return lattice;
+}
+
 }  // namespace
 
 // One bead released at rest in still water (U = 0) in a 4 cm x 20 cm domain, in a slab
@@ -181,9 +190,7 @@ TEST(CfdDem, UniformBedDepositsAUniformVoidageUpToTheWalls) {
   vd::DemParameters p = bead_parameters(0.02, 0.06, 1000.0);
   p.integration.initial_overlap_tolerance = 1e-12;  // the lattice's round-off contacts
   const double d = p.particles.diameter;
-  vd::ParticleSet lattice;
-  for (int j = 0; j < 30; ++j)
-    for (int i = 0; i < 20; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+  const vd::ParticleSet lattice = touching_lattice(20, 30, d);
   const double exact = std::numbers::pi / 6.0;
   vd::DemSystem bed(p, lattice, {1, 100});
   const vd::CouplingParameters cp =
@@ -223,9 +230,7 @@ TEST(CfdDem, SeedGridDepositsTheExactVolumeOnCellsAndFaces) {
   vd::DemParameters p = bead_parameters(0.02, 0.12, 1000.0);
   p.integration.initial_overlap_tolerance = 1e-12;
   const double d = p.particles.diameter;
-  vd::ParticleSet lattice;
-  for (int j = 0; j < 80; ++j)
-    for (int i = 0; i < 20; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+  const vd::ParticleSet lattice = touching_lattice(20, 80, d);
   const double exact = std::numbers::pi / 6.0;
   vd::DemSystem bed(p, lattice, {1, 100});
   for (const double cell_height : {10e-3, 15e-3})
@@ -368,9 +373,7 @@ TEST(CfdDem, MappedVoidageReadsTheBulkSolidFractionAndBalancesTheWeightedReactio
     vd::DemParameters p = bead_parameters(0.02, 0.06, 1000.0);
     p.integration.initial_overlap_tolerance = 1e-12;
     const double d = p.particles.diameter;
-    vd::ParticleSet lattice;
-    for (int j = 0; j < 30; ++j)
-      for (int i = 0; i < 20; ++i) lattice.add(0.5 * d + i * d, 0.5 * d + j * d);
+    const vd::ParticleSet lattice = touching_lattice(20, 30, d);
     vd::DemSystem bed(p, lattice, {1, 100});
     vd::CouplingRequest r = request(0.0, d);
     r.mapped_voidage = true;
