@@ -1,5 +1,5 @@
 # apps: the thin `voidwave` command.
-add_library(voidwave_cli cli.cpp dem_command.cpp demo_command.cpp fit_command.cpp pipeline_command.cpp)
+add_library(voidwave_cli cli.cpp dem_command.cpp demo_command.cpp fit_command.cpp import_command.cpp pipeline_command.cpp)
 target_include_directories(voidwave_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voidwave_cli PUBLIC voidwave_stability voidwave_fitting voidwave_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
 # MPI is optional (issue 8): with Open MPI the pipeline deals its CFD-DEM runs over the ranks

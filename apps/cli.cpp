@@ -4,6 +4,7 @@
 #include "demo_command.hpp"
 #include "fit_command.hpp"
 #include "format.hpp"
+#include "import_command.hpp"
 #include "pipeline_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -484,6 +485,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   add_pipeline_command(app, pipe);
   DemoCommand demo;
   add_demo_command(app, demo);
+  ImportCommand import;
+  add_import_command(app, import);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -575,6 +578,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (fit.app->parsed()) return run_fit_command(fit, out, err);
     if (pipe.app->parsed()) return run_pipeline_command(pipe, out, err);
     if (demo.app->parsed()) return run_demo_command(demo, out, err);
+    if (import.lammps->parsed()) return run_import_command(import, out, err);
     if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";

@@ -8,6 +8,8 @@ add_library(voidwave_dem
   src/scene.cpp
   src/run.cpp
   src/coarse_grain.cpp
+  src/lammps_dump.cpp
+  src/lammps_import.cpp
   src/fluid.cpp
   src/coupling.cpp)
 target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

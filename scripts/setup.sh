@@ -12,9 +12,11 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
   libopenmpi-dev openmpi-bin python3
+  lammps
 )
 # Open MPI: `mpirun -np N voidwave pipeline` (issue 8; the build works without it).
 # python3: the results/ scripts and the pipeline test's checks.
+# lammps: `lmp` for the external example of `voidwave import lammps` (tests/import/, issue 21).
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -34,6 +34,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()
 
+# `voidwave import lammps` (issue 21): tests/import/.
+add_subdirectory(import)
+
 # Schema-driven stress test of `voidwave stability` (issue 19): tests/stress/README.md.
 add_subdirectory(stress)
 

@@ -73,4 +73,20 @@ std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter
   return sum;
 }
 
+std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, double width, double depth, double dz,
+                                        std::size_t slabs, const std::vector<double>& atom_stress_volume) {
+  const int n = static_cast<int>(slabs);
+  const double r = 0.5 * diameter;
+  const double volume_p = std::numbers::pi * diameter * diameter * diameter / 6.0;
+  std::vector<double> sum(slabs, 0.0);
+  for (std::size_t i = 0; i < p.z.size(); ++i) {
+    const int lo = std::max(0, static_cast<int>(std::floor((p.z[i] - r) / dz)));
+    const int hi = std::min(n - 1, static_cast<int>(std::floor((p.z[i] + r) / dz)));
+    for (int j = lo; j <= hi; ++j)
+      sum[j] += sphere_slab_volume(r, p.z[i], j * dz, (j + 1) * dz) / volume_p * atom_stress_volume[i];
+  }
+  for (double& v : sum) v /= width * depth * dz;
+  return sum;
+}
+
 }  // namespace voidwave::dem

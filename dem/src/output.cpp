@@ -71,6 +71,52 @@ std::string energies_csv_row(const DemSystem& system) {
   return buf;
 }
 
+namespace {
+std::string commented(const std::string& preamble) {
+  std::ostringstream s;
+  std::istringstream lines(preamble);
+  for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
+  return s.str();
+}
+}  // namespace
+
+std::string fields_csv_header(const std::string& preamble, std::string_view sampling) {
+  return commented(preamble) +
+         "# coarse-grained fields (dem/coarse_grain.hpp): slabs of dem.field_slab over the channel "
+         "width x depth W, " + std::string(sampling) + "\n"
+         "# units: step -; time s since the piston started (its phase time); height m (slab "
+         "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
+         "(volume-weighted vertical); stress_zz_kinetic, stress_zz_contact Pa (particle stress "
+         "sigma_zz of PHYSICS.md §8, negative in compression: -sigma_zz is the particle "
+         "pressure)\n"
+         "step,time,height,solid_fraction,particle_velocity,stress_zz_kinetic,stress_zz_contact\n";
+}
+
+std::string fields_csv_row(std::int64_t step, double time, double height, double solid_fraction,
+                           double particle_velocity, double stress_zz_kinetic, double stress_zz_contact) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(step), time, height,
+                solid_fraction, particle_velocity, stress_zz_kinetic, stress_zz_contact);
+  return buf;
+}
+
+std::string probes_csv_header(const std::string& preamble, std::string_view sampling) {
+  return commented(preamble) + "# probe bands of dem.probe_thickness centred at dem.probe_heights, " +
+         std::string(sampling) +
+         "\n"
+         "# units: step -; time s since the piston started; probe_height m; solid_fraction -; "
+         "particle_velocity m/s\n"
+         "step,time,probe_height,solid_fraction,particle_velocity\n";
+}
+
+std::string probes_csv_row(std::int64_t step, double time, double probe_height, double solid_fraction,
+                           double particle_velocity) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(step), time, probe_height,
+                solid_fraction, particle_velocity);
+  return buf;
+}
+
 std::string lammps_data(const DemSystem& system, const std::string& title) {
   const auto p = system.particles();
   const auto& params = system.parameters();

@@ -96,33 +96,12 @@ std::string contacts_header(const std::string& preamble) {
          "base_force,bed_top\n";
 }
 
-std::string fields_header(const std::string& preamble) {
-  return commented(preamble) +
-         "# coarse-grained fields (dem/coarse_grain.hpp): slabs of dem.field_slab over the channel "
-         "width x depth W, every dem.field_interval after the settle phase\n"
-         "# units: step -; time s since the piston started (its phase time); height m (slab "
-         "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
-         "(volume-weighted vertical); stress_zz_kinetic, stress_zz_contact Pa (particle stress "
-         "sigma_zz of PHYSICS.md §8, negative in compression: -sigma_zz is the particle "
-         "pressure)\n"
-         "step,time,height,solid_fraction,particle_velocity,stress_zz_kinetic,stress_zz_contact\n";
-}
-
-std::string probes_header(const std::string& preamble) {
-  return commented(preamble) +
-         "# probe bands of dem.probe_thickness centred at dem.probe_heights, every dem.field_interval\n"
-         "# units: step -; time s since the piston started; probe_height m; solid_fraction -; "
-         "particle_velocity m/s\n"
-         "step,time,probe_height,solid_fraction,particle_velocity\n";
-}
-
 void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start, std::vector<std::string>& fields,
                 std::vector<std::string>& probes) {
   const ParticleSet p = s.particles();
   const DemParameters& par = s.parameters();
   const double d = par.particles.diameter, w = par.container.width, dz = scene.field_slab;
   const double t = static_cast<double>(s.step() - start) * s.constants().time_step;
-  char buf[256];
   const std::vector<BandAverage> slabs = slab_profile(p, d, w, scene.slab_depth, dz, par.container.height);
   const std::vector<double> kinetic =
       slab_kinetic_stress_zz(p, d, par.particles.density, w, scene.slab_depth, dz, slabs);
@@ -135,16 +114,13 @@ void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start, s
   const auto weight = [&](double phi) { return mapped ? bulk_number_weight(phi, w_over_d) : 1.0; };
   for (std::size_t j = 0; j < slabs.size(); ++j) {
     const double phi = slabs[j].solid_fraction, wj = weight(phi);
-    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(s.step()), t,
-                  (j + 0.5) * dz, phi_out(phi), slabs[j].particle_velocity, wj * kinetic[j], wj * contact[j]);
-    fields.push_back(buf);
+    fields.push_back(fields_csv_row(s.step(), t, (j + 0.5) * dz, phi_out(phi), slabs[j].particle_velocity,
+                                    wj * kinetic[j], wj * contact[j]));
   }
   for (double h : scene.probe_heights) {
     const BandAverage b = band_average(p, d, w, scene.slab_depth, h - 0.5 * scene.probe_thickness,
                                        h + 0.5 * scene.probe_thickness);
-    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(s.step()), t, h,
-                  phi_out(b.solid_fraction), b.particle_velocity);
-    probes.push_back(buf);
+    probes.push_back(probes_csv_row(s.step(), t, h, phi_out(b.solid_fraction), b.particle_velocity));
   }
 }
 
@@ -653,7 +629,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   const std::string e_header = energies_header(preamble), c_header = contacts_header(preamble);
   std::vector<std::string> e_rows, c_rows, f_rows, p_rows, fl_rows;
   const std::string fl_header = fluid_header(preamble);
-  const std::string f_header = fields_header(preamble), p_header = probes_header(preamble);
+  const std::string f_header = fields_csv_header(preamble), p_header = probes_csv_header(preamble);
   std::vector<std::pair<double, std::string>> pvd, fluid_pvd;
   if (!production_here) {
     e_rows = existing_rows(out_dir / "energies.csv", start, stat, s.step(), end);

@@ -37,4 +37,13 @@ std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, dou
 std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density, double width,
                                            double depth, double dz, const std::vector<BandAverage>& profile);
 
+// Contact part of σ_zz in the same slabs from per-atom virials (PHYSICS.md §8), e.g. LAMMPS
+// `compute stress/atom ... virial` read by dem/lammps_dump.hpp: σ^c_zz,j = Σ_i w_ij s_i / V_j,
+// s_i the atom's share of −Σ_c f_z l_z (half of each of its contacts) [Pa m^3], negative in
+// compression, w_ij the share of sphere i's volume in slab j, V_j = width depth dz [Pa].
+// Deposited with the weights of the kinetic part, not along the branch vectors as
+// DemSystem::contact_stress_zz: the two agree where the stress varies linearly over a bead.
+std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, double width, double depth, double dz,
+                                        std::size_t slabs, const std::vector<double>& atom_stress_volume);
+
 }  // namespace voidwave::dem
