@@ -31,6 +31,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)  # ceres::Jet for closure derivatives; fitting/
 find_package(OpenMP REQUIRED)
 
+include(GNUInstallDirs)
+include(cmake/voidwave_library.cmake)
+set(VOIDWAVE_SCENES_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/voidwave/scenes)
+
 add_subdirectory(common)
 add_subdirectory(twofluid)
 add_subdirectory(linear-stability)
@@ -39,6 +43,22 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()
 add_subdirectory(apps)
+
+# `cmake --install build --prefix PREFIX`: the voidwave command, the libraries with their
+# public headers, scenes/, and the CMake package another project finds with
+# find_package(voidwave) (then links voidwave::stability etc.).
+install(TARGETS voidwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes/ DESTINATION ${VOIDWAVE_SCENES_INSTALL_DIR})
+include(CMakePackageConfigHelpers)
+set(VOIDWAVE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/voidwave)
+install(EXPORT voidwaveTargets NAMESPACE voidwave:: DESTINATION ${VOIDWAVE_CMAKE_INSTALL_DIR})
+configure_package_config_file(cmake/voidwaveConfig.cmake.in ${PROJECT_BINARY_DIR}/voidwaveConfig.cmake
+  INSTALL_DESTINATION ${VOIDWAVE_CMAKE_INSTALL_DIR} PATH_VARS VOIDWAVE_SCENES_INSTALL_DIR)
+# 0.x: a minor version may break the interface.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/voidwaveConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/voidwaveConfig.cmake ${PROJECT_BINARY_DIR}/voidwaveConfigVersion.cmake
+  DESTINATION ${VOIDWAVE_CMAKE_INSTALL_DIR})
 
 if(VOIDWAVE_TESTS)
   find_package(GTest REQUIRED)

@@ -6,6 +6,7 @@
 #include "format.hpp"
 #include "import_command.hpp"
 #include "pipeline_command.hpp"
+#include "version.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -400,6 +401,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                "model, linear stability)",
                "voidwave"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "voidwave " + std::string(version()) + " (git " + std::string(git_revision()) + ")",
+                       "print the version and the git revision it was built from, and exit");
   SceneOptions so, mo;
   std::vector<double> frequencies;
   std::string xs, ys;

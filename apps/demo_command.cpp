@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/run.hpp"
+#include "voidwave/stability/impulse.hpp"
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/run.hpp"
 
@@ -304,7 +306,56 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
      << " lc rgb '#d62728' notitle, '' index f-1 using 1:3 w l lw 2 lc rgb '#d62728' notitle\n"
      << "  unset multiplot\n}\nunset output\n";
   write_file_atomically(dir / "convective.gp", gp.str());
-  bool gif = false;
+
+  // The classic picture (Huerre & Monkewitz 1990, fig. 1): log10 of the envelope over (z, t),
+  // with the edge rays z - z_s = v t of the linear theory (sigma(v) = 0, stability/impulse.hpp)
+  // bounding the packet: a wedge leaving the source (convective), or straddling it (absolute).
+  const std::array<RaySaddle, 2> rays_c = edge_rays(s.convective.dispersion),
+                                 rays_a = edge_rays(s.absolute.dispersion);
+  {
+    constexpr int xt_times = 81;
+    const int xt_stride = std::max(1, (hi - lo) / 300);
+    std::ostringstream xt;
+    xt << "# voidwave demo convective: x-t diagram of log10 of the packet envelope (pulse = 0), "
+          "seed scene; blank lines between times\n"
+       << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute) << "\n"
+       << std::setprecision(9)
+       << "# edge rays (sigma = 0) [m/s]: convective " << rays_c[0].velocity << " " << rays_c[1].velocity
+       << ", absolute " << rays_a[0].velocity << " " << rays_a[1].velocity << "\n"
+       << "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope\n";
+    for (int f = 0; f < xt_times; ++f) {
+      const double t = s.end_time * f / (xt_times - 1);
+      const ImpulseSnapshot a = conv.at(t), b = abs.at(t);
+      for (int j = lo; j <= hi; j += xt_stride)
+        xt << t << ',' << conv.height(j) - s.grid.source << ',' << std::log10(std::max(a.envelope[j], 1e-300)) << ','
+           << std::log10(std::max(b.envelope[j], 1e-300)) << '\n';
+      xt << '\n';
+    }
+    write_file_atomically(dir / "convective-xt.csv", xt.str());
+    std::ostringstream g;
+    g << "# voidwave demo convective: x-t diagram (data: convective-xt.csv) with the edge rays\n"
+      << "set terminal pngcairo size 1400,600\nset output 'convective-xt.png'\n"
+      << "set datafile separator ','\nset datafile columnheaders\n"
+      << "set xrange [" << conv.height(lo) - s.grid.source << ":" << conv.height(hi) - s.grid.source << "]\n"
+      << "set yrange [0:" << s.end_time << "]\nset cbrange [" << floor_log << ":" << top_log << "]\n"
+      << "set xlabel 'z - z_{source} [m]'\nset ylabel 't [s]'\nset cblabel \"log_{10} envelope of phi' (pulse = 0)\"\n"
+      << "set palette rgb 33,13,10\nset multiplot layout 1,2\n";
+    const std::array<std::pair<const std::array<RaySaddle, 2>*, const demo::ImpulseCase*>, 2> panels{
+        std::pair{&rays_c, &s.convective}, std::pair{&rays_a, &s.absolute}};
+    for (int p = 0; p < 2; ++p) {
+      const auto& [rays, ic] = panels[p];
+      g << "$rays" << p << " << EOD\nz,t\n0,0\n" << (*rays)[0].velocity * s.end_time << "," << s.end_time << "\n\n\n0,0\n"
+        << (*rays)[1].velocity * s.end_time << "," << s.end_time << "\nEOD\n"
+        << "set title \"(" << (p == 0 ? "a" : "b") << ") " << caption(*ic) << "\\nedge rays (dashed) v = "
+        << fmt((*rays)[0].velocity, 3) << ", " << fmt((*rays)[1].velocity, 3) << " m/s: "
+        << (p == 0 ? "both > 0, the wedge leaves" : "opposite signs, it straddles") << " the source\"\n"
+        << "plot 'convective-xt.csv' using 2:1:" << 3 + p << " with image notitle, $rays" << p
+        << " using 1:2 with lines lw 3 dt 2 lc rgb 'black' notitle\n";
+    }
+    g << "unset multiplot\nunset output\n";
+    write_file_atomically(dir / "convective-xt.gp", g.str());
+  }
+  bool gif = false, xt_png = false;
   if (!dem::on_path("gnuplot")) {
     err << "warning: gnuplot is not on PATH: wrote " << (dir / "convective.csv").string()
         << ", no GIF\n";
@@ -316,6 +367,12 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
     if (!gif)
       err << "warning: gnuplot failed (see " << (dir / "convective-gnuplot.log").string()
           << "): no GIF\n";
+    const std::string xt_cmd =
+        "cd '" + dir.string() + "' && gnuplot convective-xt.gp > convective-xt-gnuplot.log 2>&1";
+    xt_png = std::system(xt_cmd.c_str()) == 0;
+    if (!xt_png)
+      err << "warning: gnuplot failed (see " << (dir / "convective-xt-gnuplot.log").string()
+          << "): no x-t PNG\n";
   }
 
   const auto& bc = s.convective.dispersion.bed();
@@ -342,8 +399,16 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
         << "    bottom, the peak also runs up, but the level at the source rises and the tail "
            "spreads below it:\n"
         << "    absolute, the whole bed is eventually invaded\n";
+  out << "  edge rays of the linear theory (growth sigma(v) = 0 along z - z_s = v t): (a) "
+      << fmt(rays_c[0].velocity, 3) << " and " << fmt(rays_c[1].velocity, 3) << " m/s, (b) "
+      << fmt(rays_a[0].velocity, 3) << " and " << fmt(rays_a[1].velocity, 3) << " m/s\n";
+  if (xt_png)
+    out << "  look at " << (dir / "convective-xt.png").string()
+        << " (log10 envelope over z and t, edge rays dashed):\n"
+        << "    left, the wedge leaves the source: convective; right, it straddles the source: absolute\n";
   out << "  wrote " << (dir / "convective.csv").string()
-      << " (envelope max and source amplitude vs time)\n";
+      << " (envelope max and source amplitude vs time), " << (dir / "convective-xt.csv").string()
+      << " (x-t diagram)\n";
   return 0;
 }
 

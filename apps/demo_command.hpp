@@ -3,7 +3,9 @@
 // minute on one core, printing what to look at.
 //   convective   impulse response of the linearised model (PHYSICS.md §6) on the seed bed
 //                (convective) and on the same bed with P' lowered past the absolute
-//                boundary: DIR/convective.gif (gnuplot), DIR/convective.csv
+//                boundary: DIR/convective.gif (gnuplot), DIR/convective.csv, and the x-t
+//                diagram of the log envelope with the edge rays of the linear theory
+//                (DIR/convective-xt.png, DIR/convective-xt.csv)
 //   forced-bed   the forced two-fluid bed (PHYSICS.md §5) at U = 0.030 m/s (waves grow) and
 //                0.018 m/s (they die): DIR/forced-bed.png, the spatial growth rate of the
 //                forcing harmonic of each (`voidwave analyze`)

@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <ostream>
 
+#include "format.hpp"
 #include "voidwave/fitting/fit.hpp"
 
 namespace voidwave {
@@ -48,6 +49,11 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   if (c.app->count("--discard")) o.response.discard = o.waveform.discard = o.stress.discard;
   o.response.solver.max_iterations = o.waveform.solver.max_iterations =
       o.stress.solver.max_iterations;
+  // Progress on stderr, one line per Ceres iteration (the pipeline shows these too).
+  o.stress.solver.on_iteration = [&err](int iteration, double cost) {
+    err << "  iteration " << iteration << ", cost " << fmt(cost) << "\n" << std::flush;
+  };
+  o.response.solver.on_iteration = o.waveform.solver.on_iteration = o.stress.solver.on_iteration;
   err << "fit: method " << o.method << ", " << c.runs.size() << " run(s)\n";
   const fitting::FitResult r = fitting::fit_run_directories({c.runs.begin(), c.runs.end()}, o);
   fitting::write_closures_file(c.out, r);

@@ -9,13 +9,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iostream>
 #include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
 #include <sstream>
+#include <sys/ioctl.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include "cli.hpp"
 #include "format.hpp"
@@ -182,11 +186,79 @@ std::string last_line_with(const std::string& text, const std::string& what) {
   return last;
 }
 
+// A step's stderr: written to its step.log as it comes; every complete line (ended by \n,
+// or by \r as a progress line drawn for a terminal is) is also handed to `line`, from which
+// the console shows the step's own progress.
+class LogTee final : public std::streambuf {
+ public:
+  LogTee(std::streambuf& file, std::function<void(const std::string&)> line) : file_(file), line_(std::move(line)) {}
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    const char ch = traits_type::to_char_type(c);
+    if (traits_type::eq_int_type(file_.sputc(ch), traits_type::eof())) return traits_type::eof();
+    if (ch == '\n' || ch == '\r') {
+      if (!pending_.empty()) line_(pending_);
+      pending_.clear();
+    } else {
+      pending_ += ch;
+    }
+    return c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    for (std::streamsize i = 0; i < n; ++i)
+      if (traits_type::eq_int_type(overflow(traits_type::to_int_type(s[i])), traits_type::eof())) return i;
+    return n;
+  }
+  int sync() override { return file_.pubsync(); }
+
+ private:
+  std::streambuf& file_;
+  std::function<void(const std::string&)> line_;
+  std::string pending_;
+};
+
+// The progress lines of a step's own log that the console shows: the DEM's settling,
+// fluidizing and simulated time ("  t = 4.7 / 15.5 s (10 %), ETA ..."), twofluid's simulated
+// time, the fits' Ceres iterations ("  iteration 3, cost ...").
+bool is_progress_line(const std::string& line) {
+  for (const char* p : {"  t = ", "  settling:", "  fluidizing:", "  iteration "})
+    if (line.rfind(p, 0) == 0) return true;
+  return false;
+}
+
+// The fraction of a step done, from a simulated-time progress line's "(NN %)"; NaN if none.
+double progress_fraction(const std::string& line) {
+  if (line.rfind("  t = ", 0) != 0) return std::nan("");
+  const std::size_t close = line.find(" %)");
+  const std::size_t open = line.rfind('(', close);
+  if (close == std::string::npos || open == std::string::npos) return std::nan("");
+  try {
+    return std::stod(line.substr(open + 1, close - open - 1)) / 100.0;
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
+}
+
+std::string seconds_text(double s) { return std::to_string(std::lround(s)) + " s"; }
+
 // One `voidwave ARGS` in-process. The step is done when DIR/step.json holds KEY; then it is
 // read back, not run. stderr goes to DIR/step.log, stdout to DIR/step.out.
+// On the console: a line when a step starts and one when it ends, the step's own progress
+// lines (is_progress_line) and the whole study's progress (steps done of those planned,
+// elapsed time, ETA). On a terminal the progress is one bar redrawn with \r while a step
+// runs; otherwise plain lines ("pipeline: study: ...", "pipeline: LABEL: t = ...").
 class Steps {
  public:
-  Steps(std::ostream& err, int rank) : err_(err), rank_(rank) {}
+  using Clock = std::chrono::steady_clock;
+  Steps(std::ostream& err, int rank)
+      : err_(err), rank_(rank), tty_(rank == 0 && &err == &std::cerr && ::isatty(2) != 0), start_(Clock::now()) {}
+
+  // COUNT more steps of KIND (a label's first word: dem, analyze, fit, twofluid, stability)
+  // are to come: the whole-study progress counts them. An upper bound where a step may be
+  // skipped (the analysis of a failed model run).
+  void plan(const std::string& kind, int count) { kinds_[kind].planned += count; }
 
   // keep_failure: a failed step is read back as failed (the same inputs fail the same way);
   // false for the DEM runs, which a rerun tries again (from their checkpoint).
@@ -216,16 +288,24 @@ class Steps {
     }
     fs::create_directories(dir);
     err_ << prefix() << label << ": running (log " << (dir / "step.log").string() << ")\n" << std::flush;
-    // The log is written as the step goes (a DEM run's progress and ETA are in it).
+    // The log is written as the step goes (a DEM run's progress and ETA are in it); its
+    // progress lines are shown on the console too.
     std::ostringstream out;
     std::string log_text;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
+    running_ = label, fraction_ = std::nan(""), step_start_ = t0;
+    if (tty_) draw_bar("starting");
     {
-      std::ofstream log(dir / "step.log");
+      std::ofstream file(dir / "step.log");
+      LogTee tee(*file.rdbuf(), [&](const std::string& line) { show_progress(label, line); });
+      std::ostream log(&tee);
       log << "# voidwave " << join(args, " ") << "\n" << std::flush;
       o.code = run_cli(args, out, log);
+      log.flush();
     }
-    o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    running_.clear();
+    if (tty_) err_ << "\r\x1b[K";
+    o.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     {
       std::ifstream in(dir / "step.log");
       log_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -255,6 +335,15 @@ class Steps {
     return o;
   }
 
+  // The study's last progress line (the plan is an upper bound: it may end short of it).
+  void finish() {
+    int done = 0, computed = 0;
+    for (const auto& [name, k] : kinds_) done += k.done, computed += k.computed;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    err_ << prefix() << "study: finished: " << done << " steps (" << computed << " computed, " << done - computed
+         << " read back) in " << seconds_text(elapsed) << "\n";
+  }
+
   // After the DEM phase (whose ranks must all reach the status exchange), a signal stops
   // the pipeline before its next step.
   void stop_on_interrupt() { stop_on_interrupt_ = true; }
@@ -262,13 +351,94 @@ class Steps {
   double computed_seconds() const { return computed_; }
 
  private:
+  struct Kind {
+    int planned = 0, done = 0, computed = 0;  // steps planned, finished (computed or read back), computed here
+    double seconds = 0.0;                     // wall time of the computed ones [s]
+  };
+  static std::string kind_of(const std::string& label) { return label.substr(0, label.find(' ')); }
   std::string prefix() const { return rank_ == 0 ? "pipeline: " : "pipeline[rank " + std::to_string(rank_) + "]: "; }
   void record(const std::string& label, const StepOutcome& o) {
     timings_.push_back({{"step", label}, {"seconds", o.seconds}, {"cached", o.cached}, {"exit", o.code}});
     if (!o.cached) computed_ += o.seconds;
+    Kind& k = kinds_[kind_of(label)];
+    ++k.done;
+    if (!o.cached) ++k.computed, k.seconds += o.seconds;
+    if (!tty_) err_ << prefix() << "study: " << study_progress() << "\n" << std::flush;
   }
+
+  // "7/23 steps (30 %), elapsed 41 s, ETA 95 s". The ETA prices every remaining step at the
+  // mean wall time of its kind's steps computed in this invocation, the running one from
+  // its own progress; "ETA > X" while a kind still to come has no computed step yet.
+  std::string study_progress() const {
+    int done = 0, planned = 0;
+    double eta = 0.0;
+    bool lower_bound = false;
+    const std::string running_kind = running_.empty() ? "" : kind_of(running_);
+    const double step_elapsed = std::chrono::duration<double>(Clock::now() - step_start_).count();
+    for (const auto& [name, k] : kinds_) {
+      done += k.done, planned += std::max(k.planned, k.done + (name == running_kind ? 1 : 0));
+      const int remaining = std::max(0, k.planned - k.done - (name == running_kind ? 1 : 0));
+      if (remaining == 0) continue;
+      if (k.computed > 0) eta += remaining * k.seconds / k.computed;
+      else lower_bound = true;
+    }
+    double fraction = 0.0;
+    if (!running_.empty()) {
+      const auto k = kinds_.find(running_kind);
+      if (fraction_ > 0.0) {
+        fraction = std::min(fraction_, 1.0);
+        eta += step_elapsed * (1.0 - fraction) / fraction;
+      } else if (k != kinds_.end() && k->second.computed > 0) {
+        eta += std::max(0.0, k->second.seconds / k->second.computed - step_elapsed);
+      } else {
+        lower_bound = true;
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const int percent = planned > 0 ? static_cast<int>(100.0 * (done + fraction) / planned) : 0;
+    std::string s = std::to_string(done) + "/" + std::to_string(planned) + " steps (" + std::to_string(percent) +
+                    " %), elapsed " + seconds_text(elapsed) + ", ETA ";
+    if (lower_bound && eta < 0.5) return s + "unknown";
+    return s + (lower_bound ? "> " : "") + seconds_text(eta);
+  }
+
+  void show_progress(const std::string& label, const std::string& line) {
+    if (!is_progress_line(line)) return;
+    const double f = progress_fraction(line);
+    if (std::isfinite(f)) fraction_ = f;
+    const std::string what = line.substr(line.find_first_not_of(' '));
+    if (!tty_) {
+      err_ << prefix() << label << ": " << what << "\n" << std::flush;
+      return;
+    }
+    // A terminal: redraw at most every 0.2 s (twofluid reports every internal step).
+    const auto now = Clock::now();
+    if (now - last_draw_ < std::chrono::milliseconds(200) && !(f >= 1.0)) return;
+    last_draw_ = now;
+    draw_bar(label + ": " + what);
+  }
+
+  void draw_bar(const std::string& what) {
+    const std::string progress = study_progress();
+    int done = 0, planned = 0;
+    for (const auto& [name, k] : kinds_) done += k.done, planned += std::max(k.planned, k.done);
+    const double fraction = planned > 0 ? std::min(1.0, (done + std::max(0.0, std::isfinite(fraction_) ? fraction_ : 0.0)) / planned) : 0.0;
+    constexpr int kWidth = 20;
+    const int filled = static_cast<int>(kWidth * fraction);
+    std::string line = "[" + std::string(filled, '#') + std::string(kWidth - filled, '-') + "] " + progress + " | " + what;
+    winsize ws{};
+    const std::size_t columns = ::ioctl(2, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 80;
+    if (line.size() >= columns) line.resize(columns - 1);  // one line, or \r cannot redraw it
+    err_ << "\r\x1b[K" << line << std::flush;
+  }
+
   std::ostream& err_;
   int rank_;
+  bool tty_;
+  Clock::time_point start_, step_start_, last_draw_;
+  std::string running_;                // label of the running step, empty between steps
+  double fraction_ = std::nan("");     // of the running step, from its progress lines
+  std::map<std::string, Kind> kinds_;  // by kind_of(label)
   bool stop_on_interrupt_ = false;
   json timings_ = json::array();
   double computed_ = 0.0;
@@ -592,6 +762,21 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     err << "pipeline: " << runs.size() << " CFD-DEM runs (" << velocities.size() << " U x " << freqs.size()
         << " f x " << members << " members) of " << base.source() << ", size " << c.size << ", " << ranks.size()
         << " rank(s); output in " << root.string() << "\n";
+  // The study's steps, for its progress line: this rank's DEM runs; on rank 0 everything
+  // after them, with the held-out case's models for the two other fits (an upper bound: a
+  // failed fit or model run skips its own).
+  {
+    int mine = 0;
+    for (std::size_t i = 0; i < runs.size(); ++i) mine += static_cast<int>(i % ranks.size()) == ranks.rank();
+    steps.plan("dem", mine);
+    if (ranks.rank() == 0) {
+      const int cases = static_cast<int>(velocities.size() * freqs.size()), held = static_cast<int>(velocities.size());
+      steps.plan("analyze", static_cast<int>(runs.size()) + cases + 2 * held);
+      steps.plan("fit", 3);
+      steps.plan("twofluid", cases + 2 * held);
+      steps.plan("stability", 2 * held + 1 + 2 * held);  // local and global per U, the map, held-out locals
+    }
+  }
   int status = 0;
   std::string failure;
   for (std::size_t i = 0; i < runs.size() && status == 0; ++i) {
@@ -1070,6 +1255,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   r << "\nReproduce: `voidwave pipeline" << (c.scene_path.empty() ? "" : " " + c.scene_path) << " --size " << c.size
     << (c.out_dir == "pipeline-out" ? "" : " --out " + c.out_dir) << "` (rerun to continue a stopped pipeline).\n";
   write_file_atomically(root / "report.md", r.str());
+  steps.finish();
 
   if (c.json) {
     out << summary.dump(2) << "\n";

@@ -16,7 +16,9 @@ add_library(voidwave_common
   src/scene_schema.cpp
   src/scene_schema_dem.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp)
-target_include_directories(voidwave_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(voidwave_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+voidwave_library(voidwave_common common)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 target_link_libraries(voidwave_common PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

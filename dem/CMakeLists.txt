@@ -12,7 +12,9 @@ add_library(voidwave_dem
   src/lammps_import.cpp
   src/fluid.cpp
   src/coupling.cpp)
-target_include_directories(voidwave_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(voidwave_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+voidwave_library(voidwave_dem dem)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)
 # voidwave_common: scenes (scene.cpp), errors and atomic file writes (run.cpp).
 target_link_libraries(voidwave_dem PUBLIC voidwave_common OpenMP::OpenMP_CXX)

@@ -3,5 +3,7 @@
 # dem internals.
 add_library(voidwave_fitting src/family.cpp src/data.cpp src/solve.cpp src/result.cpp src/stress_fit.cpp
   src/response_fit.cpp src/waveform_fit.cpp src/fit_runs.cpp)
-target_include_directories(voidwave_fitting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(voidwave_fitting PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+voidwave_library(voidwave_fitting fitting)
 target_link_libraries(voidwave_fitting PUBLIC voidwave_stability Ceres::ceres Eigen3::Eigen)

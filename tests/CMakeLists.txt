@@ -63,6 +63,17 @@ add_test(NAME pipeline_smoke COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/pipeli
   $<TARGET_FILE:voidwave> ${CMAKE_CURRENT_BINARY_DIR}/pipeline-smoke)
 set_tests_properties(pipeline_smoke PROPERTIES LABELS verification TIMEOUT 900)
 
+# `cmake --install` into a temporary prefix and a project outside the tree built against
+# find_package(voidwave) (issue 21): tests/install/.
+add_test(NAME install_package COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh
+  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-package)
+set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300)
+
+# `voidwave --version`: the project version and the git revision (or "unknown" outside git).
+add_test(NAME cli_version COMMAND ${PROJECT_SOURCE_DIR}/tests/install/version_test.sh
+  $<TARGET_FILE:voidwave> ${PROJECT_VERSION} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_version PROPERTIES LABELS unit)
+
 # fitting/ (issue 7): bad input and closures files (unit), recovery of known closures
 # from synthetic data (verification).
 add_executable(voidwave_fitting_unit_tests fitting_test.cpp)

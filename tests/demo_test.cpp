@@ -7,8 +7,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "cli_run.hpp"
@@ -124,6 +127,65 @@ TEST(DemoConvective, AbsolutePacketGrowsAtTheSourceAtImOmega0) {
   ASSERT_GT(expected, 0.0);
   EXPECT_NEAR(rate + saddle, expected, 0.05 * expected) << "raw rate " << rate;
   EXPECT_GT(h.source_envelope.back(), h.source_envelope.front());
+}
+
+TEST(DemoConvective, EdgeRaysBracketThePacket) {
+  // Huerre & Monkewitz 1990: the packet lives between the rays where sigma(v) = 0. Convective:
+  // both edges travel up (v > 0); absolute: the slow edge runs down. The saddle continued to
+  // v = 0 is the Briggs-Bers double root omega0 (a different computation: the cubic of
+  // local.cpp), to Newton's round-off.
+  const demo::ConvectiveSetup& s = setup();
+  const std::array<RaySaddle, 2> c = edge_rays(s.convective.dispersion), a = edge_rays(s.absolute.dispersion);
+  EXPECT_GT(c[0].velocity, 0.0);
+  EXPECT_GT(c[1].velocity, c[0].velocity);
+  EXPECT_LT(a[0].velocity, 0.0);
+  EXPECT_GT(a[1].velocity, 0.0);
+  for (const RaySaddle& r : {c[0], c[1], a[0], a[1]}) EXPECT_NEAR(r.growth_rate(), 0.0, 1e-9);
+  for (const auto& [ic, edges] : {std::pair{&s.convective, c}, std::pair{&s.absolute, a}}) {
+    const RaySaddle at0 = ray_saddle(ic->dispersion, 0.0, edges[0]);
+    EXPECT_NEAR(std::abs(at0.frequency - ic->absolute.frequency), 0.0, 1e-9 * std::abs(ic->absolute.frequency));
+    EXPECT_NEAR(std::abs(at0.wavenumber - ic->absolute.wavenumber), 0.0, 1e-9 * std::abs(ic->absolute.wavenumber));
+    // The computed packet: its peak at the shown end time travelled at a speed between the edges.
+    const ImpulseResponse r(ic->dispersion, s.grid);
+    const ImpulseSnapshot last = r.at(s.end_time);
+    const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) - last.envelope.begin());
+    const double speed = (r.height(peak) - s.grid.source) / s.end_time;
+    EXPECT_GT(speed, edges[0].velocity);
+    EXPECT_LT(speed, edges[1].velocity);
+  }
+}
+
+TEST(DemoCli, ConvectiveWritesTheXtDiagramWithTheEdgeRays) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("voidwave-demo-xt-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const test_support::CliRun r = test_support::run({"demo", "convective", "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir / "convective-xt.csv");
+  ASSERT_TRUE(in) << "no " << (dir / "convective-xt.csv").string();
+  std::string line, rays;
+  int rows = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("# edge rays", 0) == 0) rays = line;
+    if (line == "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope") header = true;
+    if (!line.empty() && line[0] != '#' && !line.starts_with("time")) ++rows;
+  }
+  ASSERT_TRUE(header);
+  EXPECT_GT(rows, 1000);
+  // "# edge rays (sigma = 0) [m/s]: convective V1 V2, absolute V3 V4"
+  double c1 = 0, c2 = 0, a1 = 0, a2 = 0;
+  ASSERT_EQ(std::sscanf(rays.c_str(), "# edge rays (sigma = 0) [m/s]: convective %lf %lf, absolute %lf %lf", &c1, &c2, &a1,
+                        &a2),
+            4)
+      << rays;
+  EXPECT_GT(c1, 0.0);
+  EXPECT_GT(c2, 0.0);
+  EXPECT_LT(a1, 0.0);
+  EXPECT_GT(a2, 0.0);
+  const std::array<RaySaddle, 2> c = edge_rays(setup().convective.dispersion);
+  EXPECT_NEAR(c1, c[0].velocity, 1e-8 * std::abs(c[0].velocity));  // 9 digits in the CSV
+  std::filesystem::remove_all(dir);
 }
 
 TEST(DemoCli, UnknownDemoIsAnInputErrorListingTheNames) {

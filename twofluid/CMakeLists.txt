@@ -2,7 +2,9 @@
 # two-fluid model of PHYSICS.md §5 with SUNDIALS time integration.
 find_package(SUNDIALS 6.4 REQUIRED)
 add_library(voidwave_twofluid src/closures.cpp src/column.cpp src/integrator.cpp src/run.cpp)
-target_include_directories(voidwave_twofluid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(voidwave_twofluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+voidwave_library(voidwave_twofluid twofluid)
 target_link_libraries(voidwave_twofluid
   PUBLIC voidwave_common Ceres::ceres Eigen3::Eigen
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared

@@ -41,6 +41,18 @@ std::vector<bool> null_space_parameters(ceres::Problem& problem, const std::vect
         if (std::abs(svd.matrixV()(c, i)) > 0.1) null[c] = true;
   return null;
 }
+// SolverOptions::on_iteration as a Ceres iteration callback; it never stops the solve.
+class IterationReport final : public ceres::IterationCallback {
+ public:
+  explicit IterationReport(const std::function<void(int, double)>& report) : report_(report) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    report_(s.iteration, s.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(int, double)>& report_;
+};
 }  // namespace
 
 void check_options(const SolverOptions& o) {
@@ -92,6 +104,8 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   so.minimizer_progress_to_stdout = o.verbose;
   so.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   so.num_threads = 1;
+  IterationReport report(o.on_iteration);
+  if (o.on_iteration) so.callbacks.push_back(&report);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   r.residuals.iterations = static_cast<int>(summary.iterations.size()) - 1;

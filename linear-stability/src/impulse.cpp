@@ -4,9 +4,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include "voidwave/common/error.hpp"
 
@@ -22,6 +24,98 @@ Eigen::Matrix2cd linearised_operator(const LocalDispersion& d, double k) {
   m(1, 0) = ck / (d.tau() * phi0) + i * k * d.b() / phi0;
   m(1, 1) = -(2.0 * i * d.a() * k + d.nu() * k * k + 1.0 / d.tau());
   return m;
+}
+
+RaySaddle ray_saddle(const LocalDispersion& d, double v, const RaySaddle& start) {
+  // (D)/rho_T = w^2 - 2a w k + b k^2 + i nu k^2 w + (i/tau)(w - c_k k) (local.hpp); the saddle
+  // of w(k) - v k is where D = 0 and D_k + v D_w = 0 (dw/dk = -D_k/D_w = v).
+  const complex i(0.0, 1.0);
+  const double a = d.a(), b = d.b(), nu = d.nu(), tau = d.tau(), ck = d.bed().kinematic_wave_speed;
+  complex w = start.frequency, k = start.wavenumber;
+  for (int it = 0; it < 60; ++it) {
+    const complex dw = 2.0 * w - 2.0 * a * k + i * nu * k * k + i / tau;
+    const complex dk = -2.0 * a * w + 2.0 * b * k + 2.0 * i * nu * k * w - i * ck / tau;
+    const complex dwk = -2.0 * a + 2.0 * i * nu * k, dkk = 2.0 * b + 2.0 * i * nu * w;
+    const complex g1 = d.residual(w, k), g2 = dk + v * dw;
+    // Newton on (g1, g2) in (w, k): [[D_w, D_k], [D_wk + 2v, D_kk + v D_wk]].
+    const complex j11 = dw, j12 = dk, j21 = dwk + 2.0 * v, j22 = dkk + v * dwk;
+    const complex det = j11 * j22 - j12 * j21;
+    const complex step_w = (g1 * j22 - j12 * g2) / det, step_k = (j11 * g2 - j21 * g1) / det;
+    w -= step_w, k -= step_k;
+    if (!std::isfinite(std::abs(w)) || !std::isfinite(std::abs(k))) break;
+    // Converged to round-off relative to the saddle's own scale.
+    if (std::abs(step_k) <= 1e-13 * std::abs(k) + 1e-300 && std::abs(step_w) <= 1e-13 * std::abs(w) + 1e-300)
+      return {v, w, k};
+  }
+  std::ostringstream m;
+  m << "ray_saddle: Newton did not converge at ray velocity v = " << v << " m/s from k = " << start.wavenumber
+    << " 1/m, omega = " << start.frequency << " rad/s";
+  throw NumericalError(m.str());
+}
+
+std::array<RaySaddle, 2> edge_rays(const LocalDispersion& d) {
+  const GrowthMaximum peak = d.max_temporal_growth();
+  if (!(peak.rate > 0.0) || !std::isfinite(peak.wavenumber))
+    throw NumericalError("edge_rays: no finite most unstable wavenumber (max Im omega = " + std::to_string(peak.rate) +
+                         " 1/s at k = " + std::to_string(peak.wavenumber) + " 1/m): no growing packet to bound");
+  // The peak ray: k real, v = dw/dk (real there), by Newton from the temporal maximum.
+  const complex k0(peak.wavenumber, 0.0);
+  const complex w0 = d.frequencies(k0)[0];
+  const double h = 1e-6 * peak.wavenumber;
+  const double v0 = ((d.frequencies(k0 + h)[0] - d.frequencies(k0 - h)[0]) / (2.0 * h)).real();
+  const RaySaddle top = ray_saddle(d, v0, {v0, w0, k0});
+  // Steps in v: a tenth of the fastest characteristic speed, halved where Newton fails.
+  const double scale = std::max({std::abs(d.dynamic_wave_speed_plus()), std::abs(d.dynamic_wave_speed_minus()),
+                                 std::abs(d.bed().kinematic_wave_speed), std::abs(v0)});
+  std::array<RaySaddle, 2> edges{top, top};
+  for (int side = 0; side < 2; ++side) {
+    const double direction = side == 0 ? -1.0 : 1.0;
+    RaySaddle inside = top;
+    double step = 0.1 * scale;
+    RaySaddle outside = inside;
+    bool crossed = false;
+    for (int n = 0;; ++n) {
+      if (step < 1e-12 * scale) break;
+      if (n > 10000)
+        throw NumericalError("edge_rays: the continuation from v = " + std::to_string(v0) +
+                             " m/s found no edge on the " + (side == 0 ? "slow" : "fast") + " side");
+      try {
+        const RaySaddle next = ray_saddle(d, inside.velocity + direction * step, inside);
+        // A saddle that jumped (by more than half its distance from k = 0) is another one
+        // (past v = c_k Newton falls onto the imaginary k axis): a smaller step.
+        if (std::abs(next.wavenumber - inside.wavenumber) > 0.5 * std::abs(inside.wavenumber)) {
+          step *= 0.5;
+          continue;
+        }
+        if (next.growth_rate() <= 0.0) {
+          outside = next, crossed = true;
+          break;
+        }
+        inside = next;
+        step *= 1.5;
+      } catch (const NumericalError&) {
+        step *= 0.5;
+      }
+    }
+    if (!crossed) {
+      // The steps shrank to nothing against a limit ray: on the fast side the saddle reaches
+      // k = 0, omega = 0 at v = c_k, where sigma touches zero (the long-wave end of (D)).
+      if (!(inside.growth_rate() <= 1e-6 * peak.rate))
+        throw NumericalError("edge_rays: the continuation from v = " + std::to_string(v0) + " m/s stopped at v = " +
+                             std::to_string(inside.velocity) + " m/s with sigma = " +
+                             std::to_string(inside.growth_rate()) + " 1/s > 0 on the " +
+                             (side == 0 ? "slow" : "fast") + " side");
+      edges[side] = inside;
+      continue;
+    }
+    // Bisection between the last growing and the first decaying ray.
+    while (std::abs(outside.velocity - inside.velocity) > 1e-12 * scale) {
+      const RaySaddle mid = ray_saddle(d, 0.5 * (inside.velocity + outside.velocity), inside);
+      (mid.growth_rate() > 0.0 ? inside : outside) = mid;
+    }
+    edges[side] = inside;
+  }
+  return edges;
 }
 
 UniformBed with_pressure_slope(UniformBed bed, double pressure_slope) {

@@ -29,6 +29,15 @@ wait $pid 2> /dev/null || true
 grep -q "dem U=.*: done earlier" "$work/one.log" || { echo "FAIL: the finished DEM run was recomputed" >&2; exit 1; }
 grep -q -- "--restart" "$work"/one/dem/*/step.log || { echo "FAIL: the killed DEM run did not continue from its checkpoint" >&2; exit 1; }
 python3 "$here/check.py" report "$work/one"
+# The watchable pipeline (issue 21), in its non-terminal form (stderr is a file): the DEM's
+# simulated time, the fits' iterations and the whole study's progress as plain lines, no \r.
+for pattern in "pipeline: dem U=[^:]*: t = [0-9.e+-]* / [0-9.e+-]* s ([0-9]* %), ETA" \
+               "pipeline: fit stress: iteration [0-9]*, cost [0-9]" \
+               "pipeline: study: [0-9]*/[0-9]* steps ([0-9]* %), elapsed [0-9]* s, ETA" \
+               "pipeline: study: finished: [0-9]* steps"; do
+  grep -q "$pattern" "$work/one.log" || { echo "FAIL: no progress line '$pattern' in $work/one.log" >&2; exit 1; }
+done
+if grep -q $'\r' "$work/one.log"; then echo "FAIL: a carriage return in the non-terminal progress" >&2; exit 1; fi
 
 # 2. Again: nothing recomputed, the same results.
 "$bin" pipeline --size smoke --out "$work/one" --json > "$work/again.json" 2> "$work/again.log"

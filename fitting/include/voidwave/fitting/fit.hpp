@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <complex>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,9 @@ struct SolverOptions {
   // value: at 1/3 the 3-sigma interval excludes zero (one significant digit at least).
   double identifiability_limit = 1.0 / 3.0;
   bool verbose = false;
+  // Called after every Ceres iteration with its number (0: the starting point) and cost
+  // (half the sum of squared scaled residuals) [-], for a progress display; empty: none.
+  std::function<void(int iteration, double cost)> on_iteration = {};
   bool is_valid(std::string* error) const;
 };
 
@@ -65,7 +69,7 @@ struct StressFitOptions {
 // ~1e-5 in the cost) below which Ceres' steps are rejected at random. They stop when a
 // step moves the parameters by less than 1e-4 relative: far below the relative standard
 // errors these fits reach (>= 1e-3 in the tests), so the stop costs < 0.1 standard error.
-inline constexpr SolverOptions kSolverFitTolerances{100, 1e-6, 1e-4, 1e-10};
+inline const SolverOptions kSolverFitTolerances{100, 1e-6, 1e-4, 1e-10};
 
 struct ResponseFitOptions {
   SolverOptions solver = kSolverFitTolerances;

@@ -21,6 +21,7 @@
 // of phi', particle volume) is left out of the envelope: it is no wave and would put a
 // floor of sqrt(2 pi) sigma/L under the amplitude at the source.
 #include <Eigen/Core>
+#include <array>
 #include <complex>
 #include <memory>
 #include <vector>
@@ -38,6 +39,25 @@ double absolute_boundary_pressure_slope(const UniformBed& bed);
 
 // The bed with P'(phi0) replaced [Pa]; everything else (phi0, c_k, m, rho1, rho2', mu_p) held.
 UniformBed with_pressure_slope(UniformBed bed, double pressure_slope);
+
+// The impulse response along a ray z - z_s = v t grows as exp(sigma(v) t) (times t^-1/2),
+// sigma(v) = Im(omega - v k) at the saddle of omega(k) - v k, dw/dk(k*) = v (Huerre &
+// Monkewitz 1990, §3): the packet is where sigma > 0, between the edge rays sigma = 0.
+struct RaySaddle {
+  double velocity;  // v [m/s]
+  complex frequency;   // omega(k*) [rad/s]
+  complex wavenumber;  // k* [1/m]
+  double growth_rate() const { return (frequency - velocity * wavenumber).imag(); }  // sigma(v) [1/s]
+};
+// The saddle of ray v by Newton on (D) = 0, dD/dk + v dD/domega = 0 from `start` (a saddle
+// of a nearby ray). NumericalError when Newton does not converge.
+RaySaddle ray_saddle(const LocalDispersion& d, double velocity, const RaySaddle& start);
+// The saddles of the two edge rays (sigma = 0), slower first: continued from the ray of the
+// most unstable temporal mode (real k, sigma = max Im omega > 0, its group velocity) to
+// either side until sigma changes sign, then bisected to 1e-12 relative in v. Both > 0:
+// convective (the packet leaves the source); opposite signs: absolute. NumericalError when
+// the bed is temporally stable or short waves grow (no finite most unstable k).
+std::array<RaySaddle, 2> edge_rays(const LocalDispersion& d);
 
 // M(k) of the system above: d/dt (phi', v') = M(k) (phi', v') for the mode exp(ikz).
 Eigen::Matrix2cd linearised_operator(const LocalDispersion& d, double wavenumber);
