@@ -33,7 +33,7 @@ import sys
 
 HEIGHTS = [0.02, 0.05, 0.08, 0.11]  # m above the mean piston position (the seed probes)
 CASES = ['u030-vibrated', 'u030-still', 'u018-vibrated', 'u018-still']
-GRIDS = ['seed', 'fine']
+GRIDS = ['seed', 'fine', 'seed15']
 # The seed paper's claims (results/seed/README.md's table), one line a case.
 CLAIMS = {
     'u030-vibrated': 'bands travel up the bed (convective growth)',
@@ -41,6 +41,16 @@ CLAIMS = {
     'u018-vibrated': 'waves die within a short distance of the piston',
     'u018-still': 'homogeneous without vibration',
 }
+
+
+def claim_of(case):
+    """The claim of a case outside the seed's four: an amplitude of the ladder (issue 17)."""
+    m = re.match(r'(u\d+-vibrated)(?:-a([0-9.]+)mm)?(?:-f([0-9.]+)hz)?$', case)
+    if not m or m.group(1) not in CLAIMS:
+        return ''
+    at = [f'A = {m.group(2)} mm'] if m.group(2) else []
+    at += [f'f = {m.group(3)} Hz'] if m.group(3) else []
+    return f"{CLAIMS[m.group(1)]}, at {', '.join(at)}"
 
 
 def rows(path):
@@ -132,7 +142,9 @@ def fmt(m, e, digits=3):
 def main():
     src, dest = sys.argv[1], sys.argv[2]
     table = []
-    for case in CASES:
+    # the seed's cases, then any other case found (the amplitude ladder's u030-vibrated-a0.50mm, ...)
+    found = sorted({os.path.basename(p) for p in glob.glob(os.path.join(src, '*', '*')) if os.path.isdir(p)})
+    for case in CASES + [c for c in found if c not in CASES]:
         for grid in GRIDS:
             members = sorted(d for d in glob.glob(os.path.join(src, grid, case, 'm*'))
                              if os.path.isdir(d) and os.path.exists(os.path.join(d, 'summary.json')))
@@ -187,7 +199,7 @@ def main():
             f.write(f"| {r['case']} | {r['grid']} | {r['members']} | {cell('phi')} | {cell('rms', 2)} | "
                     f"{cell('lateral', 2)} | {fmt(r['band'], r['band_error'])} | "
                     f"{fmt(r['growth'], r['growth_error'])} | {fmt(r['speed'], r['speed_error'])} | "
-                    f"{r['fit_window']} | {r['noise_verdict']} | {CLAIMS[r['case']]} |\n")
+                    f"{r['fit_window']} | {r['noise_verdict']} | {CLAIMS.get(r['case'], claim_of(r['case']))} |\n")
     print(f'regime_table: {len(table)} rows into {dest}/regimes-table.md', file=sys.stderr)
 
 
