@@ -9,7 +9,8 @@
 #     the definition changes;
 #   - stress_slopes.py: the binned DEM −σ_zz(φ) and its slope P' with member scatter;
 #   - `voidwave stability --closures` of each fit at 1, 2, 3 Hz (the local k+ branch);
-#   - noise_amplifier.py on the still members (PHYSICS.md §6 "Noise amplifier").
+#   - noise_amplifier.py on the still members (PHYSICS.md §6 "Noise amplifier"), beside the
+#     linear k+ of the phi_max = 0.64 fit, and its figure (noise_amplifier.gp).
 # usage: results/loop/closures.sh [ENSEMBLE_DIR]   (default results/seed/out/ensemble)
 # Writes out/ (closures files, logs, JSON) and the small CSV tables here.
 set -euo pipefail
@@ -35,6 +36,12 @@ for g in seed fine; do
     fi
   done
   python3 "$here/stress_slopes.py" "$here/stress-slopes-$g.csv" "${runs[@]}"
-  [ ${#still[@]} -gt 0 ] && python3 "$here/noise_amplifier.py" "$here/noise-amplifier-$g.csv" "${still[@]}"
+  if [ ${#still[@]} -gt 0 ]; then  # beside the linear k+ of the phi_max = 0.64 fit (the measured one is ill-posed)
+    python3 "$here/noise_amplifier.py" "$here/noise-amplifier-$g.csv" "${still[@]}" \
+      --closures "$out/stress-$g-scene.toml" --bin "$bin"
+    png="$here/noise-amplifier$([ $g = seed ] || echo "-$g").png"
+    command -v gnuplot > /dev/null &&
+      gnuplot -e "csv='$here/noise-amplifier-$g.csv'; png='$png'; grid='$g'" "$here/noise_amplifier.gp"
+  fi
 done
 python3 "$here/summarize_closures.py" "$out" "$here"

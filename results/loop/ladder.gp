@@ -29,6 +29,8 @@ plot dir.'/ladder.csv' using ($1*1e3):5:6 every ::1 with yerrorlines pt 7 title 
      '' using ($1*1e3):14:15 every ::1 with yerrorlines pt 7 title "z = 3.1 cm"
 set ylabel "above the near field: -Im k [1/m] (left), speed [mm/s] (right)"
 set y2tics
+set yrange [-25:10]
+set y2range [0:200]
 set key top left
 plot dir.'/ladder.csv' using ($1*1e3):17:18 every ::1 with yerrorlines pt 7 title "-Im k", \
      '' using ($1*1e3):($19*1e3):($20*1e3) every ::1 axes x1y2 with yerrorlines pt 5 title "phase speed", \

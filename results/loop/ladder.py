@@ -19,9 +19,10 @@ Per case, over its members:
     and the band speed: members' mean ± s/√n, with the noise verdicts;
   - the piston-frame flux swing U ± 2πfA.
 The linear regime: from the smallest amplitude up, a case is linear while at every one of
-CRITERION_HEIGHTS (1.1, 2.1, 3.1 cm) where both it and the smallest amplitude are above twice
-the noise level its |X̄|/A agrees with the smallest amplitude's within two combined errors,
-and at least one height was compared. Growth and speed are compared the same way where the
+CRITERION_HEIGHTS (1.1, 2.1, 3.1 cm) where both it and a smaller amplitude's case are above
+twice the noise level its |X̄|/A agrees with that case's within two combined errors (every
+smaller amplitude, not only the smallest, whose response is the least resolved), and at
+least one height was compared. Growth and speed are compared the same way where the
 noise verdicts of both cases are "above noise" (otherwise they cannot show a dependence on A). linear_amplitude_max is the largest
 amplitude of that unbroken run (ladder.json, with every comparison).
 """
@@ -88,31 +89,32 @@ def agree(a, ea, b, eb):
 
 
 def linear_range(cases):
-    ref = cases[0]
-    checks, amax = [], ref['amplitude']
-    broken = False
-    for c in cases[1:]:
+    """linear_amplitude_max and every comparison made (see the module's docstring)."""
+    checks, amax, broken = [], cases[0]['amplitude'], False
+    for i, c in enumerate(cases[1:], start=1):
         ok_case, compared = True, 0
-        for z in CRITERION_HEIGHTS:
-            p, q = at(c['profile'], z), at(ref['profile'], z)
-            usable = p['response'] > 2 * p['noise'] and q['response'] > 2 * q['noise']
-            ra, ea = p['response'] / c['amplitude'], p['response_error'] / c['amplitude']
-            rb, eb = q['response'] / ref['amplitude'], q['response_error'] / ref['amplitude']
-            ok = agree(ra, ea, rb, eb) if usable else None
-            checks.append({'amplitude': c['amplitude'], 'quantity': f'response per amplitude at {p["height"]} m',
-                           'value': ra, 'error': ea, 'reference': rb, 'reference_error': eb,
-                           'agrees': ok, 'note': '' if usable else 'below twice the noise level: not compared'})
-            ok_case &= ok is not False
-            compared += ok is not None
+        for ref in cases[:i]:
+            for z in CRITERION_HEIGHTS:
+                p, q = at(c['profile'], z), at(ref['profile'], z)
+                if not (p['response'] > 2 * p['noise'] and q['response'] > 2 * q['noise']):
+                    continue  # one of them at the noise: not compared
+                ra, ea = p['response'] / c['amplitude'], p['response_error'] / c['amplitude']
+                rb, eb = q['response'] / ref['amplitude'], q['response_error'] / ref['amplitude']
+                ok = agree(ra, ea, rb, eb)
+                checks.append({'amplitude': c['amplitude'], 'against': ref['amplitude'],
+                               'quantity': f'response per amplitude at {p["height"]} m', 'value': ra, 'error': ea,
+                               'reference': rb, 'reference_error': eb, 'agrees': ok})
+                ok_case &= ok
+                compared += 1
+            for name in ('growth', 'speed'):
+                if not (c['above_noise'] and ref['above_noise']):
+                    continue  # a noise verdict is not "above noise": growth and speed not compared
+                ok = agree(c[name], c[name + '_error'], ref[name], ref[name + '_error'])
+                checks.append({'amplitude': c['amplitude'], 'against': ref['amplitude'], 'quantity': name,
+                               'value': c[name], 'error': c[name + '_error'], 'reference': ref[name],
+                               'reference_error': ref[name + '_error'], 'agrees': ok})
+                ok_case &= ok
         ok_case &= compared > 0  # nothing comparable above noise: linearity not shown
-        for name in ('growth', 'speed'):
-            usable = c['above_noise'] and ref['above_noise']
-            ok = agree(c[name], c[name + '_error'], ref[name], ref[name + '_error']) if usable else None
-            checks.append({'amplitude': c['amplitude'], 'quantity': name, 'value': c[name],
-                           'error': c[name + '_error'], 'reference': ref[name],
-                           'reference_error': ref[name + '_error'], 'agrees': ok,
-                           'note': '' if usable else 'a member verdict is not above noise: not compared'})
-            ok_case &= ok is not False
         if not broken and ok_case:
             amax = c['amplitude']
         else:

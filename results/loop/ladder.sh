@@ -6,7 +6,8 @@
 #   2. the still bed to 8 members of 10 s (72 s after the 1 s discards, >= 60 s asked);
 # all through results/seed/ensemble.sh (same scenes, same grid keys, same raw directory
 # OUT, default results/seed/out/ensemble, so members already run are kept), then
-# ladder.py (response against A) and noise_amplifier.py (transfer function of the still bed).
+# ladder.py and ladder.gp (response against A: ladder/ladder.{csv,json,png}); the noise
+# amplifier of the eight still members is closures.sh's (noise_amplifier.py).
 # Order: A = 0.5 and 1.0 mm, then the still members, then A = 0.25 mm (the least signal).
 # usage: results/loop/ladder.sh [-P jobs]   (~16 members of 10-15 min on one core each)
 # env: VOIDWAVE_BIN (analyses), DEM_BIN (runs the members; default VOIDWAVE_BIN), OUT.
@@ -20,4 +21,5 @@ ensemble="$here/../seed/ensemble.sh"
 "$ensemble" -P "$jobs" --grids seed --members 8 --cases "u030-still"
 "$ensemble" -P "$jobs" --grids seed --members 4 \
   --cases "u030-vibrated-a0.25mm u030-vibrated-a0.50mm u030-vibrated-a1.00mm u030-vibrated"
-python3 "$here/ladder.py" "$OUT/seed" "$here"
+python3 "$here/ladder.py" "$OUT/seed" "$DEST"
+command -v gnuplot > /dev/null && gnuplot -e "dir='$DEST'" "$here/ladder.gp"

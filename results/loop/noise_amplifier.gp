@@ -10,7 +10,7 @@ set key top left
 set xlabel "frequency f [Hz]"
 set xrange [0.4:5.1]
 set grid
-set multiplot layout 1,3 title "Still seed bed (U = 0.030 m/s, seed grid) as a noise amplifier, 2-4 cm; DEM: pooled segments, jackknife over members; open symbols: coherence < 0.6"
+set multiplot layout 1,3 title "Still seed bed (U = 0.030 m/s, ".(exists("grid") ? grid : "seed")." grid) as a noise amplifier, 2-4 cm; DEM: pooled segments, jackknife over members; open symbols: coherence < 0.6"
 set ylabel "coherence {/Symbol g}^2 of 2 and 4 cm"
 set yrange [0:1]
 plot csv using 1:2 every ::1 with linespoints pt 7 lc rgb "#1f77b4" title "DEM", \

@@ -3,6 +3,7 @@
 
 usage: nonlinear.py DEST NAME=PATH ...
   PATH a CSV with height, amplitude, phase (and amplitude_error) columns: an ensemble profile
+  or a `voidwave stability global` forced-<f>Hz.csv (its base_solid_fraction as the mean)
   (`voidwave analyze m1 m2 ... --ensemble-out`, ensemble_harmonic_vs_height.csv) or one run's
   analysis/harmonic_vs_height.csv (twofluid): written as DEST/nonlinear-NAME.csv with the phase
   unwrapped upwards from the lowest height;
@@ -54,7 +55,7 @@ def main():
                 else:
                     acc = p
                 last = p
-                f.write(f"{r['height']},{r['mean_solid_fraction']},{r['amplitude']},{p},"
+                f.write(f"{r['height']},{r.get('mean_solid_fraction', r.get('base_solid_fraction', 'nan'))},{r['amplitude']},{p},"
                         f"{r.get('amplitude_error', 'nan')},{r.get('members', 1)},{acc:.6g}\n")
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """results/loop/summary.json (issue 17), the machine-readable summary scripts read.
 
-usage: summary.py [DIR]   (DIR: results/loop, holding ladder.json, noise-amplifier-seed.csv
+usage: summary.py [DIR]   (DIR: results/loop, holding ladder/ladder.json, noise-amplifier-seed.csv
                            and, once the held-out loop has run, held-out.csv)
 
 Keys, SI units (m, Hz, 1/m, m/s):
@@ -32,7 +32,7 @@ def table(path):
 
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    ladder = json.load(open(os.path.join(d, 'ladder.json')))
+    ladder = json.load(open(os.path.join(d, 'ladder', 'ladder.json')))
     noise = [{'frequency': number(r['frequency']), 'coherence': number(r['coherence']),
               'growth_dem': number(r['growth']), 'growth_dem_error': number(r['growth_error']),
               'growth_linear': number(r['growth_linear']), 'speed_dem': number(r['speed']),
