@@ -361,18 +361,17 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
         << ", no GIF\n";
   } else {
     // gnuplot reads the data file relative to its working directory: run it in DIR.
-    const std::string cmd =
-        "cd '" + dir.string() + "' && gnuplot convective.gp > convective-gnuplot.log 2>&1";
-    gif = std::system(cmd.c_str()) == 0;
-    if (!gif)
-      err << "warning: gnuplot failed (see " << (dir / "convective-gnuplot.log").string()
-          << "): no GIF\n";
-    const std::string xt_cmd =
-        "cd '" + dir.string() + "' && gnuplot convective-xt.gp > convective-xt-gnuplot.log 2>&1";
-    xt_png = std::system(xt_cmd.c_str()) == 0;
-    if (!xt_png)
-      err << "warning: gnuplot failed (see " << (dir / "convective-xt-gnuplot.log").string()
-          << "): no x-t PNG\n";
+    auto plot = [&](const std::string& name, const std::string& what) {
+      const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + name + ".gp > " + name +
+                              "-gnuplot.log 2>&1";
+      const bool ok = std::system(cmd.c_str()) == 0;
+      if (!ok)
+        err << "warning: gnuplot failed (see " << (dir / (name + "-gnuplot.log")).string()
+            << "): no " << what << "\n";
+      return ok;
+    };
+    gif = plot("convective", "GIF");
+    xt_png = plot("convective-xt", "x-t PNG");
   }
 
   const auto& bc = s.convective.dispersion.bed();

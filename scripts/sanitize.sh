@@ -9,7 +9,9 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVOIDWAVE_WERROR=ON -DVOIDWAVE_BENCHMARKS=OFF \
     -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" >&2
 fi
-cmake --build "$dir" -j "$(nproc)" --target voidwave_unit_tests voidwave_statistics_tests voidwave_regression_tests dem_unit_tests \
-  dem_scene_tests >&2
+# voidwave itself: the unit-labelled cli_version test runs it; import_unit_tests: the LAMMPS
+# dump reader on hand-written (and broken) dumps.
+cmake --build "$dir" -j "$(nproc)" --target voidwave voidwave_unit_tests voidwave_statistics_tests voidwave_regression_tests \
+  dem_unit_tests dem_scene_tests import_unit_tests >&2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 exec ctest --test-dir "$dir" --output-on-failure -j "$(nproc)" -L "unit|regression"
