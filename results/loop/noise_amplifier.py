@@ -157,7 +157,7 @@ def main():
     mean_phi = [sum(m[2][j] for m in members) / len(members) for j in range(len(heights))]
     table = None
     if a.closures:
-        table = linear_map(a.bin, a.closures, 0.020, 0.036, 161)
+        table = linear_map(a.bin, a.closures, 0.014, 0.036, 221)  # U_eq for phi 0.40-0.55
         u_scene = scene_velocity(a.runs[0])
     with open(a.out, 'w') as f:
         f.write(f'# results/loop/noise_amplifier.py: still-bed transfer function from {a.z1} to {a.z2} m '
