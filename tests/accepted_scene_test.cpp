@@ -14,6 +14,7 @@
 
 #include "cli_run.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/column.hpp"
 #include "voidwave/twofluid/run.hpp"

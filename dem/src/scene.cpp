@@ -1,10 +1,12 @@
 #include "voidwave/dem/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/dem/errors.hpp"
 
 namespace voidwave::dem {
@@ -39,6 +41,55 @@ std::string number_text(double v) {
   s.precision(12);
   s << v;
   return s.str();
+}
+
+// Peak memory of a run [B], an upper bound from the max RSS of `voidwave dem` (settle off,
+// 1 ms run) on this code: 12-16 MB of program and buffers; 386 B a bead (20.2 MB at 20 000
+// beads, 43.4 MB at 80 000: arrays, contact histories, neighbour lists), taken as 450 B;
+// 9 B a cell of the neighbour grid (a 100 m container), taken as 16 B a d x d cell; 546 B a
+// fluid cell (15.6 MB at 6 400 cells, 47.0 MB at 64 000), taken as 600 B.
+constexpr double kBaseBytes = 16e6, kBytesPerBead = 450.0, kBytesPerNeighbourCell = 16.0,
+                 kBytesPerFluidCell = 600.0;
+
+struct MemoryEstimate {
+  double beads = 0.0, neighbour_cells = 0.0, fluid_cells = 0.0;
+  double bytes() const {
+    return kBaseBytes + kBytesPerBead * beads + kBytesPerNeighbourCell * neighbour_cells +
+           kBytesPerFluidCell * fluid_cells;
+  }
+};
+
+MemoryEstimate memory_estimate(const DemScene& s) {
+  const DemParameters& p = s.parameters;
+  const double d = p.particles.diameter;
+  MemoryEstimate m;
+  m.beads = static_cast<double>(s.count);
+  m.neighbour_cells = std::ceil(p.container.width / d) * std::ceil(p.container.height / d);
+  if (s.fluid) {
+    const double h = s.coupling.cell_height > 0.0 ? s.coupling.cell_height : s.coupling.cell_size;
+    m.fluid_cells = std::ceil(p.container.width / s.coupling.cell_size) * std::ceil(p.container.height / h);
+  }
+  return m;
+}
+
+// Refuses, before any work, a bed whose memory estimate exceeds half the physical memory.
+void require_fits_in_memory(const Scene& scene, const DemScene& s) {
+  const double limit = 0.5 * physical_memory_bytes();
+  const MemoryEstimate m = memory_estimate(s);
+  if (limit <= 0.0 || m.bytes() <= limit) return;
+  constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
+  std::ostringstream o;
+  o.precision(3);
+  o << "particles.count = " << s.count << " in a " << number_text(s.parameters.container.width) << " x "
+    << number_text(s.parameters.container.height) << " m container";
+  if (s.fluid) o << " with " << m.fluid_cells << " fluid cells";
+  o << " would need ~" << m.bytes() / GiB << " GiB of memory (" << kBytesPerBead << " B a bead, "
+    << kBytesPerFluidCell << " B a fluid cell, " << kBytesPerNeighbourCell
+    << " B a d x d neighbour cell, measured upper bounds); the limit is " << limit / GiB
+    << " GiB (half the physical memory); use fewer beads (at most ~"
+    << std::floor(std::max(0.0, limit - (m.bytes() - kBytesPerBead * m.beads)) / kBytesPerBead)
+    << " here), a lower dem.container_height or larger fluid cells";
+  fail(scene, o.str());
 }
 
 }  // namespace
@@ -215,6 +266,7 @@ DemScene dem_scene_from_scene(const Scene& scene) {
                         "slip); the allowed range is (0, " + number_text(bound) + "] s");
     }
   }
+  require_fits_in_memory(scene, s);
   return s;
 }
 

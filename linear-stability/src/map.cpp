@@ -1,7 +1,6 @@
 #include "voidwave/stability/map.hpp"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +11,7 @@
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 
 namespace voidwave {
@@ -167,11 +167,6 @@ MapPoint evaluate_map_point(LocalInputs in, const MapAxis& x, int i, const MapAx
     p.phase_speed = omega / m.wavenumber.real();
   }
   return p;
-}
-
-double physical_memory_bytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
 }
 
 void require_map_fits(const MapAxis& x, const MapAxis& y, double memory_limit_bytes) {

@@ -342,6 +342,18 @@ TEST(DemSceneErrors, FileParticlesOutsideTheWalls) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 19: particles.count was accepted up to 1e9 (~420 GiB), which the kernel killed
+// while the lattice was built. The estimate (dem/src/scene.cpp, measured bytes a bead and a
+// cell) refuses it before any allocation; the seed's 2500 beads need ~20 MB.
+TEST(DemSceneErrors, BedPastHalfThePhysicalMemoryIsRefusedWithTheEstimate) {
+  const std::string m = message_of(
+      [] { vd::dem_scene_from_scene(tiny({"particles.count=1000000000", "dem.container_height=100"})); });
+  EXPECT_CONTAINS(m, "tiny.toml: particles.count = 1000000000 in a 0.01 x 100 m container");
+  EXPECT_CONTAINS(m, "would need ~419 GiB of memory (450 B a bead");  // 1e9 x 450 B + 1e6 x 16 B
+  EXPECT_CONTAINS(m, "(half the physical memory); use fewer beads");
+  EXPECT_EQ(message_of([] { vd::dem_scene_from_scene(tiny({"particles.count=2500"})); }), "no error");
+}
+
 TEST(DemSceneErrors, LatticeAboveTheContainer) {
   // 48 beads in 8 columns: 6 rows up to z = 6.9 mm, above a 5 mm container.
   const std::string m = command_error(tiny({"dem.container_height=0.005"}), "tall");

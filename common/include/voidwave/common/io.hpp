@@ -14,4 +14,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 // 16 hex digits of the 64-bit FNV-1a hash of `text` (scene hashes, pipeline step keys).
 std::string fnv1a_hex(std::string_view text);
 
+// The machine's physical memory, sysconf(_SC_PHYS_PAGES) * page size [B]; 0 if unknown.
+// Memory estimates (stability maps, DEM beds) refuse work past half of it before it starts.
+double physical_memory_bytes();
+
 }  // namespace voidwave

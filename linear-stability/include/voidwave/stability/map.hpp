@@ -66,7 +66,6 @@ inline constexpr double kMapMaxPoints = 1e7;
 inline constexpr double kMapBytesPerPoint = 72.0 + 3.0 * 150.0;  // peak memory [B]
 inline constexpr double kMapCsvBytesPerPoint = 150.0;            // map.csv, at most [B]
 inline constexpr double kMapPointsPerCoreSecond = 1.4e5;         // measured, seed scene
-double physical_memory_bytes();  // sysconf(_SC_PHYS_PAGES) * page size; 0 if unknown
 // Throws InputError with the estimate ("... 1e+10 points would need ~4.8e+03 GiB ...; the
 // limit is ...; use fewer points") when x.count * y.count exceeds kMapMaxPoints or the
 // memory estimate exceeds memory_limit_bytes (<= 0: no memory limit).
