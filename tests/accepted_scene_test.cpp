@@ -208,6 +208,22 @@ TEST(AcceptedScene, SeedRunDriftIsFarBelowTheGuard) {
   std::filesystem::remove_all(dir);
 }
 
+// arkode-imex on the built-in seed bed stopped at t = 0.09 s (flag -3, exit 3): above the
+// bed mu_p / (rho_p (phi + dilute_floor)) ~ 400 m^2/s, which the implicit stages damp but
+// the pair's embedded error estimate does not; the step needed more than 7 error-test
+// failures to shrink (twofluid/src/integrator.cpp). 0.2 s passes the old failure twice over;
+// the column holds its particles as the cvode-bdf run does, to the guard's round-off.
+TEST(AcceptedScene, ArkodeImexRunsTheSeedBed) {
+  const auto dir = temp_dir("voidwave_seed_imex");
+  const CliRun r = run({"twofluid", "--set", "twofluid.method=arkode-imex", "--set",
+                        "twofluid.end_time=0.2", "--out", dir.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["time_reached"].get<double>(), 0.2);
+  EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-5 * kParticleVolumeDriftBound);
+  std::filesystem::remove_all(dir);
+}
+
 // --- 5. found by the stress test of `voidwave stability` (tests/stress/README.md) --------
 
 // Scenes inside the schema's ranges whose suspension or uniform state is beyond double

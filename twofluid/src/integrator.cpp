@@ -168,6 +168,13 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(ARKStepSetMaxNumSteps(s.mem, o.max_steps), "ARKStepSetMaxNumSteps");
       if (o.fixed_step <= 0.0) s.check(ARKStepSetMinStep(s.mem, o.min_step), "ARKStepSetMinStep");
       if (o.arkode_order > 0) s.check(ARKStepSetOrder(s.mem, o.arkode_order), "ARKStepSetOrder");
+      // Above a piston bed the viscous diffusivity mu_p / (rho_p (phi + dilute_floor)) reaches
+      // ~400 m^2/s (seed closures, floor 1e-6): the implicit stages damp it, but the embedded
+      // error estimate of the ARK pair does not, and a step may need more than SUNDIALS'
+      // default 7 error-test failures to shrink to what it accepts (the seed bed stopped at
+      // t = 0.09 s with flag -3; issue 19). 50 lets it recover; it then runs the seed bed at
+      // ~10x the cost of cvode-bdf (8707 steps against 857 over 0.5 s, 256 cells).
+      s.check(ARKStepSetMaxErrTestFails(s.mem, 50), "ARKStepSetMaxErrTestFails");
       if (o.fixed_step > 0.0) {
         // No step-size adaptivity to fall back on: solve each stage to convergence with a
         // fresh Jacobian.
