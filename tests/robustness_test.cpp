@@ -314,6 +314,43 @@ TEST(Robustness, CfdDemRestartsBitwiseAfterKillMinusNine) {
   fs::remove_all(ref);
 }
 
+// A signal during the settle phase (issue 19): the CFD-DEM scene above with 800 beads
+// settling for up to 3 s. SIGTERM half a second into the settle stops the run within a
+// second (it used to run on to the end of the settle), with a checkpoint of the settle
+// phase; the printed --restart continues it, and the run ends bitwise where the
+// uninterrupted run ends (dem.ckpt and every output byte for byte).
+TEST(Robustness, DemStopsWithinASecondOfASignalDuringTheSettleAndContinuesBitwise) {
+  auto args = with(cfd_dem_args(), {"--set", "particles.count=800", "--set",
+                                    "dem.container_height=0.1", "--set", "dem.settle_max_time=3"});
+  const fs::path ref = temp_dir("settle_sig_reference"), dir = temp_dir("settle_sig");
+  const Finished whole = run_to_end(with(args, {"--out", ref.string()}), ref);
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  Child c(with(args, {"--out", dir.string()}), dir);
+  ASSERT_TRUE(c.started());
+  for (int i = 0; i < 5000 && c.err().find("dem: fresh run") == std::string::npos && !c.exited(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_FALSE(c.exited()) << c.err();
+  const auto t0 = std::chrono::steady_clock::now();
+  c.signal(SIGTERM);
+  const int code = c.wait();
+  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string err = c.err();
+  ASSERT_EQ(code, 4) << err;
+  std::cout << "SIGTERM during the settle: stopped after " << latency << " s\n";
+  EXPECT_LT(latency, 1.0);
+  EXPECT_NE(slurp(dir / "dem.ckpt.json").find("\"phase\": \"settle\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "settled.data"));  // the settle was not over
+  const Finished resumed =
+      run_to_end(with(args, {"--out", dir.string(), "--restart", (dir / "dem.ckpt").string()}), dir);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  for (const char* f : {"dem.ckpt", "settled.data", "energies.csv", "fields.csv", "fluid.csv",
+                        "snapshots/snapshot_000001.vtp"})
+    EXPECT_EQ(slurp(dir / f), slurp(ref / f)) << f;
+  fs::remove_all(ref);
+  fs::remove_all(dir);
+}
+
 // Max |a - b| over the numeric columns 3 and 4 of two CSV files with the same rows.
 double max_difference(const std::string& a, const std::string& b, int& rows) {
   std::istringstream sa(a), sb(b);

@@ -20,6 +20,7 @@
 #include "voidwave/common/voidage_map.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/coupling.hpp"
+#include "voidwave/dem/energy_guard.hpp"
 #include "voidwave/dem/output.hpp"
 
 namespace voidwave::dem {
@@ -344,7 +345,54 @@ std::string coupling_in_scene_terms(std::string m) {
   return m;
 }
 
+// Loads the checkpoint of --restart: the scene may change the run length, the outputs and
+// dem.threads, not the physics (InputError naming the first parameter that differs).
+DemSystem load_same_physics(const fs::path& restart, const DemScene& scene,
+                            const DemParameters& fixed_base, std::string* attachment) {
+  std::optional<DemSystem> sys;
+  try {
+    sys.emplace(DemSystem::load_checkpoint(restart, scene.execution, attachment));
+  } catch (const CheckpointError& e) {
+    throw InputError("--restart " + restart.string() + ": " + e.what());
+  } catch (const ParameterError& e) {
+    throw InputError("--restart " + restart.string() + ": " + in_scene_terms(e.what()));
+  }
+  const auto have = parameter_list(sys->parameters()), want = parameter_list(fixed_base);
+  for (std::size_t i = 0; i < have.size(); ++i)
+    if (have[i].second != want[i].second)
+      throw InputError("--restart " + restart.string() + ": the checkpoint has " +
+                       in_scene_terms(have[i].first) + " = " + number_text(have[i].second) +
+                       ", the scene " + number_text(want[i].second) +
+                       "; a restart continues the same physics (only dem.duration, the output "
+                       "intervals and dem.threads may change)");
+  return std::move(*sys);
+}
+
+// The companion file of a checkpoint written during the settle phase ({"phase": "settle",
+// "settle": {"steps": n}}): its "settle" object; null for any other checkpoint (the run
+// file's own reader reports a missing or broken one).
+nlohmann::json settle_phase_meta(const fs::path& restart) {
+  std::ifstream in(restart.string() + ".json");
+  if (!in) return nullptr;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.value("format", "") == kMetaFormat && j.value("phase", "") == "settle") {
+      (void)j.at("settle").at("steps").get<std::int64_t>();
+      return j.at("settle");
+    }
+  } catch (const std::exception& e) {
+    throw InputError("--restart " + restart.string() + ": " + restart.string() +
+                     ".json is not a voidwave dem run file (" + e.what() + ")");
+  }
+  return nullptr;
+}
+
 }  // namespace
+
+std::int64_t stop_check_steps(std::size_t particles) {
+  return std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(3e6 / std::max(1.0, static_cast<double>(particles))));
+}
 
 bool on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
@@ -397,6 +445,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       scene.parameters.piston.amplitude > 0.0 && scene.parameters.piston.frequency > 0.0;
   std::optional<DemSystem> sys;
   std::optional<CfdDemCoupling> coupling;
+  EnergyGuard guard(scene.parameters, static_cast<std::size_t>(std::max<std::int64_t>(scene.count, 0)));
   nlohmann::json meta;
   std::int64_t start = 0;  // S, the piston start
   std::int64_t first_step = 0;
@@ -405,29 +454,69 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     if (progress) progress(p);
   };
 
+  // A restart from a checkpoint written during the settle phase (a signal stopped it there)
+  // continues the settle; its companion file says so.
+  const nlohmann::json settle_meta = restart.empty() ? nlohmann::json() : settle_phase_meta(restart);
+  const bool resume_settle = !settle_meta.is_null();
+  bool restarted_past_settle = false;  // from a checkpoint of the fluidize or production phase
   try {
-    if (restart.empty()) {
-      const ParticleSet initial = initial_particles(scene);
-      try {
-        sys.emplace(fixed_base, initial, scene.execution);
-      } catch (const ParameterError& e) {
-        throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
+    if (restart.empty() || resume_settle) {
+      if (resume_settle) {
+        sys.emplace(load_same_physics(restart, scene, fixed_base, nullptr));
+        rep.settle.steps = settle_meta.at("steps").get<std::int64_t>();
+        rep.restarted = true;
+        rep.restart_step = sys->step();
+        last_checkpoint_step = sys->step();
+      } else {
+        const ParticleSet initial = initial_particles(scene);
+        try {
+          sys.emplace(fixed_base, initial, scene.execution);
+        } catch (const ParameterError& e) {
+          throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
+        }
       }
       first_step = 0;
       if (scene.settle) {
+        // The anchor's procedure in chunks of dem.settle_check_interval, the kinetic-energy
+        // test at each chunk's end; each chunk runs in pieces of about kStopCheckParticleSteps
+        // particle-steps, so SIGINT/SIGTERM is acted on within a fraction of a second: a
+        // checkpoint of the settle phase, from which --restart continues it bitwise.
         const double dt = sys->constants().time_step;
-        const SettleParameters chunk{scene.settle_kinetic_energy,
-                                     steps_of(scene.settle_check_interval, dt), 1};
+        const std::int64_t chunk = steps_of(scene.settle_check_interval, dt);
         const auto chunks = std::max<std::int64_t>(
             1, static_cast<std::int64_t>(
                    std::ceil(scene.settle_max_time / scene.settle_check_interval - 1e-9)));
-        for (std::int64_t c = 0; c < chunks && !rep.settle.settled; ++c) {
-          const SettleReport r = settle(*sys, chunk);  // one chunk of the anchor's procedure
-          rep.settle.steps += r.steps;
-          rep.settle.kinetic_energy = r.kinetic_energy;
-          rep.settle.settled = r.settled;
-          emit_progress({true, static_cast<double>(c + 1) / static_cast<double>(chunks),
-                         sys->time(), r.kinetic_energy});
+        const std::int64_t piece = stop_check_steps(sys->size());
+        if (!scene.fluid) guard.reset(sys->energies(), false, sys->time());  // or the restart
+        while (rep.settle.steps < chunks * chunk && !rep.settle.settled) {
+          const std::int64_t chunk_end = (rep.settle.steps / chunk + 1) * chunk;
+          const std::int64_t n = std::min(piece, chunk_end - rep.settle.steps);
+          sys->run(n);
+          rep.settle.steps += n;
+          if (!scene.fluid) guard.check(sys->energies(), sys->time());
+          if (rep.settle.steps == chunk_end) {
+            rep.settle.kinetic_energy = sys->energies().kinetic();
+            rep.settle.settled = rep.settle.kinetic_energy < scene.settle_kinetic_energy;
+            emit_progress({true, static_cast<double>(chunk_end / chunk) / static_cast<double>(chunks),
+                           sys->time(), rep.settle.kinetic_energy});
+          }
+          if (interrupted() && !rep.settle.settled && rep.settle.steps < chunks * chunk) {
+            sys->save_checkpoint(checkpoint, std::string());
+            write_file_atomically(meta_file, nlohmann::json{{"format", kMetaFormat},
+                                                            {"phase", "settle"},
+                                                            {"settle", {{"steps", rep.settle.steps}}}}
+                                                 .dump(2) + "\n");
+            rep.interrupted = true;
+            rep.checkpoint = checkpoint;
+            rep.checkpoints = 1;
+            rep.end_step = sys->step();
+            rep.energies = sys->energies();
+            rep.contacts = sys->contact_statistics();
+            rep.particles = static_cast<std::int64_t>(sys->size());
+            rep.wall_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+            return rep;
+          }
         }
         if (!rep.settle.settled)
           warn("the bed did not settle within dem.settle_max_time = " +
@@ -495,22 +584,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
                          " is not a voidwave dem run file (" + e.what() + ")");
       }
       std::string attachment;
-      try {
-        sys.emplace(DemSystem::load_checkpoint(restart, scene.execution, &attachment));
-      } catch (const CheckpointError& e) {
-        throw InputError("--restart " + restart.string() + ": " + e.what());
-      } catch (const ParameterError& e) {
-        throw InputError("--restart " + restart.string() + ": " + in_scene_terms(e.what()));
-      }
-      // The scene may change the run length, outputs and threads, not the physics.
-      const auto have = parameter_list(sys->parameters()), want = parameter_list(fixed_base);
-      for (std::size_t i = 0; i < have.size(); ++i)
-        if (have[i].second != want[i].second)
-          throw InputError("--restart " + restart.string() + ": the checkpoint has " +
-                           in_scene_terms(have[i].first) + " = " + number_text(have[i].second) +
-                           ", the scene " + number_text(want[i].second) +
-                           "; a restart continues the same physics (only dem.duration, the output "
-                           "intervals and dem.threads may change)");
+      sys.emplace(load_same_physics(restart, scene, fixed_base, &attachment));
       if (meta.at("piston_amplitude").get<double>() != scene.parameters.piston.amplitude ||
           meta.at("piston_frequency").get<double>() != scene.parameters.piston.frequency)
         throw InputError(
@@ -545,6 +619,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       last_checkpoint_step = first_step;
       rep.restarted = true;
       rep.restart_step = first_step;
+      restarted_past_settle = true;
     }
   } catch (const SimulationError& e) {
     throw SimulationError(
@@ -565,7 +640,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
   // dem.checkpoint_interval (counted from its first step) and on SIGINT/SIGTERM, as the
   // production phase is, so a kill during it loses at most one interval and a restart
   // continues it bitwise (the fluid steps fall at fixed DEM step numbers).
-  const bool production_here = s.step() <= start && !(rep.restarted && s.step() == start);
+  const bool production_here = s.step() <= start && !(restarted_past_settle && s.step() == start);
   if (coupling && s.step() < start) {
     const std::int64_t begin = start - rep.fluidize_steps;
     const Schedule fckpt(scene.checkpoint_interval, dt);
@@ -573,8 +648,8 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     const std::string phase = " (during the fluidize phase";
     try {
       for (std::int64_t k = s.step() - begin; k < rep.fluidize_steps;) {
-        const std::int64_t next =
-            std::min({(k / chunk + 1) * chunk, fckpt.next_after(k), rep.fluidize_steps});
+        const std::int64_t next = std::min({(k / chunk + 1) * chunk, fckpt.next_after(k),
+                                            k + stop_check_steps(s.size()), rep.fluidize_steps});
         coupling->advance(s, next - k);
         k = next;
         const bool stop = interrupted() && k < rep.fluidize_steps;
@@ -614,6 +689,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     }
   }
   if (piston_on && production_here) s.start_piston(scene.parameters.piston);
+  if (!coupling) guard.reset(s.energies(), piston_on, s.time());  // dry: from here (or the restart)
 
   const Schedule snap(scene.snapshot_interval, dt), stat(scene.statistics_interval, dt),
       png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt), fld(scene.field_interval, dt);
@@ -716,12 +792,14 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     if (production_here) events_at(0);
     for (std::int64_t k = done; k < n_total;) {
       const std::int64_t next = std::min({stat.next_after(k), snap.next_after(k), png.next_after(k),
-                                          ckpt.next_after(k), fld.next_after(k), ticks.next_after(k), n_total});
+                                          ckpt.next_after(k), fld.next_after(k), ticks.next_after(k),
+                                          k + stop_check_steps(s.size()), n_total});
       if (coupling)
         coupling->advance(s, next - k);
       else
         s.run(next - k);
       k = next;
+      if (!coupling) guard.check(s.energies(), s.time());
       events_at(k);
       if (interrupted() && k < n_total) {  // SIGINT/SIGTERM: checkpoint here and stop
         if (last_checkpoint_step != s.step()) save();

@@ -436,12 +436,12 @@ TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
   fs::remove_all(b);
 }
 
-// The fluidize phase is checkpointed too (issue 5): SIGTERM before the run stops it in
-// its first fluidize chunk with a checkpoint before the piston start; the restart finishes
-// the fluidize phase, starts the piston and ends bitwise where the uninterrupted run ends,
-// every output row included.
+// The fluidize phase is checkpointed too (issue 5): SIGTERM before the run (no settle
+// phase here) stops it in its first fluidize piece with a checkpoint before the piston
+// start; the restart finishes the fluidize phase, starts the piston and ends bitwise where
+// the uninterrupted run ends, every output row included.
 TEST(DemCommand, CfdDemStoppedWhileFluidizingContinuesBitwise) {
-  const std::vector<std::string> o = {"base.frequency=2", "dem.fluidize_time=0.02",
+  const std::vector<std::string> o = {"base.frequency=2", "dem.fluidize_time=0.02", "dem.settle=false",
                                       "dem.field_interval=0.005", "dem.duration=0.01"};
   const Scene scene = Scene::from_string(kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml", o);
   const fs::path a = temp_dir("fl_whole"), b = temp_dir("fl_split");
@@ -455,8 +455,10 @@ TEST(DemCommand, CfdDemStoppedWhileFluidizingContinuesBitwise) {
   const std::int64_t start = whole["production_start_step"].get<std::int64_t>();
   const std::int64_t fluidize = whole["fluid"]["fluidize_steps"].get<std::int64_t>();
   ASSERT_GT(fluidize, 0);
-  // Stopped after the first of the phase's 50 chunks, before the piston start.
-  EXPECT_EQ(stopped["end_step"].get<std::int64_t>(), start - fluidize + fluidize / 50);
+  // Stopped after the first piece of the phase (the smaller of its 50 chunks and the
+  // stop-check piece), before the piston start.
+  const std::int64_t piece = vd::stop_check_steps(stopped["particles"].get<std::size_t>());
+  EXPECT_EQ(stopped["end_step"].get<std::int64_t>(), start - fluidize + std::min(fluidize / 50, piece));
   EXPECT_FALSE(fs::exists(b / "energies.csv"));
   const nlohmann::json resumed = run(scene, b, (b / "dem.ckpt").string());
   EXPECT_TRUE(resumed["restarted"].get<bool>());
@@ -493,7 +495,20 @@ TEST(DemCommand, InterruptWritesACheckpointAndTheRestartIsBitwise) {
   EXPECT_EQ(stopped["status"], "interrupted");
   const nlohmann::json whole = nlohmann::json::parse(slurp(a / "summary.json"));
   EXPECT_LT(stopped["end_step"].get<std::int64_t>(), whole["end_step"].get<std::int64_t>());
-  run(bed(), b, (b / "dem.ckpt").string());
+  // Issue 19: the signal is acted on inside the settle phase, after its first piece: the
+  // smaller of stop_check_steps (a fifth of a second of one core) and the settle chunk
+  // (dem.settle_check_interval = 0.05 s, 31088 steps: the 64 beads' piece is 46875).
+  const std::int64_t piece = vd::stop_check_steps(whole["particles"].get<std::size_t>());
+  const std::int64_t chunk = std::llround(0.05 / whole["derived"]["time_step"].get<double>());
+  ASSERT_LT(chunk, whole["settle"]["steps"].get<std::int64_t>());
+  EXPECT_EQ(stopped["end_step"].get<std::int64_t>(), std::min(piece, chunk));
+  const nlohmann::json meta = nlohmann::json::parse(slurp(b / "dem.ckpt.json"));
+  EXPECT_EQ(meta["phase"], "settle");
+  EXPECT_EQ(meta["settle"]["steps"].get<std::int64_t>(), std::min(piece, chunk));
+  const nlohmann::json resumed = run(bed(), b, (b / "dem.ckpt").string());
+  EXPECT_EQ(resumed["settle"]["steps"], whole["settle"]["steps"]);
+  EXPECT_EQ(resumed["settle"]["kinetic_energy"], whole["settle"]["kinetic_energy"]);
+  EXPECT_EQ(slurp(b / "settled.data"), slurp(a / "settled.data"));
   EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt").bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt")));
   fs::remove_all(a);
   fs::remove_all(b);

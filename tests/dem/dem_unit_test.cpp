@@ -14,6 +14,7 @@
 
 #include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/contact_law.hpp"
+#include "voidwave/dem/energy_guard.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/output.hpp"
 #include "voidwave/dem/parameters.hpp"
@@ -405,4 +406,73 @@ TEST(CoarseGrain, SettledSolidFractionIsTheInteriorPackingInTheSlabDefinition) {
   const double expected = std::numbers::pi / (3.0 * std::sqrt(3.0)) * 19.5 / 20.0;
   EXPECT_NEAR(vd::settled_solid_fraction(hex, d, width, d), expected, 1.5e-2 * expected);
   EXPECT_TRUE(std::isnan(vd::settled_solid_fraction(vd::ParticleSet{}, d, width, d)));
+}
+
+// --- the dry-DEM energy guard (dem/energy_guard.hpp, issue 19) -----------------------------
+
+// A real bed inside the guard: 60 beads settling from a loose lattice on the still base
+// (energy falls), then vibrated at Gamma = 1.4 (kinetic energy below the bouncing-bead
+// bound), checked every 100 steps.
+TEST(DemEnergyGuard, ADissipativeBedStaysInside) {
+  vd::DemParameters p = base_parameters();  // the still base: as run_scene settles
+  vd::LatticeParameters l;
+  l.count = 60;
+  l.columns = 7;
+  l.pitch = 1.3e-3;
+  l.first_x = 0.9e-3;
+  l.first_z = 1.0e-3;
+  vd::DemSystem s(p, vd::loose_lattice(l), {1, 50});
+  p.piston = {1.5e-3, 15.0};
+  vd::EnergyGuard guard(p, s.size());
+  guard.reset(s.energies(), false, s.time());
+  const double e0 = s.energies().total();
+  for (int k = 0; k < 400; ++k) {
+    s.run(100);
+    ASSERT_NO_THROW(guard.check(s.energies(), s.time())) << "step " << s.step();
+  }
+  EXPECT_LT(s.energies().total(), e0);
+  s.start_piston(p.piston);
+  guard.reset(s.energies(), true, s.time());
+  double peak = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    s.run(100);
+    peak = std::max(peak, s.energies().kinetic());
+    ASSERT_NO_THROW(guard.check(s.energies(), s.time())) << "step " << s.step();
+  }
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(peak, 0.1 * guard.kinetic_bound());  // the bound is not tight, but not vacuous
+}
+
+// The bounds as stated in the header, and the refusals they give.
+TEST(DemEnergyGuard, TripsOnGrowthAndNamesTheCause) {
+  vd::DemParameters p = base_parameters();
+  p.piston = {1.5e-3, 15.0};
+  const std::size_t n = 60;
+  vd::EnergyGuard guard(p, n);
+  const double m = vd::particle_mass(p.particles), g = p.integration.gravity;
+  EXPECT_NEAR(guard.still_tolerance(), 0.01 * 60 * m * g * 1e-3, 1e-18);
+  const double aw = 1.5e-3 * 2.0 * std::numbers::pi * 15.0;
+  const double vb = 1.9 / 0.1 * aw + std::sqrt(2.0 * g * 0.05);
+  EXPECT_NEAR(guard.kinetic_bound(), 10.0 * 60 * 0.5 * m * vb * vb, 1e-12 * guard.kinetic_bound());
+  vd::Energies e;
+  e.gravitational = 1e-3;
+  guard.reset(e, false, 0.0);
+  e.translational = 0.9 * guard.still_tolerance();
+  EXPECT_NO_THROW(guard.check(e, 0.1));
+  e.translational = 1.1 * guard.still_tolerance();
+  const std::string m1 = message_of([&] { guard.check(e, 0.2); });
+  EXPECT_NE(m1.find("dry DEM energy guard: on the still base the bed's energy rose from 0.001 J (t = 0 s)"),
+            std::string::npos) << m1;
+  EXPECT_NE(m1.find("t_c/dt = 25; raise dem.steps_per_collision"), std::string::npos) << m1;
+  guard.reset(e, true, 0.0);  // a moving piston may add energy, up to the kinetic bound
+  e.translational = 0.9 * guard.kinetic_bound();
+  EXPECT_NO_THROW(guard.check(e, 0.3));
+  e.translational = 1.1 * guard.kinetic_bound();
+  EXPECT_NE(message_of([&] { guard.check(e, 0.4); }).find("exceeds 10 times the bouncing-bead bound"),
+            std::string::npos);
+  p.contact.restitution = 1.0;  // no bound: Fermi acceleration is physical
+  vd::EnergyGuard elastic(p, n);
+  elastic.reset(e, true, 0.0);
+  e.translational = 1e30;
+  EXPECT_NO_THROW(elastic.check(e, 0.5));
 }

@@ -86,6 +86,13 @@ RunReport run_scene(const DemScene& scene, const std::filesystem::path& out_dir,
                     const std::string& preamble, const std::filesystem::path& restart,
                     const ProgressCallback& progress, std::ostream& log);
 
+// Steps between two looks at SIGINT/SIGTERM in every phase (settle, fluidize, production):
+// ~3e6 particle-steps, a fifth of a second of dry DEM at the 1.5e7 particle-steps/s of one
+// core (results/dem-vs-lammps), less with a fluid. A stop checkpoints there; where the
+// pieces fall does not change a run (DemSystem::run and CfdDemCoupling::advance continue
+// bitwise across calls), so --restart continues it bitwise, in the settle phase too.
+std::int64_t stop_check_steps(std::size_t particles);
+
 // Whether an executable `name` is on PATH.
 bool on_path(const std::string& name);
 
