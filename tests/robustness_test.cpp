@@ -351,6 +351,39 @@ TEST(Robustness, DemStopsWithinASecondOfASignalDuringTheSettleAndContinuesBitwis
   fs::remove_all(dir);
 }
 
+// Issue 19: 16 of these 42 grid x scheme x boundary combinations of twofluid failed after
+// starting (central schemes on the piston bed: CVODE flag -10 at t ~ 3e-6 s; periodic
+// central4 on 512 and 800 cells: more than 32 Jacobian colours). Each now runs (0.01 s) or
+// is refused before any work (exit 2, an error message, no output directory).
+TEST(Robustness, EveryTwofluidGridSchemeAndBoundaryRunsOrIsRefused) {
+  int ran = 0, refused = 0;
+  for (const char* boundary : {"piston", "periodic"})
+    for (const char* scheme : {"muscl", "central2", "central4"})
+      for (int cells : {64, 100, 256, 512, 800, 1000, 1024}) {
+        const fs::path dir = temp_dir("grid42"), out = dir / "run";
+        const std::string what = std::string(boundary) + " " + scheme + " " + std::to_string(cells);
+        const Finished r = run_to_end(
+            {"twofluid", "--set", std::string("twofluid.boundary=") + boundary, "--set",
+             std::string("twofluid.scheme=") + scheme, "--set", "twofluid.cells=" + std::to_string(cells),
+             "--set", "twofluid.initial_amplitude=0.01", "--set", "twofluid.end_time=0.01", "--out",
+             out.string()},
+            dir);
+        if (r.code == 0) {
+          ++ran;
+          EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"done\""), std::string::npos) << what;
+        } else {
+          ++refused;
+          EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+          EXPECT_NE(r.err.find("error: "), std::string::npos) << what << ": " << r.err;
+          EXPECT_FALSE(fs::exists(out)) << what << ": work started";
+        }
+        fs::remove_all(dir);
+      }
+  std::cout << ran << " of 42 ran, " << refused << " refused up front\n";
+  EXPECT_EQ(ran + refused, 42);
+  EXPECT_EQ(refused, 14);  // central2 and central4 on the piston bed, 7 grids each
+}
+
 // Max |a - b| over the numeric columns 3 and 4 of two CSV files with the same rows.
 double max_difference(const std::string& a, const std::string& b, int& rows) {
   std::istringstream sa(a), sb(b);
