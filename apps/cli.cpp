@@ -315,6 +315,7 @@ std::string restart_command(const SceneOptions& o, const std::filesystem::path& 
 int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
   const TwoFluidRun run = twofluid_run_from_scene(scene);
+  require_outputs_fit_in_memory(run, scene.source());
   const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
   require_well_posed(d, scene);
   // A restart writes into the checkpoint's directory unless --out says otherwise.

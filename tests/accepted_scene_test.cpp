@@ -208,6 +208,24 @@ TEST(AcceptedScene, SeedRunDriftIsFarBelowTheGuard) {
   std::filesystem::remove_all(dir);
 }
 
+// The fields of a run are held in memory until it ends: a million outputs of 10^5 cells
+// (10^11 rows, ~1e4 GiB) are refused before the steady-bed start-up, with the estimate.
+TEST(AcceptedScene, TwofluidOutputsPastHalfThePhysicalMemoryAreRefused) {
+  const auto dir = temp_dir("voidwave_tf_outputs");
+  const CliRun r = run({"twofluid", "--set", "twofluid.cells=100000", "--set", "twofluid.end_time=1000",
+                        "--set", "twofluid.output_interval=0.001", "--out", dir.string()});
+  EXPECT_EQ(r.code, kExitInputError) << r.err;
+  EXPECT_NE(r.err.find("<built-in seed scene>: twofluid.end_time / twofluid.output_interval = 1e+06 "
+                       "outputs of twofluid.cells = 100000 rows each"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("(half the physical memory); use a longer twofluid.output_interval"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("twofluid: piston bed"), std::string::npos) << "the run started: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
 // arkode-imex on the built-in seed bed stopped at t = 0.09 s (flag -3, exit 3): above the
 // bed mu_p / (rho_p (phi + dilute_floor)) ~ 400 m^2/s, which the implicit stages damp but
 // the pair's embedded error estimate does not; the step needed more than 7 error-test

@@ -47,15 +47,20 @@ std::string number_text(double v) {
 // 1 ms run) on this code: 12-16 MB of program and buffers; 386 B a bead (20.2 MB at 20 000
 // beads, 43.4 MB at 80 000: arrays, contact histories, neighbour lists), taken as 450 B;
 // 9 B a cell of the neighbour grid (a 100 m container), taken as 16 B a d x d cell; 546 B a
-// fluid cell (15.6 MB at 6 400 cells, 47.0 MB at 64 000), taken as 600 B.
+// fluid cell (15.6 MB at 6 400 cells, 47.0 MB at 64 000), taken as 600 B. The CSV rows are
+// held until the run ends (run.cpp): an energies and a contacts row of 175 and 118 B each
+// statistics_interval, a fields row of ~47 B per slab and a fluid.csv row of ~41 B per
+// fluid row each field_interval (measured), taken with the strings' overhead as 400 B a
+// statistics output and 100 B a row.
 constexpr double kBaseBytes = 16e6, kBytesPerBead = 450.0, kBytesPerNeighbourCell = 16.0,
-                 kBytesPerFluidCell = 600.0;
+                 kBytesPerFluidCell = 600.0, kBytesPerStatistics = 400.0, kBytesPerFieldRow = 100.0;
 
 struct MemoryEstimate {
-  double beads = 0.0, neighbour_cells = 0.0, fluid_cells = 0.0;
+  double beads = 0.0, neighbour_cells = 0.0, fluid_cells = 0.0, statistics = 0.0, field_rows = 0.0;
   double bytes() const {
     return kBaseBytes + kBytesPerBead * beads + kBytesPerNeighbourCell * neighbour_cells +
-           kBytesPerFluidCell * fluid_cells;
+           kBytesPerFluidCell * fluid_cells + kBytesPerStatistics * statistics +
+           kBytesPerFieldRow * field_rows;
   }
 };
 
@@ -65,10 +70,16 @@ MemoryEstimate memory_estimate(const DemScene& s) {
   MemoryEstimate m;
   m.beads = static_cast<double>(s.count);
   m.neighbour_cells = std::ceil(p.container.width / d) * std::ceil(p.container.height / d);
+  double fluid_rows = 0.0;
   if (s.fluid) {
     const double h = s.coupling.cell_height > 0.0 ? s.coupling.cell_height : s.coupling.cell_size;
-    m.fluid_cells = std::ceil(p.container.width / s.coupling.cell_size) * std::ceil(p.container.height / h);
+    fluid_rows = std::ceil(p.container.height / h);
+    m.fluid_cells = std::ceil(p.container.width / s.coupling.cell_size) * fluid_rows;
   }
+  if (s.statistics_interval > 0.0) m.statistics = std::floor(s.duration / s.statistics_interval) + 2.0;
+  if (s.field_interval > 0.0)
+    m.field_rows = (std::floor(s.duration / s.field_interval) + 2.0) *
+                   (std::ceil(p.container.height / s.field_slab) + fluid_rows);
   return m;
 }
 
@@ -83,12 +94,15 @@ void require_fits_in_memory(const Scene& scene, const DemScene& s) {
   o << "particles.count = " << s.count << " in a " << number_text(s.parameters.container.width) << " x "
     << number_text(s.parameters.container.height) << " m container";
   if (s.fluid) o << " with " << m.fluid_cells << " fluid cells";
+  o << ", " << m.statistics << " statistics rows and " << m.field_rows
+    << " field rows (dem.duration / dem.statistics_interval, dem.field_interval)";
   o << " would need ~" << m.bytes() / GiB << " GiB of memory (" << kBytesPerBead << " B a bead, "
     << kBytesPerFluidCell << " B a fluid cell, " << kBytesPerNeighbourCell
-    << " B a d x d neighbour cell, measured upper bounds); the limit is " << limit / GiB
+    << " B a d x d neighbour cell, " << kBytesPerStatistics << " B a statistics output, "
+    << kBytesPerFieldRow << " B a field row: measured upper bounds); the limit is " << limit / GiB
     << " GiB (half the physical memory); use fewer beads (at most ~"
     << std::floor(std::max(0.0, limit - (m.bytes() - kBytesPerBead * m.beads)) / kBytesPerBead)
-    << " here), a lower dem.container_height or larger fluid cells";
+    << " here), a lower dem.container_height, larger fluid cells or longer output intervals";
   fail(scene, o.str());
 }
 

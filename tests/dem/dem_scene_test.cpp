@@ -348,10 +348,16 @@ TEST(DemSceneErrors, FileParticlesOutsideTheWalls) {
 TEST(DemSceneErrors, BedPastHalfThePhysicalMemoryIsRefusedWithTheEstimate) {
   const std::string m = message_of(
       [] { vd::dem_scene_from_scene(tiny({"particles.count=1000000000", "dem.container_height=100"})); });
-  EXPECT_CONTAINS(m, "tiny.toml: particles.count = 1000000000 in a 0.01 x 100 m container");
+  EXPECT_CONTAINS(m, "tiny.toml: particles.count = 1000000000 in a 0.01 x 100 m container, ");
   EXPECT_CONTAINS(m, "would need ~419 GiB of memory (450 B a bead");  // 1e9 x 450 B + 1e6 x 16 B
   EXPECT_CONTAINS(m, "(half the physical memory); use fewer beads");
   EXPECT_EQ(message_of([] { vd::dem_scene_from_scene(tiny({"particles.count=2500"})); }), "no error");
+  // The CSV rows held until the end count too: 1e6 s of statistics every 1e-6 s (1e12 rows).
+  const std::string r = message_of([] {
+    vd::dem_scene_from_scene(tiny({"dem.duration=1e6", "dem.statistics_interval=1e-6"}));
+  });
+  EXPECT_CONTAINS(r, "1e+12 statistics rows");
+  EXPECT_CONTAINS(r, "or longer output intervals");
 }
 
 TEST(DemSceneErrors, LatticeAboveTheContainer) {

@@ -316,6 +316,22 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   return r;
 }
 
+void require_outputs_fit_in_memory(const TwoFluidRun& run, const std::string& source) {
+  constexpr double kRowBytes = 2.0 * 56.0, GiB = 1024.0 * 1024.0 * 1024.0;
+  const double outputs = std::floor(run.end_time / run.output_interval + 0.5) + 1.0;
+  const double rows = outputs * (run.column.cells + 1.0 + static_cast<double>(run.probe_heights.size()));
+  const double bytes = 16e6 + kRowBytes * rows, limit = 0.5 * physical_memory_bytes();
+  if (limit <= 0.0 || bytes <= limit) return;
+  std::ostringstream m;
+  m << std::setprecision(3) << source << ": twofluid.end_time / twofluid.output_interval = " << outputs - 1.0
+    << " outputs of twofluid.cells = " << run.column.cells << " rows each (" << rows
+    << " rows of fields.csv and probes.csv, held in memory until the run ends) would need ~" << bytes / GiB
+    << " GiB (" << kRowBytes << " B a row, measured upper bound); the limit is " << limit / GiB
+    << " GiB (half the physical memory); use a longer twofluid.output_interval, a shorter "
+       "twofluid.end_time or fewer cells";
+  throw InputError(m.str());
+}
+
 double check_particle_volume(double t, double volume, double volume0) {
   const double drift = std::abs(volume - volume0) / volume0;
   if (!(drift <= kParticleVolumeDriftBound)) {

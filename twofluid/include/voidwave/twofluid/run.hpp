@@ -60,6 +60,12 @@ struct TwoFluidRun {
 // Reads [twofluid] and the physics sections; validates that the bed fits the domain.
 TwoFluidRun twofluid_run_from_scene(const Scene& scene);
 
+// The output files of a run are held in memory until it ends (fields.csv: a row of ~56 B
+// per cell and output, measured on the seed run; the string may hold twice that while it
+// grows). Throws InputError, naming `source`, the keys and the estimate, when that exceeds
+// half the physical memory; called before any work by `voidwave twofluid`.
+void require_outputs_fit_in_memory(const TwoFluidRun& run, const std::string& source);
+
 // Steady state of the unforced piston bed holding `solid_height`, by integrating the same
 // right-hand side without forcing from a uniform bed until max |v| < 1e-8 m/s (or 200 s):
 // 10 nm/s moves a bead by 10 um over the bed's slowest relaxation time (~1000 s, the
