@@ -44,17 +44,22 @@ std::string message_of(const std::function<void()>& f) {
   return "";
 }
 
-// A small vibrated bed that exercises friction, walls, the piston and neighbour rebuilds.
-vd::DemSystem vibrated_bed(int threads) {
-  auto p = base_parameters();
-  p.piston = {1.5e-3, 15.0};  // Γ = Aω²/g ≈ 1.4: the bed lifts off and rearranges
+// 60 beads in 7 columns, 0.3 mm apart: they fall, collide and settle.
+vd::ParticleSet loose_60() {
   vd::LatticeParameters l;
   l.count = 60;
   l.columns = 7;
   l.pitch = 1.3e-3;
   l.first_x = 0.9e-3;
   l.first_z = 1.0e-3;
-  vd::DemSystem s(p, vd::loose_lattice(l), {threads, 50});
+  return vd::loose_lattice(l);
+}
+
+// A small vibrated bed that exercises friction, walls, the piston and neighbour rebuilds.
+vd::DemSystem vibrated_bed(int threads) {
+  auto p = base_parameters();
+  p.piston = {1.5e-3, 15.0};  // Γ = Aω²/g ≈ 1.4: the bed lifts off and rearranges
+  vd::DemSystem s(p, loose_60(), {threads, 50});
   return s;
 }
 
@@ -415,13 +420,7 @@ TEST(CoarseGrain, SettledSolidFractionIsTheInteriorPackingInTheSlabDefinition) {
 // bound), checked every 100 steps.
 TEST(DemEnergyGuard, ADissipativeBedStaysInside) {
   vd::DemParameters p = base_parameters();  // the still base: as run_scene settles
-  vd::LatticeParameters l;
-  l.count = 60;
-  l.columns = 7;
-  l.pitch = 1.3e-3;
-  l.first_x = 0.9e-3;
-  l.first_z = 1.0e-3;
-  vd::DemSystem s(p, vd::loose_lattice(l), {1, 50});
+  vd::DemSystem s(p, loose_60(), {1, 50});
   p.piston = {1.5e-3, 15.0};
   vd::EnergyGuard guard(p, s.size());
   guard.reset(s.energies(), false, s.time());
