@@ -26,9 +26,13 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename into place");
 }
 
+std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h) {
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;  // the FNV-1a 64 prime
+  return h;
+}
+
 std::string fnv1a_hex(std::string_view text) {
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  const std::uint64_t h = fnv1a(text);
   char out[17];
   std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
   return out;

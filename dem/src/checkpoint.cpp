@@ -17,6 +17,7 @@
 #include <iterator>
 #include <string>
 
+#include "voidwave/common/io.hpp"
 #include "voidwave/dem/system.hpp"
 
 namespace voidwave::dem {
@@ -25,14 +26,11 @@ namespace {
 constexpr char kMagic[8] = {'V', 'W', 'D', 'E', 'M', 'C', 'K', '1'};
 constexpr std::uint32_t kVersion = 2;
 
-std::uint64_t fnv1a(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(p[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+// The checksum of dem.ckpt: FNV-1a 64 (common/io.hpp) from this basis, the standard offset
+// basis with its last digit lost. Kept: any basis makes as good a checksum, and it is what
+// every checkpoint written so far carries.
+constexpr std::uint64_t kChecksumBasis = 1469598103934665603ull;
+std::uint64_t checksum(const char* p, std::size_t n) { return fnv1a(std::string_view(p, n), kChecksumBasis); }
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 
 template <class F>
@@ -165,7 +163,7 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file, const std::st
   }
   w.value(static_cast<std::uint64_t>(attachment.size()));
   w.raw(attachment.data(), attachment.size());
-  w.value(fnv1a(w.bytes().data(), w.bytes().size()));
+  w.value(checksum(w.bytes().data(), w.bytes().size()));
 
   const std::filesystem::path tmp = file.string() + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -206,7 +204,7 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
     if (bytes.size() < sizeof kMagic + 8 + sizeof stored)
       throw CheckpointError(file.string() + ": truncated file");
     std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
-    if (fnv1a(bytes.data(), bytes.size() - sizeof stored) != stored)
+    if (checksum(bytes.data(), bytes.size() - sizeof stored) != stored)
       throw CheckpointError(file.string() +
                             ": checksum mismatch (the file is corrupt or truncated); restart "
                             "from an intact checkpoint or run from the start");

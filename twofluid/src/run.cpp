@@ -21,13 +21,6 @@ namespace voidwave {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// FNV-1a 64 (as Scene::hash): detects any changed, lost or added byte with probability
-// 1 - 2^-64; a checksum against accidents (a truncated copy, a flipped bit), not an attack.
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 14695981039346656037ull) {
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 IntegratorStats& operator+=(IntegratorStats& a, const IntegratorStats& b) {
   a.steps += b.steps;
   a.rhs_evaluations += b.rhs_evaluations;
