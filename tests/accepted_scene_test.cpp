@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/stability/map.hpp"
@@ -223,6 +224,33 @@ TEST(AcceptedScene, TwofluidOutputsPastHalfThePhysicalMemoryAreRefused) {
             std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("twofluid: piston bed"), std::string::npos) << "the run started: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+// Found by tests/stress/stress_commands.py: a probe above a periodic column (the default
+// 0.05 m in a 0.04 m column) or above a piston column wrote NaN rows (exit 0). A periodic
+// column is read modulo its length (z = 0.09 m is z = 0.01 m); a piston probe outside
+// [A, L - A] is refused up front.
+TEST(AcceptedScene, ProbesAbovePeriodicColumnsWrapAndOutsidePistonColumnsAreRefused) {
+  const auto dir = temp_dir("voidwave_probes");
+  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.length=0.04",
+                        "--set", "twofluid.initial_amplitude=0.01", "--set", "twofluid.probe_heights=[0.01, 0.09]",
+                        "--set", "twofluid.end_time=0.01", "--set", "twofluid.output_interval=0.01", "--out",
+                        dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const CsvTable t = read_csv(dir / "probes.csv");
+  ASSERT_EQ(t.rows.size(), 4u);
+  for (std::size_t k = 0; k < 4; k += 2) {
+    EXPECT_TRUE(std::isfinite(t.rows[k][2]));
+    EXPECT_EQ(t.rows[k][2], t.rows[k + 1][2]);  // phi at 0.01 m and at 0.09 m = 0.01 m + 2 L
+    EXPECT_EQ(t.rows[k][3], t.rows[k + 1][3]);
+  }
+  std::filesystem::remove_all(dir);
+  const CliRun q = run({"twofluid", "--set", "twofluid.probe_heights=[0.05, 30]", "--out", dir.string()});
+  EXPECT_EQ(q.code, kExitInputError);
+  EXPECT_NE(q.err.find("twofluid.probe_heights holds 30 m, outside the column: the allowed range is [0.0015, "),
+            std::string::npos)
+      << q.err;
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 

@@ -296,6 +296,21 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
     throw InputError(m.str());
   }
   r.probe_heights = scene.numbers("twofluid.probe_heights");
+  // A probe samples the column (lab frame) at every output. On a piston bed it must lie in
+  // the column whatever the piston's position, [A, L - A] (outside, its rows would be NaN);
+  // a periodic column has no outside (sample_column reads z modulo L).
+  if (p.boundary == Boundary::piston) {
+    const double a = p.piston.amplitude;
+    for (double z : r.probe_heights)
+      if (!(z >= a && z <= p.length - a)) {
+        std::ostringstream m;
+        m << scene.source() << ": twofluid.probe_heights holds " << z
+          << " m, outside the column: the allowed range is [" << a << ", " << p.length - a
+          << "] m (base.amplitude to twofluid.length - base.amplitude: the probe stays in the "
+             "column as the piston moves)";
+        throw InputError(m.str());
+      }
+  }
   r.initial_amplitude = scene.number("twofluid.initial_amplitude");
   r.initial_mode = static_cast<int>(scene.integer("twofluid.initial_mode"));
   if (r.uniform_solid_fraction + r.initial_amplitude >= p.closures.packing_fraction ||
@@ -384,8 +399,9 @@ std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRu
 std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y, double z) {
   const int n = c.cells();
   const double h = c.cell_width(), L = c.parameters().length;
-  if (!(z >= 0.0 && z <= L)) return {kNaN, kNaN};
   const bool periodic = c.parameters().boundary == Boundary::periodic;
+  if (periodic && std::isfinite(z)) z -= L * std::floor(z / L);  // the same point, in [0, L)
+  if (!(z >= 0.0 && z <= L)) return {kNaN, kNaN};
   auto phi_at = [&](int i) {
     if (periodic) return y[2 * detail::wrap(i, n)];
     return y[2 * std::clamp(i, 0, n - 1)];

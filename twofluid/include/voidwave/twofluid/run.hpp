@@ -131,7 +131,8 @@ inline constexpr double kParticleVolumeDriftBound = 1e-8;  // relative [-]
 // bound and what to do when it exceeds kParticleVolumeDriftBound.
 double check_particle_volume(double t, double volume, double volume0);
 
-// phi and lab-frame v sampled at piston-frame height z (linear interpolation); NaN outside.
+// phi and lab-frame v sampled at piston-frame height z (linear interpolation); NaN outside
+// the column (a periodic column has no outside: z is read modulo its length).
 std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y, double z);
 
 }  // namespace voidwave
