@@ -60,6 +60,13 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   for (std::string line; std::getline(derived_lines, line);) derived_comment += "# " + line + "\n";
   const std::string provenance =
       "voidwave dem, scene " + scene.source() + " (hash " + scene.hash() + ")";
+  if (restart_checkpoint.empty()) {  // refused before anything is written
+    try {
+      dem::check_initial_particles(ds);
+    } catch (const InputError& e) {
+      throw InputError(scene.source() + ": " + e.what());
+    }
+  }
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
                                                 scene.hash() + ")\n# derived by voidwave dem:\n" +
                                                 derived_comment + scene.to_toml() + "\n");

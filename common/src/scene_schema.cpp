@@ -120,7 +120,8 @@ std::vector<KeySpec> base_scene_keys() {
        "default 0: adaptive steps from the tolerances",
        "0.0", false, {0.0, 1.0, false, false}, {}, {"twofluid.method", {"arkode-imex", "arkode-erk"}}},
       {"twofluid.probe_heights", ValueKind::number_list, "m",
-       "probe heights above the mean piston position (lab frame); default 5 cm, the seed's band",
+       "probe heights above the mean piston position (lab frame); default 5 cm, the seed's band "
+       "(the list [0.05] on a piston column too short for it: half the bed height)",
        "[0.05]", false, {0.0, 100.0, false, false}},
       {"twofluid.initial_amplitude", ValueKind::number, "",
        "periodic: amplitude of the cosine perturbation of phi0 at t = 0; default 0 (uniform)",

@@ -366,6 +366,20 @@ TEST(DemSceneErrors, LatticeAboveTheContainer) {
   EXPECT_CONTAINS(m, "is above dem.container_height = 0.005");
 }
 
+// Found by tests/stress/stress_commands.py: initial particles outside the walls or a
+// missing data file were refused (exit 2) after scene.toml was written; now before.
+TEST(DemSceneErrors, BadInitialParticlesAreRefusedBeforeAnythingIsWritten) {
+  for (const std::vector<std::string>& o : std::vector<std::vector<std::string>>{
+           {"dem.lattice_columns=100"}, {"dem.initial_condition=file", "dem.initial_file=missing.data"}}) {
+    const auto dir = temp_dir("refused_early") / "out";
+    std::ostringstream out, err;
+    const std::string m = message_of([&] { voidwave::dem_command(tiny(o), dir.string(), "", true, out, err); });
+    EXPECT_CONTAINS(m, "tiny.toml: dem.initial_condition: ");
+    EXPECT_FALSE(std::filesystem::exists(dir)) << o[0];
+    std::filesystem::remove_all(dir.parent_path());
+  }
+}
+
 TEST(DemSceneErrors, KeysOfAnotherInitialCondition) {
   const std::string m =
       message_of([] { tiny({}, "initial_condition = \"random\"\nlattice_spacing = 1.5\n"); });

@@ -257,6 +257,18 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
     p.length = scene.number("twofluid.length");
   else
     p.length = p.boundary == Boundary::piston ? 2.0 * bed_height : 0.05;
+  // A continuum model of the bed needs many beads across it (the seed's is 150 d tall);
+  // below 10 d the 1D model is outside its validity, and its start-up fails (found by the
+  // stress tester: a 4.6 d bed on 12 cells, CVODE flag -3 at its surface).
+  if (p.boundary == Boundary::piston && bed_height < 10.0 * p.suspension.particle_diameter) {
+    std::ostringstream m;
+    m << scene.source() << ": the uniform bed would be " << bed_height << " m tall, "
+      << bed_height / p.suspension.particle_diameter << " bead diameters (particles.count = "
+      << scene.integer("particles.count") << " beads of particles.diameter = " << p.suspension.particle_diameter
+      << " m in channel.width x channel.depth, at phi0 = " << r.uniform_solid_fraction
+      << "): a continuum model needs at least 10; raise particles.count or narrow the channel";
+    throw InputError(m.str());
+  }
   if (p.boundary == Boundary::piston && p.length < 1.2 * bed_height) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.length = " << p.length
@@ -301,6 +313,9 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   // a periodic column has no outside (sample_column reads z modulo L).
   if (p.boundary == Boundary::piston) {
     const double a = p.piston.amplitude;
+    // The default [0.05] on a column too short for it (a small bed): half the bed height.
+    if (r.probe_heights == std::vector<double>{0.05} && !(0.05 >= a && 0.05 <= p.length - a))
+      r.probe_heights = {std::max(a, 0.5 * bed_height)};
     for (double z : r.probe_heights)
       if (!(z >= a && z <= p.length - a)) {
         std::ostringstream m;
