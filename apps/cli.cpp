@@ -492,6 +492,10 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   ImportCommand import;
   add_import_command(app, import);
 
+  // Bad arguments read like every other refusal (exit 2): "error: " and the reason.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("error: ") + e.what() + "\nRun with --help for more information.\n";
+  });
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     app.parse(reversed);

@@ -58,6 +58,17 @@ TEST(Cli, SetOverridesReachTheAnalysis) {
   EXPECT_NEAR(nlohmann::json::parse(r.out)["phi0"].get<double>(), 0.518, 0.0005);
 }
 
+// Found by tests/stress/stress_commands.py: a bad option was refused (exit 2) without the
+// "error: " every other refusal starts with.
+TEST(Cli, BadOptionsAreRefusedWithAnErrorLine) {
+  const CliRun r = run({"fit", "run-dir", "--method", "bogus"});
+  EXPECT_EQ(r.code, 2);  // kExitInputError
+  EXPECT_EQ(r.err.rfind("error: --method: bogus not in {stress,response,waveform}\n", 0), 0u) << r.err;
+  const CliRun q = run({"stability", "--frobnicate"});
+  EXPECT_EQ(q.code, 2);
+  EXPECT_EQ(q.err.rfind("error: The following argument was not expected: --frobnicate\n", 0), 0u) << q.err;
+}
+
 TEST(Cli, UnknownKeyInSceneFile) {
   const auto p = temp_file("unknown.toml", "[fluid]\nviscosity = 1e-3\nsuperficial_velocty = 0.03\n");
   expect_input_error(run({"stability", p.string()}),
