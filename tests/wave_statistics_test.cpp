@@ -23,6 +23,7 @@
 #include <tuple>
 
 #include "voidwave/common/analysis.hpp"
+#include "voidwave/common/error.hpp"
 
 namespace voidwave {
 namespace {
@@ -552,6 +553,23 @@ TEST(WaveStatisticsAnalyze, FewSnapshotsSkipTheDispersionInsteadOfTheAnalysis) {
   s = analyze_run(root / "dense", o);
   EXPECT_FALSE(s["dispersion"].contains("skipped"));
   EXPECT_TRUE(s["dispersion"]["coefficient_x"].is_number());
+  std::filesystem::remove_all(root);
+}
+
+// Found by tests/stress/stress_commands.py: a --noise run too short for its blocks was
+// refused (exit 2) after the forced run's spectra and phase averages were written; now the
+// files wait for the whole analysis, and analysis/ is left as it was.
+TEST(WaveStatisticsAnalyze, ARefusalPartWayWritesNothing) {
+  const auto root = temp_dir("voidwave_wave_refusal");
+  write_run(root / "forced", true, 0.01, 41, 6.0, 0.0);
+  write_run(root / "still", false, 0.01, 42, 2.5, 0.0);  // under two blocks after the discard
+  AnalysisOptions o;
+  o.noise_run = root / "still";
+  EXPECT_THROW(analyze_run(root / "forced", o), InputError);
+  EXPECT_FALSE(std::filesystem::exists(root / "forced" / "analysis"));
+  o.noise_run.clear();
+  ASSERT_NO_THROW(analyze_run(root / "forced", o));
+  EXPECT_TRUE(std::filesystem::exists(root / "forced" / "analysis" / "harmonic_vs_height.csv"));
   std::filesystem::remove_all(root);
 }
 

@@ -218,6 +218,9 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
   const double f = o.frequency > 0.0 ? o.frequency : scene.number("base.frequency");
   const std::filesystem::path out = dir / "analysis";
   nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
+  // The files are written once the whole analysis has succeeded: a refusal part-way (a
+  // --noise run too short, too few heights) leaves analysis/ as it was.
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
 
   // Probes: spectra and phase-locked averages.
   const CsvTable probes = read_csv(dir / "probes.csv");
@@ -246,8 +249,8 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
        << std::setprecision(9);
     for (std::size_t b = 0; b < ap.phase.size(); ++b)
       s2 << ap.phase[b] << ',' << ap.mean[b] << ',' << ap.spread[b] << ',' << av.mean[b] << ',' << av.spread[b] << '\n';
-    write_file_atomically(out / ("spectrum_" + probe_tag(height) + "m.csv"), s1.str());
-    write_file_atomically(out / ("phase_average_" + probe_tag(height) + "m.csv"), s2.str());
+    files.emplace_back(out / ("spectrum_" + probe_tag(height) + "m.csv"), s1.str());
+    files.emplace_back(out / ("phase_average_" + probe_tag(height) + "m.csv"), s2.str());
     double mean = 0.0, var = 0.0;
     for (double x : phi) mean += x;
     mean /= phi.size();
@@ -329,7 +332,7 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
        << hp.coherence[i] << ',' << noise_amplitude[i] << ',' << above_noise[i] << ','
        << (in_window ? 1 : 0) << '\n';
   }
-  write_file_atomically(out / "harmonic_vs_height.csv", hv.str());
+  files.emplace_back(out / "harmonic_vs_height.csv", hv.str());
   if (wave.fitted) {
     const WaveStatisticsOptions& so = o.statistics;
     const NearField& nf = wave.near_field;
@@ -409,9 +412,10 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
       last = r[f_t];
       st << r[f_t] << ',' << r[f_h] << ',' << (std::isfinite(r[f_phi]) ? r[f_phi] : 0.0) << '\n';
     }
-    write_file_atomically(out / "spacetime.csv", st.str());
+    files.emplace_back(out / "spacetime.csv", st.str());
   }
   if (std::filesystem::exists(dir / "particles.pvd")) analyze_particles(dir, o, summary);
+  for (const auto& [path, text] : files) write_file_atomically(path, text);
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
