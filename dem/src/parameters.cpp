@@ -1,6 +1,7 @@
 #include "voidwave/dem/parameters.hpp"
 
 #include <cmath>
+#include <utility>
 #include <sstream>
 
 #include "voidwave/dem/errors.hpp"
@@ -112,6 +113,23 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
   k.time_step =
       in.time_step > 0.0 ? in.time_step : k.collision_time_particle / in.steps_per_collision;
   k.steps_per_collision = k.collision_time_particle / k.time_step;
+  // Beyond double precision (found by tests/stress: k_n = 5e-324 N/m made t_c and dt
+  // infinite and the outputs NaN; k_t/k_n = 5e-324 an infinite tangential energy F^2/2k_t):
+  // every derived scale must be a normal double below 1e300.
+  const std::pair<const char*, double> scales[] = {{"normal stiffness k_n [N/m]", k.normal_stiffness},
+                                                   {"tangential stiffness k_t [N/m]", k.tangential_stiffness},
+                                                   {"collision time t_c [s]", k.collision_time_particle},
+                                                   {"time step dt [s]", k.time_step}};
+  for (const auto& [name, v] : scales)
+    if (!std::isnormal(v) || !(v < 1e300)) {
+      std::ostringstream m;
+      m.precision(6);
+      m << "gives a " << name << " of " << v << " (k_n = " << k.normal_stiffness << " N/m, k_t = "
+        << k.tangential_stiffness << " N/m, t_c = " << k.collision_time_particle << " s, dt = " << k.time_step
+        << " s), beyond double precision; contact.normal_stiffness (or collision_time), "
+           "contact.tangential_stiffness_ratio and integration.time_step must give scales within 1e-300 to 1e300";
+      fail("contact.normal_stiffness", c.normal_stiffness, m.str());
+    }
   if (k.steps_per_collision < 8.0) {
     fail("integration.time_step", k.time_step,
          "t_c / dt = " + std::to_string(k.steps_per_collision) +

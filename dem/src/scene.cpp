@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/errors.hpp"
@@ -270,6 +271,15 @@ DemScene dem_scene_from_scene(const Scene& scene) {
                       " m: its kernel support 3 sigma exceeds channel.width = " +
                       number_text(p.container.width) +
                       " m; the allowed range is (0, channel.width / 3]");
+    if (!(p.particles.density > c.fluid.fluid_density))
+      fail(scene, "particles.density = " + number_text(p.particles.density) +
+                      " kg/m^3 must exceed fluid.density = " + number_text(c.fluid.fluid_density) +
+                      " kg/m^3 (beads that do not sink cannot be fluidized)");
+    try {  // the drag law in double precision (found by tests/stress: Newton did not converge)
+      require_representable(bead_suspension(c.fluid, p.particles));
+    } catch (const InputError& e) {
+      fail(scene, e.what());
+    }
     {
       const double bound =
           coupling_time_step_bound(bead_suspension(c.fluid, p.particles), c.superficial_velocity);
@@ -282,6 +292,15 @@ DemScene dem_scene_from_scene(const Scene& scene) {
     }
   }
   require_fits_in_memory(scene, s);
+  {  // step counters are int64 and times step * dt: at most 2^53 steps in a run
+    const double dt = derive_contact_constants(p).time_step;
+    const double steps = ((s.settle ? s.settle_max_time : 0.0) + (s.fluid ? s.fluidize_time : 0.0) + s.duration) / dt;
+    if (!(steps <= 9.007199254740992e15))
+      fail(scene, "dem.settle_max_time + dem.fluidize_time + dem.duration = " +
+                      number_text(steps * dt) + " s at dt = " + number_text(dt) + " s is " +
+                      number_text(steps) + " steps, beyond 2^53 (step numbers and times stay exact below); "
+                      "use a larger dem.time_step or a shorter run");
+  }
   return s;
 }
 

@@ -380,6 +380,23 @@ TEST(DemSceneErrors, BadInitialParticlesAreRefusedBeforeAnythingIsWritten) {
   }
 }
 
+// Found by tests/stress/stress_commands.py, accepted before: scales beyond double
+// precision (t_c and dt infinite and NaN outputs at k_n = 5e-324 N/m; an infinite
+// tangential energy at k_t/k_n = 5e-324; an int64 overflow of the step count at
+// dt = 5e-324 s), and CFD-DEM beads lighter than the liquid (the drag law's Newton failed).
+TEST(DemSceneErrors, ScalesBeyondDoublePrecisionAndFloatingBeadsAreRefused) {
+  for (const std::string& o : {std::string("dem.normal_stiffness=5e-324"),
+                               std::string("dem.tangential_stiffness_ratio=5e-324"),
+                               std::string("dem.time_step=5e-324")}) {
+    const std::string m = message_of([&] { vd::dem_scene_from_scene(tiny({o})); });
+    EXPECT_CONTAINS(m, "beyond double precision");
+  }
+  const std::string n = message_of([] { vd::dem_scene_from_scene(tiny({"dem.time_step=1e-290"})); });
+  EXPECT_CONTAINS(n, "steps, beyond 2^53");
+  const std::string f = message_of([] { vd::dem_scene_from_scene(tiny({"particles.density=900"}, kFluid)); });
+  EXPECT_CONTAINS(f, "particles.density = 900 kg/m^3 must exceed fluid.density = 1000 kg/m^3");
+}
+
 TEST(DemSceneErrors, KeysOfAnotherInitialCondition) {
   const std::string m =
       message_of([] { tiny({}, "initial_condition = \"random\"\nlattice_spacing = 1.5\n"); });

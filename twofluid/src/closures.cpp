@@ -9,31 +9,6 @@
 
 namespace voidwave {
 
-void require_representable(const Suspension& s) {
-  // The drag law multiplies pairs of these scales (e.g. the Reynolds number, C_D d^2 rho_f
-  // u^2): each within 1e+-150 keeps every product inside double precision (1e+-308).
-  // Physical suspensions lie within 1e+-30 (0.1 um to 10 cm beads, gas to heavy liquids).
-  const double drho = s.density_difference(), d = s.particle_diameter;
-  const double weight = drho * kGravity * s.particle_volume();                 // [N]
-  const double stokes = drho * kGravity * d * d / (18.0 * s.fluid_viscosity);  // [m/s]
-  const double viscous = s.fluid_viscosity / (s.fluid_density * d);            // [m/s]
-  const double archimedes =
-      s.fluid_density * drho * kGravity * d * d * d / (s.fluid_viscosity * s.fluid_viscosity);
-  const auto fits = [](double x) { return x >= 1e-150 && x <= 1e150; };
-  if (fits(weight) && fits(stokes) && fits(viscous) && fits(archimedes)) return;
-  std::ostringstream m;
-  m << std::setprecision(6) << "particles.diameter = " << d
-    << " m, particles.density = " << s.particle_density
-    << " kg/m^3, fluid.density = " << s.fluid_density
-    << " kg/m^3, fluid.viscosity = " << s.fluid_viscosity << " Pa s: the beads' weight " << weight
-    << " N, Stokes velocity " << stokes << " m/s, viscous velocity "
-    << "mu_f/(rho_f d) " << viscous << " m/s and Archimedes number " << archimedes
-    << " must each lie in [1e-150, 1e150] for the drag law to be evaluated in double precision; "
-       "these values "
-       "are far outside any physical suspension";
-  throw InputError(m.str());
-}
-
 Suspension suspension_from_scene(const Scene& scene) {
   Suspension s;
   s.particle_diameter = scene.number("particles.diameter");

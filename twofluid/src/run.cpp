@@ -253,6 +253,14 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   r.solid_height = static_cast<double>(scene.integer("particles.count")) * p.suspension.particle_volume() /
                    (scene.number("channel.width") * depth);
   const double bed_height = r.solid_height / r.uniform_solid_fraction;
+  if (!std::isfinite(bed_height) || !(r.solid_height > 0.0)) {  // found by tests/stress
+    std::ostringstream m;
+    m << scene.source() << ": particles.count = " << scene.integer("particles.count")
+      << " beads in channel.width x depth = " << scene.number("channel.width") << " x " << depth
+      << " m give a solid height of " << r.solid_height
+      << " m, beyond double precision; use a physical channel";
+    throw InputError(m.str());
+  }
   if (scene.has("twofluid.length"))
     p.length = scene.number("twofluid.length");
   else

@@ -62,6 +62,13 @@ using DragLaw = std::variant<DiFeliceDrag, RichardsonZakiDrag>;
 // Terminal velocity of one sphere under the Di Felice law (eps = 1) [m/s]: the root of
 // F_d(1, V) = drho g V_p, found by Newton from the Stokes estimate (F_d is increasing and
 // convex in V, so Newton from below converges monotonically).
+// Throws InputError naming the four values unless the beads' weight, Stokes velocity,
+// viscous velocity mu_f/(rho_f d) and Archimedes number each lie in [1e-150, 1e150]: the
+// range in which the drag law can be evaluated in double precision (physical suspensions
+// lie within 1e+-30). twofluid's suspension_from_scene and uniform_solid_fraction and the
+// CFD-DEM scene reader call it.
+void require_representable(const Suspension& s);
+
 double difelice_terminal_velocity(const Suspension& s);
 
 // Richardson & Zaki (1954) exponent for a terminal Reynolds number Re_t, without the

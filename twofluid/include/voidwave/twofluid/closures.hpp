@@ -152,11 +152,6 @@ struct Closures {
   }
 };
 
-// Throws InputError naming the four values unless the beads' weight, Stokes velocity,
-// viscous velocity mu_f/(rho_f d) and Archimedes number each lie in [1e-150, 1e150]: the
-// range in which the drag law can be evaluated in double precision (physical suspensions
-// lie within 1e+-30). suspension_from_scene and uniform_solid_fraction call it.
-void require_representable(const Suspension& s);
 Suspension suspension_from_scene(const Scene& scene);
 Closures closures_from_scene(const Scene& scene, const Suspension& suspension);
 
