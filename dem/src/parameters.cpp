@@ -1,5 +1,6 @@
 #include "voidwave/dem/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <sstream>
@@ -135,6 +136,28 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
          "t_c / dt = " + std::to_string(k.steps_per_collision) +
              " is below 8 (t_c = " + std::to_string(k.collision_time_particle) +
              " s): the contact is not resolved; use dt <= t_c / 20 (PHYSICS.md §2)");
+  }
+  // t_c/dt bounds the step only where the contact is underdamped: as e -> 0 the damped
+  // t_c grows without bound (t_c = sqrt(pi^2 + ln^2 e) sqrt(m_eff/k_n)) while the explicit
+  // scheme's limit is set by the undamped frequencies, w_n = sqrt(k_n/m_eff) and, with the
+  // rolling of two spheres, w_t = sqrt(3.5 k_t/m_eff) (1 + m r^2/I = 3.5). Found by
+  // tests/stress: e = 5e-324 with k_t = 10 k_n at t_c/dt = 50 had w_t dt = 88 and gained
+  // energy on a still base (the energy guard stopped it). Required: w dt <= pi/8, the bound
+  // t_c/dt >= 8 sets for an elastic normal contact.
+  {
+    const double wn = std::sqrt(k.normal_stiffness / m_pair),
+                 wt = std::sqrt(3.5 * k.tangential_stiffness / m_pair);
+    const double w = std::max(wn, wt);
+    if (w * k.time_step > kPi / 8.0) {
+      std::ostringstream m;
+      m.precision(6);
+      m << "w dt = " << w * k.time_step << " exceeds pi/8: the step does not resolve the contact's undamped "
+        << (wt > wn ? "tangential (rolling)" : "normal") << " oscillation (w_n = " << wn << " 1/s, w_t = " << wt
+        << " 1/s; t_c/dt = " << k.steps_per_collision
+        << " counts the damped collision time, long when the restitution is small or k_t/k_n large); use "
+           "dt <= " << kPi / (8.0 * w) << " s";
+      fail("integration.time_step", k.time_step, m.str());
+    }
   }
   if (k.steps_per_collision < 20.0) {
     k.warnings.push_back("t_c / dt = " + std::to_string(k.steps_per_collision) +

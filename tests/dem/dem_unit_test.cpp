@@ -109,6 +109,26 @@ TEST(DemContactConstants, TimeStepRules) {
   EXPECT_NE(msg.find("below 8"), std::string::npos) << msg;
 }
 
+// The undamped frequencies bound the step too (parameters.cpp): at e = 0.9 and the default
+// k_t/k_n = 2/7, w_t = w_n and N = 25 gives w dt = 0.13; at e = 1e-300 the damped t_c is
+// 220 times longer and N = 50 gives w dt = 13.8 > pi/8 (such a bed gained energy on a still base).
+TEST(DemContactConstants, UndampedFrequenciesBoundTheStep) {
+  auto p = base_parameters();
+  const auto k = vd::derive_contact_constants(p);
+  const double wn = std::sqrt(k.normal_stiffness / (0.5 * vd::particle_mass(p.particles)));
+  EXPECT_LT(wn * k.time_step, std::numbers::pi / 8.0);
+  p.contact.restitution = 1e-300;
+  p.integration.steps_per_collision = 50.0;
+  const std::string m = message_of([&] { vd::derive_contact_constants(p); });
+  EXPECT_NE(m.find("exceeds pi/8: the step does not resolve the contact's undamped normal oscillation"),
+            std::string::npos) << m;
+  p.contact.restitution = 0.9;
+  p.contact.tangential_stiffness_ratio = 10.0;  // w_t = sqrt(35) w_n
+  p.integration.steps_per_collision = 8.0;
+  EXPECT_NE(message_of([&] { vd::derive_contact_constants(p); }).find("undamped tangential (rolling)"),
+            std::string::npos);
+}
+
 TEST(DemContactConstants, BadFieldsAreNamed) {
   struct Case {
     std::function<void(vd::DemParameters&)> edit;
