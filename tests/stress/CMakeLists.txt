@@ -15,4 +15,16 @@ if(Python3_Interpreter_FOUND)
       --draws 300 --seed 19 --replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions
       --failures ${CMAKE_CURRENT_BINARY_DIR}/failures)
   set_tests_properties(stress_stability PROPERTIES LABELS verification TIMEOUT 120)
+  # The other commands (stress_commands.py: twofluid, stability map and global, dem, CFD-DEM,
+  # analyze and fit on small generated runs). CI replays one reproducer of every defect
+  # fixed so far (regressions-commands/, ~4 s); its random sizes (--size ci, seed 19, ~35 s;
+  # --size long, ~25 min) are run by hand until the open defects of results/stress/README.md
+  # are fixed (the CI size still finds some).
+  add_test(NAME stress_commands_replay
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stress_commands.py
+      --voidwave $<TARGET_FILE:voidwave> --schema-dump $<TARGET_FILE:voidwave_scene_schema_dump>
+      --size ci --draws-twofluid 0 --draws-map 0 --draws-global 0 --draws-dem 0 --draws-cfd-dem 0
+      --draws-fit 0 --draws-analyze 0 --replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions-commands
+      --failures ${CMAKE_CURRENT_BINARY_DIR}/failures-commands)
+  set_tests_properties(stress_commands_replay PROPERTIES LABELS verification TIMEOUT 120)
 endif()

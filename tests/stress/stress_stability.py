@@ -175,13 +175,22 @@ def toml_value(v):
     raise TypeError(v)
 
 
-def draw_scene(rng, schema, sections):
+def draw_values(rng, schema, sections, optional_probability=None, adjust_key=None, always=()):
+    """The drawing rules of the module docstring: returns (present sections, {path: value}).
+
+    optional_probability: per top-level optional section (default OPTIONAL_PROBABILITY);
+    adjust_key(Key) -> Key may narrow a key's drawing range (stress_commands.py's cost
+    budget); keys in `always` are drawn whenever they apply."""
+    if optional_probability is None:
+        optional_probability = OPTIONAL_PROBABILITY
     keys = [Key(k) for k in schema["keys"]]
+    if adjust_key is not None:
+        keys = [adjust_key(k) for k in keys]
     implicit = {s["path"]: s["implicit"] for s in schema["sections"]}
     present = set()
     for s in sections:
         top = s.split(".")[0]
-        if implicit.get(top, True) or rng.random() < OPTIONAL_PROBABILITY.get(top, 0.5):
+        if implicit.get(top, True) or rng.random() < optional_probability.get(top, 0.5):
             present.add(s)
     present = {s for s in present if s.split(".")[0] in present}
     style = rng.choices(list(STYLE_PROBABILITY), list(STYLE_PROBABILITY.values()))[0]
@@ -195,7 +204,7 @@ def draw_scene(rng, schema, sections):
                 chosen = values.get(k.selector, next(kk.default for kk in keys if kk.path == k.selector))
                 if chosen not in k.selector_values:
                     continue
-            required = k.default is None and not k.derived
+            required = (k.default is None and not k.derived) or k.path in always
             if not required and rng.random() >= 0.6:
                 continue
             if k.kind == "string":
@@ -208,6 +217,11 @@ def draw_scene(rng, schema, sections):
                 values[k.path] = float(draw_number(rng, k, style))
             elif k.kind == "number_list":
                 values[k.path] = [float(draw_number(rng, k, style)) for _ in range(rng.randint(1, 3))]
+    return present, values
+
+
+def scene_text(sections, present, values):
+    """TOML text of drawn values: the present sections in the order of `sections`."""
     by_section = collections.OrderedDict((s, []) for s in sections if s in present)
     for path, v in values.items():
         section, _, name = path.rpartition(".")
@@ -217,11 +231,17 @@ def draw_scene(rng, schema, sections):
         lines.append("[%s]" % s)
         lines.extend("%s = %s" % (n, toml_value(v)) for n, v in entries)
         lines.append("")
+    return "\n".join(lines)
+
+
+def draw_scene(rng, schema, sections):
+    present, values = draw_values(rng, schema, sections)
+    text = scene_text(sections, present, values)
     args = []
     if rng.random() < 0.2:
         fs = [10 ** rng.uniform(-3, 3) for _ in range(rng.randint(1, 3))]
         args = ["--frequencies", ",".join(repr(f) for f in fs)]
-    return "\n".join(lines), args
+    return text, args
 
 
 # --- an independent evaluation of the dispersion relation (D) of PHYSICS.md §6 ----------
