@@ -1348,21 +1348,17 @@ def main():
     rss = {c: 0 for c in commands}
 
     replayed = 0
-    if a.replay and os.path.isdir(a.replay):
-        for name in sorted(os.listdir(a.replay)):
-            if not name.endswith(".toml"):
-                continue
-            path = os.path.join(a.replay, name)
-            case = load_reproducer(path)
-            if case is None:  # a stress_stability.py reproducer
-                outcome, detail, _ = ss.run_one(ctx.voidwave, path, ss.reproducer_args(path), TIMEOUT["stability"])
-            else:
-                for r in case["runs"]:
-                    ctx.base.setdefault(r, os.path.join(a.replay, "base-runs", r))
-                outcome, detail, _, _ = execute(case, ctx)
-            replayed += 1
-            if outcome == "failure":
-                failures.append(("replay " + name, detail, path))
+    for name, path in ss.reproducer_files(a.replay):
+        case = load_reproducer(path)
+        if case is None:  # a stress_stability.py reproducer
+            outcome, detail, _ = ss.run_one(ctx.voidwave, path, ss.reproducer_args(path), TIMEOUT["stability"])
+        else:
+            for r in case["runs"]:
+                ctx.base.setdefault(r, os.path.join(a.replay, "base-runs", r))
+            outcome, detail, _, _ = execute(case, ctx)
+        replayed += 1
+        if outcome == "failure":
+            failures.append(("replay " + name, detail, path))
 
     print("stress_commands: seed %d, size %s, draws %s" % (seed, a.size, ", ".join("%s %d" % kv for kv in draws.items())),
           flush=True)
@@ -1416,16 +1412,8 @@ def main():
     for command in commands:
         c = counts[command]
         print("%s: pass %d, refused %d, failure %d" % (command, c["pass"], c["refused"], c["failure"]))
-        if refusals[command]:
-            print("  refusals by rule (most common first):")
-            for kind, n in refusals[command].most_common(a.show_refusals):
-                print("    %5d  %s" % (n, kind))
-        if kinds[command]:
-            print("  failures by kind:")
-            for kind, n in kinds[command].most_common():
-                print("    %5d  %s" % (n, kind))
-    for where, detail, saved in failures:
-        print("FAILURE %s: %s\n  reproducer: %s" % (where, detail[:600], saved))
+        ss.print_kinds(refusals[command], kinds[command], a.show_refusals)
+    ss.print_failures(failures)
     return 1 if failures else 0
 
 

@@ -483,6 +483,13 @@ def save_failure(directory, scene, args, outcome):
     return path
 
 
+def reproducer_files(directory):
+    """(name, path) of the reproducers (*.toml) in `directory`, sorted; none if it is absent."""
+    if not directory or not os.path.isdir(directory):
+        return []
+    return [(n, os.path.join(directory, n)) for n in sorted(os.listdir(directory)) if n.endswith(".toml")]
+
+
 def reproducer_args(path):
     with open(path) as f:
         for line in f:
@@ -514,15 +521,11 @@ def main():
     failures = []
 
     replayed = 0
-    if a.replay and os.path.isdir(a.replay):
-        for name in sorted(os.listdir(a.replay)):
-            if not name.endswith(".toml"):
-                continue
-            path = os.path.join(a.replay, name)
-            outcome, detail, _ = run_one(a.voidwave, path, reproducer_args(path), a.timeout)
-            replayed += 1
-            if outcome == "failure":
-                failures.append(("replay " + name, detail, path))
+    for name, path in reproducer_files(a.replay):
+        outcome, detail, _ = run_one(a.voidwave, path, reproducer_args(path), a.timeout)
+        replayed += 1
+        if outcome == "failure":
+            failures.append(("replay " + name, detail, path))
 
     rng = random.Random(a.seed)
     counts = collections.Counter()
@@ -559,17 +562,26 @@ def main():
     print("  pass %d (%s), refused %d, failure %d; %d reproducers replayed"
           % (counts["pass"], ", ".join("%s %d" % kv for kv in sorted(classes.items())), counts["refused"],
              counts["failure"], replayed))
+    print_kinds(refusals, kinds, a.show_refusals)
+    print_failures(failures)
+    return 1 if failures else 0
+
+
+def print_kinds(refusals, kinds, show):
+    """The summary's refusals by rule and failures by kind (Counters), most common first."""
     if refusals:
         print("  refusals by rule (most common first):")
-        for kind, c in refusals.most_common(a.show_refusals):
+        for kind, c in refusals.most_common(show):
             print("    %5d  %s" % (c, kind))
     if kinds:
         print("  failures by kind:")
         for kind, c in kinds.most_common():
             print("    %5d  %s" % (c, kind))
+
+
+def print_failures(failures):
     for where, detail, saved in failures:
         print("FAILURE %s: %s\n  reproducer: %s" % (where, detail[:600], saved))
-    return 1 if failures else 0
 
 
 if __name__ == "__main__":
