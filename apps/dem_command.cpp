@@ -62,7 +62,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
       "voidwave dem, scene " + scene.source() + " (hash " + scene.hash() + ")";
   if (restart_checkpoint.empty()) {  // refused before anything is written
     try {
-      dem::check_initial_particles(ds);
+      dem::check_fresh_run(ds);
     } catch (const InputError& e) {
       throw InputError(scene.source() + ": " + e.what());
     }

@@ -338,6 +338,7 @@ std::string coupling_in_scene_terms(std::string m) {
       {"CouplingParameters.fluid.cell_width", "fluid.cell_size"},
       {"CouplingParameters.fluid.cell_height", "fluid.cell_height"},
       {"CouplingParameters.slab_depth", "channel.depth"},
+      {"CouplingParameters.added_mass", "closures.added_mass"},
       {"CouplingParameters.grid top", "fluid grid top"}};
   for (const auto& [from, to] : map)
     for (std::size_t pos = m.find(from); pos != std::string::npos; pos = m.find(from, pos))
@@ -388,6 +389,25 @@ nlohmann::json settle_phase_meta(const fs::path& restart) {
 }
 
 }  // namespace
+
+void check_fresh_run(const DemScene& scene) {
+  DemParameters still = scene.parameters;
+  still.piston = {};
+  const ParticleSet initial = initial_particles(scene);
+  std::optional<DemSystem> sys;
+  try {
+    sys.emplace(still, initial, scene.execution);
+  } catch (const ParameterError& e) {
+    throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
+  }
+  if (!scene.fluid) return;
+  try {
+    const CfdDemCoupling coupling(*sys, coupling_parameters(scene.parameters, sys->constants().time_step,
+                                                           scene.coupling));
+  } catch (const InputError& e) {
+    throw InputError(coupling_in_scene_terms(e.what()));
+  }
+}
 
 std::int64_t stop_check_steps(std::size_t particles) {
   return std::max<std::int64_t>(

@@ -9,7 +9,6 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/errors.hpp"
-#include "voidwave/dem/system.hpp"
 
 namespace voidwave::dem {
 namespace {
@@ -306,17 +305,6 @@ DemScene dem_scene_from_scene(const Scene& scene) {
 
 DemParameters dem_parameters_from_scene(const Scene& scene) {
   return dem_scene_from_scene(scene).parameters;
-}
-
-void check_initial_particles(const DemScene& s) {
-  DemParameters still = s.parameters;
-  still.piston = {};
-  const ParticleSet initial = initial_particles(s);
-  try {
-    (void)DemSystem(still, initial, s.execution);
-  } catch (const ParameterError& e) {
-    throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
-  }
 }
 
 ParticleSet initial_particles(const DemScene& s) {

@@ -86,6 +86,12 @@ RunReport run_scene(const DemScene& scene, const std::filesystem::path& out_dir,
                     const std::string& preamble, const std::filesystem::path& restart,
                     const ProgressCallback& progress, std::ostream& log);
 
+// Checks, before a fresh run writes anything, what run_scene would refuse once started:
+// builds the initial particles and a DemSystem on the still base (walls, overlaps, the
+// container) and, with [fluid], the coupling on that bed (grid, kernel, the optional
+// forces). Throws InputError in scene terms ("dem.initial_condition: ...", "fluid...").
+void check_fresh_run(const DemScene& scene);
+
 // Steps between two looks at SIGINT/SIGTERM in every phase (settle, fluidize, production):
 // ~3e6 particle-steps, a fifth of a second of dry DEM at the 1.5e7 particle-steps/s of one
 // core (results/dem-vs-lammps), less with a fluid. A stop checkpoints there; where the

@@ -62,11 +62,6 @@ DemParameters dem_parameters_from_scene(const Scene& scene);
 // InputError naming the scene keys.
 ParticleSet initial_particles(const DemScene& scene);
 
-// Checks, before a fresh run writes anything, that the initial particles can start a run:
-// builds them and a DemSystem on the still base (walls, overlaps, the container). Throws
-// InputError ("dem.initial_condition: ...", as run_scene would after writing scene.toml).
-void check_initial_particles(const DemScene& scene);
-
 // Rewrites a library message (ParameterError) in scene keys: "contact.restitution" ->
 // "dem.restitution", "piston.amplitude" -> "base.amplitude", ...
 std::string in_scene_terms(const std::string& library_message);
