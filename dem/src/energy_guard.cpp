@@ -10,7 +10,8 @@
 
 namespace voidwave::dem {
 
-EnergyGuard::EnergyGuard(const DemParameters& p, std::size_t count) {
+EnergyGuard::EnergyGuard(const DemParameters& p, std::size_t count, double steps_per_collision)
+    : steps_per_collision_(steps_per_collision) {
   const double n = static_cast<double>(count), m = particle_mass(p.particles);
   const double g = p.integration.gravity, d = p.particles.diameter, e = p.contact.restitution;
   still_tolerance_ = 0.01 * n * m * std::max(g, 0.0) * d;
@@ -18,7 +19,6 @@ EnergyGuard::EnergyGuard(const DemParameters& p, std::size_t count) {
   const double v = e < 1.0 ? (1.0 + e) / (1.0 - e) * aw + std::sqrt(2.0 * std::max(g, 0.0) * p.container.height)
                            : std::numeric_limits<double>::infinity();
   kinetic_bound_ = 10.0 * n * 0.5 * m * v * v;
-  steps_per_collision_ = derive_contact_constants(p).steps_per_collision;
 }
 
 void EnergyGuard::reset(const Energies& e, bool piston_moving, double time) {

@@ -388,22 +388,75 @@ nlohmann::json settle_phase_meta(const fs::path& restart) {
   return nullptr;
 }
 
-}  // namespace
-
-void check_fresh_run(const DemScene& scene) {
+// The bed of a fresh run on the still base: the scene's initial particles (InputError in
+// scene terms when they cannot start a run: walls, overlaps, the container).
+DemSystem still_bed(const DemScene& scene) {
   DemParameters still = scene.parameters;
   still.piston = {};
-  const ParticleSet initial = initial_particles(scene);
-  std::optional<DemSystem> sys;
   try {
-    sys.emplace(still, initial, scene.execution);
+    return DemSystem(still, initial_particles(scene), scene.execution);
   } catch (const ParameterError& e) {
     throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
   }
+}
+
+// The settle phase, from rep.settle.steps (0, or where a settle checkpoint stopped): the
+// anchor's procedure in chunks of dem.settle_check_interval, the kinetic-energy test at each
+// chunk's end. Each chunk runs in pieces of stop_check_steps, so SIGINT/SIGTERM is acted on
+// within a fraction of a second: a checkpoint of the settle phase ({"phase": "settle"} in
+// its companion file), from which --restart continues it bitwise; returns false then. A dry
+// bed is held to the energy guard on the still base.
+bool settle_phase(const DemScene& scene, DemSystem& sys, RunReport& rep, const fs::path& checkpoint,
+                  const ProgressCallback& emit_progress) {
+  const std::int64_t chunk = steps_of(scene.settle_check_interval, sys.constants().time_step);
+  const auto chunks = std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(std::ceil(scene.settle_max_time / scene.settle_check_interval - 1e-9)));
+  const std::int64_t piece = stop_check_steps(sys.size());
+  std::optional<EnergyGuard> guard;
+  if (!scene.fluid) {
+    guard.emplace(scene.parameters, sys.size(), sys.constants().steps_per_collision);
+    guard->reset(sys.energies(), false, sys.time());  // or the restart
+  }
+  while (rep.settle.steps < chunks * chunk && !rep.settle.settled) {
+    const std::int64_t chunk_end = (rep.settle.steps / chunk + 1) * chunk;
+    sys.run(std::min(piece, chunk_end - rep.settle.steps));
+    rep.settle.steps = std::min(rep.settle.steps + piece, chunk_end);
+    const Energies e = sys.energies();
+    if (guard) guard->check(e, sys.time());
+    if (rep.settle.steps == chunk_end) {
+      rep.settle.kinetic_energy = e.kinetic();
+      rep.settle.settled = rep.settle.kinetic_energy < scene.settle_kinetic_energy;
+      emit_progress({true, static_cast<double>(chunk_end / chunk) / static_cast<double>(chunks), sys.time(),
+                     rep.settle.kinetic_energy});
+    }
+    if (interrupted() && !rep.settle.settled && rep.settle.steps < chunks * chunk) {
+      sys.save_checkpoint(checkpoint, std::string());
+      write_file_atomically(checkpoint.string() + ".json",
+                            nlohmann::json{{"format", kMetaFormat},
+                                           {"phase", "settle"},
+                                           {"settle", {{"steps", rep.settle.steps}}}}
+                                    .dump(2) + "\n");
+      rep.interrupted = true;
+      rep.checkpoint = checkpoint;
+      rep.checkpoints = 1;
+      rep.end_step = sys.step();
+      rep.energies = e;
+      rep.contacts = sys.contact_statistics();
+      rep.particles = static_cast<std::int64_t>(sys.size());
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void check_fresh_run(const DemScene& scene) {
+  DemSystem bed = still_bed(scene);  // the coupling attaches to a mutable bed
   if (!scene.fluid) return;
   try {
-    const CfdDemCoupling coupling(*sys, coupling_parameters(scene.parameters, sys->constants().time_step,
-                                                           scene.coupling));
+    const CfdDemCoupling coupling(bed, coupling_parameters(scene.parameters, bed.constants().time_step,
+                                                          scene.coupling));
   } catch (const InputError& e) {
     throw InputError(coupling_in_scene_terms(e.what()));
   }
@@ -465,7 +518,6 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       scene.parameters.piston.amplitude > 0.0 && scene.parameters.piston.frequency > 0.0;
   std::optional<DemSystem> sys;
   std::optional<CfdDemCoupling> coupling;
-  EnergyGuard guard(scene.parameters, static_cast<std::size_t>(std::max<std::int64_t>(scene.count, 0)));
   nlohmann::json meta;
   std::int64_t start = 0;  // S, the piston start
   std::int64_t first_step = 0;
@@ -488,55 +540,14 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
         rep.restart_step = sys->step();
         last_checkpoint_step = sys->step();
       } else {
-        const ParticleSet initial = initial_particles(scene);
-        try {
-          sys.emplace(fixed_base, initial, scene.execution);
-        } catch (const ParameterError& e) {
-          throw InputError("dem.initial_condition: " + in_scene_terms(e.what()));
-        }
+        sys.emplace(still_bed(scene));
       }
       first_step = 0;
       if (scene.settle) {
-        // The anchor's procedure in chunks of dem.settle_check_interval, the kinetic-energy
-        // test at each chunk's end; each chunk runs in pieces of about kStopCheckParticleSteps
-        // particle-steps, so SIGINT/SIGTERM is acted on within a fraction of a second: a
-        // checkpoint of the settle phase, from which --restart continues it bitwise.
-        const double dt = sys->constants().time_step;
-        const std::int64_t chunk = steps_of(scene.settle_check_interval, dt);
-        const auto chunks = std::max<std::int64_t>(
-            1, static_cast<std::int64_t>(
-                   std::ceil(scene.settle_max_time / scene.settle_check_interval - 1e-9)));
-        const std::int64_t piece = stop_check_steps(sys->size());
-        if (!scene.fluid) guard.reset(sys->energies(), false, sys->time());  // or the restart
-        while (rep.settle.steps < chunks * chunk && !rep.settle.settled) {
-          const std::int64_t chunk_end = (rep.settle.steps / chunk + 1) * chunk;
-          const std::int64_t n = std::min(piece, chunk_end - rep.settle.steps);
-          sys->run(n);
-          rep.settle.steps += n;
-          if (!scene.fluid) guard.check(sys->energies(), sys->time());
-          if (rep.settle.steps == chunk_end) {
-            rep.settle.kinetic_energy = sys->energies().kinetic();
-            rep.settle.settled = rep.settle.kinetic_energy < scene.settle_kinetic_energy;
-            emit_progress({true, static_cast<double>(chunk_end / chunk) / static_cast<double>(chunks),
-                           sys->time(), rep.settle.kinetic_energy});
-          }
-          if (interrupted() && !rep.settle.settled && rep.settle.steps < chunks * chunk) {
-            sys->save_checkpoint(checkpoint, std::string());
-            write_file_atomically(meta_file, nlohmann::json{{"format", kMetaFormat},
-                                                            {"phase", "settle"},
-                                                            {"settle", {{"steps", rep.settle.steps}}}}
-                                                 .dump(2) + "\n");
-            rep.interrupted = true;
-            rep.checkpoint = checkpoint;
-            rep.checkpoints = 1;
-            rep.end_step = sys->step();
-            rep.energies = sys->energies();
-            rep.contacts = sys->contact_statistics();
-            rep.particles = static_cast<std::int64_t>(sys->size());
-            rep.wall_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-            return rep;
-          }
+        if (!settle_phase(scene, *sys, rep, checkpoint, emit_progress)) {  // a signal stopped it
+          rep.wall_seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+          return rep;
         }
         if (!rep.settle.settled)
           warn("the bed did not settle within dem.settle_max_time = " +
@@ -709,7 +720,11 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
     }
   }
   if (piston_on && production_here) s.start_piston(scene.parameters.piston);
-  if (!coupling) guard.reset(s.energies(), piston_on, s.time());  // dry: from here (or the restart)
+  std::optional<EnergyGuard> guard;  // dry runs: from here (or the restart)
+  if (!coupling) {
+    guard.emplace(scene.parameters, s.size(), s.constants().steps_per_collision);
+    guard->reset(s.energies(), piston_on, s.time());
+  }
 
   const Schedule snap(scene.snapshot_interval, dt), stat(scene.statistics_interval, dt),
       png(scene.png_interval, dt), ckpt(scene.checkpoint_interval, dt), fld(scene.field_interval, dt);
@@ -819,7 +834,7 @@ RunReport run_scene(const DemScene& scene, const fs::path& out_dir, const std::s
       else
         s.run(next - k);
       k = next;
-      if (!coupling) guard.check(s.energies(), s.time());
+      if (guard) guard->check(s.energies(), s.time());
       events_at(k);
       if (interrupted() && k < n_total) {  // SIGINT/SIGTERM: checkpoint here and stop
         if (last_checkpoint_step != s.step()) save();

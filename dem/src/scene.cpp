@@ -170,8 +170,9 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   p.integration.initial_overlap_tolerance = scene.number("dem.initial_overlap_tolerance");
 
   s.execution.threads = static_cast<int>(scene.integer("dem.threads"));
+  double dt = 0.0;  // [s], from the contact law
   try {
-    (void)derive_contact_constants(p);  // the library's checks, with the piston on
+    dt = derive_contact_constants(p).time_step;  // the library's checks, with the piston on
   } catch (const ParameterError& e) {
     fail(scene, in_scene_terms(e.what()));
   }
@@ -292,7 +293,6 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   }
   require_fits_in_memory(scene, s);
   {  // step counters are int64 and times step * dt: at most 2^53 steps in a run
-    const double dt = derive_contact_constants(p).time_step;
     const double steps = ((s.settle ? s.settle_max_time : 0.0) + (s.fluid ? s.fluidize_time : 0.0) + s.duration) / dt;
     if (!(steps <= 9.007199254740992e15))
       fail(scene, "dem.settle_max_time + dem.fluidize_time + dem.duration = " +

@@ -442,7 +442,7 @@ TEST(DemEnergyGuard, ADissipativeBedStaysInside) {
   vd::DemParameters p = base_parameters();  // the still base: as run_scene settles
   vd::DemSystem s(p, loose_60(), {1, 50});
   p.piston = {1.5e-3, 15.0};
-  vd::EnergyGuard guard(p, s.size());
+  vd::EnergyGuard guard(p, s.size(), s.constants().steps_per_collision);
   guard.reset(s.energies(), false, s.time());
   const double e0 = s.energies().total();
   for (int k = 0; k < 400; ++k) {
@@ -467,7 +467,7 @@ TEST(DemEnergyGuard, TripsOnGrowthAndNamesTheCause) {
   vd::DemParameters p = base_parameters();
   p.piston = {1.5e-3, 15.0};
   const std::size_t n = 60;
-  vd::EnergyGuard guard(p, n);
+  vd::EnergyGuard guard(p, n, vd::derive_contact_constants(p).steps_per_collision);
   const double m = vd::particle_mass(p.particles), g = p.integration.gravity;
   EXPECT_NEAR(guard.still_tolerance(), 0.01 * 60 * m * g * 1e-3, 1e-18);
   const double aw = 1.5e-3 * 2.0 * std::numbers::pi * 15.0;
@@ -490,7 +490,7 @@ TEST(DemEnergyGuard, TripsOnGrowthAndNamesTheCause) {
   EXPECT_NE(message_of([&] { guard.check(e, 0.4); }).find("exceeds 10 times the bouncing-bead bound"),
             std::string::npos);
   p.contact.restitution = 1.0;  // no bound: Fermi acceleration is physical
-  vd::EnergyGuard elastic(p, n);
+  vd::EnergyGuard elastic(p, n, vd::derive_contact_constants(p).steps_per_collision);
   elastic.reset(e, true, 0.0);
   e.translational = 1e30;
   EXPECT_NO_THROW(elastic.check(e, 0.5));

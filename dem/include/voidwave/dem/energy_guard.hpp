@@ -24,7 +24,8 @@ namespace voidwave::dem {
 
 class EnergyGuard {
  public:
-  EnergyGuard(const DemParameters& p, std::size_t count);
+  // `steps_per_collision`: the run's t_c/dt (ContactConstants), named in the message.
+  EnergyGuard(const DemParameters& p, std::size_t count, double steps_per_collision);
   // Starts a phase at `time` [s]: on a still base the reference energy is e.total().
   void reset(const Energies& e, bool piston_moving, double time);
   // Throws NumericalError naming the energies, the times and the likely cause.
