@@ -31,6 +31,7 @@
 #include "voidwave/dem/run.hpp"
 #include "voidwave/fitting/fit.hpp"
 #include "voidwave/twofluid/run.hpp"
+#include "pipeline_steps.hpp"
 
 #ifdef VOIDWAVE_HAVE_MPI
 #include <mpi.h>
@@ -41,6 +42,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+using pipeline::PipelineStop;
+using pipeline::require_done;
+using pipeline::StepOutcome;
+using pipeline::Steps;
+using pipeline::StepSpec;
 
 // A number as a TOML/--set value and as a directory-name tag (same digits both ways).
 std::string tag(double x) { return fmt(x, 6); }
@@ -161,297 +167,6 @@ class Ranks {
   int rank_ = 0, size_ = 1;
   bool owner_ = false;
 };
-
-// Stops the pipeline on an interrupt or a failed step that everything after it needs.
-struct PipelineStop {
-  int code;
-  std::string message;
-};
-
-// --- steps -------------------------------------------------------------------------------------
-
-struct StepOutcome {
-  int code = 0;          // exit code of the command (0: done)
-  bool cached = false;   // read back from an earlier pipeline run
-  double seconds = 0.0;  // wall time (of the run that computed it)
-  json output;           // the command's --json output (null if it printed none)
-  std::string last_error;
-};
-
-std::string last_line_with(const std::string& text, const std::string& what) {
-  std::istringstream s(text);
-  std::string line, last;
-  while (std::getline(s, line))
-    if (line.find(what) != std::string::npos) last = line;
-  return last;
-}
-
-// A step's stderr: written to its step.log as it comes; every complete line (ended by \n,
-// or by \r as a progress line drawn for a terminal is) is also handed to `line`, from which
-// the console shows the step's own progress.
-class LogTee final : public std::streambuf {
- public:
-  LogTee(std::streambuf& file, std::function<void(const std::string&)> line) : file_(file), line_(std::move(line)) {}
-
- protected:
-  int_type overflow(int_type c) override {
-    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
-    const char ch = traits_type::to_char_type(c);
-    if (traits_type::eq_int_type(file_.sputc(ch), traits_type::eof())) return traits_type::eof();
-    if (ch == '\n' || ch == '\r') {
-      if (!pending_.empty()) line_(pending_);
-      pending_.clear();
-    } else {
-      pending_ += ch;
-    }
-    return c;
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    for (std::streamsize i = 0; i < n; ++i)
-      if (traits_type::eq_int_type(overflow(traits_type::to_int_type(s[i])), traits_type::eof())) return i;
-    return n;
-  }
-  int sync() override { return file_.pubsync(); }
-
- private:
-  std::streambuf& file_;
-  std::function<void(const std::string&)> line_;
-  std::string pending_;
-};
-
-// The progress lines of a step's own log that the console shows: the DEM's settling,
-// fluidizing and simulated time ("  t = 4.7 / 15.5 s (10 %), ETA ..."), twofluid's simulated
-// time, the fits' Ceres iterations ("  iteration 3, cost ...").
-bool is_progress_line(const std::string& line) {
-  for (const char* p : {"  t = ", "  settling:", "  fluidizing:", "  iteration "})
-    if (line.rfind(p, 0) == 0) return true;
-  return false;
-}
-
-// The fraction of a step done, from a simulated-time progress line's "(NN %)"; NaN if none.
-double progress_fraction(const std::string& line) {
-  if (line.rfind("  t = ", 0) != 0) return std::nan("");
-  const std::size_t close = line.find(" %)");
-  const std::size_t open = line.rfind('(', close);
-  if (close == std::string::npos || open == std::string::npos) return std::nan("");
-  try {
-    return std::stod(line.substr(open + 1, close - open - 1)) / 100.0;
-  } catch (const std::exception&) {
-    return std::nan("");
-  }
-}
-
-std::string seconds_text(double s) { return std::to_string(std::lround(s)) + " s"; }
-
-// One `voidwave ARGS` in-process. The step is done when DIR/step.json holds KEY; then it is
-// read back, not run. stderr goes to DIR/step.log, stdout to DIR/step.out.
-// On the console: a line when a step starts and one when it ends, the step's own progress
-// lines (is_progress_line) and the whole study's progress (steps done of those planned,
-// elapsed time, ETA). On a terminal the progress is one bar redrawn with \r while a step
-// runs; otherwise plain lines ("pipeline: study: ...", "pipeline: LABEL: t = ...").
-class Steps {
- public:
-  using Clock = std::chrono::steady_clock;
-  Steps(std::ostream& err, int rank)
-      : err_(err), rank_(rank), tty_(rank == 0 && &err == &std::cerr && ::isatty(2) != 0), start_(Clock::now()) {}
-
-  // COUNT more steps of KIND (a label's first word: dem, analyze, fit, twofluid, stability)
-  // are to come: the whole-study progress counts them. An upper bound where a step may be
-  // skipped (the analysis of a failed model run).
-  void plan(const std::string& kind, int count) { kinds_[kind].planned += count; }
-
-  // keep_failure: a failed step is read back as failed (the same inputs fail the same way);
-  // false for the DEM runs, which a rerun tries again (from their checkpoint).
-  StepOutcome run(const std::string& label, const fs::path& dir, const std::string& key,
-                  std::vector<std::string> args, bool keep_failure = true) {
-    StepOutcome o;
-    if (stop_on_interrupt_ && interrupted())
-      throw PipelineStop{kExitInterrupted, "stopped by " + std::string(interrupt_signal_name()) + " before " + label +
-                                               "; the finished steps are kept: run the same command again to continue"};
-    const fs::path marker = dir / "step.json";
-    if (fs::exists(marker)) {
-      try {
-        std::ifstream in(marker);
-        const json j = json::parse(in);
-        if (j.value("key", "") == key && (keep_failure || j.value("exit", 0) == 0)) {
-          o.cached = true, o.code = j.value("exit", 0), o.seconds = j.value("seconds", 0.0);
-          o.output = j.value("output", json());
-          o.last_error = j.value("error", "");
-          err_ << prefix() << label << (o.code == 0 ? ": done earlier (" : ": failed earlier (") << dir.string() << ")\n";
-          record(label, o);
-          return o;
-        }
-      } catch (const json::exception&) {
-        // an unreadable marker: run the step again
-      }
-      fs::remove(marker);
-    }
-    fs::create_directories(dir);
-    err_ << prefix() << label << ": running (log " << (dir / "step.log").string() << ")\n" << std::flush;
-    // The log is written as the step goes (a DEM run's progress and ETA are in it); its
-    // progress lines are shown on the console too.
-    std::ostringstream out;
-    std::string log_text;
-    const auto t0 = Clock::now();
-    running_ = label, fraction_ = std::nan(""), step_start_ = t0;
-    if (tty_) draw_bar("starting");
-    {
-      std::ofstream file(dir / "step.log");
-      LogTee tee(*file.rdbuf(), [&](const std::string& line) { show_progress(label, line); });
-      std::ostream log(&tee);
-      log << "# voidwave " << join(args, " ") << "\n" << std::flush;
-      o.code = run_cli(args, out, log);
-      log.flush();
-    }
-    running_.clear();
-    if (tty_) err_ << "\r\x1b[K";
-    o.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    {
-      std::ifstream in(dir / "step.log");
-      log_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    write_file_atomically(dir / "step.out", out.str());
-    try {
-      o.output = json::parse(out.str());
-    } catch (const json::exception&) {
-      o.output = json();
-    }
-    if (o.code != 0) {
-      o.last_error = last_line_with(log_text, "error");
-      if (o.last_error.empty()) o.last_error = "exit code " + std::to_string(o.code);
-    }
-    // A failure is a result too (the same inputs fail the same way): kept, except an
-    // interrupt, which the rerun continues.
-    if (o.code != kExitInterrupted && (keep_failure || o.code == 0)) {
-      json m{{"key", key}, {"command", args}, {"seconds", o.seconds}, {"output", o.output}, {"exit", o.code},
-             {"error", o.last_error}};
-      write_file_atomically(marker, m.dump(2) + "\n");
-    }
-    if (o.code == 0)
-      err_ << prefix() << label << ": done in " << fmt(o.seconds, 3) << " s\n";
-    else
-      err_ << prefix() << label << ": failed (exit " << o.code << "): " << o.last_error << "\n";
-    record(label, o);
-    return o;
-  }
-
-  // The study's last progress line (the plan is an upper bound: it may end short of it).
-  void finish() {
-    int done = 0, computed = 0;
-    for (const auto& [name, k] : kinds_) done += k.done, computed += k.computed;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    err_ << prefix() << "study: finished: " << done << " steps (" << computed << " computed, " << done - computed
-         << " read back) in " << seconds_text(elapsed) << "\n";
-  }
-
-  // After the DEM phase (whose ranks must all reach the status exchange), a signal stops
-  // the pipeline before its next step.
-  void stop_on_interrupt() { stop_on_interrupt_ = true; }
-  const json& timings() const { return timings_; }
-  double computed_seconds() const { return computed_; }
-
- private:
-  struct Kind {
-    int planned = 0, done = 0, computed = 0;  // steps planned, finished (computed or read back), computed here
-    double seconds = 0.0;                     // wall time of the computed ones [s]
-  };
-  static std::string kind_of(const std::string& label) { return label.substr(0, label.find(' ')); }
-  std::string prefix() const { return rank_ == 0 ? "pipeline: " : "pipeline[rank " + std::to_string(rank_) + "]: "; }
-  void record(const std::string& label, const StepOutcome& o) {
-    timings_.push_back({{"step", label}, {"seconds", o.seconds}, {"cached", o.cached}, {"exit", o.code}});
-    if (!o.cached) computed_ += o.seconds;
-    Kind& k = kinds_[kind_of(label)];
-    ++k.done;
-    if (!o.cached) ++k.computed, k.seconds += o.seconds;
-    if (!tty_) err_ << prefix() << "study: " << study_progress() << "\n" << std::flush;
-  }
-
-  // "7/23 steps (30 %), elapsed 41 s, ETA 95 s". The ETA prices every remaining step at the
-  // mean wall time of its kind's steps computed in this invocation, the running one from
-  // its own progress; "ETA > X" while a kind still to come has no computed step yet.
-  std::string study_progress() const {
-    int done = 0, planned = 0;
-    double eta = 0.0;
-    bool lower_bound = false;
-    const std::string running_kind = running_.empty() ? "" : kind_of(running_);
-    const double step_elapsed = std::chrono::duration<double>(Clock::now() - step_start_).count();
-    for (const auto& [name, k] : kinds_) {
-      done += k.done, planned += std::max(k.planned, k.done + (name == running_kind ? 1 : 0));
-      const int remaining = std::max(0, k.planned - k.done - (name == running_kind ? 1 : 0));
-      if (remaining == 0) continue;
-      if (k.computed > 0) eta += remaining * k.seconds / k.computed;
-      else lower_bound = true;
-    }
-    double fraction = 0.0;
-    if (!running_.empty()) {
-      const auto k = kinds_.find(running_kind);
-      if (fraction_ > 0.0) {
-        fraction = std::min(fraction_, 1.0);
-        eta += step_elapsed * (1.0 - fraction) / fraction;
-      } else if (k != kinds_.end() && k->second.computed > 0) {
-        eta += std::max(0.0, k->second.seconds / k->second.computed - step_elapsed);
-      } else {
-        lower_bound = true;
-      }
-    }
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const int percent = planned > 0 ? static_cast<int>(100.0 * (done + fraction) / planned) : 0;
-    std::string s = std::to_string(done) + "/" + std::to_string(planned) + " steps (" + std::to_string(percent) +
-                    " %), elapsed " + seconds_text(elapsed) + ", ETA ";
-    if (lower_bound && eta < 0.5) return s + "unknown";
-    return s + (lower_bound ? "> " : "") + seconds_text(eta);
-  }
-
-  void show_progress(const std::string& label, const std::string& line) {
-    if (!is_progress_line(line)) return;
-    const double f = progress_fraction(line);
-    if (std::isfinite(f)) fraction_ = f;
-    const std::string what = line.substr(line.find_first_not_of(' '));
-    if (!tty_) {
-      err_ << prefix() << label << ": " << what << "\n" << std::flush;
-      return;
-    }
-    // A terminal: redraw at most every 0.2 s (twofluid reports every internal step).
-    const auto now = Clock::now();
-    if (now - last_draw_ < std::chrono::milliseconds(200) && !(f >= 1.0)) return;
-    last_draw_ = now;
-    draw_bar(label + ": " + what);
-  }
-
-  void draw_bar(const std::string& what) {
-    const std::string progress = study_progress();
-    int done = 0, planned = 0;
-    for (const auto& [name, k] : kinds_) done += k.done, planned += std::max(k.planned, k.done);
-    const double fraction = planned > 0 ? std::min(1.0, (done + std::max(0.0, std::isfinite(fraction_) ? fraction_ : 0.0)) / planned) : 0.0;
-    constexpr int kWidth = 20;
-    const int filled = static_cast<int>(kWidth * fraction);
-    std::string line = "[" + std::string(filled, '#') + std::string(kWidth - filled, '-') + "] " + progress + " | " + what;
-    winsize ws{};
-    const std::size_t columns = ::ioctl(2, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 80;
-    if (line.size() >= columns) line.resize(columns - 1);  // one line, or \r cannot redraw it
-    err_ << "\r\x1b[K" << line << std::flush;
-  }
-
-  std::ostream& err_;
-  int rank_;
-  bool tty_;
-  Clock::time_point start_, step_start_, last_draw_;
-  std::string running_;                // label of the running step, empty between steps
-  double fraction_ = std::nan("");     // of the running step, from its progress lines
-  std::map<std::string, Kind> kinds_;  // by kind_of(label)
-  bool stop_on_interrupt_ = false;
-  json timings_ = json::array();
-  double computed_ = 0.0;
-};
-
-
-void require_done(const StepOutcome& o, const std::string& label, const fs::path& dir) {
-  if (o.code == kExitInterrupted)
-    throw PipelineStop{kExitInterrupted, label + " was stopped (its checkpoint is in " + dir.string() +
-                                             "); run the same command again to continue"};
-  if (o.code != 0)
-    throw PipelineStop{o.code, label + " failed: " + o.last_error + " (log " + (dir / "step.log").string() + ")"};
-}
 
 // --- data --------------------------------------------------------------------------------------
 
@@ -681,7 +396,7 @@ std::vector<std::string> with_sets(std::vector<std::string> args, const std::vec
 }
 
 
-int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
+int run_study(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   const auto start = std::chrono::steady_clock::now();
   const Ranks ranks;
   const StudySize size = study_size(c.size);
@@ -777,19 +492,50 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
       steps.plan("stability", 2 * held + 1 + 2 * held);  // local and global per U, the map, held-out locals
     }
   }
-  int status = 0;
-  std::string failure;
-  for (std::size_t i = 0; i < runs.size() && status == 0; ++i) {
+  // Side by side: this rank's share of the cores, one member per core when there are as
+  // many members as cores (a 2500-bead member runs 1.4x faster per core on one thread than
+  // on two, results/ensemble-throughput/), the cores split over the members otherwise.
+  // dem.threads changes no result (bitwise), so it is not part of a run's hash.
+  std::vector<StepSpec> mine;
+  std::vector<std::size_t> mine_index;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
     if (static_cast<int>(i % ranks.size()) != ranks.rank()) continue;
-    DemRun& r = runs[i];
+    mine_index.push_back(i);
+    mine.push_back({runs[i].label, runs[i].dir, runs[i].hash, {}});
+  }
+  const int share = std::max(1, available_cores() / ranks.size());
+  const int jobs = std::max(1, std::min(c.jobs > 0 ? c.jobs : share, static_cast<int>(mine.size())));
+  const int threads = std::max(1, share / jobs);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const DemRun& r = runs[mine_index[k]];
     std::vector<std::string> args = with_sets({"dem", scene_file.string()}, r.sets);
+    args.insert(args.end(), {"--set", "dem.threads=" + std::to_string(threads)});
     if (fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json"))
       args.push_back("--restart"), args.push_back((r.dir / "dem.ckpt").string());
     args.insert(args.end(), {"--out", r.dir.string(), "--json"});
-    const StepOutcome o = steps.run(r.label, r.dir, r.hash, args, false);
-    if (o.code != 0) status = o.code, failure = r.label + ": " + o.last_error + " (log " + (r.dir / "step.log").string() + ")";
-    if (interrupted()) status = kExitInterrupted;
+    mine[k].args = args;
   }
+  const std::string said = ranks.rank() == 0 ? "pipeline: " : "pipeline[rank " + std::to_string(ranks.rank()) + "]: ";
+  err << said << mine.size()
+      << " CFD-DEM run(s) here, " << jobs << " side by side on " << threads << " thread(s) each (" << share
+      << " core(s); --jobs)\n";
+  const auto dem_start = std::chrono::steady_clock::now();
+  const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(mine, jobs, false);
+  const double dem_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
+  int status = 0, computed_members = 0;
+  std::string failure;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const StepOutcome& o = dem_outcomes[k];
+    computed_members += !o.cached && !o.skipped && o.code == 0;
+    if (o.skipped || o.code == 0 || status != 0) continue;
+    status = o.code, failure = mine[k].label + ": " + o.last_error + " (log " + (mine[k].dir / "step.log").string() + ")";
+  }
+  if (interrupted()) status = kExitInterrupted;
+  // Members per hour is what the statistics cost (issue 18): the DEM phase's rate.
+  if (computed_members > 0)
+    err << said << "DEM phase: "
+        << computed_members << " member(s) in " << fmt(dem_wall, 3) << " s wall, "
+        << fmt(computed_members * duration / dem_wall, 3) << " member-simulated s per wall s\n";
   const int all = ranks.max_status(status);
   if (ranks.rank() != 0) return status;
   if (all != 0) {
@@ -808,7 +554,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     const fs::path dir = r.dir / "analysis";
     std::vector<std::string> args{"analyze", r.dir.string()};
     args.insert(args.end(), analysis_opts.begin(), analysis_opts.end());
-    const StepOutcome o = steps.run("analyze " + r.label, dir, fnv1a_hex(r.hash + analysis_key), args);
+    const StepOutcome o = steps.run({"analyze " + r.label, dir, fnv1a_hex(r.hash + analysis_key), args});
     require_done(o, "analyze " + r.label, dir);
     r.analysis = o.output;
   }
@@ -853,7 +599,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     args.insert(args.end(), {"--method", method, "--pressure", "contact", "--viscosity", "constant", "--discard",
                              tag(size.discard), "--max-iterations", std::to_string(iterations),
                              "--out", (dir / "closures.toml").string()});
-    const StepOutcome o = steps.run("fit " + method, dir, key, args);
+    const StepOutcome o = steps.run({"fit " + method, dir, key, args});
     if (o.code == kExitInterrupted) require_done(o, "fit " + method, dir);
     FitSummary f;
     f.method = method;
@@ -900,12 +646,12 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     run_dir = root / "twofluid" / (fit.method + "-U" + tag(k.velocity) + "-f" + tag(k.frequency) + "-" + hash);
     std::vector<std::string> args = with_sets({"twofluid", scene_file.string(), "--closures", fit.file.string()}, sets);
     args.insert(args.end(), {"--out", run_dir.string(), "--json"});
-    StepOutcome o = steps.run(label, run_dir, hash, args);
+    StepOutcome o = steps.run({label, run_dir, hash, args});
     if (o.code == kExitInterrupted) require_done(o, label, run_dir);
     if (o.code != 0) return model_failures[label] = o.last_error, false;
     std::vector<std::string> an{"analyze", run_dir.string()};
     an.insert(an.end(), analysis_opts.begin(), analysis_opts.end());
-    o = steps.run("analyze " + label, run_dir / "analysis", fnv1a_hex(hash + analysis_key), an);
+    o = steps.run({"analyze " + label, run_dir / "analysis", fnv1a_hex(hash + analysis_key), an});
     if (o.code == kExitInterrupted) require_done(o, "analyze " + label, run_dir / "analysis");
     if (o.code != 0) return model_failures["analyze " + label] = o.last_error, false;
     w = wave_of(o.output);
@@ -920,7 +666,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     const std::string key = fnv1a_hex(key_of(args, root) + base.hash());  // with the fit's key (its directory)
     const fs::path dir = root / "stability" / (fit.method + "-U" + tag(u) + "-" + key);
     const std::string label = "stability (" + fit.method + " closures) U=" + tag(u);
-    const StepOutcome o = steps.run(label, dir, key, args);
+    const StepOutcome o = steps.run({label, dir, key, args});
     if (o.code == kExitInterrupted) require_done(o, label, dir);
     if (o.code != 0) return model_failures[label] = o.last_error, false;
     result = o.output;
@@ -948,7 +694,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
                                         "--set", "fluid.superficial_velocity=" + tag(u), "--frequencies", fl,
                                         "--modes", "0", "--out", dir.string(), "--json"};
     const std::string label = "stability global (" + primary.method + " closures) U=" + tag(u);
-    const StepOutcome o = steps.run(label, dir, key, args);
+    const StepOutcome o = steps.run({label, dir, key, args});
     if (o.code == kExitInterrupted) require_done(o, label, dir);
     if (o.code == 0) primary_global[u] = o.output;
     else model_failures[label] = o.last_error;
@@ -1017,7 +763,7 @@ int pipeline(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
     const fs::path dir = root / "map" / (primary.method + "-" + key);
     std::vector<std::string> args = args0;
     args.insert(args.end(), {"--out", dir.string(), "--json"});
-    const StepOutcome o = steps.run("stability map (" + primary.method + " closures)", dir, key, args);
+    const StepOutcome o = steps.run({"stability map (" + primary.method + " closures)", dir, key, args});
     if (o.code == kExitInterrupted) require_done(o, "stability map", dir);
     if (o.code == 0) map_counts = o.output.value("counts", json()), map_csv = dir / "map.csv";
     else model_failures["stability map"] = o.last_error;
@@ -1290,6 +1036,10 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
   c->app->add_option("--held-out", c->held_out, "frequency left out of the fits and predicted [Hz] (default base.frequency)");
   c->app->add_option("--velocities", c->velocities, "superficial velocities [m/s] (default: the scene's; full adds 0.6 U)")->delimiter(',');
   c->app->add_option("--members", c->members, "ensemble members per (U, f) (default: the size's)");
+  c->app->add_option("--jobs", c->jobs,
+                     "CFD-DEM runs side by side, each a child process on cores/jobs threads (default: one per "
+                     "core, at most the runs; 1: one after another in this process, on all cores)")
+      ->check(CLI::Range(1, 1024));
   c->app->add_option("--closures-from", c->closures_from, "the fit whose closures the models use: stress, response (default), waveform");
   c->app->add_option("--map-x", c->map_x, "stability map x axis KEY=LO:HI:N (default fluid.superficial_velocity around the study)");
   c->app->add_option("--map-y", c->map_y, "stability map y axis KEY=LO:HI:N (default base.frequency up to twice the highest)");
@@ -1303,7 +1053,7 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
 
 int run_pipeline_command(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   try {
-    return pipeline(c, out, err);
+    return run_study(c, out, err);
   } catch (const PipelineStop& s) {
     err << "pipeline: " << s.message << "\n";
     return s.code;

@@ -6,7 +6,8 @@
 // stability with the fitted closures, the stability map with the DEM points on it, and
 // DIR/report.md with PNG figures (gnuplot) and DIR/summary.json (the same numbers).
 //
-// Every step is one `voidwave` command run in-process; its outputs go to a directory
+// Every step is one `voidwave` command, run in-process (the DEM runs: side by side as child
+// processes, one per core, apps/pipeline_steps.hpp); its outputs go to a directory
 // whose name carries the hash of everything the step depends on (the resolved scene of a
 // run, the inputs' hashes and options of an analysis or fit), and a step is done when
 // that directory holds step.json. A stopped pipeline (SIGINT, kill, a crash) rerun with
@@ -37,6 +38,7 @@ struct PipelineCommand {
   double held_out = 0.0;            // frequency left out of the fits [Hz]; 0: base.frequency
   std::vector<double> velocities;   // superficial velocities [m/s]; empty: the size's
   int members = 0;                  // ensemble members per (U, f); 0: the size's
+  int jobs = 0;                     // DEM runs side by side (child processes); 0: one per core
   std::string closures_from = "response";  // the fit whose closures the models use
   std::string map_x, map_y;  // stability map axes KEY=LO:HI:N; empty: U and f around the study
   bool json = false;

@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# The pipeline end to end at its smoke size (issue 8), in two full runs:
-#   1. one process, killed (kill -9) inside its second DEM run once that has a checkpoint,
-#      then the same command again: it reads the finished DEM run back, continues the killed
-#      one from its checkpoint and finishes; report.md with its figures, and the report's
+# The pipeline end to end at its smoke size (issue 8):
+#   1. one process running its DEM runs one after another in-process (--jobs 1), killed
+#      (kill -9) inside its second DEM run once that has a checkpoint, then the same command
+#      again (its DEM runs side by side, the default): it reads the finished DEM run back,
+#      continues the killed one from its checkpoint and finishes; report.md with its figures, and the report's
 #      numbers are the modules' (check.py compares summary.json with every run's analysis
 #      and every fit's closures.toml);
 #   2. the same command once more: every step is read back (none recomputed), same results;
 #   3. mpirun -np 2 (when voidwave was built with MPI and mpirun exists), uninterrupted, into
 #      another directory: the same results as the killed-and-continued single process; without
-#      MPI, an uninterrupted single process instead.
+#      MPI, an uninterrupted single process instead;
+#   4. DEM runs side by side (--jobs 2, child processes, issue 18), the pipeline killed
+#      (kill -9) once two of them have a checkpoint: its children stop and checkpoint, the
+#      same command continues them from their checkpoints: the same results again.
 # usage: pipeline_test.sh VOIDWAVE_BIN WORK_DIR
 set -euo pipefail
 bin="$1" work="$2"
@@ -16,7 +20,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 rm -rf "$work" && mkdir -p "$work"
 
 # 1. kill -9 inside the second DEM run, then the same command.
-"$bin" pipeline --size smoke --out "$work/one" > /dev/null 2> "$work/killed.log" &
+"$bin" pipeline --size smoke --jobs 1 --out "$work/one" > /dev/null 2> "$work/killed.log" &
 pid=$!
 for _ in $(seq 2400); do
   [ "$(ls "$work"/one/dem/*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
@@ -58,4 +62,20 @@ else
   "$bin" pipeline --size smoke --out "$work/plain" --json > "$work/plain.json" 2> "$work/plain.log"
   python3 "$here/check.py" same "$work/one.json" "$work/plain.json"
 fi
+# 4. Side by side, the parent killed: its children checkpoint and stop; the rerun continues them.
+"$bin" pipeline --size smoke --jobs 2 --out "$work/side" > /dev/null 2> "$work/side-killed.log" &
+pid=$!
+for _ in $(seq 2400); do
+  [ "$(ls "$work"/side/dem/*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
+  kill -0 $pid 2> /dev/null || break
+  sleep 0.05
+done
+kill -9 $pid 2> /dev/null || { echo "FAIL: the side-by-side pipeline ended before the kill" >&2; exit 1; }
+wait $pid 2> /dev/null || true
+grep -q "2 side by side on 1 thread(s) each" "$work/side-killed.log" || { echo "FAIL: the DEM runs did not run side by side" >&2; exit 1; }
+"$bin" pipeline --size smoke --jobs 2 --out "$work/side" --json > "$work/side.json" 2> "$work/side.log"
+[ "$(grep -l -- "--restart" "$work"/side/dem/*/step.log | wc -l)" -ge 1 ] || { echo "FAIL: no killed child continued from its checkpoint" >&2; exit 1; }
+grep -q "DEM phase: [0-9]* member(s) in [0-9.e+-]* s wall, [0-9.e+-]* member-simulated s per wall s" "$work/side.log" ||
+  { echo "FAIL: no DEM phase rate line in $work/side.log" >&2; exit 1; }
+python3 "$here/check.py" same "$work/one.json" "$work/side.json"
 echo "pipeline test: passed"

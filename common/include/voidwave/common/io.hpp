@@ -25,4 +25,8 @@ std::string fnv1a_hex(std::string_view text);
 // Memory estimates (stability maps, DEM beds) refuse work past half of it before it starts.
 double physical_memory_bytes();
 
+// The cores this process may run on (sched_getaffinity; at least 1): what side-by-side
+// runs divide.
+int available_cores();
+
 }  // namespace voidwave
