@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <ostream>
 
 #include "format.hpp"
@@ -40,6 +41,14 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
                      "initial transient left out [s] (stress 0, response 6, waveform 2)");
   c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,
                      "Ceres iteration limit (default 100)");
+  c->app
+      ->add_option("--jacobian", c->options.waveform.jacobian,
+                   "waveform: how the model is differentiated: central (default: two model runs per "
+                   "parameter) or sensitivities (the forward sensitivities of one model run: more "
+                   "accurate, slower)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, fitting::ModelJacobian>{{"sensitivities", fitting::ModelJacobian::sensitivities},
+                                                        {"central", fitting::ModelJacobian::central_differences}}));
   c->app->add_flag("--print", c->print, "also print the written closures.toml on stdout");
 }
 
@@ -50,8 +59,10 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   o.response.solver.max_iterations = o.waveform.solver.max_iterations =
       o.stress.solver.max_iterations;
   // Progress on stderr, one line per Ceres iteration (the pipeline shows these too).
-  o.stress.solver.on_iteration = [&err](int iteration, double cost) {
-    err << "  iteration " << iteration << ", cost " << fmt(cost) << "\n" << std::flush;
+  o.stress.solver.on_iteration = [&err](const fitting::SolverOptions::Iteration& i) {
+    err << "  iteration " << i.number << ", cost " << fmt(i.cost) << ", step " << fmt(i.step, 3)
+        << (i.step_taken || i.number == 0 ? "" : " (rejected)") << ", " << fmt(i.seconds, 3) << " s\n"
+        << std::flush;
   };
   o.response.solver.on_iteration = o.waveform.solver.on_iteration = o.stress.solver.on_iteration;
   err << "fit: method " << o.method << ", " << c.runs.size() << " run(s)\n";

@@ -121,7 +121,7 @@ class DirLock {
  public:
   DirLock(const fs::path& dir, std::ostream& err, const std::string& prefix) {
     fs::create_directories(dir);
-    fd_ = ::open((dir / "step.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    fd_ = ::open((dir / "step.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw std::runtime_error((dir / "step.lock").string() + ": cannot open: " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
     err << prefix << "waiting for another process still writing " << dir.string() << " (step.lock)\n" << std::flush;
@@ -142,8 +142,9 @@ class DirLock {
 
 // `EXE ARGS` as a child process: stdin /dev/null, stdout to OUT (truncated), stderr
 // appended to LOG; it gets SIGTERM if this process dies. LOCK_FD is inherited (it holds
-// the directory's lock until the child exits); everything else this process opened is not.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& out, const fs::path& log) {
+// the directory's lock until the child exits); the other steps' locks are close-on-exec.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& out, const fs::path& log,
+            int lock_fd) {
   std::vector<std::string> words{exe};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -163,6 +164,7 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(kExitInterrupted);
     ::dup2(in_fd, 0), ::dup2(out_fd, 1), ::dup2(log_fd, 2);
+    ::fcntl(lock_fd, F_SETFD, 0);  // this step's lock only (the others are close-on-exec)
     ::execv(exe.c_str(), argv.data());
     static const char message[] = "error: the pipeline could not execute voidwave for this step\n";
     [[maybe_unused]] const ssize_t n = ::write(2, message, sizeof message - 1);
@@ -318,12 +320,14 @@ std::vector<StepOutcome> Steps::run_side_by_side(const std::vector<StepSpec>& st
         std::ofstream log(s.dir / "step.log");
         log << "# voidwave " << join_args(s.args) << "\n";
       }
+      const pid_t pid = spawn(voidwave_executable(), s.args, s.dir / "step.out", s.dir / "step.log", lock.fd());
       starting(s);
-      const pid_t pid = spawn(voidwave_executable(), s.args, s.dir / "step.out", s.dir / "step.log");
       children.push_back({todo[next++], pid, std::move(lock), Clock::now(), std::ifstream(s.dir / "step.log"), ""});
     }
-    if (interrupted() && !forwarded) {  // the children checkpoint and stop (a terminal's ^C reached them already)
-      for (const Child& c : children) ::kill(c.pid, interrupt_signal());
+    // A signal: the children checkpoint and stop. SIGTERM whatever came: a terminal's ^C
+    // reached them already, and a second SIGINT would stop them at once, without a checkpoint.
+    if (interrupted() && !forwarded) {
+      for (const Child& c : children) ::kill(c.pid, SIGTERM);
       forwarded = stop = true;
     }
     bool reaped = false;

@@ -6,4 +6,4 @@ add_library(voidwave_fitting src/family.cpp src/data.cpp src/solve.cpp src/resul
 target_include_directories(voidwave_fitting PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 voidwave_library(voidwave_fitting fitting)
-target_link_libraries(voidwave_fitting PUBLIC voidwave_stability Ceres::ceres Eigen3::Eigen)
+target_link_libraries(voidwave_fitting PUBLIC voidwave_stability Ceres::ceres Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX)

@@ -111,18 +111,71 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
               3.0 * std::sqrt(2.0 / 74));  // 76 residuals, 2 parameters
 }
 
+// The waveform tests' bed: nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the
+// probes), 3 s on 32 cells, the contact pressure at scale 0.2107.
+Scene forced_bed_scene() {
+  return Scene::from_string(
+      testing::synthetic_scene(
+          "[twofluid]\ncells = 32\nend_time = 3.0\noutput_interval = 0.02\n"
+          "probe_heights = [0.01, 0.02, 0.03]\n"
+          "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.2107\n"),
+      "<waveform test>");
+}
+
+// The waveform fit's Jacobian (issue 18): the forward sensitivities of one model run against
+// central differences of two model runs per parameter, on the nonlinear forced bed below.
+TEST(FittingVerification, WaveformSensitivitiesAgreeWithCentralDifferences) {
+  const ClosureFamily family("contact", "constant", 0.64);
+  const Scene scene = forced_bed_scene();
+  fitting::WaveformFitOptions o;
+  o.discard = 1.0;
+  o.jacobian = fitting::ModelJacobian::sensitivities;
+  const TwoFluidRun run = twofluid_run_from_scene(scene);
+  const std::vector<double> p{0.3, 0.7}, times = fitting::output_times(run, o.discard);
+  std::vector<fitting::WaveformData> tangent;
+  const auto t0 = std::chrono::steady_clock::now();
+  fitting::waveform_model(run, family, p, times, o);
+  const auto t1 = std::chrono::steady_clock::now();
+  fitting::waveform_model(run, family, p, times, o, &tangent);
+  const auto t2 = std::chrono::steady_clock::now();
+  std::cout << "model run " << std::chrono::duration<double>(t1 - t0).count() << " s, with its sensitivities "
+            << std::chrono::duration<double>(t2 - t1).count() << " s\n";
+  ASSERT_EQ(tangent.size(), p.size());
+  // Central differences at h = 1e-2 relative: truncation ~h^2 = 1e-4 of the derivative, and
+  // the model's noise floor (~1e-6 relative, fit.hpp) over h, 1e-4. (At h = 1e-3, 1e-4 and
+  // 1e-5 they differ from the sensitivities by 1e-3, 1e-2 and 5e-2: that is their noise, not
+  // the sensitivities' error.) Agreement to 1e-3 of each derivative's largest value; measured
+  // 1.5e-4 to 3.7e-4.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double h = 1e-2 * p[i];
+    std::vector<double> up = p, down = p;
+    up[i] += h, down[i] -= h;
+    const fitting::WaveformData a = fitting::waveform_model(run, family, up, times, o),
+                                b = fitting::waveform_model(run, family, down, times, o);
+    for (const bool velocity : {false, true}) {
+      double largest = 0.0, worst = 0.0;
+      for (std::size_t j = 0; j < a.probe_heights.size(); ++j)
+        for (int k = 0; k < o.phase_bins; ++k) {
+          const auto& [hi, lo, s] = velocity ? std::tie(a.particle_velocity, b.particle_velocity, tangent[i].particle_velocity)
+                                             : std::tie(a.solid_fraction, b.solid_fraction, tangent[i].solid_fraction);
+          const double cd = (hi[j][k] - lo[j][k]) / (2.0 * h);
+          largest = std::max(largest, std::abs(cd)), worst = std::max(worst, std::abs(s[j][k] - cd));
+        }
+      std::cout << "d " << (velocity ? "v" : "phi") << " / d p" << i << ": largest " << largest
+                << ", sensitivities - central differences " << worst << "\n";
+      EXPECT_GT(largest, 0.0);
+      EXPECT_LT(worst, 1e-3 * largest) << "parameter " << i << (velocity ? " v" : " phi");
+    }
+  }
+}
+
 TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
   // Nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the probes), 3 s on 32
   // cells, phase averages over the last 2 s at three probes; noise 0.005 in phi and 0.5 mm/s in v
   // per sample, i.e. errors of the bin means 0.005/sqrt(5) (5 samples per bin).
   const ClosureFamily family("contact", "constant", 0.64);
   const std::vector<double> truth{0.2107, 1.0};
-  const Scene scene = Scene::from_string(
-      testing::synthetic_scene(
-          "[twofluid]\ncells = 32\nend_time = 3.0\noutput_interval = 0.02\n"
-          "probe_heights = [0.01, 0.02, 0.03]\n"
-          "[closures.particle_pressure]\nmodel = \"contact\"\ncontact_scale = 0.2107\n"),
-      "<waveform test>");
+  const Scene scene = forced_bed_scene();
   fitting::WaveformFitOptions o;
   o.discard = 1.0;
   const auto start = std::chrono::steady_clock::now();

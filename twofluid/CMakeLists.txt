@@ -7,5 +7,5 @@ target_include_directories(voidwave_twofluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 voidwave_library(voidwave_twofluid twofluid)
 target_link_libraries(voidwave_twofluid
   PUBLIC voidwave_common Ceres::ceres Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)

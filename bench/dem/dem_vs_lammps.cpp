@@ -5,6 +5,9 @@
 //
 //   dem_vs_lammps settle LATTICE_DATA CHECKPOINT     settle as in.settle, write checkpoint
 //   dem_vs_lammps time CHECKPOINT STEPS THREADS      1000 warm-up steps, then time STEPS
+//   dem_vs_lammps vibrated CHECKPOINT STEPS THREADS A F WARMUP
+//                 the base oscillating as z_b = A sin(2πf t) from now (bench/dem/in.vibrated),
+//                 WARMUP steps of it, then time STEPS (neighbour rebuilds inside them)
 //
 // `time` prints one line "voidwave threads=T steps=S atoms=N loop=... s  X particle-steps/s".
 #include <chrono>
@@ -46,7 +49,8 @@ void print_bed(const char* label, const vd::DemSystem& s) {
 int usage() {
   std::fprintf(stderr,
                "usage: dem_vs_lammps settle LATTICE_DATA CHECKPOINT\n"
-               "       dem_vs_lammps time CHECKPOINT STEPS THREADS\n");
+               "       dem_vs_lammps time CHECKPOINT STEPS THREADS\n"
+               "       dem_vs_lammps vibrated CHECKPOINT STEPS THREADS AMPLITUDE FREQUENCY WARMUP\n");
   return 2;
 }
 
@@ -67,11 +71,14 @@ int main(int argc, char** argv) try {
     s.save_checkpoint(argv[3]);
     return report.settled ? 0 : 1;
   }
-  if (mode == "time" && argc == 5) {
+  const bool vibrated = mode == "vibrated" && argc == 8;
+  if ((mode == "time" && argc == 5) || vibrated) {
     const long long steps = std::atoll(argv[3]);
     const int threads = std::atoi(argv[4]);
     auto s = vd::DemSystem::load_checkpoint(argv[2], {threads, 1000});
-    s.run(1000);
+    if (vibrated) s.start_piston({std::atof(argv[5]), std::atof(argv[6])});
+    s.run(vibrated ? std::atoll(argv[7]) : 1000);
+    const long long rebuilds0 = s.neighbour_rebuilds();
     const auto t0 = std::chrono::steady_clock::now();
     s.run(steps);
     const auto t1 = std::chrono::steady_clock::now();
@@ -81,7 +88,7 @@ int main(int argc, char** argv) try {
         "  rebuilds=%lld\n",
         s.threads(), steps, s.size(), loop,
         static_cast<double>(s.size()) * static_cast<double>(steps) / loop,
-        static_cast<long long>(s.neighbour_rebuilds()));
+        static_cast<long long>(s.neighbour_rebuilds() - rebuilds0));
     print_bed("AFTER", s);
     return 0;
   }

@@ -2,12 +2,17 @@
 # voidwave DEM vs LAMMPS, side by side on the anchor workload (../shared/anchors/lammps/):
 # the same lattice (make_lattice.py, seed 12345), settled the same way (in.settle: chunks
 # of 20000 steps until KE < 1e-10 J), the same k_n, e, friction, k_t, γ_t, dt, skin; then
-# 1000 warm-up steps and NSTEPS timed steps on the settled bed by each code.
+# 1000 warm-up steps and NSTEPS timed steps on the settled bed by each code. Then the
+# fair race of issue 18, the same bed vibrated (bench/dem/in.vibrated: the base at
+# z_b = A sin(2πf t), A = 1.5 mm, f = 20 Hz, Γ = 2.41; LAMMPS `fix wall/gran ... wiggle`,
+# voidwave's piston): WARMUP = 40000 steps (0.2 s) of vibration, then NSTEPS timed steps
+# in which both codes rebuild their neighbour lists (the counts are printed).
 #
 #   bench/dem/run_dem_vs_lammps.sh            # REPS=5 NSTEPS=20000, writes the table
 #   bench/dem/run_dem_vs_lammps.sh --smoke    # REPS=1 NSTEPS=2000, no table written
 #
-# Runs alternate (lmp serial, voidwave serial, lmp 2 MPI ranks, voidwave 2 threads) so that
+# Runs alternate (lmp serial, voidwave serial, lmp 2 MPI ranks, voidwave 2 threads, static
+# then vibrated) so that
 # load from other jobs on a shared machine hits both codes alike; each run first waits (up
 # to IDLE_WAIT s) for an idle machine and records the CPU time other processes used during
 # it. The metric is particle-steps per second of the timed loop (LAMMPS: N·steps / the
@@ -38,7 +43,9 @@ cmake --build "$BUILD" -j1 --target dem_vs_lammps > /dev/null
 VW=$BUILD/bench/dem/dem_vs_lammps
 
 mkdir -p "$WORK/logs"
-cp "$ANCHOR"/params.lmp "$ANCHOR"/in.settle "$ANCHOR"/in.bench "$ANCHOR"/make_lattice.py "$WORK"/
+cp "$ANCHOR"/params.lmp "$ANCHOR"/in.settle "$ANCHOR"/in.bench "$ANCHOR"/make_lattice.py "$HERE"/in.vibrated "$WORK"/
+WARMUP=${WARMUP:-$([ $SMOKE = 1 ] && echo 4000 || echo 40000)}
+AMPLITUDE=1.5e-3 FREQUENCY=20
 cd "$WORK"
 python3 make_lattice.py > /dev/null
 export OMP_NUM_THREADS=1
@@ -63,8 +70,9 @@ run_one() {
   /usr/bin/time -f "%U %S" -o "logs/$name.time" "$@" > "logs/$name.out" 2>&1
   read -r b1 _ < <(busy)
   local hz=$(getconf CLK_TCK) rate
-  if [ "$kind" = lmp ]; then
-    rate=$(awk '/^Loop time of/ {k++; if (k == 3) printf "%.6e", $12 * $9 / $4}' "logs/$name.log")
+  if [ "$kind" = lmp ]; then  # in.bench: the third run is the timed one; in.vibrated: the second
+    local timed=$(case $name in *vib*) echo 2 ;; *) echo 3 ;; esac)
+    rate=$(awk -v timed="$timed" '/^Loop time of/ {k++; if (k == timed) printf "%.6e", $12 * $9 / $4}' "logs/$name.log")
   else
     rate=$(awk '/particle-steps\/s/ {for (i = 1; i <= NF; i++) if ($i == "particle-steps/s") print $(i-1)}' "logs/$name.out")
   fi
@@ -79,6 +87,11 @@ for rep in $(seq 1 "$REPS"); do
   run_one vw_serial_r$rep vw "$VW" time settled.vwck "$NSTEPS" 1
   run_one lmp_mpi2_r$rep lmp mpirun --allow-run-as-root -np 2 lmp -in in.bench -var nsteps "$NSTEPS" -log logs/lmp_mpi2_r$rep.log
   run_one vw_omp2_r$rep vw "$VW" time settled.vwck "$NSTEPS" 2
+  lvib=(lmp -in in.vibrated -var nsteps "$NSTEPS" -var warmup "$WARMUP" -var amplitude $AMPLITUDE -var period "$(awk -v f=$FREQUENCY 'BEGIN {print 1 / f}')")
+  run_one lmp_vib_serial_r$rep lmp "${lvib[@]}" -log logs/lmp_vib_serial_r$rep.log
+  run_one vw_vib_serial_r$rep vw "$VW" vibrated settled.vwck "$NSTEPS" 1 $AMPLITUDE $FREQUENCY "$WARMUP"
+  run_one lmp_vib_mpi2_r$rep lmp mpirun --allow-run-as-root -np 2 "${lvib[@]}" -log logs/lmp_vib_mpi2_r$rep.log
+  run_one vw_vib_omp2_r$rep vw "$VW" vibrated settled.vwck "$NSTEPS" 2 $AMPLITUDE $FREQUENCY "$WARMUP"
 done
 
 median() { sort -g | awk '{a[NR] = $1} END {if (NR % 2) print a[(NR + 1) / 2]; else printf "%.6e\n", (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
@@ -86,16 +99,28 @@ m_ls=$(awk '$1 ~ /^lmp_serial/ {print $3}' logs/rates.txt | median)
 m_vs=$(awk '$1 ~ /^vw_serial/ {print $3}' logs/rates.txt | median)
 m_lm=$(awk '$1 ~ /^lmp_mpi2/ {print $3}' logs/rates.txt | median)
 m_vo=$(awk '$1 ~ /^vw_omp2/ {print $3}' logs/rates.txt | median)
+v_ls=$(awk '$1 ~ /^lmp_vib_serial/ {print $3}' logs/rates.txt | median)
+v_vs=$(awk '$1 ~ /^vw_vib_serial/ {print $3}' logs/rates.txt | median)
+v_lm=$(awk '$1 ~ /^lmp_vib_mpi2/ {print $3}' logs/rates.txt | median)
+v_vo=$(awk '$1 ~ /^vw_vib_omp2/ {print $3}' logs/rates.txt | median)
+# Neighbour rebuilds in the timed window of the first vibrated runs (LAMMPS: "Neighbor list builds").
+v_lr=$(awk '/^Neighbor list builds/ {k++; if (k == 2) print $5}' logs/lmp_vib_serial_r1.log)
+v_vr=$(awk '/rebuilds=/ {for (i = 1; i <= NF; i++) if ($i ~ /^rebuilds=/) {sub("rebuilds=", "", $i); print $i}}' logs/vw_vib_serial_r1.out | head -1)
 lmp_bed=$(grep -m1 '^BEFORE' logs/lmp_serial_r1.log || true)
 lmp_settled=$(grep -m1 '^SETTLED' logs/lmp_settle.screen || true)
 vw_settled=$(grep -m1 '^SETTLED' logs/vw_settle.txt || true)
 vw_bed=$(grep -m1 '^BED' logs/vw_settle.txt || true)
-table=$(awk -v ls="$m_ls" -v vs="$m_vs" -v lm="$m_lm" -v vo="$m_vo" -v reps="$REPS" -v n="$NSTEPS" 'BEGIN{
+table=$(awk -v ls="$m_ls" -v vs="$m_vs" -v lm="$m_lm" -v vo="$m_vo" -v reps="$REPS" -v n="$NSTEPS" \
+  -v vls="$v_ls" -v vvs="$v_vs" -v vlm="$v_lm" -v vvo="$v_vo" -v lr="$v_lr" -v vr="$v_vr" -v wu="$WARMUP" 'BEGIN{
   printf "| configuration | LAMMPS particle-steps/s | voidwave particle-steps/s | voidwave / LAMMPS |\n"
   printf "|---|---|---|---|\n"
   printf "| serial (1 rank / 1 thread) | %.3e | %.3e | **%.2f** |\n", ls, vs, vs/ls
   printf "| 2 cores (2 MPI ranks / 2 OpenMP threads) | %.3e | %.3e | **%.2f** |\n", lm, vo, vo/lm
-  printf "\nMedians of %d alternating runs of %d timed steps each (2500 particles).\n", reps, n
+  printf "| vibrated, serial | %.3e | %.3e | **%.2f** |\n", vls, vvs, vvs/vls
+  printf "| vibrated, 2 cores | %.3e | %.3e | **%.2f** |\n", vlm, vvo, vvo/vlm
+  printf "\nMedians of %d alternating runs of %d timed steps each (2500 particles). Vibrated: the base at\n", reps, n
+  printf "A = 1.5 mm, f = 20 Hz (Gamma = 2.41), %d steps of vibration before the timed ones; neighbour\n", wu
+  printf "rebuilds in the timed window (first serial runs): LAMMPS %s, voidwave %s.\n", lr, vr
 }')
 echo "$table"
 if [ $SMOKE = 0 ]; then

@@ -86,11 +86,20 @@ bool ResponseFitOptions::is_valid(std::string* error) const {
 }
 
 bool WaveformFitOptions::is_valid(std::string* error) const {
+  if (jacobian == ModelJacobian::sensitivities && model.method != TimeMethod::cvode_bdf) {
+    if (error)
+      *error = "jacobian = sensitivities needs the cvode-bdf model integrator (model.method = " +
+               std::string(to_string(model.method)) + "): use central differences";
+    return false;
+  }
   return solver.is_valid(error) &&
          check(discard >= 0.0, error, "discard", discard, "must be >= 0 s") &&
          check(phase_bins >= 4, error, "phase_bins", phase_bins, "must be >= 4") &&
          check(relative_step > 0.0 && relative_step < 0.1, error, "relative_step", relative_step,
-               "allowed (0, 0.1)");
+               "allowed (0, 0.1)") &&
+         check(sensitivity_step > 0.0 && sensitivity_step < 1e-3, error, "sensitivity_step", sensitivity_step,
+               "allowed (0, 1e-3)") &&
+         check(threads >= 0 && threads <= 1024, error, "threads", threads, "allowed [0, 1024]");
 }
 
 }  // namespace voidwave::fitting

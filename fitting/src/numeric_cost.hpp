@@ -56,20 +56,51 @@ class SolverResidual final : public ceres::CostFunction {
   double step_;
 };
 
-// The fits whose model is a solver (response, waveform): one residual block of `model`
-// with central differences over `values`, then solve_and_estimate (solve.hpp) with the
-// covariance inflated by the misfit. Returns the scaled residuals; `values` holds the fit.
-inline std::vector<double> solve_solver_model(std::vector<double>& values, int residuals,
-                                              ResidualModel model, double relative_step,
-                                              const SolverOptions& solver, FitResult& r) {
+// A model that gives its own derivatives: residuals at p and, where jacobians[j] is not
+// null, d residuals / d p_j into it (the waveform fit's forward sensitivities).
+using TangentModel = std::function<void(const std::vector<double>& p, double* residuals, double* const* jacobians)>;
+
+class TangentResidual final : public ceres::CostFunction {
+ public:
+  TangentResidual(int parameters, int residuals, TangentModel model) : model_(std::move(model)) {
+    for (int i = 0; i < parameters; ++i) mutable_parameter_block_sizes()->push_back(1);
+    set_num_residuals(residuals);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    std::vector<double> p(parameter_block_sizes().size());
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = parameters[i][0];
+    try {
+      model_(p, residuals, jacobians);
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
+ private:
+  TangentModel model_;
+};
+
+// The fits whose model is a solver (response, waveform): one residual block `cost` over
+// `values`, then solve_and_estimate (solve.hpp) with the covariance inflated by the misfit.
+// Returns the scaled residuals; `values` holds the fit.
+inline std::vector<double> solve_solver_cost(std::vector<double>& values, ceres::CostFunction* cost,
+                                             const SolverOptions& solver, FitResult& r) {
   ceres::Problem problem;
   add_parameter_blocks(problem, values);
   std::vector<double*> blocks;
   for (double& v : values) blocks.push_back(&v);
-  problem.AddResidualBlock(new SolverResidual(static_cast<int>(values.size()), residuals, std::move(model),
-                                              relative_step),
-                           nullptr, blocks);
+  problem.AddResidualBlock(cost, nullptr, blocks);
   return solve_and_estimate(problem, values, solver, true, r);
+}
+
+// ... with central differences of `model`.
+inline std::vector<double> solve_solver_model(std::vector<double>& values, int residuals,
+                                              ResidualModel model, double relative_step,
+                                              const SolverOptions& solver, FitResult& r) {
+  return solve_solver_cost(
+      values, new SolverResidual(static_cast<int>(values.size()), residuals, std::move(model), relative_step), solver, r);
 }
 
 }  // namespace voidwave::fitting::detail

@@ -44,14 +44,14 @@ std::vector<bool> null_space_parameters(ceres::Problem& problem, const std::vect
 // SolverOptions::on_iteration as a Ceres iteration callback; it never stops the solve.
 class IterationReport final : public ceres::IterationCallback {
  public:
-  explicit IterationReport(const std::function<void(int, double)>& report) : report_(report) {}
+  explicit IterationReport(const std::function<void(const SolverOptions::Iteration&)>& report) : report_(report) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    report_(s.iteration, s.cost);
+    report_({s.iteration, s.cost, s.step_norm, s.iteration_time_in_seconds, s.step_is_successful});
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
-  const std::function<void(int, double)>& report_;
+  const std::function<void(const SolverOptions::Iteration&)>& report_;
 };
 }  // namespace
 

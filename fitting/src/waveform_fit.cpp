@@ -4,13 +4,17 @@
 // closures. The wave shape and its harmonics carry mu_p, which the linear response hardly
 // sees. Both data and model are phase-averaged by the same function (common/spectra.hpp),
 // with t = 0 the piston's phase 0 in both.
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
+#include <memory>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/common/spectra.hpp"
 #include "voidwave/twofluid/integrator.hpp"
 
@@ -90,31 +94,90 @@ std::vector<double> output_times(const TwoFluidRun& run, double discard) {
   return t;
 }
 
-WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
-                            const std::vector<double>& p, const std::vector<double>& times,
-                            const WaveformFitOptions& o) {
+namespace {
+
+// The scene's run with the family's closures at p and the fit's model integrator.
+TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
+                      const WaveformFitOptions& o) {
   TwoFluidRun r = run;
   r.column.closures = family.apply(r.column.closures, p.data());
   r.integrator = o.model;
   r.uniform_solid_fraction =
       uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
+  return r;
+}
+
+// The forward-sensitivity problem of the model run at p (twofluid/integrator.hpp): the
+// columns at p + δ_i e_i, δ_i = sensitivity_step |p_i|, and the initial steady bed's
+// derivatives by central differences at relative_step (the steady bed is itself the end of
+// an integration, whose tolerance bounds how small a step it can be differenced at).
+struct Tangent {
+  std::vector<std::unique_ptr<TwoFluidColumn>> columns;
+  SensitivityProblem problem;
+};
+
+std::unique_ptr<Tangent> tangent_problem(const TwoFluidRun& run, const ClosureFamily& family,
+                                         const std::vector<double>& p, const WaveformFitOptions& o) {
+  auto t = std::make_unique<Tangent>();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double scale = p[i] != 0.0 ? std::abs(p[i]) : 1.0;
+    std::vector<double> q = p;
+    q[i] = p[i] + o.sensitivity_step * scale;
+    t->columns.push_back(std::make_unique<TwoFluidColumn>(trial_run(run, family, q, o).column));
+    auto bed = [&](double step) {
+      std::vector<double> b = p;
+      b[i] = p[i] + step;
+      const TwoFluidRun r = trial_run(run, family, b, o);
+      return initial_state(TwoFluidColumn(r.column), r);
+    };
+    const double h = o.relative_step * scale;
+    const std::vector<double> up = bed(h), down = bed(-h);
+    std::vector<double> s0(up.size());
+    for (std::size_t k = 0; k < s0.size(); ++k) s0[k] = (up[k] - down[k]) / (2.0 * h);
+    t->problem.columns.push_back(t->columns.back().get());
+    t->problem.steps.push_back(q[i] - p[i]);
+    t->problem.initial.push_back(std::move(s0));
+    t->problem.scales.push_back(scale);
+  }
+  return t;
+}
+
+}  // namespace
+
+WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
+                            const std::vector<double>& p, const std::vector<double>& times,
+                            const WaveformFitOptions& o, std::vector<WaveformData>* tangent) {
+  const TwoFluidRun r = trial_run(run, family, p, o);
   const TwoFluidColumn column(r.column);
   const std::vector<double> y0 = initial_state(column, r);
-  ColumnIntegrator in(column, y0, 0.0, r.integrator);
+  const std::unique_ptr<Tangent> tp = tangent ? tangent_problem(run, family, p, o) : nullptr;
+  ColumnIntegrator in(column, y0, 0.0, r.integrator, tp ? &tp->problem : nullptr);
   const PistonMotion& piston = r.column.piston;
-  const std::size_t probes = r.probe_heights.size();
+  const std::size_t probes = r.probe_heights.size(), n = tangent ? p.size() : 0;
   std::vector<std::vector<double>> phi(probes), v(probes);
+  // d phi / d p_i and d v / d p_i at each probe: the sampling is linear in the state.
+  std::vector<std::vector<std::vector<double>>> dphi(n, std::vector<std::vector<double>>(probes)), dv = dphi;
   for (double time : times) {
     if (time > 0.0) in.advance_to(time);
     const double zb = piston.position(time), vb = piston.velocity(time);
     for (std::size_t j = 0; j < probes; ++j) {
-      const auto [ph, vel] =
-          sample_column(column, time > 0.0 ? in.state() : y0.data(), r.probe_heights[j] - zb);
+      const double z = r.probe_heights[j] - zb;
+      const auto [ph, vel] = sample_column(column, time > 0.0 ? in.state() : y0.data(), z);
       phi[j].push_back(ph), v[j].push_back(vel + vb);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* s = time > 0.0 ? in.sensitivity(static_cast<int>(i)) : tp->problem.initial[i].data();
+        const auto [dph, dvel] = sample_column(column, s, z);
+        dphi[i][j].push_back(dph), dv[i][j].push_back(dvel);
+      }
     }
   }
   WaveformData d{run, r.probe_heights, times, {}, {}, {}, {}};
   for (std::size_t j = 0; j < probes; ++j) add_probe(d, piston.frequency, times, phi[j], v[j], o);
+  if (tangent) {
+    tangent->assign(n, WaveformData{run, r.probe_heights, times, {}, {}, {}, {}});
+    for (std::size_t i = 0; i < n; ++i)  // the phase means are linear: their derivatives (spreads unused)
+      for (std::size_t j = 0; j < probes; ++j) add_probe((*tangent)[i], piston.frequency, times, dphi[i][j], dv[i][j], o);
+  }
   return d;
 }
 
@@ -135,22 +198,51 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   // A noise-free bin (spread 0) gets the floor: 1e-6 in phi, 1e-6 m/s in v, far below any
   // measured spread and above the model's integration error (~1e-8).
   auto sigma = [](double e) { return std::max(e, 1e-6); };
-  auto model = [&](const std::vector<double>& p, double* res) {
+  // Residual k of data set d, probe j, bin b: (model - data) / error, phi then v.
+  // The data sets' model runs side by side (omp: one thread per run, dynamic: they differ in
+  // length), a failure rethrown after all have ended.
+  const int threads = std::max(1, std::min(o.threads > 0 ? o.threads : available_cores(), static_cast<int>(data.size())));
+  auto model = [&](const std::vector<double>& p, double* res, double* const* jac) {
+    const int sets = static_cast<int>(data.size());
+    std::vector<WaveformData> runs(data.size());
+    std::vector<std::vector<WaveformData>> tangents(data.size());
+    std::vector<std::exception_ptr> failed(data.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+    for (int s = 0; s < sets; ++s) {
+      try {
+        runs[s] = waveform_model(data[s].run, family, p, data[s].times, o, jac ? &tangents[s] : nullptr);
+      } catch (...) {
+        failed[s] = std::current_exception();
+      }
+    }
+    for (const std::exception_ptr& e : failed)
+      if (e) std::rethrow_exception(e);
     int k = 0;
-    for (const WaveformData& d : data) {
-      const WaveformData w = waveform_model(d.run, family, p, d.times, o);
+    for (std::size_t s = 0; s < data.size(); ++s) {
+      const WaveformData& d = data[s];
+      const WaveformData& w = runs[s];
+      const std::vector<WaveformData>& tangent = tangents[s];
       for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
         for (int b = 0; b < o.phase_bins; ++b) {
-          res[k++] = (w.solid_fraction[j][b] - d.solid_fraction[j][b]) /
-                     sigma(d.solid_fraction_error[j][b]);
-          res[k++] = (w.particle_velocity[j][b] - d.particle_velocity[j][b]) /
-                     sigma(d.particle_velocity_error[j][b]);
+          const double sp = sigma(d.solid_fraction_error[j][b]), sv = sigma(d.particle_velocity_error[j][b]);
+          for (std::size_t i = 0; jac && i < p.size(); ++i)
+            if (jac[i]) {
+              jac[i][k] = tangent[i].solid_fraction[j][b] / sp;
+              jac[i][k + 1] = tangent[i].particle_velocity[j][b] / sv;
+            }
+          res[k++] = (w.solid_fraction[j][b] - d.solid_fraction[j][b]) / sp;
+          res[k++] = (w.particle_velocity[j][b] - d.particle_velocity[j][b]) / sv;
         }
     }
   };
   std::vector<double> values = initial;
   const std::vector<double> scaled =
-      detail::solve_solver_model(values, m, model, o.relative_step, o.solver, r);
+      o.jacobian == ModelJacobian::sensitivities
+          ? detail::solve_solver_cost(values, new detail::TangentResidual(static_cast<int>(values.size()), m, model),
+                                      o.solver, r)
+          : detail::solve_solver_model(
+                values, m, [&](const std::vector<double>& p, double* res) { model(p, res, nullptr); },
+                o.relative_step, o.solver, r);
   double ss = 0.0;
   for (double x : scaled) {
     ss += x * x;

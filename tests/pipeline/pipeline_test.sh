@@ -19,16 +19,24 @@ bin="$1" work="$2"
 here="$(cd "$(dirname "$0")" && pwd)"
 rm -rf "$work" && mkdir -p "$work"
 
+# killed DIR LOG ARGS...: the smoke pipeline into DIR (stderr to LOG), killed (kill -9) once
+# two of its DEM runs have a checkpoint.
+killed() {
+  local dir=$1 log=$2
+  shift 2
+  "$bin" pipeline --size smoke "$@" --out "$dir" > /dev/null 2> "$log" &
+  local pid=$!
+  for _ in $(seq 2400); do
+    [ "$(ls "$dir"/dem/*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
+    kill -0 $pid 2> /dev/null || break
+    sleep 0.05
+  done
+  kill -9 $pid 2> /dev/null || { echo "FAIL: the pipeline ($*) ended before the kill" >&2; exit 1; }
+  wait $pid 2> /dev/null || true
+}
+
 # 1. kill -9 inside the second DEM run, then the same command.
-"$bin" pipeline --size smoke --jobs 1 --out "$work/one" > /dev/null 2> "$work/killed.log" &
-pid=$!
-for _ in $(seq 2400); do
-  [ "$(ls "$work"/one/dem/*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
-  kill -0 $pid 2> /dev/null || break
-  sleep 0.05
-done
-kill -9 $pid 2> /dev/null || { echo "FAIL: the pipeline ended before the kill" >&2; exit 1; }
-wait $pid 2> /dev/null || true
+killed "$work/one" "$work/killed.log" --jobs 1
 "$bin" pipeline --size smoke --out "$work/one" --json > "$work/one.json" 2> "$work/one.log"
 grep -q "dem U=.*: done earlier" "$work/one.log" || { echo "FAIL: the finished DEM run was recomputed" >&2; exit 1; }
 grep -q -- "--restart" "$work"/one/dem/*/step.log || { echo "FAIL: the killed DEM run did not continue from its checkpoint" >&2; exit 1; }
@@ -63,15 +71,7 @@ else
   python3 "$here/check.py" same "$work/one.json" "$work/plain.json"
 fi
 # 4. Side by side, the parent killed: its children checkpoint and stop; the rerun continues them.
-"$bin" pipeline --size smoke --jobs 2 --out "$work/side" > /dev/null 2> "$work/side-killed.log" &
-pid=$!
-for _ in $(seq 2400); do
-  [ "$(ls "$work"/side/dem/*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
-  kill -0 $pid 2> /dev/null || break
-  sleep 0.05
-done
-kill -9 $pid 2> /dev/null || { echo "FAIL: the side-by-side pipeline ended before the kill" >&2; exit 1; }
-wait $pid 2> /dev/null || true
+killed "$work/side" "$work/side-killed.log" --jobs 2
 grep -q "2 side by side on 1 thread(s) each" "$work/side-killed.log" || { echo "FAIL: the DEM runs did not run side by side" >&2; exit 1; }
 "$bin" pipeline --size smoke --jobs 2 --out "$work/side" --json > "$work/side.json" 2> "$work/side.log"
 [ "$(grep -l -- "--restart" "$work"/side/dem/*/step.log | wc -l)" -ge 1 ] || { echo "FAIL: no killed child continued from its checkpoint" >&2; exit 1; }

@@ -2,7 +2,8 @@
 
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <nvector/nvector_serial.h>
@@ -39,6 +40,9 @@ struct ColumnIntegrator::Impl {
   SUNMatrix jac = nullptr;
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
+  const SensitivityProblem* sensitivities = nullptr;
+  N_Vector* ys = nullptr;  // the sensitivities (initial, then at t)
+  int sensitivity_count = 0;
   double t = 0.0;
   std::exception_ptr pending;  // an exception caught in a callback, rethrown after the call
 
@@ -49,6 +53,7 @@ struct ColumnIntegrator::Impl {
       else if (options.method == TimeMethod::arkode_imex) ARKStepFree(&mem);
       else ERKStepFree(&mem);
     }
+    if (ys) N_VDestroyVectorArray(ys, sensitivity_count);
     if (ls) SUNLinSolFree(ls);
     if (jac) SUNMatDestroy(jac);
     if (y) N_VDestroy(y);
@@ -74,6 +79,43 @@ struct ColumnIntegrator::Impl {
 
   int rhs(double tt, N_Vector yy, N_Vector ydot, RhsPart part) {
     return guarded([&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
+  }
+
+  // SensitivityProblem's right-hand sides, all n at once: J(t, y) s_i with the model's exact
+  // (automatic-differentiation) Jacobian, plus df/dp_i = (f_{p + δ_i e_i}(t, y) - f_p(t, y)) / δ_i.
+  // The staggered corrector calls this several times at one (t, y): J and df/dp are kept for it.
+  std::vector<double> cached_y, jacobian_values, parameter_rates;
+  double cached_t = std::nan("");
+  int sensitivity_rhs(int n, double tt, N_Vector yy, N_Vector ydot, N_Vector* yS, N_Vector* ySdot) {
+    return guarded([&] {
+      const std::size_t size = static_cast<std::size_t>(N_VGetLength(yy));
+      const double* y0 = N_VGetArrayPointer(yy);
+      const double* f0 = N_VGetArrayPointer(ydot);
+      const auto& cp = column.jacobian_column_starts();
+      const auto& ri = column.jacobian_row_indices();
+      if (!(tt == cached_t) || cached_y.size() != size || !std::equal(y0, y0 + size, cached_y.begin())) {
+        jacobian_values.resize(ri.size());
+        int flag = column.jacobian(tt, y0, jacobian_values.data(), RhsPart::all);
+        if (flag != 0) return flag;
+        parameter_rates.resize(size * static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+          double* rate = parameter_rates.data() + size * static_cast<std::size_t>(i);
+          flag = sensitivities->columns[static_cast<std::size_t>(i)]->rhs(tt, y0, rate, RhsPart::all);
+          if (flag != 0) return flag;
+          const double d = sensitivities->steps[static_cast<std::size_t>(i)];
+          for (std::size_t k = 0; k < size; ++k) rate[k] = (rate[k] - f0[k]) / d;
+        }
+        cached_y.assign(y0, y0 + size), cached_t = tt;
+      }
+      for (int i = 0; i < n; ++i) {
+        const double* si = N_VGetArrayPointer(yS[i]);
+        double* out = N_VGetArrayPointer(ySdot[i]);
+        std::copy_n(parameter_rates.data() + size * static_cast<std::size_t>(i), size, out);
+        for (std::size_t c = 0; c < size; ++c)
+          for (int k = cp[c]; k < cp[c + 1]; ++k) out[ri[static_cast<std::size_t>(k)]] += jacobian_values[static_cast<std::size_t>(k)] * si[c];
+      }
+      return 0;
+    });
   }
 
   int jacobian(double tt, N_Vector yy, SUNMatrix J, RhsPart part) {
@@ -121,6 +163,10 @@ int rhs_transport(double t, N_Vector y, N_Vector yd, void* u) {
 int rhs_relaxation(double t, N_Vector y, N_Vector yd, void* u) {
   return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::relaxation);
 }
+int rhs_sensitivities(int n, double t, N_Vector y, N_Vector yd, N_Vector* yS, N_Vector* ySd, void* u, N_Vector,
+                      N_Vector) {
+  return static_cast<Impl*>(u)->sensitivity_rhs(n, t, y, yd, yS, ySd);
+}
 int jac_all(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vector, N_Vector, N_Vector) {
   return static_cast<Impl*>(u)->jacobian(t, y, J, RhsPart::all);
 }
@@ -129,8 +175,32 @@ int jac_relaxation(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vecto
 }
 }  // namespace
 
+namespace {
+void add_sensitivities(Impl& s, const SensitivityProblem& p) {
+  const int n = static_cast<int>(p.columns.size());
+  if (p.steps.size() != p.columns.size() || p.initial.size() != p.columns.size() || p.scales.size() != p.columns.size() || n == 0)
+    throw std::logic_error("ColumnIntegrator: a sensitivity problem needs columns, steps, initial and scales of one size");
+  s.sensitivities = &p;
+  s.sensitivity_count = n;
+  s.ys = N_VCloneVectorArray(n, s.y);
+  if (!s.ys) throw NumericalError("N_VCloneVectorArray failed");
+  for (int i = 0; i < n; ++i) {
+    const std::vector<double>& s0 = p.initial[static_cast<std::size_t>(i)];
+    if (static_cast<sunindextype>(s0.size()) != N_VGetLength(s.y)) throw std::logic_error("ColumnIntegrator: sensitivity size");
+    std::copy(s0.begin(), s0.end(), N_VGetArrayPointer(s.ys[i]));
+  }
+  s.check(CVodeSensInit(s.mem, n, CV_STAGGERED, rhs_sensitivities, s.ys), "CVodeSensInit");
+  std::vector<double> scales = p.scales;
+  s.check(CVodeSetSensParams(s.mem, nullptr, scales.data(), nullptr), "CVodeSetSensParams");
+  s.check(CVodeSensEEtolerances(s.mem), "CVodeSensEEtolerances");
+  // The steps are chosen for the state alone: with the sensitivities in the error test too
+  // they come out the same to 1e-5 of each derivative and cost 1.8x (the waveform test).
+  s.check(CVodeSetSensErrCon(s.mem, SUNFALSE), "CVodeSetSensErrCon");
+}
+}  // namespace
+
 ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0,
-                                   double t0, const IntegratorOptions& o)
+                                   double t0, const IntegratorOptions& o, const SensitivityProblem* sens)
     : impl_(std::make_unique<Impl>(column, o)) {
   Impl& s = *impl_;
   s.t = t0;
@@ -146,6 +216,8 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
     s.ls = SUNLinSol_KLU(s.y, s.jac, s.ctx);
     if (!s.jac || !s.ls) throw NumericalError("SUNSparseMatrix / SUNLinSol_KLU failed");
   }
+  if (sens && o.method != TimeMethod::cvode_bdf)
+    throw std::logic_error("ColumnIntegrator: sensitivities need cvode-bdf");
   switch (o.method) {
     case TimeMethod::cvode_bdf:
       s.mem = CVodeCreate(CV_BDF, s.ctx);
@@ -157,6 +229,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(CVodeSetJacFn(s.mem, jac_all), "CVodeSetJacFn");
       s.check(CVodeSetMaxNumSteps(s.mem, o.max_steps), "CVodeSetMaxNumSteps");
       s.check(CVodeSetMinStep(s.mem, o.min_step), "CVodeSetMinStep");
+      if (sens) add_sensitivities(s, *sens);
       break;
     case TimeMethod::arkode_imex:
       s.mem = ARKStepCreate(rhs_transport, rhs_relaxation, t0, s.y, s.ctx);
@@ -203,7 +276,13 @@ void ColumnIntegrator::advance_to(double tout) {
   int flag = 0;
   const char* name = "";
   switch (s.options.method) {
-    case TimeMethod::cvode_bdf: flag = CVode(s.mem, tout, s.y, &s.t, CV_NORMAL); name = "CVode"; break;
+    case TimeMethod::cvode_bdf:
+      flag = CVode(s.mem, tout, s.y, &s.t, CV_NORMAL), name = "CVode";
+      if (flag >= 0 && s.ys) {
+        double ts = 0.0;
+        flag = CVodeGetSens(s.mem, &ts, s.ys), name = "CVodeGetSens";
+      }
+      break;
     case TimeMethod::arkode_imex: flag = ARKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ARKStepEvolve"; break;
     case TimeMethod::arkode_erk: flag = ERKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ERKStepEvolve"; break;
   }
@@ -232,6 +311,10 @@ void ColumnIntegrator::advance_to(double tout) {
 
 double ColumnIntegrator::time() const { return impl_->t; }
 const double* ColumnIntegrator::state() const { return N_VGetArrayPointer(impl_->y); }
+const double* ColumnIntegrator::sensitivity(int i) const {
+  if (!impl_->ys || i < 0 || i >= impl_->sensitivity_count) throw std::logic_error("ColumnIntegrator: no such sensitivity");
+  return N_VGetArrayPointer(impl_->ys[i]);
+}
 std::vector<double> ColumnIntegrator::state_copy() const {
   return std::vector<double>(state(), state() + impl_->column.size());
 }

@@ -49,9 +49,15 @@ struct SolverOptions {
   // value: at 1/3 the 3-sigma interval excludes zero (one significant digit at least).
   double identifiability_limit = 1.0 / 3.0;
   bool verbose = false;
-  // Called after every Ceres iteration with its number (0: the starting point) and cost
-  // (half the sum of squared scaled residuals) [-], for a progress display; empty: none.
-  std::function<void(int iteration, double cost)> on_iteration = {};
+  // Called after every Ceres iteration, for a progress display; empty: none.
+  struct Iteration {
+    int number;         // 0: the starting point
+    double cost;        // half the sum of squared scaled residuals [-]
+    double step;        // norm of the parameter step of the iteration (0 at the start)
+    double seconds;     // wall time of the iteration [s]
+    bool step_taken;    // false: the trial step was rejected (the trust region shrinks)
+  };
+  std::function<void(const Iteration&)> on_iteration = {};
   bool is_valid(std::string* error) const;
 };
 
@@ -81,11 +87,30 @@ struct ResponseFitOptions {
   bool is_valid(std::string* error) const;
 };
 
+// How the waveform fit differentiates its model. central_differences (default): two model
+// runs per parameter. sensitivities (cvode-bdf models): one model run carries the forward
+// sensitivities of the discretised model (CVODES, twofluid/integrator.hpp), the initial
+// steady bed's by central differences. The sensitivities are the more accurate (the central
+// differences carry the model's noise floor over their step: 1e-3 of the derivative at
+// the default step, tests/fitting_verification_test.cpp) but not the cheaper: with the
+// exact Jacobian in their right-hand side a run with two of them costs 8x a plain run,
+// against 4 more runs for central differences (results/waveform-fit-speed/).
+enum class ModelJacobian { central_differences, sensitivities };
+
 struct WaveformFitOptions {
   SolverOptions solver = kSolverFitTolerances;
   double discard = 2.0;         // transient left out of the phase averages [s]
   int phase_bins = 20;          // per forcing cycle
-  double relative_step = 1e-3;  // central-difference step, relative to each parameter [-]
+  ModelJacobian jacobian = ModelJacobian::central_differences;
+  // Central-difference step relative to each parameter [-]: of whole model runs
+  // (central_differences), of the initial steady bed (sensitivities).
+  double relative_step = 1e-3;
+  // The sensitivities' directional-difference step relative to each parameter [-]: ~ the
+  // square root of double round-off (twofluid/integrator.hpp SensitivityProblem).
+  double sensitivity_step = 1e-7;
+  // Model runs at once, one per data set (each run's forcing frequency) [-]; 0: one per
+  // available core. The runs are independent: the result is the same for any value.
+  int threads = 0;
   // Model runs: tolerance tight enough that the integration error (~1e-8 relative) is far
   // below the finite-difference truncation (~step^2 ~ 1e-6) and the data noise.
   IntegratorOptions model{TimeMethod::cvode_bdf, 1e-8, 1e-11};
@@ -213,10 +238,11 @@ struct WaveformData {
 };
 WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOptions& options);
 // Phase averages of the time-integrated twofluid model with parameters p sampled at `times`
-// (errors zero).
+// (errors zero). With `tangent`, also their derivatives d/dp_i, one WaveformData per
+// parameter (its means; its errors mean nothing), from the model run's forward sensitivities.
 WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
                             const std::vector<double>& p, const std::vector<double>& times,
-                            const WaveformFitOptions& options);
+                            const WaveformFitOptions& options, std::vector<WaveformData>* tangent = nullptr);
 // The sample times of a twofluid run of `run`: every output_interval from `discard` on.
 std::vector<double> output_times(const TwoFluidRun& run, double discard);
 FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamily& family,

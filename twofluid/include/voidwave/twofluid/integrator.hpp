@@ -1,7 +1,7 @@
 #pragma once
 // Time integration of TwoFluidColumn with SUNDIALS (SUNDIALS examples are the model):
-// CVODE BDF with the KLU sparse direct solver and the exact (automatic-differentiation)
-// Jacobian; ARKODE ARKStep IMEX (transport explicit, drag/buoyancy/viscosity implicit);
+// CVODE BDF (from the CVODES library, which can also carry forward sensitivities) with the
+// KLU sparse direct solver and the exact (automatic-differentiation) Jacobian; ARKODE ARKStep IMEX (transport explicit, drag/buoyancy/viscosity implicit);
 // ARKODE ERKStep (explicit, for comparison). SUNDIALS objects live in RAII wrappers; C++
 // exceptions never cross the C boundary: callbacks catch them, return -1, and the
 // integrator rethrows after the SUNDIALS call. Every SUNDIALS call is checked.
@@ -38,10 +38,26 @@ struct IntegratorStats {
        error_test_failures = 0;
 };
 
+// Forward sensitivities s_i = dy/dp_i of a cvode-bdf run with respect to n model parameters
+// (CVODES, staggered corrector, the sensitivities in the error test with the weights of
+// |p_i|): columns[i] is the column at p + steps[i] e_i (the same run otherwise), initial[i]
+// = dy0/dp_i, scales[i] = |p_i| (or 1 where p_i = 0). The sensitivity right-hand side is
+// the directional difference (f_{p + δ_i e_i}(t, y + δ_i s_i) - f_p(t, y)) / δ_i = J s_i +
+// df/dp_i to first order in δ_i: the tangent of the discretised model at one right-hand
+// side per sensitivity (the exact J s_i through the automatic-differentiation Jacobian
+// gives the same derivatives to 1e-5 and costs 2.7x more in the waveform test); δ_i ~ 1e-7
+// |p_i| (the square root of double round-off) keeps truncation and round-off near 1e-7.
+struct SensitivityProblem {
+  std::vector<const TwoFluidColumn*> columns;
+  std::vector<double> steps;
+  std::vector<std::vector<double>> initial;
+  std::vector<double> scales;
+};
+
 class ColumnIntegrator {
  public:
   ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0, double t0,
-                   const IntegratorOptions& options);
+                   const IntegratorOptions& options, const SensitivityProblem* sensitivities = nullptr);
   ~ColumnIntegrator();
   ColumnIntegrator(const ColumnIntegrator&) = delete;
   ColumnIntegrator& operator=(const ColumnIntegrator&) = delete;
@@ -52,6 +68,8 @@ class ColumnIntegrator {
   double time() const;
   const double* state() const;
   std::vector<double> state_copy() const;
+  // s_i at time(), with sensitivities (the state()'s layout).
+  const double* sensitivity(int i) const;
   IntegratorStats stats() const;
 
   struct Impl;
