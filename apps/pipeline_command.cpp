@@ -396,6 +396,62 @@ std::vector<std::string> with_sets(std::vector<std::string> args, const std::vec
 }
 
 
+// 1. This rank's DEM runs (dealt round robin), side by side: this rank's share of the
+// cores, one member per core when there are as many members as cores (a 2500-bead member
+// runs 1.6x more members per hour that way than one multithreaded member at a time,
+// results/ensemble-throughput/), the cores split over the members otherwise. dem.threads
+// changes no result (bitwise), so it is not part of a run's hash.
+struct DemPhase {
+  int status = 0;       // 0: all done; else the first failure's exit code, or kExitInterrupted
+  std::string failure;  // the first failed run and its error
+};
+
+DemPhase run_dem_phase(const std::vector<DemRun>& runs, const Ranks& ranks, int jobs_option, const fs::path& scene_file,
+                       double duration, Steps& steps, std::ostream& err) {
+  std::vector<StepSpec> mine;
+  std::vector<std::size_t> mine_index;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (static_cast<int>(i % ranks.size()) != ranks.rank()) continue;
+    mine_index.push_back(i);
+    mine.push_back({runs[i].label, runs[i].dir, runs[i].hash, {}});
+  }
+  const int share = std::max(1, available_cores() / ranks.size());
+  const int jobs = std::max(1, std::min(jobs_option > 0 ? jobs_option : share, static_cast<int>(mine.size())));
+  const int threads = std::max(1, share / jobs);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const DemRun& r = runs[mine_index[k]];
+    std::vector<std::string> args = with_sets({"dem", scene_file.string()}, r.sets);
+    args.insert(args.end(), {"--set", "dem.threads=" + std::to_string(threads)});
+    if (fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json"))
+      args.push_back("--restart"), args.push_back((r.dir / "dem.ckpt").string());
+    args.insert(args.end(), {"--out", r.dir.string(), "--json"});
+    mine[k].args = args;
+  }
+  const std::string said = ranks.rank() == 0 ? "pipeline: " : "pipeline[rank " + std::to_string(ranks.rank()) + "]: ";
+  err << said << mine.size()
+      << " CFD-DEM run(s) here, " << jobs << " side by side on " << threads << " thread(s) each (" << share
+      << " core(s); --jobs)\n";
+  const auto dem_start = std::chrono::steady_clock::now();
+  const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(mine, jobs, false);
+  const double dem_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
+  DemPhase phase;
+  int computed_members = 0;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const StepOutcome& o = dem_outcomes[k];
+    computed_members += !o.cached && !o.skipped && o.code == 0;
+    if (o.skipped || o.code == 0 || phase.status != 0) continue;
+    phase.status = o.code;
+    phase.failure = mine[k].label + ": " + o.last_error + " (log " + (mine[k].dir / "step.log").string() + ")";
+  }
+  if (interrupted()) phase.status = kExitInterrupted;
+  // Members per hour is what the statistics cost (issue 18): the DEM phase's rate.
+  if (computed_members > 0)
+    err << said << "DEM phase: "
+        << computed_members << " member(s) in " << fmt(dem_wall, 3) << " s wall, "
+        << fmt(computed_members * duration / dem_wall, 3) << " member-simulated s per wall s\n";
+  return phase;
+}
+
 int run_study(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
   const auto start = std::chrono::steady_clock::now();
   const Ranks ranks;
@@ -492,50 +548,7 @@ int run_study(const PipelineCommand& c, std::ostream& out, std::ostream& err) {
       steps.plan("stability", 2 * held + 1 + 2 * held);  // local and global per U, the map, held-out locals
     }
   }
-  // Side by side: this rank's share of the cores, one member per core when there are as
-  // many members as cores (a 2500-bead member runs 1.4x faster per core on one thread than
-  // on two, results/ensemble-throughput/), the cores split over the members otherwise.
-  // dem.threads changes no result (bitwise), so it is not part of a run's hash.
-  std::vector<StepSpec> mine;
-  std::vector<std::size_t> mine_index;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (static_cast<int>(i % ranks.size()) != ranks.rank()) continue;
-    mine_index.push_back(i);
-    mine.push_back({runs[i].label, runs[i].dir, runs[i].hash, {}});
-  }
-  const int share = std::max(1, available_cores() / ranks.size());
-  const int jobs = std::max(1, std::min(c.jobs > 0 ? c.jobs : share, static_cast<int>(mine.size())));
-  const int threads = std::max(1, share / jobs);
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    const DemRun& r = runs[mine_index[k]];
-    std::vector<std::string> args = with_sets({"dem", scene_file.string()}, r.sets);
-    args.insert(args.end(), {"--set", "dem.threads=" + std::to_string(threads)});
-    if (fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json"))
-      args.push_back("--restart"), args.push_back((r.dir / "dem.ckpt").string());
-    args.insert(args.end(), {"--out", r.dir.string(), "--json"});
-    mine[k].args = args;
-  }
-  const std::string said = ranks.rank() == 0 ? "pipeline: " : "pipeline[rank " + std::to_string(ranks.rank()) + "]: ";
-  err << said << mine.size()
-      << " CFD-DEM run(s) here, " << jobs << " side by side on " << threads << " thread(s) each (" << share
-      << " core(s); --jobs)\n";
-  const auto dem_start = std::chrono::steady_clock::now();
-  const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(mine, jobs, false);
-  const double dem_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
-  int status = 0, computed_members = 0;
-  std::string failure;
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    const StepOutcome& o = dem_outcomes[k];
-    computed_members += !o.cached && !o.skipped && o.code == 0;
-    if (o.skipped || o.code == 0 || status != 0) continue;
-    status = o.code, failure = mine[k].label + ": " + o.last_error + " (log " + (mine[k].dir / "step.log").string() + ")";
-  }
-  if (interrupted()) status = kExitInterrupted;
-  // Members per hour is what the statistics cost (issue 18): the DEM phase's rate.
-  if (computed_members > 0)
-    err << said << "DEM phase: "
-        << computed_members << " member(s) in " << fmt(dem_wall, 3) << " s wall, "
-        << fmt(computed_members * duration / dem_wall, 3) << " member-simulated s per wall s\n";
+  const auto [status, failure] = run_dem_phase(runs, ranks, c.jobs, scene_file, duration, steps, err);
   const int all = ranks.max_status(status);
   if (ranks.rank() != 0) return status;
   if (all != 0) {

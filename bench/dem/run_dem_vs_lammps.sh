@@ -5,14 +5,17 @@
 # 1000 warm-up steps and NSTEPS timed steps on the settled bed by each code. Then the
 # fair race of issue 18, the same bed vibrated (bench/dem/in.vibrated: the base at
 # z_b = A sin(2πf t), A = 1.5 mm, f = 20 Hz, Γ = 2.41; LAMMPS `fix wall/gran ... wiggle`,
-# voidwave's piston): WARMUP = 40000 steps (0.2 s) of vibration, then NSTEPS timed steps
-# in which both codes rebuild their neighbour lists (the counts are printed).
+# voidwave's piston): WARMUP = 400000 steps (2 s) of vibration, then NSTEPS timed steps
+# in which both codes rebuild their neighbour lists (the counts are printed). The warm-up
+# is long because the two bases start differently (LAMMPS's wiggle A (1 - cos ωt) at rest,
+# voidwave's piston A sin ωt at full speed): after 0.2 s the beds still differ (1221 against
+# 840 rebuilds), after 2 s they agree (772 against 822; results/dem-vs-lammps/README.md).
 #
 #   bench/dem/run_dem_vs_lammps.sh            # REPS=5 NSTEPS=20000, writes the table
 #   bench/dem/run_dem_vs_lammps.sh --smoke    # REPS=1 NSTEPS=2000, no table written
 #
 # Runs alternate (lmp serial, voidwave serial, lmp 2 MPI ranks, voidwave 2 threads, static
-# then vibrated) so that
+# then vibrated; about 10 minutes for REPS=3) so that
 # load from other jobs on a shared machine hits both codes alike; each run first waits (up
 # to IDLE_WAIT s) for an idle machine and records the CPU time other processes used during
 # it. The metric is particle-steps per second of the timed loop (LAMMPS: N·steps / the
@@ -44,7 +47,7 @@ VW=$BUILD/bench/dem/dem_vs_lammps
 
 mkdir -p "$WORK/logs"
 cp "$ANCHOR"/params.lmp "$ANCHOR"/in.settle "$ANCHOR"/in.bench "$ANCHOR"/make_lattice.py "$HERE"/in.vibrated "$WORK"/
-WARMUP=${WARMUP:-$([ $SMOKE = 1 ] && echo 4000 || echo 40000)}
+WARMUP=${WARMUP:-$([ $SMOKE = 1 ] && echo 4000 || echo 400000)}
 AMPLITUDE=1.5e-3 FREQUENCY=20
 cd "$WORK"
 python3 make_lattice.py > /dev/null
@@ -104,7 +107,7 @@ v_vs=$(awk '$1 ~ /^vw_vib_serial/ {print $3}' logs/rates.txt | median)
 v_lm=$(awk '$1 ~ /^lmp_vib_mpi2/ {print $3}' logs/rates.txt | median)
 v_vo=$(awk '$1 ~ /^vw_vib_omp2/ {print $3}' logs/rates.txt | median)
 # Neighbour rebuilds in the timed window of the first vibrated runs (LAMMPS: "Neighbor list builds").
-v_lr=$(awk '/^Neighbor list builds/ {k++; if (k == 2) print $5}' logs/lmp_vib_serial_r1.log)
+v_lr=$(awk '/^Neighbor list builds/ {n = $5} END {print n}' logs/lmp_vib_serial_r1.log)  # the timed run's (the warm-up prints none)
 v_vr=$(awk '/rebuilds=/ {for (i = 1; i <= NF; i++) if ($i ~ /^rebuilds=/) {sub("rebuilds=", "", $i); print $i}}' logs/vw_vib_serial_r1.out | head -1)
 lmp_bed=$(grep -m1 '^BEFORE' logs/lmp_serial_r1.log || true)
 lmp_settled=$(grep -m1 '^SETTLED' logs/lmp_settle.screen || true)

@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <vector>
 
@@ -20,8 +21,10 @@ using ResidualModel = std::function<void(const std::vector<double>& p, double* r
 
 class SolverResidual final : public ceres::CostFunction {
  public:
-  SolverResidual(int parameters, int residuals, ResidualModel model, double relative_step)
-      : model_(std::move(model)), step_(relative_step) {
+  // threads > 1: the 2n perturbed model runs of a Jacobian go side by side (OpenMP), for a
+  // model that is safe to call concurrently (the waveform fit's time integrations).
+  SolverResidual(int parameters, int residuals, ResidualModel model, double relative_step, int threads = 1)
+      : model_(std::move(model)), step_(relative_step), threads_(threads) {
     for (int i = 0; i < parameters; ++i) mutable_parameter_block_sizes()->push_back(1);
     set_num_residuals(residuals);
   }
@@ -34,16 +37,28 @@ class SolverResidual final : public ceres::CostFunction {
     try {
       model_(p, residuals);
       if (!jacobians) return true;
-      std::vector<double> plus(m), minus(m);
+      // Run k: parameter k / 2, plus (k even) or minus (k odd) its step.
+      std::vector<std::vector<double>> shifted(2 * static_cast<std::size_t>(n));
+      std::vector<std::exception_ptr> failed(shifted.size());
+#pragma omp parallel for num_threads(threads_) schedule(dynamic)
+      for (int k = 0; k < 2 * n; ++k) {
+        const int j = k / 2;
+        if (!jacobians[j]) continue;
+        try {
+          std::vector<double> q = p;
+          q[j] = p[j] + (k % 2 == 0 ? 1.0 : -1.0) * step_ * std::abs(p[j]);
+          shifted[k].resize(m);
+          model_(q, shifted[k].data());
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+      }
+      for (const std::exception_ptr& e : failed)
+        if (e) std::rethrow_exception(e);
       for (int j = 0; j < n; ++j) {
         if (!jacobians[j]) continue;
         const double h = step_ * std::abs(p[j]);
-        std::vector<double> q = p;
-        q[j] = p[j] + h;
-        model_(q, plus.data());
-        q[j] = p[j] - h;
-        model_(q, minus.data());
-        for (int i = 0; i < m; ++i) jacobians[j][i] = (plus[i] - minus[i]) / (2.0 * h);
+        for (int i = 0; i < m; ++i) jacobians[j][i] = (shifted[2 * j][i] - shifted[2 * j + 1][i]) / (2.0 * h);
       }
       return true;
     } catch (const std::exception&) {
@@ -54,6 +69,7 @@ class SolverResidual final : public ceres::CostFunction {
  private:
   ResidualModel model_;
   double step_;
+  int threads_;
 };
 
 // A model that gives its own derivatives: residuals at p and, where jacobians[j] is not
@@ -98,9 +114,10 @@ inline std::vector<double> solve_solver_cost(std::vector<double>& values, ceres:
 // ... with central differences of `model`.
 inline std::vector<double> solve_solver_model(std::vector<double>& values, int residuals,
                                               ResidualModel model, double relative_step,
-                                              const SolverOptions& solver, FitResult& r) {
+                                              const SolverOptions& solver, FitResult& r, int threads = 1) {
   return solve_solver_cost(
-      values, new SolverResidual(static_cast<int>(values.size()), residuals, std::move(model), relative_step), solver, r);
+      values, new SolverResidual(static_cast<int>(values.size()), residuals, std::move(model), relative_step, threads),
+      solver, r);
 }
 
 }  // namespace voidwave::fitting::detail

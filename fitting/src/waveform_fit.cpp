@@ -9,6 +9,7 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <omp.h>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
@@ -199,15 +200,16 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   // measured spread and above the model's integration error (~1e-8).
   auto sigma = [](double e) { return std::max(e, 1e-6); };
   // Residual k of data set d, probe j, bin b: (model - data) / error, phi then v.
-  // The data sets' model runs side by side (omp: one thread per run, dynamic: they differ in
-  // length), a failure rethrown after all have ended.
-  const int threads = std::max(1, std::min(o.threads > 0 ? o.threads : available_cores(), static_cast<int>(data.size())));
+  // Model runs side by side (OpenMP, dynamic: they differ in length), a failure rethrown
+  // after all have ended: the central differences' 2n perturbed runs, and in each the data
+  // sets' runs (one thread each inside a Jacobian's parallel region).
+  const int threads = std::max(1, o.threads > 0 ? o.threads : available_cores());
   auto model = [&](const std::vector<double>& p, double* res, double* const* jac) {
     const int sets = static_cast<int>(data.size());
     std::vector<WaveformData> runs(data.size());
     std::vector<std::vector<WaveformData>> tangents(data.size());
     std::vector<std::exception_ptr> failed(data.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic)
+#pragma omp parallel for num_threads(omp_in_parallel() ? 1 : threads) schedule(dynamic)
     for (int s = 0; s < sets; ++s) {
       try {
         runs[s] = waveform_model(data[s].run, family, p, data[s].times, o, jac ? &tangents[s] : nullptr);
@@ -242,7 +244,7 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
                                       o.solver, r)
           : detail::solve_solver_model(
                 values, m, [&](const std::vector<double>& p, double* res) { model(p, res, nullptr); },
-                o.relative_step, o.solver, r);
+                o.relative_step, o.solver, r, threads);
   double ss = 0.0;
   for (double x : scaled) {
     ss += x * x;

@@ -108,8 +108,9 @@ struct WaveformFitOptions {
   // The sensitivities' directional-difference step relative to each parameter [-]: ~ the
   // square root of double round-off (twofluid/integrator.hpp SensitivityProblem).
   double sensitivity_step = 1e-7;
-  // Model runs at once, one per data set (each run's forcing frequency) [-]; 0: one per
-  // available core. The runs are independent: the result is the same for any value.
+  // Model runs at once [-]: a Jacobian's perturbed runs (central differences), else the data
+  // sets' runs; 0: one per available core. The runs are independent: the result is the
+  // same for any value.
   int threads = 0;
   // Model runs: tolerance tight enough that the integration error (~1e-8 relative) is far
   // below the finite-difference truncation (~step^2 ~ 1e-6) and the data noise.
