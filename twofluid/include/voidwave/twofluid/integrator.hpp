@@ -39,14 +39,16 @@ struct IntegratorStats {
 };
 
 // Forward sensitivities s_i = dy/dp_i of a cvode-bdf run with respect to n model parameters
-// (CVODES, staggered corrector, the sensitivities in the error test with the weights of
-// |p_i|): columns[i] is the column at p + steps[i] e_i (the same run otherwise), initial[i]
-// = dy0/dp_i, scales[i] = |p_i| (or 1 where p_i = 0). The sensitivity right-hand side is
-// the directional difference (f_{p + δ_i e_i}(t, y + δ_i s_i) - f_p(t, y)) / δ_i = J s_i +
-// df/dp_i to first order in δ_i: the tangent of the discretised model at one right-hand
-// side per sensitivity (the exact J s_i through the automatic-differentiation Jacobian
-// gives the same derivatives to 1e-5 and costs 2.7x more in the waveform test); δ_i ~ 1e-7
-// |p_i| (the square root of double round-off) keeps truncation and round-off near 1e-7.
+// (CVODES, staggered corrector; the steps are chosen for the state alone, the sensitivities'
+// error weights are those of |p_i|): columns[i] is the column at p + steps[i] e_i (the same
+// run otherwise), initial[i] = dy0/dp_i, scales[i] = |p_i| (or 1 where p_i = 0). The problem
+// must outlive the integrator. The sensitivity right-hand side is J(t, y) s_i + df/dp_i:
+// the model's exact (automatic-differentiation) Jacobian, evaluated once per (t, y), and
+// df/dp_i by the forward difference (f_{p + δ_i e_i} - f_p) / δ_i, δ_i ~ 1e-7 |p_i| (the
+// square root of double round-off: truncation and round-off both near 1e-7). That Jacobian
+// per step makes a run with two sensitivities cost ~8x a plain run. A directional
+// difference (f_{p + δ e_i}(y + δ s_i) - f_p(y)) / δ instead of J s_i costs 3.3x but stalled
+// the staggered corrector on the quick study's beds (results/waveform-fit-speed/).
 struct SensitivityProblem {
   std::vector<const TwoFluidColumn*> columns;
   std::vector<double> steps;
