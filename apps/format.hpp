@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace voidwave {
 
@@ -15,6 +16,13 @@ inline std::string fmt(double x, int precision = 6) {
   std::ostringstream s;
   s << std::setprecision(precision) << x;
   return s.str();
+}
+
+// The words of v with sep between them.
+inline std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
 }
 
 // A JSON number, or null where the quantity is not defined (NaN, inf).

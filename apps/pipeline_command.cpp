@@ -54,11 +54,6 @@ double number_of(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
 
-std::string join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
 
 // A step key from its command line, without the output directory in it: the same study
 // run into another (or a moved) directory has the same keys.
@@ -427,7 +422,7 @@ DemPhase run_dem_phase(const std::vector<DemRun>& runs, const Ranks& ranks, int 
     args.insert(args.end(), {"--out", r.dir.string(), "--json"});
     mine[k].args = args;
   }
-  const std::string said = ranks.rank() == 0 ? "pipeline: " : "pipeline[rank " + std::to_string(ranks.rank()) + "]: ";
+  const std::string said = steps.prefix();
   err << said << mine.size()
       << " CFD-DEM run(s) here, " << jobs << " side by side on " << threads << " thread(s) each (" << share
       << " core(s); --jobs)\n";

@@ -37,12 +37,6 @@ std::string& executable() {
   return path;
 }
 
-std::string join_args(const std::vector<std::string>& args) {
-  std::string s;
-  for (std::size_t i = 0; i < args.size(); ++i) s += (i ? " " : "") + args[i];
-  return s;
-}
-
 std::string last_line_with(const std::string& text, const std::string& what) {
   std::istringstream s(text);
   std::string line, last;
@@ -270,7 +264,7 @@ StepOutcome Steps::run(const StepSpec& step, bool keep_failure) {
       std::ofstream file(step.dir / "step.log");
       LogTee tee(*file.rdbuf(), [&](const std::string& line) { show_progress(active_.size() - 1, line); });
       std::ostream log(&tee);
-      log << "# voidwave " << join_args(step.args) << "\n" << std::flush;
+      log << "# voidwave " << join(step.args, " ") << "\n" << std::flush;
       code = run_cli(step.args, out, log);
       log.flush();
     }
@@ -318,7 +312,7 @@ std::vector<StepOutcome> Steps::run_side_by_side(const std::vector<StepSpec>& st
       DirLock lock(s.dir, err_, prefix());
       {
         std::ofstream log(s.dir / "step.log");
-        log << "# voidwave " << join_args(s.args) << "\n";
+        log << "# voidwave " << join(s.args, " ") << "\n";
       }
       const pid_t pid = spawn(voidwave_executable(), s.args, s.dir / "step.out", s.dir / "step.log", lock.fd());
       starting(s);

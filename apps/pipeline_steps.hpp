@@ -83,6 +83,8 @@ class Steps {
   // the pipeline before its next step.
   void stop_on_interrupt() { stop_on_interrupt_ = true; }
   const nlohmann::json& timings() const { return timings_; }
+  // "pipeline: " on rank 0, "pipeline[rank R]: " on the others: every console line's start.
+  std::string prefix() const;
   double computed_seconds() const { return computed_; }
 
  private:
@@ -99,7 +101,6 @@ class Steps {
   bool read_back(const StepSpec& step, bool keep_failure, StepOutcome& o);
   void starting(const StepSpec& step);
   StepOutcome conclude(const StepSpec& step, int code, double seconds, bool keep_failure);
-  std::string prefix() const;
   void record(const std::string& label, const StepOutcome& o);
   std::string study_progress() const;
   void show_progress(std::size_t active, const std::string& line);
