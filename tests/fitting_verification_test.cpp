@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -73,6 +74,7 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
   const ClosureFamily family("linear", "constant", 0.64);
   const std::vector<double> truth{6.0, 1.0};
   fitting::ResponseFitOptions o;
+  o.linearisation_correction = false;  // the data are the linear model's own, not twofluid runs'
   std::vector<fitting::ResponseData> data;
   std::mt19937_64 rng(7);
   for (const auto& [U, f] : std::vector<std::pair<double, double>>{{0.03, 1.0}, {0.03, 2.0}}) {
@@ -109,6 +111,60 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
   EXPECT_GE(digits(r.values[1], truth[1]), 2.0);
   EXPECT_NEAR(r.residuals.reduced_chi_square, 1.0,
               3.0 * std::sqrt(2.0 / 74));  // 76 residuals, 2 parameters
+}
+
+// The response fit on its own model's noise-free data (issue 16): twofluid runs (muscl, the
+// time-integrated nonlinear model, A = 0.1 mm at 1 and 2 Hz, 12 s on the small bed above
+// on 160 cells: on 64, 96 and 128 cells the muscl run fails at 0.3 s in the
+// freeboard, phi ~ -1e-50; a robustness defect of its own),
+// read as `voidwave fit --method response` reads a run directory. The linear response of a
+// limited scheme is not the limited scheme's small-amplitude response: before the fit
+// removed that bias it landed 1.9 % from P' while reporting +-0.07 % (issue 16). Now the
+// reported error must bound the error, and the correction must be what moved the estimate.
+TEST(FittingVerification, ResponseFitErrorBoundsItsOwnModelsLinearisationBias) {
+  const ClosureFamily family("linear", "constant", 0.64);
+  const std::vector<double> truth{6.0, 1.0};
+  fitting::ResponseFitOptions o;
+  std::vector<fitting::ResponseData> data;
+  const auto root = std::filesystem::temp_directory_path() /
+                    ("voidwave_fit_response_bias_" + std::to_string(::getpid()));
+  for (double f : {1.0, 2.0}) {
+    const std::string toml = testing::synthetic_scene(
+        "[closures.particle_pressure]\nmodel = \"linear\"\nslope = 6.0\n"
+        "[closures.particle_viscosity]\nmodel = \"constant\"\nvalue = 1.0\n"
+        "[twofluid]\nscheme = \"muscl\"\nend_time = 12.0\noutput_interval = 0.02\n"
+        "checkpoint_interval = 0.0\n");
+    const Scene scene = Scene::from_string(
+        toml, "<response bias test>",
+        {"particles.count=1000", "twofluid.cells=160", "base.amplitude=1e-4",
+         f == 1.0 ? "base.frequency=1" : "base.frequency=2"});
+    const auto dir = root / (f == 1.0 ? "f1" : "f2");
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "scene.toml") << "# resolved scene\n" << scene.to_toml();
+    run_twofluid(twofluid_run_from_scene(scene), dir, "# response bias test\n");
+    fitting::ResponseData d = fitting::read_response_data(fitting::RunDirectory::read(dir), o);
+    double peak = 0.0;
+    for (const auto& v : d.harmonic) peak = std::max(peak, std::abs(v));
+    for (double& e : d.error) e = 1e-3 * peak;  // a stated error: the data are noise-free
+    data.push_back(d);
+  }
+  const fitting::FitResult r = fitting::fit_response(data, family, {4.5, 0.75}, o);
+  report(r, truth);
+  for (std::size_t i = 0; i < r.uncorrected_values.size(); ++i)
+    std::cout << "  uncorrected " << r.keys[i] << " = " << r.uncorrected_values[i] << " +- "
+              << r.statistical_errors[i] << " (statistical), correction "
+              << r.linearisation_correction[i] << "\n";
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_TRUE(r.determined[i]) << r.keys[i];
+    EXPECT_LT(std::abs(r.values[i] - truth[i]), r.standard_errors[i]) << r.keys[i];
+    // The bound is not bought with a useless bar: within 5 % (the bias was 1.9 %).
+    EXPECT_LT(r.standard_errors[i], 0.05 * truth[i]) << r.keys[i];
+  }
+  // The test has teeth: the uncorrected P' is outside 3 of its statistical errors.
+  ASSERT_EQ(r.uncorrected_values.size(), truth.size());
+  ASSERT_EQ(r.statistical_errors.size(), truth.size());
+  EXPECT_GT(std::abs(r.uncorrected_values[0] - truth[0]), 3.0 * r.statistical_errors[0]);
+  std::filesystem::remove_all(root);
 }
 
 // The waveform tests' bed: nonlinear forcing (A = 1 mm at 2 Hz: phi swings 0.36-0.54 at the

@@ -5,15 +5,21 @@
 // fixes P' (and the drag's slip exponent m, which the Di Felice law fixes here); it hardly
 // sees mu_p (PHYSICS.md §6, "Identifiability"), which the fit then reports as not determined.
 #include <cmath>
+#include <exception>
+#include <iomanip>
 #include <map>
 #include <numbers>
+#include <omp.h>
+#include <sstream>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/spectra.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/stability/global.hpp"
+#include "voidwave/twofluid/integrator.hpp"
 
 namespace voidwave::fitting {
 namespace {
@@ -55,6 +61,7 @@ ResponseData read_response_data(const RunDirectory& run, const ResponseFitOption
     if (!std::isfinite(r[cp])) finite[r[ch]] = false;
     series[r[ch]].first.push_back(r[ct]);
     series[r[ch]].second.push_back(r[cp]);
+    d.record_end = std::max(d.record_end, r[ct]);
   }
   const double bed_height = d.run.solid_height / d.run.uniform_solid_fraction;
   for (const auto& [z, s] : series) {
@@ -116,20 +123,14 @@ std::vector<C> response_model(const ResponseData& data, const ClosureFamily& fam
   return response_models({data}, family, p, o).front();
 }
 
-FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamily& family,
-                       const std::vector<double>& initial, const ResponseFitOptions& o) {
-  std::string error;
-  if (!o.is_valid(&error)) throw InputError("response fit options: " + error);
-  if (data.empty()) throw InputError("response fit: no data");
+namespace {
+
+// One fit of the linear model to `data` (the Ceres solve and the residual summary).
+FitResult fit_linear_response(const std::vector<ResponseData>& data, const ClosureFamily& family,
+                              const std::vector<double>& initial, const ResponseFitOptions& o) {
   FitResult r = detail::empty_result("response", family, initial);
   int m = 0;
   for (const ResponseData& d : data) m += 2 * static_cast<int>(d.heights.size());
-  for (const ResponseData& d : data)
-    for (double e : d.error)
-      if (!(e > 0.0))
-        throw InputError(
-            "response fit: a harmonic with zero standard error (noise-free data need a stated "
-            "error)");
   auto model = [&](const std::vector<double>& p, double* res) {
     const std::vector<std::vector<C>> x = response_models(data, family, p, o);
     int k = 0;
@@ -155,6 +156,113 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   r.residuals.rms = std::sqrt(ss / scaled.size());
   r.residuals.scale = std::sqrt(2.0 * es / scaled.size());
   r.residuals.units = "- (solid fraction harmonic)";
+  return r;
+}
+
+// The forcing harmonic of the time-integrated model at p, at the data's lab heights, over
+// the data's record (discard to its end), sampled every output_interval of the run.
+std::vector<C> integrated_response(const ResponseData& d, const ClosureFamily& family,
+                                   const std::vector<double>& p, const ResponseFitOptions& o) {
+  TwoFluidRun r = d.run;
+  r.column.closures = family.apply(r.column.closures, p.data());
+  r.uniform_solid_fraction =
+      uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
+  const double end = d.record_end > o.discard ? d.record_end : r.end_time;
+  const TwoFluidColumn column(r.column);
+  const std::vector<double> y0 = initial_state(column, r);
+  ColumnIntegrator in(column, y0, 0.0, r.integrator);
+  std::vector<double> times;
+  std::vector<std::vector<double>> phi(d.heights.size());
+  const long n = std::lround(end / r.output_interval);
+  for (long k = 1; k <= n; ++k) {
+    const double t = std::min(k * r.output_interval, end);
+    in.advance_to(t);
+    if (t < o.discard) continue;
+    times.push_back(t);
+    const double zb = r.column.piston.position(t);
+    for (std::size_t j = 0; j < d.heights.size(); ++j)
+      phi[j].push_back(sample_column(column, in.state(), d.heights[j] - zb).first);
+  }
+  std::vector<C> x;
+  for (const auto& s : phi) x.push_back(fit_harmonic(times, s, d.frequency).amplitude);
+  return x;
+}
+
+}  // namespace
+
+FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamily& family,
+                       const std::vector<double>& initial, const ResponseFitOptions& o) {
+  std::string error;
+  if (!o.is_valid(&error)) throw InputError("response fit options: " + error);
+  if (data.empty()) throw InputError("response fit: no data");
+  for (const ResponseData& d : data)
+    for (double e : d.error)
+      if (!(e > 0.0))
+        throw InputError(
+            "response fit: a harmonic with zero standard error (noise-free data need a stated "
+            "error)");
+  FitResult first = fit_linear_response(data, family, initial, o);
+  if (!o.linearisation_correction) return first;
+  // delta(z) of every data set at the first fit's closures, the twofluid runs side by side.
+  const std::vector<std::vector<C>> linear = response_models(data, family, first.values, o);
+  std::vector<std::vector<C>> integrated(data.size());
+  std::vector<std::exception_ptr> failed(data.size());
+  const int sets = static_cast<int>(data.size());
+#pragma omp parallel for num_threads(std::max(1, available_cores())) schedule(dynamic)
+  for (int b = 0; b < sets; ++b) {
+    try {
+      integrated[b] = integrated_response(data[b], family, first.values, o);
+    } catch (...) {
+      failed[b] = std::current_exception();
+    }
+  }
+  // A time-integrated run that fails (the model, not the data) leaves the first fit, with
+  // a warning that its errors do not carry the linearisation bias.
+  for (std::size_t b = 0; b < data.size(); ++b) {
+    if (!failed[b]) continue;
+    std::string why;
+    try {
+      std::rethrow_exception(failed[b]);
+    } catch (const NumericalError& e) {
+      why = e.what();
+    }
+    first.warnings.push_back(
+        "linearisation correction not made: the time-integrated model of data set " +
+        std::to_string(b + 1) + " failed (" + why +
+        "); the standard errors are statistical only and do not carry the linear model's bias");
+    return first;
+  }
+  std::vector<ResponseData> corrected = data;
+  double delta_max = 0.0, data_max = 0.0;
+  for (std::size_t b = 0; b < data.size(); ++b)
+    for (std::size_t i = 0; i < data[b].heights.size(); ++i) {
+      const C delta = integrated[b][i] - linear[b][i];
+      corrected[b].harmonic[i] -= delta;
+      delta_max = std::max(delta_max, std::abs(delta));
+      data_max = std::max(data_max, std::abs(data[b].harmonic[i]));
+    }
+  FitResult r = fit_linear_response(corrected, family, first.values, o);
+  r.uncorrected_values = first.values;
+  r.statistical_errors = r.standard_errors;
+  std::ostringstream t;
+  t << std::setprecision(8)
+    << "# the linear model's bias against the time-integrated model at the first fit's closures "
+       "(ResponseFitOptions::linearisation_correction): removed from the estimate, carried in "
+       "its standard error\n[linearisation]\nuncorrected = [";
+  for (std::size_t i = 0; i < r.values.size(); ++i) {
+    const double c = r.values[i] - first.values[i];
+    r.linearisation_correction.push_back(c);
+    if (std::isfinite(r.standard_errors[i]))
+      r.standard_errors[i] = std::hypot(r.standard_errors[i], c);
+    t << (i ? ", " : "") << first.values[i];
+  }
+  t << "]\ncorrection = [";
+  for (std::size_t i = 0; i < r.values.size(); ++i) t << (i ? ", " : "") << r.linearisation_correction[i];
+  t << "]\nstatistical_error = [";
+  for (std::size_t i = 0; i < r.values.size(); ++i) t << (i ? ", " : "") << r.statistical_errors[i];
+  t << "]\nmax_delta = " << delta_max << "  # max |X_integrated - X_linear| over the data [-]\n"
+    << "max_data = " << data_max << "  # max |X| of the data [-]\n";
+  r.report_toml = t.str();
   return r;
 }
 

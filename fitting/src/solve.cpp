@@ -80,7 +80,7 @@ FitResult empty_result(const std::string& method, const ClosureFamily& family,
               {},      {},      {},
               {},      {},      {},
               {},      {},      {},
-              0.0,     0.0,     {}, {}};
+              0.0,     0.0,     {}, {}, {}, {}, {}};
   return r;
 }
 

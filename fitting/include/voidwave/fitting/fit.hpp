@@ -84,6 +84,15 @@ struct ResponseFitOptions {
   double fit_top_fraction = 0.7;  // ... and above this fraction of the mean bed height [-]
   double relative_step = 1e-4;    // central-difference step, relative to each parameter [-]
   IntegratorOptions base_state{TimeMethod::cvode_bdf, 1e-9, 1e-13};  // steady bed of the model
+  // The linear response of the discretised model is not the time-integrated (limited,
+  // nonlinear) model's small-amplitude response: on its own model's noise-free data the fit
+  // landed 1.9 % from P' while reporting +-0.07 % (issue 16). With the correction (default),
+  // the fit is repeated on the data minus delta(z) = X_integrated(z) - X_linear(z), both of
+  // the model at the first fit's closures and the data's forcing, heights and record
+  // (discard to its end). To first order that is the fit of the integrated model; the
+  // shift it makes is reported and carried in the standard errors, in quadrature, as a
+  // systematic error of the size of the correction. Costs one twofluid run per data set.
+  bool linearisation_correction = true;
   bool is_valid(std::string* error) const;
 };
 
@@ -173,6 +182,11 @@ struct FitResult {
   double data_solid_fraction_lo = 0.0, data_solid_fraction_hi = 0.0;
   HyperbolicityScan hyperbolicity;
   std::string packing_source;  // where φ_max came from (RunFitOptions::packing)
+  // Response fit with its linearisation correction (ResponseFitOptions): the estimate before
+  // the correction, the correction added to it (values = uncorrected + correction) and the
+  // statistical part of each standard error (standard_errors also carry |correction|).
+  // Empty for the other fits.
+  std::vector<double> uncorrected_values, linearisation_correction, statistical_errors;
 };
 
 // Physical sanity at every distinct superficial velocity of the runs; adds a warning per
@@ -215,6 +229,7 @@ struct ResponseData {
   std::vector<double> heights;                 // lab frame [m]
   std::vector<std::complex<double>> harmonic;  // X: phi = mean + Re[X exp(-i 2 pi f t)]
   std::vector<double> error;                   // standard error of each component of X [-]
+  double record_end = 0.0;  // last sample time [s] (0: run.end_time), for the correction
 };
 ResponseData read_response_data(const RunDirectory& run, const ResponseFitOptions& options);
 // The model's lab-frame harmonic at the data heights (global linear response).
