@@ -39,6 +39,10 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
       ->check(CLI::IsMember({"measured", "scene"}));
   c->app->add_option("--discard", c->options.stress.discard,
                      "initial transient left out [s] (stress 0, response 6, waveform 2)");
+  c->app->add_option("--max-solid-fraction", c->options.stress.max_solid_fraction,
+                     "stress: slabs denser than this are left out, e.g. the packed layer on the "
+                     "piston (default 1: none; those at or above phi_max always are)")
+      ->check(CLI::Range(0.0, 1.0));
   c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,
                      "Ceres iteration limit (default 100)");
   c->app

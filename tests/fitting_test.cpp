@@ -93,6 +93,36 @@ TEST(Fitting, PackingFractionIsTheDemRunsOwnSettledPacking) {
   for (const fs::path& d : {a, b, c}) fs::remove_all(d);
 }
 
+// `fit --max-solid-fraction`: the interior fit leaves out the slabs above the cap (the
+// synthetic phi spans 0.27-0.57), says so, and a cap at or below the floor is refused.
+TEST(Fitting, StressFitBelowACapLeavesOutTheDenserSlabsAndSaysSo) {
+  const fs::path dir = temp("cap");
+  testing::write_stress_run(dir, kContact, kTruth, 0.02, kSceneClosures);
+  const auto run = fitting::RunDirectory::read(dir);
+  fitting::StressFitOptions capped;
+  capped.max_solid_fraction = 0.45;
+  const fitting::StressData all = fitting::read_stress_data(run, {}),
+                            below = fitting::read_stress_data(run, capped);
+  std::size_t expected = 0;
+  for (double phi : all.solid_fraction) expected += phi <= 0.45;
+  EXPECT_EQ(below.size(), expected);
+  EXPECT_GT(expected, 100u);
+  EXPECT_LT(expected, all.size() - 100);
+  for (double phi : below.solid_fraction) EXPECT_LE(phi, 0.45);
+  const fitting::FitResult r = fitting::fit_stress({run}, kContact, {0.1, 1.0, 1.0}, capped);
+  bool said = false;
+  for (const auto& w : r.warnings) said = said || w.find("max_solid_fraction = 0.45") != std::string::npos;
+  EXPECT_TRUE(said);
+  // The data are exact closures plus noise: the capped fit still recovers the contact scale.
+  EXPECT_LT(std::abs(r.values[0] - kTruth[0]), 3.0 * r.standard_errors[0]);
+  fitting::StressFitOptions bad;
+  bad.max_solid_fraction = 0.05;  // = min_solid_fraction
+  std::string why;
+  EXPECT_FALSE(bad.is_valid(&why));
+  EXPECT_NE(why.find("max_solid_fraction"), std::string::npos) << why;
+  fs::remove_all(dir);
+}
+
 TEST(Fitting, AFitThatDoesNotConvergeWritesNoClosuresFile) {
   const fs::path dir = temp("no_convergence"), out = temp("no_convergence.toml");
   testing::write_stress_run(dir, kContact, kTruth, 0.02, kSceneClosures);

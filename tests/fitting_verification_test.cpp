@@ -114,9 +114,10 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
 }
 
 // The response fit on its own model's noise-free data (issue 16): twofluid runs (muscl, the
-// time-integrated nonlinear model, A = 0.1 mm at 1 and 2 Hz, 12 s on the small bed above
-// on 160 cells: on 64, 96 and 128 cells the muscl run fails at 0.3 s in the
-// freeboard, phi ~ -1e-50; a robustness defect of its own),
+// time-integrated nonlinear model, A = 0.1 mm at 1 and 2 Hz, 12 s on the small bed above, on
+// 160 cells: on 64, 96 and 128 CVODE fails at 0.3 s in the nearly empty freeboard, phi ~
+// -1e-19 to -1e-61, a robustness defect of the model (on 64 cells also at an absolute
+// tolerance of 1e-12; see integrated_response in response_fit.cpp)),
 // read as `voidwave fit --method response` reads a run directory. The linear response of a
 // limited scheme is not the limited scheme's small-amplitude response: before the fit
 // removed that bias it landed 1.9 % from P' while reporting +-0.07 % (issue 16). Now the

@@ -72,6 +72,8 @@ bool StressFitOptions::is_valid(std::string* error) const {
          check(discard >= 0.0, error, "discard", discard, "must be >= 0 s") &&
          check(min_solid_fraction >= 0.0 && min_solid_fraction < 1.0, error, "min_solid_fraction",
                min_solid_fraction, "allowed [0, 1)") &&
+         check(max_solid_fraction > min_solid_fraction && max_solid_fraction <= 1.0, error,
+               "max_solid_fraction", max_solid_fraction, "allowed (min_solid_fraction, 1]") &&
          check(huber_threshold > 0.0, error, "huber_threshold", huber_threshold, "must be > 0");
 }
 

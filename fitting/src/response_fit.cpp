@@ -162,8 +162,10 @@ FitResult fit_linear_response(const std::vector<ResponseData>& data, const Closu
 // The forcing harmonic of the time-integrated model at p, at the data's lab heights, over
 // the data's record (discard to its end), sampled every output_interval of the run.
 std::vector<C> integrated_response(const ResponseData& d, const ClosureFamily& family,
-                                   const std::vector<double>& p, const ResponseFitOptions& o) {
+                                   const std::vector<double>& p, const ResponseFitOptions& o,
+                                   double absolute_tolerance) {
   TwoFluidRun r = d.run;
+  r.integrator.absolute_tolerance = absolute_tolerance;
   r.column.closures = family.apply(r.column.closures, p.data());
   r.uniform_solid_fraction =
       uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
@@ -210,8 +212,19 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   const int sets = static_cast<int>(data.size());
 #pragma omp parallel for num_threads(std::max(1, available_cores())) schedule(dynamic)
   for (int b = 0; b < sets; ++b) {
+    // At the scene's tolerance, else at an absolute tolerance of 1e-12: CVODE's error test
+    // can fail repeatedly in a nearly empty freeboard (phi ~ -1e-19 to -1e-61) at the
+    // default 1e-9 (measured: a 1000-bead bed on 64 cells at A = 0.1 mm fails at 0.31 s
+    // and runs at 1e-12; the DEM seed scene at 3 Hz, A = 0.33 mm, fails at 0.12 s).
     try {
-      integrated[b] = integrated_response(data[b], family, first.values, o);
+      try {
+        integrated[b] = integrated_response(data[b], family, first.values, o,
+                                            data[b].run.integrator.absolute_tolerance);
+      } catch (const NumericalError&) {
+        integrated[b] = integrated_response(
+            data[b], family, first.values, o,
+            std::min(1e-12, data[b].run.integrator.absolute_tolerance));
+      }
     } catch (...) {
       failed[b] = std::current_exception();
     }

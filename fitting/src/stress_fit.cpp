@@ -89,7 +89,8 @@ StressData read_stress_data(const RunDirectory& run, const StressFitOptions& o) 
     bool finite = true;
     for (const auto* r : {&a, &b, &c})
       for (int col : {ch, cp, cv}) finite = finite && std::isfinite((*r)[col]);
-    if (!finite || !std::isfinite(b[ck]) || !std::isfinite(b[cc]) || b[cp] < o.min_solid_fraction)
+    if (!finite || !std::isfinite(b[ck]) || !std::isfinite(b[cc]) || b[cp] < o.min_solid_fraction ||
+        b[cp] > o.max_solid_fraction)
       continue;
     // dv/dz by the three-point formula on a possibly uneven grid (exact for quadratics).
     const double h1 = b[ch] - a[ch], h2 = c[ch] - b[ch];
@@ -105,8 +106,9 @@ StressData read_stress_data(const RunDirectory& run, const StressFitOptions& o) 
   }
   if (d.size() < 10)
     throw InputError(file + ": only " + std::to_string(d.size()) +
-                     " slab samples with phi >= min_solid_fraction = " +
-                     std::to_string(o.min_solid_fraction) + " after " + std::to_string(o.discard) +
+                     " slab samples with min_solid_fraction = " +
+                     std::to_string(o.min_solid_fraction) + " <= phi <= max_solid_fraction = " +
+                     std::to_string(o.max_solid_fraction) + " after " + std::to_string(o.discard) +
                      " s (need >= 10 interior slabs with finite values)");
   return d;
 }
@@ -213,6 +215,10 @@ FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily&
   if (dropped > 0)
     r.warnings.push_back(std::to_string(dropped) + " slab sample(s) at or above the packing " +
                          "fraction " + std::to_string(limit) + " left out of the stress fit");
+  if (o.max_solid_fraction < 1.0)
+    r.warnings.push_back("slab samples with phi > max_solid_fraction = " +
+                         std::to_string(o.max_solid_fraction) +
+                         " left out (--max-solid-fraction): the fit describes the bed below it only");
   for (const RunDirectory& run : runs)
     r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
   add_physical_sanity(r, runs);

@@ -7,6 +7,8 @@
 #     results/constitutive-laws/dem/);
 #   - the same with --packing scene (φ_max = 0.64, the 3D number used before), to show what
 #     the definition changes;
+#   - the measured packing fitted below a cap on φ (--max-solid-fraction 0.47, 0.50, 0.53):
+#     the interior bed without the packed piston layer and the top plugs;
 #   - stress_slopes.py: the binned DEM −σ_zz(φ) and its slope P' with member scatter;
 #   - `voidwave stability --closures` of each fit at 1, 2, 3 Hz (the local k+ branch);
 #   - noise_amplifier.py on the still members (PHYSICS.md §6 "Noise amplifier"), beside the
@@ -34,6 +36,14 @@ for g in seed fine; do
     else
       echo "closures: stress fit $g $packing failed ($out/stress-$g-$packing.log)" >&2
     fi
+  done
+  # The interior fit: the measured packing without the packed piston layer and top plugs.
+  for cap in 0.47 0.50 0.53; do
+    f="$out/stress-$g-measured-cap$cap.toml"
+    "$bin" fit "${runs[@]}" --method stress --pressure contact --viscosity constant --discard 1 \
+      --packing measured --max-solid-fraction $cap --out "$f" > "${f%.toml}.log" 2>&1 &&
+      "$bin" stability --closures "$f" --frequencies 1,2,3 --json > "${f%.toml}-stability.json" 2> /dev/null ||
+      echo "closures: interior stress fit $g cap $cap failed (${f%.toml}.log)" >&2
   done
   python3 "$here/stress_slopes.py" "$here/stress-slopes-$g.csv" "${runs[@]}"
   if [ ${#still[@]} -gt 0 ]; then  # beside the linear k+ of the phi_max = 0.64 fit (the measured one is ill-posed)

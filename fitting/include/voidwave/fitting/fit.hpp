@@ -65,6 +65,10 @@ struct StressFitOptions {
   SolverOptions solver;
   double discard = 0.0;              // initial transient left out [s]
   double min_solid_fraction = 0.05;  // slabs more dilute than this are left out [-]
+  // ... and slabs denser than this (default 1: none; those at or above the closures'
+  // packing are always left out): `fit --max-solid-fraction`, a fit of the interior bed
+  // without the packed layer on the piston (results/loop/closures-table.md) [-]
+  double max_solid_fraction = 1.0;
   double huber_threshold =
       1.345;  // in robust standard deviations (95 % efficiency for Gaussian noise)
   bool is_valid(std::string* error) const;
