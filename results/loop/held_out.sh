@@ -52,3 +52,4 @@ for c in stress response waveform; do
 done
 python3 "$here/held_out.py" "$here/held-out.csv" "$OUT/seed/$held" "$pred" 2
 python3 "$here/summary.py" "$here"
+command -v gnuplot > /dev/null && gnuplot -e "dir='$here'" "$here/held_out.gp"
