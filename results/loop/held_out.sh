@@ -8,10 +8,12 @@
 #   fits on the 8 training members, one family (contact P_p with phi_max = 0.64, constant
 #     mu_p; the DEM's own packing makes this family ill-posed, closures-table.md): stress,
 #     response (with its linearisation correction) and waveform;
-#   predictions at 2 Hz with each fit: twofluid at the same forcing (12 s, analysed as the DEM
-#     is), the local k+ of the uniform bed and the global forced response of the finite bed;
+#   predictions at 2 Hz with each fit: twofluid at the same forcing (12 s, absolute tolerance
+#     1e-12, analysed as the DEM is), the local k+ of the uniform bed and the global forced
+#     response of the finite bed;
 #   held_out.py: held-out.csv; summary.py: summary.json's held_out.
-# usage: results/loop/held_out.sh [-P jobs]   (8 members of ~7 min on one core, then ~15 min of fits)
+# usage: results/loop/held_out.sh [-P jobs]   (8 members of ~7 min on one core, then the fits: the
+#   waveform fit did not converge in 78 min on 2 shared cores, results/loop/README.md)
 # env: VOIDWAVE_BIN, OUT (the members: default results/seed/out/ensemble), PRED (default out/held-out).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -41,7 +43,9 @@ for c in stress response waveform; do
   [ -f "$closures" ] || continue
   sets=(--closures "$closures" --set base.amplitude=0.5e-3 --set base.frequency=2)
   if [ ! -f "$pred/tf-$c.json" ]; then
-    "$bin" twofluid "$scene" "${sets[@]}" --set twofluid.end_time=12 --out "$pred/tf-$c" > "$pred/tf-$c.log" 2>&1 &&
+    # Absolute tolerance 1e-12 (default 1e-9): at the default CVODE's error test fails in the
+    # nearly empty freeboard (phi ~ -1e-68) at 0.16 s with the response closures.
+    "$bin" twofluid "$scene" "${sets[@]}" --set twofluid.end_time=12 --set twofluid.absolute_tolerance=1e-12 --out "$pred/tf-$c" > "$pred/tf-$c.log" 2>&1 &&
       "$bin" analyze "$pred/tf-$c" --discard 1 --json > "$pred/tf-$c.json" 2>> "$pred/tf-$c.log" ||
       { rm -f "$pred/tf-$c.json"; echo "held_out: twofluid with $c failed ($pred/tf-$c.log)" >&2; }
   fi
