@@ -4,6 +4,9 @@
 // Jacobian of the same discretised right-hand side at the steady bed). At 1-2 Hz this
 // fixes P' (and the drag's slip exponent m, which the Di Felice law fixes here); it hardly
 // sees mu_p (PHYSICS.md §6, "Identifiability"), which the fit then reports as not determined.
+// Then, by default, the linearisation correction (ResponseFitOptions): a second fit to the
+// data minus the time-integrated model's departure from the linear response at the first
+// estimate, the shift carried in the standard errors.
 #include <cmath>
 #include <exception>
 #include <iomanip>
