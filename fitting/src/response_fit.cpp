@@ -9,11 +9,9 @@
 // estimate, the shift carried in the standard errors.
 #include <cmath>
 #include <exception>
-#include <iomanip>
 #include <map>
 #include <numbers>
 #include <omp.h>
-#include <sstream>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
@@ -167,11 +165,8 @@ FitResult fit_linear_response(const std::vector<ResponseData>& data, const Closu
 std::vector<C> integrated_response(const ResponseData& d, const ClosureFamily& family,
                                    const std::vector<double>& p, const ResponseFitOptions& o,
                                    double absolute_tolerance) {
-  TwoFluidRun r = d.run;
+  TwoFluidRun r = detail::run_with_closures(d.run, family, p);
   r.integrator.absolute_tolerance = absolute_tolerance;
-  r.column.closures = family.apply(r.column.closures, p.data());
-  r.uniform_solid_fraction =
-      uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
   const double end = d.record_end > o.discard ? d.record_end : r.end_time;
   const TwoFluidColumn column(r.column);
   const std::vector<double> y0 = initial_state(column, r);
@@ -260,25 +255,21 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   FitResult r = fit_linear_response(corrected, family, first.values, o);
   r.uncorrected_values = first.values;
   r.statistical_errors = r.standard_errors;
-  std::ostringstream t;
-  t << std::setprecision(8)
-    << "# the linear model's bias against the time-integrated model at the first fit's closures "
-       "(ResponseFitOptions::linearisation_correction): removed from the estimate, carried in "
-       "its standard error\n[linearisation]\nuncorrected = [";
   for (std::size_t i = 0; i < r.values.size(); ++i) {
     const double c = r.values[i] - first.values[i];
     r.linearisation_correction.push_back(c);
     if (std::isfinite(r.standard_errors[i]))
       r.standard_errors[i] = std::hypot(r.standard_errors[i], c);
-    t << (i ? ", " : "") << first.values[i];
   }
-  t << "]\ncorrection = [";
-  for (std::size_t i = 0; i < r.values.size(); ++i) t << (i ? ", " : "") << r.linearisation_correction[i];
-  t << "]\nstatistical_error = [";
-  for (std::size_t i = 0; i < r.values.size(); ++i) t << (i ? ", " : "") << r.statistical_errors[i];
-  t << "]\nmax_delta = " << delta_max << "  # max |X_integrated - X_linear| over the data [-]\n"
-    << "max_data = " << data_max << "  # max |X| of the data [-]\n";
-  r.report_toml = t.str();
+  r.report_toml =
+      "# the linear model's bias against the time-integrated model at the first fit's closures "
+      "(ResponseFitOptions::linearisation_correction): removed from the estimate, carried in "
+      "its standard error\n[linearisation]\nuncorrected = " + detail::toml_numbers(first.values) +
+      "\ncorrection = " + detail::toml_numbers(r.linearisation_correction) +
+      "\nstatistical_error = " + detail::toml_numbers(r.statistical_errors) +
+      "\nmax_delta = " + detail::toml_float(delta_max) +
+      "  # max |X_integrated - X_linear| over the data [-]\nmax_data = " +
+      detail::toml_float(data_max) + "  # max |X| of the data [-]\n";
   return r;
 }
 

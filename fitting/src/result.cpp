@@ -12,6 +12,7 @@
 
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
+#include "solve.hpp"
 #include "voidwave/fitting/fit.hpp"
 #include "voidwave/stability/local.hpp"
 
@@ -107,6 +108,12 @@ void scan_hyperbolicity(FitResult& r, const Suspension& s, const Closures& c) {
 }
 
 }  // namespace
+
+std::string detail::toml_float(double x) { return toml_number(x); }
+
+std::string detail::toml_numbers(const std::vector<double>& v) {
+  return toml_array(v.size(), [&](std::size_t i) { return toml_number(v[i]); });
+}
 
 void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
   std::map<double, const RunDirectory*> by_velocity;
@@ -273,9 +280,7 @@ std::string closures_toml(const FitResult& r) {
     band([&](const double* q) { return r.family.pressure(q, phi); }, pp, pe);
     band([&](const double* q) { return r.family.viscosity(q, phi); }, mu, me);
   }
-  auto list = [](const std::vector<double>& v) {
-    return toml_array(v.size(), [&](std::size_t i) { return toml_number(v[i]); });
-  };
+  const auto list = detail::toml_numbers;
   o << "\n# fitted P_p(phi) [Pa] and mu_p(phi) [Pa s] with standard errors (delta method; nan: not "
        "determined)\n"
     << "[fit.curves]\nsolid_fraction = " << list(grid) << "\nparticle_pressure = " << list(pp)

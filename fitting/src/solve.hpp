@@ -24,6 +24,15 @@ FitResult empty_result(const std::string& method, const ClosureFamily& family,
                        const std::vector<double>& initial);
 
 void check_options(const SolverOptions& o);
+
+// A TOML float and an array of them, the shortest text that reads back as each (result.cpp).
+std::string toml_float(double x);
+std::string toml_numbers(const std::vector<double>& v);
+
+// The run with the family's closures at p and its uniform phi0 at U (the solver-based fits'
+// trial model).
+TwoFluidRun run_with_closures(const TwoFluidRun& run, const ClosureFamily& family,
+                              const std::vector<double>& p);
 void check_initial(const ClosureFamily& family, const std::vector<double>& initial);
 
 }  // namespace voidwave::fitting::detail

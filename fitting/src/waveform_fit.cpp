@@ -100,11 +100,8 @@ namespace {
 // The scene's run with the family's closures at p and the fit's model integrator.
 TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
                       const WaveformFitOptions& o) {
-  TwoFluidRun r = run;
-  r.column.closures = family.apply(r.column.closures, p.data());
+  TwoFluidRun r = detail::run_with_closures(run, family, p);
   r.integrator = o.model;
-  r.uniform_solid_fraction =
-      uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
   return r;
 }
 
