@@ -42,6 +42,7 @@ add_subdirectory(fitting)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()
+add_subdirectory(pipeline)
 add_subdirectory(apps)
 
 # `cmake --install build --prefix PREFIX`: the voidwave command, the libraries with their

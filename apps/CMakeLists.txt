@@ -1,4 +1,4 @@
-# apps: the thin `voidwave` command.
+# apps: the thin `voidwave` command (parse, call the libraries, print).
 # version.cpp: the version and git revision of `voidwave --version`, regenerated at every
 # build (rewritten only when the revision changes).
 add_custom_target(voidwave_revision
@@ -8,20 +8,9 @@ add_custom_target(voidwave_revision
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   COMMENT "voidwave: git revision for --version")
 add_library(voidwave_cli cli.cpp dem_command.cpp demo_command.cpp fit_command.cpp import_command.cpp pipeline_command.cpp
-  pipeline_steps.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_dependencies(voidwave_cli voidwave_revision)
 target_include_directories(voidwave_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(voidwave_cli PUBLIC voidwave_stability voidwave_fitting voidwave_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
-# MPI is optional (issue 8): with Open MPI the pipeline deals its CFD-DEM runs over the ranks
-# of `mpirun -np N voidwave pipeline`; without it the build still works (one process).
-find_package(MPI COMPONENTS CXX QUIET)
-if(MPI_CXX_FOUND)
-  target_link_libraries(voidwave_cli PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(voidwave_cli PRIVATE VOIDWAVE_HAVE_MPI)
-  message(STATUS "voidwave: MPI found (${MPI_CXX_LIBRARY_VERSION_STRING}): pipeline runs over mpirun ranks")
-else()
-  message(STATUS "voidwave: MPI not found: the pipeline runs in one process")
-endif()
+target_link_libraries(voidwave_cli PUBLIC voidwave_pipeline voidwave_stability voidwave_fitting voidwave_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(voidwave main.cpp)
 target_link_libraries(voidwave PRIVATE voidwave_cli)

@@ -3,7 +3,7 @@
 #include "dem_command.hpp"
 #include "demo_command.hpp"
 #include "fit_command.hpp"
-#include "format.hpp"
+#include "voidwave/common/format.hpp"
 #include "import_command.hpp"
 #include "pipeline_command.hpp"
 #include "version.hpp"

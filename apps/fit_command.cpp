@@ -6,7 +6,7 @@
 #include <map>
 #include <ostream>
 
-#include "format.hpp"
+#include "voidwave/common/format.hpp"
 #include "voidwave/fitting/fit.hpp"
 
 namespace voidwave {

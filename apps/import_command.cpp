@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <ostream>
 
-#include "format.hpp"
+#include "voidwave/common/format.hpp"
 
 namespace voidwave {
 

@@ -3,7 +3,7 @@
 #include <system_error>
 
 #include "cli.hpp"
-#include "pipeline_steps.hpp"
+#include "voidwave/pipeline/steps.hpp"
 
 int main(int argc, char** argv) {
   // The pipeline's side-by-side steps run this same executable.

@@ -202,6 +202,19 @@ TEST(Fitting, ClosuresFileFromFitDrivesStabilityAndItsSanityMatchesTheLocalAnaly
   EXPECT_GT(LocalDispersion(bed).absolute_mode().frequency.imag(), 0.0);
   bed.pressure_slope = p_abs * (1.0 + 1e-6);
   EXPECT_LT(LocalDispersion(bed).absolute_mode().frequency.imag(), 0.0);
+  // read_closures_file (what the pipeline reports) gives back the file's own entries.
+  const fitting::ClosuresFileSummary back = fitting::read_closures_file(out);
+  EXPECT_EQ(back.pressure_model, "contact");
+  EXPECT_EQ(back.viscosity_model, "divergent");
+  EXPECT_EQ(back.pressure_slope, *sanity["pressure_slope"].value<double>());
+  EXPECT_EQ(back.absolute_boundary, p_abs);
+  EXPECT_EQ(back.classification, *sanity["classification"].value<std::string>());
+  EXPECT_EQ(back.reduced_chi_square, *t.at_path("fit.residuals.reduced_chi_square").value<double>());
+  const std::size_t n = t.at_path("fit.curves.solid_fraction").as_array()->size();
+  ASSERT_GT(n, 2u);
+  EXPECT_EQ(back.solid_fraction.size(), n);
+  EXPECT_EQ(back.particle_viscosity_error.size(), n);
+  EXPECT_EQ(back.viscosity, back.particle_viscosity[n / 2]);
   std::cout << o.str();
   fs::remove_all(dir), fs::remove(out);
 }

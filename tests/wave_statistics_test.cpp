@@ -460,7 +460,7 @@ std::string header_of(const std::filesystem::path& csv) {
   return "";
 }
 
-// The summary keeps the keys apps/pipeline_command.cpp reads, the errors are the bootstrap's
+// The summary keeps the keys the pipeline (pipeline/src/ensemble.cpp) reads, the errors are the bootstrap's
 // (and the formal ones beside them), the near field is found above fit_bottom, the CSV keeps
 // its first five columns and appends the new ones; with --noise of a still bed the verdict
 // is "above noise" (the wave is 100 times the noise's harmonic).

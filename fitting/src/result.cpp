@@ -322,14 +322,55 @@ void write_closures_file(const std::filesystem::path& path, const FitResult& r) 
   write_file_atomically(path, closures_toml(r));
 }
 
-std::vector<std::string> closures_file_overrides(const std::filesystem::path& path) {
-  toml::table t;
+namespace {
+toml::table parse_closures_file(const std::filesystem::path& path) {
   try {
-    t = toml::parse_file(path.string());
+    return toml::parse_file(path.string());
   } catch (const toml::parse_error& e) {
     throw InputError(path.string() + ":" + std::to_string(e.source().begin.line) +
                      ": malformed TOML: " + std::string(e.description()));
   }
+}
+
+std::vector<double> doubles(const toml::node_view<const toml::node>& n) {
+  std::vector<double> v;
+  if (const toml::array* a = n.as_array())
+    for (const toml::node& e : *a) v.push_back(e.value<double>().value_or(kNaN));
+  return v;
+}
+}  // namespace
+
+ClosuresFileSummary read_closures_file(const std::filesystem::path& path) {
+  const toml::table t = parse_closures_file(path);
+  ClosuresFileSummary f;
+  f.file = path;
+  f.pressure_model = t["fit"]["pressure_model"].value_or(std::string());
+  f.viscosity_model = t["fit"]["viscosity_model"].value_or(std::string());
+  f.reduced_chi_square = t["fit"]["residuals"]["reduced_chi_square"].value_or(kNaN);
+  if (const toml::array* w = t["fit"]["warnings"].as_array())
+    for (const toml::node& e : *w) f.warnings.push_back(e.value_or(std::string()));
+  if (const toml::array* s = t["sanity"].as_array(); s && !s->empty()) {
+    const toml::table& s0 = *s->front().as_table();
+    f.pressure_slope = s0["pressure_slope"].value_or(kNaN);
+    f.pressure_slope_error = s0["pressure_slope_error"].value_or(kNaN);
+    f.classification = s0["classification"].value_or(std::string());
+    f.verdict = s0["verdict"].value_or(std::string());
+    f.absolute_boundary = s0["absolute_boundary"].value_or(kNaN);
+    f.wallis_threshold = s0["wallis_threshold"].value_or(kNaN);
+  }
+  const auto c = t["fit"]["curves"];
+  f.solid_fraction = doubles(c["solid_fraction"]);
+  f.particle_pressure = doubles(c["particle_pressure"]);
+  f.particle_pressure_error = doubles(c["particle_pressure_error"]);
+  f.particle_viscosity = doubles(c["particle_viscosity"]);
+  f.particle_viscosity_error = doubles(c["particle_viscosity_error"]);
+  if (const std::size_t n = f.particle_viscosity.size(); n > 0 && f.particle_viscosity_error.size() == n)
+    f.viscosity = f.particle_viscosity[n / 2], f.viscosity_error = f.particle_viscosity_error[n / 2];
+  return f;
+}
+
+std::vector<std::string> closures_file_overrides(const std::filesystem::path& path) {
+  const toml::table t = parse_closures_file(path);
   const toml::table* c = t["closures"].as_table();
   if (!c)
     throw InputError(path.string() +

@@ -12,6 +12,7 @@
 // Convergence failure is a NumericalError: a fit that did not converge returns nothing, so
 // no closures file is ever written from it.
 #include <Eigen/Dense>
+#include <cmath>
 #include <complex>
 #include <filesystem>
 #include <functional>
@@ -207,6 +208,25 @@ void write_closures_file(const std::filesystem::path& path, const FitResult& res
 // The [closures] table of a closures.toml as scene overrides (key=TOML value), for
 // `--closures FILE`: the scene's closures keys are replaced by the file's.
 std::vector<std::string> closures_file_overrides(const std::filesystem::path& path);
+
+// What a closures.toml says, read back from the file (so that a report of a cached fit is
+// exactly that of a fresh one): the families, the reduced χ², the warnings, the first
+// velocity's [[sanity]] entry and the [fit.curves] (NaN / empty where the file has none).
+struct ClosuresFileSummary {
+  std::filesystem::path file;
+  std::string pressure_model, viscosity_model;
+  double reduced_chi_square = std::nan("");
+  std::vector<std::string> warnings;
+  double pressure_slope = std::nan(""), pressure_slope_error = std::nan("");  // P'(φ0) [Pa]
+  std::string classification, verdict;
+  double absolute_boundary = std::nan(""), wallis_threshold = std::nan("");  // [Pa]
+  // [fit.curves]: φ, P_p [Pa], μ_p [Pa s] and their standard errors.
+  std::vector<double> solid_fraction, particle_pressure, particle_pressure_error,
+      particle_viscosity, particle_viscosity_error;
+  // μ_p at the middle of the curves' φ range (of the constant family: its value).
+  double viscosity = std::nan(""), viscosity_error = std::nan("");
+};
+ClosuresFileSummary read_closures_file(const std::filesystem::path& path);
 
 // --- stress fit (PHYSICS.md §8) ----------------------------------------------------------
 

@@ -1,10 +1,16 @@
-#include "pipeline_steps.hpp"
+#include "voidwave/pipeline/steps.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-#include <fcntl.h>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -12,16 +18,10 @@
 #include <list>
 #include <sstream>
 #include <streambuf>
-#include <sys/file.h>
-#include <sys/ioctl.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
-#include "cli.hpp"
-#include "format.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/format.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
 
@@ -50,7 +50,8 @@ std::string last_line_with(const std::string& text, const std::string& what) {
 // the console shows the step's own progress.
 class LogTee final : public std::streambuf {
  public:
-  LogTee(std::streambuf& file, std::function<void(const std::string&)> line) : file_(file), line_(std::move(line)) {}
+  LogTee(std::streambuf& file, std::function<void(const std::string&)> line)
+      : file_(file), line_(std::move(line)) {}
 
  protected:
   int_type overflow(int_type c) override {
@@ -67,7 +68,8 @@ class LogTee final : public std::streambuf {
   }
   std::streamsize xsputn(const char* s, std::streamsize n) override {
     for (std::streamsize i = 0; i < n; ++i)
-      if (traits_type::eq_int_type(overflow(traits_type::to_int_type(s[i])), traits_type::eof())) return i;
+      if (traits_type::eq_int_type(overflow(traits_type::to_int_type(s[i])), traits_type::eof()))
+        return i;
     return n;
   }
   int sync() override { return file_.pubsync(); }
@@ -102,7 +104,6 @@ double progress_fraction(const std::string& line) {
 
 std::string seconds_text(double s) { return std::to_string(std::lround(s)) + " s"; }
 
-
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -116,9 +117,13 @@ class DirLock {
   DirLock(const fs::path& dir, std::ostream& err, const std::string& prefix) {
     fs::create_directories(dir);
     fd_ = ::open((dir / "step.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error((dir / "step.lock").string() + ": cannot open: " + std::strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error((dir / "step.lock").string() +
+                               ": cannot open: " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
-    err << prefix << "waiting for another process still writing " << dir.string() << " (step.lock)\n" << std::flush;
+    err << prefix << "waiting for another process still writing " << dir.string()
+        << " (step.lock)\n"
+        << std::flush;
     while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
     }
   }
@@ -137,8 +142,8 @@ class DirLock {
 // `EXE ARGS` as a child process: stdin /dev/null, stdout to OUT (truncated), stderr
 // appended to LOG; it gets SIGTERM if this process dies. LOCK_FD is inherited (it holds
 // the directory's lock until the child exits); the other steps' locks are close-on-exec.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& out, const fs::path& log,
-            int lock_fd) {
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& out,
+            const fs::path& log, int lock_fd) {
   std::vector<std::string> words{exe};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -150,7 +155,8 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   if (in_fd < 0 || out_fd < 0 || log_fd < 0) {
     for (int fd : {in_fd, out_fd, log_fd})
       if (fd >= 0) ::close(fd);
-    throw std::runtime_error(out.parent_path().string() + ": cannot open the step's output files: " + std::strerror(errno));
+    throw std::runtime_error(out.parent_path().string() +
+                             ": cannot open the step's output files: " + std::strerror(errno));
   }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
@@ -166,7 +172,9 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   }
   const int error = errno;
   for (int fd : {in_fd, out_fd, log_fd}) ::close(fd);
-  if (pid < 0) throw std::runtime_error(std::string("cannot start a child process (fork): ") + std::strerror(error));
+  if (pid < 0)
+    throw std::runtime_error(std::string("cannot start a child process (fork): ") +
+                             std::strerror(error));
   return pid;
 }
 
@@ -177,14 +185,20 @@ const std::string& voidwave_executable() { return executable(); }
 
 void require_done(const StepOutcome& o, const std::string& label, const fs::path& dir) {
   if (o.code == kExitInterrupted)
-    throw PipelineStop{kExitInterrupted, label + " was stopped (its checkpoint is in " + dir.string() +
+    throw PipelineStop{kExitInterrupted, label + " was stopped (its checkpoint is in " +
+                                             dir.string() +
                                              "); run the same command again to continue"};
   if (o.code != 0)
-    throw PipelineStop{o.code, label + " failed: " + o.last_error + " (log " + (dir / "step.log").string() + ")"};
+    throw PipelineStop{
+        o.code, label + " failed: " + o.last_error + " (log " + (dir / "step.log").string() + ")"};
 }
 
-Steps::Steps(std::ostream& err, int rank)
-    : err_(err), rank_(rank), tty_(rank == 0 && &err == &std::cerr && ::isatty(2) != 0), start_(Clock::now()) {}
+Steps::Steps(CommandRunner runner, std::ostream& err, int rank)
+    : runner_(std::move(runner)),
+      err_(err),
+      rank_(rank),
+      tty_(rank == 0 && &err == &std::cerr && ::isatty(2) != 0),
+      start_(Clock::now()) {}
 
 bool Steps::read_back(const StepSpec& step, bool keep_failure, StepOutcome& o) {
   const fs::path marker = step.dir / "step.json";
@@ -196,8 +210,8 @@ bool Steps::read_back(const StepSpec& step, bool keep_failure, StepOutcome& o) {
       o.cached = true, o.code = j.value("exit", 0), o.seconds = j.value("seconds", 0.0);
       o.output = j.value("output", json());
       o.last_error = j.value("error", "");
-      err_ << prefix() << step.label << (o.code == 0 ? ": done earlier (" : ": failed earlier (") << step.dir.string()
-           << ")\n";
+      err_ << prefix() << step.label << (o.code == 0 ? ": done earlier (" : ": failed earlier (")
+           << step.dir.string() << ")\n";
       record(step.label, o);
       return true;
     }
@@ -209,7 +223,8 @@ bool Steps::read_back(const StepSpec& step, bool keep_failure, StepOutcome& o) {
 }
 
 void Steps::starting(const StepSpec& step) {
-  err_ << prefix() << step.label << ": running (log " << (step.dir / "step.log").string() << ")\n" << std::flush;
+  err_ << prefix() << step.label << ": running (log " << (step.dir / "step.log").string() << ")\n"
+       << std::flush;
   active_.push_back({step.label, Clock::now(), std::nan("")});
   if (tty_) draw_bar("starting");
 }
@@ -220,7 +235,8 @@ void Steps::starting(const StepSpec& step) {
 StepOutcome Steps::conclude(const StepSpec& step, int code, double seconds, bool keep_failure) {
   StepOutcome o;
   o.code = code, o.seconds = seconds;
-  active_.erase(std::remove_if(active_.begin(), active_.end(), [&](const Active& a) { return a.label == step.label; }),
+  active_.erase(std::remove_if(active_.begin(), active_.end(),
+                               [&](const Active& a) { return a.label == step.label; }),
                 active_.end());
   if (tty_) err_ << "\r\x1b[K";
   try {
@@ -231,11 +247,12 @@ StepOutcome Steps::conclude(const StepSpec& step, int code, double seconds, bool
   if (o.code != 0) {
     o.last_error = last_line_with(read_text(step.dir / "step.log"), "error");
     if (o.last_error.empty())
-      o.last_error = o.code > 128 ? "killed by signal " + std::to_string(o.code - 128) : "exit code " + std::to_string(o.code);
+      o.last_error = o.code > 128 ? "killed by signal " + std::to_string(o.code - 128)
+                                  : "exit code " + std::to_string(o.code);
   }
   if (o.code != kExitInterrupted && (keep_failure || o.code == 0)) {
-    const json m{{"key", step.key},   {"command", step.args}, {"seconds", o.seconds}, {"output", o.output},
-                 {"exit", o.code},    {"error", o.last_error}};
+    const json m{{"key", step.key},    {"command", step.args}, {"seconds", o.seconds},
+                 {"output", o.output}, {"exit", o.code},       {"error", o.last_error}};
     write_file_atomically(step.dir / "step.json", m.dump(2) + "\n");
   }
   if (o.code == 0)
@@ -249,8 +266,10 @@ StepOutcome Steps::conclude(const StepSpec& step, int code, double seconds, bool
 StepOutcome Steps::run(const StepSpec& step, bool keep_failure) {
   StepOutcome o;
   if (stop_on_interrupt_ && interrupted())
-    throw PipelineStop{kExitInterrupted, "stopped by " + std::string(interrupt_signal_name()) + " before " +
-                                             step.label + "; the finished steps are kept: run the same command again to continue"};
+    throw PipelineStop{kExitInterrupted,
+                       "stopped by " + std::string(interrupt_signal_name()) + " before " +
+                           step.label +
+                           "; the finished steps are kept: run the same command again to continue"};
   if (read_back(step, keep_failure, o)) return o;
   const DirLock lock(step.dir, err_, prefix());
   starting(step);
@@ -262,18 +281,21 @@ StepOutcome Steps::run(const StepSpec& step, bool keep_failure) {
     std::ostringstream out;
     {
       std::ofstream file(step.dir / "step.log");
-      LogTee tee(*file.rdbuf(), [&](const std::string& line) { show_progress(active_.size() - 1, line); });
+      LogTee tee(*file.rdbuf(),
+                 [&](const std::string& line) { show_progress(active_.size() - 1, line); });
       std::ostream log(&tee);
       log << "# voidwave " << join(step.args, " ") << "\n" << std::flush;
-      code = run_cli(step.args, out, log);
+      code = runner_(step.args, out, log);
       log.flush();
     }
     write_file_atomically(step.dir / "step.out", out.str());
   }
-  return conclude(step, code, std::chrono::duration<double>(Clock::now() - t0).count(), keep_failure);
+  return conclude(step, code, std::chrono::duration<double>(Clock::now() - t0).count(),
+                  keep_failure);
 }
 
-std::vector<StepOutcome> Steps::run_side_by_side(const std::vector<StepSpec>& steps, int jobs, bool keep_failure) {
+std::vector<StepOutcome> Steps::run_side_by_side(const std::vector<StepSpec>& steps, int jobs,
+                                                 bool keep_failure) {
   std::vector<StepOutcome> outcomes(steps.size());
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < steps.size(); ++i)
@@ -314,9 +336,11 @@ std::vector<StepOutcome> Steps::run_side_by_side(const std::vector<StepSpec>& st
         std::ofstream log(s.dir / "step.log");
         log << "# voidwave " << join(s.args, " ") << "\n";
       }
-      const pid_t pid = spawn(voidwave_executable(), s.args, s.dir / "step.out", s.dir / "step.log", lock.fd());
+      const pid_t pid =
+          spawn(voidwave_executable(), s.args, s.dir / "step.out", s.dir / "step.log", lock.fd());
       starting(s);
-      children.push_back({todo[next++], pid, std::move(lock), Clock::now(), std::ifstream(s.dir / "step.log"), ""});
+      children.push_back({todo[next++], pid, std::move(lock), Clock::now(),
+                          std::ifstream(s.dir / "step.log"), ""});
     }
     // A signal: the children checkpoint and stop. SIGTERM whatever came: a terminal's ^C
     // reached them already, and a second SIGINT would stop them at once, without a checkpoint.
@@ -335,15 +359,19 @@ std::vector<StepOutcome> Steps::run_side_by_side(const std::vector<StepSpec>& st
           c.pending += ch;
           continue;
         }
-        const auto a = std::find_if(active_.begin(), active_.end(),
-                                    [&](const Active& x) { return x.label == steps[c.index].label; });
-        if (!c.pending.empty() && a != active_.end()) show_progress(static_cast<std::size_t>(a - active_.begin()), c.pending);
+        const auto a = std::find_if(active_.begin(), active_.end(), [&](const Active& x) {
+          return x.label == steps[c.index].label;
+        });
+        if (!c.pending.empty() && a != active_.end())
+          show_progress(static_cast<std::size_t>(a - active_.begin()), c.pending);
         c.pending.clear();
       }
       int status = 0;
       const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
       if (r == 0 || (r < 0 && errno == EINTR)) continue;
-      const int code = r < 0 ? 127 : WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      const int code = r < 0               ? 127
+                       : WIFEXITED(status) ? WEXITSTATUS(status)
+                                           : 128 + WTERMSIG(status);
       const double seconds = std::chrono::duration<double>(Clock::now() - c.start).count();
       outcomes[c.index] = conclude(steps[c.index], code, seconds, keep_failure);
       stop = stop || code != 0;
@@ -361,8 +389,8 @@ void Steps::finish() {
   int done = 0, computed = 0;
   for (const auto& [name, k] : kinds_) done += k.done, computed += k.computed;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  err_ << prefix() << "study: finished: " << done << " steps (" << computed << " computed, " << done - computed
-       << " read back) in " << seconds_text(elapsed) << "\n";
+  err_ << prefix() << "study: finished: " << done << " steps (" << computed << " computed, "
+       << done - computed << " read back) in " << seconds_text(elapsed) << "\n";
 }
 
 std::string Steps::prefix() const {
@@ -370,7 +398,8 @@ std::string Steps::prefix() const {
 }
 
 void Steps::record(const std::string& label, const StepOutcome& o) {
-  timings_.push_back({{"step", label}, {"seconds", o.seconds}, {"cached", o.cached}, {"exit", o.code}});
+  timings_.push_back(
+      {{"step", label}, {"seconds", o.seconds}, {"cached", o.cached}, {"exit", o.code}});
   if (!o.cached) computed_ += o.seconds;
   Kind& k = kinds_[label.substr(0, label.find(' '))];
   ++k.done;
@@ -393,8 +422,10 @@ std::string Steps::study_progress() const {
     done += k.done, planned += std::max(k.planned, k.done + now);
     const int remaining = std::max(0, k.planned - k.done - now);
     if (remaining == 0) continue;
-    if (k.computed > 0) eta += remaining * k.seconds / k.computed / k.side_by_side;
-    else lower_bound = true;
+    if (k.computed > 0)
+      eta += remaining * k.seconds / k.computed / k.side_by_side;
+    else
+      lower_bound = true;
   }
   for (const Active& a : active_) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - a.start).count();
@@ -412,8 +443,8 @@ std::string Steps::study_progress() const {
   eta += running_eta;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   const int percent = planned > 0 ? static_cast<int>(100.0 * (done + fraction) / planned) : 0;
-  std::string s = std::to_string(done) + "/" + std::to_string(planned) + " steps (" + std::to_string(percent) +
-                  " %), elapsed " + seconds_text(elapsed) + ", ETA ";
+  std::string s = std::to_string(done) + "/" + std::to_string(planned) + " steps (" +
+                  std::to_string(percent) + " %), elapsed " + seconds_text(elapsed) + ", ETA ";
   if (lower_bound && eta < 0.5) return s + "unknown";
   return s + (lower_bound ? "> " : "") + seconds_text(eta);
 }
@@ -432,7 +463,9 @@ void Steps::show_progress(std::size_t active, const std::string& line) {
   const auto now = Clock::now();
   if (now - last_draw_ < std::chrono::milliseconds(200) && !(f >= 1.0)) return;
   last_draw_ = now;
-  draw_bar(a.label + ": " + what + (active_.size() > 1 ? " (+" + std::to_string(active_.size() - 1) + " side by side)" : ""));
+  draw_bar(
+      a.label + ": " + what +
+      (active_.size() > 1 ? " (+" + std::to_string(active_.size() - 1) + " side by side)" : ""));
 }
 
 void Steps::draw_bar(const std::string& what) {
@@ -440,12 +473,14 @@ void Steps::draw_bar(const std::string& what) {
   int done = 0, planned = 0;
   for (const auto& [name, k] : kinds_) done += k.done, planned += std::max(k.planned, k.done);
   double running = 0.0;
-  for (const Active& a : active_) running += std::isfinite(a.fraction) ? std::max(0.0, a.fraction) : 0.0;
+  for (const Active& a : active_)
+    running += std::isfinite(a.fraction) ? std::max(0.0, a.fraction) : 0.0;
   const double fraction = planned > 0 ? std::min(1.0, (done + running) / planned) : 0.0;
   constexpr int kWidth = 20;
   const int filled = static_cast<int>(kWidth * fraction);
   std::string line(1, '[');
-  line.append(static_cast<std::size_t>(filled), '#').append(static_cast<std::size_t>(kWidth - filled), '-');
+  line.append(static_cast<std::size_t>(filled), '#')
+      .append(static_cast<std::size_t>(kWidth - filled), '-');
   line.append("] ").append(progress).append(" | ").append(what);
   winsize ws{};
   const std::size_t columns = ::ioctl(2, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 80;

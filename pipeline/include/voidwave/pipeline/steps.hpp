@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -32,10 +33,10 @@ struct PipelineStop {
 };
 
 struct StepOutcome {
-  int code = 0;          // exit code of the command (0: done)
-  bool cached = false;   // read back from an earlier pipeline run
-  bool skipped = false;  // not started (an earlier side-by-side step failed or a signal came)
-  double seconds = 0.0;  // wall time (of the run that computed it)
+  int code = 0;           // exit code of the command (0: done)
+  bool cached = false;    // read back from an earlier pipeline run
+  bool skipped = false;   // not started (an earlier side-by-side step failed or a signal came)
+  double seconds = 0.0;   // wall time (of the run that computed it)
   nlohmann::json output;  // the command's --json output (null if it printed none)
   std::string last_error;
 };
@@ -52,6 +53,11 @@ struct StepSpec {
 // The throws of a step that everything after it needs: PipelineStop unless it is done.
 void require_done(const StepOutcome& o, const std::string& label, const std::filesystem::path& dir);
 
+// Runs one `voidwave ARGS` in-process (apps passes its run_cli): the exit code, the
+// --json output on OUT, messages on ERR.
+using CommandRunner =
+    std::function<int(const std::vector<std::string>& args, std::ostream& out, std::ostream& err)>;
+
 // The voidwave executable side-by-side steps run (main() sets it from /proc/self/exe;
 // empty in a binary that calls run_cli itself: then every step runs in-process).
 void set_voidwave_executable(std::string path);
@@ -60,7 +66,7 @@ const std::string& voidwave_executable();
 class Steps {
  public:
   using Clock = std::chrono::steady_clock;
-  Steps(std::ostream& err, int rank);
+  Steps(CommandRunner runner, std::ostream& err, int rank);
 
   // COUNT more steps of KIND are to come: the whole-study progress counts them. An upper
   // bound where a step may be skipped (the analysis of a failed model run).
@@ -74,7 +80,8 @@ class Steps {
   // another when JOBS is 1 or there is no executable); the outcomes in STEPS' order. After
   // a failure or a signal no more start (those are `skipped`); a signal is passed on to
   // the running children, which checkpoint and stop; the running ones are waited for.
-  std::vector<StepOutcome> run_side_by_side(const std::vector<StepSpec>& steps, int jobs, bool keep_failure);
+  std::vector<StepOutcome> run_side_by_side(const std::vector<StepSpec>& steps, int jobs,
+                                            bool keep_failure);
 
   // The study's last progress line (the plan is an upper bound: it may end short of it).
   void finish();
@@ -89,9 +96,10 @@ class Steps {
 
  private:
   struct Kind {
-    int planned = 0, done = 0, computed = 0;  // steps planned, finished (computed or read back), computed here
-    double seconds = 0.0;                     // wall time of the computed ones [s]
-    int side_by_side = 1;                     // how many of its steps run at once
+    int planned = 0, done = 0,
+        computed = 0;      // steps planned, finished (computed or read back), computed here
+    double seconds = 0.0;  // wall time of the computed ones [s]
+    int side_by_side = 1;  // how many of its steps run at once
   };
   struct Active {  // a running step
     std::string label;
@@ -106,6 +114,7 @@ class Steps {
   void show_progress(std::size_t active, const std::string& line);
   void draw_bar(const std::string& what);
 
+  CommandRunner runner_;
   std::ostream& err_;
   int rank_;
   bool tty_;

@@ -1,0 +1,52 @@
+#pragma once
+// `voidwave pipeline` as a library call (issue 8; DESIGN.md "The command"): the whole study
+// of a CFD-DEM scene in one call. CFD-DEM runs of the scene forced at several frequencies
+// (an ensemble of members each), `analyze` on each, the three fits of P_p and μ_p on all but
+// the held-out frequency (PHYSICS.md §6-§8), twofluid runs and local/global linear stability
+// with the fitted closures, the stability map with the DEM points on it, and OUT/report.md
+// with PNG figures (gnuplot) and OUT/summary.json (the same numbers).
+//
+// The study is a sequence of named phases (src/study.cpp): DEM ensemble, analysis, fits,
+// models, map, figures, report. Every step is one `voidwave` command line (recorded in its
+// step.log's first line, so any step can be rerun by hand), run in-process by the caller's
+// CommandRunner (the DEM runs: side by side as child processes, one per core, steps.hpp);
+// its outputs go to a directory whose name carries the hash of everything the step depends
+// on (the resolved scene of a run, the inputs' hashes and options of an analysis or fit),
+// and a step is done when that directory holds step.json. A stopped study (SIGINT, kill, a
+// crash) called again with the same request continues: finished steps are read back, a DEM
+// run continues from its checkpoint, and a changed input changes the hash, so nothing stale
+// is reused.
+//
+// With MPI (built when Open MPI is found, run under mpirun) the DEM runs are dealt over
+// the ranks round robin; rank 0 then does the rest alone. Each run is deterministic
+// (bitwise for any thread count), so the result is the one of a single process. The ranks
+// must share the output directory (one machine, or a shared file system).
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "voidwave/pipeline/steps.hpp"
+
+namespace voidwave::pipeline {
+
+struct StudyRequest {
+  std::string scene_path;              // empty: the built-in CFD-DEM seed scene
+  std::vector<std::string> overrides;  // KEY=VALUE for every run (--set)
+  std::string size = "quick";          // smoke, quick, full (study_size in src/size.cpp)
+  std::string out_dir = "pipeline-out";
+  std::vector<double> frequencies;  // forcing frequencies [Hz]; empty: the size's
+  double held_out = 0.0;            // frequency left out of the fits [Hz]; 0: base.frequency
+  std::vector<double> velocities;   // superficial velocities [m/s]; empty: the size's
+  int members = 0;                  // ensemble members per (U, f); 0: the size's
+  int jobs = 0;                     // DEM runs side by side (child processes); 0: one per core
+  std::string closures_from = "response";  // the fit whose closures the models use
+  std::string map_x, map_y;  // stability map axes KEY=LO:HI:N; empty: U and f around the study
+  bool json = false;         // the summary as JSON on OUT (else a short text summary)
+};
+
+// Runs (or continues) the study; the exit code (0 done, 2 bad input, 3 numerical failure,
+// kExitInterrupted stopped by a signal), a failure's message on ERR.
+int run_study(const StudyRequest& request, const CommandRunner& runner, std::ostream& out,
+              std::ostream& err);
+
+}  // namespace voidwave::pipeline

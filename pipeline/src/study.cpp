@@ -1,0 +1,547 @@
+// The study's phases in order (study.hpp): resolve the scene, the DEM ensemble, the
+// analysis, the fits, the models with the fitted closures, the stability map, the figures
+// and the report. Each step is one `voidwave` command line run through steps.hpp.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "study_state.hpp"
+#include "voidwave/common/analysis.hpp"
+#include "voidwave/common/error.hpp"
+#include "voidwave/common/format.hpp"
+#include "voidwave/common/interrupt.hpp"
+#include "voidwave/common/io.hpp"
+#include "voidwave/twofluid/run.hpp"
+
+namespace voidwave::pipeline {
+namespace {
+
+// A step key from its command line, without the output directory in it: the same study
+// run into another (or a moved) directory has the same keys.
+std::string key_of(const std::vector<std::string>& args, const fs::path& root) {
+  std::string line = join(args, " ");
+  const std::string r = root.string();
+  for (std::size_t at; !r.empty() && (at = line.find(r)) != std::string::npos;)
+    line.erase(at, r.size());
+  return fnv1a_hex(line);
+}
+
+std::vector<std::string> with_sets(std::vector<std::string> args,
+                                   const std::vector<std::string>& sets) {
+  for (const std::string& s : sets) args.push_back("--set"), args.push_back(s);
+  return args;
+}
+
+// --- phase 0: the base scene and the study's lists ------------------------------------------
+
+// The base scene: the user's (or the built-in CFD-DEM seed), the size's keys, --set last.
+Scene base_scene(const StudyRequest& c, const StudySize& size) {
+  if (c.closures_from != "stress" && c.closures_from != "response" && c.closures_from != "waveform")
+    throw InputError("--closures-from " + c.closures_from + ": allowed stress, response, waveform");
+  std::vector<std::string> base_sets = size.dem_sets;
+  base_sets.insert(base_sets.end(), c.overrides.begin(), c.overrides.end());
+  auto resolve = [&](const std::vector<std::string>& sets) {
+    return c.scene_path.empty() ? Scene::builtin_seed_dem(sets)
+                                : Scene::from_file(c.scene_path, sets);
+  };
+  Scene base = resolve(base_sets);
+  // The fits' and models' twofluid grid: cells of about one bead over the domain (twice the
+  // bed), as twofluid.cells' default is for the seed bed; a smaller DEM bed would otherwise
+  // get cells of a fraction of a bead and a stiff, slow model. --set twofluid.cells wins.
+  const bool cells_set =
+      std::any_of(c.overrides.begin(), c.overrides.end(),
+                  [](const std::string& o) { return o.rfind("twofluid.cells", 0) == 0; });
+  if (!cells_set && base.has_section("dem") && base.has_section("fluid")) {
+    const TwoFluidRun tf = twofluid_run_from_scene(base);
+    const long cells =
+        std::max(32L, std::lround(tf.column.length / base.number("particles.diameter")));
+    base_sets.insert(base_sets.begin(), "twofluid.cells=" + std::to_string(cells));
+    base = resolve(base_sets);
+  }
+  if (!base.has_section("dem") || !base.has_section("fluid") || !base.has_section("base"))
+    throw InputError(base.source() +
+                     ": the pipeline needs a CFD-DEM scene with a vibrated piston: [dem], [fluid] "
+                     "and [base] sections (e.g. scenes/seed-dem-u030-vibrated.toml)");
+  return base;
+}
+
+// What the study reads of the base scene and the request: its velocities, frequencies,
+// members, probes and output paths.
+void resolve_study(Study& s) {
+  const StudyRequest& c = s.request;
+  s.u0 = s.base.number("fluid.superficial_velocity");
+  s.velocities = c.velocities.empty() ? std::vector<double>{s.u0} : c.velocities;
+  if (c.velocities.empty() && s.size.second_velocity) s.velocities.push_back(0.6 * s.u0);
+  s.freqs = c.frequencies.empty() ? s.size.frequencies : c.frequencies;
+  s.held = c.held_out > 0.0 ? c.held_out : s.base.number("base.frequency");
+  if (std::find(s.freqs.begin(), s.freqs.end(), s.held) == s.freqs.end())
+    throw InputError("--held-out " + fmt(s.held) + " Hz is not among the forcing frequencies " +
+                     number_list(s.freqs, ",") +
+                     " Hz: the held-out check predicts one of the study's DEM runs");
+  if (s.freqs.size() < 2)
+    throw InputError("--frequencies: need at least two (one held out, the others fitted)");
+  for (double f : s.freqs)
+    if (!(f > 0.0))
+      throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
+  for (double u : s.velocities)
+    if (!(u > 0.0))
+      throw InputError("--velocities: " + fmt(u) + " m/s is out of range: allowed (0, inf)");
+  s.members = c.members > 0 ? c.members : s.size.members;
+  s.seed0 = s.base.integer("dem.seed");
+  s.duration = s.base.number("dem.duration");
+  s.probes = s.base.numbers("dem.probe_heights");
+  s.probe_list = "[";
+  for (std::size_t i = 0; i < s.probes.size(); ++i)
+    s.probe_list += (i ? ", " : "") + tag(s.probes[i]);
+  s.probe_list += "]";
+  for (double f : s.freqs) s.freq_list += (s.freq_list.empty() ? "" : ",") + tag(f);
+  s.root = fs::path(c.out_dir);
+  s.scene_file = s.root / "scene.toml";
+  s.figures = s.root / "figures";
+}
+
+// --- phase 1: the DEM ensemble ----------------------------------------------------------------
+
+void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
+  for (double u : s.velocities)
+    for (double f : s.freqs)
+      for (int m = 0; m < s.members; ++m) {
+        DemRun r{u, f, m, "", "", {}, {}, json()};
+        r.sets = {"fluid.superficial_velocity=" + tag(u), "base.frequency=" + tag(f),
+                  "dem.seed=" + std::to_string(s.seed0 + m)};
+        r.hash = Scene::from_file(s.scene_file, r.sets).hash();
+        r.label = "dem U=" + tag(u) + " f=" + tag(f) + " member " + std::to_string(m);
+        std::string name = "U";
+        name += tag(u) + "-f" + tag(f) + "-m" + std::to_string(m) + "-" + r.hash;
+        r.dir = s.root / "dem" / name;
+        s.runs.push_back(r);
+      }
+  if (s.ranks.rank() == 0)
+    err << "pipeline: " << s.runs.size() << " CFD-DEM runs (" << s.velocities.size() << " U x "
+        << s.freqs.size() << " f x " << s.members << " members) of " << s.base.source() << ", size "
+        << s.request.size << ", " << s.ranks.size() << " rank(s); output in " << s.root.string()
+        << "\n";
+  // The study's steps, for its progress line: this rank's DEM runs; on rank 0 everything
+  // after them, with the held-out case's models for the two other fits (an upper bound: a
+  // failed fit or model run skips its own).
+  int mine = 0;
+  for (std::size_t i = 0; i < s.runs.size(); ++i)
+    mine += static_cast<int>(i % s.ranks.size()) == s.ranks.rank();
+  steps.plan("dem", mine);
+  if (s.ranks.rank() == 0) {
+    const int cases = static_cast<int>(s.velocities.size() * s.freqs.size()),
+              held = static_cast<int>(s.velocities.size());
+    steps.plan("analyze", static_cast<int>(s.runs.size()) + cases + 2 * held);
+    steps.plan("fit", 3);
+    steps.plan("twofluid", cases + 2 * held);
+    steps.plan("stability",
+               2 * held + 1 + 2 * held);  // local and global per U, the map, held-out locals
+  }
+}
+
+// This rank's DEM runs (dealt round robin), side by side: this rank's share of the cores,
+// one member per core when there are as many members as cores (a 2500-bead member runs 1.6x
+// more members per hour that way than one multithreaded member at a time,
+// results/ensemble-throughput/), the cores split over the members otherwise. dem.threads
+// changes no result (bitwise), so it is not part of a run's hash. Returns 0 when all are
+// done, else the first failure's exit code (kExitInterrupted on a signal); FAILURE names
+// the first failed run and its error.
+int run_dem_phase(const Study& s, Steps& steps, std::string& failure, std::ostream& err) {
+  std::vector<StepSpec> mine;
+  std::vector<std::size_t> mine_index;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    if (static_cast<int>(i % s.ranks.size()) != s.ranks.rank()) continue;
+    mine_index.push_back(i);
+    mine.push_back({s.runs[i].label, s.runs[i].dir, s.runs[i].hash, {}});
+  }
+  const int share = std::max(1, available_cores() / s.ranks.size());
+  const int jobs = std::max(
+      1, std::min(s.request.jobs > 0 ? s.request.jobs : share, static_cast<int>(mine.size())));
+  const int threads = std::max(1, share / jobs);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const DemRun& r = s.runs[mine_index[k]];
+    std::vector<std::string> args = with_sets({"dem", s.scene_file.string()}, r.sets);
+    args.insert(args.end(), {"--set", "dem.threads=" + std::to_string(threads)});
+    if (fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json"))
+      args.push_back("--restart"), args.push_back((r.dir / "dem.ckpt").string());
+    args.insert(args.end(), {"--out", r.dir.string(), "--json"});
+    mine[k].args = args;
+  }
+  const std::string said = steps.prefix();
+  err << said << mine.size() << " CFD-DEM run(s) here, " << jobs << " side by side on " << threads
+      << " thread(s) each (" << share << " core(s); --jobs)\n";
+  const auto dem_start = std::chrono::steady_clock::now();
+  const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(mine, jobs, false);
+  const double dem_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
+  int status = 0;
+  int computed_members = 0;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const StepOutcome& o = dem_outcomes[k];
+    computed_members += !o.cached && !o.skipped && o.code == 0;
+    if (o.skipped || o.code == 0 || status != 0) continue;
+    status = o.code;
+    failure =
+        mine[k].label + ": " + o.last_error + " (log " + (mine[k].dir / "step.log").string() + ")";
+  }
+  if (interrupted()) status = kExitInterrupted;
+  // Members per hour is what the statistics cost (issue 18): the DEM phase's rate.
+  if (computed_members > 0)
+    err << said << "DEM phase: " << computed_members << " member(s) in " << fmt(dem_wall, 3)
+        << " s wall, " << fmt(computed_members * s.duration / dem_wall, 3)
+        << " member-simulated s per wall s\n";
+  return status;
+}
+
+// --- phase 2: analysis of every member, the ensemble of every (U, f) ---------------------
+
+void analysis_phase(Study& s, Steps& steps) {
+  s.analysis_opts = {"--discard", tag(s.size.discard), "--fit-bottom", tag(s.size.fit_bottom),
+                     "--json"};
+  s.analysis_key = join(s.analysis_opts, " ");
+  for (DemRun& r : s.runs) {
+    const fs::path dir = r.dir / "analysis";
+    std::vector<std::string> args{"analyze", r.dir.string()};
+    args.insert(args.end(), s.analysis_opts.begin(), s.analysis_opts.end());
+    const StepOutcome o =
+        steps.run({"analyze " + r.label, dir, fnv1a_hex(r.hash + s.analysis_key), args});
+    require_done(o, "analyze " + r.label, dir);
+    r.analysis = o.output;
+  }
+  for (double u : s.velocities)
+    for (double f : s.freqs) {
+      Case k{u, f, f == s.held, {}, {}, 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+      std::vector<double> g, ge, sp, se;
+      std::vector<Profile> profiles;
+      for (DemRun& r : s.runs)
+        if (r.velocity == u && r.frequency == f) {
+          k.members.push_back(&r);
+          const Wave w = wave_of(r.analysis);
+          g.push_back(w.growth), ge.push_back(w.growth_error), sp.push_back(w.speed),
+              se.push_back(w.speed_error);
+          if (!r.analysis["probes"].empty())
+            k.cycles += r.analysis["probes"][0].value("cycles_averaged", 0);
+          profiles.push_back(read_profile(r.dir / "analysis" / "harmonic_vs_height.csv",
+                                          "amplitude", "phase", "amplitude_error"));
+        }
+      combine(g, ge, k.dem.growth, k.dem.growth_error);
+      combine(sp, se, k.dem.speed, k.dem.speed_error);
+      k.profile = s.figures / ("dem-U" + tag(u) + "-f" + tag(f) + ".csv");
+      write_file_atomically(
+          k.profile,
+          profile_csv(mean_profile(profiles),
+                      "CFD-DEM ensemble of " + std::to_string(profiles.size()) + " member(s)"));
+      k.dem_spectrum = k.members.front()->dir / "analysis" /
+                       ("spectrum_" + probe_tag(s.probes.front()) + "m.csv");
+      s.cases.push_back(k);
+    }
+}
+
+// --- phase 3: the three fits on every run not at the held-out frequency --------------------
+
+void fit_phase(Study& s, Steps& steps, std::ostream& err) {
+  std::vector<std::string> fit_dirs, fit_hashes;
+  for (const DemRun& r : s.runs)
+    if (r.frequency != s.held) fit_dirs.push_back(r.dir.string()), fit_hashes.push_back(r.hash);
+  for (const std::string method : {"stress", "response", "waveform"}) {
+    // The solver fits (each iteration integrates the model) are capped by the size; the
+    // stress fit (automatic differentiation, milliseconds) keeps fit's own limit.
+    const int iterations = method == "stress" ? 100 : s.size.fit_iterations;
+    const std::string key = fnv1a_hex(method + join(fit_hashes, ",") + tag(s.size.discard) +
+                                      "contact,constant" + std::to_string(iterations));
+    const fs::path dir = s.root / "fits" / (method + "-" + key);
+    std::vector<std::string> args{"fit"};
+    args.insert(args.end(), fit_dirs.begin(), fit_dirs.end());
+    // P_p = c phi/(phi_max - phi): a family that diverges at packing, which the nonlinear
+    // twofluid runs of the forced bed need (PHYSICS.md §5; a linear P_p lets phi pass packing).
+    args.insert(args.end(),
+                {"--method", method, "--pressure", "contact", "--viscosity", "constant",
+                 "--discard", tag(s.size.discard), "--max-iterations", std::to_string(iterations),
+                 "--out", (dir / "closures.toml").string()});
+    const StepOutcome o = steps.run({"fit " + method, dir, key, args});
+    if (o.code == kExitInterrupted) require_done(o, "fit " + method, dir);
+    FitSummary f;
+    f.method = method;
+    if (o.code == 0) {
+      f.ok = true, f.closures = fitting::read_closures_file(dir / "closures.toml");
+    } else {
+      f.failure = o.last_error;
+    }
+    s.fits[method] = f;
+  }
+  // The models use the --closures-from fit; if it failed, the first converged of stress,
+  // response, waveform (the report says so).
+  std::string used = s.request.closures_from;
+  if (!s.fits[used].ok) {
+    for (const std::string m : {"stress", "response", "waveform"})
+      if (s.fits[m].ok) {
+        s.fallback_note = "the " + used + " fit (--closures-from) failed (" + s.fits[used].failure +
+                          "); the models use the " + m + " fit instead";
+        used = m;
+        break;
+      }
+    if (s.fallback_note.empty())
+      throw PipelineStop{kExitNumericalError,
+                         "no fit converged (" + s.request.closures_from + ": " +
+                             s.fits[s.request.closures_from].failure +
+                             "): nothing to run the models with; see the fits' step.log under " +
+                             (s.root / "fits").string()};
+    err << "pipeline: " << s.fallback_note << "\n";
+  }
+  s.primary = &s.fits[used];
+}
+
+// --- phase 4: the models with the fitted closures ---------------------------------------------
+
+// A twofluid run of case K with FIT's closures, analysed like the DEM. False (and the
+// failure recorded) when the model cannot be run with these closures.
+bool run_twofluid(Study& s, Steps& steps, const FitSummary& fit, const Case& k, Wave& w,
+                  fs::path& run_dir) {
+  std::vector<std::string> sets{
+      "twofluid.end_time=" + tag(s.duration), "twofluid.probe_heights=" + s.probe_list,
+      "fluid.superficial_velocity=" + tag(k.velocity), "base.frequency=" + tag(k.frequency)};
+  std::vector<std::string> resolved = fitting::closures_file_overrides(fit.closures.file);
+  resolved.insert(resolved.end(), sets.begin(), sets.end());
+  const std::string hash = Scene::from_file(s.scene_file, resolved).hash();
+  const std::string label =
+      "twofluid (" + fit.method + " closures) U=" + tag(k.velocity) + " f=" + tag(k.frequency);
+  run_dir = s.root / "twofluid" /
+            (fit.method + "-U" + tag(k.velocity) + "-f" + tag(k.frequency) + "-" + hash);
+  std::vector<std::string> args = with_sets(
+      {"twofluid", s.scene_file.string(), "--closures", fit.closures.file.string()}, sets);
+  args.insert(args.end(), {"--out", run_dir.string(), "--json"});
+  StepOutcome o = steps.run({label, run_dir, hash, args});
+  if (o.code == kExitInterrupted) require_done(o, label, run_dir);
+  if (o.code != 0) return s.model_failures[label] = o.last_error, false;
+  std::vector<std::string> an{"analyze", run_dir.string()};
+  an.insert(an.end(), s.analysis_opts.begin(), s.analysis_opts.end());
+  o = steps.run({"analyze " + label, run_dir / "analysis", fnv1a_hex(hash + s.analysis_key), an});
+  if (o.code == kExitInterrupted) require_done(o, "analyze " + label, run_dir / "analysis");
+  if (o.code != 0) return s.model_failures["analyze " + label] = o.last_error, false;
+  w = wave_of(o.output);
+  return true;
+}
+
+// Local stability (PHYSICS.md §6) at U for all frequencies: k+ per frequency, classification.
+bool run_local(Study& s, Steps& steps, const FitSummary& fit, double u, json& result) {
+  std::vector<std::string> args{"stability",     s.scene_file.string(),
+                                "--closures",    fit.closures.file.string(),
+                                "--set",         "fluid.superficial_velocity=" + tag(u),
+                                "--frequencies", s.freq_list,
+                                "--json"};
+  const std::string key =
+      fnv1a_hex(key_of(args, s.root) + s.base.hash());  // with the fit's key (its directory)
+  const fs::path dir = s.root / "stability" / (fit.method + "-U" + tag(u) + "-" + key);
+  const std::string label = "stability (" + fit.method + " closures) U=" + tag(u);
+  const StepOutcome o = steps.run({label, dir, key, args});
+  if (o.code == kExitInterrupted) require_done(o, label, dir);
+  if (o.code != 0) return s.model_failures[label] = o.last_error, false;
+  result = o.output;
+  return true;
+}
+
+Wave local_wave(const json& st, double f) {
+  Wave w;
+  if (st.is_null()) return w;
+  for (const json& x : st["forcing"])
+    if (std::abs(x.value("frequency", 0.0) - f) < 1e-12)
+      w.growth = number_of(x, "spatial_growth_rate"), w.speed = number_of(x, "phase_speed");
+  return w;
+}
+
+// Global forced response of the finite bed (PHYSICS.md §6), primary closures.
+void run_global(Study& s, Steps& steps) {
+  const FitSummary& primary = *s.primary;
+  for (double u : s.velocities) {
+    const std::string key =
+        fnv1a_hex("global" + tag(u) + s.freq_list +
+                  primary.closures.file.parent_path().filename().string() + s.base.hash());
+    const fs::path dir = s.root / "global" / (primary.method + "-U" + tag(u) + "-" + key);
+    const std::vector<std::string> args{"stability",
+                                        "global",
+                                        s.scene_file.string(),
+                                        "--closures",
+                                        primary.closures.file.string(),
+                                        "--set",
+                                        "fluid.superficial_velocity=" + tag(u),
+                                        "--frequencies",
+                                        s.freq_list,
+                                        "--modes",
+                                        "0",
+                                        "--out",
+                                        dir.string(),
+                                        "--json"};
+    const std::string label = "stability global (" + primary.method + " closures) U=" + tag(u);
+    const StepOutcome o = steps.run({label, dir, key, args});
+    if (o.code == kExitInterrupted) require_done(o, label, dir);
+    if (o.code == 0)
+      s.primary_global[u] = o.output;
+    else
+      s.model_failures[label] = o.last_error;
+  }
+}
+
+// Twofluid runs, local and global linear stability at every (U, f) with the primary
+// closures, their profiles for the figures, and the verdicts against the DEM.
+void model_phase(Study& s, Steps& steps) {
+  const FitSummary& primary = *s.primary;
+  for (double u : s.velocities) {
+    json st;
+    if (run_local(s, steps, primary, u, st)) s.primary_local[u] = st;
+  }
+  run_global(s, steps);
+  for (Case& k : s.cases) {
+    const std::string at = "-U" + tag(k.velocity) + "-f" + tag(k.frequency) + ".csv";
+    fs::path tf_dir;
+    if (run_twofluid(s, steps, primary, k, k.twofluid, tf_dir)) {
+      k.twofluid_profile = s.figures / ("twofluid" + at);
+      write_file_atomically(k.twofluid_profile,
+                            profile_csv(read_profile(tf_dir / "analysis" / "harmonic_vs_height.csv",
+                                                     "amplitude", "phase", "amplitude_error"),
+                                        "twofluid model, " + primary.method + " closures"));
+      k.twofluid_spectrum =
+          tf_dir / "analysis" / ("spectrum_" + probe_tag(s.probes.front()) + "m.csv");
+    }
+    if (s.primary_local.count(k.velocity)) {
+      k.linear = local_wave(s.primary_local[k.velocity], k.frequency);
+      k.classification = s.primary_local[k.velocity].value("classification", "");
+    }
+    if (s.primary_global.count(k.velocity))
+      for (const json& g : s.primary_global[k.velocity]["forced"])
+        if (std::abs(g.value("frequency", 0.0) - k.frequency) < 1e-12) {
+          k.global_profile = s.figures / ("global" + at);
+          write_file_atomically(
+              k.global_profile,
+              profile_csv(read_profile(g["csv"].get<std::string>(), "amplitude", "phase", ""),
+                          "global linear response, " + primary.method + " closures"));
+        }
+    k.twofluid_verdict = compare(k.twofluid, k.dem);
+    k.linear_verdict = compare(k.linear, k.dem);
+  }
+}
+
+// Held-out: every converged fit predicts the held-out (U, f) runs.
+void held_out_phase(Study& s, Steps& steps) {
+  for (const Case& k : s.cases) {
+    if (!k.held_out) continue;
+    for (const auto& [method, fit] : s.fits) {
+      if (!fit.ok) continue;
+      Wave tw = k.twofluid, lw = k.linear;
+      if (method != s.primary->method) {
+        fs::path dir;
+        tw = Wave{};
+        run_twofluid(s, steps, fit, k, tw, dir);
+        json st;
+        lw = run_local(s, steps, fit, k.velocity, st) ? local_wave(st, k.frequency) : Wave{};
+      }
+      s.predictions.push_back({method, "twofluid", &k, tw, compare(tw, k.dem)});
+      s.predictions.push_back({method, "linear (local k+)", &k, lw, compare(lw, k.dem)});
+    }
+  }
+}
+
+// --- phase 5: the stability map over (U, f) from the primary closures, the DEM cases on it --
+
+void map_phase(Study& s, Steps& steps) {
+  const FitSummary& primary = *s.primary;
+  const double fmax = *std::max_element(s.freqs.begin(), s.freqs.end());
+  s.xaxis = !s.request.map_x.empty()
+                ? s.request.map_x
+                : "fluid.superficial_velocity=" + tag(0.4 * s.u0) + ":" + tag(1.8 * s.u0) + ":" +
+                      std::to_string(s.size.map_points);
+  s.yaxis = !s.request.map_y.empty() ? s.request.map_y
+                                     : "base.frequency=" + tag(0.25) + ":" + tag(2.0 * fmax) + ":" +
+                                           std::to_string(s.size.map_points);
+  // The DEM cases go on the map when its axes are U and f.
+  s.map_has_cases = s.xaxis.rfind("fluid.superficial_velocity=", 0) == 0 &&
+                    s.yaxis.rfind("base.frequency=", 0) == 0;
+  const std::vector<std::string> args0{"stability",
+                                       "map",
+                                       s.scene_file.string(),
+                                       "--closures",
+                                       primary.closures.file.string(),
+                                       "--x",
+                                       s.xaxis,
+                                       "--y",
+                                       s.yaxis};
+  const std::string key = fnv1a_hex(key_of(args0, s.root) + s.base.hash());
+  const fs::path dir = s.root / "map" / (primary.method + "-" + key);
+  std::vector<std::string> args = args0;
+  args.insert(args.end(), {"--out", dir.string(), "--json"});
+  const StepOutcome o =
+      steps.run({"stability map (" + primary.method + " closures)", dir, key, args});
+  if (o.code == kExitInterrupted) require_done(o, "stability map", dir);
+  if (o.code == 0)
+    s.map_counts = o.output.value("counts", json()), s.map_csv = dir / "map.csv";
+  else
+    s.model_failures["stability map"] = o.last_error;
+  std::ostringstream pts;
+  pts << "# voidwave pipeline: the CFD-DEM cases on the stability map; agree: linear theory's -Im "
+         "k+ within "
+         "2 DEM errors + 20 % of the DEM growth rate\nU,f,dem_growth,linear_growth,agree\n"
+      << std::setprecision(9);
+  for (const Case& k : s.cases)
+    pts << k.velocity << ',' << k.frequency << ',' << k.dem.growth << ',' << k.linear.growth << ','
+        << (k.linear_verdict.growth_ok ? 1 : 0) << '\n';
+  write_file_atomically(s.figures / "map-points.csv", pts.str());
+}
+
+int study(const StudyRequest& request, const CommandRunner& runner, std::ostream& out,
+          std::ostream& err) {
+  const Ranks ranks;
+  StudySize size = study_size(request.size);
+  Scene base = base_scene(request, size);
+  Study s(request, ranks, std::move(size), std::move(base));
+  resolve_study(s);
+  if (ranks.rank() == 0) {
+    fs::create_directories(s.figures);
+    write_file_atomically(s.scene_file, "# voidwave pipeline: resolved base scene (" +
+                                            s.base.source() + ", --size " + request.size +
+                                            ", hash " + s.base.hash() + ")\n" + s.base.to_toml() +
+                                            "\n");
+  }
+  ranks.max_status(0);  // the scene file exists before any rank reads it
+  install_interrupt_handlers();
+  Steps steps(runner, err, ranks.rank());
+
+  plan_dem_runs(s, steps, err);
+  std::string failure;
+  const int status = run_dem_phase(s, steps, failure, err);
+  const int all = ranks.max_status(status);
+  if (ranks.rank() != 0) return status;
+  if (all != 0) {
+    if (all == kExitInterrupted)
+      err << "pipeline: stopped; the finished steps and the DEM checkpoints are kept: run the same "
+             "command again to continue\n";
+    else
+      err << "pipeline: a DEM run failed"
+          << (failure.empty() ? " on another rank (see its step.log)" : ": " + failure) << "\n";
+    return all;
+  }
+  steps.stop_on_interrupt();
+  analysis_phase(s, steps);
+  fit_phase(s, steps, err);
+  model_phase(s, steps);
+  held_out_phase(s, steps);
+  map_phase(s, steps);
+  draw_figures(s, err);
+  write_summary_and_report(s, steps, out);
+  return 0;
+}
+
+}  // namespace
+
+int run_study(const StudyRequest& request, const CommandRunner& runner, std::ostream& out,
+              std::ostream& err) {
+  try {
+    return study(request, runner, out, err);
+  } catch (const PipelineStop& s) {
+    err << "pipeline: " << s.message << "\n";
+    return s.code;
+  }
+}
+
+}  // namespace voidwave::pipeline
