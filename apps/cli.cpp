@@ -66,19 +66,6 @@ Scene load_scene(const SceneOptions& o, std::ostream& err) {
 }
 
 
-// Every command that works at the uniform state refuses an ill-posed model (PHYSICS.md §6).
-void require_well_posed(const LocalDispersion& d, const Scene& scene) {
-  if (d.hyperbolic()) return;
-  std::ostringstream m;
-  m << scene.source() << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction << ": P'(phi0) = "
-    << d.bed().pressure_slope << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
-    << d.hyperbolicity_threshold()
-    << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the inviscid "
-       "limit (results would depend on the grid); raise the particle pressure (closures.particle_pressure.*) "
-       "or set closures.fluid_inertia = false to study the model without fluid inertia";
-  throw InputError(m.str());
-}
-
 // --- voidwave stability --------------------------------------------------------------
 
 int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg, std::ostream& out,
@@ -87,7 +74,7 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
   const LocalInputs in = local_inputs_from_scene(scene);
   const UniformBed bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
   const LocalDispersion d(bed);
-  require_well_posed(d, scene);
+  require_well_posed(d, scene.source());
   std::vector<double> frequencies = frequencies_arg;
   if (frequencies.empty() && std::isfinite(in.forcing_frequency))
     frequencies.push_back(in.forcing_frequency);
@@ -232,7 +219,7 @@ int stability_global(const SceneOptions& o, const std::vector<double>& frequenci
   if (run.column.boundary != Boundary::piston)
     throw InputError(scene.source() + ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
   const LocalDispersion local(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
-  require_well_posed(local, scene);
+  require_well_posed(local, scene.source());
   std::vector<double> frequencies = frequencies_arg;
   const double amplitude = scene.has_section("base") ? scene.number("base.amplitude") : 0.0;
   if (frequencies.empty() && scene.has_section("base")) frequencies.push_back(scene.number("base.frequency"));
@@ -317,7 +304,7 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
   const TwoFluidRun run = twofluid_run_from_scene(scene);
   require_outputs_fit_in_memory(run, scene.source());
   const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
-  require_well_posed(d, scene);
+  require_well_posed(d, scene.source());
   // A restart writes into the checkpoint's directory unless --out says otherwise.
   std::filesystem::path dir = !o.out_dir.empty() ? std::filesystem::path(o.out_dir)
                               : !restart.empty() ? std::filesystem::path(restart).parent_path()

@@ -83,17 +83,10 @@ int dem_command(const Scene& scene, const std::string& out_dir,
         << cp.substeps << " DEM steps (coupling bound m_p/beta_p = "
         << fmt(dem::coupling_time_step_bound(su, ds.coupling.superficial_velocity), 3)
         << " s), Di Felice V_t = " << fmt(vt) << " m/s\n";
-    if (ds.coupling.superficial_velocity >= vt) {
-      // Beads rise at about U/eps - V_t >= U - V_t: the first reach the top by then.
-      const double rise = std::max(ds.coupling.superficial_velocity - vt, 1e-6);
-      err << "warning: fluid.superficial_velocity = " << ds.coupling.superficial_velocity
-          << " m/s is not below the terminal velocity V_t = " << fmt(vt)
-          << " m/s: the bed cannot stay fluidized and washes out; the beads reach the top of "
-             "the container (dem.container_height = "
-          << ds.parameters.container.height << " m) after about "
-          << fmt(ds.parameters.container.height / rise, 3)
-          << " s, and the run stops there with an error\n";
-    }
+    if (const std::string w = dem::wash_out_warning(su, ds.coupling.superficial_velocity,
+                                                    ds.parameters.container.height);
+        !w.empty())
+      err << "warning: " << w << "\n";
   }
   err << "dem: "
       << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "

@@ -270,6 +270,31 @@ TEST(AcceptedScene, ArkodeImexRunsTheSeedBed) {
   std::filesystem::remove_all(dir);
 }
 
+// The muscl piston bed whose nearly empty freeboard (phi ~ 1e-29, where the viscous
+// diffusivity mu_p / (rho phi_min) is ~400 m^2/s) needed more than CVODE's default 7
+// error-test failures in one step to shrink to a step it accepts: it stopped at t = 0.31 s
+// with flag -3 (and so did the seed DEM scene with its fitted response closures, and trial
+// closures inside the waveform fit); with 50 allowed, as for arkode-imex, it runs. The
+// runs that never needed more than 7 are unchanged (the limit is only reached on a failure).
+TEST(AcceptedScene, CvodeRecoversFromTheFreeboardsErrorTestFailures) {
+  const auto dir = temp_dir("voidwave_freeboard");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "small.toml")
+      << "[particles]\ndiameter = 0.001\ndensity = 2500.0\ncount = 1000\n"
+         "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.030\n"
+         "[base]\namplitude = 1.0e-4\nfrequency = 2.0\n[channel]\nwidth = 0.02\n"
+         "[closures.particle_pressure]\nmodel = \"linear\"\nslope = 6.0\n"
+         "[closures.particle_viscosity]\nmodel = \"constant\"\nvalue = 1.0\n"
+         "[twofluid]\nscheme = \"muscl\"\ncells = 64\nend_time = 0.6\noutput_interval = 0.02\n"
+         "checkpoint_interval = 0.0\n";
+  const CliRun r = run({"twofluid", (dir / "small.toml").string(), "--out", (dir / "run").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["time_reached"].get<double>(), 0.6);
+  EXPECT_LT(j["particle_volume_drift"].get<double>(), kParticleVolumeDriftBound);
+  std::filesystem::remove_all(dir);
+}
+
 // --- 5. found by the stress test of `voidwave stability` (tests/stress/README.md) --------
 
 // Scenes inside the schema's ranges whose suspension or uniform state is beyond double

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
 #include <sstream>
 
 #include "voidwave/common/drag.hpp"
@@ -131,6 +132,20 @@ double coupling_time_step_bound(const Suspension& s, double superficial_velocity
   const double terminal = difelice_terminal_velocity(s);
   const double isolated = drag_coefficient(s, 1.0, terminal) / mass;
   return 1.0 / std::max(packed, isolated);
+}
+
+std::string wash_out_warning(const Suspension& s, double superficial_velocity, double container_height) {
+  const double vt = difelice_terminal_velocity(s);
+  if (superficial_velocity < vt) return "";
+  const double rise = std::max(superficial_velocity - vt, 1e-6);
+  std::ostringstream m;
+  m << "fluid.superficial_velocity = " << superficial_velocity << " m/s is not below the terminal velocity V_t = "
+    << std::setprecision(4) << vt
+    << " m/s: the bed cannot stay fluidized and washes out; the beads reach the top of the container "
+       "(dem.container_height = "
+    << container_height << " m) after about " << std::setprecision(3) << container_height / rise
+    << " s, and the run stops there with an error";
+  return m.str();
 }
 
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,

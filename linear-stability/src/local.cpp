@@ -360,4 +360,16 @@ double absolute_growth_rate_by_saddle_search(const LocalDispersion& d) {
                      &arg);
 }
 
+void require_well_posed(const LocalDispersion& d, const std::string& source) {
+  if (d.hyperbolic()) return;
+  std::ostringstream m;
+  m << source << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction << ": P'(phi0) = "
+    << d.bed().pressure_slope << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
+    << d.hyperbolicity_threshold()
+    << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the inviscid "
+       "limit (results would depend on the grid); raise the particle pressure (closures.particle_pressure.*) "
+       "or set closures.fluid_inertia = false to study the model without fluid inertia";
+  throw InputError(m.str());
+}
+
 }  // namespace voidwave

@@ -156,6 +156,27 @@ std::string state_summary(const TwoFluidColumn& c, const double* y, double t) {
     << " m) and its largest |v| = " << std::abs(y[2 * fast + 1]) << " m/s at z = " << c.face(fast) << " m";
   return m.str();
 }
+// CVODE's failed step: the component with the largest weighted local error estimate (the
+// one the error test failed on), for failure messages.
+std::string worst_local_error(const Impl& s) {
+  const sunindextype n = s.column.size();
+  N_Vector e = N_VNew_Serial(n, s.ctx), w = N_VNew_Serial(n, s.ctx);
+  std::ostringstream m;
+  if (e && w && CVodeGetEstLocalErrors(s.mem, e) == CV_SUCCESS && CVodeGetErrWeights(s.mem, w) == CV_SUCCESS) {
+    const double *ep = N_VGetArrayPointer(e), *wp = N_VGetArrayPointer(w), *y = N_VGetArrayPointer(s.y);
+    sunindextype worst = 0;
+    for (sunindextype k = 1; k < n; ++k)
+      if (std::abs(ep[k] * wp[k]) > std::abs(ep[worst] * wp[worst])) worst = k;
+    const int i = static_cast<int>(worst / 2);
+    const bool phi = worst % 2 == 0;
+    m << "; the largest weighted local error (" << std::abs(ep[worst] * wp[worst]) << " of the tolerance) is in "
+      << (phi ? "phi" : "v") << " of cell " << i << " (z = " << (phi ? s.column.cell_centre(i) : s.column.face(i))
+      << " m, value " << y[worst] << ", error estimate " << ep[worst] << ")";
+  }
+  if (e) N_VDestroy(e);
+  if (w) N_VDestroy(w);
+  return m.str();
+}
 int rhs_all(double t, N_Vector y, N_Vector yd, void* u) { return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::all); }
 int rhs_transport(double t, N_Vector y, N_Vector yd, void* u) {
   return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::transport);
@@ -228,6 +249,12 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.check(CVodeSetLinearSolver(s.mem, s.ls, s.jac), "CVodeSetLinearSolver");
       s.check(CVodeSetJacFn(s.mem, jac_all), "CVodeSetJacFn");
       s.check(CVodeSetMaxNumSteps(s.mem, o.max_steps), "CVodeSetMaxNumSteps");
+      // The same freeboard stiffness as for arkode-imex below: a step can need more than the
+      // default 7 error-test failures before its size is one CVODE accepts (the muscl piston
+      // bed of AcceptedScene.CvodeRecoversFromTheFreeboardsErrorTestFailures stopped at
+      // t = 0.31 s, the seed DEM scene with its response closures at 0.16 s; issue 19). Only a
+      // step that would have failed reaches the limit: other runs are unchanged bit for bit.
+      s.check(CVodeSetMaxErrTestFails(s.mem, 50), "CVodeSetMaxErrTestFails");
       s.check(CVodeSetMinStep(s.mem, o.min_step), "CVodeSetMinStep");
       if (sens) add_sensitivities(s, *sens);
       break;
@@ -300,6 +327,7 @@ void ColumnIntegrator::advance_to(double tout) {
            "packing, use a diverging family) or too coarse a grid for the gradients";
     if (flag == -1) m << ": more than max_steps steps (stiff or very long run)";
     m << "; " << state_summary(s.column, N_VGetArrayPointer(s.y), s.t);
+    if (s.options.method == TimeMethod::cvode_bdf) m << worst_local_error(s);
     if (s.options.fixed_step > 0.0)
       m << "; with the fixed step twofluid.fixed_step = " << s.options.fixed_step
         << " s nothing can shrink the step to recover: it is probably above the stability limit of the "

@@ -254,4 +254,10 @@ Suspension bead_suspension(const Suspension& fluid, const ParticleProperties& be
 // U/ε, and an isolated bead at its terminal slip), so dt_f must stay below 1/(that) [s].
 double coupling_time_step_bound(const Suspension& s, double superficial_velocity);
 
+// A bed fluidized at U stays in the container only while U is below the beads' terminal
+// velocity V_t (Di Felice): at U >= V_t it washes out, its beads rising at about
+// U/eps - V_t >= U - V_t, the first reaching the top (container_height [m]) by
+// H / (U - V_t). Empty when U < V_t, else the warning the dem command prints (with the keys).
+std::string wash_out_warning(const Suspension& s, double superficial_velocity, double container_height);
+
 }  // namespace voidwave::dem

@@ -9,6 +9,7 @@
 #include <array>
 #include <complex>
 #include <limits>
+#include <string>
 #include <string_view>
 
 #include "voidwave/common/properties.hpp"
@@ -109,5 +110,10 @@ std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c
 // Independent check of the absolute growth rate (slow; for tests and diagnostics):
 // min over Im k of max over Re k of Im omega(k), searched on a grid and refined.
 double absolute_growth_rate_by_saddle_search(const LocalDispersion& d);
+
+// Every command that works at the uniform state refuses an ill-posed model (PHYSICS.md §6):
+// throws InputError, naming SOURCE (the scene), P'(phi0) and the hyperbolicity threshold,
+// unless d is hyperbolic.
+void require_well_posed(const LocalDispersion& d, const std::string& source);
 
 }  // namespace voidwave
