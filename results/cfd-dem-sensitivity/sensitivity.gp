@@ -1,17 +1,20 @@
-# Relative change of each measured quantity against the default run, per varied parameter.
+# The wave statistics of every sensitivity run with their errors (block bootstrap over whole
+# cycles of each 10-cycle run, `voidwave analyze`), one point per run.
 # usage: gnuplot -e "file='sensitivity.csv'; outfile='sensitivity.png'" sensitivity.gp
 set datafile separator ","
-set terminal pngcairo size 1100,600 font "DejaVu Sans,10"
+set datafile columnheaders
+set terminal pngcairo size 1200,900 font "DejaVu Sans,10"
 set output outfile
-set style data histograms
-set style histogram clustered gap 1
-set style fill solid 0.8 border -1
-set boxwidth 0.9
-set yrange [-100:150]
-set ylabel "change against the default run [%]"
-set xtics rotate by -30
-set key top left horizontal
+set multiplot layout 3,1 title "CFD-DEM sensitivity, seed scene U = 0.030 m/s vibrated (fine grid), 10 cycles per run; seed2: a second realisation; error bars: block bootstrap"
+set xtics rotate by -25 font ",9"
 set grid ytics
-set title "CFD-DEM sensitivity, seed scene U = 0.030 m/s vibrated, 5 s (10 cycles) per run (seed2: a second realisation)"
-plot file every ::1 using (100*$2):xtic(1) title "bed height", '' every ::1 using (100*$3) title "2 Hz amplitude at 2 cm", \
-     '' every ::1 using (100*$4) title "2 Hz amplitude at 5 cm", '' every ::1 using (100*$6) title "phase speed"
+set offsets 0.5, 0.5, 0, 0
+set ylabel "-Im k of the 2 Hz harmonic [1/m]"
+plot file using 0:"spatial_growth":"spatial_growth_error":xtic(1) with yerrorbars pt 7 ps 1 lc rgb "#1f77b4" notitle
+set ylabel "2 Hz phase speed [m/s]"
+set yrange [0:0.3]
+plot file using 0:"phase_speed":"phase_speed_error":xtic(1) with yerrorbars pt 7 ps 1 lc rgb "#d62728" notitle
+set yrange [*:*]
+set ylabel "band speed (ridges) [m/s]"
+plot file using 0:"band_speed":"band_speed_error":xtic(1) with yerrorbars pt 7 ps 1 lc rgb "#2ca02c" notitle
+unset multiplot
