@@ -1,7 +1,9 @@
 #include "pipeline_command.hpp"
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <ostream>
+#include <string>
 
 #include "cli.hpp"
 
@@ -59,6 +61,19 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
   cmd->app->add_option(
       "--map-y", c->map_y,
       "stability map y axis KEY=LO:HI:N (default base.frequency up to twice the highest)");
+  cmd->app
+      ->add_option("--study", c->study,
+                   "standard (default: the scene's amplitude and grid) or linear (issue 17: every "
+                   "frequency at the piston velocity amplitude --linear-swing x U, on the reference "
+                   "grid; the report says which regime each case is in)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, pipeline::StudyKind>{{"standard", pipeline::StudyKind::standard},
+                                                     {"linear", pipeline::StudyKind::linear}},
+          CLI::ignore_case));
+  cmd->app->add_option("--linear-swing", c->linear_swing,
+                       "2 pi f A / U of the linear study, and the linear limit the report applies "
+                       "(default pi/15 = 0.209: A = 0.5 mm at 2 Hz, U = 0.030 m/s, the seed "
+                       "ladder's largest linear case; allowed (0, 1))");
   cmd->app->add_flag("--json", c->json, "print the summary as JSON on stdout");
 #ifdef VOIDWAVE_HAVE_MPI
   cmd->app->footer(

@@ -318,6 +318,9 @@ TEST(Cli, PipelineRefusesBadStudiesBeforeAnyRun) {
                      "-1 Hz is out of range");
   expect_input_error(run({"pipeline", "--size", "huge", "--out", out.string()}), "--size");
   expect_input_error(run({"pipeline", "--closures-from", "guess", "--out", out.string()}), "allowed stress, response, waveform");
+  expect_input_error(run({"pipeline", "--study", "linear", "--linear-swing", "1.5", "--out", out.string()}),
+                     "--linear-swing 1.5 is out of range: allowed (0, 1)");
+  expect_input_error(run({"pipeline", "--study", "quadratic", "--out", out.string()}), "--study");
   // A scene that is not CFD-DEM with a piston (the 1D seed scene has no [dem]).
   const auto scene = temp_file("twofluid-only.toml", "[particles]\ndiameter = 1.0e-3\ndensity = 2500.0\n[fluid]\n"
                                                      "density = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n");

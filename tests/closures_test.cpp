@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "derivative_check.hpp"
+#include "voidwave/common/drag.hpp"
+#include "voidwave/common/error.hpp"
 #include "voidwave/twofluid/closures.hpp"
 
 namespace voidwave {
@@ -52,6 +54,23 @@ TEST(Closures, DragDerivativesInSolidFractionAndSlip) {
       expect_jet_derivative_matches_finite_difference([&](auto p) { return rz.normalized(s, p, decltype(p)(w)); }, phi);
     }
   }
+}
+
+// U_mf is where the packed bed's drag carries its buoyant weight: f(packing, U_mf) = 1, and
+// the uniform state just above it sits just below packing (the same law from the other side).
+TEST(Closures, MinimumFluidizationIsWhereThePackedBedIsJustCarried) {
+  const Suspension s;
+  const Closures c;
+  for (double packing : {0.55, 0.5729, 0.64}) {
+    const double umf = minimum_fluidization_velocity(s, c, packing);
+    EXPECT_NEAR(c.normalized_drag(s, packing, umf), 1.0, 1e-12) << packing;
+    EXPECT_GT(umf, 0.0);
+    EXPECT_LT(umf, difelice_terminal_velocity(s));
+    Closures loose = c;
+    loose.packing_fraction = 0.99;  // so that phi0 near packing is allowed
+    EXPECT_NEAR(uniform_solid_fraction(s, loose, umf * (1.0 + 1e-9)), packing, 1e-7) << packing;
+  }
+  EXPECT_THROW(minimum_fluidization_velocity(s, c, 1.0), InputError);
 }
 
 TEST(Closures, KineticPressurePeaksAtPackingOverOnePlusExponent) {

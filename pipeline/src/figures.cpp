@@ -165,9 +165,13 @@ void map_figure(Study& s, bool gnuplot, std::ostream& err) {
     << s.xaxis.substr(0, s.xaxis.find('=')) << "' noenhanced\nset ylabel '"
     << s.yaxis.substr(0, s.yaxis.find('='))
     << "' noenhanced\nset view map\n"
-       "stats '"
+       // No growth rate anywhere (an ill-posed model's map): the growth panel is empty, with
+       // the colour range of a unit growth rate instead of none.
+       "undefine STATS_*\nstats '"
     << rel(s, s.map_csv)
-    << "' using 6 nooutput\nlim = STATS_max > 0 ? 1.5 * STATS_max : abs(STATS_min)\n"
+    << "' using 6 nooutput\nlim = !exists(\"STATS_max\") ? 1 : STATS_max > 0 ? 1.5 * STATS_max : "
+       "abs(STATS_min)\n"
+       "if (!(lim > 0)) lim = 1\n"
        "stats '"
     << rel(s, s.map_csv)
     << "' using 1:2 nooutput\nset xrange [STATS_min_x:STATS_max_x]\nset yrange "

@@ -11,6 +11,38 @@
 namespace voidwave::pipeline {
 namespace {
 
+// The command line of this study: every option that is not at its default (--jobs and
+// --json change no result and are left out).
+std::string reproduce_command(const StudyRequest& c) {
+  const StudyRequest d;
+  std::string line = "voidwave pipeline";
+  if (!c.scene_path.empty()) line += " " + c.scene_path;
+  line += " --size " + c.size;
+  for (const std::string& o : c.overrides) line += " --set " + o;
+  if (!c.frequencies.empty()) line += " --frequencies " + number_list(c.frequencies, ",");
+  if (c.held_out > 0.0) line += " --held-out " + fmt(c.held_out);
+  if (!c.velocities.empty()) line += " --velocities " + number_list(c.velocities, ",");
+  if (c.members > 0) line += " --members " + std::to_string(c.members);
+  if (c.closures_from != d.closures_from) line += " --closures-from " + c.closures_from;
+  if (!c.map_x.empty()) line += " --map-x " + c.map_x;
+  if (!c.map_y.empty()) line += " --map-y " + c.map_y;
+  if (c.study == StudyKind::linear) line += " --study linear";
+  if (c.linear_swing != d.linear_swing) line += " --linear-swing " + fmt(c.linear_swing, 17);
+  if (c.out_dir != d.out_dir) line += " --out " + c.out_dir;
+  return line;
+}
+
+const char* study_name(StudyKind k) { return k == StudyKind::linear ? "linear" : "standard"; }
+
+json regime_json(const Regime& g) {
+  return {{"swing", number_or_null(g.swing)},
+          {"lowest_flux", number_or_null(g.lowest_flux)},
+          {"minimum_fluidization_velocity", number_or_null(g.minimum_fluidization)},
+          {"packing", number_or_null(g.packing)},
+          {"linear", g.linear},
+          {"verdict", g.verdict}};
+}
+
 json summary_json(const Study& s, const Steps& steps, double wall) {
   json jcases = json::array();
   for (const Case& k : s.cases)
@@ -23,6 +55,8 @@ json summary_json(const Study& s, const Steps& steps, double wall) {
                       {"twofluid", wave_json(k.twofluid)},
                       {"linear", wave_json(k.linear)},
                       {"classification", k.classification},
+                      {"amplitude", k.amplitude},
+                      {"regime", regime_json(k.regime)},
                       {"twofluid_agrees",
                        {{"spatial_growth_rate", k.twofluid_verdict.growth_ok},
                         {"phase_speed", k.twofluid_verdict.speed_ok}}},
@@ -59,6 +93,8 @@ json summary_json(const Study& s, const Steps& steps, double wall) {
   const json results{{"scene", s.base.source()},
                      {"scene_hash", s.base.hash()},
                      {"size", s.request.size},
+                     {"study", study_name(s.request.study)},
+                     {"linear_swing", s.request.linear_swing},
                      {"velocities", s.velocities},
                      {"frequencies", s.freqs},
                      {"held_out_frequency", s.held},
@@ -119,6 +155,27 @@ void report_cases(const Study& s, std::ostream& r) {
       << yes_no(k.linear_verdict.speed_ok, k.linear.valid() && k.dem.valid()) << " | "
       << k.classification << " |\n";
   r << "\n(growth / speed in the two agreement columns.)\n";
+}
+
+// Which regime each case's forcing is in (study_state.hpp, Regime).
+void report_regime(const Study& s, std::ostream& r) {
+  r << "\n## Regime of the forcing\n\n"
+    << (s.request.study == StudyKind::linear
+            ? "Study **linear** (`--study linear`): every frequency forced at the piston velocity "
+              "amplitude 2πfA = " + fmt(s.request.linear_swing, 4) +
+                  " U (equal flux swings), on the reference grid (10 mm cells, kernel 4 mm)"
+            : "Study **standard**: every run at the scene's amplitude and grid")
+    << ". A case is *linear* when 2πfA ≤ " << fmt(s.request.linear_swing, 4)
+    << " U (the largest amplitude of the seed bed's ladder whose response scales with A, "
+       "results/loop/README.md) and the lowest flux through the bed, U − 2πfA, stays above "
+       "U_mf at the DEM's settled packing.\n\n"
+    << "| U [m/s] | f [Hz] | A [mm] | 2πfA / U | U − 2πfA [m/s] | U_mf [m/s] (at φ) | regime |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  for (const Case& k : s.cases)
+    r << "| " << fmt(k.velocity) << " | " << fmt(k.frequency) << " | " << fmt(1e3 * k.amplitude, 4)
+      << " | " << fmt(k.regime.swing, 3) << " | " << fmt(k.regime.lowest_flux, 3) << " | "
+      << fmt(k.regime.minimum_fluidization, 3) << " (" << fmt(k.regime.packing, 4) << ") | "
+      << (k.regime.linear ? "linear" : "**" + k.regime.verdict + "**") << " |\n";
 }
 
 void report_fits(const Study& s, std::ostream& r) {
@@ -187,10 +244,7 @@ void report_tail(const Study& s, const Steps& steps, double wall, std::ostream& 
   for (const json& t : steps.timings())
     r << "| " << t["step"].get<std::string>() << " | " << fmt(t["seconds"].get<double>(), 4)
       << " | " << (t["cached"].get<bool>() ? "yes" : "") << " |\n";
-  r << "\nReproduce: `voidwave pipeline"
-    << (s.request.scene_path.empty() ? "" : " " + s.request.scene_path) << " --size "
-    << s.request.size << (s.request.out_dir == "pipeline-out" ? "" : " --out " + s.request.out_dir)
-    << "` (rerun to continue a stopped pipeline).\n";
+  r << "\nReproduce: `" << reproduce_command(s.request) << "` (rerun to continue a stopped pipeline).\n";
 }
 
 }  // namespace
@@ -202,6 +256,7 @@ void write_summary_and_report(const Study& s, Steps& steps, std::ostream& out) {
   write_file_atomically(s.root / "summary.json", summary.dump(2) + "\n");
   std::ostringstream r;
   report_cases(s, r);
+  report_regime(s, r);
   report_fits(s, r);
   report_held_out(s, r);
   report_tail(s, steps, wall, r);

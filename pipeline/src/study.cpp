@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <numbers>
 #include <ostream>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "voidwave/common/format.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/twofluid/closures.hpp"
 #include "voidwave/twofluid/run.hpp"
 
 namespace voidwave::pipeline {
@@ -41,7 +43,14 @@ std::vector<std::string> with_sets(std::vector<std::string> args,
 Scene base_scene(const StudyRequest& c, const StudySize& size) {
   if (c.closures_from != "stress" && c.closures_from != "response" && c.closures_from != "waveform")
     throw InputError("--closures-from " + c.closures_from + ": allowed stress, response, waveform");
+  if (c.study == StudyKind::linear && !(c.linear_swing > 0.0 && c.linear_swing < 1.0))
+    throw InputError("--linear-swing " + fmt(c.linear_swing) +
+                     " is out of range: allowed (0, 1) (the piston velocity amplitude over U; at 1 "
+                     "the flux through the bed stops on every upstroke)");
   std::vector<std::string> base_sets = size.dem_sets;
+  if (c.study == StudyKind::linear)  // the reference grid (results/seed/README.md); --set wins
+    base_sets.insert(base_sets.end(), {"fluid.cell_size=0.01", "fluid.cell_height=0.01",
+                                       "fluid.smoothing_width=0.004"});
   base_sets.insert(base_sets.end(), c.overrides.begin(), c.overrides.end());
   auto resolve = [&](const std::vector<std::string>& sets) {
     return c.scene_path.empty() ? Scene::builtin_seed_dem(sets)
@@ -105,13 +114,23 @@ void resolve_study(Study& s) {
 
 // --- phase 1: the DEM ensemble ----------------------------------------------------------------
 
+// The piston amplitude of the case (U, f) [m]: the scene's, or in the linear study the one
+// that gives every frequency the piston velocity amplitude linear_swing U (to the digits of
+// its --set, so that the runs and the report agree).
+double case_amplitude(const Study& s, double u, double f) {
+  if (s.request.study != StudyKind::linear) return s.base.number("base.amplitude");
+  return std::stod(tag(s.request.linear_swing * u / (2.0 * std::numbers::pi * f)));
+}
+
 void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
   for (double u : s.velocities)
     for (double f : s.freqs)
       for (int m = 0; m < s.members; ++m) {
-        DemRun r{u, f, m, "", "", {}, {}, json()};
+        DemRun r{u, f, case_amplitude(s, u, f), m, "", "", {}, {}, json()};
         r.sets = {"fluid.superficial_velocity=" + tag(u), "base.frequency=" + tag(f),
                   "dem.seed=" + std::to_string(s.seed0 + m)};
+        if (s.request.study == StudyKind::linear)
+          r.sets.push_back("base.amplitude=" + tag(r.amplitude));
         r.hash = Scene::from_file(s.scene_file, r.sets).hash();
         r.label = "dem U=" + tag(u) + " f=" + tag(f) + " member " + std::to_string(m);
         std::string name = "U";
@@ -198,6 +217,28 @@ int run_dem_phase(const Study& s, Steps& steps, std::string& failure, std::ostre
 
 // --- phase 2: analysis of every member, the ensemble of every (U, f) ---------------------
 
+// The case's regime (study_state.hpp): U_mf at the members' settled packing (the fits'
+// "measured" packing: summary.json settle.solid_fraction, the W-slab definition of their
+// fields, PHYSICS.md §4), or at the scene's closures.packing_fraction when none settled.
+Regime regime_of(const Study& s, const Case& k) {
+  Regime g;
+  std::vector<fitting::RunDirectory> runs;
+  for (const DemRun* r : k.members) runs.push_back(fitting::RunDirectory::read(r->dir));
+  g.packing = fitting::choose_packing_fraction(runs, "measured").first;
+  const Suspension su = suspension_from_scene(s.base);
+  g.minimum_fluidization = minimum_fluidization_velocity(su, closures_from_scene(s.base, su), g.packing);
+  const double v = 2.0 * std::numbers::pi * k.frequency * k.amplitude;
+  g.swing = v / k.velocity;
+  g.lowest_flux = k.velocity - v;
+  const bool in_range = g.swing <= s.request.linear_swing * (1.0 + 1e-6);  // tag's 6 digits
+  const bool fluidized = g.lowest_flux > g.minimum_fluidization;
+  g.linear = in_range && fluidized;
+  g.verdict = g.linear      ? "linear"
+              : !fluidized ? "nonlinear: the upstroke flux falls below U_mf"
+                           : "outside the measured linear range";
+  return g;
+}
+
 void analysis_phase(Study& s, Steps& steps) {
   s.analysis_opts = {"--discard", tag(s.size.discard), "--fit-bottom", tag(s.size.fit_bottom),
                      "--json"};
@@ -213,7 +254,9 @@ void analysis_phase(Study& s, Steps& steps) {
   }
   for (double u : s.velocities)
     for (double f : s.freqs) {
-      Case k{u, f, f == s.held, {}, {}, 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+      Case k{};
+      k.velocity = u, k.frequency = f, k.amplitude = case_amplitude(s, u, f);
+      k.held_out = f == s.held;
       std::vector<double> g, ge, sp, se;
       std::vector<Profile> profiles;
       for (DemRun& r : s.runs)
@@ -236,6 +279,7 @@ void analysis_phase(Study& s, Steps& steps) {
                       "CFD-DEM ensemble of " + std::to_string(profiles.size()) + " member(s)"));
       k.dem_spectrum = k.members.front()->dir / "analysis" /
                        ("spectrum_" + probe_tag(s.probes.front()) + "m.csv");
+      k.regime = regime_of(s, k);
       s.cases.push_back(k);
     }
 }
@@ -303,6 +347,7 @@ bool run_twofluid(Study& s, Steps& steps, const FitSummary& fit, const Case& k, 
   std::vector<std::string> sets{
       "twofluid.end_time=" + tag(s.duration), "twofluid.probe_heights=" + s.probe_list,
       "fluid.superficial_velocity=" + tag(k.velocity), "base.frequency=" + tag(k.frequency)};
+  if (s.request.study == StudyKind::linear) sets.push_back("base.amplitude=" + tag(k.amplitude));
   std::vector<std::string> resolved = fitting::closures_file_overrides(fit.closures.file);
   resolved.insert(resolved.end(), sets.begin(), sets.end());
   const std::string hash = Scene::from_file(s.scene_file, resolved).hash();

@@ -110,7 +110,7 @@ struct FitSummary {
 json fit_json(const FitSummary& f);
 
 struct DemRun {
-  double velocity, frequency;
+  double velocity, frequency, amplitude;  // U [m/s], f [Hz], A [m]
   int member;
   std::string label, hash;
   fs::path dir;
@@ -118,9 +118,23 @@ struct DemRun {
   json analysis;
 };
 
+// Which regime a case's forcing is in: the piston velocity amplitude V = 2 pi f A against
+// U (linear when V <= linear_swing U, the measured linear range) and the lowest flux through
+// the bed in the piston frame, U - V, against U_mf at the DEM's settled packing (below it
+// the bed defluidizes on each upstroke: a nonlinear forcing).
+struct Regime {
+  double swing = std::nan("");             // V / U [-]
+  double lowest_flux = std::nan("");       // U - V [m/s]
+  double minimum_fluidization = std::nan("");  // U_mf [m/s]
+  double packing = std::nan("");           // the solid fraction U_mf is taken at [-]
+  bool linear = false;
+  std::string verdict;
+};
+
 struct Case {  // one (U, f): its members and the ensemble
-  double velocity, frequency;
+  double velocity, frequency, amplitude;
   bool held_out;
+  Regime regime;
   std::vector<DemRun*> members;
   Wave dem;
   int cycles = 0;

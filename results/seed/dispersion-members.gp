@@ -1,12 +1,12 @@
 # Particle dispersion of every member: mean-square displacement relative to the bed's centre of mass.
-# usage: gnuplot -e "dir='out/ensemble/seed/u030-vibrated'; n=4; outfile='dispersion.png'" dispersion-members.gp
+# usage: gnuplot -e "grid='seed'; dir='out/ensemble/seed/u030-vibrated'; n=4; outfile='dispersion.png'" dispersion-members.gp
 set datafile separator ","
 set terminal pngcairo size 800,600 font "DejaVu Sans,11"
 set output outfile
 set logscale xy
 set xlabel "lag {/Symbol t} [s]"
 set ylabel "mean-square displacement [m^2]"
-set title sprintf("CFD-DEM on the seed grid, U = 0.030 m/s vibrated: particle dispersion, %d members", n)
+set title sprintf("CFD-DEM on the %s grid, U = 0.030 m/s vibrated: particle dispersion, %d members", grid, n)
 set key top left font ",9"
 f(k) = sprintf("%s/m%d/analysis/dispersion.csv", dir, k)
 plot for [k=1:n] f(k) skip 2 using 1:2 with linespoints pt 7 ps 0.4 lc rgb "#1f77b4" title (k == 1 ? "horizontal" : ""), \

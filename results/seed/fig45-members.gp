@@ -1,12 +1,12 @@
 # Seed Fig. 4 and 5 from an ensemble: the phase-locked solid fraction and vertical particle
 # velocity at the probe (each member's average over its cycles) and the members' Welch spectra.
-# usage: gnuplot -e "dir='out/ensemble/seed/u030-vibrated'; n=4; tag='0.050'; outfile='fig45-probe.png'" fig45-members.gp
+# usage: gnuplot -e "dir='out/ensemble/seed/u030-vibrated'; n=4; tag='0.050'; grid='seed'; outfile='fig45-probe.png'" fig45-members.gp
 set datafile separator ","
 set terminal pngcairo size 1200,800 font "DejaVu Sans,10"
 set output outfile
 pa(k) = sprintf("%s/m%d/analysis/phase_average_%sm.csv", dir, k, tag)
 sp(k) = sprintf("%s/m%d/analysis/spectrum_%sm.csv", dir, k, tag)
-set multiplot layout 2,2 title sprintf("CFD-DEM on the seed grid, U = 0.030 m/s, A = 1.5 mm, f = 2 Hz: probe band at %s m, %d independent members", tag, n)
+set multiplot layout 2,2 title sprintf("CFD-DEM on the %s grid, U = 0.030 m/s, A = 1.5 mm, f = 2 Hz: probe band at %s m, %d independent members", grid, tag, n)
 set key top right font ",8"
 set xlabel "phase of the piston cycle [rad]"
 set ylabel "solid fraction {/Symbol f}"

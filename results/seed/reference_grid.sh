@@ -14,19 +14,26 @@
 #   reference-grid/spacetime.png          pictures of one member (member 1, rerun with
 #                                         snapshots every 0.05 s: dem.snapshot_interval only
 #                                         adds output, the bed's trajectory is the same)
-# usage: results/seed/reference_grid.sh            (needs OUT/seed/<case>/m* from
-#        `results/seed/ensemble.sh --grids seed`, OUT default results/seed/out/ensemble;
-#        the member rerun takes ~5 min on one core and is kept)
+# usage: results/seed/reference_grid.sh [seed|fine]   (needs OUT/GRID/<case>/m* from
+#        `results/seed/ensemble.sh --grids GRID`, OUT default results/seed/out/ensemble;
+#        the member rerun takes ~5 min on one core and is kept). GRID seed (the default, the
+#        reference grid) writes reference-grid/, fine writes fine-grid/: the same figures
+#        from the fine-grid ensembles.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
-ens="${OUT:-$here/out/ensemble}/seed"
-dest="$here/reference-grid"
-work="$here/out/reference-grid"
+grid="${1:-seed}"
+case "$grid" in
+  seed) dest="$here/reference-grid" ;;
+  fine) dest="$here/fine-grid" ;;
+  *) echo "usage: $0 [seed|fine]" >&2; exit 2 ;;
+esac
+ens="${OUT:-$here/out/ensemble}/$grid"
+work="$here/out/$(basename "$dest")"
 mkdir -p "$dest" "$work"
 for c in u030-vibrated u030-still u018-vibrated u018-still; do
   [ -f "$ens/$c/ensemble/ensemble_summary.json" ] ||
-    { echo "reference_grid: $ens/$c has no analysed ensemble: run results/seed/ensemble.sh --grids seed first" >&2; exit 2; }
+    { echo "reference_grid: $ens/$c has no analysed ensemble: run results/seed/ensemble.sh --grids $grid first" >&2; exit 2; }
 done
 python3 "$here/claims.py" "$ens" "$dest/claims-table"
 # Member 1 of the vibrated U = 0.030 case again, with snapshots every 0.05 s (Fig. 2's).
@@ -50,7 +57,7 @@ n_vib=$(find "$ens/u030-vibrated" -maxdepth 1 -type d -name 'm[0-9]*' | wc -l)
 gnuplot -e "dir='$work/fig2'; outfile='$dest/fig2-snapshots.png'" "$here/fig2.gp"
 gnuplot -e "dir='$work/fig3'; outfile='$dest/fig3-velocity.png'; zc=0.05" "$here/fig3.gp"
 gnuplot -e "file='$pic/analysis/spacetime.csv'; outfile='$dest/spacetime.png'" "$here/spacetime.gp"
-gnuplot -e "dir='$ens/u030-vibrated'; n=$n_vib; tag='0.050'; outfile='$dest/fig45-probe.png'" "$here/fig45-members.gp"
-gnuplot -e "dir='$ens'; outfile='$dest/regimes.png'" "$here/regimes-ensemble.gp"
-gnuplot -e "dir='$ens/u030-vibrated'; n=$n_vib; outfile='$dest/dispersion.png'" "$here/dispersion-members.gp"
-echo "reference_grid: figures and claims-table in $dest"
+gnuplot -e "dir='$ens/u030-vibrated'; n=$n_vib; tag='0.050'; grid='$grid'; outfile='$dest/fig45-probe.png'" "$here/fig45-members.gp"
+gnuplot -e "dir='$ens'; grid='$grid'; outfile='$dest/regimes.png'" "$here/regimes-ensemble.gp"
+gnuplot -e "dir='$ens/u030-vibrated'; n=$n_vib; grid='$grid'; outfile='$dest/dispersion.png'" "$here/dispersion-members.gp"
+echo "reference_grid ($grid grid): figures and claims-table in $dest"

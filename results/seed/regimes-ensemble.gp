@@ -1,13 +1,13 @@
 # Regimes from ensembles: the 2 Hz harmonic of the solid fraction versus height, four cases,
 # each the complex mean over its members with the error per component from their scatter.
-# usage: gnuplot -e "dir='out/ensemble/seed'; outfile='regimes.png'" regimes-ensemble.gp
+# usage: gnuplot -e "grid='seed'; dir='out/ensemble/seed'; outfile='regimes.png'" regimes-ensemble.gp
 set datafile separator ","
 set terminal pngcairo size 900,600 font "DejaVu Sans,11"
 set output outfile
 set logscale y
 set xlabel "height above the mean piston position [m]"
 set ylabel "|{/Symbol f}_{2 Hz}| (forcing harmonic amplitude)"
-set title "CFD-DEM seed beds on the seed grid: the 2 Hz harmonic versus height (ensemble mean +- member scatter)"
+set title "CFD-DEM seed beds on the ".grid." grid: the 2 Hz harmonic versus height (ensemble mean +- member scatter)"
 set key top right
 e(c) = sprintf("%s/%s/ensemble/ensemble_harmonic_vs_height.csv", dir, c)
 plot e("u030-vibrated") skip 2 using 1:3:5 with yerrorlines lw 2 pt 7 ps 0.5 title "U = 0.030, vibrated", \

@@ -29,7 +29,7 @@ def report(d):
     s = json.load(open(os.path.join(d, "summary.json")))
     r = s["results"]
     text = open(os.path.join(d, "report.md")).read()
-    for section in ("## Summary", "## Fits", "## Held-out prediction", "## Run times"):
+    for section in ("## Summary", "## Regime of the forcing", "## Fits", "## Held-out prediction", "## Run times"):
         if section not in text:
             fail(f"{d}/report.md has no '{section}'")
     for png in s["figures"]:
@@ -68,6 +68,18 @@ def report(d):
     for c in r["cases"]:
         if c["dem"]["spatial_growth_rate"] is None:
             fail(f"case U={c['superficial_velocity']} f={c['frequency']}: no DEM growth rate")
+    # The regime of every case: its swing is 2 pi f A / U, its verdict follows from the swing
+    # limit and U_mf; in the linear study every swing is the requested one.
+    for c in r["cases"]:
+        g = c["regime"]
+        swing = 2 * math.pi * c["frequency"] * c["amplitude"] / c["superficial_velocity"]
+        if not math.isclose(g["swing"], swing, rel_tol=1e-12):
+            fail(f"case f={c['frequency']}: swing {g['swing']} != 2 pi f A / U = {swing}")
+        linear = g["swing"] <= r["linear_swing"] * (1 + 1e-6) and g["lowest_flux"] > g["minimum_fluidization_velocity"]
+        if g["linear"] != linear:
+            fail(f"case f={c['frequency']}: regime verdict {g['linear']} disagrees with its numbers")
+        if r["study"] == "linear" and not math.isclose(swing, r["linear_swing"], rel_tol=1e-5):
+            fail(f"linear study: case f={c['frequency']} is forced at swing {swing}, not {r['linear_swing']}")
     print(f"{d}: report and summary consistent ({len(r['runs'])} runs, {converged} fits, {len(s['figures'])} figures)")
 
 

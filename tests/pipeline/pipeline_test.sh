@@ -12,7 +12,8 @@
 #      MPI, an uninterrupted single process instead;
 #   4. DEM runs side by side (--jobs 2, child processes, issue 18), the pipeline killed
 #      (kill -9) once two of them have a checkpoint: its children stop and checkpoint, the
-#      same command continues them from their checkpoints: the same results again.
+#      same command continues them from their checkpoints: the same results again;
+#   5. the linear study (--study linear) uninterrupted: its report and regime table.
 # usage: pipeline_test.sh VOIDWAVE_BIN WORK_DIR
 set -euo pipefail
 bin="$1" work="$2"
@@ -78,4 +79,11 @@ grep -q "2 side by side on 1 thread(s) each" "$work/side-killed.log" || { echo "
 grep -q "DEM phase: [0-9]* member(s) in [0-9.e+-]* s wall, [0-9.e+-]* member-simulated s per wall s" "$work/side.log" ||
   { echo "FAIL: no DEM phase rate line in $work/side.log" >&2; exit 1; }
 python3 "$here/check.py" same "$work/one.json" "$work/side.json"
+# 5. The linear study (issue 17; two frequencies, to keep it short): every frequency at the
+# same piston velocity amplitude, on the reference grid; the report says which regime each
+# case is in.
+"$bin" pipeline --size smoke --study linear --frequencies 2,3 --out "$work/linear" --json > "$work/linear.json" 2> "$work/linear.log"
+python3 "$here/check.py" report "$work/linear"
+grep -q "Study \*\*linear\*\*" "$work/linear/report.md" || { echo "FAIL: the linear study's report does not say so" >&2; exit 1; }
+grep -q "^cell_size = 0.01$" "$work/linear/scene.toml" || { echo "FAIL: the linear study is not on the reference grid" >&2; exit 1; }
 echo "pipeline test: passed"

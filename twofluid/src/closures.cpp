@@ -109,6 +109,24 @@ double uniform_solid_fraction(const Suspension& s, const Closures& c, double U) 
   return phi;
 }
 
+double minimum_fluidization_velocity(const Suspension& s, const Closures& c, double packing) {
+  if (!(packing > 0.0 && packing < 1.0)) {
+    std::ostringstream m;
+    m << "minimum fluidization: the packing solid fraction " << packing << " is out of range: allowed (0, 1)";
+    throw InputError(m.str());
+  }
+  // f(packing, U) increases with U from 0 (no slip) through 1 at U_mf, which lies below the
+  // terminal velocity V_t (f(0, V_t) = 1 and f grows with phi): bisection on [0, V_t].
+  require_representable(s);
+  double lo = 0.0, hi = difelice_terminal_velocity(s);
+  for (int k = 0; k < 60 && !(c.normalized_drag(s, packing, hi) > 1.0); ++k) lo = hi, hi *= 2.0;  // another drag law
+  for (int iter = 0; iter < 200 && hi - lo > 1e-15 * hi; ++iter) {
+    const double mid = 0.5 * (lo + hi);
+    if (c.normalized_drag(s, packing, mid) > 1.0) hi = mid; else lo = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 DragSlopes drag_slopes(const Suspension& s, const Closures& c, double phi0, double U) {
   using Jet = ceres::Jet<double, 2>;
   const Jet f = c.normalized_drag(s, Jet(phi0, 0), Jet(U, 1));

@@ -156,8 +156,8 @@ std::string state_summary(const TwoFluidColumn& c, const double* y, double t) {
     << " m) and its largest |v| = " << std::abs(y[2 * fast + 1]) << " m/s at z = " << c.face(fast) << " m";
   return m.str();
 }
-// CVODE's failed step: the component with the largest weighted local error estimate (the
-// one the error test failed on), for failure messages.
+// CVODE's step that failed its error test (CV_ERR_FAILURE): the component with the largest
+// weighted local error estimate (the one the test failed on), for failure messages.
 std::string worst_local_error(const Impl& s) {
   const sunindextype n = s.column.size();
   N_Vector e = N_VNew_Serial(n, s.ctx), w = N_VNew_Serial(n, s.ctx);
@@ -327,7 +327,7 @@ void ColumnIntegrator::advance_to(double tout) {
            "packing, use a diverging family) or too coarse a grid for the gradients";
     if (flag == -1) m << ": more than max_steps steps (stiff or very long run)";
     m << "; " << state_summary(s.column, N_VGetArrayPointer(s.y), s.t);
-    if (s.options.method == TimeMethod::cvode_bdf) m << worst_local_error(s);
+    if (s.options.method == TimeMethod::cvode_bdf && flag == CV_ERR_FAILURE) m << worst_local_error(s);
     if (s.options.fixed_step > 0.0)
       m << "; with the fixed step twofluid.fixed_step = " << s.options.fixed_step
         << " s nothing can shrink the step to recover: it is probably above the stability limit of the "

@@ -22,12 +22,21 @@
 // (bitwise for any thread count), so the result is the one of a single process. The ranks
 // must share the output directory (one machine, or a shared file system).
 #include <iosfwd>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "voidwave/pipeline/steps.hpp"
 
 namespace voidwave::pipeline {
+
+// standard: every run at the scene's forcing amplitude and grid (the seed's A = 1.5 mm is
+// nonlinear: its upstroke flux falls toward U_mf, results/loop/README.md). linear: the loop
+// inside the measured linear regime (issue 17): every frequency f forced at the same piston
+// velocity amplitude 2 pi f A = linear_swing U (equal flux swings), on the reference grid
+// (the seed's 10 mm cells, kernel 4 mm: results/seed/README.md). Both say in the report
+// which regime each case is in.
+enum class StudyKind { standard, linear };
 
 struct StudyRequest {
   std::string scene_path;              // empty: the built-in CFD-DEM seed scene
@@ -41,6 +50,11 @@ struct StudyRequest {
   int jobs = 0;                     // DEM runs side by side (child processes); 0: one per core
   std::string closures_from = "response";  // the fit whose closures the models use
   std::string map_x, map_y;  // stability map axes KEY=LO:HI:N; empty: U and f around the study
+  StudyKind study = StudyKind::standard;
+  // 2 pi f A / U of the linear study: pi/15 = 2 pi (2 Hz)(0.5 mm) / (0.030 m/s), the largest
+  // amplitude of the seed bed's ladder whose response scales with A (results/loop/README.md,
+  // "Where is the linear regime?"). Also the limit by which the report calls a case linear.
+  double linear_swing = std::numbers::pi / 15.0;
   bool json = false;         // the summary as JSON on OUT (else a short text summary)
 };
 

@@ -162,6 +162,11 @@ Closures closures_from_scene(const Scene& scene, const Suspension& suspension);
 // washes out), or phi0 at or above packing (U below minimum fluidization).
 double uniform_solid_fraction(const Suspension& s, const Closures& c, double superficial_velocity);
 
+// U_mf: the superficial velocity at which a bed packed at solid fraction `packing` is just
+// fluidized, f(packing, U_mf) = 1 (PHYSICS.md §3; the drag increases with the slip). Below
+// it the drag cannot carry the packed bed. Throws InputError unless 0 < packing < 1.
+double minimum_fluidization_velocity(const Suspension& s, const Closures& c, double packing);
+
 struct DragSlopes {
   double kinematic_wave_speed;  // c_k = -phi0 dU_eq/dphi = phi0 f_phi / f_w [m/s]
   double slip_exponent;         // m = d ln f / d ln w [-]
