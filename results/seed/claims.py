@@ -21,16 +21,8 @@ import math
 import os
 import sys
 
-
-def mean_sem(values):
-    v = [x for x in values if x is not None and math.isfinite(x)]
-    if not v:
-        return float("nan"), float("nan"), 0
-    m = sum(v) / len(v)
-    if len(v) < 2:
-        return m, float("nan"), len(v)
-    s = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
-    return m, s / math.sqrt(len(v)), len(v)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from regime_table import ensemble as mean_sem  # noqa: E402  (members' mean, s/sqrt(n), n)
 
 
 def members(case_dir):
