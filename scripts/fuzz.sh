@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes the scene reader (Scene::from_string with --set overrides; tests/fuzz/) with
 # libFuzzer for a bounded time on one core, from a seed corpus of scenes/*.toml and the bad
-# inputs of tests/bad_input_test.cpp (tests/fuzz/seeds/), and prints executions and coverage.
+# inputs of tests/apps/bad_input_test.cpp (tests/fuzz/seeds/), and prints executions and coverage.
 # Installs clang and libFuzzer (Debian: clang, libclang-rt-14-dev) when missing, as root or
 # with sudo; builds in its own directory (build-fuzz, clang, ASan + UBSan).
 #   usage: scripts/fuzz.sh [SECONDS]       (default 60)

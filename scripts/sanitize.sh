@@ -8,7 +8,7 @@ dir="${VOIDWAVE_ASAN_DIR:-build-asan}"
 if [ ! -f "$dir/CMakeCache.txt" ]; then
   # -O1 -g1 (line tables: file:line in every report): the build is CI's longest step, and
   # these compile 2.3-2.5x faster than -O2 -g (twofluid/src/column.cpp 36.8 -> 14.5 s,
-  # tests/accepted_scene_test.cpp 52.5 -> 22.6 s, measured on 2 cores).
+  # tests/apps/accepted_scene_test.cpp 52.5 -> 22.6 s, measured on 2 cores).
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVOIDWAVE_WERROR=ON -DVOIDWAVE_BENCHMARKS=OFF \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" >&2

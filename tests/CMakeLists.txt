@@ -1,15 +1,19 @@
 include(GoogleTest)
+# tests/ mirrors the modules: tests/<module>/ holds the tests of <module> (common, dem,
+# twofluid, stability, fitting, apps: the command; pipeline, import, stress, install); the
+# executables below group them by label. tests/support/: the helpers several use.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 # One executable per label group; labels: unit (seconds), verification (analytic limits,
 # one method against another), regression (small scenes against committed references).
 add_executable(voidwave_unit_tests
-  scene_test.cpp
-  spectra_test.cpp
-  coarse_grain_test.cpp
-  closures_test.cpp
-  cli_test.cpp
-  bad_input_test.cpp
-  checkpoint_test.cpp
-  accepted_scene_test.cpp
+  common/scene_test.cpp
+  common/spectra_test.cpp
+  dem/coarse_grain_test.cpp
+  twofluid/closures_test.cpp
+  apps/cli_test.cpp
+  apps/bad_input_test.cpp
+  apps/checkpoint_test.cpp
+  apps/accepted_scene_test.cpp
   fuzz/scene_fuzz_entry.cpp
   fuzz/scene_fuzz_replay_test.cpp)
 target_link_libraries(voidwave_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
@@ -20,13 +24,13 @@ gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
 # Wave statistics (issue 16): block bootstrap, near field, weighting, coherence, noise verdict,
 # band speed, ensembles on synthetic fields with known answers; `voidwave analyze`'s library
 # side on synthetic run directories. Needs only voidwave_common.
-add_executable(voidwave_statistics_tests wave_statistics_test.cpp)
+add_executable(voidwave_statistics_tests common/wave_statistics_test.cpp)
 target_link_libraries(voidwave_statistics_tests PRIVATE voidwave_common GTest::gtest_main)
 gtest_discover_tests(voidwave_statistics_tests PROPERTIES LABELS unit)
 
 add_executable(voidwave_verification_tests
-  drag_verification_test.cpp
-  stability_verification_test.cpp)
+  common/drag_verification_test.cpp
+  stability/stability_verification_test.cpp)
 target_link_libraries(voidwave_verification_tests PRIVATE voidwave_stability GTest::gtest_main)
 gtest_discover_tests(voidwave_verification_tests PROPERTIES LABELS verification)
 
@@ -40,12 +44,12 @@ add_subdirectory(import)
 # Schema-driven stress test of `voidwave stability` (issue 19): tests/stress/README.md.
 add_subdirectory(stress)
 
-add_executable(voidwave_twofluid_tests twofluid_verification_test.cpp global_verification_test.cpp
-  twofluid_convergence_test.cpp)
+add_executable(voidwave_twofluid_tests twofluid/twofluid_verification_test.cpp stability/global_verification_test.cpp
+  twofluid/twofluid_convergence_test.cpp)
 target_link_libraries(voidwave_twofluid_tests PRIVATE voidwave_stability GTest::gtest_main)
 gtest_discover_tests(voidwave_twofluid_tests PROPERTIES LABELS verification)
 
-add_executable(voidwave_regression_tests regression_test.cpp)
+add_executable(voidwave_regression_tests apps/regression_test.cpp)
 target_link_libraries(voidwave_regression_tests PRIVATE voidwave_cli GTest::gtest_main)
 target_compile_definitions(voidwave_regression_tests PRIVATE
   VOIDWAVE_REGRESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression")
@@ -76,16 +80,16 @@ set_tests_properties(cli_version PROPERTIES LABELS unit)
 
 # fitting/ (issue 7): bad input and closures files (unit), recovery of known closures
 # from synthetic data (verification).
-add_executable(voidwave_fitting_unit_tests fitting_test.cpp)
+add_executable(voidwave_fitting_unit_tests fitting/fitting_test.cpp)
 target_link_libraries(voidwave_fitting_unit_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(voidwave_fitting_unit_tests PROPERTIES LABELS unit)
-add_executable(voidwave_fitting_tests fitting_verification_test.cpp)
+add_executable(voidwave_fitting_tests fitting/fitting_verification_test.cpp)
 target_link_libraries(voidwave_fitting_tests PRIVATE voidwave_fitting GTest::gtest_main)
 gtest_discover_tests(voidwave_fitting_tests PROPERTIES LABELS verification)
 
 # Restart after kill -9 and SIGTERM/SIGINT, determinism: the built `voidwave` in child
 # processes (one run against another, hence verification).
-add_executable(voidwave_robustness_tests robustness_test.cpp)
+add_executable(voidwave_robustness_tests apps/robustness_test.cpp)
 target_link_libraries(voidwave_robustness_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(voidwave_robustness_tests PRIVATE VOIDWAVE_BIN="$<TARGET_FILE:voidwave>"
   VOIDWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -94,6 +98,6 @@ gtest_discover_tests(voidwave_robustness_tests PROPERTIES LABELS verification)
 
 # `voidwave demo` (issue 8): the linearised 2x2 system against (D), the impulse response
 # against the Briggs–Bers classification, the forced bed's growth against the seed's regimes.
-add_executable(voidwave_demo_tests demo_test.cpp)
+add_executable(voidwave_demo_tests apps/demo_test.cpp)
 target_link_libraries(voidwave_demo_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(voidwave_demo_tests PROPERTIES LABELS verification)

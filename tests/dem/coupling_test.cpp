@@ -570,7 +570,7 @@ TEST_P(HomogeneousBed, ExpandsToTheDiFeliceEquilibriumAndCarriesItsWeight) {
   EXPECT_LT(base + std::abs(walls), 0.05 * buoyant);
 }
 
-// phi0 from PHYSICS.md §1 (Di Felice, our calculation; tests/drag_verification_test.cpp);
+// phi0 from PHYSICS.md §1 (Di Felice, our calculation; tests/common/drag_verification_test.cpp);
 // Richardson-Zaki with n(Re_t = 134) = 4.45 Re_t^-0.1 = 2.74: 1 - (U/V_t)^(1/n).
 INSTANTIATE_TEST_SUITE_P(
     CfdDem, HomogeneousBed,

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "../cli_run.hpp"
+#include "cli_run.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
 

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "../cli_run.hpp"
+#include "cli_run.hpp"
 #include "voidwave/common/analysis.hpp"
 
 namespace voidwave {

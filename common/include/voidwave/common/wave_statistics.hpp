@@ -162,7 +162,7 @@ SpatialWave fit_spatial_wave_weighted(const std::vector<double>& z,
 //  half is searched. Why attached: the piston's near field starts at the piston, while 3-
 //  sigma flags of noise fall anywhere (with ~30 overlapping windows and four tests, one
 //  such flag somewhere in the lower half is common: ~1 in 4 white-noise records in
-//  tests/wave_statistics_test.cpp) and would cut the window for nothing.
+//  tests/common/wave_statistics_test.cpp) and would cut the window for nothing.
 struct NearField {
   std::size_t start = 0;      // index of the fit window's first height
   bool found = false;         // some local window flagged
@@ -226,7 +226,7 @@ NoiseVerdict noise_verdict(const HarmonicProfile& forced, const NoiseReference& 
 // Known bias: a block of B cycles sees the noise spectrum through a window f / B wide; for
 // noise whose spectrum falls steeply across it (red noise correlated over about a cycle)
 // the blocks' harmonics leak more low-frequency noise than the whole record's, and the
-// bootstrap errs high (by 10-35 % in tests/wave_statistics_test.cpp); longer blocks reduce
+// bootstrap errs high (by 10-35 % in tests/common/wave_statistics_test.cpp); longer blocks reduce
 // it at the price of fewer blocks.
 struct WaveAnalysis {
   bool fitted = false;              // at least 3 heights in the window

@@ -106,7 +106,7 @@ struct ResponseFitOptions {
 // sensitivities of the discretised model (CVODES, twofluid/integrator.hpp), the initial
 // steady bed's by central differences. The sensitivities are the more accurate (the central
 // differences carry the model's noise floor over their step: 1e-3 of the derivative at
-// the default step, tests/fitting_verification_test.cpp) but not the cheaper: with the
+// the default step, tests/fitting/fitting_verification_test.cpp) but not the cheaper: with the
 // exact Jacobian in their right-hand side a run with two of them costs 8x a plain run,
 // against 4 more runs for central differences (results/waveform-fit-speed/).
 enum class ModelJacobian { central_differences, sensitivities };

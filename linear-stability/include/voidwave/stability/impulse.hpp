@@ -12,7 +12,7 @@
 // c_k phi'/phi0 on the time tau, particle pressure and fluid inertia through b and a,
 // particle viscosity nu; a, b, nu, tau as in local.hpp). With d/dt = -i omega the
 // determinant of this 2x2 system is (D)/rho_T, so its eigenvalues lambda = -i omega are
-// LocalDispersion::frequencies(k) (tests/demo_test.cpp checks it to 1e-10).
+// LocalDispersion::frequencies(k) (tests/apps/demo_test.cpp checks it to 1e-10).
 //
 // A Gaussian pulse in phi' (v' = 0) is transformed with FFTW; each mode is advanced exactly,
 // x(t) = V exp(Lambda t) V^-1 x(0) from the eigen-decomposition of M(k); the inverse

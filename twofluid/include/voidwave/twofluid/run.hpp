@@ -72,7 +72,7 @@ void require_outputs_fit_in_memory(const TwoFluidRun& run, const std::string& so
 // least stable global mode), far below a cell. If the integrator fails on the way while
 // the beads (|v| weighted by φ/φ0, which leaves out the bead-free freeboard) are within
 // 1e-7 m/s of rest, the last whole second's state is returned (a stiff P_p fails at the
-// bed surface so; tests/twofluid_verification_test.cpp); otherwise the failure is thrown.
+// bed surface so; tests/twofluid/twofluid_verification_test.cpp); otherwise the failure is thrown.
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
                                const IntegratorOptions& options);
 
