@@ -15,7 +15,8 @@
 #   full:  runs the scenes into out/ (4-8 min each on one core; -P 2 runs two at a time, each
 #          on one thread; the vibrated ones run 12 s, 24 cycles, so that 22 remain after the
 #          1 s discard; SEED_RUNS=DIR reuses finished runs DIR/seed-<case>), writes the PNGs
-#          here and out/summary-<case>.json
+#          and out/summary-<case>.json into out/ (single runs: the committed figures are the
+#          ensembles', reference_grid.sh)
 #   smoke: 300 beads, 1.5 s per case (CI, about a minute): the same pipeline into out/smoke,
 #          PNGs there too (the committed PNGs are the full study's)
 set -euo pipefail
@@ -36,7 +37,7 @@ if [ $smoke = 1 ]; then
         --set dem.fluidize_time=0.5 --set dem.duration=1.5 --set "dem.probe_heights=[0.005, 0.01]"
         --set dem.png_interval=0 --set dem.checkpoint_interval=0)
 else
-  out="$here/out" figs="$here" probe=0.050 discard=1 window_z=0.05
+  out="$here/out" figs="$here/out" probe=0.050 discard=1 window_z=0.05
   sets=()
 fi
 mkdir -p "$out"
