@@ -209,16 +209,22 @@ std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overri
 
 namespace {
 
-int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
-  const demo::ConvectiveSetup s = demo::convective_setup(c.overrides);
-  const fs::path dir(c.out);
-  const ImpulseResponse conv(s.convective.dispersion, s.grid), abs(s.absolute.dispersion, s.grid);
-  constexpr int samples = 401, frames = 61;
-  std::vector<double> times;
-  for (int i = 0; i < samples; ++i) times.push_back(s.end_time * i / (samples - 1));
-  const demo::ImpulseHistory hc = demo::impulse_history(conv, times),
-                             ha = demo::impulse_history(abs, times);
+// The convective demo's pieces: the impulse responses of the two beds and the window of the
+// pictures (everything above 1e-3 of either final maximum, with a margin).
+struct ConvectiveDemo {
+  const demo::ConvectiveSetup& s;
+  const ImpulseResponse& conv;
+  const ImpulseResponse& abs;
+  fs::path dir;
+  int lo = 0, hi = 0;       // grid window of the pictures
+  double floor_log = -3.0;  // envelopes below 1e-3 of the pulse are drawn at the axis
+  double top_log = 0.0;
+};
 
+void write_convective_history(const ConvectiveDemo& d, const std::vector<double>& times,
+                              const demo::ImpulseHistory& hc, const demo::ImpulseHistory& ha) {
+  const demo::ConvectiveSetup& s = d.s;
+  const int samples = static_cast<int>(times.size());
   std::ostringstream csv;
   csv << "# voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), "
          "seed scene\n"
@@ -236,19 +242,17 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
   for (int i = 0; i < samples; ++i)
     csv << times[i] << ',' << hc.envelope_max[i] << ',' << hc.source_envelope[i] << ','
         << ha.envelope_max[i] << ',' << ha.source_envelope[i] << '\n';
-  write_file_atomically(dir / "convective.csv", csv.str());
+  write_file_atomically(d.dir / "convective.csv", csv.str());
 
-  // What happened: late-time rates (second half), where the convective packet went.
-  const double t0 = 0.5 * s.end_time, t1 = s.end_time;
-  const ImpulseSnapshot last = conv.at(s.end_time);
-  const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) -
-                                    last.envelope.begin());
-  const double travelled = conv.height(peak) - s.grid.source;
+}
 
-  // The picture: log10 of both envelopes (the pulse peak is 0), on a window around the source
-  // that holds everything above 1e-3 of either final maximum. A log scale because the absolute
-  // packet's peak also runs downstream (at the fastest-growing ray, PHYSICS.md §6): what tells
-  // the two apart is the level at the source and the trailing edge, orders of magnitude down.
+// The picture's window: log10 of both envelopes (the pulse peak is 0), around the source,
+// holding everything above 1e-3 of either final maximum. A log scale because the absolute
+// packet's peak also runs downstream (at the fastest-growing ray, PHYSICS.md §6): what tells
+// the two apart is the level at the source and the trailing edge, orders of magnitude down.
+void set_picture_window(ConvectiveDemo& d, const ImpulseSnapshot& last) {
+  const demo::ConvectiveSetup& s = d.s;
+  const ImpulseResponse& abs = d.abs;
   const ImpulseSnapshot last_abs = abs.at(s.end_time);
   int lo = s.grid.points, hi = 0;
   for (const ImpulseSnapshot* snap : {&last, &last_abs})
@@ -257,9 +261,18 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
         lo = std::min(lo, j), hi = std::max(hi, j);
   const int margin = (hi - lo) / 10;
   lo = std::max(0, lo - margin), hi = std::min(s.grid.points - 1, hi + margin);
+  d.top_log = std::log10(std::max(last.envelope_max(), last_abs.envelope_max())) + 0.3;
+  d.lo = lo, d.hi = hi;
+}
+
+// convective.gif: the frames' data (convective-frames.dat) and the gnuplot script.
+void write_convective_animation(const ConvectiveDemo& d, int frames) {
+  const demo::ConvectiveSetup& s = d.s;
+  const ImpulseResponse& conv = d.conv;
+  const ImpulseResponse& abs = d.abs;
+  const int lo = d.lo, hi = d.hi;
+  const double floor_log = d.floor_log, top_log = d.top_log;
   const int stride = std::max(1, (hi - lo) / 1000);
-  const double floor_log = -3.0;  // envelopes below 1e-3 of the pulse are drawn at the axis
-  const double top_log = std::log10(std::max(last.envelope_max(), last_abs.envelope_max())) + 0.3;
   std::ostringstream data, captions;
   data << std::setprecision(6);
   captions << std::setprecision(4);
@@ -276,7 +289,7 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
              << k << "] = " << b.envelope_max() << "; sa[" << k << "] = " << a.envelope[js]
              << "; sb[" << k << "] = " << b.envelope[js] << "\n";
   }
-  write_file_atomically(dir / "convective-frames.dat", data.str());
+  write_file_atomically(d.dir / "convective-frames.dat", data.str());
   std::ostringstream gp;
   gp << "# voidwave demo convective: the frames of convective.gif (data: convective-frames.dat)\n"
      << "set terminal gif animate delay 10 loop 0 size 960,720\n"
@@ -305,13 +318,20 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
      << "  plot 'convective-frames.dat' index f-1 using 1:3 with filledcurves y1=" << floor_log
      << " lc rgb '#d62728' notitle, '' index f-1 using 1:3 w l lw 2 lc rgb '#d62728' notitle\n"
      << "  unset multiplot\n}\nunset output\n";
-  write_file_atomically(dir / "convective.gp", gp.str());
+  write_file_atomically(d.dir / "convective.gp", gp.str());
 
-  // The classic picture (Huerre & Monkewitz 1990, fig. 1): log10 of the envelope over (z, t),
-  // with the edge rays z - z_s = v t of the linear theory (sigma(v) = 0, stability/impulse.hpp)
-  // bounding the packet: a wedge leaving the source (convective), or straddling it (absolute).
-  const std::array<RaySaddle, 2> rays_c = edge_rays(s.convective.dispersion),
-                                 rays_a = edge_rays(s.absolute.dispersion);
+}
+
+// The classic picture (Huerre & Monkewitz 1990, fig. 1): log10 of the envelope over (z, t),
+// with the edge rays z - z_s = v t of the linear theory (sigma(v) = 0, stability/impulse.hpp)
+// bounding the packet: a wedge leaving the source (convective), or straddling it (absolute).
+void write_convective_xt(const ConvectiveDemo& d, const std::array<RaySaddle, 2>& rays_c,
+                         const std::array<RaySaddle, 2>& rays_a) {
+  const demo::ConvectiveSetup& s = d.s;
+  const ImpulseResponse& conv = d.conv;
+  const ImpulseResponse& abs = d.abs;
+  const int lo = d.lo, hi = d.hi;
+  const double floor_log = d.floor_log, top_log = d.top_log;
   {
     constexpr int xt_times = 81;
     const int xt_stride = std::max(1, (hi - lo) / 300);
@@ -331,7 +351,7 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
            << std::log10(std::max(b.envelope[j], 1e-300)) << '\n';
       xt << '\n';
     }
-    write_file_atomically(dir / "convective-xt.csv", xt.str());
+    write_file_atomically(d.dir / "convective-xt.csv", xt.str());
     std::ostringstream g;
     g << "# voidwave demo convective: x-t diagram (data: convective-xt.csv) with the edge rays\n"
       << "set terminal pngcairo size 1400,600\nset output 'convective-xt.png'\n"
@@ -353,8 +373,33 @@ int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
         << " using 1:2 with lines lw 3 dt 2 lc rgb 'black' notitle\n";
     }
     g << "unset multiplot\nunset output\n";
-    write_file_atomically(dir / "convective-xt.gp", g.str());
+    write_file_atomically(d.dir / "convective-xt.gp", g.str());
   }
+}
+
+int convective(const DemoCommand& c, std::ostream& out, std::ostream& err) {
+  const demo::ConvectiveSetup s = demo::convective_setup(c.overrides);
+  const fs::path dir(c.out);
+  const ImpulseResponse conv(s.convective.dispersion, s.grid), abs(s.absolute.dispersion, s.grid);
+  constexpr int samples = 401, frames = 61;
+  std::vector<double> times;
+  for (int i = 0; i < samples; ++i) times.push_back(s.end_time * i / (samples - 1));
+  const demo::ImpulseHistory hc = demo::impulse_history(conv, times),
+                             ha = demo::impulse_history(abs, times);
+  ConvectiveDemo d{s, conv, abs, dir};
+  write_convective_history(d, times, hc, ha);
+
+  // What happened: late-time rates (second half), where the convective packet went.
+  const double t0 = 0.5 * s.end_time, t1 = s.end_time;
+  const ImpulseSnapshot last = conv.at(s.end_time);
+  const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) -
+                                    last.envelope.begin());
+  const double travelled = conv.height(peak) - s.grid.source;
+  set_picture_window(d, last);
+  write_convective_animation(d, frames);
+  const std::array<RaySaddle, 2> rays_c = edge_rays(s.convective.dispersion),
+                                 rays_a = edge_rays(s.absolute.dispersion);
+  write_convective_xt(d, rays_c, rays_a);
   bool gif = false, xt_png = false;
   if (!dem::on_path("gnuplot")) {
     err << "warning: gnuplot is not on PATH: wrote " << (dir / "convective.csv").string()
