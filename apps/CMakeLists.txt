@@ -7,7 +7,7 @@ add_custom_target(voidwave_revision
           -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   COMMENT "voidwave: git revision for --version")
-add_library(voidwave_cli cli.cpp dem_command.cpp demo_command.cpp fit_command.cpp import_command.cpp pipeline_command.cpp
+add_library(voidwave_cli cli.cpp analyze_command.cpp dem_command.cpp demo_command.cpp fit_command.cpp import_command.cpp pipeline_command.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_dependencies(voidwave_cli voidwave_revision)
 target_include_directories(voidwave_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
