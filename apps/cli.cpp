@@ -23,15 +23,15 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/common/progress.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/fitting/fit.hpp"
 #include "voidwave/stability/global.hpp"
 #include "voidwave/stability/local.hpp"
 #include "voidwave/stability/map.hpp"
+#include "voidwave/stability/report.hpp"
 #include "voidwave/twofluid/run.hpp"
 
-#include <chrono>
-#include <unistd.h>
 
 namespace voidwave {
 namespace {
@@ -73,71 +73,25 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
               std::ostream& err) {
   const Scene scene = load_scene(o, err);
   const LocalInputs in = local_inputs_from_scene(scene);
-  const UniformBed bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
-  const LocalDispersion d(bed);
-  require_well_posed(d, scene.source());
   std::vector<double> frequencies = frequencies_arg;
   if (frequencies.empty() && std::isfinite(in.forcing_frequency))
     frequencies.push_back(in.forcing_frequency);
-
-  const GrowthMaximum gmax = d.max_temporal_growth();
-  const Classification cls = d.classify();
-  const AbsoluteMode abs = d.absolute_mode();
-  const double vt = difelice_terminal_velocity(in.suspension);
-
-  nlohmann::json forcing = nlohmann::json::array();
-  for (double f : frequencies) {
-    if (!(f > 0.0) || !std::isfinite(f))
-      throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
-    const double omega = 2.0 * std::numbers::pi * f;
-    const SpatialMode m = d.downstream_wavenumber(omega);
-    forcing.push_back({{"frequency", f},
-                       {"wavenumber", m.wavenumber.real()},
-                       {"spatial_growth_rate", m.spatial_growth_rate()},
-                       {"phase_speed", omega / m.wavenumber.real()},
-                       {"wavenumber_im", m.wavenumber.imag()},
-                       {"pinched", m.pinched}});
-  }
-
-  nlohmann::json j;
+  const LocalStability r = local_stability(in, frequencies, scene.source());
+  nlohmann::json j = to_json(r);
   j["command"] = "stability";
   j["scene_source"] = scene.source();
   j["scene_hash"] = scene.hash();
   j["scene"] = scene.to_json();
-  j["terminal_velocity"] = vt;
-  j["phi0"] = bed.solid_fraction;
-  j["interstitial_velocity"] = bed.interstitial_velocity;
-  j["kinematic_wave_speed"] = bed.kinematic_wave_speed;
-  j["slip_exponent"] = bed.slip_exponent;
-  j["rho1"] = bed.rho1;
-  j["rho2"] = bed.rho2;
-  j["pressure_slope"] = bed.pressure_slope;
-  j["particle_viscosity"] = bed.particle_viscosity;
-  j["nu"] = d.nu();
-  j["tau"] = d.tau();
-  j["dynamic_wave_speed_plus"] = d.dynamic_wave_speed_plus();
-  j["dynamic_wave_speed_minus"] = d.dynamic_wave_speed_minus();
-  j["wallis_threshold"] = d.wallis_threshold();
-  j["hyperbolicity_threshold"] = d.hyperbolicity_threshold();
-  j["max_temporal_growth_rate"] = gmax.rate;
-  j["wavenumber_at_max_growth"] = number_or_null(gmax.wavenumber);
-  j["short_wave_growth_rate"] = d.b() / d.nu();
-  j["neutral_wavenumber"] = number_or_null(d.neutral_wavenumber());
-  j["absolute_frequency_re"] = abs.frequency.real();
-  j["absolute_frequency_im"] = abs.frequency.imag();
-  j["absolute_wavenumber_re"] = abs.wavenumber.real();
-  j["absolute_wavenumber_im"] = abs.wavenumber.imag();
-  j["classification"] = std::string(to_string(cls));
-  j["forcing"] = forcing;
   if (!o.out_dir.empty()) write_file_atomically(std::filesystem::path(o.out_dir) / "stability.json", j.dump(2) + "\n");
   if (o.json) {
     out << j.dump(2) << "\n";
     return 0;
   }
 
+  const UniformBed& bed = r.bed;
   out << "voidwave stability: " << scene.source() << "\n\n"
       << "uniform state (PHYSICS.md §3, §6)\n"
-      << "  terminal velocity V_t        " << fmt(vt) << " m/s\n"
+      << "  terminal velocity V_t        " << fmt(r.terminal_velocity) << " m/s\n"
       << "  solid fraction phi0          " << fmt(bed.solid_fraction) << "\n"
       << "  interstitial velocity u0     " << fmt(bed.interstitial_velocity) << " m/s\n"
       << "  kinematic wave speed c_k     " << fmt(bed.kinematic_wave_speed) << " m/s\n"
@@ -145,23 +99,22 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
       << "  P'(phi0), mu_p(phi0)         " << fmt(bed.pressure_slope) << " Pa, "
       << fmt(bed.particle_viscosity) << " Pa s\n"
       << "waves\n"
-      << "  dynamic wave speeds c+, c-   " << fmt(d.dynamic_wave_speed_plus()) << ", "
-      << fmt(d.dynamic_wave_speed_minus()) << " m/s\n"
-      << "  Wallis threshold on P'       " << fmt(d.wallis_threshold()) << " Pa (long waves unstable below)\n"
-      << "  hyperbolicity threshold      " << fmt(d.hyperbolicity_threshold()) << " Pa (ill-posed below)\n"
-      << "  neutral wavenumber k_c       " << fmt(d.neutral_wavenumber()) << " 1/m\n"
-      << "  max temporal growth          " << fmt(gmax.rate) << " 1/s at k = " << fmt(gmax.wavenumber) << " 1/m\n"
-      << "  absolute frequency omega0    " << fmt(abs.frequency.real()) << " + " << fmt(abs.frequency.imag())
+      << "  dynamic wave speeds c+, c-   " << fmt(r.dynamic_wave_speed_plus) << ", "
+      << fmt(r.dynamic_wave_speed_minus) << " m/s\n"
+      << "  Wallis threshold on P'       " << fmt(r.wallis_threshold) << " Pa (long waves unstable below)\n"
+      << "  hyperbolicity threshold      " << fmt(r.hyperbolicity_threshold) << " Pa (ill-posed below)\n"
+      << "  neutral wavenumber k_c       " << fmt(r.neutral_wavenumber) << " 1/m\n"
+      << "  max temporal growth          " << fmt(r.max_growth.rate) << " 1/s at k = " << fmt(r.max_growth.wavenumber) << " 1/m\n"
+      << "  absolute frequency omega0    " << fmt(r.absolute.frequency.real()) << " + " << fmt(r.absolute.frequency.imag())
       << " i rad/s\n"
-      << "  classification               " << to_string(cls) << "\n";
-  if (!forcing.empty()) {
+      << "  classification               " << to_string(r.classification) << "\n";
+  if (!r.forcing.empty()) {
     out << "forced response, downstream branch k+ (Briggs–Bers)\n"
         << "  f [Hz]      Re k+ [1/m]   -Im k+ [1/m]   phase speed [m/s]\n";
-    for (const auto& f : forcing)
-      out << "  " << std::setw(10) << fmt(f["frequency"]) << "  " << std::setw(12)
-          << fmt(f["wavenumber"]) << "  " << std::setw(13) << fmt(f["spatial_growth_rate"]) << "  "
-          << std::setw(12) << fmt(f["phase_speed"]) << (f["pinched"].get<bool>() ? "  (pinched: absolute)" : "")
-          << "\n";
+    for (const ForcedWavenumber& f : r.forcing)
+      out << "  " << std::setw(10) << fmt(f.frequency) << "  " << std::setw(12) << fmt(f.wavenumber)
+          << "  " << std::setw(13) << fmt(f.spatial_growth_rate) << "  " << std::setw(12)
+          << fmt(f.phase_speed) << (f.pinched ? "  (pinched: absolute)" : "") << "\n";
   }
   return 0;
 }
@@ -237,21 +190,13 @@ int stability_global(const SceneOptions& o, const std::vector<double>& frequenci
   }
   const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("global-out") : std::filesystem::path(o.out_dir);
   nlohmann::json forced = nlohmann::json::array();
-  const TwoFluidColumn& col = g.column();
   for (double f : frequencies) {
     if (!(f > 0.0)) throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
     const ForcedResponse r = g.forced_response(amplitude > 0.0 ? amplitude : 1.0, f);
-    std::ostringstream csv;
-    csv << "# voidwave stability global: forced response at f = " << f << " Hz, A = " << r.amplitude
-        << " m (linear), scene " << scene.source() << " (hash " << scene.hash() << ")\n"
-        << "# piston frame: height above the piston [m]; phi = phi_base + Re[x exp(-i 2 pi f t)]\n"
-        << "height,base_solid_fraction,amplitude,phase,velocity_amplitude,velocity_phase\n" << std::setprecision(9);
-    for (int i = 0; i < col.cells(); ++i)
-      csv << col.cell_centre(i) << ',' << g.base_state()[2 * i] << ',' << std::abs(r.solid_fraction[i]) << ','
-          << std::arg(r.solid_fraction[i]) << ',' << std::abs(r.particle_velocity[i]) << ','
-          << std::arg(r.particle_velocity[i]) << '\n';
+    const std::string csv = forced_response_csv(
+        g, r, f, "scene " + scene.source() + " (hash " + scene.hash() + ")");
     const std::string name = "forced-" + fmt(f, 4) + "Hz.csv";
-    write_file_atomically(dir / name, csv.str());
+    write_file_atomically(dir / name, csv);
     const SpatialMode k = local.downstream_wavenumber(2.0 * std::numbers::pi * f);
     forced.push_back({{"frequency", f}, {"amplitude", r.amplitude}, {"csv", (dir / name).string()},
                       {"local_spatial_growth_rate", k.spatial_growth_rate()},
@@ -279,14 +224,6 @@ int stability_global(const SceneOptions& o, const std::vector<double>& frequenci
 }
 
 // --- voidwave twofluid --------------------------------------------------------------------
-
-nlohmann::json stats_json(const IntegratorStats& s) {
-  return {{"steps", s.steps}, {"rhs_evaluations", s.rhs_evaluations},
-          {"implicit_rhs_evaluations", s.implicit_rhs_evaluations},
-          {"jacobian_evaluations", s.jacobian_evaluations}, {"linear_setups", s.linear_setups},
-          {"nonlinear_iterations", s.nonlinear_iterations}, {"nonlinear_failures", s.nonlinear_failures},
-          {"error_test_failures", s.error_test_failures}};
-}
 
 // The command line that continues a run from `checkpoint` (printed on an interrupt).
 std::string restart_command(const SceneOptions& o, const std::filesystem::path& dir,
@@ -317,50 +254,21 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
       << (run.column.boundary == Boundary::piston ? ", solid height " + fmt(run.solid_height) + " m" : "")
       << ", to t = " << run.end_time << " s; output in " << dir.string()
       << (restart.empty() ? "" : "; restart from " + restart) << "\n";
-  const bool tty = ::isatty(2);
-  const auto start = std::chrono::steady_clock::now();
-  int last_decile = 0;
-  auto progress = [&](double t) {
-    const double frac = t / run.end_time;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
-    if (tty) {
-      err << "\r  t = " << fmt(t, 4) << " / " << run.end_time << " s (" << static_cast<int>(100 * frac)
-          << " %), ETA " << fmt(eta, 2) << " s   " << std::flush;
-    } else if (static_cast<int>(10 * frac) > last_decile) {
-      last_decile = static_cast<int>(10 * frac);
-      err << "  t = " << fmt(t, 4) << " s (" << 10 * last_decile << " %), ETA " << fmt(eta, 2) << " s\n";
-    }
-  };
+  ProgressLine line(err);
+  auto progress = [&](double t) { line.report(t, run.end_time, t / run.end_time); };
   const std::string header = "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
   install_interrupt_handlers();
   const TwoFluidResult r = run_twofluid(run, TwoFluidFiles{dir, header, scene.to_toml(), restart}, progress);
-  if (tty) err << "\n";
+  line.end_line();
   if (r.restarted && !r.restart_scheduled)
     err << "note: restarted from a checkpoint written on an interrupt (t = " << r.restart_time
         << " s, not a scheduled checkpoint time): the result equals an uninterrupted run to the integrator "
            "tolerance, not bitwise\n";
-  nlohmann::json j{{"command", "twofluid"},
-                   {"status", r.interrupted ? "interrupted" : "done"},
-                   {"scene_source", scene.source()},
-                   {"scene_hash", scene.hash()},
-                   {"scene", scene.to_json()},
-                   {"phi0", run.uniform_solid_fraction},
-                   {"solid_height", run.solid_height},
-                   {"length", run.column.length},
-                   {"cells", run.column.cells},
-                   {"end_time", run.end_time},
-                   {"time_reached", r.end_time},
-                   {"restarted", r.restarted},
-                   {"restart_time", r.restart_time},
-                   {"wall_seconds", r.wall_seconds},
-                   {"particle_volume_drift", r.particle_volume_drift},
-                   {"outputs", r.outputs},
-                   {"checkpoints", r.checkpoints},
-                   {"checkpoint", r.checkpoint.string()},
-                   {"fields", (dir / "fields.csv").string()},
-                   {"probes", (dir / "probes.csv").string()},
-                   {"solver", stats_json(r.stats)}};
+  nlohmann::json j = run_summary_json(run, r, dir);
+  j["command"] = "twofluid";
+  j["scene_source"] = scene.source();
+  j["scene_hash"] = scene.hash();
+  j["scene"] = scene.to_json();
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " + scene.hash() + ")\n" + scene.to_toml() + "\n");
   if (r.interrupted) {

@@ -9,6 +9,7 @@ add_library(voidwave_common
   src/drag.cpp
   src/io.cpp
   src/interrupt.cpp
+  src/progress.cpp
   src/spectra.cpp
   src/analysis.cpp
   src/wave_statistics.cpp

@@ -6,6 +6,7 @@ add_library(voidwave_dem
   src/initial_conditions.cpp
   src/output.cpp
   src/scene.cpp
+  src/summary.cpp
   src/run.cpp
   src/coarse_grain.cpp
   src/lammps_dump.cpp

@@ -1,8 +1,8 @@
-# pipeline: `voidwave pipeline` as a library (study.hpp): the whole study as named phases over
+# pipeline: `voidwave pipeline` as a library (study.hpp), and the teaching demos (demo.hpp): the whole study as named phases over
 # the modules' commands, with a step cache (steps.hpp). Runs each step through a command
 # runner its caller passes in (apps: run_cli), so it sits below apps and above the modules.
 add_library(voidwave_pipeline src/steps.cpp src/study.cpp src/size.cpp src/ranks.cpp src/ensemble.cpp
-  src/figures.cpp src/report.cpp)
+  src/figures.cpp src/report.cpp src/demo_convective.cpp src/demo_forced_bed.cpp)
 # Not installed as a voidwave:: package library: it is the command's own study driver
 # (and links MPI when found), not an interface other projects build on.
 target_include_directories(voidwave_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -98,6 +98,6 @@ gtest_discover_tests(voidwave_robustness_tests PROPERTIES LABELS verification)
 
 # `voidwave demo` (issue 8): the linearised 2x2 system against (D), the impulse response
 # against the Briggs–Bers classification, the forced bed's growth against the seed's regimes.
-add_executable(voidwave_demo_tests apps/demo_test.cpp)
+add_executable(voidwave_demo_tests pipeline/demo_test.cpp)
 target_link_libraries(voidwave_demo_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(voidwave_demo_tests PROPERTIES LABELS verification)

@@ -18,6 +18,13 @@ inline std::string fmt(double x, int precision = 6) {
   return s.str();
 }
 
+// x with `decimals` digits after the point (std::fixed).
+inline std::string fixed(double x, int decimals) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << x;
+  return s.str();
+}
+
 // The words of v with sep between them.
 inline std::string join(const std::vector<std::string>& v, const std::string& sep) {
   std::string s;

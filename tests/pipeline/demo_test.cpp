@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
-#include "demo_command.hpp"
+#include "voidwave/pipeline/demo.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/stability/impulse.hpp"
