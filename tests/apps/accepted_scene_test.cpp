@@ -3,11 +3,14 @@
 // refused before any work with exit code 2 and a message naming key, value and fix, or
 // made to run; and the particle-volume guard of twofluid (exit 3 when it trips).
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/common/scene.hpp"
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/column.hpp"
 #include "voidwave/twofluid/run.hpp"
@@ -292,6 +296,88 @@ TEST(AcceptedScene, CvodeRecoversFromTheFreeboardsErrorTestFailures) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["time_reached"].get<double>(), 0.6);
   EXPECT_LT(j["particle_volume_drift"].get<double>(), kParticleVolumeDriftBound);
+  std::filesystem::remove_all(dir);
+}
+
+// --- 4b. explicit fixed steps and beds that leave the domain (stress_commands.py) ---------
+
+// Gershgorin's bound holds: on a small seed column the largest |eigenvalue| of the
+// Jacobian (dense, Eigen) is at most the largest row sum of |J|, for the whole right-hand
+// side (arkode-erk) and for the transport alone (arkode-imex's explicit part).
+TEST(AcceptedScene, GershgorinRadiusBoundsTheJacobiansSpectrum) {
+  const TwoFluidRun run =
+      twofluid_run_from_scene(Scene::builtin_seed({"twofluid.cells=24", "twofluid.length=0.3"}));
+  const TwoFluidColumn column(run.column);
+  const std::vector<double> y = column.bed_state(run.uniform_solid_fraction, run.solid_height);
+  for (const RhsPart part : {RhsPart::all, RhsPart::transport}) {
+    const int n = column.size();
+    std::vector<double> values(column.jacobian_row_indices().size());
+    ASSERT_EQ(column.jacobian(0.0, y.data(), values.data(), part), 0);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+    const std::vector<int>& starts = column.jacobian_column_starts();
+    for (int j = 0; j < n; ++j)
+      for (int k = starts[j]; k < starts[j + 1]; ++k) J(column.jacobian_row_indices()[k], j) = values[k];
+    const double spectral_radius = J.eigenvalues().cwiseAbs().maxCoeff();
+    const double radius = gershgorin_radius(column, y, part);
+    EXPECT_GT(spectral_radius, 0.0);
+    EXPECT_LE(spectral_radius, radius * (1.0 + 1e-12));
+  }
+}
+
+// arkode-erk with twofluid.fixed_step above 2 / (Gershgorin radius) blew up (ERKStepEvolve
+// flag -11, exit 3; 19 stress draws, shrunk to fixed_step = 1 s): now refused before any
+// work with the allowed range; a step at half the bound runs.
+TEST(AcceptedScene, ExplicitFixedStepAboveTheStabilityBoundIsRefusedUpFront) {
+  const auto dir = temp_dir("voidwave_fixed_step");
+  const std::vector<std::string> keys{"twofluid.method=arkode-erk", "twofluid.cells=32",
+                                      "twofluid.end_time=0.02", "twofluid.output_interval=0.01",
+                                      "twofluid.checkpoint_interval=0"};
+  const TwoFluidRun base = twofluid_run_from_scene(Scene::builtin_seed(keys));
+  const TwoFluidColumn column(base.column);
+  const double bound =
+      kExplicitStabilityLimit /
+      gershgorin_radius(column, column.bed_state(base.uniform_solid_fraction, base.solid_height),
+                        RhsPart::all);
+  ASSERT_TRUE(std::isfinite(bound) && bound > 0.0);
+  auto args = [&](double step) {
+    std::vector<std::string> a{"twofluid", "--out", dir.string(), "--json"};
+    for (const std::string& k : keys) a.insert(a.end(), {"--set", k});
+    std::ostringstream s;
+    s << std::setprecision(17) << step;
+    a.insert(a.end(), {"--set", "twofluid.fixed_step=" + s.str()});
+    return a;
+  };
+  const CliRun refused = run(args(1.5 * bound));
+  EXPECT_EQ(refused.code, kExitInputError) << refused.err;
+  EXPECT_NE(refused.err.find("twofluid.fixed_step = "), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("is above the stability bound of the explicit method arkode-erk"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_TRUE(refused.out.empty());
+  EXPECT_FALSE(std::filesystem::exists(dir)) << "work started";
+  const CliRun runs = run(args(0.5 * bound));
+  ASSERT_EQ(runs.code, 0) << runs.err;
+  EXPECT_EQ(nlohmann::json::parse(runs.out)["time_reached"].get<double>(), 0.02);
+  std::filesystem::remove_all(dir);
+}
+
+// A particle pressure stiff enough to spread the steady bed's surface over the whole domain
+// (stress draws with P' ~ 1e3-1e6 Pa) stopped at the run's lid guard (exit 3, "the bed
+// reaches the top 5 % of the domain") at the first output, or timed out in the start-up:
+// now the start-up checks the bed every simulated second and refuses (exit 2) before
+// anything is written, naming twofluid.length.
+TEST(AcceptedScene, ASteadyBedThatFillsTheDomainIsRefusedBeforeAnythingIsWritten) {
+  const auto dir = temp_dir("voidwave_spread_bed");
+  const CliRun r = run({"twofluid", "--set", "closures.particle_pressure.model=linear", "--set",
+                        "closures.particle_pressure.slope=1e5", "--set", "twofluid.cells=64",
+                        "--out", dir.string()});
+  EXPECT_EQ(r.code, kExitInputError) << r.err;
+  EXPECT_NE(r.err.find("the steady bed of the start-up (PHYSICS.md §5) reaches z = "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("raise twofluid.length above"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "fields.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
   std::filesystem::remove_all(dir);
 }
 

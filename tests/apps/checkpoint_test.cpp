@@ -17,7 +17,10 @@
 
 #include "cli.hpp"
 #include "cli_run.hpp"
+#include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
+#include "voidwave/common/scene.hpp"
+#include "voidwave/twofluid/run.hpp"
 
 namespace fs = std::filesystem;
 
@@ -262,17 +265,33 @@ TEST(DemCheckpoint, FlippedBitIsRefused) {
 TEST(TwofluidGuard, UnstableFixedStepStopsWithTimePlaceAndFix) {
   // ARKODE's explicit method at a fixed 1 ms step on a 64-cell periodic column: the drag
   // relaxation (rate ~ g/V_t ~ 1e2-1e3 1/s) and the 0.8 mm cells need steps far below 1 ms;
-  // the solution oscillates cell to cell and leaves [0, phi_max) within 0.01 s.
-  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set",
-                        "twofluid.cells=64", "--set", "twofluid.initial_amplitude=0.02", "--set",
-                        "twofluid.end_time=0.5", "--set", "twofluid.method=arkode-erk", "--set",
-                        "twofluid.fixed_step=1e-3", "--out", temp_dir("unstable").string()});
-  EXPECT_EQ(r.code, 3) << r.err;
-  for (const char* part :
-       {"numerical error: ERKStepEvolve failed", "the last accepted state (t = ", "(cell ",
-        "z = ", "with the fixed step twofluid.fixed_step = 0.001 s",
-        "lower twofluid.fixed_step (try 0.0001 s) or set it to 0 for adaptive steps"})
-    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
+  // the solution oscillates cell to cell and leaves [0, phi_max) within 0.01 s. The scene
+  // is refused up front since issue 19 (AcceptedScene.ExplicitFixedStepAboveTheStability-
+  // BoundIsRefusedUpFront); the run's own guard, for a state that grows stiffer than the
+  // initial one, is tested here on the run with the step set past the scene check.
+  const std::vector<std::string> keys{"twofluid.boundary=periodic", "twofluid.cells=64",
+                                      "twofluid.initial_amplitude=0.02", "twofluid.end_time=0.5",
+                                      "twofluid.method=arkode-erk"};
+  TwoFluidRun unstable = twofluid_run_from_scene(Scene::builtin_seed(keys));
+  unstable.integrator.fixed_step = 1e-3;
+  try {
+    run_twofluid(unstable, fs::path(), "");
+    ADD_FAILURE() << "the 1 ms explicit step ran";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    for (const char* part :
+         {"ERKStepEvolve failed", "the last accepted state (t = ", "(cell ", "z = ",
+          "with the fixed step twofluid.fixed_step = 0.001 s",
+          "lower twofluid.fixed_step (try 0.0001 s) or set it to 0 for adaptive steps"})
+      EXPECT_NE(m.find(part), std::string::npos) << part << "\n" << m;
+  }
+  // Through the command, the same step is refused before any work.
+  std::vector<std::string> args{"twofluid", "--out", temp_dir("unstable").string()};
+  for (const std::string& k : keys) args.insert(args.end(), {"--set", k});
+  args.insert(args.end(), {"--set", "twofluid.fixed_step=1e-3"});
+  const CliRun r = run(args);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("allowed (0, 0.00038] s"), std::string::npos) << r.err;
   // A small enough fixed step runs (0.1 ms: 1000 steps to 0.1 s).
   const CliRun ok =
       run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",

@@ -344,6 +344,8 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
       << "; allowed [0, " << std::min(r.uniform_solid_fraction, p.closures.packing_fraction - r.uniform_solid_fraction) << ")";
     throw InputError(m.str());
   }
+  r.source = scene.source();
+  require_stable_fixed_step(r, scene.source());
   return r;
 }
 
@@ -381,7 +383,7 @@ double check_particle_volume(double t, double volume, double volume0) {
 }
 
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
-                               const IntegratorOptions& options) {
+                               const IntegratorOptions& options, const StateCheck& check) {
   ColumnIntegrator in(unforced, unforced.bed_state(phi0, solid_height), 0.0, options);
   std::vector<double> last = in.state_copy();  // at the last whole second reached
   double beads = std::numeric_limits<double>::infinity();
@@ -398,6 +400,7 @@ std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, doub
       throw;
     }
     last = in.state_copy();
+    if (check) check(last);
     double vmax = 0.0;
     beads = 0.0;
     for (int i = 0; i < unforced.cells(); ++i) {
@@ -409,14 +412,38 @@ std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, doub
   return last;
 }
 
-std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run) {
+std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run,
+                                  const StateCheck& check) {
   if (column.parameters().boundary == Boundary::periodic)
     return column.cosine_state(run.uniform_solid_fraction, run.initial_amplitude, run.initial_mode);
   ColumnParameters still = column.parameters();
   still.piston = {};
   IntegratorOptions o = run.integrator;
   o.method = TimeMethod::cvode_bdf;
-  return steady_bed(TwoFluidColumn(still), run.uniform_solid_fraction, run.solid_height, o);
+  return steady_bed(TwoFluidColumn(still), run.uniform_solid_fraction, run.solid_height, o, check);
+}
+
+void require_steady_bed_fits(const TwoFluidColumn& column, const std::vector<double>& y,
+                             const std::string& source) {
+  if (column.parameters().boundary != Boundary::piston) return;
+  // The run's guard stops when phi > 1e-3 reaches the top 5 % of the cells; a start-up bed
+  // already in the top 10 % leaves the waves no room (found by tests/stress: a stiff P_p
+  // spreads the steady bed's surface over many bed heights).
+  const int n = column.cells(), margin = 2 * std::max(1, n / 20);
+  int top = -1;
+  for (int i = 0; i < n; ++i)
+    if (y[2 * i] > 1e-3) top = i;
+  if (top < n - margin) return;
+  const double height = column.cell_centre(top) + 0.5 * column.cell_width();
+  std::ostringstream m;
+  m << std::setprecision(3) << source << ": the steady bed of the start-up (PHYSICS.md §5) reaches z = "
+    << height << " m (phi > 1e-3), within the top 10 % of twofluid.length = "
+    << column.parameters().length
+    << " m: the bed would leave the domain; raise twofluid.length above " << 1.2 * height
+    << " m at least (a particle pressure this stiff spreads the bed's surface over many bed "
+       "heights, and may spread it further with more room), or stiffen less: "
+       "closures.particle_pressure";
+  throw InputError(m.str());
 }
 
 std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y, double z) {
@@ -517,7 +544,11 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     result.restart_time = c.time;
     result.restart_scheduled = c.scheduled;
   } else {
-    y = initial_state(column, run);
+    const StateCheck fits = [&](const std::vector<double>& state) {
+      require_steady_bed_fits(column, state, run.source);
+    };
+    y = initial_state(column, run, fits);
+    fits(y);
     volume0 = column.particle_volume(y.data());
     fields = files.csv_header +
              "# time [s], height [m] above the mean piston position (lab frame), "

@@ -35,6 +35,7 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,21 @@ struct TwoFluidRun {
   int initial_mode = 1;
   double solid_height = 0.0;       // piston: particle volume per cross-section [m]
   double uniform_solid_fraction = 0.0;  // phi0 at U
+  std::string source = "twofluid";      // the scene's name, for messages
 };
 
 // Reads [twofluid] and the physics sections; validates that the bed fits the domain.
 TwoFluidRun twofluid_run_from_scene(const Scene& scene);
+
+// An explicit fixed step (twofluid.fixed_step with arkode-erk, or the transport of
+// arkode-imex) must keep h rho(J) within the real stability interval of explicit Runge-Kutta
+// methods; rho(J) is bounded by the Jacobian's Gershgorin radius (the largest row sum of
+// |J|) at the initial state. Throws InputError, naming `source`, the key and the allowed
+// range, above the bound; called by twofluid_run_from_scene (fixed_step.cpp).
+inline constexpr double kExplicitStabilityLimit = 2.0;
+double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y,
+                         RhsPart part);
+void require_stable_fixed_step(const TwoFluidRun& run, const std::string& source);
 
 // The output files of a run are held in memory until it ends (fields.csv: a row of ~56 B
 // per cell and output, measured on the seed run; the string may hold twice that while it
@@ -73,10 +85,18 @@ void require_outputs_fit_in_memory(const TwoFluidRun& run, const std::string& so
 // the beads (|v| weighted by φ/φ0, which leaves out the bead-free freeboard) are within
 // 1e-7 m/s of rest, the last whole second's state is returned (a stiff P_p fails at the
 // bed surface so; tests/twofluid/twofluid_verification_test.cpp); otherwise the failure is thrown.
+// check (if set) sees the state at every whole second and may throw to stop early.
+using StateCheck = std::function<void(const std::vector<double>&)>;
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
-                               const IntegratorOptions& options);
+                               const IntegratorOptions& options, const StateCheck& check = {});
 
-std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run);
+// The periodic column's cosine state, or the piston bed's steady_bed (check: as there).
+std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run,
+                                  const StateCheck& check = {});
+// Throws InputError (naming `source` and twofluid.length) when the start-up's steady piston
+// bed y already reaches the top 10 % of the domain, where the run's guard would stop it.
+void require_steady_bed_fits(const TwoFluidColumn& column, const std::vector<double>& y,
+                             const std::string& source);
 
 struct TwoFluidResult {
   IntegratorStats stats;  // summed over the integrator restarts (and the runs before a restart)
@@ -99,6 +119,12 @@ struct TwoFluidFiles {
   std::string scene_toml;         // resolved scene, kept in checkpoints; a restart compares it
   std::filesystem::path restart;  // continue from this checkpoint; empty: start at t = 0
 };
+
+// The run's summary.json fields (summary.cpp; the caller adds the command and the scene):
+// status, phi0, solid height, grid, times, restart, drift, outputs, checkpoints, file paths
+// in `dir`, and the integrator's counters under "solver".
+nlohmann::json run_summary_json(const TwoFluidRun& run, const TwoFluidResult& r,
+                                const std::filesystem::path& dir);
 
 // Runs to run.end_time, or until interrupted() (common/interrupt.hpp): then writes a final
 // checkpoint and the outputs and returns with interrupted set. progress: called after each
