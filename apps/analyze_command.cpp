@@ -65,9 +65,9 @@ int run_analyze_command(const AnalyzeCommand& c, std::ostream& out) {
     throw InputError(why);
   }
   ao.noise_run = c.noise_run;
-  std::vector<nlohmann::json> summaries;
   std::vector<std::filesystem::path> dirs(c.run_dirs.begin(), c.run_dirs.end());
-  for (const auto& dir : dirs) summaries.push_back(analyze_run(dir, ao));
+  // Nothing is written unless every run succeeds.
+  const std::vector<nlohmann::json> summaries = analyze_runs(dirs, ao);
   const bool ensemble = dirs.size() > 1 || !c.ensemble_out.empty();
   std::filesystem::path ensemble_dir = c.ensemble_out;
   if (ensemble && ensemble_dir.empty()) {

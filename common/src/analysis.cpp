@@ -128,7 +128,8 @@ Snapshot read_vtp(const std::filesystem::path& file, double time) {
 }  // namespace
 
 // Dispersion and figure frames from the snapshots of a DEM run (particles.pvd).
-void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o, nlohmann::json& summary) {
+void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o, nlohmann::json& summary,
+                       AnalysisFiles& files) {
   std::ifstream pvd(dir / "particles.pvd");
   std::vector<std::pair<double, std::string>> entries;
   for (std::string line; std::getline(pvd, line);) {
@@ -154,7 +155,7 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
       << " s after the first snapshot (" << best->second << ")\nid,x,z,velocity_x,velocity_z\n";
     for (std::size_t i = 0; i < s.x.size(); ++i)
       c << i << ',' << s.x[i] << ',' << s.z[i] << ',' << s.vx[i] << ',' << s.vz[i] << '\n';
-    write_file_atomically(out / ("frame_" + std::to_string(k) + ".csv"), c.str());
+    files.emplace_back(out / ("frame_" + std::to_string(k) + ".csv"), c.str());
   }
   // Dispersion over the snapshots after the discard, relative to the bed's centre of mass.
   // Its fit needs 3 lags or more in [min_lag, max_lag] (dispersion() takes lags k dt,
@@ -195,7 +196,7 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
   c << "# voidwave analyze: mean-square displacement relative to the bed's centre of mass, " << n
     << " particles, " << snaps.size() << " snapshots dt = " << dt << " s\nlag,msd_x,msd_z\n" << std::setprecision(9);
   for (std::size_t k = 0; k < dx.lag.size(); ++k) c << dx.lag[k] << ',' << dx.msd[k] << ',' << dz.msd[k] << '\n';
-  write_file_atomically(out / "dispersion.csv", c.str());
+  files.emplace_back(out / "dispersion.csv", c.str());
   summary["dispersion"] = {{"particles", n},
                            {"snapshots", snaps.size()},
                            {"fit_lags", {min_lag, max_lag}},
@@ -209,7 +210,11 @@ std::string probe_tag(double height) {
   return tag.str();
 }
 
-nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptions& o) {
+namespace {
+
+// analyze_run without writing: the summary, and the files with analysis/summary.json last.
+std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesystem::path& dir,
+                                                              const AnalysisOptions& o) {
   const Scene scene = Scene::from_file(dir / "scene.toml");
   if (!scene.has_section("base") && !(o.frequency > 0.0))
     throw InputError((dir / "scene.toml").string() +
@@ -220,7 +225,7 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
   nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
   // The files are written once the whole analysis has succeeded: a refusal part-way (a
   // --noise run too short, too few heights) leaves analysis/ as it was.
-  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  AnalysisFiles files;
 
   // Probes: spectra and phase-locked averages.
   const CsvTable probes = read_csv(dir / "probes.csv");
@@ -236,19 +241,39 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
     for (const auto* r : rows) t.push_back((*r)[c_t]), phi.push_back((*r)[c_phi]), v.push_back((*r)[c_v]);
     if (t.size() < 64) throw InputError(pf + ": fewer than 64 samples after " + std::to_string(o.discard) + " s");
     const double fs = (t.size() - 1) / (t.back() - t.front());
+    // The harmonic at f needs a whole cycle in the record and two samples a cycle (found by
+    // tests/stress: NaN harmonics and empty phase bins at f = 5e-324 Hz and 1e6 Hz).
+    const double record = t.back() - t.front();
+    if (!(f * record >= 1.0 && f < 0.5 * fs)) {
+      std::ostringstream m;
+      m << std::setprecision(6) << (o.frequency > 0.0 ? "--frequency " : "base.frequency = ") << f
+        << " Hz: the harmonic at f is not defined by " << pf << " after " << o.discard
+        << " s (a record of " << record << " s, samples " << 1.0 / fs
+        << " s apart); allowed [1/record, Nyquist) = [" << 1.0 / record << ", " << 0.5 * fs
+        << ") Hz, or a longer run or a shorter output interval";
+      throw InputError(m.str());
+    }
     std::size_t seg = 1;
     while (seg * 2 <= t.size() / 2) seg *= 2;  // ~4 half-overlapping segments or more
     const PowerSpectrum sp = welch_psd(phi, fs, seg), sv = welch_psd(v, fs, seg);
     const PhaseAverage ap = phase_average(t, phi, f, o.phase_bins), av = phase_average(t, v, f, o.phase_bins);
     std::ostringstream s1, s2;
     s1 << "# voidwave analyze: Welch PSD (Hann, " << sp.segments << " segments) at probe height " << height
-       << " m\nfrequency,solid_fraction_psd,particle_velocity_psd\n" << std::setprecision(9);
+       << " m; not defined (nan): particle_velocity_psd throughout when the probe's velocity is "
+          "undefined in some sample (an empty slab, DEM)\n"
+          "frequency,solid_fraction_psd,particle_velocity_psd\n"
+       << std::setprecision(9);
     for (std::size_t k = 0; k < sp.frequency.size(); ++k) s1 << sp.frequency[k] << ',' << sp.density[k] << ',' << sv.density[k] << '\n';
     s2 << "# voidwave analyze: phase-locked average over " << ap.cycles << " cycles of " << f << " Hz at " << height
-       << " m\nphase,solid_fraction_mean,solid_fraction_spread,particle_velocity_mean,particle_velocity_spread\n"
+       << " m; samples and velocity_samples per bin (undefined velocities, in an empty slab, left "
+          "out); not defined (nan): a bin's mean with 0 samples, its spread with fewer than 2 (too "
+          "few cycles for the bins: lower --bins or --discard, or run longer)\n"
+          "phase,solid_fraction_mean,solid_fraction_spread,particle_velocity_mean,particle_velocity_spread,"
+          "samples,velocity_samples\n"
        << std::setprecision(9);
     for (std::size_t b = 0; b < ap.phase.size(); ++b)
-      s2 << ap.phase[b] << ',' << ap.mean[b] << ',' << ap.spread[b] << ',' << av.mean[b] << ',' << av.spread[b] << '\n';
+      s2 << ap.phase[b] << ',' << ap.mean[b] << ',' << ap.spread[b] << ',' << av.mean[b] << ','
+         << av.spread[b] << ',' << ap.samples[b] << ',' << av.samples[b] << '\n';
     files.emplace_back(out / ("spectrum_" + probe_tag(height) + "m.csv"), s1.str());
     files.emplace_back(out / ("phase_average_" + probe_tag(height) + "m.csv"), s2.str());
     double mean = 0.0, var = 0.0;
@@ -320,17 +345,19 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
         "Re[X exp(-i 2 pi f t)]; amplitude_error formal, block_amplitude_error from "
      << hp.blocks.count << " blocks of " << hp.blocks.cycles_per_block
      << " cycles; coherence with the piston "
-        "over the blocks; above_noise 1/0, -1 unknown\n"
+        "over the blocks; above_noise 1/0, -1 unknown; not defined (nan): block_amplitude_error "
+        "with fewer than 2 valid_blocks, coherence with none or where phi never changes "
+        "(amplitude 0), noise_amplitude without a noise reference\n"
         "height,mean_solid_fraction,amplitude,phase,amplitude_error,block_amplitude_error,"
         "coherence,"
-        "noise_amplitude,above_noise,in_fit_window\n"
+        "noise_amplitude,above_noise,in_fit_window,valid_blocks\n"
      << std::setprecision(9);
   for (std::size_t i = 0; i < zs.size(); ++i) {
     const bool in_window = wave.fitted && i >= wave.first && i <= wave.last;
     hv << zs[i] << ',' << mean_phi[i] << ',' << std::abs(hp.amplitude[i]) << ','
        << std::arg(hp.amplitude[i]) << ',' << hp.formal_error[i] << ',' << hp.block_error[i] << ','
        << hp.coherence[i] << ',' << noise_amplitude[i] << ',' << above_noise[i] << ','
-       << (in_window ? 1 : 0) << '\n';
+       << (in_window ? 1 : 0) << ',' << hp.valid_blocks[i] << '\n';
   }
   files.emplace_back(out / "harmonic_vs_height.csv", hv.str());
   if (wave.fitted) {
@@ -414,10 +441,27 @@ nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptio
     }
     files.emplace_back(out / "spacetime.csv", st.str());
   }
-  if (std::filesystem::exists(dir / "particles.pvd")) analyze_particles(dir, o, summary);
-  for (const auto& [path, text] : files) write_file_atomically(path, text);
-  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
-  return summary;
+  if (std::filesystem::exists(dir / "particles.pvd")) analyze_particles(dir, o, summary, files);
+  files.emplace_back(out / "summary.json", summary.dump(2) + "\n");
+  return {summary, files};
+}
+
+}  // namespace
+
+nlohmann::json analyze_run(const std::filesystem::path& dir, const AnalysisOptions& o) {
+  return analyze_runs({dir}, o).front();
+}
+
+std::vector<nlohmann::json> analyze_runs(const std::vector<std::filesystem::path>& dirs,
+                                         const AnalysisOptions& o) {
+  std::vector<std::pair<nlohmann::json, AnalysisFiles>> runs;
+  for (const std::filesystem::path& dir : dirs) runs.push_back(prepare_run_analysis(dir, o));
+  std::vector<nlohmann::json> summaries;
+  for (auto& [summary, files] : runs) {
+    for (const auto& [path, text] : files) write_file_atomically(path, text);
+    summaries.push_back(std::move(summary));
+  }
+  return summaries;
 }
 
 nlohmann::json analyze_ensemble(const std::vector<std::filesystem::path>& runs,
@@ -478,7 +522,10 @@ nlohmann::json analyze_ensemble(const std::vector<std::filesystem::path>& runs,
   c << "# voidwave analyze: ensemble of " << runs.size()
     << " member(s), complex mean of the forcing harmonic X versus height; amplitude_error per "
        "component, "
-    << ep.error_method << "\nheight,mean_solid_fraction,amplitude,phase,amplitude_error,members\n"
+    << ep.error_method
+    << "; not defined (nan): amplitude_error of one member whose block_amplitude_error is not "
+       "(fewer than 2 valid blocks)\nheight,mean_solid_fraction,amplitude,phase,amplitude_error,"
+       "members\n"
     << std::setprecision(9);
   for (std::size_t i = 0; i < ep.height.size(); ++i)
     c << ep.height[i] << ',' << ep.mean[i] << ',' << std::abs(ep.amplitude[i]) << ','

@@ -151,7 +151,7 @@ PhaseAverage phase_average(const std::vector<double>& t, const std::vector<doubl
   std::vector<int> count(bins, 0);
   double first = 1e300, last = -1e300;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < t0) continue;
+    if (t[i] < t0 || !std::isfinite(y[i])) continue;  // undefined samples (an empty slab's v)
     const double cycles = (t[i] - t0) * f;
     const int b = std::min(bins - 1, static_cast<int>((cycles - std::floor(cycles)) * bins));
     sum[b] += y[i], sum2[b] += y[i] * y[i], ++count[b];
@@ -163,6 +163,7 @@ PhaseAverage phase_average(const std::vector<double>& t, const std::vector<doubl
     const double mean = count[b] ? sum[b] / count[b] : std::nan("");
     a.mean.push_back(mean);
     a.spread.push_back(count[b] > 1 ? std::sqrt(std::max(0.0, sum2[b] / count[b] - mean * mean)) : std::nan(""));
+    a.samples.push_back(count[b]);
   }
   return a;
 }

@@ -264,7 +264,7 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   r.report_toml =
       "# the linear model's bias against the time-integrated model at the first fit's closures "
       "(ResponseFitOptions::linearisation_correction): removed from the estimate, carried in "
-      "its standard error\n[linearisation]\nuncorrected = " + detail::toml_numbers(first.values) +
+      "its standard error; statistical_error nan where the parameter is not determined\n[linearisation]\nuncorrected = " + detail::toml_numbers(first.values) +
       "\ncorrection = " + detail::toml_numbers(r.linearisation_correction) +
       "\nstatistical_error = " + detail::toml_numbers(r.statistical_errors) +
       "\nmax_delta = " + detail::toml_float(delta_max) +

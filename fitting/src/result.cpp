@@ -295,6 +295,10 @@ std::string closures_toml(const FitResult& r) {
       << "\nat_solid_fraction = " << toml_number(h.at_solid_fraction)
       << "\nhyperbolic = " << (h.hyperbolic() ? "true" : "false") << "\n";
   }
+  if (!r.sanity.empty())
+    o << "\n# [[sanity]]: the fitted model at each run's U; not defined (nan): pressure_slope_error "
+         "when a P_p parameter is not determined, absolute_boundary when the model is not "
+         "hyperbolic or no P' makes it absolutely unstable\n";
   for (const PhysicalSanity& p : r.sanity)
     o << "\n[[sanity]]\nsuperficial_velocity = " << toml_number(p.superficial_velocity)
       << "\nsolid_fraction = " << toml_number(p.solid_fraction)

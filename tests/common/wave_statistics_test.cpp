@@ -495,7 +495,7 @@ TEST(WaveStatisticsAnalyze, SummaryKeysColumnsAndNoiseVerdict) {
   EXPECT_EQ(
       header_of(root / "forced" / "analysis" / "harmonic_vs_height.csv"),
       "height,mean_solid_fraction,amplitude,phase,amplitude_error,block_amplitude_error,coherence,"
-      "noise_amplitude,above_noise,in_fit_window");
+      "noise_amplitude,above_noise,in_fit_window,valid_blocks");
   // Analysed with the forcing frequency (the still bed has no [base]), the still bed is not
   // above its own noise.
   AnalysisOptions still = o;
@@ -570,6 +570,64 @@ TEST(WaveStatisticsAnalyze, ARefusalPartWayWritesNothing) {
   o.noise_run.clear();
   ASSERT_NO_THROW(analyze_run(root / "forced", o));
   EXPECT_TRUE(std::filesystem::exists(root / "forced" / "analysis" / "harmonic_vs_height.csv"));
+  std::filesystem::remove_all(root);
+}
+
+// Found by tests/stress/stress_commands.py (46 analyze draws): values that are not defined
+// were written as nan with nothing saying so. Now (a) a frequency without a whole cycle in
+// the record or at or above the Nyquist frequency is refused, naming the allowed range;
+// (b) a refusal of one run of several leaves every analysis/ as it was; (c) the phase bins
+// carry their sample counts and are nan exactly where a bin has no samples (mean) or fewer
+// than 2 (spread); harmonic_vs_height carries valid_blocks, and block_amplitude_error is nan
+// exactly with fewer than 2 of them.
+TEST(WaveStatisticsAnalyze, UndefinedValuesAreRefusedOrMarkedWithTheirCounts) {
+  const auto root = temp_dir("voidwave_wave_undefined");
+  write_run(root / "a", true, 0.01, 51, 6.0, 0.0);  // samples 0.01 s apart over 6 s
+  write_run(root / "b", true, 0.01, 52, 6.0, 0.0);
+  AnalysisOptions o;
+  o.discard = 1.0;
+  for (const double f : {0.1, 50.0, 1e6, 5e-324}) {
+    o.frequency = f;
+    try {
+      analyze_run(root / "a", o);
+      ADD_FAILURE() << f << " Hz was analysed";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("the harmonic at f is not defined"), std::string::npos) << m;
+      EXPECT_NE(m.find("allowed [1/record, Nyquist) = [0.20"), std::string::npos) << m;
+      EXPECT_NE(m.find(", 50) Hz"), std::string::npos) << m;
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(root / "a" / "analysis"));
+  // (b): run b analyses alone; with a run that is refused after it, neither is written.
+  o.frequency = 2.0;
+  write(root / "short" / "scene.toml", "[particles]\ndiameter = 1.0e-3\n");
+  EXPECT_THROW(analyze_runs({root / "b", root / "short"}, o), InputError);
+  EXPECT_FALSE(std::filesystem::exists(root / "b" / "analysis"));
+  // (c): 2 Hz sampled at 100 Hz puts the samples near 50 phases only: of 200 bins, most are
+  // empty; one block of 8 cycles in the 10 cycles after the discard leaves no block error.
+  o.phase_bins = 200;
+  o.statistics.cycles_per_block = 8;
+  ASSERT_NO_THROW(analyze_runs({root / "a", root / "b"}, o));
+  const CsvTable pa = read_csv(root / "a" / "analysis" / "phase_average_0.049m.csv");
+  const int n = pa.column("samples", "pa"), nv = pa.column("velocity_samples", "pa"),
+            mean = pa.column("solid_fraction_mean", "pa"),
+            spread = pa.column("solid_fraction_spread", "pa");
+  int empty = 0;
+  for (const auto& r : pa.rows) {
+    EXPECT_EQ(r[n], r[nv]);  // the synthetic velocity is defined everywhere
+    EXPECT_EQ(std::isnan(r[mean]), r[n] == 0);
+    EXPECT_EQ(std::isnan(r[spread]), r[n] < 2);
+    empty += r[n] == 0;
+  }
+  EXPECT_GT(empty, 100);
+  EXPECT_LT(empty, 200);
+  const CsvTable hv = read_csv(root / "a" / "analysis" / "harmonic_vs_height.csv");
+  const int vb = hv.column("valid_blocks", "hv"), be = hv.column("block_amplitude_error", "hv");
+  for (const auto& r : hv.rows) {
+    EXPECT_EQ(r[vb], 1.0);
+    EXPECT_TRUE(std::isnan(r[be]));
+  }
   std::filesystem::remove_all(root);
 }
 

@@ -12,6 +12,7 @@
 
 #include "cli.hpp"
 #include "voidwave/common/analysis.hpp"
+#include "voidwave/common/io.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
 #include "voidwave/dem/output.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
@@ -180,7 +181,9 @@ TEST(Analysis, DispersionOfRandomWalkersAndFramesFromSnapshots) {
   o.frames_step = 0.05;
   o.frames_count = 2;
   nlohmann::json summary;
-  analyze_particles(dir, o, summary);
+  AnalysisFiles files;
+  analyze_particles(dir, o, summary, files);
+  for (const auto& [path, text] : files) write_file_atomically(path, text);
   const double d = sigma * sigma / (2.0 * dt);
   EXPECT_NEAR(summary["dispersion"]["coefficient_x"].get<double>(), d, 0.1 * d);
   EXPECT_NEAR(summary["dispersion"]["coefficient_z"].get<double>(), d, 0.1 * d);

@@ -44,7 +44,11 @@ inputs (scene, run directories) unmodified. Per command:
             reaction on the fluid (1e-6 relative); NaN particle_velocity only in empty slabs
             (solid_fraction 0: coarse_grain.cpp); "fluid": null in a dry run;
   analyze   every CSV under analysis/ (and the ensemble directory) and summary.json finite
-            (NaN noise_amplitude only where above_noise = -1, "unknown"; null only in the
+            (NaN noise_amplitude only where above_noise = -1, "unknown"; block_amplitude_error
+            only with valid_blocks < 2, coherence with valid_blocks 0 or amplitude 0; a phase
+            bin's mean only with samples (velocity_samples) 0, its spread with < 2; a probe's
+            particle_velocity_psd only NaN throughout (an undefined velocity sample); an
+            ensemble's amplitude_error only with members 1; null only in the
             fields analysis.cpp writes through finite_or_null and the "no signal" peak
             frequencies);
   fit       the closures file exists, parses and its numbers are finite.
@@ -271,11 +275,33 @@ def allowed_nan(command, rel, columns, row, c, info):
     if base == "harmonic_vs_height.csv" and name == "noise_amplitude" and \
             "above_noise" in col and row[col["above_noise"]] == -1:
         return True  # no noise reference: "above_noise ... -1 unknown"
+    # The header's "not defined (nan)": a harmonic's block error with fewer than 2 valid
+    # blocks, its coherence with none or at a height where phi never changes; a phase bin's
+    # mean with no samples, its spread with fewer than 2 (common/src/analysis.cpp).
+    if base == "harmonic_vs_height.csv" and "valid_blocks" in col:
+        blocks = row[col["valid_blocks"]]
+        if name == "block_amplitude_error":
+            return blocks < 2
+        if name == "coherence":
+            return blocks == 0 or row[col["amplitude"]] == 0.0
+    if base.startswith("phase_average_") and "samples" in col and "velocity_samples" in col:
+        n = row[col["velocity_samples" if name.startswith("particle_velocity") else "samples"]]
+        if name.endswith("_mean"):
+            return n == 0
+        if name.endswith("_spread"):
+            return n < 2
+    if base.startswith("spectrum_") and name == "particle_velocity_psd":
+        return info.get("column_all_nan", {}).get((rel, name), False)  # "nan throughout"
+    if base == "ensemble_harmonic_vs_height.csv" and name == "amplitude_error":
+        return "members" in col and row[col["members"]] == 1
     return False
 
 
 def check_csv(command, path, rel, problems, info):
     columns, rows = read_csv(path, problems, rel)
+    info = dict(info)
+    info["column_all_nan"] = {(rel, name): bool(rows) and all(math.isnan(r[c]) for r in rows)
+                              for c, name in enumerate(columns)}
     bad = collections.Counter()
     first = {}
     for r, row in enumerate(rows):
@@ -315,7 +341,49 @@ def check_toml_file(path, rel, problems):
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         problems.append("%s: not TOML (%s)" % (rel, e))
         return None
-    check_json_value(t, rel, set(), problems)
+    check_json_value(undetermined_masked(t), rel, set(), problems)
+    return t
+
+
+def undetermined_masked(t):
+    """A closures file with the NaN it documents as "not defined" set to 0: a parameter's
+    standard error, covariance and correlation row and column, and its linearisation
+    statistical_error, where fit.determined is false; the curves' errors ("nan: not
+    determined") and the sanity tables' pressure_slope_error when any is; a sanity table's
+    absolute_boundary unless it is classified absolute (none exists when it is not hyperbolic
+    or no P' makes it absolute: fitting/src/result.cpp, response_fit.cpp)."""
+    fit = t.get("fit") if isinstance(t, dict) else None
+    if not isinstance(fit, dict) or not isinstance(fit.get("determined"), list):
+        return t
+    t = json.loads(json.dumps(t, default=str))  # a copy (NaN survives json round trips)
+    fit = t["fit"]
+    free = [not d for d in fit["determined"]]
+    nan0 = lambda x: 0.0 if isinstance(x, float) and math.isnan(x) else x
+    for i, undetermined in enumerate(free):
+        if not undetermined:
+            continue
+        if i < len(fit.get("standard_errors", [])):
+            fit["standard_errors"][i] = nan0(fit["standard_errors"][i])
+        for m in ("covariance", "correlation"):
+            rows = fit.get(m, [])
+            for j, row in enumerate(rows):
+                for k in range(len(row)):
+                    if j == i or k == i:
+                        row[k] = nan0(row[k])
+    lin = t.get("linearisation")
+    if isinstance(lin, dict) and isinstance(lin.get("statistical_error"), list):
+        lin["statistical_error"] = [nan0(x) if i < len(free) and free[i] else x
+                                    for i, x in enumerate(lin["statistical_error"])]
+    for sanity in t.get("sanity", []) if isinstance(t.get("sanity"), list) else []:
+        if any(free):
+            sanity["pressure_slope_error"] = nan0(sanity.get("pressure_slope_error"))
+        if sanity.get("hyperbolic") is False or sanity.get("classification") != "absolute":
+            sanity["absolute_boundary"] = nan0(sanity.get("absolute_boundary"))
+    curves = fit.get("curves")
+    if any(free) and isinstance(curves, dict):
+        for key, values in curves.items():
+            if key.endswith("_error") and isinstance(values, list):
+                curves[key] = [nan0(x) for x in values]
     return t
 
 
@@ -422,7 +490,7 @@ def check_outputs(case, wd, before, after, child, problems):
         if "--print" in case_tokens(case):
             try:
                 t = tomllib.loads(child.stdout)
-                check_json_value(t, "stdout (--print)", set(), problems)
+                check_json_value(undetermined_masked(t), "stdout (--print)", set(), problems)
             except tomllib.TOMLDecodeError as e:
                 problems.append("--print stdout is not TOML (%s)" % e)
     if problems or stdout_json is None:

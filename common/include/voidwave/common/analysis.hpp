@@ -54,13 +54,22 @@ std::string probe_tag(double height);
 // bootstrap's settings; "noise" the verdict against options.noise_run. Columns of
 // analysis/harmonic_vs_height.csv: height, mean_solid_fraction, amplitude, phase,
 // amplitude_error (formal), then block_amplitude_error, coherence, noise_amplitude,
-// above_noise (1, 0; -1 unknown or no reference), in_fit_window (1, 0).
+// above_noise (1, 0; -1 unknown or no reference), in_fit_window (1, 0), valid_blocks.
+// Nothing is written unless the whole analysis succeeds.
 nlohmann::json analyze_run(const std::filesystem::path& run_dir, const AnalysisOptions& options);
+// analyze_run of every run, all computed before any is written: a refusal of one run
+// leaves every analysis/ as it was.
+std::vector<nlohmann::json> analyze_runs(const std::vector<std::filesystem::path>& run_dirs,
+                                         const AnalysisOptions& options);
+
+// The files an analysis writes (path, contents), written once it has all succeeded.
+using AnalysisFiles = std::vector<std::pair<std::filesystem::path, std::string>>;
 
 // The particle part of analyze_run for a run directory with particles.pvd (DEM): the
-// frames and the dispersion (analysis/dispersion.csv); adds "dispersion" to `summary`.
+// frames and the dispersion (analysis/dispersion.csv) into `files`; adds "dispersion" to
+// `summary`.
 void analyze_particles(const std::filesystem::path& run_dir, const AnalysisOptions& options,
-                       nlohmann::json& summary);
+                       nlohmann::json& summary, AnalysisFiles& files);
 
 // fields.csv of a run directory as phi(z, t) from `discard` on, the heights with at least
 // `min_samples` finite solid fractions (fewer: left out). Throws InputError naming the file.

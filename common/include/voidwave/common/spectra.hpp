@@ -34,7 +34,8 @@ Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& s
 // t = t0 on, mean and standard deviation over the cycles in each bin.
 struct PhaseAverage {
   std::vector<double> phase;  // [rad], bin centres in [0, 2 pi)
-  std::vector<double> mean, spread;
+  std::vector<double> mean, spread;  // NaN (not defined) in a bin with 0 samples; spread with < 2
+  std::vector<int> samples;           // per bin (non-finite samples of the signal left out)
   int cycles = 0;
 };
 PhaseAverage phase_average(const std::vector<double>& t, const std::vector<double>& signal, double frequency,
