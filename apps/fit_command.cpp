@@ -44,7 +44,8 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
                      "piston (default 1: none; those at or above phi_max always are)")
       ->check(CLI::Range(0.0, 1.0));
   c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,
-                     "Ceres iteration limit (default 100)");
+                     "Ceres iteration limit (default 100; a fit stopped by a limit given here "
+                     "is written with converged = false and a warning, without it exit 3)");
   c->app
       ->add_option("--jacobian", c->options.waveform.jacobian,
                    "waveform: how the model is differentiated: central (default: two model runs per "
@@ -62,6 +63,9 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   if (c.app->count("--discard")) o.response.discard = o.waveform.discard = o.stress.discard;
   o.response.solver.max_iterations = o.waveform.solver.max_iterations =
       o.stress.solver.max_iterations;
+  // The user's cap: a fit stopped by it is written, marked converged = false.
+  o.stress.solver.keep_at_iteration_limit = o.response.solver.keep_at_iteration_limit =
+      o.waveform.solver.keep_at_iteration_limit = c.app->count("--max-iterations") > 0;
   // Progress on stderr, one line per Ceres iteration (the pipeline shows these too).
   o.stress.solver.on_iteration = [&err](const fitting::SolverOptions::Iteration& i) {
     err << "  iteration " << i.number << ", cost " << fmt(i.cost) << ", step " << fmt(i.step, 3)

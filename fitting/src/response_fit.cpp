@@ -253,6 +253,11 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
       data_max = std::max(data_max, std::abs(data[b].harmonic[i]));
     }
   FitResult r = fit_linear_response(corrected, family, first.values, o);
+  if (!first.converged) {  // the first fit stopped at the user's cap: so is the estimate
+    r.converged = false;
+    for (const std::string& w : first.warnings)
+      if (w.starts_with("not converged")) r.warnings.insert(r.warnings.begin(), "first fit: " + w);
+  }
   r.uncorrected_values = first.values;
   r.statistical_errors = r.standard_errors;
   for (std::size_t i = 0; i < r.values.size(); ++i) {

@@ -232,6 +232,7 @@ std::string closures_toml(const FitResult& r) {
     return toml_array(n, [&](std::size_t j) { return toml_number(m(i, j)); });
   };
   o << "\n[fit]\nmethod = " << toml_string(r.method)
+    << "\nconverged = " << (r.converged ? "true" : "false")
     << "\npressure_model = " << toml_string(r.family.pressure_name())
     << "\nviscosity_model = " << toml_string(r.family.viscosity_name())
     << "\nparameters = " << toml_array(n, [&](std::size_t i) { return toml_string(r.keys[i]); })
@@ -351,6 +352,7 @@ ClosuresFileSummary read_closures_file(const std::filesystem::path& path) {
   f.pressure_model = t["fit"]["pressure_model"].value_or(std::string());
   f.viscosity_model = t["fit"]["viscosity_model"].value_or(std::string());
   f.reduced_chi_square = t["fit"]["residuals"]["reduced_chi_square"].value_or(kNaN);
+  f.converged = t["fit"]["converged"].value_or(true);
   if (const toml::array* w = t["fit"]["warnings"].as_array())
     for (const toml::node& e : *w) f.warnings.push_back(e.value_or(std::string()));
   if (const toml::array* s = t["sanity"].as_array(); s && !s->empty()) {

@@ -112,7 +112,14 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   r.residuals.initial_cost = summary.initial_cost;
   r.residuals.final_cost = summary.final_cost;
   r.residuals.termination = ceres::TerminationTypeToString(summary.termination_type);
-  if (summary.termination_type != ceres::CONVERGENCE) {
+  if (summary.termination_type == ceres::NO_CONVERGENCE && o.keep_at_iteration_limit) {
+    r.converged = false;
+    r.warnings.push_back("not converged: stopped at the iteration limit of " +
+                         std::to_string(o.max_iterations) + " (--max-iterations) with cost " +
+                         number(summary.final_cost) +
+                         " (from " + number(summary.initial_cost) +
+                         "): the values are the last iterate, not a minimum; raise the limit");
+  } else if (summary.termination_type != ceres::CONVERGENCE) {
     std::ostringstream m;
     m << "the " << r.method << " fit did not converge (" << r.residuals.termination << " after "
       << r.residuals.iterations << " iterations, cost " << summary.initial_cost << " -> "

@@ -310,7 +310,12 @@ void fit_phase(Study& s, Steps& steps, std::ostream& err) {
     FitSummary f;
     f.method = method;
     if (o.code == 0) {
-      f.ok = true, f.closures = fitting::read_closures_file(dir / "closures.toml");
+      f.closures = fitting::read_closures_file(dir / "closures.toml");
+      f.ok = f.closures.converged;  // a fit stopped at the size's iteration cap failed
+      if (!f.ok)
+        f.failure = "the " + method + " fit did not converge within " +
+                    std::to_string(iterations) + " iterations (" + (dir / "closures.toml").string() +
+                    ": converged = false)";
     } else {
       f.failure = o.last_error;
     }

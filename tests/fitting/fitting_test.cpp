@@ -123,16 +123,34 @@ TEST(Fitting, StressFitBelowACapLeavesOutTheDenserSlabsAndSaysSo) {
   fs::remove_all(dir);
 }
 
-TEST(Fitting, AFitThatDoesNotConvergeWritesNoClosuresFile) {
+// A fit that does not converge within its limit fails (NumericalError, no closures file);
+// stopped by the user's --max-iterations cap (found by tests/stress: exit 3 under a cap of 2),
+// it is written, marked converged = false, with a warning, and exits 0.
+TEST(Fitting, AFitThatDoesNotConvergeFailsUnlessTheUsersCapStoppedIt) {
   const fs::path dir = temp("no_convergence"), out = temp("no_convergence.toml");
   testing::write_stress_run(dir, kContact, kTruth, 0.02, kSceneClosures);
+  fitting::StressFitOptions one;
+  one.solver.max_iterations = 1;
+  try {
+    fitting::fit_stress({fitting::RunDirectory::read(dir)}, kContact, {0.1, 1.0, 1.0}, one);
+    ADD_FAILURE() << "one iteration converged";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not converge"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no closures file written"), std::string::npos);
+  }
   std::ostringstream o, e;
   const int code =
       run_cli({"fit", dir.string(), "--out", out.string(), "--max-iterations", "1"}, o, e);
-  EXPECT_EQ(code, kExitNumericalError) << e.str();
-  EXPECT_NE(e.str().find("did not converge"), std::string::npos) << e.str();
-  EXPECT_NE(e.str().find("no closures file written"), std::string::npos) << e.str();
-  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(code, 0) << e.str();
+  EXPECT_NE(o.str().find("warning: not converged: stopped at the iteration limit of 1"),
+            std::string::npos)
+      << o.str();
+  const fitting::ClosuresFileSummary f = fitting::read_closures_file(out);
+  EXPECT_FALSE(f.converged);
+  fs::remove(out);
+  ASSERT_EQ(run_cli({"fit", dir.string(), "--out", out.string()}, o, e), 0) << e.str();
+  EXPECT_TRUE(fitting::read_closures_file(out).converged);
+  fs::remove(out);
   fs::remove_all(dir);
 }
 

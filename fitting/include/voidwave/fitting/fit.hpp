@@ -50,6 +50,10 @@ struct SolverOptions {
   // value: at 1/3 the 3-sigma interval excludes zero (one significant digit at least).
   double identifiability_limit = 1.0 / 3.0;
   bool verbose = false;
+  // A fit that reaches max_iterations before it converges: false, a NumericalError (exit 3);
+  // true (voidwave fit --max-iterations N, the user's cap), the last iterate is returned
+  // marked converged = false, with a warning.
+  bool keep_at_iteration_limit = false;
   // Called after every Ceres iteration, for a progress display; empty: none.
   struct Iteration {
     int number;         // 0: the starting point
@@ -192,6 +196,7 @@ struct FitResult {
   // statistical part of each standard error (standard_errors also carry |correction|).
   // Empty for the other fits.
   std::vector<double> uncorrected_values, linearisation_correction, statistical_errors;
+  bool converged = true;  // false: stopped at a --max-iterations cap (SolverOptions)
 };
 
 // Physical sanity at every distinct superficial velocity of the runs; adds a warning per
@@ -216,6 +221,7 @@ struct ClosuresFileSummary {
   std::filesystem::path file;
   std::string pressure_model, viscosity_model;
   double reduced_chi_square = std::nan("");
+  bool converged = true;  // [fit] converged (absent in files before it: true)
   std::vector<std::string> warnings;
   double pressure_slope = std::nan(""), pressure_slope_error = std::nan("");  // P'(φ0) [Pa]
   std::string classification, verdict;
