@@ -7,6 +7,8 @@ add_library(voidwave_dem
   src/output.cpp
   src/scene.cpp
   src/run.cpp
+  src/run_outputs.cpp
+  src/run_setup.cpp
   src/coarse_grain.cpp
   src/lammps_dump.cpp
   src/lammps_import.cpp
