@@ -2,6 +2,9 @@
 add_library(voidwave_dem
   src/parameters.cpp
   src/system.cpp
+  src/system_neighbours.cpp
+  src/system_forces.cpp
+  src/system_diagnostics.cpp
   src/checkpoint.cpp
   src/initial_conditions.cpp
   src/output.cpp
