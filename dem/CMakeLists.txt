@@ -17,6 +17,7 @@ add_library(voidwave_dem
   src/lammps_import.cpp
   src/fluid.cpp
   src/coupling.cpp
+  src/coupling_exchange.cpp
   src/energy_guard.cpp)
 target_include_directories(voidwave_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -193,7 +193,16 @@ class CfdDemCoupling {
   FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;  // the fluid's
   // The fluid's voidage of a slab voidage (fluid.voidage; the identity for slab).
   double fluid_voidage(double slab_voidage) const;
+  // One exchange (coupling_exchange.cpp), in the steps of "Time stepping" above; Exchange
+  // holds its particle and face fields from step to step.
+  struct Exchange;
   void exchange(DemSystem& bed);
+  void check_solid_fraction(const DemSystem& bed, const Eigen::VectorXd& slab) const;
+  void particle_drag_coefficients(Exchange& x);
+  void deposit_reaction(const DemSystem& bed, Exchange& x);
+  void step_fluid(const Exchange& x);
+  void fluid_momentum_balance(const Exchange& x);
+  void particle_forces(const Exchange& x);
   // The optional forces from u^n at the particles (u_p, ε_p given): am_x_/am_z_, lift_x_/
   // lift_z_, the implicit added mass's impulse rate and the source on the fluid per
   // particle; then the history for the next exchange.
