@@ -66,6 +66,163 @@ bool same_faces(const FluidSolver::FaceVoidage& a, const FluidSolver::FaceVoidag
   return a.x.size() == b.x.size() && a.z.size() == b.z.size() && a.x == b.x && a.z == b.z;
 }
 
+// The explicit hybrid predictor (fluid.hpp): ε^{n+1}_f u* on the interior faces from the
+// solver's old state (velocities, mass fluxes ε^n_f u^n, voidages, pressure p^n) and the
+// new face voidages, with the semi-implicit drag and the added mass's inertia.
+struct Predictor {
+  Predictor(const FluidSolver& solver, const FluidSolver::FaceVoidage& next_faces)
+      : s(solver),
+        nx(solver.parameters().cells_x),
+        nz(solver.parameters().cells_z),
+        dx(solver.parameters().cell_width),
+        dz(solver.parameters().cell_height),
+        dt(solver.parameters().time_step),
+        nu(kinematic_viscosity(solver.parameters())),
+        rho(solver.parameters().suspension.fluid_density),
+        g(solver.parameters().gravity),
+        side(solver.parameters().side_walls == SideWallCondition::no_slip ? -1.0 : 1.0),
+        old_eps(solver.voidage()),
+        old_f(solver.face_voidage()),
+        new_f(next_faces),
+        u(solver.x_velocity()),
+        w(solver.z_velocity()),
+        pn(solver.pressure()),
+        incremental(solver.parameters().incremental_projection),
+        mu(u.size()),
+        mw(w.size()) {
+    // Old mass fluxes ε^n_f u^n on every face.
+    for (int j = 0; j < nz; ++j)
+      for (int i = 0; i <= nx; ++i)
+        mu[x_face_index(i, j)] = old_f.x[x_face_index(i, j)] * u[x_face_index(i, j)];
+    for (int j = 0; j <= nz; ++j)
+      for (int i = 0; i < nx; ++i)
+        mw[z_face_index(i, j)] = old_f.z[z_face_index(i, j)] * w[z_face_index(i, j)];
+  }
+  // x-momentum on the interior x-faces.
+  void x_momentum(const FluidSolver::FaceDrag& drag, bool inertia, Eigen::VectorXd& flux_x) const {
+  for (int j = 0; j < nz; ++j)
+    for (int i = 1; i < nx; ++i) {
+      const int f = x_face_index(i, j);
+      auto centre_flux = [&](int ic) {  // ε u u at the centre of cell (ic, j)
+        const double m = 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]);
+        return m * hybrid(m, u[x_face_index(ic, j)], u[x_face_index(ic + 1, j)], dx);
+      };
+      auto corner_flux = [&](int jc) {  // ε w u at the node (i, jc)
+        const double m = 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]);
+        return m * hybrid(m, u_at(i, jc - 1), u_at(i, jc), dz);
+      };
+      const double advection =
+          (centre_flux(i) - centre_flux(i - 1)) / dx + (corner_flux(j + 1) - corner_flux(j)) / dz;
+      const double uf = u[f];
+      const double viscous = nu * ((eps_cell(i, j) * (u[x_face_index(i + 1, j)] - uf) -
+                                    eps_cell(i - 1, j) * (uf - u[x_face_index(i - 1, j)])) /
+                                       (dx * dx) +
+                                   (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
+                                    eps_corner(i, j) * (uf - u_at(i, j - 1))) /
+                                       (dz * dz));
+      // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ; the added
+      // mass's A (u* − u^n) on the left (A = 0 without: the same bits as the formula
+      // without it).
+      const double grad_old =
+          incremental ? new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx) : 0.0;
+      const double added = inertia ? drag.inertia_x[f] : 0.0;
+      flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
+                   added / rho * uf) /
+                  (1.0 + (dt * drag.coefficient_x[f] + added) / (rho * new_f.x[f]));
+    }
+  }
+  // z-momentum on the interior z-faces.
+  void z_momentum(const FluidSolver::FaceDrag& drag, bool inertia, Eigen::VectorXd& flux_z) const {
+  for (int j = 1; j < nz; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int f = z_face_index(i, j);
+      auto centre_flux = [&](int jc) {  // ε w w at the centre of cell (i, jc)
+        const double m = 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]);
+        return m * hybrid(m, w[z_face_index(i, jc)], w[z_face_index(i, jc + 1)], dz);
+      };
+      auto corner_flux = [&](int ic) {  // ε u w at the node (ic, j); zero on the walls
+        const double m = 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]);
+        return m * hybrid(m, w_at(ic - 1, j), w_at(ic, j), dx);
+      };
+      const double advection =
+          (corner_flux(i + 1) - corner_flux(i)) / dx + (centre_flux(j) - centre_flux(j - 1)) / dz;
+      const double wf = w[f];
+      const double viscous = nu * ((eps_corner(i + 1, j) * (w_at(i + 1, j) - wf) -
+                                    eps_corner(i, j) * (wf - w_at(i - 1, j))) /
+                                       (dx * dx) +
+                                   (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
+                                    eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
+                                       (dz * dz));
+      const double grad_old =
+          incremental ? new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz) : 0.0;
+      const double added = inertia ? drag.inertia_z[f] : 0.0;
+      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g - grad_old + drag.momentum_z[f] / rho) +
+                   added / rho * wf) /
+                  (1.0 + (dt * drag.coefficient_z[f] + added) / (rho * new_f.z[f]));
+    }
+  }
+
+  // Hybrid advected value (Spalding 1972): the central mean where the cell Péclet number of
+  // the mass flux m is at most 2, the upwind value where it is larger (no wiggles, and the
+  // advective bound becomes the CFL condition instead of 2ν/u²).
+  double hybrid(double m, double behind, double ahead, double spacing) const {
+    if (std::abs(m) * spacing <= 2.0 * nu) return 0.5 * (behind + ahead);
+    return m > 0.0 ? behind : ahead;
+  }
+  double eps_cell(int i, int j) const { return old_eps[cell_index(i, j)]; }
+  double eps_corner(int i, int j) const {  // node x = i dx, z = j dz: mean of the cells around
+  double sum = 0.0;
+  int n = 0;
+  for (int jj = j - 1; jj <= j; ++jj)
+    for (int ii = i - 1; ii <= i; ++ii)
+      if (ii >= 0 && ii < nx && jj >= 0 && jj < nz) {
+        sum += eps_cell(ii, jj);
+        ++n;
+      }
+  return sum / n;
+  }
+  // Ghost values: u = 0 at the inlet (−u mirrored), ∂u/∂z = 0 at the outlet; w mirrored
+  // with the side-wall sign.
+  double u_at(int i, int j) const {
+  if (j < 0) return -u[x_face_index(i, 0)];
+  if (j >= nz) return u[x_face_index(i, nz - 1)];
+  return u[x_face_index(i, j)];
+  }
+  double w_at(int i, int j) const {
+  if (i < 0) return side * w[z_face_index(0, j)];
+  if (i >= nx) return side * w[z_face_index(nx - 1, j)];
+  return w[z_face_index(i, j)];
+  }
+  int cell_index(int i, int j) const { return s.cell_index(i, j); }
+  int x_face_index(int i, int j) const { return s.x_face_index(i, j); }
+  int z_face_index(int i, int j) const { return s.z_face_index(i, j); }
+
+  const FluidSolver& s;
+  const int nx, nz;
+  const double dx, dz, dt, nu, rho, g, side;
+  const Eigen::VectorXd& old_eps;
+  const FluidSolver::FaceVoidage& old_f;
+  const FluidSolver::FaceVoidage& new_f;
+  const Eigen::VectorXd& u;
+  const Eigen::VectorXd& w;
+  const Eigen::VectorXd& pn;  // p^n [Pa]
+  const bool incremental;
+  Eigen::VectorXd mu, mw;  // ε^n_f u^n on the x- and z-faces
+};
+
+// The Poisson operator's face coefficients with added mass: ε_f²/(ε_f + A/ρ) on the faces
+// that carry it, ε_f elsewhere.
+FluidSolver::FaceVoidage faces_with_inertia(const FluidSolver::FaceVoidage& new_f,
+                                            const FluidSolver::FaceDrag& drag, double rho) {
+  FluidSolver::FaceVoidage with_inertia;
+  with_inertia = new_f;
+  for (Eigen::Index f = 0; f < new_f.x.size(); ++f)
+    if (drag.inertia_x[f] > 0.0) with_inertia.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
+  for (Eigen::Index f = 0; f < new_f.z.size(); ++f)
+    if (drag.inertia_z[f] > 0.0) with_inertia.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
+  return with_inertia;
+}
+
 }  // namespace
 
 double viscous_time_step_bound(const FluidParameters& p) {
@@ -247,146 +404,22 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
                      "/" + std::to_string(drag.inertia_z.size()) + " values, the grid " +
                      std::to_string(x_velocity_.size()) + "/" + std::to_string(z_velocity_.size()) + " faces");
 
-  const int nx = params_.cells_x, nz = params_.cells_z;
-  const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
-  const double nu = kinematic_viscosity(params_);
-  const double rho = params_.suspension.fluid_density;
-  const double g = params_.gravity;
-  const double side = params_.side_walls == SideWallCondition::no_slip ? -1.0 : 1.0;
-  // Hybrid advected value (Spalding 1972): the central mean where the cell Péclet number of
-  // the mass flux m is at most 2, the upwind value where it is larger (no wiggles, and the
-  // advective bound becomes the CFL condition instead of 2ν/u²).
-  auto hybrid = [nu](double m, double behind, double ahead, double spacing) {
-    if (std::abs(m) * spacing <= 2.0 * nu) return 0.5 * (behind + ahead);
-    return m > 0.0 ? behind : ahead;
-  };
-
-  {
-    Eigen::Index at_u = 0, at_w = 0;
-    const double umax = x_velocity_.cwiseAbs().maxCoeff(&at_u);
-    const double wmax = z_velocity_.cwiseAbs().maxCoeff(&at_w);
-    const double rate = 2.0 * nu * (1.0 / (dx * dx) + 1.0 / (dz * dz)) + umax / dx + wmax / dz;
-    if (!std::isfinite(rate) || dt * rate > 1.0) {
-      const bool w_worse = wmax / dz >= umax / dx;
-      const Eigen::Index at = w_worse ? at_w : at_u;
-      const int row = w_worse ? nx : nx + 1;
-      throw NumericalError(
-          "FluidSolver: at t = " + format(time_) + " s the velocity (|u| = " + format(umax) +
-          ", |w| = " + format(wmax) + " m/s, largest at the " + (w_worse ? "z" : "x") +
-          "-face i = " + std::to_string(at % row) + ", j = " + std::to_string(at / row) +
-          ") breaks the advective bound of the explicit hybrid predictor: dt = " + format(dt) +
-          " s > 1/(2 nu (1/dx^2 + 1/dz^2) + |u|/dx + |w|/dz) = " + format(1.0 / rate) +
-          " s; reduce the fluid time step (or enlarge the cells)");
-    }
-  }
-
-  const Eigen::VectorXd& old_eps = voidage_;
+  check_advective_bound();
   const Eigen::VectorXd new_eps = next_voidage;
-  const FaceVoidage& old_f = faces_;
   const FaceVoidage new_f = faces_for(new_eps, next_faces);
-  const Eigen::VectorXd& u = x_velocity_;
-  const Eigen::VectorXd& w = z_velocity_;
-  const Eigen::VectorXd& pn = pressure_;  // p^n [Pa]
-  const bool incremental = params_.incremental_projection;
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  const double dt = params_.time_step;
+  const double rho = params_.suspension.fluid_density;
 
-  // Old mass fluxes ε^n_f u^n on every face.
-  Eigen::VectorXd mu(u.size()), mw(w.size());
-  for (int j = 0; j < nz; ++j)
-    for (int i = 0; i <= nx; ++i)
-      mu[x_face_index(i, j)] = old_f.x[x_face_index(i, j)] * u[x_face_index(i, j)];
-  for (int j = 0; j <= nz; ++j)
-    for (int i = 0; i < nx; ++i)
-      mw[z_face_index(i, j)] = old_f.z[z_face_index(i, j)] * w[z_face_index(i, j)];
-  auto eps_cell = [&](int i, int j) { return old_eps[cell_index(i, j)]; };
-  auto eps_corner = [&](int i, int j) {  // node x = i dx, z = j dz: mean of the cells around
-    double sum = 0.0;
-    int n = 0;
-    for (int jj = j - 1; jj <= j; ++jj)
-      for (int ii = i - 1; ii <= i; ++ii)
-        if (ii >= 0 && ii < nx && jj >= 0 && jj < nz) {
-          sum += eps_cell(ii, jj);
-          ++n;
-        }
-    return sum / n;
-  };
-  // Ghost values: u = 0 at the inlet (−u mirrored), ∂u/∂z = 0 at the outlet; w mirrored
-  // with the side-wall sign.
-  auto u_at = [&](int i, int j) {
-    if (j < 0) return -u[x_face_index(i, 0)];
-    if (j >= nz) return u[x_face_index(i, nz - 1)];
-    return u[x_face_index(i, j)];
-  };
-  auto w_at = [&](int i, int j) {
-    if (i < 0) return side * w[z_face_index(0, j)];
-    if (i >= nx) return side * w[z_face_index(nx - 1, j)];
-    return w[z_face_index(i, j)];
-  };
-
-  Eigen::VectorXd flux_x = Eigen::VectorXd::Zero(u.size());  // ε^{n+1}_f u* on x-faces
-  Eigen::VectorXd flux_z = Eigen::VectorXd::Zero(w.size());  // ε^{n+1}_f w* on z-faces
-
-  // x-momentum on the interior x-faces.
-  for (int j = 0; j < nz; ++j)
-    for (int i = 1; i < nx; ++i) {
-      const int f = x_face_index(i, j);
-      auto centre_flux = [&](int ic) {  // ε u u at the centre of cell (ic, j)
-        const double m = 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]);
-        return m * hybrid(m, u[x_face_index(ic, j)], u[x_face_index(ic + 1, j)], dx);
-      };
-      auto corner_flux = [&](int jc) {  // ε w u at the node (i, jc)
-        const double m = 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]);
-        return m * hybrid(m, u_at(i, jc - 1), u_at(i, jc), dz);
-      };
-      const double advection =
-          (centre_flux(i) - centre_flux(i - 1)) / dx + (corner_flux(j + 1) - corner_flux(j)) / dz;
-      const double uf = u[f];
-      const double viscous = nu * ((eps_cell(i, j) * (u[x_face_index(i + 1, j)] - uf) -
-                                    eps_cell(i - 1, j) * (uf - u[x_face_index(i - 1, j)])) /
-                                       (dx * dx) +
-                                   (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
-                                    eps_corner(i, j) * (uf - u_at(i, j - 1))) /
-                                       (dz * dz));
-      // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ; the added
-      // mass's A (u* − u^n) on the left (A = 0 without: the same bits as the formula
-      // without it).
-      const double grad_old =
-          incremental ? new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx) : 0.0;
-      const double added = inertia ? drag.inertia_x[f] : 0.0;
-      flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
-                   added / rho * uf) /
-                  (1.0 + (dt * drag.coefficient_x[f] + added) / (rho * new_f.x[f]));
-    }
-
-  // z-momentum on the interior z-faces.
-  for (int j = 1; j < nz; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int f = z_face_index(i, j);
-      auto centre_flux = [&](int jc) {  // ε w w at the centre of cell (i, jc)
-        const double m = 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]);
-        return m * hybrid(m, w[z_face_index(i, jc)], w[z_face_index(i, jc + 1)], dz);
-      };
-      auto corner_flux = [&](int ic) {  // ε u w at the node (ic, j); zero on the walls
-        const double m = 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]);
-        return m * hybrid(m, w_at(ic - 1, j), w_at(ic, j), dx);
-      };
-      const double advection =
-          (corner_flux(i + 1) - corner_flux(i)) / dx + (centre_flux(j) - centre_flux(j - 1)) / dz;
-      const double wf = w[f];
-      const double viscous = nu * ((eps_corner(i + 1, j) * (w_at(i + 1, j) - wf) -
-                                    eps_corner(i, j) * (wf - w_at(i - 1, j))) /
-                                       (dx * dx) +
-                                   (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
-                                    eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
-                                       (dz * dz));
-      const double grad_old =
-          incremental ? new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz) : 0.0;
-      const double added = inertia ? drag.inertia_z[f] : 0.0;
-      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g - grad_old + drag.momentum_z[f] / rho) +
-                   added / rho * wf) /
-                  (1.0 + (dt * drag.coefficient_z[f] + added) / (rho * new_f.z[f]));
-    }
-  drag_velocity_x_ = Eigen::VectorXd::Zero(u.size());
-  drag_velocity_z_ = Eigen::VectorXd::Zero(w.size());
+  Eigen::VectorXd flux_x = Eigen::VectorXd::Zero(x_velocity_.size());  // ε^{n+1}_f u* on x-faces
+  Eigen::VectorXd flux_z = Eigen::VectorXd::Zero(z_velocity_.size());  // ε^{n+1}_f w* on z-faces
+  {
+    const Predictor predictor(*this, new_f);
+    predictor.x_momentum(drag, inertia, flux_x);
+    predictor.z_momentum(drag, inertia, flux_z);
+  }
+  drag_velocity_x_ = Eigen::VectorXd::Zero(x_velocity_.size());
+  drag_velocity_z_ = Eigen::VectorXd::Zero(z_velocity_.size());
   for (int j = 0; j < nz; ++j)
     for (int i = 1; i < nx; ++i)
       drag_velocity_x_[x_face_index(i, j)] = flux_x[x_face_index(i, j)] / new_f.x[x_face_index(i, j)];
@@ -399,17 +432,56 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
     const double w_below = flux_z[z_face_index(i, nz - 1)] / new_f.z[z_face_index(i, nz - 1)];
     flux_z[z_face_index(i, nz)] = new_f.z[z_face_index(i, nz)] * w_below;
   }
-  // Pressure Poisson: −∇·(κ_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt, κ_f = ε_f (with added
-  // mass ε_f²/(ε_f + A/ρ) on the faces that carry it).
-  FaceVoidage with_inertia;
-  if (inertia) {
-    with_inertia = new_f;
-    for (Eigen::Index f = 0; f < new_f.x.size(); ++f)
-      if (drag.inertia_x[f] > 0.0) with_inertia.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
-    for (Eigen::Index f = 0; f < new_f.z.size(); ++f)
-      if (drag.inertia_z[f] > 0.0) with_inertia.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
-  }
+  const FaceVoidage with_inertia = inertia ? faces_with_inertia(new_f, drag, rho) : FaceVoidage();
   const FaceVoidage& kappa = inertia ? with_inertia : new_f;
+  const Eigen::VectorXd phi = solve_pressure_poisson(kappa, flux_x, flux_z, new_eps);
+  project(phi, kappa, new_f, new_eps, flux_x, flux_z);
+
+  const Eigen::VectorXd previous = voidage_;
+  voidage_ = new_eps;
+  faces_ = new_f;
+  if (params_.incremental_projection)
+    pressure_ += rho * phi;  // p^{n+1} = p^n + ρ δφ
+  else
+    pressure_ = rho * phi;
+  time_ += dt;
+  ++steps_;
+  mass_residual_ = mass_residual(previous);
+}
+
+// The explicit hybrid predictor's advective bound at the current velocity (NumericalError
+// naming the worst face).
+void FluidSolver::check_advective_bound() const {
+  const int nx = params_.cells_x;
+  const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
+  const double nu = kinematic_viscosity(params_);
+  Eigen::Index at_u = 0, at_w = 0;
+  const double umax = x_velocity_.cwiseAbs().maxCoeff(&at_u);
+  const double wmax = z_velocity_.cwiseAbs().maxCoeff(&at_w);
+  const double rate = 2.0 * nu * (1.0 / (dx * dx) + 1.0 / (dz * dz)) + umax / dx + wmax / dz;
+  if (!std::isfinite(rate) || dt * rate > 1.0) {
+    const bool w_worse = wmax / dz >= umax / dx;
+    const Eigen::Index at = w_worse ? at_w : at_u;
+    const int row = w_worse ? nx : nx + 1;
+    throw NumericalError(
+        "FluidSolver: at t = " + format(time_) + " s the velocity (|u| = " + format(umax) +
+        ", |w| = " + format(wmax) + " m/s, largest at the " + (w_worse ? "z" : "x") +
+        "-face i = " + std::to_string(at % row) + ", j = " + std::to_string(at / row) +
+        ") breaks the advective bound of the explicit hybrid predictor: dt = " + format(dt) +
+        " s > 1/(2 nu (1/dx^2 + 1/dz^2) + |u|/dx + |w|/dz) = " + format(1.0 / rate) +
+        " s; reduce the fluid time step (or enlarge the cells)");
+  }
+}
+
+// Pressure Poisson: −∇·(κ_f ∇φ) = −[∇·(ε_f u*) + ∂ε/∂t] / dt, κ_f = ε_f (with added
+// mass ε_f²/(ε_f + A/ρ) on the faces that carry it).
+Eigen::VectorXd FluidSolver::solve_pressure_poisson(const FaceVoidage& kappa,
+                                                    const Eigen::VectorXd& flux_x,
+                                                    const Eigen::VectorXd& flux_z,
+                                                    const Eigen::VectorXd& new_eps) {
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
+  const Eigen::VectorXd& old_eps = voidage_;
   if (!same_faces(kappa, factorised_faces_)) assemble_poisson(kappa);
   Eigen::VectorXd rhs(nx * nz);
   for (int j = 0; j < nz; ++j)
@@ -423,8 +495,15 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   ++poisson_statistics_.solves;
   if (poisson_solver_.info() != Eigen::Success || !phi.allFinite())
     throw NumericalError("FluidSolver: the pressure Poisson solve failed at t = " + format(time_));
+  return phi;
+}
 
-  // Correction with the same face gradients as the operator, then u = (ε u)/ε_f.
+// Correction with the same face gradients as the operator, then u = (ε u)/ε_f.
+void FluidSolver::project(const Eigen::VectorXd& phi, const FaceVoidage& kappa,
+                          const FaceVoidage& new_f, const Eigen::VectorXd& new_eps,
+                          Eigen::VectorXd& flux_x, Eigen::VectorXd& flux_z) {
+  const int nx = params_.cells_x, nz = params_.cells_z;
+  const double dx = params_.cell_width, dz = params_.cell_height, dt = params_.time_step;
   for (int j = 0; j < nz; ++j)
     for (int i = 1; i < nx; ++i) {
       const int f = x_face_index(i, j);
@@ -443,17 +522,6 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
     }
   for (int i = 0; i < nx; ++i)
     z_velocity_[z_face_index(i, 0)] = params_.superficial_velocity / new_eps[cell_index(i, 0)];
-
-  const Eigen::VectorXd previous = voidage_;
-  voidage_ = new_eps;
-  faces_ = new_f;
-  if (params_.incremental_projection)
-    pressure_ += rho * phi;  // p^{n+1} = p^n + ρ δφ
-  else
-    pressure_ = rho * phi;
-  time_ += dt;
-  ++steps_;
-  mass_residual_ = mass_residual(previous);
 }
 
 double FluidSolver::mass_residual(const Eigen::Ref<const Eigen::VectorXd>& previous_voidage) const {
