@@ -107,33 +107,8 @@ void require_fits_in_memory(const Scene& scene, const DemScene& s) {
   fail(scene, o.str());
 }
 
-}  // namespace
-
-std::string in_scene_terms(const std::string& library_message) {
-  std::string m = library_message;
-  for (const auto& [from, to] : kSceneNames) {
-    const std::string f(from), t(to);
-    for (std::size_t pos = m.find(f); pos != std::string::npos; pos = m.find(f, pos + t.size()))
-      m.replace(pos, f.size(), t);
-  }
-  return m;
-}
-
-void require_dem_scene(const Scene& scene) {
-  if (!scene.has_section("dem"))
-    fail(scene,
-         "the scene has no [dem] section, so it is not a DEM scene; add [dem] (every key has a "
-         "default, see scenes/dry-bed.toml)");
-}
-
-DemScene dem_scene_from_scene(const Scene& scene) {
-  if (!scene.has_section("dem")) fail(scene, "no [dem] section: not a DEM scene");
-  DemScene s;
-  DemParameters& p = s.parameters;
-  p.particles = {scene.number("particles.diameter"), scene.number("particles.density")};
-  const double d = p.particles.diameter;
-
-  // Contact law: k_n or t_c (PHYSICS.md §2), not both.
+// Contact law: k_n or t_c (PHYSICS.md §2), not both.
+void read_contact_law(const Scene& scene, DemParameters& p) {
   const bool has_tc = scene.has("dem.collision_time"), has_kn = scene.has("dem.normal_stiffness");
   if (has_tc && has_kn)
     fail(scene,
@@ -149,11 +124,10 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   p.contact.cohesion = scene.number("dem.cohesion");
   p.contact.tangential_stiffness_ratio = scene.number("dem.tangential_stiffness_ratio");
   p.contact.tangential_damping_ratio = scene.number("dem.tangential_damping_ratio");
+}
 
-  p.container = {scene.number("channel.width"), scene.number("dem.container_height")};
-  if (scene.has_section("base"))
-    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
-
+// The DEM time step: dt or t_c/dt, not both.
+void read_integration(const Scene& scene, DemParameters& p) {
   const bool has_dt = scene.has("dem.time_step"), has_n = scene.has("dem.steps_per_collision");
   if (has_dt && has_n)
     fail(scene, "dem.time_step = " + number_text(scene.number("dem.time_step")) +
@@ -168,15 +142,12 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   p.integration.steps_per_collision = has_n ? scene.number("dem.steps_per_collision") : 50.0;
   p.integration.neighbour_skin = scene.number("dem.neighbour_skin");
   p.integration.initial_overlap_tolerance = scene.number("dem.initial_overlap_tolerance");
+}
 
-  s.execution.threads = static_cast<int>(scene.integer("dem.threads"));
-  double dt = 0.0;  // [s], from the contact law
-  try {
-    dt = derive_contact_constants(p).time_step;  // the library's checks, with the piston on
-  } catch (const ParameterError& e) {
-    fail(scene, in_scene_terms(e.what()));
-  }
-
+// The initial particles: a loose lattice, a random insertion or a LAMMPS data file.
+void read_initial_condition(const Scene& scene, DemScene& s) {
+  const DemParameters& p = s.parameters;
+  const double d = p.particles.diameter;
   s.count = scene.integer("particles.count");
   const std::string ic = scene.string("dem.initial_condition");
   const double r = 0.5 * d;
@@ -215,7 +186,10 @@ DemScene dem_scene_from_scene(const Scene& scene) {
     s.initial_condition = InitialCondition::file;
     s.initial_file = scene.string("dem.initial_file");
   }
+}
 
+// The settle phase, the run length and the outputs' intervals.
+void read_run_and_outputs(const Scene& scene, DemScene& s) {
   s.settle = scene.boolean("dem.settle");
   s.settle_kinetic_energy = scene.number("dem.settle_kinetic_energy");
   s.settle_check_interval = scene.number("dem.settle_check_interval");
@@ -230,76 +204,124 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   s.probe_heights = scene.numbers("dem.probe_heights");
   s.probe_thickness = scene.number("dem.probe_thickness");
   s.slab_depth = scene.has("channel.depth") ? scene.number("channel.depth") : scene.number("particles.diameter");
+}
+
+// CFD-DEM ([fluid]): the fluid, its grid and kernel, the optional forces, checked against
+// the bed.
+void read_fluid(const Scene& scene, DemScene& s) {
+  const DemParameters& p = s.parameters;
+  const double d = p.particles.diameter;
+  CouplingRequest& c = s.coupling;
+  c.fluid.fluid_density = scene.number("fluid.density");
+  c.fluid.fluid_viscosity = scene.number("fluid.viscosity");
+  c.superficial_velocity = scene.number("fluid.superficial_velocity");
+  c.cell_size = scene.has("fluid.cell_size") ? scene.number("fluid.cell_size") : 2.5 * d;
+  c.cell_height = scene.has("fluid.cell_height") ? scene.number("fluid.cell_height") : 0.0;
+  c.exact_face_voidage = scene.string("fluid.face_voidage") == "exact";
+  c.mapped_voidage = scene.string("fluid.voidage") == "mapped";
+  c.smoothing_width = scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
+  c.fluid_time_step = scene.number("fluid.time_step");
+  c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip
+                                                                 : SideWallCondition::no_slip;
+  c.slab_depth = s.slab_depth;
+  c.added_mass = scene.number("closures.added_mass");  // the C the 1D models use too
+  c.saffman_lift = scene.boolean("fluid.saffman_lift");
+  c.incremental_projection = scene.string("fluid.projection") == "incremental";
+  c.accessible_wall_kernel = scene.string("fluid.wall_kernel") == "accessible";
+  s.fluidize_time = scene.number("dem.fluidize_time");
+  if (c.cell_size < d)
+    fail(scene, "fluid.cell_size = " + number_text(c.cell_size) +
+                    " m is smaller than a bead (particles.diameter = " + number_text(d) +
+                    " m): an unresolved CFD-DEM cell must hold particles; use >= 2-3 d "
+                    "(PHYSICS.md §4; absent: 2.5 d)");
+  if (c.cell_size > 0.5 * p.container.width)
+    fail(scene, "fluid.cell_size = " + number_text(c.cell_size) + " m leaves fewer than 2 cells "
+                    "across channel.width = " + number_text(p.container.width) +
+                    " m; the allowed range is [particles.diameter, channel.width / 2]");
+  if (scene.has("fluid.cell_height") &&
+      (c.cell_height < d || c.cell_height > 0.5 * p.container.height))
+    fail(scene, "fluid.cell_height = " + number_text(c.cell_height) +
+                    " m: the allowed range is [particles.diameter, dem.container_height / 2] = [" +
+                    number_text(d) + ", " + number_text(0.5 * p.container.height) +
+                    "] m (a cell holds beads; at least two rows of cells)");
+  if (3.0 * c.smoothing_width > p.container.width)
+    fail(scene, "fluid.smoothing_width = " + number_text(c.smoothing_width) +
+                    " m: its kernel support 3 sigma exceeds channel.width = " +
+                    number_text(p.container.width) +
+                    " m; the allowed range is (0, channel.width / 3]");
+  if (!(p.particles.density > c.fluid.fluid_density))
+    fail(scene, "particles.density = " + number_text(p.particles.density) +
+                    " kg/m^3 must exceed fluid.density = " + number_text(c.fluid.fluid_density) +
+                    " kg/m^3 (beads that do not sink cannot be fluidized)");
+  try {  // the drag law in double precision (found by tests/stress: Newton did not converge)
+    require_representable(bead_suspension(c.fluid, p.particles));
+  } catch (const InputError& e) {
+    fail(scene, e.what());
+  }
+  {
+    const double bound =
+        coupling_time_step_bound(bead_suspension(c.fluid, p.particles), c.superficial_velocity);
+    if (c.fluid_time_step > bound)
+      fail(scene, "fluid.time_step = " + number_text(c.fluid_time_step) +
+                      " s exceeds the coupling stability bound of the explicit particle drag, "
+                      "m_p/beta_p = " + number_text(bound) +
+                      " s (a packed bed, eps = 0.4, at the inflow slip, and a bead at its terminal "
+                      "slip); the allowed range is (0, " + number_text(bound) + "] s");
+  }
+}
+
+// Step counters are int64 and times step * dt: at most 2^53 steps in a run.
+void require_exact_step_numbers(const Scene& scene, const DemScene& s, double dt) {
+  const double steps = ((s.settle ? s.settle_max_time : 0.0) + (s.fluid ? s.fluidize_time : 0.0) + s.duration) / dt;
+  if (!(steps <= 9.007199254740992e15))
+    fail(scene, "dem.settle_max_time + dem.fluidize_time + dem.duration = " +
+                    number_text(steps * dt) + " s at dt = " + number_text(dt) + " s is " +
+                    number_text(steps) + " steps, beyond 2^53 (step numbers and times stay exact below); "
+                    "use a larger dem.time_step or a shorter run");
+}
+
+}  // namespace
+
+std::string in_scene_terms(const std::string& library_message) {
+  std::string m = library_message;
+  for (const auto& [from, to] : kSceneNames) {
+    const std::string f(from), t(to);
+    for (std::size_t pos = m.find(f); pos != std::string::npos; pos = m.find(f, pos + t.size()))
+      m.replace(pos, f.size(), t);
+  }
+  return m;
+}
+
+void require_dem_scene(const Scene& scene) {
+  if (!scene.has_section("dem"))
+    fail(scene,
+         "the scene has no [dem] section, so it is not a DEM scene; add [dem] (every key has a "
+         "default, see scenes/dry-bed.toml)");
+}
+
+DemScene dem_scene_from_scene(const Scene& scene) {
+  if (!scene.has_section("dem")) fail(scene, "no [dem] section: not a DEM scene");
+  DemScene s;
+  DemParameters& p = s.parameters;
+  p.particles = {scene.number("particles.diameter"), scene.number("particles.density")};
+  read_contact_law(scene, p);
+  p.container = {scene.number("channel.width"), scene.number("dem.container_height")};
+  if (scene.has_section("base"))
+    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
+  read_integration(scene, p);
+  s.execution.threads = static_cast<int>(scene.integer("dem.threads"));
+  double dt = 0.0;  // [s], from the contact law
+  try {
+    dt = derive_contact_constants(p).time_step;  // the library's checks, with the piston on
+  } catch (const ParameterError& e) {
+    fail(scene, in_scene_terms(e.what()));
+  }
+  read_initial_condition(scene, s);
+  read_run_and_outputs(scene, s);
   s.fluid = scene.has_section("fluid");
-  if (s.fluid) {
-    const double d = p.particles.diameter;
-    CouplingRequest& c = s.coupling;
-    c.fluid.fluid_density = scene.number("fluid.density");
-    c.fluid.fluid_viscosity = scene.number("fluid.viscosity");
-    c.superficial_velocity = scene.number("fluid.superficial_velocity");
-    c.cell_size = scene.has("fluid.cell_size") ? scene.number("fluid.cell_size") : 2.5 * d;
-    c.cell_height = scene.has("fluid.cell_height") ? scene.number("fluid.cell_height") : 0.0;
-    c.exact_face_voidage = scene.string("fluid.face_voidage") == "exact";
-    c.mapped_voidage = scene.string("fluid.voidage") == "mapped";
-    c.smoothing_width = scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
-    c.fluid_time_step = scene.number("fluid.time_step");
-    c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip
-                                                                   : SideWallCondition::no_slip;
-    c.slab_depth = s.slab_depth;
-    c.added_mass = scene.number("closures.added_mass");  // the C the 1D models use too
-    c.saffman_lift = scene.boolean("fluid.saffman_lift");
-    c.incremental_projection = scene.string("fluid.projection") == "incremental";
-    c.accessible_wall_kernel = scene.string("fluid.wall_kernel") == "accessible";
-    s.fluidize_time = scene.number("dem.fluidize_time");
-    if (c.cell_size < d)
-      fail(scene, "fluid.cell_size = " + number_text(c.cell_size) +
-                      " m is smaller than a bead (particles.diameter = " + number_text(d) +
-                      " m): an unresolved CFD-DEM cell must hold particles; use >= 2-3 d "
-                      "(PHYSICS.md §4; absent: 2.5 d)");
-    if (c.cell_size > 0.5 * p.container.width)
-      fail(scene, "fluid.cell_size = " + number_text(c.cell_size) + " m leaves fewer than 2 cells "
-                      "across channel.width = " + number_text(p.container.width) +
-                      " m; the allowed range is [particles.diameter, channel.width / 2]");
-    if (scene.has("fluid.cell_height") &&
-        (c.cell_height < d || c.cell_height > 0.5 * p.container.height))
-      fail(scene, "fluid.cell_height = " + number_text(c.cell_height) +
-                      " m: the allowed range is [particles.diameter, dem.container_height / 2] = [" +
-                      number_text(d) + ", " + number_text(0.5 * p.container.height) +
-                      "] m (a cell holds beads; at least two rows of cells)");
-    if (3.0 * c.smoothing_width > p.container.width)
-      fail(scene, "fluid.smoothing_width = " + number_text(c.smoothing_width) +
-                      " m: its kernel support 3 sigma exceeds channel.width = " +
-                      number_text(p.container.width) +
-                      " m; the allowed range is (0, channel.width / 3]");
-    if (!(p.particles.density > c.fluid.fluid_density))
-      fail(scene, "particles.density = " + number_text(p.particles.density) +
-                      " kg/m^3 must exceed fluid.density = " + number_text(c.fluid.fluid_density) +
-                      " kg/m^3 (beads that do not sink cannot be fluidized)");
-    try {  // the drag law in double precision (found by tests/stress: Newton did not converge)
-      require_representable(bead_suspension(c.fluid, p.particles));
-    } catch (const InputError& e) {
-      fail(scene, e.what());
-    }
-    {
-      const double bound =
-          coupling_time_step_bound(bead_suspension(c.fluid, p.particles), c.superficial_velocity);
-      if (c.fluid_time_step > bound)
-        fail(scene, "fluid.time_step = " + number_text(c.fluid_time_step) +
-                        " s exceeds the coupling stability bound of the explicit particle drag, "
-                        "m_p/beta_p = " + number_text(bound) +
-                        " s (a packed bed, eps = 0.4, at the inflow slip, and a bead at its terminal "
-                        "slip); the allowed range is (0, " + number_text(bound) + "] s");
-    }
-  }
+  if (s.fluid) read_fluid(scene, s);
   require_fits_in_memory(scene, s);
-  {  // step counters are int64 and times step * dt: at most 2^53 steps in a run
-    const double steps = ((s.settle ? s.settle_max_time : 0.0) + (s.fluid ? s.fluidize_time : 0.0) + s.duration) / dt;
-    if (!(steps <= 9.007199254740992e15))
-      fail(scene, "dem.settle_max_time + dem.fluidize_time + dem.duration = " +
-                      number_text(steps * dt) + " s at dt = " + number_text(dt) + " s is " +
-                      number_text(steps) + " steps, beyond 2^53 (step numbers and times stay exact below); "
-                      "use a larger dem.time_step or a shorter run");
-  }
+  require_exact_step_numbers(scene, s, dt);
   return s;
 }
 
