@@ -23,17 +23,9 @@ void require(bool ok, const std::string& field, double value, const std::string&
 
 bool finite(double v) { return std::isfinite(v); }
 
-}  // namespace
 
-double particle_mass(const ParticleProperties& p) {
-  return p.density * kPi * p.diameter * p.diameter * p.diameter / 6.0;
-}
-
-double particle_moment_of_inertia(const ParticleProperties& p) {
-  return particle_mass(p) * p.diameter * p.diameter / 10.0;
-}
-
-ContactConstants derive_contact_constants(const DemParameters& p) {
+// The parameters' own ranges (ParameterError naming the field, its value and the rule).
+void check_parameters(const DemParameters& p) {
   const auto& pp = p.particles;
   require(finite(pp.diameter) && pp.diameter > 0.0, "particles.diameter", pp.diameter,
           "must be > 0 m");
@@ -92,6 +84,23 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
               in.initial_overlap_tolerance < 0.5 * pp.diameter,
           "integration.initial_overlap_tolerance", in.initial_overlap_tolerance,
           "must satisfy 0 <= tolerance < d/2");
+}
+
+}  // namespace
+
+double particle_mass(const ParticleProperties& p) {
+  return p.density * kPi * p.diameter * p.diameter * p.diameter / 6.0;
+}
+
+double particle_moment_of_inertia(const ParticleProperties& p) {
+  return particle_mass(p) * p.diameter * p.diameter / 10.0;
+}
+
+ContactConstants derive_contact_constants(const DemParameters& p) {
+  check_parameters(p);
+  const auto& pp = p.particles;
+  const auto& c = p.contact;
+  const auto& in = p.integration;
 
   ContactConstants k{};
   const double m = particle_mass(pp);
