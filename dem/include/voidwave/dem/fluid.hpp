@@ -184,8 +184,9 @@ class FluidSolver {
   void assemble_poisson(const FaceVoidage& faces);
   FaceVoidage faces_from_cells(const Eigen::VectorXd& voidage) const;
   FaceVoidage faces_for(const Eigen::VectorXd& voidage, const FaceVoidage* interior) const;
-  // The steps of step() after the predictor (fluid.cpp): the advective bound at the current
-  // velocity, the pressure Poisson solve for the predicted fluxes, the projection.
+  // The steps of step() besides the predictor (fluid.cpp's Predictor): the advective bound
+  // at the current velocity, the pressure Poisson solve for the predicted fluxes, the
+  // projection.
   void check_advective_bound() const;
   Eigen::VectorXd solve_pressure_poisson(const FaceVoidage& kappa, const Eigen::VectorXd& flux_x,
                                          const Eigen::VectorXd& flux_z,
