@@ -2,17 +2,23 @@
 add_library(voidwave_dem
   src/parameters.cpp
   src/system.cpp
+  src/system_neighbours.cpp
+  src/system_forces.cpp
+  src/system_diagnostics.cpp
   src/checkpoint.cpp
   src/initial_conditions.cpp
   src/output.cpp
   src/scene.cpp
   src/summary.cpp
   src/run.cpp
+  src/run_outputs.cpp
+  src/run_setup.cpp
   src/coarse_grain.cpp
   src/lammps_dump.cpp
   src/lammps_import.cpp
   src/fluid.cpp
   src/coupling.cpp
+  src/coupling_exchange.cpp
   src/energy_guard.cpp)
 target_include_directories(voidwave_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
