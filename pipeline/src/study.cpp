@@ -314,8 +314,7 @@ void fit_phase(Study& s, Steps& steps, std::ostream& err) {
       f.ok = f.closures.converged;  // a fit stopped at the size's iteration cap failed
       if (!f.ok)
         f.failure = "the " + method + " fit did not converge within " +
-                    std::to_string(iterations) + " iterations (" + (dir / "closures.toml").string() +
-                    ": converged = false)";
+                    std::to_string(iterations) + " iterations (its closures.toml: converged = false)";
     } else {
       f.failure = o.last_error;
     }
