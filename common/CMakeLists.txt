@@ -13,6 +13,7 @@ add_library(voidwave_common
   src/spectra.cpp
   src/analysis.cpp
   src/wave_statistics.cpp
+  src/ensemble_statistics.cpp
   src/scene.cpp
   src/scene_schema.cpp
   src/scene_schema_dem.cpp

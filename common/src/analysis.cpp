@@ -212,22 +212,11 @@ std::string probe_tag(double height) {
 
 namespace {
 
-// analyze_run without writing: the summary, and the files with analysis/summary.json last.
-std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesystem::path& dir,
-                                                              const AnalysisOptions& o) {
-  const Scene scene = Scene::from_file(dir / "scene.toml");
-  if (!scene.has_section("base") && !(o.frequency > 0.0))
-    throw InputError((dir / "scene.toml").string() +
-                     ": no [base]: nothing is forced; give a reference frequency (--frequency F) to "
-                     "measure the still bed's content at F");
-  const double f = o.frequency > 0.0 ? o.frequency : scene.number("base.frequency");
+// Probes: spectra and phase-locked averages at each probe height (analysis/spectrum_*.csv,
+// phase_average_*.csv into `files`); the summary's "probes".
+nlohmann::json analyze_probes(const std::filesystem::path& dir, double f, const AnalysisOptions& o,
+                              AnalysisFiles& files) {
   const std::filesystem::path out = dir / "analysis";
-  nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
-  // The files are written once the whole analysis has succeeded: a refusal part-way (a
-  // --noise run too short, too few heights) leaves analysis/ as it was.
-  AnalysisFiles files;
-
-  // Probes: spectra and phase-locked averages.
   const CsvTable probes = read_csv(dir / "probes.csv");
   const std::string pf = (dir / "probes.csv").string();
   const int c_t = probes.column("time", pf), c_h = probes.column("probe_height", pf),
@@ -289,8 +278,86 @@ std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesys
                           {"harmonic_amplitude", std::abs(hp.amplitude)},
                           {"harmonic_amplitude_error", hp.amplitude_error}});
   }
-  summary["probes"] = probe_json;
+  return probe_json;
+}
 
+// The summary's "spatial_wave" of a fitted wave: the fit range and its near-field
+// criterion, the growth rate, wavenumber and phase speed with their errors, the band speed.
+nlohmann::json spatial_wave_json(const WaveAnalysis& wave, const HarmonicProfile& hp,
+                                 const AnalysisOptions& o) {
+  const std::vector<double>& zs = hp.height;
+  const WaveStatisticsOptions& so = o.statistics;
+  const NearField& nf = wave.near_field;
+  std::ostringstream criterion;
+  criterion << "local weighted fits over " << so.near_field_window
+            << " m windows in the lower half of the candidate range; near field where the local "
+               "decay rate of ln|X| or wavenumber differs from the window fit's by more than "
+            << so.near_field_sigmas << " bootstrap errors and by more than "
+            << so.near_field_tolerance << " |Re k| (a near field above ~"
+            << 100 * so.near_field_tolerance
+            << " % of the wave), or the local phase speed is above " << so.near_field_speed_factor
+            << " x the window's by more than " << so.near_field_sigmas
+            << " errors, in a chain of such windows from fit_bottom up (gaps shorter than a "
+               "window); the fit starts at the first height above the chain";
+  std::string near_field_note;
+  if (!nf.found) near_field_note = "none found: the fit starts at fit_bottom";
+  if (!wave.bootstrapped)
+    near_field_note =
+        "not searched for without a block bootstrap (its test needs honest "
+        "errors): the fit starts at fit_bottom";
+  if (nf.fills_window)
+    near_field_note = "the near field fills the window: the fit keeps the top " +
+                      std::to_string(so.min_fit_heights) + " heights";
+  const double speed_interval[2] = {wave.phase_speed_low, wave.phase_speed_high};
+  nlohmann::json w = {
+      {"fit_range", {zs[wave.first], zs[wave.last]}},
+      {"fit_heights", wave.last - wave.first + 1},
+      {"candidate_range", {zs[wave.candidate_first], zs[wave.candidate_last]}},
+      {"fit_bottom", o.fit_bottom},
+      {"near_field_top", nf.found ? nlohmann::json(nf.top) : nlohmann::json()},
+      {"near_field_criterion", criterion.str()},
+      {"fit_method",
+       "weighted least squares on ln|X| and the unwrapped arg X, weights |X|^2/sigma^2 with "
+       "sigma the harmonic's white-noise error at each height (first-order equivalent of the "
+       "complex fit weighted by 1/sigma^2)"},
+      {"spatial_growth_rate", wave.fit.spatial_growth_rate},
+      {"spatial_growth_rate_error", finite_or_null(wave.spatial_growth_rate_error)},
+      {"formal_spatial_growth_rate_error", finite_or_null(wave.fit.spatial_growth_rate_error)},
+      {"wavenumber", wave.fit.wavenumber},
+      {"wavenumber_error", finite_or_null(wave.wavenumber_error)},
+      {"formal_wavenumber_error", finite_or_null(wave.fit.wavenumber_error)},
+      {"phase_speed", wave.fit.phase_speed},
+      {"phase_speed_error", finite_or_null(wave.phase_speed_error)},
+      {"formal_phase_speed_error", finite_or_null(wave.fit.phase_speed_error)},
+      {"phase_speed_interval",
+       {finite_or_null(speed_interval[0]), finite_or_null(speed_interval[1])}},
+      {"error_method", wave.error_method},
+      {"bootstrap",
+       {{"blocks", hp.blocks.count},
+        {"cycles_per_block", hp.blocks.cycles_per_block},
+        {"resamples", wave.bootstrapped ? so.resamples : 0},
+        {"seed", so.seed}}},
+      {"unweighted",
+       {{"spatial_growth_rate", wave.unweighted.spatial_growth_rate},
+        {"formal_spatial_growth_rate_error",
+         finite_or_null(wave.unweighted.spatial_growth_rate_error)},
+        {"phase_speed", wave.unweighted.phase_speed},
+        {"formal_phase_speed_error", finite_or_null(wave.unweighted.phase_speed_error)}}},
+      {"band_speed", finite_or_null(wave.band.speed)},
+      {"band_speed_error", finite_or_null(wave.band.speed_error)},
+      {"band_pairs", wave.band.pairs},
+      {"band_method",
+       "cross-correlation of phi - mean between z and the height nearest z + " +
+           number_text(so.band_separation) +
+           " m over lags within half a period, maximum refined by a parabola; speed = 1 / median "
+           "over the window of lag / separation; error: block bootstrap"}};
+  if (!near_field_note.empty()) w["near_field_note"] = near_field_note;
+  return w;
+}
+
+void analyze_fields(const std::filesystem::path& dir, double f, const AnalysisOptions& o,
+                    nlohmann::json& summary, AnalysisFiles& files) {
+  const std::filesystem::path out = dir / "analysis";
   // Fields: forcing harmonic versus height, spatial growth and phase speed with their
   // block-bootstrap errors, band speed, noise verdict (wave_statistics.hpp).
   const CsvTable fields = read_csv(dir / "fields.csv");
@@ -360,74 +427,7 @@ std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesys
        << (in_window ? 1 : 0) << ',' << hp.valid_blocks[i] << '\n';
   }
   files.emplace_back(out / "harmonic_vs_height.csv", hv.str());
-  if (wave.fitted) {
-    const WaveStatisticsOptions& so = o.statistics;
-    const NearField& nf = wave.near_field;
-    std::ostringstream criterion;
-    criterion << "local weighted fits over " << so.near_field_window
-              << " m windows in the lower half of the candidate range; near field where the local "
-                 "decay rate of ln|X| or wavenumber differs from the window fit's by more than "
-              << so.near_field_sigmas << " bootstrap errors and by more than "
-              << so.near_field_tolerance << " |Re k| (a near field above ~"
-              << 100 * so.near_field_tolerance
-              << " % of the wave), or the local phase speed is above " << so.near_field_speed_factor
-              << " x the window's by more than " << so.near_field_sigmas
-              << " errors, in a chain of such windows from fit_bottom up (gaps shorter than a "
-                 "window); the fit starts at the first height above the chain";
-    std::string near_field_note;
-    if (!nf.found) near_field_note = "none found: the fit starts at fit_bottom";
-    if (!wave.bootstrapped)
-      near_field_note =
-          "not searched for without a block bootstrap (its test needs honest "
-          "errors): the fit starts at fit_bottom";
-    if (nf.fills_window)
-      near_field_note = "the near field fills the window: the fit keeps the top " +
-                        std::to_string(so.min_fit_heights) + " heights";
-    const double speed_interval[2] = {wave.phase_speed_low, wave.phase_speed_high};
-    summary["spatial_wave"] = {
-        {"fit_range", {zs[wave.first], zs[wave.last]}},
-        {"fit_heights", wave.last - wave.first + 1},
-        {"candidate_range", {zs[wave.candidate_first], zs[wave.candidate_last]}},
-        {"fit_bottom", o.fit_bottom},
-        {"near_field_top", nf.found ? nlohmann::json(nf.top) : nlohmann::json()},
-        {"near_field_criterion", criterion.str()},
-        {"fit_method",
-         "weighted least squares on ln|X| and the unwrapped arg X, weights |X|^2/sigma^2 with "
-         "sigma the harmonic's white-noise error at each height (first-order equivalent of the "
-         "complex fit weighted by 1/sigma^2)"},
-        {"spatial_growth_rate", wave.fit.spatial_growth_rate},
-        {"spatial_growth_rate_error", finite_or_null(wave.spatial_growth_rate_error)},
-        {"formal_spatial_growth_rate_error", finite_or_null(wave.fit.spatial_growth_rate_error)},
-        {"wavenumber", wave.fit.wavenumber},
-        {"wavenumber_error", finite_or_null(wave.wavenumber_error)},
-        {"formal_wavenumber_error", finite_or_null(wave.fit.wavenumber_error)},
-        {"phase_speed", wave.fit.phase_speed},
-        {"phase_speed_error", finite_or_null(wave.phase_speed_error)},
-        {"formal_phase_speed_error", finite_or_null(wave.fit.phase_speed_error)},
-        {"phase_speed_interval",
-         {finite_or_null(speed_interval[0]), finite_or_null(speed_interval[1])}},
-        {"error_method", wave.error_method},
-        {"bootstrap",
-         {{"blocks", hp.blocks.count},
-          {"cycles_per_block", hp.blocks.cycles_per_block},
-          {"resamples", wave.bootstrapped ? so.resamples : 0},
-          {"seed", so.seed}}},
-        {"unweighted",
-         {{"spatial_growth_rate", wave.unweighted.spatial_growth_rate},
-          {"formal_spatial_growth_rate_error",
-           finite_or_null(wave.unweighted.spatial_growth_rate_error)},
-          {"phase_speed", wave.unweighted.phase_speed},
-          {"formal_phase_speed_error", finite_or_null(wave.unweighted.phase_speed_error)}}},
-        {"band_speed", finite_or_null(wave.band.speed)},
-        {"band_speed_error", finite_or_null(wave.band.speed_error)},
-        {"band_pairs", wave.band.pairs},
-        {"band_method",
-         "cross-correlation of phi - mean between z and the height nearest z + " +
-             number_text(so.band_separation) +
-             " m over lags within half a period, maximum refined by a parabola; speed = 1 / median "
-             "over the window of lag / separation; error: block bootstrap"}};
-    if (!near_field_note.empty()) summary["spatial_wave"]["near_field_note"] = near_field_note;
-  }
+  if (wave.fitted) summary["spatial_wave"] = spatial_wave_json(wave, hp, o);
   // Space-time field for gnuplot pm3d: a blank line between times.
   {
     std::ostringstream st;
@@ -441,6 +441,25 @@ std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesys
     }
     files.emplace_back(out / "spacetime.csv", st.str());
   }
+}
+
+// analyze_run without writing: the summary, and the files with analysis/summary.json last.
+std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesystem::path& dir,
+                                                              const AnalysisOptions& o) {
+  const Scene scene = Scene::from_file(dir / "scene.toml");
+  if (!scene.has_section("base") && !(o.frequency > 0.0))
+    throw InputError((dir / "scene.toml").string() +
+                     ": no [base]: nothing is forced; give a reference frequency (--frequency F) to "
+                     "measure the still bed's content at F");
+  const double f = o.frequency > 0.0 ? o.frequency : scene.number("base.frequency");
+  const std::filesystem::path out = dir / "analysis";
+  nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
+  // The files are written once the whole analysis has succeeded: a refusal part-way (a
+  // --noise run too short, too few heights) leaves analysis/ as it was.
+  AnalysisFiles files;
+
+  summary["probes"] = analyze_probes(dir, f, o, files);
+  analyze_fields(dir, f, o, summary, files);
   if (std::filesystem::exists(dir / "particles.pvd")) analyze_particles(dir, o, summary, files);
   files.emplace_back(out / "summary.json", summary.dump(2) + "\n");
   return {summary, files};

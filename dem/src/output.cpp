@@ -71,14 +71,12 @@ std::string energies_csv_row(const DemSystem& system) {
   return buf;
 }
 
-namespace {
 std::string commented(const std::string& preamble) {
   std::ostringstream s;
   std::istringstream lines(preamble);
   for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
   return s.str();
 }
-}  // namespace
 
 std::string fields_csv_header(const std::string& preamble, std::string_view sampling) {
   return commented(preamble) +

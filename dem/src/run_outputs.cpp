@@ -17,16 +17,6 @@
 #include "voidwave/dem/output.hpp"
 
 namespace voidwave::dem::detail {
-namespace {
-
-std::string commented(const std::string& preamble) {
-  std::ostringstream s;
-  std::istringstream lines(preamble);
-  for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
-  return s.str();
-}
-
-}  // namespace
 
 std::string energies_header(const std::string& preamble) {
   return commented(preamble) +

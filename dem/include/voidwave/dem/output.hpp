@@ -29,6 +29,9 @@ std::string particles_vtp(const DemSystem& system);
 // entries: (time [s], file name relative to the .pvd)
 std::string pvd_collection(const std::vector<std::pair<double, std::string>>& entries);
 
+// Each line of `preamble` as a "# " comment line (the CSV headers' preambles).
+std::string commented(const std::string& preamble);
+
 // `preamble` is written as comment lines first (e.g. scene hash, resolved parameters).
 std::string energies_csv_header(const std::string& preamble = "");
 std::string energies_csv_row(const DemSystem& system);
