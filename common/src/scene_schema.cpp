@@ -97,11 +97,17 @@ std::vector<KeySpec> base_scene_keys() {
        "time integration: CVODE BDF with sparse (KLU) Jacobian, ARKODE IMEX, ARKODE explicit",
        "\"cvode-bdf\"", false, {}, {"cvode-bdf", "arkode-imex", "arkode-erk"}},
       {"twofluid.relative_tolerance", ValueKind::number, "",
-       "integrator relative tolerance; default 1e-6 (the anchor's)", "1e-6", false,
-       {0.0, 0.1, true, false}},
+       "integrator relative tolerance; default 1e-6 (the anchor's); at least 1e-14 (~50 ulp: "
+       "below, the error test cannot be met in double precision) and at most 1e-2 (above, the "
+       "step control no longer keeps phi in [0, phi_max); found by tests/stress at 0.1)",
+       "1e-6", false, {1e-14, 1e-2, false, false}},
       {"twofluid.absolute_tolerance", ValueKind::number, "",
-       "integrator absolute tolerance on phi and v [m/s]; default 1e-9 (the anchor's)", "1e-9",
-       false, {0.0, 1.0, true, false}},
+       "integrator absolute tolerance on phi and v [m/s]; default 1e-9 (the anchor's); at least "
+       "1e-16 (the spacing of doubles near 1: below, a component at 0, as v above the bed, must "
+       "be computed exactly; 5e-324 made the error weights infinite) and at most 1e-3 (above, "
+       "the error test does not see a wave of the linear regime's 1e-3 in phi, and phi leaves "
+       "[0, phi_max]; found by tests/stress at 0.88 and 1)",
+       "1e-9", false, {1e-16, 1e-3, false, false}},
       {"twofluid.end_time", ValueKind::number, "s", "simulated time; default 10 s (20 cycles at 2 Hz)",
        "10.0", false, {0.0, 1e6, true, false}},
       {"twofluid.output_interval", ValueKind::number, "s",
