@@ -381,6 +381,22 @@ TEST(AcceptedScene, ASteadyBedThatFillsTheDomainIsRefusedBeforeAnythingIsWritten
   std::filesystem::remove_all(dir);
 }
 
+// Integrator tolerances at the schema's old edges failed after the start (exit 3): an
+// absolute tolerance of 5e-324 made CVODE's error weights infinite (flag -10 at t = 0), one
+// of 0.88-1 or a relative one of 0.1 let phi leave [0, phi_max). The reader now refuses
+// them with the range and the reason, before any work.
+TEST(AcceptedScene, IntegratorTolerancesOutsideWhatDoublePrecisionAndPhiAllowAreRefused) {
+  const auto dir = temp_dir("voidwave_tolerances");
+  for (const std::string& set :
+       {std::string("twofluid.absolute_tolerance=5e-324"), std::string("twofluid.absolute_tolerance=1"),
+        std::string("twofluid.relative_tolerance=0.1"), std::string("twofluid.relative_tolerance=1e-15")}) {
+    const CliRun r = run({"twofluid", "--set", set, "--out", dir.string()});
+    EXPECT_EQ(r.code, kExitInputError) << set << ": " << r.err;
+    EXPECT_NE(r.err.find("is out of range: allowed ["), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << set << ": work started";
+  }
+}
+
 // --- 5. found by the stress test of `voidwave stability` (tests/stress/README.md) --------
 
 // Scenes inside the schema's ranges whose suspension or uniform state is beyond double
