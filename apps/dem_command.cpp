@@ -20,6 +20,32 @@
 
 namespace voidwave {
 
+namespace {
+
+// The text report of a finished run (the JSON's main figures).
+void print_run(const dem::DemScene& ds, const dem::RunReport& r, double t_end,
+               const std::filesystem::path& dir, std::ostream& out) {
+  out << "dem: " << r.particles << " particles to t = " << fmt(t_end, 6) << " s (" << r.end_step
+      << " steps, "
+      << (r.settle.steps > 0 ? std::to_string(r.settle.steps) + " of them settling"
+                             : std::string("no settling"))
+      << ") in " << fmt(r.wall_seconds, 3) << " s wall, " << fmt(r.particle_steps_per_second, 3)
+      << " particle-steps/s\n  bed top " << fmt(r.contacts.bed_top * 1e3, 4) << " mm, coordination "
+      << fmt(r.contacts.coordination, 4) << ", max overlap "
+      << fmt(r.contacts.max_overlap / ds.parameters.particles.diameter * 100, 3)
+      << " % of d\n  wrote " << r.snapshots << " snapshots (" << (dir / "particles.pvd").string()
+      << "), " << r.statistics_rows << " rows of energies.csv/contacts.csv, " << r.pngs
+      << " PNG, checkpoint " << r.checkpoint.string() << "\n";
+  if (r.fluid)
+    out << "  CFD-DEM: " << fmt(r.simulated_seconds_per_wall_second, 3)
+        << " simulated s per wall s; wall time DEM " << fmt(r.timers.dem, 3) << " s, fluid "
+        << fmt(r.timers.fluid, 3) << " s, coupling " << fmt(r.timers.coupling, 3) << " s; "
+        << r.fluid_steps << " fluid steps; drag on particles " << fmt(r.momentum_balance.particles_z, 6)
+        << " N = reaction on the fluid " << fmt(r.momentum_balance.fluid_z, 6) << " N\n";
+}
+
+}  // namespace
+
 int dem_command(const Scene& scene, const std::string& out_dir,
                 const std::string& restart_checkpoint, bool json, std::ostream& out,
                 std::ostream& err) {
@@ -147,27 +173,10 @@ int dem_command(const Scene& scene, const std::string& out_dir,
     if (json) out << j.dump(2) << "\n";
     return kExitInterrupted;
   }
-  if (json) {
+  if (json)
     out << j.dump(2) << "\n";
-  } else {
-    out << "dem: " << r.particles << " particles to t = " << fmt(t_end, 6) << " s (" << r.end_step
-        << " steps, "
-        << (r.settle.steps > 0 ? std::to_string(r.settle.steps) + " of them settling"
-                               : std::string("no settling"))
-        << ") in " << fmt(r.wall_seconds, 3) << " s wall, " << fmt(r.particle_steps_per_second, 3)
-        << " particle-steps/s\n  bed top " << fmt(r.contacts.bed_top * 1e3, 4) << " mm, coordination "
-        << fmt(r.contacts.coordination, 4) << ", max overlap "
-        << fmt(r.contacts.max_overlap / ds.parameters.particles.diameter * 100, 3)
-        << " % of d\n  wrote " << r.snapshots << " snapshots (" << (dir / "particles.pvd").string()
-        << "), " << r.statistics_rows << " rows of energies.csv/contacts.csv, " << r.pngs
-        << " PNG, checkpoint " << r.checkpoint.string() << "\n";
-    if (r.fluid)
-      out << "  CFD-DEM: " << fmt(r.simulated_seconds_per_wall_second, 3)
-          << " simulated s per wall s; wall time DEM " << fmt(r.timers.dem, 3) << " s, fluid "
-          << fmt(r.timers.fluid, 3) << " s, coupling " << fmt(r.timers.coupling, 3) << " s; "
-          << r.fluid_steps << " fluid steps; drag on particles " << fmt(r.momentum_balance.particles_z, 6)
-          << " N = reaction on the fluid " << fmt(r.momentum_balance.fluid_z, 6) << " N\n";
-  }
+  else
+    print_run(ds, r, t_end, dir, out);
   return 0;
 }
 
