@@ -78,10 +78,7 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
     frequencies.push_back(in.forcing_frequency);
   const LocalStability r = local_stability(in, frequencies, scene.source());
   nlohmann::json j = to_json(r);
-  j["command"] = "stability";
-  j["scene_source"] = scene.source();
-  j["scene_hash"] = scene.hash();
-  j["scene"] = scene.to_json();
+  add_scene_keys(j, "stability", scene);
   if (!o.out_dir.empty()) write_file_atomically(std::filesystem::path(o.out_dir) / "stability.json", j.dump(2) + "\n");
   if (o.json) {
     out << j.dump(2) << "\n";
@@ -202,9 +199,8 @@ int stability_global(const SceneOptions& o, const std::vector<double>& frequenci
                       {"local_spatial_growth_rate", k.spatial_growth_rate()},
                       {"local_wavenumber", k.wavenumber.real()}});
   }
-  nlohmann::json j{{"command", "stability global"}, {"scene_source", scene.source()}, {"scene_hash", scene.hash()},
-                   {"scene", scene.to_json()}, {"base_residual", g.base_residual()}, {"modes", modes},
-                   {"forced", forced}};
+  nlohmann::json j{{"base_residual", g.base_residual()}, {"modes", modes}, {"forced", forced}};
+  add_scene_keys(j, "stability global", scene);
   write_file_atomically(dir / "global.json", j.dump(2) + "\n");
   if (o.json) {
     out << j.dump(2) << "\n";
@@ -265,10 +261,7 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
         << " s, not a scheduled checkpoint time): the result equals an uninterrupted run to the integrator "
            "tolerance, not bitwise\n";
   nlohmann::json j = run_summary_json(run, r, dir);
-  j["command"] = "twofluid";
-  j["scene_source"] = scene.source();
-  j["scene_hash"] = scene.hash();
-  j["scene"] = scene.to_json();
+  add_scene_keys(j, "twofluid", scene);
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " + scene.hash() + ")\n" + scene.to_toml() + "\n");
   if (r.interrupted) {

@@ -158,10 +158,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
 
   const double t_end = static_cast<double>(r.end_step) * k.time_step;
   nlohmann::json j = dem::run_summary_json(ds, k, r, dir);
-  j["command"] = "dem";
-  j["scene_source"] = scene.source();
-  j["scene_hash"] = scene.hash();
-  j["scene"] = scene.to_json();
+  add_scene_keys(j, "dem", scene);
   if (r.interrupted) j["status"] = "interrupted";
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   if (r.interrupted) {

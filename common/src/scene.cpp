@@ -426,4 +426,11 @@ nlohmann::json Scene::to_json() const {
 
 std::string Scene::hash() const { return fnv1a_hex(to_toml()); }
 
+void add_scene_keys(nlohmann::json& j, const std::string& command, const Scene& scene) {
+  j["command"] = command;
+  j["scene_source"] = scene.source();
+  j["scene_hash"] = scene.hash();
+  j["scene"] = scene.to_json();
+}
+
 }  // namespace voidwave

@@ -441,8 +441,7 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     const StateCheck fits = [&](const std::vector<double>& state) {
       require_steady_bed_fits(column, state, run.source);
     };
-    y = initial_state(column, run, fits);
-    fits(y);
+    y = initial_state(column, run, fits);  // steady_bed checked every state it returns
     volume0 = column.particle_volume(y.data());
     fields = files.csv_header +
              "# time [s], height [m] above the mean piston position (lab frame), "

@@ -96,4 +96,8 @@ class Scene {
   std::string source_;
 };
 
+// The keys every command's summary JSON carries: "command", "scene_source", "scene_hash"
+// and the resolved "scene".
+void add_scene_keys(nlohmann::json& j, const std::string& command, const Scene& scene);
+
 }  // namespace voidwave
