@@ -254,7 +254,16 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
   auto progress = [&](double t) { line.report(t, run.end_time, t / run.end_time); };
   const std::string header = "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
   install_interrupt_handlers();
-  const TwoFluidResult r = run_twofluid(run, TwoFluidFiles{dir, header, scene.to_toml(), restart}, progress);
+  TwoFluidResult r;
+  try {
+    r = run_twofluid(run, TwoFluidFiles{dir, header, scene.to_toml(), restart}, progress);
+  } catch (const IntegrationInterrupted&) {  // in the start-up, before the first output
+    line.end_line();
+    err << "twofluid: stopped by " << interrupt_signal_name()
+        << " in the start-up (the piston bed's steady state), before anything was written; "
+           "run the same command again to start over\n";
+    return kExitInterrupted;
+  }
   line.end_line();
   if (r.restarted && !r.restart_scheduled)
     err << "note: restarted from a checkpoint written on an interrupt (t = " << r.restart_time

@@ -87,11 +87,11 @@ std::vector<KeySpec> base_scene_keys() {
        "default domain, about one bead)", "256", false, {8.0, 1e6, false, false}},
       {"twofluid.length", ValueKind::number, "m",
        "domain length; absent: twice the uniform bed height (piston) or 0.05 m, the anchors' "
-       "period (periodic)", "", true, {0.0, 100.0, true, false}},
+       "period (periodic); at least 10 particle diameters (periodic: its longest wave)", "", true, {0.0, 100.0, true, false}},
       {"twofluid.dilute_floor", ValueKind::number, "",
        "phi_min: particle pressure and viscosity act per particle as 1/(phi + phi_min), off where "
        "phi << phi_min (the atmosphere above the bed); default 1e-6: changes the bed's momentum "
-       "balance by ~1e-6 relative, keeps the empty cells from behaving as an expanding gas",
+       "balance by ~1e-6 relative, keeps the empty cells from behaving as an expanding gas; 0 only on a periodic column (above a piston bed the empty cells' velocity would be undefined)",
        "1e-6", false, {0.0, 1e-2, false, false}},
       {"twofluid.method", ValueKind::string, "",
        "time integration: CVODE BDF with sparse (KLU) Jacobian, ARKODE IMEX, ARKODE explicit",

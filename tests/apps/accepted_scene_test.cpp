@@ -217,11 +217,13 @@ TEST(AcceptedScene, SeedRunDriftIsFarBelowTheGuard) {
 // (10^11 rows, ~1e4 GiB) are refused before the steady-bed start-up, with the estimate.
 TEST(AcceptedScene, TwofluidOutputsPastHalfThePhysicalMemoryAreRefused) {
   const auto dir = temp_dir("voidwave_tf_outputs");
-  const CliRun r = run({"twofluid", "--set", "twofluid.cells=100000", "--set", "twofluid.end_time=1000",
-                        "--set", "twofluid.output_interval=0.001", "--out", dir.string()});
+  // (20000 cells: at 1e5 the empty cells' viscous rate, ~1/h^2, passes 1/min_step and that
+  // refusal, require_resolvable_rates, comes first.)
+  const CliRun r = run({"twofluid", "--set", "twofluid.cells=20000", "--set", "twofluid.end_time=1000",
+                        "--set", "twofluid.output_interval=0.0002", "--out", dir.string()});
   EXPECT_EQ(r.code, kExitInputError) << r.err;
-  EXPECT_NE(r.err.find("<built-in seed scene>: twofluid.end_time / twofluid.output_interval = 1e+06 "
-                       "outputs of twofluid.cells = 100000 rows each"),
+  EXPECT_NE(r.err.find("<built-in seed scene>: twofluid.end_time / twofluid.output_interval = 5e+06 "
+                       "outputs of twofluid.cells = 20000 rows each"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("(half the physical memory); use a longer twofluid.output_interval"),
@@ -378,6 +380,67 @@ TEST(AcceptedScene, ASteadyBedThatFillsTheDomainIsRefusedBeforeAnythingIsWritten
   EXPECT_NE(r.err.find("raise twofluid.length above"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "fields.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  std::filesystem::remove_all(dir);
+}
+
+// Found by the long stress run of 01a7e75 (issue 19), each refused before any work now: a
+// periodic column shorter than 10 beads (5e-324 m: zero-width cells, NaN at t = 0), no
+// dilute floor above a piston bed (0/0 in the empty cells, CVODE flag -9), and rates past
+// 1 / min_step: a divergent mu_p of ~1e15 Pa s in the bed, or a dilute floor of 1e-12 in the
+// empty cells (CVODE at h = 1e-14 s, ARK-IMEX flag -11). The messages say where and what to change.
+TEST(AcceptedScene, UnresolvableScenesOfTheStressRunAreRefusedWithTheKeyToChange) {
+  const auto dir = temp_dir("voidwave_unresolvable");
+  const struct {
+    std::vector<std::string> set;
+    std::vector<std::string> said;
+  } cases[] = {
+      {{"twofluid.boundary=periodic", "twofluid.length=5e-324"},
+       {"twofluid.length = 4.94066e-324 m is", "allowed twofluid.length >= 0.01 m"}},
+      {{"twofluid.dilute_floor=0"},
+       {"twofluid.dilute_floor = 0 on a piston bed", "allowed (0, 0.01], default 1e-6"}},
+      {{"closures.particle_viscosity.model=divergent", "closures.particle_viscosity.value=2.56",
+        "closures.particle_viscosity.exponent=20", "closures.packing_fraction=0.5"},
+       {"the model's fastest rate at the initial state is up to", "beyond 1/min_step = 1e+14 1/s",
+        "In the bed mu_p(phi) = ", "lower closures.particle_viscosity"}},
+      {{"twofluid.dilute_floor=1e-12"},
+       {"It is the viscous diffusion of the empty cells", "raise twofluid.dilute_floor (default 1e-6)"}},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args{"twofluid"};
+    for (const std::string& kv : c.set) args.insert(args.end(), {"--set", kv});
+    args.insert(args.end(), {"--out", dir.string()});
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, kExitInputError) << c.set[0] << ": " << r.err;
+    for (const std::string& f : c.said) EXPECT_NE(r.err.find(f), std::string::npos) << f << " in " << r.err;
+    EXPECT_EQ(r.err.find("twofluid: piston bed"), std::string::npos) << "the run started: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << c.set[0] << ": work started";
+  }
+  // The seed bed itself is five orders of magnitude inside the bound.
+  const TwoFluidRun seed = twofluid_run_from_scene(Scene::builtin_seed({}));
+  const TwoFluidColumn column(seed.column);
+  const double radius = gershgorin_radius(
+      column, column.bed_state(seed.uniform_solid_fraction, seed.solid_height), RhsPart::all);
+  EXPECT_GT(radius, 1e8);
+  EXPECT_LT(radius, 1e10);
+}
+
+// A stiff P_p throws the surface of the start-up's step-shaped bed against the lid within
+// milliseconds (phi at packing in the top cell, CVODE flag -10 before the first whole-second
+// check): the failing state is checked too, and the scene is refused as one whose steady
+// bed does not fit. The start-up runs at the default tolerances at most: at the run's
+// atol 1e-3 the same kind of bed blew up to |v| ~ 1e10 m/s instead (issue 19).
+TEST(AcceptedScene, AStartUpThatFailsAtTheLidIsTheSteadyBedRefusal) {
+  const auto dir = temp_dir("voidwave_lid_startup");
+  for (const char* atol : {"1e-9", "1e-3"}) {
+    const CliRun r = run({"twofluid", "--set", "closures.particle_pressure.model=kinetic", "--set",
+                          "closures.particle_pressure.scale=2.5e5", "--set",
+                          "closures.particle_pressure.exponent=2e-5", "--set", "twofluid.cells=97",
+                          "--set", std::string("twofluid.absolute_tolerance=") + atol, "--out", dir.string()});
+    EXPECT_EQ(r.code, kExitInputError) << atol << ": " << r.err;
+    EXPECT_NE(r.err.find("the steady bed of the start-up (PHYSICS.md §5) reaches z = "), std::string::npos)
+        << atol << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "fields.csv"));
+  }
   std::filesystem::remove_all(dir);
 }
 

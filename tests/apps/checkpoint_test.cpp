@@ -175,9 +175,10 @@ TEST(Interrupt, SignalsSetTheFlagAndTheRunStopsWithACheckpoint) {
   clear_interrupt();
   EXPECT_FALSE(interrupted());
 
-  // The stop path without timing: the flag is set before the run, which then stops after its
-  // first output step (t = 0.05 s), writes the checkpoint and the outputs, says how to go on,
-  // and exits with 4; the printed continuation completes the run (9 outputs to t = 0.4 s).
+  // The stop path without timing: the flag is set before the run, whose first right-hand
+  // side then stops it at its last output, t = 0 (the scheduled checkpoint there); it writes
+  // the outputs, says how to go on, and exits with 4; the printed continuation completes the
+  // run (9 outputs to t = 0.4 s).
   const fs::path dir = temp_dir("interrupt");
   request_interrupt(SIGINT);
   const CliRun r = run(with(kTwofluid, {"--out", dir.string()}));
@@ -185,7 +186,7 @@ TEST(Interrupt, SignalsSetTheFlagAndTheRunStopsWithACheckpoint) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_NE(r.err.find("twofluid: stopped by SIGINT at t = 0.05 s of 0.4 s"), std::string::npos)
+  EXPECT_NE(r.err.find("twofluid: stopped by SIGINT at t = 0 s of 0.4 s"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("Continue with:\n  voidwave twofluid --set twofluid.boundary=periodic"),
             std::string::npos)
@@ -196,11 +197,66 @@ TEST(Interrupt, SignalsSetTheFlagAndTheRunStopsWithACheckpoint) {
   const CliRun resumed = run(with(
       kTwofluid, {"--out", dir.string(), "--restart", (dir / "twofluid.ckpt").string(), "--json"}));
   ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_NE(
-      resumed.err.find("note: restarted from a checkpoint written on an interrupt (t = 0.05 s"),
-      std::string::npos)
-      << resumed.err;
   EXPECT_NE(resumed.out.find("\"outputs\": 9"), std::string::npos) << resumed.out;
+  fs::remove_all(dir);
+}
+
+// A signal inside an output interval stops the run at the next right-hand side, not at the
+// next output (issue 19: at tight tolerances one interval took minutes, so SIGTERM waited
+// for it): the run stops at the last output written, with an interrupt checkpoint there,
+// and a restart from it completes the run.
+TEST(Interrupt, ASignalWithinAnOutputIntervalStopsAtTheLastOutput) {
+  const std::vector<std::string> keys{"twofluid.boundary=periodic", "twofluid.cells=16",
+                                      "twofluid.initial_amplitude=0.02", "twofluid.end_time=0.4",
+                                      "twofluid.output_interval=0.05", "twofluid.checkpoint_interval=0.1"};
+  const Scene scene = Scene::builtin_seed(keys);
+  const TwoFluidRun tf = twofluid_run_from_scene(scene);
+  const fs::path dir = temp_dir("interval");
+  fs::create_directories(dir);
+  // The flag is raised by the progress report of the first output (t = 0.05 s): the
+  // interval (0.05, 0.1] then stops at its first right-hand side.
+  const TwoFluidResult r = run_twofluid(tf, TwoFluidFiles{dir, "# test\n", scene.to_toml(), {}},
+                                        [](double t) {
+                                          if (t > 0.0) request_interrupt(SIGTERM);
+                                        });
+  clear_interrupt();
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.end_time, 0.05);
+  EXPECT_EQ(r.outputs, 2);  // t = 0 and 0.05 s: nothing of the interrupted interval
+  EXPECT_EQ(r.final_state.size(), 32u);
+  ASSERT_TRUE(fs::exists(dir / "twofluid.ckpt"));
+  const TwoFluidResult whole = run_twofluid(tf, fs::path(), "");
+  const TwoFluidResult resumed =
+      run_twofluid(tf, TwoFluidFiles{dir, "# test\n", scene.to_toml(), dir / "twofluid.ckpt"});
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_FALSE(resumed.restart_scheduled);
+  EXPECT_EQ(resumed.restart_time, 0.05);
+  EXPECT_EQ(resumed.end_time, 0.4);
+  // Not a scheduled checkpoint time: the same run to the integrator tolerance (rtol 1e-6 of
+  // phi ~ 0.43, a few steps' local errors), not bitwise.
+  ASSERT_EQ(resumed.final_state.size(), whole.final_state.size());
+  for (std::size_t i = 0; i < whole.final_state.size(); i += 2)
+    EXPECT_NEAR(resumed.final_state[i], whole.final_state[i], 1e-5) << "cell " << i / 2;
+  fs::remove_all(dir);
+}
+
+// A signal in a piston bed's start-up (which can take minutes for a stiff bed) stops it at
+// the next right-hand side, before anything is written: exit 4 and what to do.
+TEST(Interrupt, ASignalInTheStartUpStopsBeforeAnythingIsWritten) {
+  const fs::path dir = temp_dir("startup");
+  request_interrupt(SIGTERM);
+  const CliRun r = run({"twofluid", "--set", "twofluid.cells=32", "--set", "twofluid.end_time=0.01",
+                        "--set", "twofluid.output_interval=0.01", "--out", dir.string()});
+  clear_interrupt();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("twofluid: stopped by SIGTERM in the start-up (the piston bed's steady state), "
+                       "before anything was written"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "fields.csv"));
+  EXPECT_FALSE(fs::exists(dir / "twofluid.ckpt"));
   fs::remove_all(dir);
 }
 

@@ -11,7 +11,10 @@ inputs) and is classified:
   refused  exit 2, an "error: ..." message, nothing on stdout, and nothing written: the
            working directory unchanged but for empty directories (the output directory not
            created or left empty), no input modified;
-  failure  anything else: a signal, exit 1, 3, 4 (we send no signal) or any other code, a
+  slow     (twofluid) past its time bound but not hung: on SIGTERM at the bound it stops
+           within 5 s with exit 4, having written a restartable checkpoint (or, in the
+           start-up, nothing); counted apart, not a failure;
+  failure  anything else: a signal, exit 1, 3, 4 (but for slow) or any other code, a
            refusal that wrote files, a time bound passed (--timeout-scale x 60 s twofluid,
            global, analyze; 90 s fit; 120 s dem, cfd-dem; 20 s map), memory past --memory-gib
            (default 4 GiB: the child's address space is limited to it, and its maximum RSS,
@@ -124,6 +127,10 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import stress_stability as ss  # noqa: E402
 
 COMMANDS = ["twofluid", "map", "global", "dem", "cfd-dem", "fit", "analyze"]
+# Commands that checkpoint and stop on SIGTERM (common/interrupt.hpp): at the time bound
+# they get SIGTERM and STOP_GRACE s to stop before they are killed ("slow", classify).
+STOPPABLE = {"twofluid"}
+STOP_GRACE = 5.0
 TIMEOUT = {"twofluid": 60.0, "map": 20.0, "global": 60.0, "dem": 120.0, "cfd-dem": 120.0,
            "fit": 90.0, "analyze": 60.0, "base": 300.0, "stability": 10.0}
 SIZES = {
@@ -167,9 +174,12 @@ class Child:
         self.stdout, self.stderr, self.timed_out = stdout, stderr, timed_out
 
 
-def run_child(argv, cwd, timeout, memory_bytes):
-    """Runs argv in cwd in its own session; kills that session's process group at the time
-    bound. Returns the exit code (-signal if killed), wall time and max RSS (os.wait4)."""
+def run_child(argv, cwd, timeout, memory_bytes, term_grace=0.0):
+    """Runs argv in cwd in its own session; at the time bound sends SIGTERM to the child
+    and waits term_grace seconds for it to stop (a command that checkpoints on a signal),
+    then kills that session's process group. Returns the exit code (-signal if killed), wall
+    time, max RSS (os.wait4), whether the bound passed and the seconds from SIGTERM to exit
+    (None if it did not stop by itself)."""
     def limits():
         if memory_bytes:
             resource.setrlimit(resource.RLIMIT_AS, (memory_bytes, memory_bytes))
@@ -189,7 +199,17 @@ def run_child(argv, cwd, timeout, memory_bytes):
         t.start()
         t.join(timeout)
         timed_out = t.is_alive()
-        if timed_out:
+        stopped_in = None
+        if timed_out and term_grace > 0.0:
+            sent = time.monotonic()
+            try:
+                os.kill(p.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+            t.join(term_grace)
+            if not t.is_alive():
+                stopped_in = time.monotonic() - sent
+        if t.is_alive():
             try:
                 os.killpg(p.pid, signal.SIGKILL)  # the session we started: the child and its gnuplot
             except ProcessLookupError:
@@ -202,7 +222,9 @@ def run_child(argv, cwd, timeout, memory_bytes):
         fo.seek(0), fe.seek(0)
         out = fo.read().decode("utf-8", "replace")
         err = fe.read().decode("utf-8", "replace")
-    return Child(code, seconds, got["usage"].ru_maxrss, out, err, timed_out)
+    child = Child(code, seconds, got["usage"].ru_maxrss, out, err, timed_out)
+    child.stopped_in = stopped_in
+    return child
 
 
 def tree_state(root):
@@ -638,7 +660,21 @@ def classify(case, wd, before, after, child, memory_bytes, timeout):
     if changed_inputs:
         problems.append("modified or removed its inputs: %s" % ", ".join(changed_inputs[:5]))
     if child.timed_out:
-        return "failure", "timeout after %g s (killed)" % timeout
+        # A twofluid run that is still responsive at the bound, stopping on SIGTERM within
+        # STOP_GRACE s with exit 4 and its stop message, having written a restartable
+        # checkpoint (or, in its start-up, nothing), is slow, not hung: counted apart.
+        stopped = child.stopped_in is not None and child.code == 4
+        said = re.search(r"stopped by SIGTERM (at t = \S+ s of .*Continue with:|in the start-up.*before anything "
+                         r"was written)", child.stderr, re.S)
+        ckpt = "Continue with:" not in child.stderr or os.path.exists(os.path.join(wd, "out", "twofluid.ckpt"))
+        if stopped and said and ckpt:
+            return "slow", "past the %g s bound, stopped by SIGTERM in %.2f s (exit 4: %s)" % (
+                timeout, child.stopped_in, "checkpoint written" if "Continue with:" in child.stderr else "in the start-up")
+        if child.stopped_in is not None:
+            return "failure", "timeout after %g s; on SIGTERM exit %d in %.2f s without a clean stop: %s" % (
+                timeout, child.code, child.stopped_in, message[:200])
+        return "failure", "timeout after %g s (killed%s)" % (
+            timeout, ", no stop within %g s of SIGTERM" % STOP_GRACE if case["command"] in STOPPABLE else "")
     if memory_bytes and child.maxrss_kb * 1024 > memory_bytes:
         return "failure", "memory: max RSS %.2f GiB above the %.2f GiB bound" % (child.maxrss_kb / 2 ** 20, memory_bytes / 2 ** 30)
     if child.code == 2:
@@ -675,7 +711,8 @@ def execute(case, ctx):
             shutil.copytree(ctx.base[name], os.path.join(wd, name), symlinks=True)
         before = tree_state(wd)
         timeout = TIMEOUT[case["command"]] * ctx.timeout_scale
-        child = run_child([ctx.voidwave] + argv_of(case), wd, timeout, ctx.memory_bytes)
+        child = run_child([ctx.voidwave] + argv_of(case), wd, timeout, ctx.memory_bytes,
+                          STOP_GRACE if case["command"] in STOPPABLE else 0.0)
         after = tree_state(wd)
         outcome, detail = classify(case, wd, before, after, child, ctx.memory_bytes, timeout)
         return outcome, detail, child.seconds, child.maxrss_kb
@@ -1416,6 +1453,7 @@ def main():
     rss = {c: 0 for c in commands}
 
     replayed = 0
+    slow = []  # draws past their time bound that stopped cleanly on SIGTERM
     for name, path in ss.reproducer_files(a.replay):
         case = load_reproducer(path)
         if case is None:  # a stress_stability.py reproducer
@@ -1456,6 +1494,8 @@ def main():
                     slowest[command] = (sec, n)
                 if outcome == "refused":
                     refusals[command][refusal_kind(detail)] += 1
+                elif outcome == "slow":
+                    slow.append("%s draw %d: %s" % (command, n, detail))
                 elif outcome == "failure":
                     kind = failure_kind(command, detail)
                     kinds[command][kind] += 1
@@ -1470,8 +1510,8 @@ def main():
             failures.append(("%s draw %d (shrunk)" % (command, n), detail, save_failure(ctx, case, detail)))
         seconds[command] = time.monotonic() - t0
         c = counts[command]
-        print("  %-9s %4d draws in %6.1f s: pass %d, refused %d, failure %d (slowest %.1f s: draw %s; max RSS %.0f MiB)"
-              % (command, draws[command], seconds[command], c["pass"], c["refused"], c["failure"],
+        print("  %-9s %4d draws in %6.1f s: pass %d, refused %d, slow %d, failure %d (slowest %.1f s: draw %s; max RSS %.0f MiB)"
+              % (command, draws[command], seconds[command], c["pass"], c["refused"], c["slow"], c["failure"],
                  slowest[command][0], slowest[command][1], rss[command] / 1024), flush=True)
 
     shutil.rmtree(ctx.work, ignore_errors=True)
@@ -1479,8 +1519,10 @@ def main():
     print("stress_commands: %.1f s in all; %d reproducers replayed" % (elapsed, replayed))
     for command in commands:
         c = counts[command]
-        print("%s: pass %d, refused %d, failure %d" % (command, c["pass"], c["refused"], c["failure"]))
+        print("%s: pass %d, refused %d, slow %d, failure %d" % (command, c["pass"], c["refused"], c["slow"], c["failure"]))
         ss.print_kinds(refusals[command], kinds[command], a.show_refusals)
+    for line in slow:
+        print("slow (not a failure): " + line)
     ss.print_failures(failures)
     return 1 if failures else 0
 

@@ -13,6 +13,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
 
 namespace voidwave {
 
@@ -41,6 +42,7 @@ struct ColumnIntegrator::Impl {
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
   const SensitivityProblem* sensitivities = nullptr;
+  N_Vector constraints = nullptr;  // phi >= 0 (1.0), v free (0.0)
   N_Vector* ys = nullptr;  // the sensitivities (initial, then at t)
   int sensitivity_count = 0;
   double t = 0.0;
@@ -56,6 +58,7 @@ struct ColumnIntegrator::Impl {
     if (ys) N_VDestroyVectorArray(ys, sensitivity_count);
     if (ls) SUNLinSolFree(ls);
     if (jac) SUNMatDestroy(jac);
+    if (constraints) N_VDestroy(constraints);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -78,6 +81,10 @@ struct ColumnIntegrator::Impl {
   }
 
   int rhs(double tt, N_Vector yy, N_Vector ydot, RhsPart part) {
+    if (options.stop_on_interrupt && interrupted()) {
+      pending = std::make_exception_ptr(IntegrationInterrupted());
+      return -1;  // unrecoverable: SUNDIALS returns at once
+    }
     return guarded([&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
   }
 
@@ -231,6 +238,23 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
   s.y = N_VNew_Serial(n, s.ctx);
   if (!s.y) throw NumericalError("N_VNew_Serial failed");
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(s.y));
+  // phi >= 0 at every step (SUNDIALS' inequality constraints: a step whose solution breaks
+  // one is redone with a smaller step). Without it BDF and RK steps accept phi below zero by
+  // up to the absolute tolerance above a piston bed, and the next steps' right-hand sides
+  // divide by phi + dilute_floor there (issue 19: 9 of 1000 stress draws stopped with phi
+  // at -1e-8 to -4e-8, 3 wrote phi down to -4e-9). The constraint needs a start that
+  // holds it: a negative initial phi (the start-up's steady bed, a checkpoint written from
+  // an interpolated output, both within the tolerance of zero) starts at 0.
+  s.constraints = N_VNew_Serial(n, s.ctx);
+  if (!s.constraints) throw NumericalError("N_VNew_Serial failed");
+  {
+    double* yy = N_VGetArrayPointer(s.y);
+    double* c = N_VGetArrayPointer(s.constraints);
+    for (sunindextype i = 0; i < n; ++i) {
+      c[i] = i % 2 == 0 ? 1.0 : 0.0;  // 1: >= 0; 0: free
+      if (i % 2 == 0 && yy[i] < 0.0) yy[i] = 0.0;
+    }
+  }
   const sunindextype nnz = static_cast<sunindextype>(column.jacobian_row_indices().size());
   if (o.method != TimeMethod::arkode_erk) {
     s.jac = SUNSparseMatrix(n, n, nnz, CSC_MAT, s.ctx);
@@ -256,6 +280,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       // step that would have failed reaches the limit: other runs are unchanged bit for bit.
       s.check(CVodeSetMaxErrTestFails(s.mem, 50), "CVodeSetMaxErrTestFails");
       s.check(CVodeSetMinStep(s.mem, o.min_step), "CVodeSetMinStep");
+      s.check(CVodeSetConstraints(s.mem, s.constraints), "CVodeSetConstraints");
       if (sens) add_sensitivities(s, *sens);
       break;
     case TimeMethod::arkode_imex:
@@ -275,6 +300,8 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       // t = 0.09 s with flag -3; issue 19). 50 lets it recover; it then runs the seed bed at
       // ~10x the cost of cvode-bdf (8707 steps against 857 over 0.5 s, 256 cells).
       s.check(ARKStepSetMaxErrTestFails(s.mem, 50), "ARKStepSetMaxErrTestFails");
+      // (A fixed step cannot be redone smaller: SUNDIALS refuses constraints with it.)
+      if (o.fixed_step <= 0.0) s.check(ARKStepSetConstraints(s.mem, s.constraints), "ARKStepSetConstraints");
       if (o.fixed_step > 0.0) {
         // No step-size adaptivity to fall back on: solve each stage to convergence with a
         // fresh Jacobian.
@@ -292,6 +319,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       if (o.fixed_step <= 0.0) s.check(ERKStepSetMinStep(s.mem, o.min_step), "ERKStepSetMinStep");
       if (o.arkode_order > 0) s.check(ERKStepSetOrder(s.mem, o.arkode_order), "ERKStepSetOrder");
       if (o.fixed_step > 0.0) s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
+      else s.check(ERKStepSetConstraints(s.mem, s.constraints), "ERKStepSetConstraints");
       break;
   }
 }
@@ -310,8 +338,10 @@ void ColumnIntegrator::advance_to(double tout) {
         flag = CVodeGetSens(s.mem, &ts, s.ys), name = "CVodeGetSens";
       }
       break;
-    case TimeMethod::arkode_imex: flag = ARKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ARKStepEvolve"; break;
-    case TimeMethod::arkode_erk: flag = ERKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ERKStepEvolve"; break;
+    case TimeMethod::arkode_imex:
+      flag = ARKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ARKStepEvolve"; break;
+    case TimeMethod::arkode_erk:
+      flag = ERKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ERKStepEvolve"; break;
   }
   if (s.pending) {
     std::exception_ptr e = s.pending;
@@ -335,6 +365,15 @@ void ColumnIntegrator::advance_to(double tout) {
         << " s) or set it to 0 for adaptive steps";
     throw NumericalError(m.str());
   }
+  // The steps keep phi >= 0 (the constraint), but the output at tout is the integrator's
+  // interpolating polynomial between two steps, which may dip below zero by its
+  // interpolation error (measured: -1.7e-15 on a 1000-cell piston bed). The output's phi is
+  // max(phi, 0) where the dip is within the absolute tolerance; a larger negative (a fixed
+  // step, which has no constraint) is left for the caller to see. The integration continues
+  // from its own history, not from this output.
+  double* y = N_VGetArrayPointer(s.y);
+  for (sunindextype i = 0; i < s.column.size(); i += 2)
+    if (y[i] < 0.0 && y[i] >= -s.options.absolute_tolerance) y[i] = 0.0;
 }
 
 double ColumnIntegrator::time() const { return impl_->t; }

@@ -258,6 +258,10 @@ std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, doub
       // by φ/φ0 at 1.8e-8 m/s). A bed within 10 times the criterion is steady for any run
       // (2e-8 m/s moves it 0.2 um in 10 s): keep the last whole second's state.
       if (beads < 1e-7) break;
+      // A bed whose start-up fails at the lid (a stiff P_p throws the surface up in the first
+      // milliseconds, phi reaches packing against the lid: found by tests/stress) is the
+      // refusal below, not a numerical failure: the check sees the last accepted state.
+      if (check) check(in.state_copy());
       throw;
     }
     last = in.state_copy();
@@ -281,6 +285,13 @@ std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRu
   still.piston = {};
   IntegratorOptions o = run.integrator;
   o.method = TimeMethod::cvode_bdf;
+  // The start-up's criterion, max |v| < 1e-8 m/s, needs tolerances that resolve it: the
+  // run's own may be looser (up to atol 1e-3, rtol 1e-2), and at atol 1e-3 the start-up of
+  // a stiff bed blew up to |v| ~ 1e10 m/s at its surface (found by tests/stress). It runs at
+  // most at the defaults, 1e-6 and 1e-9 (IntegratorOptions); tighter run tolerances hold.
+  const IntegratorOptions defaults;
+  o.relative_tolerance = std::min(o.relative_tolerance, defaults.relative_tolerance);
+  o.absolute_tolerance = std::min(o.absolute_tolerance, defaults.absolute_tolerance);
   return steady_bed(TwoFluidColumn(still), run.uniform_solid_fraction, run.solid_height, o, check);
 }
 
@@ -382,6 +393,9 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
   // Checkpoints every `every` outputs (twofluid_run_from_scene checked the whole multiple).
   const long every = run.checkpoint_interval > 0.0 ? std::lround(run.checkpoint_interval / run.output_interval) : 0;
   auto time_of = [&](long k) { return std::min(static_cast<double>(k) * run.output_interval, run.end_time); };
+  // A signal stops the start-up or an output interval at the next right-hand side.
+  IntegratorOptions options = run.integrator;
+  options.stop_on_interrupt = true;
 
   TwoFluidResult result;
   std::string fields, probes;  // the CSV files' full contents so far
@@ -441,7 +455,9 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     const StateCheck fits = [&](const std::vector<double>& state) {
       require_steady_bed_fits(column, state, run.source);
     };
-    y = initial_state(column, run, fits);  // steady_bed checked every state it returns
+    TwoFluidRun stoppable = run;
+    stoppable.integrator = options;
+    y = initial_state(column, stoppable, fits);  // steady_bed checked every state it returns
     volume0 = column.particle_volume(y.data());
     fields = files.csv_header +
              "# time [s], height [m] above the mean piston position (lab frame), "
@@ -466,16 +482,33 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
   };
   if (every > 0 && files.restart.empty()) save(0, true, finished, y);
 
-  auto in = std::make_unique<ColumnIntegrator>(column, y, time_of(k0), run.integrator);
+  auto in = std::make_unique<ColumnIntegrator>(column, y, time_of(k0), options);
+  std::vector<double> last_output = y;  // the state written at time_of(k)
   long k = k0;
+  // SIGINT/SIGTERM: a checkpoint at output k (unless a scheduled one is already there).
+  auto stop_at_last_output = [&] {
+    IntegratorStats so_far = finished;
+    so_far += in->stats();
+    if (!(every > 0 && k % every == 0)) save(k, false, so_far, last_output);
+    result.interrupted = true;
+  };
   while (k < n_out) {
     ++k;
     const double t = time_of(k);
-    in->advance_to(t);
+    try {
+      in->advance_to(t);
+    } catch (const IntegrationInterrupted&) {
+      // A signal within the interval (which may take minutes at tight tolerances): stop at
+      // the last output, as if the signal had come right after it.
+      --k;
+      stop_at_last_output();
+      break;
+    }
     const double* state = in->state();
     check_state(column, run, t, state);
     check_particle_volume(t, column.particle_volume(state), volume0);
     write(t, state);
+    last_output.assign(state, state + column.size());
     if (progress) progress(t);
     if (k == n_out) break;
     if (every > 0 && k % every == 0) {
@@ -484,19 +517,16 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
       finished += in->stats();
       y = in->state_copy();
       save(k, true, finished, y);
-      in = std::make_unique<ColumnIntegrator>(column, y, t, run.integrator);
+      in = std::make_unique<ColumnIntegrator>(column, y, t, options);
     }
     if (interrupted()) {
-      IntegratorStats so_far = finished;
-      so_far += in->stats();
-      if (!(every > 0 && k % every == 0)) save(k, false, so_far, in->state_copy());
-      result.interrupted = true;
+      stop_at_last_output();
       break;
     }
   }
   result.stats = finished;
   result.stats += in->stats();
-  result.final_state = in->state_copy();
+  result.final_state = last_output;
   result.end_time = time_of(k);
   if (!result.interrupted) {
     if (every > 0)

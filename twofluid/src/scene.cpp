@@ -71,6 +71,25 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
       << "): a continuum model needs at least 10; raise particles.count or narrow the channel";
     throw InputError(m.str());
   }
+  // The same for a periodic column's length, its longest wave (found by the stress tester:
+  // twofluid.length = 5e-324 m gave cells of zero width and a NaN state at t = 0).
+  if (p.boundary == Boundary::periodic && p.length < 10.0 * p.suspension.particle_diameter) {
+    std::ostringstream m;
+    m << scene.source() << ": twofluid.length = " << p.length << " m is "
+      << p.length / p.suspension.particle_diameter << " bead diameters (particles.diameter = "
+      << p.suspension.particle_diameter << " m): a periodic column's length is its longest wave, and "
+      << "a continuum model needs at least 10 beads across it; allowed twofluid.length >= "
+      << 10.0 * p.suspension.particle_diameter << " m";
+    throw InputError(m.str());
+  }
+  // Above a piston bed phi = 0: the forces per particle divide by phi + dilute_floor, and
+  // with no floor the empty cells' particle velocity is 0/0 (found by the stress tester:
+  // CVODE flag -9 at t = 0).
+  if (p.boundary == Boundary::piston && !(p.dilute_floor > 0.0))
+    throw InputError(scene.source() + ": twofluid.dilute_floor = 0 on a piston bed: the particle "
+                     "velocity of the empty cells above the bed is undefined (the forces per particle "
+                     "divide by phi + dilute_floor); allowed (0, 0.01], default 1e-6 (0 only with "
+                     "twofluid.boundary = \"periodic\")");
   if (p.boundary == Boundary::piston && p.length < 1.2 * bed_height) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.length = " << p.length
@@ -140,6 +159,7 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   }
   r.source = scene.source();
   require_stable_fixed_step(r, scene.source());
+  require_resolvable_rates(r, scene.source());
   return r;
 }
 

@@ -96,8 +96,10 @@ class TwoFluidColumn {
   double face(int i) const { return (i + 1) * h_; }  // where v_i lives
   void set_source(ManufacturedSource s) { source_ = std::move(s); }
 
-  // dy/dt at drive d. Returns 0, or 1 (recoverable: phi < -1e-8, phi >= packing, or a
-  // non-finite value), never throws.
+  // dy/dt at drive d. Returns 0, or 1 (recoverable: phi >= packing, or a non-finite value),
+  // never throws. A slightly negative phi (a Newton iterate; the steps themselves keep
+  // phi >= 0, integrator.cpp) is evaluated as it is: the closures are smooth there and the
+  // forces per particle divide by max(phi, 0) + dilute_floor.
   template <class T>
   int rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part = RhsPart::all) const;
   int rhs(double t, const double* y, double* ydot, RhsPart part = RhsPart::all) const;

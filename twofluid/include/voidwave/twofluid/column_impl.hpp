@@ -62,7 +62,7 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
   const double h = h_;
   for (int i = 0; i < n; ++i) {
     const double phi = detail::value_of(y[2 * i]), v = detail::value_of(y[2 * i + 1]);
-    if (!(phi > -1e-8) || !(phi < p_.closures.packing_fraction) || !std::isfinite(v)) return 1;
+    if (!(phi < p_.closures.packing_fraction) || !std::isfinite(v)) return 1;
   }
   // Padded copies with G ghosts each side. Ghosts: periodic wrap; piston: cells mirrored
   // about z = 0 and z = L, v odd about the walls (face -1 at z = 0 and face n-1 at z = L

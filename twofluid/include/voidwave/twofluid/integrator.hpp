@@ -6,6 +6,7 @@
 // exceptions never cross the C boundary: callbacks catch them, return -1, and the
 // integrator rethrows after the SUNDIALS call. Every SUNDIALS call is checked.
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +31,17 @@ struct IntegratorOptions {
   double min_step = 1e-14;
   double fixed_step = 0.0;           // ARKODE only: > 0 fixes the step [s] (order studies)
   int arkode_order = 0;              // ARKODE method order; 0: SUNDIALS default
+  // true: every right-hand side evaluation polls interrupted() (common/interrupt.hpp) and
+  // advance_to throws IntegrationInterrupted at the first after a signal, so that a run
+  // stops within one evaluation however long its output interval (run_twofluid).
+  bool stop_on_interrupt = false;
+};
+
+// Thrown by advance_to when stop_on_interrupt is set and SIGINT/SIGTERM arrived; the
+// integrator is then at an arbitrary step, not at the target: use the last output.
+class IntegrationInterrupted : public std::runtime_error {
+ public:
+  IntegrationInterrupted() : std::runtime_error("integration interrupted by a signal") {}
 };
 
 struct IntegratorStats {

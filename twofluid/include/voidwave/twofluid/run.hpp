@@ -69,8 +69,16 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene);
 // range, above the bound; called by twofluid_run_from_scene (fixed_step.cpp).
 inline constexpr double kExplicitStabilityLimit = 2.0;
 double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y,
-                         RhsPart part);
+                         RhsPart part, int* row = nullptr);  // row: where the largest sum is
 void require_stable_fixed_step(const TwoFluidRun& run, const std::string& source);
+// Any method: the same radius must stay below 1 / integrator.min_step. Above it the model
+// has dynamics faster than the smallest step the integrator may take, and the start from a
+// sharp bed excites them (found by tests/stress: a divergent mu_p of 1.7e15 Pa s in the bed,
+// radius 2.2e14 1/s, stopped CVODE at h = 1e-14 s after 5 us; dilute_floor = 1e-12, radius
+// 1.2e15 1/s in the empty cells, stopped ARK-IMEX; the passing draws of the same run had
+// radii up to 1.2e13 1/s, the seed bed 1.1e9 1/s). Throws InputError naming `source`, where
+// the rate is and the keys that set it; called by twofluid_run_from_scene.
+void require_resolvable_rates(const TwoFluidRun& run, const std::string& source);
 
 // The output files of a run are held in memory until it ends (fields.csv: a row of ~56 B
 // per cell and output, measured on the seed run; the string may hold twice that while it
@@ -90,7 +98,8 @@ using StateCheck = std::function<void(const std::vector<double>&)>;
 std::vector<double> steady_bed(const TwoFluidColumn& unforced, double phi0, double solid_height,
                                const IntegratorOptions& options, const StateCheck& check = {});
 
-// The periodic column's cosine state, or the piston bed's steady_bed (check: as there).
+// The periodic column's cosine state, or the piston bed's steady_bed (check: as there; with
+// cvode-bdf at tolerances no looser than the defaults, whatever the run's).
 std::vector<double> initial_state(const TwoFluidColumn& column, const TwoFluidRun& run,
                                   const StateCheck& check = {});
 // Throws InputError (naming `source` and twofluid.length) when the start-up's steady piston
