@@ -19,7 +19,7 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
   c->app->add_option("runs", c->runs, "run directories (scene.toml, fields.csv, probes.csv)")
       ->required();
   c->app
-      ->add_option("--method", c->options.method,
+      ->add_option("--method", c->method,
                    "stress (DEM stress, §8), response (forced harmonic, §6), waveform (§7)")
       ->check(CLI::IsMember({"stress", "response", "waveform"}));
   c->app->add_option("--out", c->out, "closures file to write (default closures.toml)");
@@ -33,7 +33,7 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
                    "starting value KEY=VALUE, e.g. closures.particle_pressure.slope=3")
       ->allow_extra_args(false);
   c->app
-      ->add_option("--packing", c->options.packing,
+      ->add_option("--packing", c->packing,
                    "phi_max of the closures: measured (default: the DEM runs' settled packing, "
                    "PHYSICS.md §4) or scene (closures.packing_fraction)")
       ->check(CLI::IsMember({"measured", "scene"}));
@@ -59,6 +59,8 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
 
 int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   fitting::RunFitOptions o = c.options;
+  o.method = fitting::fit_method_from_name(c.method);
+  o.packing = fitting::packing_choice_from_name(c.packing);
   // One --discard and --max-iterations for whichever method runs.
   if (c.app->count("--discard")) o.response.discard = o.waveform.discard = o.stress.discard;
   o.response.solver.max_iterations = o.waveform.solver.max_iterations =
@@ -73,14 +75,14 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
         << std::flush;
   };
   o.response.solver.on_iteration = o.waveform.solver.on_iteration = o.stress.solver.on_iteration;
-  err << "fit: method " << o.method << ", " << c.runs.size() << " run(s)\n";
+  err << "fit: method " << to_string(o.method) << ", " << c.runs.size() << " run(s)\n";
   const fitting::FitResult r = fitting::fit_run_directories({c.runs.begin(), c.runs.end()}, o);
   fitting::write_closures_file(c.out, r);
   if (c.print) {
     out << fitting::closures_toml(r);
     return 0;
   }
-  out << "voidwave fit (" << r.method << "): " << r.family.pressure_name() << " P_p, "
+  out << "voidwave fit (" << to_string(r.method) << "): " << r.family.pressure_name() << " P_p, "
       << r.family.viscosity_name() << " mu_p; " << r.residuals.count << " residuals, "
       << r.residuals.iterations << " iterations, reduced chi^2 " << std::setprecision(4)
       << r.residuals.reduced_chi_square << "\n";

@@ -19,6 +19,7 @@ struct FitCommand {
   std::vector<std::string> runs;
   std::string out = "closures.toml";
   bool print = false;
+  std::string method = "stress", packing = "measured";  // parsed into options by run_fit_command
   fitting::RunFitOptions options;
 };
 

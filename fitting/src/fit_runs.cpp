@@ -26,12 +26,35 @@ double measured_packing(const RunDirectory& run) {
 
 }  // namespace
 
+std::string to_string(FitMethod m) {
+  switch (m) {
+    case FitMethod::stress: return "stress";
+    case FitMethod::response: return "response";
+    case FitMethod::waveform: return "waveform";
+  }
+  return "?";
+}
+
+FitMethod fit_method_from_name(const std::string& name, const std::string& option) {
+  for (FitMethod m : kFitMethods)
+    if (to_string(m) == name) return m;
+  throw InputError(option + " " + name + ": allowed stress, response, waveform");
+}
+
+std::string to_string(PackingChoice p) { return p == PackingChoice::measured ? "measured" : "scene"; }
+
+PackingChoice packing_choice_from_name(const std::string& name) {
+  for (PackingChoice p : {PackingChoice::measured, PackingChoice::scene})
+    if (to_string(p) == name) return p;
+  throw InputError("--packing " + name + ": allowed measured, scene");
+}
+
 std::pair<double, std::string> choose_packing_fraction(const std::vector<RunDirectory>& runs,
-                                                       const std::string& mode) {
+                                                       PackingChoice mode) {
   const double scene = runs.front().scene.number("closures.packing_fraction");
   std::ostringstream what;
   what.precision(4);
-  if (mode == "measured") {
+  if (mode == PackingChoice::measured) {
     double sum = 0.0;
     int n = 0;
     for (const RunDirectory& r : runs)
@@ -50,10 +73,6 @@ std::pair<double, std::string> choose_packing_fraction(const std::vector<RunDire
 
 FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
                               const RunFitOptions& o) {
-  if (o.method != "stress" && o.method != "response" && o.method != "waveform")
-    throw InputError("--method " + o.method + ": choose one of stress, response, waveform");
-  if (o.packing != "measured" && o.packing != "scene")
-    throw InputError("--packing " + o.packing + ": choose one of measured, scene");
   std::vector<RunDirectory> runs;
   for (const auto& d : dirs) runs.push_back(RunDirectory::read(d));
   require_same_suspension(runs);
@@ -91,8 +110,8 @@ FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
     }
   }
   FitResult r = [&] {
-    if (o.method == "stress") return fit_stress(runs, family, initial, o.stress);
-    if (o.method == "response") {
+    if (o.method == FitMethod::stress) return fit_stress(runs, family, initial, o.stress);
+    if (o.method == FitMethod::response) {
       std::vector<ResponseData> data;
       for (const RunDirectory& run : runs) data.push_back(read_response_data(run, o.response));
       return fit_response(data, family, initial, o.response);

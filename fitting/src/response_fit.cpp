@@ -129,7 +129,7 @@ namespace {
 // One fit of the linear model to `data` (the Ceres solve and the residual summary).
 FitResult fit_linear_response(const std::vector<ResponseData>& data, const ClosureFamily& family,
                               const std::vector<double>& initial, const ResponseFitOptions& o) {
-  FitResult r = detail::empty_result("response", family, initial);
+  FitResult r = detail::empty_result(FitMethod::response, family, initial);
   int m = 0;
   for (const ResponseData& d : data) m += 2 * static_cast<int>(d.heights.size());
   auto model = [&](const std::vector<double>& p, double* res) {

@@ -200,7 +200,7 @@ std::string closures_toml(const FitResult& r) {
   std::ostringstream o;
   const std::size_t n = r.values.size();
   const int np = r.family.pressure_parameters();
-  o << "# voidwave fit --method " << r.method
+  o << "# voidwave fit --method " << to_string(r.method)
     << ": fitted closures P_p(phi), mu_p(phi) (PHYSICS.md §5)\n"
     << "# [closures] holds only the parameters these data determine (see [fit].warnings); read it "
        "with\n"
@@ -231,7 +231,7 @@ std::string closures_toml(const FitResult& r) {
   auto row = [&](const Eigen::MatrixXd& m, std::size_t i) {
     return toml_array(n, [&](std::size_t j) { return toml_number(m(i, j)); });
   };
-  o << "\n[fit]\nmethod = " << toml_string(r.method)
+  o << "\n[fit]\nmethod = " << toml_string(to_string(r.method))
     << "\nconverged = " << (r.converged ? "true" : "false")
     << "\npressure_model = " << toml_string(r.family.pressure_name())
     << "\nviscosity_model = " << toml_string(r.family.viscosity_name())

@@ -72,7 +72,7 @@ void check_initial(const ClosureFamily& family, const std::vector<double>& initi
                        " is out of range: allowed (0, inf)");
 }
 
-FitResult empty_result(const std::string& method, const ClosureFamily& family,
+FitResult empty_result(FitMethod method, const ClosureFamily& family,
                        const std::vector<double>& initial) {
   check_initial(family, initial);
   FitResult r{method,  family,  family.parameter_keys(),
@@ -121,7 +121,7 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
                          "): the values are the last iterate, not a minimum; raise the limit");
   } else if (summary.termination_type != ceres::CONVERGENCE) {
     std::ostringstream m;
-    m << "the " << r.method << " fit did not converge (" << r.residuals.termination << " after "
+    m << "the " << to_string(r.method) << " fit did not converge (" << r.residuals.termination << " after "
       << r.residuals.iterations << " iterations, cost " << summary.initial_cost << " -> "
       << summary.final_cost << "): " << summary.message
       << "; no closures file written. Check the starting values and the family, or raise the "

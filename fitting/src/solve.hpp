@@ -20,7 +20,7 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
 // Lower bound 1e-6 x the starting value on every parameter (every family's are positive).
 void add_parameter_blocks(ceres::Problem& problem, std::vector<double>& values);
 
-FitResult empty_result(const std::string& method, const ClosureFamily& family,
+FitResult empty_result(FitMethod method, const ClosureFamily& family,
                        const std::vector<double>& initial);
 
 void check_options(const SolverOptions& o);

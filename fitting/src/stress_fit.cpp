@@ -117,7 +117,7 @@ FitResult fit_stress(const StressData& d, const ClosureFamily& family,
                      const std::vector<double>& initial, const StressFitOptions& o) {
   std::string error;
   if (!o.is_valid(&error)) throw InputError("stress fit options: " + error);
-  FitResult r = detail::empty_result("stress", family, initial);
+  FitResult r = detail::empty_result(FitMethod::stress, family, initial);
   if (d.size() <= static_cast<std::size_t>(family.size()))
     throw InputError("stress fit: " + std::to_string(d.size()) + " samples for " +
                      std::to_string(family.size()) + " parameters");

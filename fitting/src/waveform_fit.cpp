@@ -184,7 +184,7 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   std::string error;
   if (!o.is_valid(&error)) throw InputError("waveform fit options: " + error);
   if (data.empty()) throw InputError("waveform fit: no data");
-  FitResult r = detail::empty_result("waveform", family, initial);
+  FitResult r = detail::empty_result(FitMethod::waveform, family, initial);
   int m = 0;
   for (const WaveformData& d : data) {
     if (d.probe_heights != d.run.probe_heights)

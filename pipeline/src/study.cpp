@@ -41,8 +41,7 @@ std::vector<std::string> with_sets(std::vector<std::string> args,
 
 // The base scene: the user's (or the built-in CFD-DEM seed), the size's keys, --set last.
 Scene base_scene(const StudyRequest& c, const StudySize& size) {
-  if (c.closures_from != "stress" && c.closures_from != "response" && c.closures_from != "waveform")
-    throw InputError("--closures-from " + c.closures_from + ": allowed stress, response, waveform");
+  fitting::fit_method_from_name(c.closures_from, "--closures-from");  // refuses any other name
   if (c.study == StudyKind::linear && !(c.linear_swing > 0.0 && c.linear_swing < 1.0))
     throw InputError("--linear-swing " + fmt(c.linear_swing) +
                      " is out of range: allowed (0, 1) (the piston velocity amplitude over U; at 1 "
@@ -224,7 +223,7 @@ Regime regime_of(const Study& s, const Case& k) {
   Regime g;
   std::vector<fitting::RunDirectory> runs;
   for (const DemRun* r : k.members) runs.push_back(fitting::RunDirectory::read(r->dir));
-  g.packing = fitting::choose_packing_fraction(runs, "measured").first;
+  g.packing = fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured).first;
   const Suspension su = suspension_from_scene(s.base);
   g.minimum_fluidization = minimum_fluidization_velocity(su, closures_from_scene(s.base, su), g.packing);
   const double v = 2.0 * std::numbers::pi * k.frequency * k.amplitude;
@@ -290,10 +289,11 @@ void fit_phase(Study& s, Steps& steps, std::ostream& err) {
   std::vector<std::string> fit_dirs, fit_hashes;
   for (const DemRun& r : s.runs)
     if (r.frequency != s.held) fit_dirs.push_back(r.dir.string()), fit_hashes.push_back(r.hash);
-  for (const std::string method : {"stress", "response", "waveform"}) {
+  for (const fitting::FitMethod m : fitting::kFitMethods) {
+    const std::string method = to_string(m);  // the step's, the file's and the report's name
     // The solver fits (each iteration integrates the model) are capped by the size; the
     // stress fit (automatic differentiation, milliseconds) keeps fit's own limit.
-    const int iterations = method == "stress" ? 100 : s.size.fit_iterations;
+    const int iterations = m == fitting::FitMethod::stress ? 100 : s.size.fit_iterations;
     const std::string key = fnv1a_hex(method + join(fit_hashes, ",") + tag(s.size.discard) +
                                       "contact,constant" + std::to_string(iterations));
     const fs::path dir = s.root / "fits" / (method + "-" + key);
@@ -324,8 +324,8 @@ void fit_phase(Study& s, Steps& steps, std::ostream& err) {
   // response, waveform (the report says so).
   std::string used = s.request.closures_from;
   if (!s.fits[used].ok) {
-    for (const std::string m : {"stress", "response", "waveform"})
-      if (s.fits[m].ok) {
+    for (const fitting::FitMethod fm : fitting::kFitMethods)
+      if (const std::string m = to_string(fm); s.fits[m].ok) {
         s.fallback_note = "the " + used + " fit (--closures-from) failed (" + s.fits[used].failure +
                           "); the models use the " + m + " fit instead";
         used = m;

@@ -81,15 +81,18 @@ TEST(Fitting, PackingFractionIsTheDemRunsOwnSettledPacking) {
   using fitting::RunDirectory;
   const std::vector<RunDirectory> runs{RunDirectory::read(a), RunDirectory::read(b), RunDirectory::read(c)};
   const double scene = runs.front().scene.number("closures.packing_fraction");
-  const auto [measured, why] = fitting::choose_packing_fraction(runs, "measured");
+  const auto [measured, why] = fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured);
   EXPECT_DOUBLE_EQ(measured, 0.5 * (0.544 + 0.548));
   EXPECT_NE(why.find("mean of 2 of 3 run(s)"), std::string::npos) << why;
-  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction(runs, "scene").first, scene);
-  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction({RunDirectory::read(c)}, "measured").first, scene);
-  fitting::RunFitOptions o;
-  o.packing = "densest";
-  const std::string m = message_of<InputError>([&] { fitting::fit_run_directories({a}, o); });
-  EXPECT_NE(m.find("--packing densest: choose one of measured, scene"), std::string::npos) << m;
+  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction(runs, fitting::PackingChoice::scene).first, scene);
+  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction({RunDirectory::read(c)}, fitting::PackingChoice::measured).first, scene);
+  const std::string m = message_of<InputError>([&] { fitting::packing_choice_from_name("densest"); });
+  EXPECT_NE(m.find("--packing densest: allowed measured, scene"), std::string::npos) << m;
+  EXPECT_EQ(fitting::packing_choice_from_name("scene"), fitting::PackingChoice::scene);
+  for (const fitting::FitMethod fm : fitting::kFitMethods)
+    EXPECT_EQ(fitting::fit_method_from_name(to_string(fm)), fm);
+  const std::string b2 = message_of<InputError>([&] { fitting::fit_method_from_name("guess", "--closures-from"); });
+  EXPECT_NE(b2.find("--closures-from guess: allowed stress, response, waveform"), std::string::npos) << b2;
   for (const fs::path& d : {a, b, c}) fs::remove_all(d);
 }
 

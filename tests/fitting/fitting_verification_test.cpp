@@ -21,7 +21,7 @@ using testing::digits;
 
 void report(const fitting::FitResult& r, const std::vector<double>& truth) {
   for (std::size_t i = 0; i < truth.size(); ++i)
-    std::cout << r.method << ": " << r.keys[i] << " = " << std::setprecision(8) << r.values[i]
+    std::cout << to_string(r.method) << ": " << r.keys[i] << " = " << std::setprecision(8) << r.values[i]
               << " +- " << std::setprecision(3) << r.standard_errors[i] << " (truth " << truth[i]
               << ", " << (r.values[i] - truth[i]) / r.standard_errors[i] << " sigma, digits "
               << digits(r.values[i], truth[i]) << ")\n";

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <nvector/nvector_serial.h>
 #include <sstream>
 #include <sundials/sundials_context.h>
@@ -16,6 +17,11 @@
 #include "voidwave/common/interrupt.hpp"
 
 namespace voidwave {
+
+// ARKODE's limit on the step's retries for the phi >= 0 constraint (default 10), raised as
+// the error-test limit is below: a step beside an emptying cell may need more (found by
+// tests/stress: ARK-IMEX and ERK runs stopped with flag -19, ARK_CONSTR_FAIL).
+constexpr int kMaxConstraintFails = 50;
 
 TimeMethod time_method_from_name(std::string_view name) {
   if (name == "cvode-bdf") return TimeMethod::cvode_bdf;
@@ -163,6 +169,23 @@ std::string state_summary(const TwoFluidColumn& c, const double* y, double t) {
     << " m) and its largest |v| = " << std::abs(y[2 * fast + 1]) << " m/s at z = " << c.face(fast) << " m";
   return m.str();
 }
+// A step the phi >= 0 constraint could not accept (ARK_CONSTR_FAIL, CV_CONSTR_FAIL): the cell
+// that the rate at the last accepted state empties fastest, phi / (-dphi/dt).
+std::string fastest_emptying(const TwoFluidColumn& c, const double* y, double t) {
+  std::vector<double> rate(static_cast<std::size_t>(c.size()));
+  if (c.rhs(t, y, rate.data()) != 0) return "";
+  int worst = -1;
+  double shortest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < c.cells(); ++i)
+    if (rate[2 * i] < 0.0 && y[2 * i] / -rate[2 * i] < shortest) shortest = y[2 * i] / -rate[2 * i], worst = i;
+  if (worst < 0) return "";
+  std::ostringstream m;
+  m << "; the rate there empties cell " << worst << " (z = " << c.cell_centre(worst) << " m, phi = " << y[2 * worst]
+    << ", dphi/dt = " << rate[2 * worst] << " 1/s, v below and above " << (worst > 0 ? y[2 * worst - 1] : 0.0)
+    << " and " << y[2 * worst + 1] << " m/s) in " << shortest << " s";
+  return m.str();
+}
+
 // CVODE's step that failed its error test (CV_ERR_FAILURE): the component with the largest
 // weighted local error estimate (the one the test failed on), for failure messages.
 std::string worst_local_error(const Impl& s) {
@@ -301,7 +324,10 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       // ~10x the cost of cvode-bdf (8707 steps against 857 over 0.5 s, 256 cells).
       s.check(ARKStepSetMaxErrTestFails(s.mem, 50), "ARKStepSetMaxErrTestFails");
       // (A fixed step cannot be redone smaller: SUNDIALS refuses constraints with it.)
-      if (o.fixed_step <= 0.0) s.check(ARKStepSetConstraints(s.mem, s.constraints), "ARKStepSetConstraints");
+      if (o.fixed_step <= 0.0) {
+        s.check(ARKStepSetConstraints(s.mem, s.constraints), "ARKStepSetConstraints");
+        s.check(ARKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails), "ARKStepSetMaxNumConstrFails");
+      }
       if (o.fixed_step > 0.0) {
         // No step-size adaptivity to fall back on: solve each stage to convergence with a
         // fresh Jacobian.
@@ -319,7 +345,10 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       if (o.fixed_step <= 0.0) s.check(ERKStepSetMinStep(s.mem, o.min_step), "ERKStepSetMinStep");
       if (o.arkode_order > 0) s.check(ERKStepSetOrder(s.mem, o.arkode_order), "ERKStepSetOrder");
       if (o.fixed_step > 0.0) s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
-      else s.check(ERKStepSetConstraints(s.mem, s.constraints), "ERKStepSetConstraints");
+      else {
+        s.check(ERKStepSetConstraints(s.mem, s.constraints), "ERKStepSetConstraints");
+        s.check(ERKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails), "ERKStepSetMaxNumConstrFails");
+      }
       break;
   }
 }
@@ -357,6 +386,7 @@ void ColumnIntegrator::advance_to(double tout) {
            "packing, use a diverging family) or too coarse a grid for the gradients";
     if (flag == -1) m << ": more than max_steps steps (stiff or very long run)";
     m << "; " << state_summary(s.column, N_VGetArrayPointer(s.y), s.t);
+    if (flag == ARK_CONSTR_FAIL || flag == CV_CONSTR_FAIL) m << fastest_emptying(s.column, N_VGetArrayPointer(s.y), s.t);
     if (s.options.method == TimeMethod::cvode_bdf && flag == CV_ERR_FAILURE) m << worst_local_error(s);
     if (s.options.fixed_step > 0.0)
       m << "; with the fixed step twofluid.fixed_step = " << s.options.fixed_step

@@ -175,8 +175,15 @@ struct HyperbolicityScan {
   bool hyperbolic() const { return min_margin >= 0.0; }
 };
 
+// The three fits (PHYSICS.md §6–§8), by their command-line names.
+enum class FitMethod { stress, response, waveform };
+inline constexpr FitMethod kFitMethods[] = {FitMethod::stress, FitMethod::response, FitMethod::waveform};
+std::string to_string(FitMethod m);                 // "stress", "response", "waveform"
+// InputError "OPTION NAME: allowed stress, response, waveform" for any other name.
+FitMethod fit_method_from_name(const std::string& name, const std::string& option = "--method");
+
 struct FitResult {
-  std::string method;  // stress, response, waveform
+  FitMethod method = FitMethod::stress;
   ClosureFamily family;
   std::vector<std::string> keys;                         // scene keys of the parameters
   std::vector<double> initial, values, standard_errors;  // standard error NaN: not determined
@@ -300,8 +307,13 @@ namespace voidwave::fitting {
 
 // --- run directories to closures (what `voidwave fit` calls) ----------------------------
 
+// Where φ_max of the fitted closures comes from (RunFitOptions::packing).
+enum class PackingChoice { measured, scene };
+std::string to_string(PackingChoice p);                       // "measured", "scene"
+PackingChoice packing_choice_from_name(const std::string& name);  // InputError naming the choices
+
 struct RunFitOptions {
-  std::string method = "stress";   // stress, response, waveform
+  FitMethod method = FitMethod::stress;
   std::string pressure_model;      // empty: the first run's scene's
   std::string viscosity_model;     // empty: the first run's scene's
   std::vector<std::string> start;  // "closures.particle_pressure.slope=3": starting values
@@ -310,15 +322,15 @@ struct RunFitOptions {
   // the mean over the runs, in the W-slab definition of their fields) and falls back to the
   // scene's closures.packing_fraction for runs without one (twofluid, no settle phase);
   // "scene" always takes the scene's.
-  std::string packing = "measured";
+  PackingChoice packing = PackingChoice::measured;
   StressFitOptions stress;
   ResponseFitOptions response;
   WaveformFitOptions waveform;
 };
-// φ_max for a fit of `runs` (RunFitOptions::packing: "measured" or "scene") and a sentence
-// saying where it came from (closures.toml [provenance] packing_fraction).
+// φ_max for a fit of `runs` (RunFitOptions::packing) and a sentence saying where it came
+// from (closures.toml [provenance] packing_fraction).
 std::pair<double, std::string> choose_packing_fraction(const std::vector<RunDirectory>& runs,
-                                                       const std::string& mode);
+                                                       PackingChoice mode);
 // Reads the runs (one suspension), fits, adds provenance and physical sanity.
 FitResult fit_run_directories(const std::vector<std::filesystem::path>& dirs,
                               const RunFitOptions& options);

@@ -136,8 +136,11 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
     auto mass_flux = [&](int i) -> T {
       if (!periodic && (i == -1 || i == n - 1)) return T(0.0);
       if (p_.scheme == Scheme::muscl) {
+        // The limited face value lies in [0, 2 phi_upwind] in exact arithmetic; rounding can
+        // leave it at -1e-138 beside an empty cell, an outflow from phi = 0 that no step of
+        // the phi >= 0 constraint can accept (ARK_CONSTR_FAIL, found by tests/stress).
         const T face = V[i] >= 0.0 ? P[i] + 0.5 * van_leer_slope(i) : P[i + 1] - 0.5 * van_leer_slope(i + 1);
-        return face * V[i];
+        return (face > 0.0 ? face : T(0.0)) * V[i];
       }
       return at_face(P, i) * V[i];
     };
