@@ -30,18 +30,22 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
       "several runs: DIR/ensemble beside the first run, DIR its parent directory)");
   an->add_option("--cycles-per-block", a->options.statistics.cycles_per_block,
                  "whole forcing cycles per block of the block bootstrap (default 2)");
-  an->add_option("--resamples", a->options.statistics.resamples, "block-bootstrap resamples (default 200)");
+  an->add_option("--resamples", a->options.statistics.resamples,
+                 "block-bootstrap resamples (default 200)");
   an->add_option("--discard", a->options.discard, "initial transient left out [s] (default 2)");
   an->add_option("--bins", a->options.phase_bins, "phase bins per forcing cycle (default 20)");
   an->add_option("--frequency", a->options.frequency,
                  "reference frequency [Hz] (default: base.frequency; needed for a still bed)");
-  an->add_option("--fit-bottom", a->options.fit_bottom,
-                 "lowest height of the spatial wave fit [m] (default 0.02: above the piston's near field)");
-  an->add_option("--dispersion-lags", a->options.dispersion_min_lag,
-                 "shortest lag of the dispersion fit [s] (default 1; the longest is a third of the record)");
-  an->add_option("--frames", a->frames,
-                 "START:STEP:COUNT: write the snapshots nearest to these times (s after the first) as "
-                 "analysis/frame_K.csv, for figures");
+  an->add_option(
+      "--fit-bottom", a->options.fit_bottom,
+      "lowest height of the spatial wave fit [m] (default 0.02: above the piston's near field)");
+  an->add_option(
+      "--dispersion-lags", a->options.dispersion_min_lag,
+      "shortest lag of the dispersion fit [s] (default 1; the longest is a third of the record)");
+  an->add_option(
+      "--frames", a->frames,
+      "START:STEP:COUNT: write the snapshots nearest to these times (s after the first) as "
+      "analysis/frame_K.csv, for figures");
   an->add_flag("--json", a->json, "print the summary as JSON");
 }
 
@@ -71,10 +75,8 @@ int run_analyze_command(const AnalyzeCommand& c, std::ostream& out) {
   const bool ensemble = dirs.size() > 1 || !c.ensemble_out.empty();
   std::filesystem::path ensemble_dir = c.ensemble_out;
   if (ensemble && ensemble_dir.empty()) {
-    const std::filesystem::path first =
-        std::filesystem::absolute(dirs.front()).lexically_normal();
-    ensemble_dir =
-        (first.has_filename() ? first : first.parent_path()).parent_path() / "ensemble";
+    const std::filesystem::path first = std::filesystem::absolute(dirs.front()).lexically_normal();
+    ensemble_dir = (first.has_filename() ? first : first.parent_path()).parent_path() / "ensemble";
   }
   const nlohmann::json e =
       ensemble ? analyze_ensemble(dirs, summaries, ensemble_dir) : nlohmann::json();
@@ -89,19 +91,20 @@ int run_analyze_command(const AnalyzeCommand& c, std::ostream& out) {
     const nlohmann::json& j = summaries[m];
     if (dirs.size() > 1) out << dirs[m].string() << ":\n";
     for (const auto& p : j["probes"])
-      out << "probe " << fmt(p["height"]) << " m: peak frequency " << fmt(p["peak_frequency_solid_fraction"])
-          << " Hz (solid fraction), " << fmt(p["peak_frequency_particle_velocity"]) << " Hz (velocity), "
+      out << "probe " << fmt(p["height"]) << " m: peak frequency "
+          << fmt(p["peak_frequency_solid_fraction"]) << " Hz (solid fraction), "
+          << fmt(p["peak_frequency_particle_velocity"]) << " Hz (velocity), "
           << p["cycles_averaged"].get<int>() << " cycles averaged\n";
     if (j.contains("spatial_wave")) {
       const auto& w = j["spatial_wave"];
       out << "forcing harmonic vs height over [" << num(w["fit_range"][0]) << ", "
-          << num(w["fit_range"][1]) << "] m: -Im k = " << num(w["spatial_growth_rate"])
-          << " +- " << num(w["spatial_growth_rate_error"], 2) << " 1/m, phase speed "
-          << num(w["phase_speed"]) << " +- " << num(w["phase_speed_error"], 2) << " m/s ("
+          << num(w["fit_range"][1]) << "] m: -Im k = " << num(w["spatial_growth_rate"]) << " +- "
+          << num(w["spatial_growth_rate_error"], 2) << " 1/m, phase speed " << num(w["phase_speed"])
+          << " +- " << num(w["phase_speed_error"], 2) << " m/s ("
           << w["error_method"].get<std::string>() << "; formal +- "
           << num(w["formal_spatial_growth_rate_error"], 2) << " 1/m, +- "
-          << num(w["formal_phase_speed_error"], 2) << " m/s); band speed "
-          << num(w["band_speed"]) << " +- " << num(w["band_speed_error"], 2) << " m/s\n";
+          << num(w["formal_phase_speed_error"], 2) << " m/s); band speed " << num(w["band_speed"])
+          << " +- " << num(w["band_speed_error"], 2) << " m/s\n";
       if (w["near_field_top"].is_number())
         out << "piston near field up to " << num(w["near_field_top"]) << " m\n";
     }
@@ -114,10 +117,9 @@ int run_analyze_command(const AnalyzeCommand& c, std::ostream& out) {
   if (ensemble) {
     out << "ensemble of " << dirs.size() << " (" << e["error_method"].get<std::string>()
         << "): -Im k = " << num(e["spatial_growth_rate"]) << " +- "
-        << num(e["spatial_growth_rate_error"], 2) << " 1/m, phase speed "
-        << num(e["phase_speed"]) << " +- " << num(e["phase_speed_error"], 2)
-        << " m/s, band speed " << num(e["band_speed"]) << " +- "
-        << num(e["band_speed_error"], 2) << " m/s\n"
+        << num(e["spatial_growth_rate_error"], 2) << " 1/m, phase speed " << num(e["phase_speed"])
+        << " +- " << num(e["phase_speed_error"], 2) << " m/s, band speed " << num(e["band_speed"])
+        << " +- " << num(e["band_speed_error"], 2) << " m/s\n"
         << "wrote " << ensemble_dir.string() << "/\n";
   }
   return 0;

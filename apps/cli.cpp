@@ -1,14 +1,5 @@
 #include "cli.hpp"
 
-#include "analyze_command.hpp"
-#include "dem_command.hpp"
-#include "demo_command.hpp"
-#include "fit_command.hpp"
-#include "voidwave/common/format.hpp"
-#include "import_command.hpp"
-#include "pipeline_command.hpp"
-#include "version.hpp"
-
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
@@ -19,8 +10,16 @@
 #include <ostream>
 #include <sstream>
 
+#include "analyze_command.hpp"
+#include "dem_command.hpp"
+#include "demo_command.hpp"
+#include "fit_command.hpp"
+#include "import_command.hpp"
+#include "pipeline_command.hpp"
+#include "version.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/format.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/progress.hpp"
@@ -31,7 +30,6 @@
 #include "voidwave/stability/map.hpp"
 #include "voidwave/stability/report.hpp"
 #include "voidwave/twofluid/run.hpp"
-
 
 namespace voidwave {
 namespace {
@@ -46,26 +44,29 @@ struct SceneOptions {
 
 void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_option("scene", o.scene_path, "scene file (TOML); default: the built-in seed case");
-  app.add_option("--set", o.overrides, "override a scene key: --set fluid.superficial_velocity=0.018")
+  app.add_option("--set", o.overrides,
+                 "override a scene key: --set fluid.superficial_velocity=0.018")
       ->take_all()
       ->allow_extra_args(false);
   app.add_flag("--json", o.json, "print one JSON object on stdout (logs go to stderr)");
 }
 
 void add_closures_option(CLI::App& app, SceneOptions& o) {
-  app.add_option("--closures", o.closures_path, "closures.toml from voidwave fit: replaces the scene's closures keys (--set still wins)");
+  app.add_option(
+      "--closures", o.closures_path,
+      "closures.toml from voidwave fit: replaces the scene's closures keys (--set still wins)");
 }
 
 Scene load_scene(const SceneOptions& o, std::ostream& err) {
   std::vector<std::string> overrides;
   if (!o.closures_path.empty()) overrides = fitting::closures_file_overrides(o.closures_path);
   overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
-  Scene scene = o.scene_path.empty() ? Scene::builtin_seed(overrides) : Scene::from_file(o.scene_path, overrides);
+  Scene scene = o.scene_path.empty() ? Scene::builtin_seed(overrides)
+                                     : Scene::from_file(o.scene_path, overrides);
   err << "# resolved scene: " << scene.source() << " (hash " << scene.hash() << ")\n"
       << scene.to_toml() << "\n\n";
   return scene;
 }
-
 
 // --- voidwave stability --------------------------------------------------------------
 
@@ -79,7 +80,8 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
   const LocalStability r = local_stability(in, frequencies, scene.source());
   nlohmann::json j = to_json(r);
   add_scene_keys(j, "stability", scene);
-  if (!o.out_dir.empty()) write_file_atomically(std::filesystem::path(o.out_dir) / "stability.json", j.dump(2) + "\n");
+  if (!o.out_dir.empty())
+    write_file_atomically(std::filesystem::path(o.out_dir) / "stability.json", j.dump(2) + "\n");
   if (o.json) {
     out << j.dump(2) << "\n";
     return 0;
@@ -98,12 +100,15 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
       << "waves\n"
       << "  dynamic wave speeds c+, c-   " << fmt(r.dynamic_wave_speed_plus) << ", "
       << fmt(r.dynamic_wave_speed_minus) << " m/s\n"
-      << "  Wallis threshold on P'       " << fmt(r.wallis_threshold) << " Pa (long waves unstable below)\n"
-      << "  hyperbolicity threshold      " << fmt(r.hyperbolicity_threshold) << " Pa (ill-posed below)\n"
+      << "  Wallis threshold on P'       " << fmt(r.wallis_threshold)
+      << " Pa (long waves unstable below)\n"
+      << "  hyperbolicity threshold      " << fmt(r.hyperbolicity_threshold)
+      << " Pa (ill-posed below)\n"
       << "  neutral wavenumber k_c       " << fmt(r.neutral_wavenumber) << " 1/m\n"
-      << "  max temporal growth          " << fmt(r.max_growth.rate) << " 1/s at k = " << fmt(r.max_growth.wavenumber) << " 1/m\n"
-      << "  absolute frequency omega0    " << fmt(r.absolute.frequency.real()) << " + " << fmt(r.absolute.frequency.imag())
-      << " i rad/s\n"
+      << "  max temporal growth          " << fmt(r.max_growth.rate)
+      << " 1/s at k = " << fmt(r.max_growth.wavenumber) << " 1/m\n"
+      << "  absolute frequency omega0    " << fmt(r.absolute.frequency.real()) << " + "
+      << fmt(r.absolute.frequency.imag()) << " i rad/s\n"
       << "  classification               " << to_string(r.classification) << "\n";
   if (!r.forcing.empty()) {
     out << "forced response, downstream branch k+ (Briggs–Bers)\n"
@@ -150,8 +155,12 @@ int stability_map(const SceneOptions& o, const std::string& xs, const std::strin
                    {"threads", r.threads},
                    {"points_per_second", rate},
                    {"points_per_second_per_core", rate / r.threads},
-                   {"counts", {{"stable", counts[0]}, {"convective", counts[1]}, {"absolute", counts[2]},
-                               {"ill-posed", counts[3]}, {"no uniform state", counts[4]}}}};
+                   {"counts",
+                    {{"stable", counts[0]},
+                     {"convective", counts[1]},
+                     {"absolute", counts[2]},
+                     {"ill-posed", counts[3]},
+                     {"no uniform state", counts[4]}}}};
   if (o.json)
     out << j.dump(2) << "\n";
   else
@@ -163,39 +172,49 @@ int stability_map(const SceneOptions& o, const std::string& xs, const std::strin
 
 // --- voidwave stability global ------------------------------------------------------------
 
-int stability_global(const SceneOptions& o, const std::vector<double>& frequencies_arg, int mode_count,
-                     std::ostream& out, std::ostream& err) {
+int stability_global(const SceneOptions& o, const std::vector<double>& frequencies_arg,
+                     int mode_count, std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
   TwoFluidRun run = twofluid_run_from_scene(scene);
   if (run.column.boundary != Boundary::piston)
-    throw InputError(scene.source() + ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
-  const LocalDispersion local(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
+    throw InputError(
+        scene.source() +
+        ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
+  const LocalDispersion local(
+      uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
   require_well_posed(local, scene.source());
   std::vector<double> frequencies = frequencies_arg;
   const double amplitude = scene.has_section("base") ? scene.number("base.amplitude") : 0.0;
-  if (frequencies.empty() && scene.has_section("base")) frequencies.push_back(scene.number("base.frequency"));
+  if (frequencies.empty() && scene.has_section("base"))
+    frequencies.push_back(scene.number("base.frequency"));
   err << "stability global: base state of the unforced bed (" << run.column.cells << " cells, "
       << to_string(run.column.scheme) << ") by time integration of the twofluid model...\n";
   const GlobalAnalysis g(run.column, run.uniform_solid_fraction, run.solid_height, run.integrator);
   err << "  base state residual max |dv/dt| = " << fmt(g.base_residual(), 3) << " m/s^2\n";
   nlohmann::json modes = nlohmann::json::array();
   if (mode_count > 0) {
-    err << "  eigenvalues of the " << g.column().size() << " x " << g.column().size() << " global operator...\n";
+    err << "  eigenvalues of the " << g.column().size() << " x " << g.column().size()
+        << " global operator...\n";
     for (const GlobalMode& m : g.leading_modes(mode_count))
-      modes.push_back({{"frequency_re", m.frequency.real()}, {"growth_rate", m.frequency.imag()},
+      modes.push_back({{"frequency_re", m.frequency.real()},
+                       {"growth_rate", m.frequency.imag()},
                        {"bed_fraction", m.bed_fraction}});
   }
-  const std::filesystem::path dir = o.out_dir.empty() ? std::filesystem::path("global-out") : std::filesystem::path(o.out_dir);
+  const std::filesystem::path dir =
+      o.out_dir.empty() ? std::filesystem::path("global-out") : std::filesystem::path(o.out_dir);
   nlohmann::json forced = nlohmann::json::array();
   for (double f : frequencies) {
-    if (!(f > 0.0)) throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
+    if (!(f > 0.0))
+      throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
     const ForcedResponse r = g.forced_response(amplitude > 0.0 ? amplitude : 1.0, f);
-    const std::string csv = forced_response_csv(
-        g, r, f, "scene " + scene.source() + " (hash " + scene.hash() + ")");
+    const std::string csv =
+        forced_response_csv(g, r, f, "scene " + scene.source() + " (hash " + scene.hash() + ")");
     const std::string name = "forced-" + fmt(f, 4) + "Hz.csv";
     write_file_atomically(dir / name, csv);
     const SpatialMode k = local.downstream_wavenumber(2.0 * std::numbers::pi * f);
-    forced.push_back({{"frequency", f}, {"amplitude", r.amplitude}, {"csv", (dir / name).string()},
+    forced.push_back({{"frequency", f},
+                      {"amplitude", r.amplitude},
+                      {"csv", (dir / name).string()},
                       {"local_spatial_growth_rate", k.spatial_growth_rate()},
                       {"local_wavenumber", k.wavenumber.real()}});
   }
@@ -233,26 +252,32 @@ std::string restart_command(const SceneOptions& o, const std::filesystem::path& 
   return c + " --out " + quoted(dir.string()) + " --restart " + quoted(checkpoint.string());
 }
 
-int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& out, std::ostream& err) {
+int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& out,
+             std::ostream& err) {
   const Scene scene = load_scene(o, err);
   const TwoFluidRun run = twofluid_run_from_scene(scene);
   require_outputs_fit_in_memory(run, scene.source());
-  const LocalDispersion d(uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
+  const LocalDispersion d(
+      uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
   require_well_posed(d, scene.source());
   // A restart writes into the checkpoint's directory unless --out says otherwise.
   std::filesystem::path dir = !o.out_dir.empty() ? std::filesystem::path(o.out_dir)
                               : !restart.empty() ? std::filesystem::path(restart).parent_path()
                                                  : std::filesystem::path("twofluid-out");
   if (dir.empty()) dir = ".";
-  err << "twofluid: " << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
-      << run.column.cells << " cells over " << run.column.length << " m, " << to_string(run.column.scheme) << ", "
-      << to_string(run.integrator.method) << ", phi0 = " << fmt(run.uniform_solid_fraction)
-      << (run.column.boundary == Boundary::piston ? ", solid height " + fmt(run.solid_height) + " m" : "")
+  err << "twofluid: "
+      << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
+      << run.column.cells << " cells over " << run.column.length << " m, "
+      << to_string(run.column.scheme) << ", " << to_string(run.integrator.method)
+      << ", phi0 = " << fmt(run.uniform_solid_fraction)
+      << (run.column.boundary == Boundary::piston ? ", solid height " + fmt(run.solid_height) + " m"
+                                                  : "")
       << ", to t = " << run.end_time << " s; output in " << dir.string()
       << (restart.empty() ? "" : "; restart from " + restart) << "\n";
   ProgressLine line(err);
   auto progress = [&](double t) { line.report(t, run.end_time, t / run.end_time); };
-  const std::string header = "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
+  const std::string header =
+      "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
   install_interrupt_handlers();
   TwoFluidResult r;
   try {
@@ -267,26 +292,29 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
   line.end_line();
   if (r.restarted && !r.restart_scheduled)
     err << "note: restarted from a checkpoint written on an interrupt (t = " << r.restart_time
-        << " s, not a scheduled checkpoint time): the result equals an uninterrupted run to the integrator "
+        << " s, not a scheduled checkpoint time): the result equals an uninterrupted run to the "
+           "integrator "
            "tolerance, not bitwise\n";
   nlohmann::json j = run_summary_json(run, r, dir);
   add_scene_keys(j, "twofluid", scene);
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
-  write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " + scene.hash() + ")\n" + scene.to_toml() + "\n");
+  write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
+                                                scene.hash() + ")\n" + scene.to_toml() + "\n");
   if (r.interrupted) {
-    err << "twofluid: stopped by " << interrupt_signal_name() << " at t = " << r.end_time << " s of "
-        << run.end_time << " s; wrote " << (dir / "fields.csv").string() << ", " << (dir / "probes.csv").string()
-        << " and the checkpoint " << r.checkpoint.string() << ". Continue with:\n  "
-        << restart_command(o, dir, r.checkpoint) << "\n";
+    err << "twofluid: stopped by " << interrupt_signal_name() << " at t = " << r.end_time
+        << " s of " << run.end_time << " s; wrote " << (dir / "fields.csv").string() << ", "
+        << (dir / "probes.csv").string() << " and the checkpoint " << r.checkpoint.string()
+        << ". Continue with:\n  " << restart_command(o, dir, r.checkpoint) << "\n";
     if (o.json) out << j.dump(2) << "\n";
     return kExitInterrupted;
   }
   if (o.json) {
     out << j.dump(2) << "\n";
   } else {
-    out << "twofluid: " << run.end_time << " s simulated in " << fmt(r.wall_seconds, 3) << " s wall; "
-        << r.stats.steps << " steps, " << r.stats.rhs_evaluations + r.stats.implicit_rhs_evaluations
-        << " rhs evaluations, " << r.stats.jacobian_evaluations << " Jacobians; particle volume drift "
+    out << "twofluid: " << run.end_time << " s simulated in " << fmt(r.wall_seconds, 3)
+        << " s wall; " << r.stats.steps << " steps, "
+        << r.stats.rhs_evaluations + r.stats.implicit_rhs_evaluations << " rhs evaluations, "
+        << r.stats.jacobian_evaluations << " Jacobians; particle volume drift "
         << fmt(r.particle_volume_drift, 3) << "\n  wrote " << (dir / "fields.csv").string() << ", "
         << (dir / "probes.csv").string() << ", " << (dir / "summary.json").string() << "\n";
   }
@@ -296,12 +324,15 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
 }  // namespace
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CLI::App app{"voidwave: voidage-wave instability in liquid-fluidized beds (CFD-DEM, 1D two-fluid "
-               "model, linear stability)",
-               "voidwave"};
+  CLI::App app{
+      "voidwave: voidage-wave instability in liquid-fluidized beds (CFD-DEM, 1D two-fluid "
+      "model, linear stability)",
+      "voidwave"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "voidwave " + std::string(version()) + " (git " + std::string(git_revision()) + ")",
-                       "print the version and the git revision it was built from, and exit");
+  app.set_version_flag(
+      "--version",
+      "voidwave " + std::string(version()) + " (git " + std::string(git_revision()) + ")",
+      "print the version and the git revision it was built from, and exit");
   SceneOptions so, mo;
   std::vector<double> frequencies;
   std::string xs, ys;
@@ -310,40 +341,51 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       "stability", "local linear stability of the uniformly fluidized bed (PHYSICS.md §6)");
   add_scene_options(*st, so);
   add_closures_option(*st, so);
-  st->add_option("--frequencies", frequencies, "forcing frequencies [Hz], e.g. 1,2 (default: base.frequency)")
+  st->add_option("--frequencies", frequencies,
+                 "forcing frequencies [Hz], e.g. 1,2 (default: base.frequency)")
       ->delimiter(',');
   st->add_option("--out", so.out_dir, "also write stability.json into this directory");
 
   SceneOptions go;
   int mode_count = 6;
-  CLI::App* gl = st->add_subcommand("global", "global modes and forced response of the finite piston bed (PHYSICS.md §6)");
+  CLI::App* gl = st->add_subcommand(
+      "global", "global modes and forced response of the finite piston bed (PHYSICS.md §6)");
   add_scene_options(*gl, go);
   add_closures_option(*gl, go);
-  gl->add_option("--frequencies", frequencies, "forcing frequencies [Hz] (default: base.frequency)")->delimiter(',');
+  gl->add_option("--frequencies", frequencies, "forcing frequencies [Hz] (default: base.frequency)")
+      ->delimiter(',');
   gl->add_option("--modes", mode_count, "number of least stable global modes to report (0: none)");
   gl->add_option("--out", go.out_dir, "output directory (default global-out)");
 
-  CLI::App* map = st->add_subcommand("map", "classification and forced spatial growth over two scene keys");
+  CLI::App* map =
+      st->add_subcommand("map", "classification and forced spatial growth over two scene keys");
   add_scene_options(*map, mo);
   add_closures_option(*map, mo);
-  map->add_option("--x", xs, "KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:100")->required();
+  map->add_option("--x", xs, "KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:100")
+      ->required();
   map->add_option("--y", ys, "KEY=LO:HI:N, e.g. base.frequency=0.5:5:100")->required();
   map->add_option("--out", mo.out_dir, "output directory (map.csv, scene.toml)")->required();
 
   SceneOptions to;
-  CLI::App* tf = app.add_subcommand("twofluid", "run the 1D two-fluid model (PHYSICS.md §5) on a scene");
+  CLI::App* tf =
+      app.add_subcommand("twofluid", "run the 1D two-fluid model (PHYSICS.md §5) on a scene");
   add_scene_options(*tf, to);
   add_closures_option(*tf, to);
-  tf->add_option("--out", to.out_dir, "output directory (default twofluid-out; with --restart: the checkpoint's)");
+  tf->add_option("--out", to.out_dir,
+                 "output directory (default twofluid-out; with --restart: the checkpoint's)");
   std::string tf_restart;
-  tf->add_option("--restart", tf_restart, "continue from this checkpoint (twofluid.ckpt of an earlier run)");
+  tf->add_option("--restart", tf_restart,
+                 "continue from this checkpoint (twofluid.ckpt of an earlier run)");
 
   SceneOptions dmo;
   std::string restart;
-  CLI::App* dm = app.add_subcommand("dem", "run a DEM or CFD-DEM scene (PHYSICS.md §2-§4): settle, fluidize (with [fluid]), vibrate, outputs, checkpoints");
+  CLI::App* dm = app.add_subcommand("dem",
+                                    "run a DEM or CFD-DEM scene (PHYSICS.md §2-§4): settle, "
+                                    "fluidize (with [fluid]), vibrate, outputs, checkpoints");
   add_scene_options(*dm, dmo);
   dm->add_option("--out", dmo.out_dir, "output directory (default dem-out)");
-  dm->add_option("--restart", restart, "continue from this checkpoint (dem.ckpt of an earlier run)");
+  dm->add_option("--restart", restart,
+                 "continue from this checkpoint (dem.ckpt of an earlier run)");
 
   AnalyzeCommand analyze;
   add_analyze_command(app, analyze);
@@ -377,7 +419,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (pipe.app->parsed()) return run_pipeline_command(pipe, out, err);
     if (demo.app->parsed()) return run_demo_command(demo, out, err);
     if (import.lammps->parsed()) return run_import_command(import, out, err);
-    if (dm->parsed()) return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
+    if (dm->parsed())
+      return dem_command(load_scene(dmo, err), dmo.out_dir, restart, dmo.json, out, err);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
     return kExitInputError;

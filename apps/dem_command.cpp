@@ -40,8 +40,9 @@ void print_run(const dem::DemScene& ds, const dem::RunReport& r, double t_end,
     out << "  CFD-DEM: " << fmt(r.simulated_seconds_per_wall_second, 3)
         << " simulated s per wall s; wall time DEM " << fmt(r.timers.dem, 3) << " s, fluid "
         << fmt(r.timers.fluid, 3) << " s, coupling " << fmt(r.timers.coupling, 3) << " s; "
-        << r.fluid_steps << " fluid steps; drag on particles " << fmt(r.momentum_balance.particles_z, 6)
-        << " N = reaction on the fluid " << fmt(r.momentum_balance.fluid_z, 6) << " N\n";
+        << r.fluid_steps << " fluid steps; drag on particles "
+        << fmt(r.momentum_balance.particles_z, 6) << " N = reaction on the fluid "
+        << fmt(r.momentum_balance.fluid_z, 6) << " N\n";
 }
 
 }  // namespace
@@ -80,9 +81,10 @@ int dem_command(const Scene& scene, const std::string& out_dir,
     err << "dem: CFD-DEM (dem/coupling.hpp): U = " << fmt(ds.coupling.superficial_velocity, 4)
         << " m/s, fluid grid " << cp.fluid.cells_x << " x " << cp.fluid.cells_z << " cells of "
         << fmt(cp.fluid.cell_width * 1e3, 4) << " mm from z = " << fmt(cp.grid_bottom * 1e3, 4)
-        << " mm, kernel sigma " << fmt(cp.smoothing_width * 1e3, 4) << " mm, slab W = "
-        << fmt(cp.slab_depth * 1e3, 4) << " mm, fluid step " << fmt(cp.fluid.time_step, 6) << " s = "
-        << cp.substeps << " DEM steps (coupling bound m_p/beta_p = "
+        << " mm, kernel sigma " << fmt(cp.smoothing_width * 1e3, 4)
+        << " mm, slab W = " << fmt(cp.slab_depth * 1e3, 4) << " mm, fluid step "
+        << fmt(cp.fluid.time_step, 6) << " s = " << cp.substeps
+        << " DEM steps (coupling bound m_p/beta_p = "
         << fmt(dem::coupling_time_step_bound(su, ds.coupling.superficial_velocity), 3)
         << " s), Di Felice V_t = " << fmt(vt, 4) << " m/s\n";
     if (const std::string w = dem::wash_out_warning(su, ds.coupling.superficial_velocity,
@@ -93,7 +95,9 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   err << "dem: "
       << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "
       << (ds.settle && restart_checkpoint.empty() ? "settle, then " : "")
-      << (ds.fluid && restart_checkpoint.empty() ? "fluidize " + fmt(ds.fluidize_time, 4) + " s, then " : "")
+      << (ds.fluid && restart_checkpoint.empty()
+              ? "fluidize " + fmt(ds.fluidize_time, 4) + " s, then "
+              : "")
       << (ds.parameters.piston.amplitude > 0 ? "piston on" : "fixed base") << " for " << ds.duration
       << " s; output in " << dir.string() << "\n";
 
@@ -104,7 +108,8 @@ int dem_command(const Scene& scene, const std::string& out_dir,
     if (p.fluidizing) {
       const int percent = static_cast<int>(100 * p.fraction + 1e-6);
       if (line.tty())
-        err << "\r  fluidizing: t = " << fmt(p.time, 4) << " s (" << percent << " %)   " << std::flush;
+        err << "\r  fluidizing: t = " << fmt(p.time, 4) << " s (" << percent << " %)   "
+            << std::flush;
       else if (percent / 20 > last_percent / 20)
         err << "  fluidizing: t = " << fmt(p.time, 4) << " s (" << percent << " %)\n";
       last_percent = percent;
@@ -134,16 +139,19 @@ int dem_command(const Scene& scene, const std::string& out_dir,
         std::string("the DEM run blew up at step ") + std::to_string(e.step()) +
         (e.particle_id() >= 0 ? ", particle " + std::to_string(e.particle_id()) : std::string()) +
         ": " + dem::in_scene_terms(e.what());
-    const nlohmann::json failed{{"command", "dem"},           {"scene_source", scene.source()},
-                                {"scene_hash", scene.hash()}, {"status", "blew up"},
-                                {"step", e.step()},           {"particle", e.particle_id()},
-                                {"message", message},         {"derived", dem::contact_constants_json(k)}};
+    const nlohmann::json failed{
+        {"command", "dem"},           {"scene_source", scene.source()},
+        {"scene_hash", scene.hash()}, {"status", "blew up"},
+        {"step", e.step()},           {"particle", e.particle_id()},
+        {"message", message},         {"derived", dem::contact_constants_json(k)}};
     write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
     throw NumericalError(message);
   } catch (const NumericalError& e) {  // the fluid coupling's guards
     line.end_line();
-    const nlohmann::json failed{{"command", "dem"},           {"scene_source", scene.source()},
-                                {"scene_hash", scene.hash()}, {"status", "numerical error"},
+    const nlohmann::json failed{{"command", "dem"},
+                                {"scene_source", scene.source()},
+                                {"scene_hash", scene.hash()},
+                                {"status", "numerical error"},
                                 {"message", e.what()}};
     write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
     throw;
@@ -164,8 +172,9 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   if (r.interrupted) {
     err << "dem: stopped by " << interrupt_signal_name() << " at t = " << fmt(t_end, 6)
         << " s (step " << r.end_step << "); wrote the outputs so far and the checkpoint "
-        << r.checkpoint.string() << ". Continue (bitwise the uninterrupted run) with:\n  voidwave dem "
-        << scene.source() << " [the same --set options] --out " << dir.string() << " --restart "
+        << r.checkpoint.string()
+        << ". Continue (bitwise the uninterrupted run) with:\n  voidwave dem " << scene.source()
+        << " [the same --set options] --out " << dir.string() << " --restart "
         << r.checkpoint.string() << "\n";
     if (json) out << j.dump(2) << "\n";
     return kExitInterrupted;

@@ -39,21 +39,23 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
       ->check(CLI::IsMember({"measured", "scene"}));
   c->app->add_option("--discard", c->options.stress.discard,
                      "initial transient left out [s] (stress 0, response 6, waveform 2)");
-  c->app->add_option("--max-solid-fraction", c->options.stress.max_solid_fraction,
-                     "stress: slabs denser than this are left out, e.g. the packed layer on the "
-                     "piston (default 1: none; those at or above phi_max always are)")
+  c->app
+      ->add_option("--max-solid-fraction", c->options.stress.max_solid_fraction,
+                   "stress: slabs denser than this are left out, e.g. the packed layer on the "
+                   "piston (default 1: none; those at or above phi_max always are)")
       ->check(CLI::Range(0.0, 1.0));
   c->app->add_option("--max-iterations", c->options.stress.solver.max_iterations,
                      "Ceres iteration limit (default 100; a fit stopped by a limit given here "
                      "is written with converged = false and a warning, without it exit 3)");
   c->app
-      ->add_option("--jacobian", c->options.waveform.jacobian,
-                   "waveform: how the model is differentiated: central (default: two model runs per "
-                   "parameter) or sensitivities (the forward sensitivities of one model run: more "
-                   "accurate, slower)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, fitting::ModelJacobian>{{"sensitivities", fitting::ModelJacobian::sensitivities},
-                                                        {"central", fitting::ModelJacobian::central_differences}}));
+      ->add_option(
+          "--jacobian", c->options.waveform.jacobian,
+          "waveform: how the model is differentiated: central (default: two model runs per "
+          "parameter) or sensitivities (the forward sensitivities of one model run: more "
+          "accurate, slower)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, fitting::ModelJacobian>{
+          {"sensitivities", fitting::ModelJacobian::sensitivities},
+          {"central", fitting::ModelJacobian::central_differences}}));
   c->app->add_flag("--print", c->print, "also print the written closures.toml on stdout");
 }
 
@@ -71,7 +73,8 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   // Progress on stderr, one line per Ceres iteration (the pipeline shows these too).
   o.stress.solver.on_iteration = [&err](const fitting::SolverOptions::Iteration& i) {
     err << "  iteration " << i.number << ", cost " << fmt(i.cost) << ", step " << fmt(i.step, 3)
-        << (i.step_taken || i.number == 0 ? "" : " (rejected)") << ", " << fmt(i.seconds, 3) << " s\n"
+        << (i.step_taken || i.number == 0 ? "" : " (rejected)") << ", " << fmt(i.seconds, 3)
+        << " s\n"
         << std::flush;
   };
   o.response.solver.on_iteration = o.waveform.solver.on_iteration = o.stress.solver.on_iteration;

@@ -62,10 +62,11 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
       "--map-y", c->map_y,
       "stability map y axis KEY=LO:HI:N (default base.frequency up to twice the highest)");
   cmd->app
-      ->add_option("--study", c->study,
-                   "standard (default: the scene's amplitude and grid) or linear (issue 17: every "
-                   "frequency at the piston velocity amplitude --linear-swing x U, on the reference "
-                   "grid; the report says which regime each case is in)")
+      ->add_option(
+          "--study", c->study,
+          "standard (default: the scene's amplitude and grid) or linear (issue 17: every "
+          "frequency at the piston velocity amplitude --linear-swing x U, on the reference "
+          "grid; the report says which regime each case is in)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, pipeline::StudyKind>{{"standard", pipeline::StudyKind::standard},
                                                      {"linear", pipeline::StudyKind::linear}},

@@ -18,7 +18,8 @@ const LocalInputs& seed_inputs() {
 
 void BM_UniformBed(benchmark::State& st) {
   const LocalInputs& in = seed_inputs();
-  for (auto _ : st) benchmark::DoNotOptimize(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  for (auto _ : st)
+    benchmark::DoNotOptimize(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
 }
 BENCHMARK(BM_UniformBed);
 

@@ -58,7 +58,10 @@ int main(int argc, char** argv) {
   std::cout << "method,scheme,cells,rtol,wall_s,err_t2,err_t10,steps,rhs,jac\n";
   for (double nd : split(argv[4])) {
     const int n = static_cast<int>(nd);
-    if (3200 % n != 0) { std::cerr << "N = " << n << " does not divide 3200\n"; return 2; }
+    if (3200 % n != 0) {
+      std::cerr << "N = " << n << " does not divide 3200\n";
+      return 2;
+    }
     for (double rtol : split(argv[5])) {
       std::vector<double> walls;
       double e2 = 0.0, e10 = 0.0;
@@ -71,7 +74,8 @@ int main(int argc, char** argv) {
         p.length = 0.05;
         p.cells = n;
         const TwoFluidColumn col(p);
-        const double phi0 = uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+        const double phi0 =
+            uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
         IntegratorOptions o;
         o.method = method;
         o.relative_tolerance = rtol;
@@ -84,13 +88,15 @@ int main(int argc, char** argv) {
         in.advance_to(10.0);
         for (int i = 0; i < n; ++i) phi[i] = in.state()[2 * i];
         e10 = relative_l2(phi, ref10);
-        walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        walls.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         st = in.stats();
       }
       std::sort(walls.begin(), walls.end());
       std::cout << to_string(method) << ',' << to_string(scheme) << ',' << n << ',' << rtol << ','
                 << walls[walls.size() / 2] << ',' << e2 << ',' << e10 << ',' << st.steps << ','
-                << st.rhs_evaluations + st.implicit_rhs_evaluations << ',' << st.jacobian_evaluations << "\n";
+                << st.rhs_evaluations + st.implicit_rhs_evaluations << ','
+                << st.jacobian_evaluations << "\n";
     }
   }
   return 0;

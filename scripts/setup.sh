@@ -13,10 +13,12 @@ packages=(
   gnuplot-nox
   libopenmpi-dev openmpi-bin python3
   lammps
+  clang-format
 )
 # Open MPI: `mpirun -np N voidwave pipeline` (issue 8; the build works without it).
 # python3: the results/ scripts and the pipeline test's checks.
 # lammps: `lmp` for the external example of `voidwave import lammps` (tests/import/, issue 21).
+# clang-format: the tree's formatting check (scripts/check_format.sh, ctest clang_format).
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -101,3 +101,7 @@ gtest_discover_tests(voidwave_robustness_tests PROPERTIES LABELS verification)
 add_executable(voidwave_demo_tests pipeline/demo_test.cpp)
 target_link_libraries(voidwave_demo_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(voidwave_demo_tests PROPERTIES LABELS verification)
+
+# The tree is clang-format clean (issue 20; scripts/check_format.sh says how to fix it).
+add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(clang_format PROPERTIES LABELS unit)

@@ -47,10 +47,11 @@ void print_bed(const char* label, const vd::DemSystem& s) {
 }
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: dem_vs_lammps settle LATTICE_DATA CHECKPOINT\n"
-               "       dem_vs_lammps time CHECKPOINT STEPS THREADS\n"
-               "       dem_vs_lammps vibrated CHECKPOINT STEPS THREADS AMPLITUDE FREQUENCY WARMUP\n");
+  std::fprintf(
+      stderr,
+      "usage: dem_vs_lammps settle LATTICE_DATA CHECKPOINT\n"
+      "       dem_vs_lammps time CHECKPOINT STEPS THREADS\n"
+      "       dem_vs_lammps vibrated CHECKPOINT STEPS THREADS AMPLITUDE FREQUENCY WARMUP\n");
   return 2;
 }
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -76,8 +76,8 @@ CsvTable read_csv(const std::filesystem::path& path) {
     std::vector<double> row;
     while (std::getline(ss, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
     if (row.size() != t.columns.size())
-      throw InputError(path.string() + ": a row has " + std::to_string(row.size()) + " values for " +
-                       std::to_string(t.columns.size()) + " columns");
+      throw InputError(path.string() + ": a row has " + std::to_string(row.size()) +
+                       " values for " + std::to_string(t.columns.size()) + " columns");
     t.rows.push_back(std::move(row));
   }
   if (t.columns.empty()) throw InputError(path.string() + ": no header line");
@@ -97,12 +97,15 @@ struct Snapshot {
 };
 
 // The ASCII DataArray after `name` (Points, or a named PointData array) of a voidwave .vtp.
-std::vector<double> vtp_array(const std::string& text, const std::string& marker, const std::string& file) {
+std::vector<double> vtp_array(const std::string& text, const std::string& marker,
+                              const std::string& file) {
   const std::size_t at = text.find(marker);
-  if (at == std::string::npos) throw InputError(file + ": no " + marker + " (not a voidwave particle snapshot)");
+  if (at == std::string::npos)
+    throw InputError(file + ": no " + marker + " (not a voidwave particle snapshot)");
   // A named array: the marker is inside its own <DataArray ...> tag; a section (<Points>):
   // the first array after it.
-  const std::size_t tag = marker[0] == '<' ? text.find("<DataArray", at) : text.rfind("<DataArray", at);
+  const std::size_t tag =
+      marker[0] == '<' ? text.find("<DataArray", at) : text.rfind("<DataArray", at);
   const std::size_t begin = text.find('>', tag) + 1;
   const std::size_t end = text.find("</DataArray>", begin);
   std::istringstream in(text.substr(begin, end - begin));
@@ -120,16 +123,18 @@ Snapshot read_vtp(const std::filesystem::path& file, double time) {
   const std::vector<double> pts = vtp_array(text, "<Points>", file.string());
   const std::vector<double> vel = vtp_array(text, "Name=\"velocity\"", file.string());
   Snapshot s{time, {}, {}, {}, {}};
-  for (std::size_t i = 0; i + 2 < pts.size(); i += 3) s.x.push_back(pts[i]), s.z.push_back(pts[i + 2]);
-  for (std::size_t i = 0; i + 2 < vel.size(); i += 3) s.vx.push_back(vel[i]), s.vz.push_back(vel[i + 2]);
+  for (std::size_t i = 0; i + 2 < pts.size(); i += 3)
+    s.x.push_back(pts[i]), s.z.push_back(pts[i + 2]);
+  for (std::size_t i = 0; i + 2 < vel.size(); i += 3)
+    s.vx.push_back(vel[i]), s.vz.push_back(vel[i + 2]);
   return s;
 }
 
 }  // namespace
 
 // Dispersion and figure frames from the snapshots of a DEM run (particles.pvd).
-void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o, nlohmann::json& summary,
-                       AnalysisFiles& files) {
+void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& o,
+                       nlohmann::json& summary, AnalysisFiles& files) {
   std::ifstream pvd(dir / "particles.pvd");
   std::vector<std::pair<double, std::string>> entries;
   for (std::string line; std::getline(pvd, line);) {
@@ -146,9 +151,10 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
   const std::filesystem::path out = dir / "analysis";
   for (int k = 0; k < o.frames_count; ++k) {
     const double want = t0 + o.frames_start + k * o.frames_step;
-    const auto best = std::min_element(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-      return std::abs(a.first - want) < std::abs(b.first - want);
-    });
+    const auto best =
+        std::min_element(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+          return std::abs(a.first - want) < std::abs(b.first - want);
+        });
     const Snapshot s = read_vtp(dir / best->second, best->first);
     std::ostringstream c;
     c << "# voidwave analyze: particles at t = " << std::setprecision(9) << best->first - t0
@@ -189,13 +195,17 @@ void analyze_particles(const std::filesystem::path& dir, const AnalysisOptions& 
     double mx = 0.0, mz = 0.0;
     for (std::size_t i = 0; i < n; ++i) mx += snaps[k].x[i], mz += snaps[k].z[i];
     mx /= n, mz /= n;
-    for (std::size_t i = 0; i < n; ++i) px[i][k] = snaps[k].x[i] - mx, pz[i][k] = snaps[k].z[i] - mz;
+    for (std::size_t i = 0; i < n; ++i)
+      px[i][k] = snaps[k].x[i] - mx, pz[i][k] = snaps[k].z[i] - mz;
   }
-  const Dispersion dx = dispersion(px, dt, min_lag, max_lag), dz = dispersion(pz, dt, min_lag, max_lag);
+  const Dispersion dx = dispersion(px, dt, min_lag, max_lag),
+                   dz = dispersion(pz, dt, min_lag, max_lag);
   std::ostringstream c;
   c << "# voidwave analyze: mean-square displacement relative to the bed's centre of mass, " << n
-    << " particles, " << snaps.size() << " snapshots dt = " << dt << " s\nlag,msd_x,msd_z\n" << std::setprecision(9);
-  for (std::size_t k = 0; k < dx.lag.size(); ++k) c << dx.lag[k] << ',' << dx.msd[k] << ',' << dz.msd[k] << '\n';
+    << " particles, " << snaps.size() << " snapshots dt = " << dt << " s\nlag,msd_x,msd_z\n"
+    << std::setprecision(9);
+  for (std::size_t k = 0; k < dx.lag.size(); ++k)
+    c << dx.lag[k] << ',' << dx.msd[k] << ',' << dz.msd[k] << '\n';
   files.emplace_back(out / "dispersion.csv", c.str());
   summary["dispersion"] = {{"particles", n},
                            {"snapshots", snaps.size()},
@@ -220,15 +230,18 @@ nlohmann::json analyze_probes(const std::filesystem::path& dir, double f, const 
   const CsvTable probes = read_csv(dir / "probes.csv");
   const std::string pf = (dir / "probes.csv").string();
   const int c_t = probes.column("time", pf), c_h = probes.column("probe_height", pf),
-            c_phi = probes.column("solid_fraction", pf), c_v = probes.column("particle_velocity", pf);
+            c_phi = probes.column("solid_fraction", pf),
+            c_v = probes.column("particle_velocity", pf);
   std::map<double, std::vector<const std::vector<double>*>> by_height;
   for (const auto& r : probes.rows)
     if (r[c_t] >= o.discard) by_height[r[c_h]].push_back(&r);
   nlohmann::json probe_json = nlohmann::json::array();
   for (const auto& [height, rows] : by_height) {
     std::vector<double> t, phi, v;
-    for (const auto* r : rows) t.push_back((*r)[c_t]), phi.push_back((*r)[c_phi]), v.push_back((*r)[c_v]);
-    if (t.size() < 64) throw InputError(pf + ": fewer than 64 samples after " + std::to_string(o.discard) + " s");
+    for (const auto* r : rows)
+      t.push_back((*r)[c_t]), phi.push_back((*r)[c_phi]), v.push_back((*r)[c_v]);
+    if (t.size() < 64)
+      throw InputError(pf + ": fewer than 64 samples after " + std::to_string(o.discard) + " s");
     const double fs = (t.size() - 1) / (t.back() - t.front());
     // The harmonic at f needs a whole cycle in the record and two samples a cycle (found by
     // tests/stress: NaN harmonics and empty phase bins at f = 5e-324 Hz and 1e6 Hz).
@@ -245,19 +258,24 @@ nlohmann::json analyze_probes(const std::filesystem::path& dir, double f, const 
     std::size_t seg = 1;
     while (seg * 2 <= t.size() / 2) seg *= 2;  // ~4 half-overlapping segments or more
     const PowerSpectrum sp = welch_psd(phi, fs, seg), sv = welch_psd(v, fs, seg);
-    const PhaseAverage ap = phase_average(t, phi, f, o.phase_bins), av = phase_average(t, v, f, o.phase_bins);
+    const PhaseAverage ap = phase_average(t, phi, f, o.phase_bins),
+                       av = phase_average(t, v, f, o.phase_bins);
     std::ostringstream s1, s2;
-    s1 << "# voidwave analyze: Welch PSD (Hann, " << sp.segments << " segments) at probe height " << height
+    s1 << "# voidwave analyze: Welch PSD (Hann, " << sp.segments << " segments) at probe height "
+       << height
        << " m; not defined (nan): particle_velocity_psd throughout when the probe's velocity is "
           "undefined in some sample (an empty slab, DEM)\n"
           "frequency,solid_fraction_psd,particle_velocity_psd\n"
        << std::setprecision(9);
-    for (std::size_t k = 0; k < sp.frequency.size(); ++k) s1 << sp.frequency[k] << ',' << sp.density[k] << ',' << sv.density[k] << '\n';
-    s2 << "# voidwave analyze: phase-locked average over " << ap.cycles << " cycles of " << f << " Hz at " << height
+    for (std::size_t k = 0; k < sp.frequency.size(); ++k)
+      s1 << sp.frequency[k] << ',' << sp.density[k] << ',' << sv.density[k] << '\n';
+    s2 << "# voidwave analyze: phase-locked average over " << ap.cycles << " cycles of " << f
+       << " Hz at " << height
        << " m; samples and velocity_samples per bin (undefined velocities, in an empty slab, left "
           "out); not defined (nan): a bin's mean with 0 samples, its spread with fewer than 2 (too "
           "few cycles for the bins: lower --bins or --discard, or run longer)\n"
-          "phase,solid_fraction_mean,solid_fraction_spread,particle_velocity_mean,particle_velocity_spread,"
+          "phase,solid_fraction_mean,solid_fraction_spread,particle_velocity_mean,particle_"
+          "velocity_spread,"
           "samples,velocity_samples\n"
        << std::setprecision(9);
     for (std::size_t b = 0; b < ap.phase.size(); ++b)
@@ -270,9 +288,11 @@ nlohmann::json analyze_probes(const std::filesystem::path& dir, double f, const 
     mean /= phi.size();
     for (double x : phi) var += (x - mean) * (x - mean);
     const Harmonic hp = fit_harmonic(t, phi, f);
-    probe_json.push_back({{"height", height}, {"peak_frequency_solid_fraction", sp.peak_frequency(0.1)},
+    probe_json.push_back({{"height", height},
+                          {"peak_frequency_solid_fraction", sp.peak_frequency(0.1)},
                           {"peak_frequency_particle_velocity", sv.peak_frequency(0.1)},
-                          {"cycles_averaged", ap.cycles}, {"spectral_resolution", sp.resolution()},
+                          {"cycles_averaged", ap.cycles},
+                          {"spectral_resolution", sp.resolution()},
                           {"mean_solid_fraction", mean},
                           {"solid_fraction_rms", std::sqrt(var / phi.size())},
                           {"harmonic_amplitude", std::abs(hp.amplitude)},
@@ -370,10 +390,15 @@ void analyze_fields(const std::filesystem::path& dir, double f, const AnalysisOp
   const HarmonicProfile hp = harmonic_profile(field, f, o.statistics.cycles_per_block);
   const std::vector<double>& zs = hp.height;
   const std::vector<double>& mean_phi = hp.mean;
-  // Mean bed height: solid height / the solid fraction deep in the bed.
+  // Mean bed height: solid height / the solid fraction deep in the bed, read at a tenth of
+  // the heights. A bed lower than that (a few slabs: phi there below half its densest slab's;
+  // found by tests/stress, a 6 mm bed in 30 slabs gave phi 0 there and an infinite height,
+  // a vibrated one 1.9 m) takes its densest slab instead.
   double mean_volume = 0.0;
   for (std::size_t i = 0; i + 1 < zs.size(); ++i) mean_volume += mean_phi[i] * (zs[i + 1] - zs[i]);
-  const double phi_bed = mean_phi[std::min<std::size_t>(mean_phi.size() - 1, mean_phi.size() / 10)];
+  const double densest = *std::max_element(mean_phi.begin(), mean_phi.end());
+  double phi_bed = mean_phi[std::min<std::size_t>(mean_phi.size() - 1, mean_phi.size() / 10)];
+  if (!(phi_bed >= 0.5 * densest)) phi_bed = densest;
   const double bed_height = mean_volume / phi_bed;
   summary["mean_bed_height"] = bed_height;
   const WaveAnalysis wave =
@@ -431,7 +456,8 @@ void analyze_fields(const std::filesystem::path& dir, double f, const AnalysisOp
   // Space-time field for gnuplot pm3d: a blank line between times.
   {
     std::ostringstream st;
-    st << "# voidwave analyze: solid fraction versus time and height (pm3d order)\ntime,height,solid_fraction\n"
+    st << "# voidwave analyze: solid fraction versus time and height (pm3d "
+          "order)\ntime,height,solid_fraction\n"
        << std::setprecision(9);
     double last = std::numeric_limits<double>::quiet_NaN();
     for (const auto& r : fields.rows) {
@@ -448,12 +474,14 @@ std::pair<nlohmann::json, AnalysisFiles> prepare_run_analysis(const std::filesys
                                                               const AnalysisOptions& o) {
   const Scene scene = Scene::from_file(dir / "scene.toml");
   if (!scene.has_section("base") && !(o.frequency > 0.0))
-    throw InputError((dir / "scene.toml").string() +
-                     ": no [base]: nothing is forced; give a reference frequency (--frequency F) to "
-                     "measure the still bed's content at F");
+    throw InputError(
+        (dir / "scene.toml").string() +
+        ": no [base]: nothing is forced; give a reference frequency (--frequency F) to "
+        "measure the still bed's content at F");
   const double f = o.frequency > 0.0 ? o.frequency : scene.number("base.frequency");
   const std::filesystem::path out = dir / "analysis";
-  nlohmann::json summary{{"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
+  nlohmann::json summary{
+      {"run", dir.string()}, {"scene_hash", scene.hash()}, {"forcing_frequency", f}};
   // The files are written once the whole analysis has succeeded: a refusal part-way (a
   // --noise run too short, too few heights) leaves analysis/ as it was.
   AnalysisFiles files;

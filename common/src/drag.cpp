@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <iomanip>
+#include <sstream>
 
 #include "voidwave/common/error.hpp"
 
@@ -19,7 +19,8 @@ double difelice_terminal_velocity(const Suspension& s) {
     const double h = 1e-7 * v;
     const double g = DiFeliceDrag::particle_force(s, 1.0, v) - weight;
     const double dg = (DiFeliceDrag::particle_force(s, 1.0, v + h) -
-                       DiFeliceDrag::particle_force(s, 1.0, v - h)) / (2.0 * h);
+                       DiFeliceDrag::particle_force(s, 1.0, v - h)) /
+                      (2.0 * h);
     const double step = g / dg;
     v -= step;
     if (std::abs(step) < 1e-14 * v) return v;

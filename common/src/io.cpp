@@ -1,5 +1,8 @@
 #include "voidwave/common/io.hpp"
 
+#include <sched.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -7,8 +10,6 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <sched.h>
-#include <unistd.h>
 
 namespace voidwave {
 

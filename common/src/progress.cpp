@@ -9,7 +9,9 @@
 namespace voidwave {
 
 ProgressLine::ProgressLine(std::ostream& err)
-    : err_(err), tty_(&err == &std::cerr && ::isatty(2)), start_(std::chrono::steady_clock::now()) {}
+    : err_(err),
+      tty_(&err == &std::cerr && ::isatty(2)),
+      start_(std::chrono::steady_clock::now()) {}
 
 void ProgressLine::start() {
   start_ = std::chrono::steady_clock::now();

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
@@ -52,11 +52,16 @@ const SectionSpec* find_section(std::string_view path) {
 
 std::string_view kind_name(ValueKind kind) {
   switch (kind) {
-    case ValueKind::number: return "a number";
-    case ValueKind::integer: return "an integer";
-    case ValueKind::boolean: return "a boolean (true/false)";
-    case ValueKind::string: return "a string";
-    case ValueKind::number_list: return "an array of numbers";
+    case ValueKind::number:
+      return "a number";
+    case ValueKind::integer:
+      return "an integer";
+    case ValueKind::boolean:
+      return "a boolean (true/false)";
+    case ValueKind::string:
+      return "a string";
+    case ValueKind::number_list:
+      return "an array of numbers";
   }
   return "?";
 }
@@ -151,7 +156,8 @@ toml::table* ensure_table(toml::table& root, std::string_view dotted, const std:
   std::size_t start = 0;
   while (start <= dotted.size()) {
     const std::size_t dot = dotted.find('.', start);
-    const std::string part(dotted.substr(start, dot == std::string_view::npos ? dotted.npos : dot - start));
+    const std::string part(
+        dotted.substr(start, dot == std::string_view::npos ? dotted.npos : dot - start));
     toml::node* child = t->get(part);
     if (!child) {
       t->insert(part, toml::table{});
@@ -178,8 +184,7 @@ void apply_override(toml::table& root, const std::string& arg, Origins& origins)
     fail("--set " + arg, "expected key=value, e.g. --set fluid.superficial_velocity=0.018");
   const std::string key = arg.substr(0, eq);
   const std::string text = arg.substr(eq + 1);
-  if (!find_key(key))
-    fail("--set " + arg, "unknown key '" + key + "'" + suggestion(key));
+  if (!find_key(key)) fail("--set " + arg, "unknown key '" + key + "'" + suggestion(key));
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);
@@ -195,10 +200,13 @@ void apply_override(toml::table& root, const std::string& arg, Origins& origins)
   if (const std::optional<std::string> chosen = parsed.get("v")->value<std::string>()) {
     for (const KeySpec& k : scene_keys()) {
       if (k.only_if.selector != key) continue;
-      if (std::find(k.only_if.values.begin(), k.only_if.values.end(), *chosen) != k.only_if.values.end()) continue;
+      if (std::find(k.only_if.values.begin(), k.only_if.values.end(), *chosen) !=
+          k.only_if.values.end())
+        continue;
       if (origins.overridden(std::string(k.path))) continue;
       const auto [ksec, kname] = split_last(k.path);
-      if (toml::node* sec = root.at_path(ksec).node(); sec && sec->is_table()) sec->as_table()->erase(std::string(kname));
+      if (toml::node* sec = root.at_path(ksec).node(); sec && sec->is_table())
+        sec->as_table()->erase(std::string(kname));
     }
   }
 }
@@ -211,7 +219,9 @@ void check_leaf(toml::table& parent, const std::string& name, const std::string&
   const std::string shown = path + " = " + value_text(node);
   switch (spec.kind) {
     case ValueKind::number: {
-      if (!node.is_number()) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)) + " in " + std::string(spec.unit));
+      if (!node.is_number())
+        fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)) + " in " +
+                         std::string(spec.unit));
       const double x = *node.value<double>();
       if (!spec.range.contains(x))
         fail(origin, shown + " is out of range: allowed " + spec.range.describe() + " " +
@@ -220,7 +230,8 @@ void check_leaf(toml::table& parent, const std::string& name, const std::string&
       break;
     }
     case ValueKind::integer: {
-      if (!node.is_integer()) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)));
+      if (!node.is_integer())
+        fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)));
       const double x = static_cast<double>(*node.value<std::int64_t>());
       if (!spec.range.contains(x))
         fail(origin, shown + " is out of range: allowed " + spec.range.describe() + " (" +
@@ -229,16 +240,20 @@ void check_leaf(toml::table& parent, const std::string& name, const std::string&
     }
     case ValueKind::number_list: {
       const toml::array* a = node.as_array();
-      if (!a) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)) + " in " + std::string(spec.unit));
+      if (!a)
+        fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)) + " in " +
+                         std::string(spec.unit));
       toml::array normalised;
       for (const toml::node& e : *a) {
-        if (!e.is_number()) fail(origin, path + ": every element must be a number in " + std::string(spec.unit));
+        if (!e.is_number())
+          fail(origin, path + ": every element must be a number in " + std::string(spec.unit));
         const double x = *e.value<double>();
         if (!spec.range.contains(x)) {
           std::ostringstream v;
           v << std::setprecision(12) << x;
-          fail(origin, path + " element " + v.str() + " is out of range: allowed " + spec.range.describe() +
-                           " " + std::string(spec.unit) + " (" + std::string(spec.help) + ")");
+          fail(origin, path + " element " + v.str() + " is out of range: allowed " +
+                           spec.range.describe() + " " + std::string(spec.unit) + " (" +
+                           std::string(spec.help) + ")");
         }
         normalised.push_back(x);
       }
@@ -246,7 +261,8 @@ void check_leaf(toml::table& parent, const std::string& name, const std::string&
       break;
     }
     case ValueKind::boolean:
-      if (!node.is_boolean()) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)));
+      if (!node.is_boolean())
+        fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)));
       break;
     case ValueKind::string: {
       if (!node.is_string()) fail(origin, shown + ": must be " + std::string(kind_name(spec.kind)));
@@ -254,7 +270,8 @@ void check_leaf(toml::table& parent, const std::string& name, const std::string&
       if (!spec.choices.empty() &&
           std::find(spec.choices.begin(), spec.choices.end(), v) == spec.choices.end()) {
         std::string allowed;
-        for (auto c : spec.choices) allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+        for (auto c : spec.choices)
+          allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c) + "\"";
         fail(origin, shown + " is not allowed: choose one of " + allowed);
       }
       break;
@@ -280,8 +297,9 @@ void check_table(toml::table& table, const std::string& prefix, const Origins& o
       if (!key) {
         if (section) fail(origins.of(path, node), "'" + path + "' must be a table [" + path + "]");
         const std::string known = keys_of_section(prefix);
-        fail(origins.of(path, node), "unknown key '" + path + "'" + suggestion(path) +
-                                         (known.empty() ? "" : "; keys of [" + prefix + "]: " + known));
+        fail(origins.of(path, node),
+             "unknown key '" + path + "'" + suggestion(path) +
+                 (known.empty() ? "" : "; keys of [" + prefix + "]: " + known));
       }
       check_leaf(table, name, path, *key, origins);
     }
@@ -316,21 +334,24 @@ void resolve(toml::table& root, const Origins& origins) {
       const bool applies = condition_holds(root, k.only_if);
       if (present && !applies) {
         std::string values;
-        for (auto v : k.only_if.values) values += (values.empty() ? "\"" : "\" or \"") + std::string(v);
+        for (auto v : k.only_if.values)
+          values += (values.empty() ? "\"" : "\" or \"") + std::string(v);
         fail(origins.of(std::string(k.path), *present),
-             std::string(k.path) + " applies only when " + std::string(k.only_if.selector) +
-                 " = " + values + "\" (here \"" +
+             std::string(k.path) + " applies only when " + std::string(k.only_if.selector) + " = " +
+                 values + "\" (here \"" +
                  *get_path(root, k.only_if.selector)->value<std::string>() + "\"); remove it");
       }
       if (present || !applies || k.derived) continue;
       if (k.default_toml.empty())
         fail(origins.source(), "missing key '" + std::string(k.path) + "' (" + std::string(k.help) +
-                                   "; allowed " + k.range.describe() + " " + std::string(k.unit) + ")");
+                                   "; allowed " + k.range.describe() + " " + std::string(k.unit) +
+                                   ")");
       toml::table parsed = toml::parse("v = " + std::string(k.default_toml));
       sec->as_table()->insert_or_assign(std::string(name), *parsed.get("v"));
       if (k.kind == ValueKind::number_list) {
         toml::array normalised;
-        for (const toml::node& e : *parsed.get("v")->as_array()) normalised.push_back(*e.value<double>());
+        for (const toml::node& e : *parsed.get("v")->as_array())
+          normalised.push_back(*e.value<double>());
         sec->as_table()->insert_or_assign(std::string(name), std::move(normalised));
       }
       if (k.kind == ValueKind::number && parsed.get("v")->is_integer())
@@ -362,8 +383,8 @@ Scene Scene::from_string(std::string_view text, std::string source_name,
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw InputError(source_name + ":" + std::to_string(where.line) + ":" +
-                     std::to_string(where.column) + ": malformed TOML: " +
-                     std::string(e.description()));
+                     std::to_string(where.column) +
+                     ": malformed TOML: " + std::string(e.description()));
   }
   Origins origins(source_name);
   for (const std::string& arg : overrides) apply_override(table, arg, origins);
@@ -371,7 +392,8 @@ Scene Scene::from_string(std::string_view text, std::string source_name,
   return Scene(std::move(table), std::move(source_name));
 }
 
-Scene Scene::from_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+Scene Scene::from_file(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path.string() + ": cannot open scene file");
   std::string text;
@@ -393,7 +415,8 @@ std::string_view Scene::builtin_seed_dem_text() { return kBuiltinSeedDemScene; }
 
 const toml::node& Scene::leaf(std::string_view key) const {
   const toml::node* n = table_.at_path(key).node();
-  if (!n) throw std::logic_error("scene key '" + std::string(key) + "' is absent (a bug: check has())");
+  if (!n)
+    throw std::logic_error("scene key '" + std::string(key) + "' is absent (a bug: check has())");
   return *n;
 }
 

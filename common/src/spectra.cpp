@@ -52,7 +52,8 @@ LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   for (std::size_t i = 0; i < x.size(); ++i) sx += x[i], sy += y[i];
   const double mx = sx / n, my = sy / n;
   double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
   const double slope = sxy / sxx, intercept = my - slope * mx;
   double ss = 0;
   for (std::size_t i = 0; i < x.size(); ++i) ss += std::pow(y[i] - intercept - slope * x[i], 2);
@@ -107,7 +108,8 @@ PowerSpectrum welch_psd(const std::vector<double>& x, double fs, std::size_t m) 
 }
 
 Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& y, double f) {
-  // Normal equations of y ~ c0 + a cos(wt) + b sin(wt); X = a + i b (Re[X e^{-iwt}] = a cos + b sin).
+  // Normal equations of y ~ c0 + a cos(wt) + b sin(wt); X = a + i b (Re[X e^{-iwt}] = a cos + b
+  // sin).
   const double w = 2.0 * std::numbers::pi * f;
   double m[3][3] = {}, r[3] = {};
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -143,9 +145,10 @@ Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& y
   return {{sol[1], sol[2]}, std::sqrt(2.0 * sigma2 / n)};
 }
 
-PhaseAverage phase_average(const std::vector<double>& t, const std::vector<double>& y, double f, int bins,
-                           double t0) {
-  if (bins < 1) throw InputError("phase_average: bins = " + std::to_string(bins) + ": allowed >= 1");
+PhaseAverage phase_average(const std::vector<double>& t, const std::vector<double>& y, double f,
+                           int bins, double t0) {
+  if (bins < 1)
+    throw InputError("phase_average: bins = " + std::to_string(bins) + ": allowed >= 1");
   PhaseAverage a;
   std::vector<double> sum(bins, 0.0), sum2(bins, 0.0);
   std::vector<int> count(bins, 0);
@@ -162,30 +165,36 @@ PhaseAverage phase_average(const std::vector<double>& t, const std::vector<doubl
     a.phase.push_back(2.0 * std::numbers::pi * (b + 0.5) / bins);
     const double mean = count[b] ? sum[b] / count[b] : std::nan("");
     a.mean.push_back(mean);
-    a.spread.push_back(count[b] > 1 ? std::sqrt(std::max(0.0, sum2[b] / count[b] - mean * mean)) : std::nan(""));
+    a.spread.push_back(count[b] > 1 ? std::sqrt(std::max(0.0, sum2[b] / count[b] - mean * mean))
+                                    : std::nan(""));
     a.samples.push_back(count[b]);
   }
   return a;
 }
 
-SpatialWave fit_spatial_wave(const std::vector<double>& z, const std::vector<std::complex<double>>& x, double f) {
+SpatialWave fit_spatial_wave(const std::vector<double>& z,
+                             const std::vector<std::complex<double>>& x, double f) {
   std::vector<double> ln, ph;
   double unwrap = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     ln.push_back(std::log(std::abs(x[i])));
     double a = std::arg(x[i]) + unwrap;
     if (i > 0) {
-      while (a - ph.back() > std::numbers::pi) a -= 2 * std::numbers::pi, unwrap -= 2 * std::numbers::pi;
-      while (a - ph.back() < -std::numbers::pi) a += 2 * std::numbers::pi, unwrap += 2 * std::numbers::pi;
+      while (a - ph.back() > std::numbers::pi)
+        a -= 2 * std::numbers::pi, unwrap -= 2 * std::numbers::pi;
+      while (a - ph.back() < -std::numbers::pi)
+        a += 2 * std::numbers::pi, unwrap += 2 * std::numbers::pi;
     }
     ph.push_back(a);
   }
   const LinearFit g = fit_line(z, ln), k = fit_line(z, ph);
   const double w = 2.0 * std::numbers::pi * f;
-  return {g.slope, g.slope_error, k.slope, k.slope_error, w / k.slope, w / (k.slope * k.slope) * k.slope_error};
+  return {g.slope,       g.slope_error, k.slope,
+          k.slope_error, w / k.slope,   w / (k.slope * k.slope) * k.slope_error};
 }
 
-Dispersion dispersion(const std::vector<std::vector<double>>& r, double dt, double tau_min, double tau_max) {
+Dispersion dispersion(const std::vector<std::vector<double>>& r, double dt, double tau_min,
+                      double tau_max) {
   if (r.empty()) throw InputError("dispersion: no particles");
   const std::size_t n = r.front().size();
   Dispersion d;
@@ -194,7 +203,8 @@ Dispersion dispersion(const std::vector<std::vector<double>>& r, double dt, doub
     double s = 0.0;
     long c = 0;
     for (const auto& p : r)
-      for (std::size_t o = 0; o + lag < n; o += std::max<std::size_t>(1, lag / 4)) s += std::pow(p[o + lag] - p[o], 2), ++c;
+      for (std::size_t o = 0; o + lag < n; o += std::max<std::size_t>(1, lag / 4))
+        s += std::pow(p[o + lag] - p[o], 2), ++c;
     d.lag.push_back(lag * dt);
     d.msd.push_back(s / c);
     if (lag * dt >= tau_min && lag * dt <= tau_max) lx.push_back(lag * dt), ly.push_back(s / c);

@@ -20,7 +20,6 @@ using detail::standard_deviation;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
 struct WeightedLine {
   double slope = kNaN, slope_error = kNaN;
 };

@@ -8,9 +8,9 @@
 // of everything before it, so a corrupt or truncated file is refused, never half-read.
 // Everything a step reads is stored, so a restarted run performs the same floating-point
 // operations in the same order as the original one. Version 1 files are still read.
-#include <algorithm>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -30,7 +30,9 @@ constexpr std::uint32_t kVersion = 2;
 // basis with its last digit lost. Kept: any basis makes as good a checksum, and it is what
 // every checkpoint written so far carries.
 constexpr std::uint64_t kChecksumBasis = 1469598103934665603ull;
-std::uint64_t checksum(const char* p, std::size_t n) { return fnv1a(std::string_view(p, n), kChecksumBasis); }
+std::uint64_t checksum(const char* p, std::size_t n) {
+  return fnv1a(std::string_view(p, n), kChecksumBasis);
+}
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 
 template <class F>
@@ -127,7 +129,8 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
   save_checkpoint(file, std::string());
 }
 
-void DemSystem::save_checkpoint(const std::filesystem::path& file, const std::string& attachment) const {
+void DemSystem::save_checkpoint(const std::filesystem::path& file,
+                                const std::string& attachment) const {
   Writer w;
   w.raw(kMagic, sizeof kMagic);
   w.value(kVersion);
@@ -149,9 +152,9 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file, const std::st
   w.array(partner_);
   w.array(xi_pair_);
   // 0: no external force; 1: forces (m_a = 0); 2: forces and per-particle inertia.
-  const bool inertia = has_external_ && std::any_of(ext_gravity_factor_.begin(),
-                                                    ext_gravity_factor_.end(),
-                                                    [](double f) { return f != 1.0; });
+  const bool inertia =
+      has_external_ && std::any_of(ext_gravity_factor_.begin(), ext_gravity_factor_.end(),
+                                   [](double f) { return f != 1.0; });
   w.value(static_cast<std::uint8_t>(!has_external_ ? 0 : inertia ? 2 : 1));
   if (has_external_) {
     w.array(ext_fx_);

@@ -14,7 +14,8 @@ double sphere_slab_volume(double r, double zc, double z1, double z2) {
   return std::numbers::pi * (primitive(b) - primitive(a));
 }
 
-BandAverage band_average(const ParticleSet& p, double diameter, double width, double depth, double z1, double z2) {
+BandAverage band_average(const ParticleSet& p, double diameter, double width, double depth,
+                         double z1, double z2) {
   const double r = 0.5 * diameter;
   double volume = 0.0, momentum = 0.0;
   for (std::size_t i = 0; i < p.z.size(); ++i) {
@@ -32,8 +33,8 @@ double settled_solid_fraction(const ParticleSet& p, double diameter, double widt
   return band_average(p, diameter, width, depth, 0.2 * top, 0.8 * top).solid_fraction;
 }
 
-std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width, double depth, double dz,
-                                      double top) {
+std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width,
+                                      double depth, double dz, double top) {
   const int n = static_cast<int>(std::floor(top / dz));
   const double r = 0.5 * diameter;
   std::vector<double> volume(n, 0.0), momentum(n, 0.0);
@@ -53,8 +54,9 @@ std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, dou
   return out;
 }
 
-std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density, double width,
-                                           double depth, double dz, const std::vector<BandAverage>& profile) {
+std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density,
+                                           double width, double depth, double dz,
+                                           const std::vector<BandAverage>& profile) {
   const int n = static_cast<int>(profile.size());
   const double r = 0.5 * diameter;
   const double volume_p = std::numbers::pi * diameter * diameter * diameter / 6.0;
@@ -73,8 +75,9 @@ std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter
   return sum;
 }
 
-std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, double width, double depth, double dz,
-                                        std::size_t slabs, const std::vector<double>& atom_stress_volume) {
+std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, double width,
+                                        double depth, double dz, std::size_t slabs,
+                                        const std::vector<double>& atom_stress_volume) {
   const int n = static_cast<int>(slabs);
   const double r = 0.5 * diameter;
   const double volume_p = std::numbers::pi * diameter * diameter * diameter / 6.0;
@@ -83,7 +86,8 @@ std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, d
     const int lo = std::max(0, static_cast<int>(std::floor((p.z[i] - r) / dz)));
     const int hi = std::min(n - 1, static_cast<int>(std::floor((p.z[i] + r) / dz)));
     for (int j = lo; j <= hi; ++j)
-      sum[j] += sphere_slab_volume(r, p.z[i], j * dz, (j + 1) * dz) / volume_p * atom_stress_volume[i];
+      sum[j] +=
+          sphere_slab_volume(r, p.z[i], j * dz, (j + 1) * dz) / volume_p * atom_stress_volume[i];
   }
   for (double& v : sum) v /= width * depth * dz;
   return sum;

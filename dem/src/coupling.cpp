@@ -1,8 +1,6 @@
 // CFD-DEM coupling (coupling.hpp states the scheme; PHYSICS.md §3–§4).
 #include "voidwave/dem/coupling.hpp"
 
-#include "voidwave/common/voidage_map.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -13,6 +11,7 @@
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
+#include "voidwave/common/voidage_map.hpp"
 
 namespace voidwave::dem {
 namespace {
@@ -86,14 +85,16 @@ double coupling_time_step_bound(const Suspension& s, double superficial_velocity
   return 1.0 / std::max(packed, isolated);
 }
 
-std::string wash_out_warning(const Suspension& s, double superficial_velocity, double container_height) {
+std::string wash_out_warning(const Suspension& s, double superficial_velocity,
+                             double container_height) {
   const double vt = difelice_terminal_velocity(s);
   if (superficial_velocity < vt) return "";
   const double rise = std::max(superficial_velocity - vt, 1e-6);
   std::ostringstream m;
-  m << "fluid.superficial_velocity = " << superficial_velocity << " m/s is not below the terminal velocity V_t = "
-    << std::setprecision(4) << vt
-    << " m/s: the bed cannot stay fluidized and washes out; the beads reach the top of the container "
+  m << "fluid.superficial_velocity = " << superficial_velocity
+    << " m/s is not below the terminal velocity V_t = " << std::setprecision(4) << vt
+    << " m/s: the bed cannot stay fluidized and washes out; the beads reach the top of the "
+       "container "
        "(dem.container_height = "
     << container_height << " m) after about " << std::setprecision(3) << container_height / rise
     << " s, and the run stops there with an error";
@@ -139,18 +140,20 @@ void CfdDemCoupling::set_constants(const DemSystem& bed) {
 
 CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params)
     : params_(params),
-      fluid_([&] {
-        validate(bed);
-        return params.fluid;
-      }(),
-             Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
+      fluid_(
+          [&] {
+            validate(bed);
+            return params.fluid;
+          }(),
+          Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
   start_step_ = bed.step();
   threads_ = bed.threads();
   set_constants(bed);
   const ParticleSet p = bed.particles();
   compute_weights(p, bed.piston_position());
   // Start from the bed's voidage: restore a plug-flow state on it.
-  const Eigen::VectorXd eps = deposit_voidage(p).unaryExpr([this](double e) { return fluid_voidage(e); });
+  const Eigen::VectorXd eps =
+      deposit_voidage(p).unaryExpr([this](double e) { return fluid_voidage(e); });
   FluidSolver::State st = fluid_.state();
   st.voidage = eps;
   const FluidSolver::FaceVoidage faces = deposit_face_voidage(p);
@@ -170,11 +173,12 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
                                const std::string& bytes)
     : params_(params),
       threads_(bed.threads()),
-      fluid_([&] {
-        validate(bed);
-        return params.fluid;
-      }(),
-             Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
+      fluid_(
+          [&] {
+            validate(bed);
+            return params.fluid;
+          }(),
+          Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
   set_constants(bed);
   In in{bytes};
   if (in.value<std::uint64_t>() != kStateMagic)
@@ -185,12 +189,11 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
   const auto nx = in.value<std::int32_t>(), nz = in.value<std::int32_t>();
   const auto substeps = in.value<std::int32_t>();
   if (nx != params_.fluid.cells_x || nz != params_.fluid.cells_z || substeps != params_.substeps)
-    throw InputError("CFD-DEM checkpoint: its fluid grid is " + std::to_string(nx) + " x " +
-                     std::to_string(nz) + " cells with " + std::to_string(substeps) +
-                     " DEM steps per fluid step, the scene's " +
-                     std::to_string(params_.fluid.cells_x) + " x " +
-                     std::to_string(params_.fluid.cells_z) + " with " +
-                     std::to_string(params_.substeps) + "; a restart continues the same physics");
+    throw InputError(
+        "CFD-DEM checkpoint: its fluid grid is " + std::to_string(nx) + " x " + std::to_string(nz) +
+        " cells with " + std::to_string(substeps) + " DEM steps per fluid step, the scene's " +
+        std::to_string(params_.fluid.cells_x) + " x " + std::to_string(params_.fluid.cells_z) +
+        " with " + std::to_string(params_.substeps) + "; a restart continues the same physics");
   start_step_ = in.value<std::int64_t>();
   FluidSolver::State st;
   st.voidage = in.vector<Eigen::VectorXd>(cells);
@@ -217,12 +220,13 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
     const auto np = static_cast<std::int64_t>(bed.size());
     for (auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
       *v = in.vector<std::vector<double>>(np);
-    for (double* b : {&balance_.extra_particles_x, &balance_.extra_particles_z,
-                      &balance_.implicit_added_mass_x, &balance_.implicit_added_mass_z,
-                      &balance_.extra_fluid_x, &balance_.extra_fluid_z})
+    for (double* b :
+         {&balance_.extra_particles_x, &balance_.extra_particles_z, &balance_.implicit_added_mass_x,
+          &balance_.implicit_added_mass_z, &balance_.extra_fluid_x, &balance_.extra_fluid_z})
       *b = in.value<double>();
   }
-  if (in.at != bytes.size()) throw InputError("CFD-DEM checkpoint: trailing data after the fluid state");
+  if (in.at != bytes.size())
+    throw InputError("CFD-DEM checkpoint: trailing data after the fluid state");
   fluid_.restore(st);
 }
 
@@ -254,11 +258,12 @@ std::string CfdDemCoupling::serialize() const {
   out.value(balance_.pressure_z);
   out.value(max_stability_);
   if (extras_on()) {  // only then: checkpoints of model-A runs keep their layout
-    for (const auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
+    for (const auto* v :
+         {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
       out.vector(*v);
-    for (double b : {balance_.extra_particles_x, balance_.extra_particles_z,
-                     balance_.implicit_added_mass_x, balance_.implicit_added_mass_z,
-                     balance_.extra_fluid_x, balance_.extra_fluid_z})
+    for (double b :
+         {balance_.extra_particles_x, balance_.extra_particles_z, balance_.implicit_added_mass_x,
+          balance_.implicit_added_mass_z, balance_.extra_fluid_x, balance_.extra_fluid_z})
       out.value(b);
   }
   return out.bytes;
@@ -271,36 +276,61 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
   auto fail = [](const std::string& field, double value, const std::string& rule) {
     throw InputError("CouplingParameters." + field + " = " + format(value) + ": " + rule);
   };
-  if (f.cells_x < 2) fail("fluid.cells_x", f.cells_x, "must be at least 2 (horizontal drag needs an interior x-face)");
+  if (f.cells_x < 2)
+    fail("fluid.cells_x", f.cells_x,
+         "must be at least 2 (horizontal drag needs an interior x-face)");
   if (f.cells_z < 2) fail("fluid.cells_z", f.cells_z, "must be at least 2");
-  if (f.cell_width < d) fail("fluid.cell_width", f.cell_width, "must be at least the particle diameter " + format(d) + " m (an unresolved CFD-DEM cell holds particles; PHYSICS.md §4 asks >= 2-3 d)");
-  if (f.cell_height < d) fail("fluid.cell_height", f.cell_height, "must be at least the particle diameter " + format(d) + " m (PHYSICS.md §4 asks >= 2-3 d)");
+  if (f.cell_width < d)
+    fail("fluid.cell_width", f.cell_width,
+         "must be at least the particle diameter " + format(d) +
+             " m (an unresolved CFD-DEM cell holds particles; PHYSICS.md §4 asks >= 2-3 d)");
+  if (f.cell_height < d)
+    fail(
+        "fluid.cell_height", f.cell_height,
+        "must be at least the particle diameter " + format(d) + " m (PHYSICS.md §4 asks >= 2-3 d)");
   if (std::abs(f.cells_x * f.cell_width - dp.container.width) > 1e-9 * dp.container.width)
-    fail("fluid.cells_x * cell_width", f.cells_x * f.cell_width, "must equal the container width " + format(dp.container.width) + " m");
+    fail("fluid.cells_x * cell_width", f.cells_x * f.cell_width,
+         "must equal the container width " + format(dp.container.width) + " m");
   if (params_.grid_bottom > -dp.piston.amplitude - 0.5 * f.cell_height + 1e-12 * d)
-    fail("grid_bottom", params_.grid_bottom, "must lie at least half a cell below the piston's lowest position -A = " + format(-dp.piston.amplitude) + " m");
+    fail("grid_bottom", params_.grid_bottom,
+         "must lie at least half a cell below the piston's lowest position -A = " +
+             format(-dp.piston.amplitude) + " m");
   if (params_.grid_bottom + f.cells_z * f.cell_height < dp.container.height * (1.0 - 1e-12))
-    fail("grid top", params_.grid_bottom + f.cells_z * f.cell_height, "must reach the container height " + format(dp.container.height) + " m");
+    fail("grid top", params_.grid_bottom + f.cells_z * f.cell_height,
+         "must reach the container height " + format(dp.container.height) + " m");
   if (!(params_.slab_depth > 0.0)) fail("slab_depth", params_.slab_depth, "must be positive [m]");
   if (!(params_.smoothing_width > 0.0) || !std::isfinite(params_.smoothing_width))
-    fail("smoothing_width", params_.smoothing_width, "must be positive [m]: a zero width counts particle centres, whose voidage jumps when a centre crosses a face and makes the d(eps)/dt term of the pressure equation unstable (PHYSICS.md §4)");
+    fail("smoothing_width", params_.smoothing_width,
+         "must be positive [m]: a zero width counts particle centres, whose voidage jumps when a "
+         "centre crosses a face and makes the d(eps)/dt term of the pressure equation unstable "
+         "(PHYSICS.md §4)");
   const double h = 3.0 * params_.smoothing_width;
   if (h > dp.container.width)
-    fail("smoothing_width", params_.smoothing_width, "must be at most a third of the channel width, " + format(dp.container.width / 3.0) + " m (the kernel's support 3 sigma is reflected once at each wall)");
+    fail("smoothing_width", params_.smoothing_width,
+         "must be at most a third of the channel width, " + format(dp.container.width / 3.0) +
+             " m (the kernel's support 3 sigma is reflected once at each wall)");
   if (2.0 * h / std::min(f.cell_width, f.cell_height) + 3.0 > 60.0)
-    fail("smoothing_width", params_.smoothing_width, "spans more than 60 cells; raise the cell size or lower the width");
+    fail("smoothing_width", params_.smoothing_width,
+         "spans more than 60 cells; raise the cell size or lower the width");
   if (params_.substeps < 1) fail("substeps", params_.substeps, "must be >= 1");
   if (params_.mapped_voidage && extras_on())
-    fail("added_mass", params_.added_mass, "(or fluid.saffman_lift) cannot be combined with fluid.voidage = mapped yet: their reactions are not weighted by the 3D number density; use fluid.voidage = slab");
+    fail("added_mass", params_.added_mass,
+         "(or fluid.saffman_lift) cannot be combined with fluid.voidage = mapped yet: their "
+         "reactions are not weighted by the 3D number density; use fluid.voidage = slab");
   if (!(params_.added_mass >= 0.0 && params_.added_mass <= 10.0))
     fail("added_mass", params_.added_mass, "must lie in [0, 10] (0.5: an isolated sphere)");
   const double dt_dem = bed.constants().time_step;
   if (std::abs(f.time_step - params_.substeps * dt_dem) > 1e-9 * f.time_step)
-    fail("fluid.time_step", f.time_step, "must equal substeps x DEM time step = " + format(params_.substeps * dt_dem) + " s");
+    fail("fluid.time_step", f.time_step,
+         "must equal substeps x DEM time step = " + format(params_.substeps * dt_dem) + " s");
   const double bound =
       coupling_time_step_bound(bead_suspension(f.suspension, dp.particles), f.superficial_velocity);
   if (f.time_step > bound)
-    fail("fluid.time_step", f.time_step, "exceeds the coupling stability bound of the explicit particle drag, m_p/beta_p = " + format(bound) + " s (a packed bed at the inflow slip and a bead at its terminal slip); lower fluid.time_step");
+    fail("fluid.time_step", f.time_step,
+         "exceeds the coupling stability bound of the explicit particle drag, m_p/beta_p = " +
+             format(bound) +
+             " s (a packed bed at the inflow slip and a bead at its terminal slip); lower "
+             "fluid.time_step");
 }
 
 void CfdDemCoupling::axis_weights(double s, double low, double length, int cells, bool faces,
@@ -355,11 +385,11 @@ void CfdDemCoupling::compute_weights(const ParticleSet& p, double base) {
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double sz = p.z[k] - params_.grid_bottom;
     if (!(sz > low && sz < lz) || !(p.x[k] > 0.0 && p.x[k] < lx))
-      throw NumericalError("CFD-DEM coupling: particle " + std::to_string(k) + " at (x, z) = (" +
-                           format(p.x[k]) + ", " + format(p.z[k]) + ") m is outside the fluid grid [0, " +
-                           format(lx) + "] x [" + format(params_.grid_bottom) + ", " +
-                           format(params_.grid_bottom + lz) + "] m above the piston at " +
-                           format(base) + " m; raise dem.container_height");
+      throw NumericalError(
+          "CFD-DEM coupling: particle " + std::to_string(k) + " at (x, z) = (" + format(p.x[k]) +
+          ", " + format(p.z[k]) + ") m is outside the fluid grid [0, " + format(lx) + "] x [" +
+          format(params_.grid_bottom) + ", " + format(params_.grid_bottom + lz) +
+          "] m above the piston at " + format(base) + " m; raise dem.container_height");
   }
   const auto n = static_cast<std::int64_t>(p.size());
   // fluid.wall_kernel = "accessible": the centre's reachable range [d/2, L − d/2] mapped

@@ -16,8 +16,9 @@ EnergyGuard::EnergyGuard(const DemParameters& p, std::size_t count, double steps
   const double g = p.integration.gravity, d = p.particles.diameter, e = p.contact.restitution;
   still_tolerance_ = 0.01 * n * m * std::max(g, 0.0) * d;
   const double aw = p.piston.amplitude * 2.0 * std::numbers::pi * p.piston.frequency;
-  const double v = e < 1.0 ? (1.0 + e) / (1.0 - e) * aw + std::sqrt(2.0 * std::max(g, 0.0) * p.container.height)
-                           : std::numeric_limits<double>::infinity();
+  const double v =
+      e < 1.0 ? (1.0 + e) / (1.0 - e) * aw + std::sqrt(2.0 * std::max(g, 0.0) * p.container.height)
+              : std::numeric_limits<double>::infinity();
   kinetic_bound_ = 10.0 * n * 0.5 * m * v * v;
 }
 

@@ -100,66 +100,72 @@ struct Predictor {
   }
   // x-momentum on the interior x-faces.
   void x_momentum(const FluidSolver::FaceDrag& drag, bool inertia, Eigen::VectorXd& flux_x) const {
-  for (int j = 0; j < nz; ++j)
-    for (int i = 1; i < nx; ++i) {
-      const int f = x_face_index(i, j);
-      auto centre_flux = [&](int ic) {  // ε u u at the centre of cell (ic, j)
-        const double m = 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]);
-        return m * hybrid(m, u[x_face_index(ic, j)], u[x_face_index(ic + 1, j)], dx);
-      };
-      auto corner_flux = [&](int jc) {  // ε w u at the node (i, jc)
-        const double m = 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]);
-        return m * hybrid(m, u_at(i, jc - 1), u_at(i, jc), dz);
-      };
-      const double advection =
-          (centre_flux(i) - centre_flux(i - 1)) / dx + (corner_flux(j + 1) - corner_flux(j)) / dz;
-      const double uf = u[f];
-      const double viscous = nu * ((eps_cell(i, j) * (u[x_face_index(i + 1, j)] - uf) -
-                                    eps_cell(i - 1, j) * (uf - u[x_face_index(i - 1, j)])) /
-                                       (dx * dx) +
-                                   (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
-                                    eps_corner(i, j) * (uf - u_at(i, j - 1))) /
-                                       (dz * dz));
-      // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ; the added
-      // mass's A (u* − u^n) on the left (A = 0 without: the same bits as the formula
-      // without it).
-      const double grad_old =
-          incremental ? new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx) : 0.0;
-      const double added = inertia ? drag.inertia_x[f] : 0.0;
-      flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
-                   added / rho * uf) /
-                  (1.0 + (dt * drag.coefficient_x[f] + added) / (rho * new_f.x[f]));
-    }
+    for (int j = 0; j < nz; ++j)
+      for (int i = 1; i < nx; ++i) {
+        const int f = x_face_index(i, j);
+        auto centre_flux = [&](int ic) {  // ε u u at the centre of cell (ic, j)
+          const double m = 0.5 * (mu[x_face_index(ic, j)] + mu[x_face_index(ic + 1, j)]);
+          return m * hybrid(m, u[x_face_index(ic, j)], u[x_face_index(ic + 1, j)], dx);
+        };
+        auto corner_flux = [&](int jc) {  // ε w u at the node (i, jc)
+          const double m = 0.5 * (mw[z_face_index(i - 1, jc)] + mw[z_face_index(i, jc)]);
+          return m * hybrid(m, u_at(i, jc - 1), u_at(i, jc), dz);
+        };
+        const double advection =
+            (centre_flux(i) - centre_flux(i - 1)) / dx + (corner_flux(j + 1) - corner_flux(j)) / dz;
+        const double uf = u[f];
+        const double viscous = nu * ((eps_cell(i, j) * (u[x_face_index(i + 1, j)] - uf) -
+                                      eps_cell(i - 1, j) * (uf - u[x_face_index(i - 1, j)])) /
+                                         (dx * dx) +
+                                     (eps_corner(i, j + 1) * (u_at(i, j + 1) - uf) -
+                                      eps_corner(i, j) * (uf - u_at(i, j - 1))) /
+                                         (dz * dz));
+        // The old pressure gradient (incremental projection): −ε^{n+1}_f ∇p^n/ρ; the added
+        // mass's A (u* − u^n) on the left (A = 0 without: the same bits as the formula
+        // without it).
+        const double grad_old =
+            incremental
+                ? new_f.x[f] * (pn[cell_index(i, j)] - pn[cell_index(i - 1, j)]) / (rho * dx)
+                : 0.0;
+        const double added = inertia ? drag.inertia_x[f] : 0.0;
+        flux_x[f] = (mu[f] + dt * (-advection + viscous - grad_old + drag.momentum_x[f] / rho) +
+                     added / rho * uf) /
+                    (1.0 + (dt * drag.coefficient_x[f] + added) / (rho * new_f.x[f]));
+      }
   }
   // z-momentum on the interior z-faces.
   void z_momentum(const FluidSolver::FaceDrag& drag, bool inertia, Eigen::VectorXd& flux_z) const {
-  for (int j = 1; j < nz; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int f = z_face_index(i, j);
-      auto centre_flux = [&](int jc) {  // ε w w at the centre of cell (i, jc)
-        const double m = 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]);
-        return m * hybrid(m, w[z_face_index(i, jc)], w[z_face_index(i, jc + 1)], dz);
-      };
-      auto corner_flux = [&](int ic) {  // ε u w at the node (ic, j); zero on the walls
-        const double m = 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]);
-        return m * hybrid(m, w_at(ic - 1, j), w_at(ic, j), dx);
-      };
-      const double advection =
-          (corner_flux(i + 1) - corner_flux(i)) / dx + (centre_flux(j) - centre_flux(j - 1)) / dz;
-      const double wf = w[f];
-      const double viscous = nu * ((eps_corner(i + 1, j) * (w_at(i + 1, j) - wf) -
-                                    eps_corner(i, j) * (wf - w_at(i - 1, j))) /
-                                       (dx * dx) +
-                                   (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
-                                    eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
-                                       (dz * dz));
-      const double grad_old =
-          incremental ? new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz) : 0.0;
-      const double added = inertia ? drag.inertia_z[f] : 0.0;
-      flux_z[f] = (mw[f] + dt * (-advection + viscous - old_f.z[f] * g - grad_old + drag.momentum_z[f] / rho) +
-                   added / rho * wf) /
-                  (1.0 + (dt * drag.coefficient_z[f] + added) / (rho * new_f.z[f]));
-    }
+    for (int j = 1; j < nz; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int f = z_face_index(i, j);
+        auto centre_flux = [&](int jc) {  // ε w w at the centre of cell (i, jc)
+          const double m = 0.5 * (mw[z_face_index(i, jc)] + mw[z_face_index(i, jc + 1)]);
+          return m * hybrid(m, w[z_face_index(i, jc)], w[z_face_index(i, jc + 1)], dz);
+        };
+        auto corner_flux = [&](int ic) {  // ε u w at the node (ic, j); zero on the walls
+          const double m = 0.5 * (mu[x_face_index(ic, j - 1)] + mu[x_face_index(ic, j)]);
+          return m * hybrid(m, w_at(ic - 1, j), w_at(ic, j), dx);
+        };
+        const double advection =
+            (corner_flux(i + 1) - corner_flux(i)) / dx + (centre_flux(j) - centre_flux(j - 1)) / dz;
+        const double wf = w[f];
+        const double viscous = nu * ((eps_corner(i + 1, j) * (w_at(i + 1, j) - wf) -
+                                      eps_corner(i, j) * (wf - w_at(i - 1, j))) /
+                                         (dx * dx) +
+                                     (eps_cell(i, j) * (w[z_face_index(i, j + 1)] - wf) -
+                                      eps_cell(i, j - 1) * (wf - w[z_face_index(i, j - 1)])) /
+                                         (dz * dz));
+        const double grad_old =
+            incremental
+                ? new_f.z[f] * (pn[cell_index(i, j)] - pn[cell_index(i, j - 1)]) / (rho * dz)
+                : 0.0;
+        const double added = inertia ? drag.inertia_z[f] : 0.0;
+        flux_z[f] =
+            (mw[f] +
+             dt * (-advection + viscous - old_f.z[f] * g - grad_old + drag.momentum_z[f] / rho) +
+             added / rho * wf) /
+            (1.0 + (dt * drag.coefficient_z[f] + added) / (rho * new_f.z[f]));
+      }
   }
 
   // Hybrid advected value (Spalding 1972): the central mean where the cell Péclet number of
@@ -171,27 +177,27 @@ struct Predictor {
   }
   double eps_cell(int i, int j) const { return old_eps[cell_index(i, j)]; }
   double eps_corner(int i, int j) const {  // node x = i dx, z = j dz: mean of the cells around
-  double sum = 0.0;
-  int n = 0;
-  for (int jj = j - 1; jj <= j; ++jj)
-    for (int ii = i - 1; ii <= i; ++ii)
-      if (ii >= 0 && ii < nx && jj >= 0 && jj < nz) {
-        sum += eps_cell(ii, jj);
-        ++n;
-      }
-  return sum / n;
+    double sum = 0.0;
+    int n = 0;
+    for (int jj = j - 1; jj <= j; ++jj)
+      for (int ii = i - 1; ii <= i; ++ii)
+        if (ii >= 0 && ii < nx && jj >= 0 && jj < nz) {
+          sum += eps_cell(ii, jj);
+          ++n;
+        }
+    return sum / n;
   }
   // Ghost values: u = 0 at the inlet (−u mirrored), ∂u/∂z = 0 at the outlet; w mirrored
   // with the side-wall sign.
   double u_at(int i, int j) const {
-  if (j < 0) return -u[x_face_index(i, 0)];
-  if (j >= nz) return u[x_face_index(i, nz - 1)];
-  return u[x_face_index(i, j)];
+    if (j < 0) return -u[x_face_index(i, 0)];
+    if (j >= nz) return u[x_face_index(i, nz - 1)];
+    return u[x_face_index(i, j)];
   }
   double w_at(int i, int j) const {
-  if (i < 0) return side * w[z_face_index(0, j)];
-  if (i >= nx) return side * w[z_face_index(nx - 1, j)];
-  return w[z_face_index(i, j)];
+    if (i < 0) return side * w[z_face_index(0, j)];
+    if (i >= nx) return side * w[z_face_index(nx - 1, j)];
+    return w[z_face_index(i, j)];
   }
   int cell_index(int i, int j) const { return s.cell_index(i, j); }
   int x_face_index(int i, int j) const { return s.x_face_index(i, j); }
@@ -217,9 +223,11 @@ FluidSolver::FaceVoidage faces_with_inertia(const FluidSolver::FaceVoidage& new_
   FluidSolver::FaceVoidage with_inertia;
   with_inertia = new_f;
   for (Eigen::Index f = 0; f < new_f.x.size(); ++f)
-    if (drag.inertia_x[f] > 0.0) with_inertia.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
+    if (drag.inertia_x[f] > 0.0)
+      with_inertia.x[f] = new_f.x[f] * new_f.x[f] / (new_f.x[f] + drag.inertia_x[f] / rho);
   for (Eigen::Index f = 0; f < new_f.z.size(); ++f)
-    if (drag.inertia_z[f] > 0.0) with_inertia.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
+    if (drag.inertia_z[f] > 0.0)
+      with_inertia.z[f] = new_f.z[f] * new_f.z[f] / (new_f.z[f] + drag.inertia_z[f] / rho);
   return with_inertia;
 }
 
@@ -248,8 +256,7 @@ FluidSolver::FluidSolver(const FluidParameters& params,
   z_velocity_.resize(nx * (nz + 1));
   for (int j = 0; j <= nz; ++j)
     for (int i = 0; i < nx; ++i)
-      z_velocity_[z_face_index(i, j)] =
-          params_.superficial_velocity / faces_.z[z_face_index(i, j)];
+      z_velocity_[z_face_index(i, j)] = params_.superficial_velocity / faces_.z[z_face_index(i, j)];
   pressure_ = Eigen::VectorXd::Zero(nx * nz);
 
   // The five-point pattern, fixed for the solver's life: values come from assemble_poisson.
@@ -291,36 +298,42 @@ FluidSolver::FaceVoidage FluidSolver::faces_from_cells(const Eigen::VectorXd& vo
   FaceVoidage f{Eigen::VectorXd((nx + 1) * nz), Eigen::VectorXd(nx * (nz + 1))};
   for (int j = 0; j < nz; ++j)
     for (int i = 0; i <= nx; ++i)
-      f.x[x_face_index(i, j)] = i == 0 ? voidage[cell_index(0, j)]
-                                : i == nx ? voidage[cell_index(nx - 1, j)]
-                                          : 0.5 * (voidage[cell_index(i - 1, j)] + voidage[cell_index(i, j)]);
+      f.x[x_face_index(i, j)] =
+          i == 0    ? voidage[cell_index(0, j)]
+          : i == nx ? voidage[cell_index(nx - 1, j)]
+                    : 0.5 * (voidage[cell_index(i - 1, j)] + voidage[cell_index(i, j)]);
   for (int j = 0; j <= nz; ++j)
     for (int i = 0; i < nx; ++i)
-      f.z[z_face_index(i, j)] = j == 0 ? voidage[cell_index(i, 0)]
-                                : j == nz ? voidage[cell_index(i, nz - 1)]
-                                          : 0.5 * (voidage[cell_index(i, j - 1)] + voidage[cell_index(i, j)]);
+      f.z[z_face_index(i, j)] =
+          j == 0    ? voidage[cell_index(i, 0)]
+          : j == nz ? voidage[cell_index(i, nz - 1)]
+                    : 0.5 * (voidage[cell_index(i, j - 1)] + voidage[cell_index(i, j)]);
   return f;
 }
 
 FluidSolver::FaceVoidage FluidSolver::faces_for(const Eigen::VectorXd& voidage,
-                                                 const FaceVoidage* interior) const {
+                                                const FaceVoidage* interior) const {
   FaceVoidage f = faces_from_cells(voidage);
   if (interior == nullptr) return f;
   const int nx = params_.cells_x, nz = params_.cells_z;
   if (interior->x.size() != f.x.size() || interior->z.size() != f.z.size())
-    throw InputError("FluidSolver: the face voidages have " + std::to_string(interior->x.size()) + "/" +
-                     std::to_string(interior->z.size()) + " values, the grid has " +
-                     std::to_string(f.x.size()) + " x-faces and " + std::to_string(f.z.size()) + " z-faces");
+    throw InputError("FluidSolver: the face voidages have " + std::to_string(interior->x.size()) +
+                     "/" + std::to_string(interior->z.size()) + " values, the grid has " +
+                     std::to_string(f.x.size()) + " x-faces and " + std::to_string(f.z.size()) +
+                     " z-faces");
   auto check = [&](double e, const char* kind, int i, int j) {
     if (!(e > 0.0 && e <= 1.0))
-      throw InputError(std::string("FluidSolver: the voidage of ") + kind + " (i = " + std::to_string(i) +
-                       ", j = " + std::to_string(j) + ") = " + format(e) + ": it must be in (0, 1]");
+      throw InputError(std::string("FluidSolver: the voidage of ") + kind +
+                       " (i = " + std::to_string(i) + ", j = " + std::to_string(j) +
+                       ") = " + format(e) + ": it must be in (0, 1]");
     return e;
   };
   for (int j = 0; j < nz; ++j)
-    for (int i = 1; i < nx; ++i) f.x[x_face_index(i, j)] = check(interior->x[x_face_index(i, j)], "x-face", i, j);
+    for (int i = 1; i < nx; ++i)
+      f.x[x_face_index(i, j)] = check(interior->x[x_face_index(i, j)], "x-face", i, j);
   for (int j = 1; j < nz; ++j)
-    for (int i = 0; i < nx; ++i) f.z[z_face_index(i, j)] = check(interior->z[z_face_index(i, j)], "z-face", i, j);
+    for (int i = 0; i < nx; ++i)
+      f.z[z_face_index(i, j)] = check(interior->z[z_face_index(i, j)], "z-face", i, j);
   return f;
 }
 
@@ -366,8 +379,12 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage,
                      std::to_string(drag_z.size()) +
                      " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
                      " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
-  FaceDrag explicit_drag{Eigen::VectorXd::Zero(drag_x.size()), Eigen::VectorXd::Zero(drag_z.size()),
-                         -drag_x, -drag_z, {}, {}};
+  FaceDrag explicit_drag{Eigen::VectorXd::Zero(drag_x.size()),
+                         Eigen::VectorXd::Zero(drag_z.size()),
+                         -drag_x,
+                         -drag_z,
+                         {},
+                         {}};
   step(next_voidage, explicit_drag, nullptr);
 }
 
@@ -392,17 +409,22 @@ void FluidSolver::restore(const State& s) {
 void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, const FaceDrag& drag,
                        const FaceVoidage* next_faces) {
   check_voidage(next_voidage, "next_voidage");
-  if (drag.coefficient_x.size() != x_velocity_.size() || drag.momentum_x.size() != x_velocity_.size() ||
-      drag.coefficient_z.size() != z_velocity_.size() || drag.momentum_z.size() != z_velocity_.size())
-    throw InputError("FluidSolver: the face drag fields have " + std::to_string(drag.coefficient_x.size()) +
-                     "/" + std::to_string(drag.coefficient_z.size()) +
+  if (drag.coefficient_x.size() != x_velocity_.size() ||
+      drag.momentum_x.size() != x_velocity_.size() ||
+      drag.coefficient_z.size() != z_velocity_.size() ||
+      drag.momentum_z.size() != z_velocity_.size())
+    throw InputError("FluidSolver: the face drag fields have " +
+                     std::to_string(drag.coefficient_x.size()) + "/" +
+                     std::to_string(drag.coefficient_z.size()) +
                      " values, the grid has (nx+1) nz = " + std::to_string(x_velocity_.size()) +
                      " x-faces and nx (nz+1) = " + std::to_string(z_velocity_.size()) + " z-faces");
   const bool inertia = drag.inertia_x.size() > 0 || drag.inertia_z.size() > 0;
-  if (inertia && (drag.inertia_x.size() != x_velocity_.size() || drag.inertia_z.size() != z_velocity_.size()))
-    throw InputError("FluidSolver: the face inertia fields have " + std::to_string(drag.inertia_x.size()) +
-                     "/" + std::to_string(drag.inertia_z.size()) + " values, the grid " +
-                     std::to_string(x_velocity_.size()) + "/" + std::to_string(z_velocity_.size()) + " faces");
+  if (inertia &&
+      (drag.inertia_x.size() != x_velocity_.size() || drag.inertia_z.size() != z_velocity_.size()))
+    throw InputError(
+        "FluidSolver: the face inertia fields have " + std::to_string(drag.inertia_x.size()) + "/" +
+        std::to_string(drag.inertia_z.size()) + " values, the grid " +
+        std::to_string(x_velocity_.size()) + "/" + std::to_string(z_velocity_.size()) + " faces");
 
   check_advective_bound();
   const Eigen::VectorXd new_eps = next_voidage;
@@ -422,10 +444,12 @@ void FluidSolver::step(const Eigen::Ref<const Eigen::VectorXd>& next_voidage, co
   drag_velocity_z_ = Eigen::VectorXd::Zero(z_velocity_.size());
   for (int j = 0; j < nz; ++j)
     for (int i = 1; i < nx; ++i)
-      drag_velocity_x_[x_face_index(i, j)] = flux_x[x_face_index(i, j)] / new_f.x[x_face_index(i, j)];
+      drag_velocity_x_[x_face_index(i, j)] =
+          flux_x[x_face_index(i, j)] / new_f.x[x_face_index(i, j)];
   for (int j = 1; j < nz; ++j)
     for (int i = 0; i < nx; ++i)
-      drag_velocity_z_[z_face_index(i, j)] = flux_z[z_face_index(i, j)] / new_f.z[z_face_index(i, j)];
+      drag_velocity_z_[z_face_index(i, j)] =
+          flux_z[z_face_index(i, j)] / new_f.z[z_face_index(i, j)];
   // Inlet: ε w = U. Outlet: ∂w*/∂z = 0, then projected like any interior face.
   for (int i = 0; i < nx; ++i) {
     flux_z[z_face_index(i, 0)] = params_.superficial_velocity;

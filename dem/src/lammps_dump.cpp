@@ -23,7 +23,6 @@ namespace {
 
 constexpr const char* kAxes[3] = {"x", "y", "z"};
 
-
 std::string raw_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open (" + std::strerror(errno) + ")");
@@ -132,10 +131,11 @@ Columns find_columns(const std::vector<std::string_view>& header, const DumpRead
   std::string have;
   for (const auto& n : c.names) have += (have.empty() ? "" : " ") + n;
   auto missing = [&](const std::string& name) {
-    return InputError(where + ": ITEM: ATOMS has no column '" + name +
-                      "' (voidwave import lammps needs id, x y z (or xu yu zu), vx vy vz and radius or "
-                      "diameter; the dump has: " +
-                      have + "); add it to the dump custom command");
+    return InputError(
+        where + ": ITEM: ATOMS has no column '" + name +
+        "' (voidwave import lammps needs id, x y z (or xu yu zu), vx vy vz and radius or "
+        "diameter; the dump has: " +
+        have + "); add it to the dump custom command");
   };
   c.id = index("id");
   if (c.id < 0) throw missing("id");
@@ -157,7 +157,8 @@ Columns find_columns(const std::vector<std::string_view>& header, const DumpRead
     const std::size_t open = n.rfind('[');
     if (open == std::string::npos) continue;
     const std::string k = n.substr(open + 1, n.size() - open - 2);
-    if (k.size() == 1 && k[0] >= '1' && k[0] <= '6') components[n.substr(2, open - 2)] |= 1 << (k[0] - '1');
+    if (k.size() == 1 && k[0] >= '1' && k[0] <= '6')
+      components[n.substr(2, open - 2)] |= 1 << (k[0] - '1');
   }
   std::vector<std::string> candidates;
   for (const auto& [id, mask] : components)
@@ -167,9 +168,10 @@ Columns find_columns(const std::vector<std::string_view>& header, const DumpRead
   if (!o.stress_compute.empty()) {
     c.stress = index("c_" + o.stress_compute + component);
     if (c.stress < 0)
-      throw InputError(where + ": --stress-compute " + o.stress_compute + ": no column c_" + o.stress_compute +
-                       component + " (the " + kAxes[o.vertical_axis] + kAxes[o.vertical_axis] +
-                       " component of compute stress/atom for the vertical axis; the dump has: " + have + ")");
+      throw InputError(
+          where + ": --stress-compute " + o.stress_compute + ": no column c_" + o.stress_compute +
+          component + " (the " + kAxes[o.vertical_axis] + kAxes[o.vertical_axis] +
+          " component of compute stress/atom for the vertical axis; the dump has: " + have + ")");
     c.stress_compute = o.stress_compute;
   } else if (candidates.size() == 1) {
     c.stress_compute = candidates.front();
@@ -185,7 +187,8 @@ Columns find_columns(const std::vector<std::string_view>& header, const DumpRead
 
 // Reads the next frame; false at the end of the text. Throws Truncated (the text ends inside
 // the frame) or InputError (a malformed frame).
-bool read_frame(Lines& lines, const std::string& file, const DumpReadOptions& o, DumpFrame& f, Columns& columns) {
+bool read_frame(Lines& lines, const std::string& file, const DumpReadOptions& o, DumpFrame& f,
+                Columns& columns) {
   std::string_view line;
   auto where = [&] { return file + ":" + std::to_string(lines.number()); };
   std::optional<std::int64_t> step;
@@ -200,48 +203,54 @@ bool read_frame(Lines& lines, const std::string& file, const DumpReadOptions& o,
   if (line.starts_with("ITEM: TIME") && !line.starts_with("ITEM: TIMESTEP")) {
     need("the time");
     if (!parse_double(split(line).empty() ? std::string_view() : split(line)[0], f.time))
-      throw InputError(where() + ": ITEM: TIME is followed by '" + std::string(line) + "', not a number");
+      throw InputError(where() + ": ITEM: TIME is followed by '" + std::string(line) +
+                       "', not a number");
     need("ITEM: TIMESTEP");
   }
   if (!line.starts_with("ITEM: TIMESTEP"))
-    throw InputError(where() + ": expected ITEM: TIMESTEP, found '" + std::string(line.substr(0, 60)) +
+    throw InputError(where() + ": expected ITEM: TIMESTEP, found '" +
+                     std::string(line.substr(0, 60)) +
                      "' (is this a LAMMPS dump custom text file?)");
   need("the timestep");
   const auto ts = split(line);
   if (ts.empty() || !parse_integer(ts[0], f.timestep))
-    throw InputError(where() + ": ITEM: TIMESTEP is followed by '" + std::string(line) + "', not an integer");
+    throw InputError(where() + ": ITEM: TIMESTEP is followed by '" + std::string(line) +
+                     "', not an integer");
   step = f.timestep;
   need("ITEM: NUMBER OF ATOMS");
   if (!line.starts_with("ITEM: NUMBER OF ATOMS"))
-    throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": expected ITEM: NUMBER OF ATOMS");
+    throw InputError(where() + ": timestep " + std::to_string(f.timestep) +
+                     ": expected ITEM: NUMBER OF ATOMS");
   need("the number of atoms");
   std::int64_t n = 0;
   const auto nt = split(line);
   if (nt.empty() || !parse_integer(nt[0], n) || n < 0)
-    throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": the number of atoms '" +
-                     std::string(line) + "' is not an integer >= 0");
+    throw InputError(where() + ": timestep " + std::to_string(f.timestep) +
+                     ": the number of atoms '" + std::string(line) + "' is not an integer >= 0");
   need("ITEM: BOX BOUNDS");
   if (!line.starts_with("ITEM: BOX BOUNDS"))
-    throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": expected ITEM: BOX BOUNDS");
+    throw InputError(where() + ": timestep " + std::to_string(f.timestep) +
+                     ": expected ITEM: BOX BOUNDS");
   const auto bb = split(line);
   if (bb.size() != 6)
-    throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": '" + std::string(line) +
-                     "': a triclinic box (xy xz yz) or a box without its three boundary flags is not supported "
-                     "(allowed: ITEM: BOX BOUNDS with three flags such as pp pp ff)");
+    throw InputError(
+        where() + ": timestep " + std::to_string(f.timestep) + ": '" + std::string(line) +
+        "': a triclinic box (xy xz yz) or a box without its three boundary flags is not supported "
+        "(allowed: ITEM: BOX BOUNDS with three flags such as pp pp ff)");
   for (int a = 0; a < 3; ++a) {
     f.boundary[a] = std::string(bb[3 + a]);
     need("the box bounds");
     const auto lohi = split(line);
-    if (lohi.size() != 2 || !parse_double(lohi[0], f.box[a][0]) || !parse_double(lohi[1], f.box[a][1]) ||
-        !(f.box[a][1] > f.box[a][0]))
+    if (lohi.size() != 2 || !parse_double(lohi[0], f.box[a][0]) ||
+        !parse_double(lohi[1], f.box[a][1]) || !(f.box[a][1] > f.box[a][0]))
       throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": box bounds '" +
                        std::string(line) + "' for " + kAxes[a] + ": expected two numbers lo < hi");
   }
   need("ITEM: ATOMS");
   const auto header = split(line);
   if (header.size() < 2 || header[0] != "ITEM:" || header[1] != "ATOMS")
-    throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": expected ITEM: ATOMS, found '" +
-                     std::string(line.substr(0, 60)) + "'");
+    throw InputError(where() + ": timestep " + std::to_string(f.timestep) +
+                     ": expected ITEM: ATOMS, found '" + std::string(line.substr(0, 60)) + "'");
   columns = find_columns(header, o, where() + ": timestep " + std::to_string(f.timestep));
   const std::size_t count = static_cast<std::size_t>(n);
   f.id.resize(count);
@@ -253,20 +262,23 @@ bool read_frame(Lines& lines, const std::string& file, const DumpReadOptions& o,
   std::vector<double> values(columns.names.size());
   for (std::size_t i = 0; i < count; ++i) {
     if (!lines.next(line) || !lines.last_complete())
-      throw Truncated{"the file ends after " + std::to_string(i) + " of its " + std::to_string(count) +
-                      " atom lines", step};
+      throw Truncated{"the file ends after " + std::to_string(i) + " of its " +
+                          std::to_string(count) + " atom lines",
+                      step};
     const auto tokens = split(line);
     if (tokens.size() != values.size())
-      throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": an atom line has " +
-                       std::to_string(tokens.size()) + " values for the " + std::to_string(values.size()) +
-                       " columns of ITEM: ATOMS");
+      throw InputError(where() + ": timestep " + std::to_string(f.timestep) +
+                       ": an atom line has " + std::to_string(tokens.size()) + " values for the " +
+                       std::to_string(values.size()) + " columns of ITEM: ATOMS");
     for (std::size_t k = 0; k < tokens.size(); ++k)
       if (static_cast<int>(k) != columns.id && !parse_double(tokens[k], values[k]))
-        throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": column '" + columns.names[k] +
-                         "' holds '" + std::string(tokens[k]) + "', not a number");
+        throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": column '" +
+                         columns.names[k] + "' holds '" + std::string(tokens[k]) +
+                         "', not a number");
     if (!parse_integer(tokens[columns.id], f.id[i]))
-      throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": column 'id' holds '" +
-                       std::string(tokens[columns.id]) + "', not an integer");
+      throw InputError(where() + ": timestep " + std::to_string(f.timestep) +
+                       ": column 'id' holds '" + std::string(tokens[columns.id]) +
+                       "', not an integer");
     for (int a = 0; a < 3; ++a) {
       f.position[a][i] = values[columns.position[a]];
       f.velocity[a][i] = values[columns.velocity[a]];
@@ -277,8 +289,8 @@ bool read_frame(Lines& lines, const std::string& file, const DumpReadOptions& o,
     for (std::size_t k = 0; k < tokens.size(); ++k)
       if (static_cast<int>(k) != columns.id && !std::isfinite(values[k]))
         throw InputError(where() + ": timestep " + std::to_string(f.timestep) + ": atom " +
-                         std::to_string(f.id[i]) + ": column '" + columns.names[k] + "' = " +
-                         std::string(tokens[k]) + " (allowed: finite numbers)");
+                         std::to_string(f.id[i]) + ": column '" + columns.names[k] +
+                         "' = " + std::string(tokens[k]) + " (allowed: finite numbers)");
   }
   return true;
 }
@@ -292,10 +304,12 @@ std::int64_t first_dump_timestep(const fs::path& file) {
   while (lines.next(line)) {
     if (!line.starts_with("ITEM: TIMESTEP")) continue;
     std::int64_t step = 0;
-    if (lines.next(line) && !split(line).empty() && parse_integer(split(line)[0], step)) return step;
+    if (lines.next(line) && !split(line).empty() && parse_integer(split(line)[0], step))
+      return step;
     break;
   }
-  throw InputError(file.string() + ": no ITEM: TIMESTEP (not a LAMMPS dump custom text file, or empty)");
+  throw InputError(file.string() +
+                   ": no ITEM: TIMESTEP (not a LAMMPS dump custom text file, or empty)");
 }
 
 DumpFileInfo read_dump_file(const fs::path& file, const DumpReadOptions& options,
@@ -313,19 +327,22 @@ DumpFileInfo read_dump_file(const fs::path& file, const DumpReadOptions& options
     try {
       if (!read_frame(lines, file.string(), options, frame, columns)) break;
     } catch (const Truncated& t) {
-      const std::string what = file.string() + ":" + std::to_string(start_line) + ": the frame" +
-                               (t.timestep ? " at timestep " + std::to_string(*t.timestep) : std::string()) +
-                               " is truncated: " + t.what;
+      const std::string what =
+          file.string() + ":" + std::to_string(start_line) + ": the frame" +
+          (t.timestep ? " at timestep " + std::to_string(*t.timestep) : std::string()) +
+          " is truncated: " + t.what;
       if (!options.last_file)
-        throw InputError(what + "; only the last frame of the last file of a series may be incomplete");
+        throw InputError(what +
+                         "; only the last frame of the last file of a series may be incomplete");
       warnings.push_back(what + "; left out");
       break;
     }
     if (info.frames > 0 && frame.timestep <= previous)
-      throw InputError(file.string() + ":" + std::to_string(start_line) + ": timestep " +
-                       std::to_string(frame.timestep) + " follows timestep " + std::to_string(previous) +
-                       ": timesteps out of order (allowed: increasing; a restarted run that wrote some "
-                       "steps twice? keep one copy)");
+      throw InputError(
+          file.string() + ":" + std::to_string(start_line) + ": timestep " +
+          std::to_string(frame.timestep) + " follows timestep " + std::to_string(previous) +
+          ": timesteps out of order (allowed: increasing; a restarted run that wrote some "
+          "steps twice? keep one copy)");
     if (info.frames == 0) {
       info.first_timestep = frame.timestep;
       info.columns = columns.names;
@@ -336,7 +353,8 @@ DumpFileInfo read_dump_file(const fs::path& file, const DumpReadOptions& options
     on_frame(frame);
   }
   if (info.frames == 0 && warnings.empty())
-    throw InputError(file.string() + ": no frame (an empty file, or not a LAMMPS dump custom text file)");
+    throw InputError(file.string() +
+                     ": no frame (an empty file, or not a LAMMPS dump custom text file)");
   return info;
 }
 
@@ -352,7 +370,8 @@ std::vector<fs::path> expand_dump_arguments(const std::vector<std::string>& argu
     const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
     const std::string pattern = p.filename().string();
     if (p.parent_path().string().find('*') != std::string::npos || !fs::is_directory(dir))
-      throw InputError(a + ": a '*' pattern is matched in one existing directory (" + dir.string() + ")");
+      throw InputError(a + ": a '*' pattern is matched in one existing directory (" + dir.string() +
+                       ")");
     std::size_t matched = 0;
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_regular_file() && ::fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0) {
@@ -363,7 +382,8 @@ std::vector<fs::path> expand_dump_arguments(const std::vector<std::string>& argu
   }
   std::vector<std::pair<std::int64_t, fs::path>> keyed;
   for (const fs::path& f : files) keyed.emplace_back(first_dump_timestep(f), f);
-  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<fs::path> out;
   for (std::size_t i = 0; i < keyed.size(); ++i) {
     if (i > 0 && keyed[i].first == keyed[i - 1].first)
@@ -388,14 +408,17 @@ const LammpsRunFacts::StressCompute* LammpsRunFacts::stress_compute(const std::s
 
 LammpsRunFacts read_lammps_run_facts(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open the LAMMPS input or log (" + std::strerror(errno) + ")");
+  if (!in)
+    throw InputError(file.string() + ": cannot open the LAMMPS input or log (" +
+                     std::strerror(errno) + ")");
   LammpsRunFacts facts;
   facts.file = file;
   int number = 0;
   for (std::string raw; std::getline(in, raw);) {
     ++number;
     std::string_view line(raw);
-    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     if (line.find('$') != std::string_view::npos) continue;  // echoed again, expanded, in a log
     const auto t = split(line);
     if (t.empty()) continue;
@@ -405,8 +428,8 @@ LammpsRunFacts read_lammps_run_facts(const fs::path& file) {
     } else if (t[0] == "timestep" && t.size() == 2) {
       double dt = 0.0;
       if (!parse_double(t[1], dt) || !(dt > 0.0))
-        throw InputError(file.string() + ":" + std::to_string(number) + ": timestep " + std::string(t[1]) +
-                         ": not a positive number");
+        throw InputError(file.string() + ":" + std::to_string(number) + ": timestep " +
+                         std::string(t[1]) + ": not a positive number");
       facts.time_steps.push_back({dt, number});
     } else if (t[0] == "compute" && t.size() >= 5 && t[3] == "stress/atom") {
       LammpsRunFacts::StressCompute c{std::string(t[1]), std::string(t[4]), {}, number};

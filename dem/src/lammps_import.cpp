@@ -35,7 +35,9 @@ std::string number_text(double v) {
   return s.str();
 }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+nlohmann::json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
 
 // The run directory written into a temporary directory beside it, renamed into place.
 class StagedDirectory {
@@ -68,7 +70,8 @@ class StagedDirectory {
 // `out` may be replaced only if it is absent, empty, or an earlier import's run directory.
 void check_output_directory(const fs::path& out) {
   if (!fs::exists(out)) return;
-  if (!fs::is_directory(out)) throw InputError("--out " + out.string() + ": exists and is not a directory");
+  if (!fs::is_directory(out))
+    throw InputError("--out " + out.string() + ": exists and is not a directory");
   if (fs::is_empty(out)) return;
   std::ifstream in(out / "summary.json");
   bool ours = false;
@@ -77,9 +80,10 @@ void check_output_directory(const fs::path& out) {
     } catch (const std::exception&) {
     }
   if (!ours)
-    throw InputError("--out " + out.string() +
-                     ": exists and is not the run directory of an earlier voidwave import (no summary.json with "
-                     "command \"import lammps\"); choose another directory or remove it");
+    throw InputError(
+        "--out " + out.string() +
+        ": exists and is not the run directory of an earlier voidwave import (no summary.json with "
+        "command \"import lammps\"); choose another directory or remove it");
 }
 
 struct Units {
@@ -92,17 +96,21 @@ Units resolve_units(const LammpsImportRequest& r, const std::optional<LammpsRunF
   if (facts && !facts->units.empty())
     file = Units{facts->units, facts->file.string() + ":" + std::to_string(facts->units_line)};
   if (flag && file && flag->value != file->value)
-    throw InputError("--units " + flag->value + " contradicts " + file->source + ": units " + file->value);
+    throw InputError("--units " + flag->value + " contradicts " + file->source + ": units " +
+                     file->value);
   if (!flag && !file)
     throw InputError(
-        "the units of the dump are not stated (a dump does not hold them): give --units si, or --lammps-input "
+        "the units of the dump are not stated (a dump does not hold them): give --units si, or "
+        "--lammps-input "
         "with the LAMMPS input script or log.lammps holding the run's units command" +
-        (facts ? " (" + facts->file.string() + " has no units command: LAMMPS' default is lj)" : std::string()));
+        (facts ? " (" + facts->file.string() + " has no units command: LAMMPS' default is lj)"
+               : std::string()));
   const Units u = flag ? *flag : *file;
   if (u.value != "si")
-    throw InputError(u.source + ": units " + u.value +
-                     ": voidwave import lammps reads units si only (allowed: si; voidwave works in SI "
-                     "throughout); rerun LAMMPS with units si or convert the dump");
+    throw InputError(
+        u.source + ": units " + u.value +
+        ": voidwave import lammps reads units si only (allowed: si; voidwave works in SI "
+        "throughout); rerun LAMMPS with units si or convert the dump");
   return u;
 }
 
@@ -118,7 +126,8 @@ fs::path checked_output(const LammpsImportRequest& r) {
     throw InputError(std::string("--vertical ") + r.vertical + ": allowed y (2D LAMMPS runs) or z");
   if (!(r.discard >= 0.0) || !std::isfinite(r.discard))
     throw InputError("--discard " + number_text(r.discard) + ": allowed [0, inf) s");
-  if (!std::isfinite(r.origin)) throw InputError("--origin " + number_text(r.origin) + ": must be finite (m)");
+  if (!std::isfinite(r.origin))
+    throw InputError("--origin " + number_text(r.origin) + ": must be finite (m)");
   if (!std::isnan(r.time_step) && !(r.time_step > 0.0 && std::isfinite(r.time_step)))
     throw InputError("--time-step " + number_text(r.time_step) + ": allowed (0, inf) s");
   if (r.dumps.empty()) throw InputError("import lammps: no dump files given");
@@ -188,9 +197,10 @@ struct DumpImport {
 
 void DumpImport::read_scene() {
   if (!user_scene.has_section("dem"))
-    throw InputError(user_scene.source() +
-                     ": no [dem] section: voidwave import lammps reads dem.field_slab, dem.probe_heights and "
-                     "dem.probe_thickness from it (an empty [dem] takes their defaults)");
+    throw InputError(
+        user_scene.source() +
+        ": no [dem] section: voidwave import lammps reads dem.field_slab, dem.probe_heights and "
+        "dem.probe_thickness from it (an empty [dem] takes their defaults)");
   scene_diameter = user_scene.number("particles.diameter");
   scene_density = user_scene.number("particles.density");
   width = user_scene.number("channel.width");
@@ -209,8 +219,9 @@ void DumpImport::read_run_facts() {
   } else if (facts && !facts->time_steps.empty()) {
     for (const auto& t : facts->time_steps)
       if (t.value != facts->time_steps.front().value)
-        throw InputError(facts->file.string() + ":" + std::to_string(t.line) + ": timestep " + number_text(t.value) +
-                         " differs from timestep " + number_text(facts->time_steps.front().value) + " at line " +
+        throw InputError(facts->file.string() + ":" + std::to_string(t.line) + ": timestep " +
+                         number_text(t.value) + " differs from timestep " +
+                         number_text(facts->time_steps.front().value) + " at line " +
                          std::to_string(facts->time_steps.front().line) +
                          ": times from timestep numbers would be wrong; write them into the dump "
                          "(dump_modify ID time yes) or give --time-step");
@@ -235,9 +246,9 @@ void DumpImport::read_frames() {
     rep.files.push_back(std::move(info));
   }
   if (rep.frames == 0)
-    throw InputError("no frame at or after --discard " + number_text(r.discard) + " s: the dumps' " +
-                     std::to_string(rep.frames_discarded) + " frames end at t = " +
-                     number_text(last_seen) + " s");
+    throw InputError("no frame at or after --discard " + number_text(r.discard) +
+                     " s: the dumps' " + std::to_string(rep.frames_discarded) +
+                     " frames end at t = " + number_text(last_seen) + " s");
   rep.particles = static_cast<std::int64_t>(count);
   rep.diameter = diameter;
   rep.density = density;
@@ -249,9 +260,10 @@ void DumpImport::read_frames() {
 void DumpImport::frame(const std::string& file, const DumpFrame& f) {
   const std::string at = file + ": timestep " + std::to_string(f.timestep);
   if (previous_step && f.timestep <= *previous_step)
-    throw InputError(at + " follows timestep " + std::to_string(*previous_step) + " of " + previous_file +
-                     ": timesteps out of order across the files (allowed: increasing; the same frames in "
-                     "two files?)");
+    throw InputError(
+        at + " follows timestep " + std::to_string(*previous_step) + " of " + previous_file +
+        ": timesteps out of order across the files (allowed: increasing; the same frames in "
+        "two files?)");
   previous_step = f.timestep, previous_file = file;
   const double t = frame_time(at, f);
   last_seen = t;
@@ -259,10 +271,11 @@ void DumpImport::frame(const std::string& file, const DumpFrame& f) {
   if (rep.frames + rep.frames_discarded == 0) {
     first_frame(at, f);
   } else if (f.size() != count) {
-    throw InputError(at + ": " + std::to_string(f.size()) + " atoms, the first frame had " +
-                     std::to_string(count) +
-                     ": atoms lost or inserted (allowed: the same beads in every frame; LAMMPS loses atoms "
-                     "that leave a box with boundary f)");
+    throw InputError(
+        at + ": " + std::to_string(f.size()) + " atoms, the first frame had " +
+        std::to_string(count) +
+        ": atoms lost or inserted (allowed: the same beads in every frame; LAMMPS loses atoms "
+        "that leave a box with boundary f)");
   } else if (!f.stress.empty() != *with_stress) {
     throw InputError(at + ": the stress/atom columns " + (*with_stress ? "are missing" : "appear") +
                      " (allowed: the same columns in every frame)");
@@ -299,11 +312,14 @@ double DumpImport::frame_time(const std::string& at, const DumpFrame& f) {
   double t = f.time;
   if (std::isnan(t)) {
     if (!dt)
-      throw InputError(at + ": the dump has no ITEM: TIME and the time step is unknown: give --time-step DT, "
-                            "--lammps-input with the run's timestep command, or write times into the dump "
-                            "(dump_modify ID time yes)");
+      throw InputError(
+          at +
+          ": the dump has no ITEM: TIME and the time step is unknown: give --time-step DT, "
+          "--lammps-input with the run's timestep command, or write times into the dump "
+          "(dump_modify ID time yes)");
     t = static_cast<double>(f.timestep) * *dt;
-    if (time_source.empty()) time_source = "timestep x " + number_text(*dt) + " s (" + dt_source + ")";
+    if (time_source.empty())
+      time_source = "timestep x " + number_text(*dt) + " s (" + dt_source + ")";
   } else if (time_source.empty()) {
     time_source = "ITEM: TIME of the dump";
   }
@@ -317,7 +333,8 @@ void DumpImport::first_frame(const std::string& at, const DumpFrame& f) {
   if (count == 0) throw InputError(at + ": no atoms");
   diameter = f.diameter.front();
   if (std::abs(diameter - scene_diameter) > kPropertyTolerance * scene_diameter)
-    throw InputError(at + ": the beads' diameter " + number_text(diameter) + " m (radius or diameter column) differs from the scene's " +
+    throw InputError(at + ": the beads' diameter " + number_text(diameter) +
+                     " m (radius or diameter column) differs from the scene's " +
                      user_scene.source() + " particles.diameter = " + number_text(scene_diameter) +
                      " m (allowed: within a relative " + number_text(kPropertyTolerance) +
                      "); set particles.diameter to the dump's value");
@@ -326,35 +343,43 @@ void DumpImport::first_frame(const std::string& at, const DumpFrame& f) {
   if (std::abs(density - scene_density) > kPropertyTolerance * scene_density)
     throw InputError(at + ": the beads' density mass/(pi d^3/6) = " + number_text(density) +
                      " kg/m^3 (column mass) differs from the scene's " + user_scene.source() +
-                     " particles.density = " + number_text(scene_density) + " kg/m^3 (allowed: within a relative " +
-                     number_text(kPropertyTolerance) + "); set particles.density to the dump's value");
+                     " particles.density = " + number_text(scene_density) +
+                     " kg/m^3 (allowed: within a relative " + number_text(kPropertyTolerance) +
+                     "); set particles.density to the dump's value");
   mass = density * volume_p;
   with_stress = !f.stress.empty();
   if (!*with_stress) {
-    warn(at + ": no per-atom stress columns (c_ID[1]..c_ID[6] of compute stress/atom): stress_zz_contact "
-              "is NaN, and `voidwave fit --method stress` cannot use this run");
+    warn(
+        at +
+        ": no per-atom stress columns (c_ID[1]..c_ID[6] of compute stress/atom): stress_zz_contact "
+        "is NaN, and `voidwave fit --method stress` cannot use this run");
   } else if (const auto* c = facts ? facts->stress_compute(f.stress_compute) : nullptr) {
     // LAMMPS: S = −(m v v + W) with the ke term (no keywords, or ke), −W with virial only.
     kinetic_in_stress = c->includes_kinetic();
     if (kinetic_in_stress && c->temperature != "NULL")
-      throw InputError(facts->file.string() + ":" + std::to_string(c->line) + ": compute " + c->id +
-                       " stress/atom " + c->temperature +
-                       ": its kinetic term is taken relative to a temperature compute's bias, which the "
-                       "dump does not hold (allowed: compute " + c->id + " all stress/atom NULL virial, "
-                       "or NULL with the kinetic term)");
+      throw InputError(
+          facts->file.string() + ":" + std::to_string(c->line) + ": compute " + c->id +
+          " stress/atom " + c->temperature +
+          ": its kinetic term is taken relative to a temperature compute's bias, which the "
+          "dump does not hold (allowed: compute " +
+          c->id +
+          " all stress/atom NULL virial, "
+          "or NULL with the kinetic term)");
   } else {
     warn(at + ": the terms of compute " + f.stress_compute + " are unknown (" +
          (facts ? facts->file.string() + " does not define it" : std::string("no --lammps-input")) +
-         "): c_" + f.stress_compute + " is taken as the virial alone, as `compute " + f.stress_compute +
-         " all stress/atom NULL virial` writes it");
+         "): c_" + f.stress_compute + " is taken as the virial alone, as `compute " +
+         f.stress_compute + " all stress/atom NULL virial` writes it");
   }
   top = f.box[v][1] - r.origin;
   if (std::abs(f.box[0][1] - f.box[0][0] - width) > 1e-6 * width)
-    warn(at + ": the box spans " + number_text(f.box[0][1] - f.box[0][0]) + " m along x, the scene's " +
-         "channel.width = " + number_text(width) + " m (the slab volumes use channel.width; right if "
+    warn(at + ": the box spans " + number_text(f.box[0][1] - f.box[0][0]) +
+         " m along x, the scene's " + "channel.width = " + number_text(width) +
+         " m (the slab volumes use channel.width; right if "
          "walls stand inside the box)");
   if (v == 2 && std::abs(f.box[1][1] - f.box[1][0] - depth) > 1e-6 * depth)
-    warn(at + ": the box spans " + number_text(f.box[1][1] - f.box[1][0]) + " m along y, the scene's " +
+    warn(at + ": the box spans " + number_text(f.box[1][1] - f.box[1][0]) +
+         " m along y, the scene's " +
          "slab depth (channel.depth, default particles.diameter) = " + number_text(depth) +
          " m (the slab volumes use the depth; set channel.depth to the bed's depth)");
 }
@@ -363,22 +388,25 @@ void DumpImport::first_frame(const std::string& at, const DumpFrame& f) {
 void DumpImport::check_atoms(const std::string& at, const DumpFrame& f) const {
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (std::abs(f.diameter[i] - diameter) > kPropertyTolerance * diameter)
-      throw InputError(at + ": atom " + std::to_string(f.id[i]) + " has diameter " + number_text(f.diameter[i]) +
-                       " m, atom " + std::to_string(f.id.front()) + " of the first frame " + number_text(diameter) +
+      throw InputError(at + ": atom " + std::to_string(f.id[i]) + " has diameter " +
+                       number_text(f.diameter[i]) + " m, atom " + std::to_string(f.id.front()) +
+                       " of the first frame " + number_text(diameter) +
                        " m: polydisperse beds are not supported (voidwave's coarse-graining, "
                        "dem/coarse_grain.hpp, takes one diameter; allowed: within a relative " +
                        number_text(kPropertyTolerance) + ")");
     if (!f.mass.empty() && std::abs(f.mass[i] - mass) > kPropertyTolerance * mass)
-      throw InputError(at + ": atom " + std::to_string(f.id[i]) + " has mass " + number_text(f.mass[i]) +
-                       " kg, the beads " + number_text(mass) + " kg (allowed: one bead mass, within a relative " +
+      throw InputError(at + ": atom " + std::to_string(f.id[i]) + " has mass " +
+                       number_text(f.mass[i]) + " kg, the beads " + number_text(mass) +
+                       " kg (allowed: one bead mass, within a relative " +
                        number_text(kPropertyTolerance) + ")");
     for (int a = 0; a < 3; ++a) {
       if (f.boundary[a].find('p') != std::string::npos) continue;  // periodic: wrapped by LAMMPS
       const double lo = f.box[a][0], hi = f.box[a][1], x = f.position[a][i];
       if (x < lo || x > hi)
-        throw InputError(at + ": atom " + std::to_string(f.id[i]) + " has " + kAxes[a] + " = " + number_text(x) +
-                         " m outside the box [" + number_text(lo) + ", " + number_text(hi) +
-                         "] m (boundary " + f.boundary[a] + "): an atom left the box");
+        throw InputError(at + ": atom " + std::to_string(f.id[i]) + " has " + kAxes[a] + " = " +
+                         number_text(x) + " m outside the box [" + number_text(lo) + ", " +
+                         number_text(hi) + "] m (boundary " + f.boundary[a] +
+                         "): an atom left the box");
     }
   }
 }
@@ -387,12 +415,14 @@ void DumpImport::check_atoms(const std::string& at, const DumpFrame& f) const {
 // format).
 void DumpImport::add_rows(const DumpFrame& f, const ParticleSet& p, double time) {
   const std::vector<BandAverage> slabs = slab_profile(p, diameter, width, depth, dz, top);
-  const std::vector<double> kinetic = slab_kinetic_stress_zz(p, diameter, density, width, depth, dz, slabs);
+  const std::vector<double> kinetic =
+      slab_kinetic_stress_zz(p, diameter, density, width, depth, dz, slabs);
   std::vector<double> contact(slabs.size(), std::numeric_limits<double>::quiet_NaN());
   if (!f.stress.empty()) {
     std::vector<double> virial = f.stress;  // S_vv = −(m v_v² + W_vv) [Pa m^3]
     if (kinetic_in_stress)
-      for (std::size_t i = 0; i < f.size(); ++i) virial[i] += mass * p.velocity_z[i] * p.velocity_z[i];
+      for (std::size_t i = 0; i < f.size(); ++i)
+        virial[i] += mass * p.velocity_z[i] * p.velocity_z[i];
     contact = slab_atom_stress_zz(p, diameter, width, depth, dz, slabs.size(), virial);
   }
   const double w_over_d = depth / diameter;
@@ -401,14 +431,16 @@ void DumpImport::add_rows(const DumpFrame& f, const ParticleSet& p, double time)
     const double wj = mapped ? bulk_number_weight(phi, w_over_d) : 1.0;
     field_rows.push_back(fields_csv_row(f.timestep, time, (static_cast<double>(j) + 0.5) * dz,
                                         mapped ? bulk_solid_fraction(phi, w_over_d) : phi,
-                                        slabs[j].particle_velocity, wj * kinetic[j], wj * contact[j]));
+                                        slabs[j].particle_velocity, wj * kinetic[j],
+                                        wj * contact[j]));
   }
   for (double h : probe_heights) {
-    const BandAverage b =
-        band_average(p, diameter, width, depth, h - 0.5 * probe_thickness, h + 0.5 * probe_thickness);
-    probe_rows.push_back(probes_csv_row(f.timestep, time,
-                                        h, mapped ? bulk_solid_fraction(b.solid_fraction, w_over_d) : b.solid_fraction,
-                                        b.particle_velocity));
+    const BandAverage b = band_average(p, diameter, width, depth, h - 0.5 * probe_thickness,
+                                       h + 0.5 * probe_thickness);
+    probe_rows.push_back(
+        probes_csv_row(f.timestep, time, h,
+                       mapped ? bulk_solid_fraction(b.solid_fraction, w_over_d) : b.solid_fraction,
+                       b.particle_velocity));
   }
 }
 
@@ -457,13 +489,16 @@ std::string summary_json(const DumpImport& im, const Scene& scene, const fs::pat
         {"vertical", kAxes[v]},
         {"origin", r.origin},
         {"discard", r.discard},
-        {"contact_stress",
-         rep.contact_stress ? "compute stress/atom " + rep.files.front().stress_compute +
-                                  (im.kinetic_in_stress ? " (kinetic term m v v removed)" : "")
-                            : std::string("none (stress_zz_contact is NaN)")},
-        {"lammps_input", r.lammps_input.empty() ? nlohmann::json() : nlohmann::json(r.lammps_input.string())}}},
-      {"outputs", {{"directory", out.string()}, {"fields", (out / "fields.csv").string()},
-                   {"probes", (out / "probes.csv").string()}}},
+        {"contact_stress", rep.contact_stress
+                               ? "compute stress/atom " + rep.files.front().stress_compute +
+                                     (im.kinetic_in_stress ? " (kinetic term m v v removed)" : "")
+                               : std::string("none (stress_zz_contact is NaN)")},
+        {"lammps_input",
+         r.lammps_input.empty() ? nlohmann::json() : nlohmann::json(r.lammps_input.string())}}},
+      {"outputs",
+       {{"directory", out.string()},
+        {"fields", (out / "fields.csv").string()},
+        {"probes", (out / "probes.csv").string()}}},
       {"warnings", rep.warnings}};
   return j.dump(2) + "\n";
 }
@@ -482,29 +517,33 @@ void write_run_directory(DumpImport& im, const fs::path& out) {
     return Scene::from_file(r.scene, o);
   }();
   std::ostringstream provenance;
-  provenance << "voidwave import lammps, scene " << scene.source() << " (hash " << scene.hash() << ")\n"
-             << "from " << rep.files.size() << " LAMMPS dump file(s), units " << units.value << " (" << units.source
-             << "), time " << im.time_source << ", vertical " << kAxes[v] << ", base at "
-             << kAxes[v] << " = "
-             << number_text(r.origin) << " m, frames from t = " << number_text(r.discard) << " s (--discard)\n";
+  provenance << "voidwave import lammps, scene " << scene.source() << " (hash " << scene.hash()
+             << ")\n"
+             << "from " << rep.files.size() << " LAMMPS dump file(s), units " << units.value << " ("
+             << units.source << "), time " << im.time_source << ", vertical " << kAxes[v]
+             << ", base at " << kAxes[v] << " = " << number_text(r.origin)
+             << " m, frames from t = " << number_text(r.discard) << " s (--discard)\n";
   for (const DumpFileInfo& f : rep.files)
-    provenance << "dump " << f.path.string() << " (FNV-1a " << f.hash << ", timesteps " << f.first_timestep << ".."
-               << f.last_timestep << ", " << f.frames << " frames)\n";
+    provenance << "dump " << f.path.string() << " (FNV-1a " << f.hash << ", timesteps "
+               << f.first_timestep << ".." << f.last_timestep << ", " << f.frames << " frames)\n";
   const std::string preamble = provenance.str();
   rep.summary_json = summary_json(im, scene, out);
 
   StagedDirectory stage(out);
-  std::string fields = fields_csv_header(preamble, "one row block per LAMMPS dump frame from --discard on");
+  std::string fields =
+      fields_csv_header(preamble, "one row block per LAMMPS dump frame from --discard on");
   for (const std::string& row : im.field_rows) fields += row;
-  std::string probes = probes_csv_header(preamble, "one row per LAMMPS dump frame from --discard on");
+  std::string probes =
+      probes_csv_header(preamble, "one row per LAMMPS dump frame from --discard on");
   for (const std::string& row : im.probe_rows) probes += row;
   std::string commented;
   std::istringstream lines(preamble);
   for (std::string line; std::getline(lines, line);) commented += "# " + line + "\n";
   write_file_atomically(stage.path() / "fields.csv", fields);
   write_file_atomically(stage.path() / "probes.csv", probes);
-  write_file_atomically(stage.path() / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
-                                                         scene.hash() + ")\n" + commented + scene.to_toml() + "\n");
+  write_file_atomically(stage.path() / "scene.toml", "# resolved scene: " + scene.source() +
+                                                         " (hash " + scene.hash() + ")\n" +
+                                                         commented + scene.to_toml() + "\n");
   write_file_atomically(stage.path() / "summary.json", rep.summary_json);
   stage.commit();
 }

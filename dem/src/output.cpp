@@ -81,7 +81,9 @@ std::string commented(const std::string& preamble) {
 std::string fields_csv_header(const std::string& preamble, std::string_view sampling) {
   return commented(preamble) +
          "# coarse-grained fields (dem/coarse_grain.hpp): slabs of dem.field_slab over the channel "
-         "width x depth W, " + std::string(sampling) + "\n"
+         "width x depth W, " +
+         std::string(sampling) +
+         "\n"
          "# units: step -; time s since the piston started (its phase time); height m (slab "
          "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
          "(volume-weighted vertical); stress_zz_kinetic, stress_zz_contact Pa (particle stress "
@@ -91,15 +93,18 @@ std::string fields_csv_header(const std::string& preamble, std::string_view samp
 }
 
 std::string fields_csv_row(std::int64_t step, double time, double height, double solid_fraction,
-                           double particle_velocity, double stress_zz_kinetic, double stress_zz_contact) {
+                           double particle_velocity, double stress_zz_kinetic,
+                           double stress_zz_contact) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(step), time, height,
-                solid_fraction, particle_velocity, stress_zz_kinetic, stress_zz_contact);
+  std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g\n",
+                static_cast<long long>(step), time, height, solid_fraction, particle_velocity,
+                stress_zz_kinetic, stress_zz_contact);
   return buf;
 }
 
 std::string probes_csv_header(const std::string& preamble, std::string_view sampling) {
-  return commented(preamble) + "# probe bands of dem.probe_thickness centred at dem.probe_heights, " +
+  return commented(preamble) +
+         "# probe bands of dem.probe_thickness centred at dem.probe_heights, " +
          std::string(sampling) +
          "\n"
          "# units: step -; time s since the piston started; probe_height m; solid_fraction -; "
@@ -107,11 +112,11 @@ std::string probes_csv_header(const std::string& preamble, std::string_view samp
          "step,time,probe_height,solid_fraction,particle_velocity\n";
 }
 
-std::string probes_csv_row(std::int64_t step, double time, double probe_height, double solid_fraction,
-                           double particle_velocity) {
+std::string probes_csv_row(std::int64_t step, double time, double probe_height,
+                           double solid_fraction, double particle_velocity) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(step), time, probe_height,
-                solid_fraction, particle_velocity);
+  std::snprintf(buf, sizeof buf, "%lld,%.9g,%.6g,%.9g,%.9g\n", static_cast<long long>(step), time,
+                probe_height, solid_fraction, particle_velocity);
   return buf;
 }
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "voidwave/dem/errors.hpp"
 
@@ -22,7 +22,6 @@ void require(bool ok, const std::string& field, double value, const std::string&
 }
 
 bool finite(double v) { return std::isfinite(v); }
-
 
 // The parameters' own ranges (ParameterError naming the field, its value and the rule).
 void check_parameters(const DemParameters& p) {
@@ -126,18 +125,21 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
   // Beyond double precision (found by tests/stress: k_n = 5e-324 N/m made t_c and dt
   // infinite and the outputs NaN; k_t/k_n = 5e-324 an infinite tangential energy F^2/2k_t):
   // every derived scale must be a normal double below 1e300.
-  const std::pair<const char*, double> scales[] = {{"normal stiffness k_n [N/m]", k.normal_stiffness},
-                                                   {"tangential stiffness k_t [N/m]", k.tangential_stiffness},
-                                                   {"collision time t_c [s]", k.collision_time_particle},
-                                                   {"time step dt [s]", k.time_step}};
+  const std::pair<const char*, double> scales[] = {
+      {"normal stiffness k_n [N/m]", k.normal_stiffness},
+      {"tangential stiffness k_t [N/m]", k.tangential_stiffness},
+      {"collision time t_c [s]", k.collision_time_particle},
+      {"time step dt [s]", k.time_step}};
   for (const auto& [name, v] : scales)
     if (!std::isnormal(v) || !(v < 1e300)) {
       std::ostringstream m;
       m.precision(6);
-      m << "gives a " << name << " of " << v << " (k_n = " << k.normal_stiffness << " N/m, k_t = "
-        << k.tangential_stiffness << " N/m, t_c = " << k.collision_time_particle << " s, dt = " << k.time_step
+      m << "gives a " << name << " of " << v << " (k_n = " << k.normal_stiffness
+        << " N/m, k_t = " << k.tangential_stiffness << " N/m, t_c = " << k.collision_time_particle
+        << " s, dt = " << k.time_step
         << " s), beyond double precision; contact.normal_stiffness (or collision_time), "
-           "contact.tangential_stiffness_ratio and integration.time_step must give scales within 1e-300 to 1e300";
+           "contact.tangential_stiffness_ratio and integration.time_step must give scales within "
+           "1e-300 to 1e300";
       fail("contact.normal_stiffness", c.normal_stiffness, m.str());
     }
   if (k.steps_per_collision < 8.0) {
@@ -160,11 +162,14 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
     if (w * k.time_step > kPi / 8.0) {
       std::ostringstream m;
       m.precision(6);
-      m << "w dt = " << w * k.time_step << " exceeds pi/8: the step does not resolve the contact's undamped "
-        << (wt > wn ? "tangential (rolling)" : "normal") << " oscillation (w_n = " << wn << " 1/s, w_t = " << wt
-        << " 1/s; t_c/dt = " << k.steps_per_collision
-        << " counts the damped collision time, long when the restitution is small or k_t/k_n large); use "
-           "dt <= " << kPi / (8.0 * w) << " s";
+      m << "w dt = " << w * k.time_step
+        << " exceeds pi/8: the step does not resolve the contact's undamped "
+        << (wt > wn ? "tangential (rolling)" : "normal") << " oscillation (w_n = " << wn
+        << " 1/s, w_t = " << wt << " 1/s; t_c/dt = " << k.steps_per_collision
+        << " counts the damped collision time, long when the restitution is small or k_t/k_n "
+           "large); use "
+           "dt <= "
+        << kPi / (8.0 * w) << " s";
       fail("integration.time_step", k.time_step, m.str());
     }
   }

@@ -77,7 +77,8 @@ MemoryEstimate memory_estimate(const DemScene& s) {
     fluid_rows = std::ceil(p.container.height / h);
     m.fluid_cells = std::ceil(p.container.width / s.coupling.cell_size) * fluid_rows;
   }
-  if (s.statistics_interval > 0.0) m.statistics = std::floor(s.duration / s.statistics_interval) + 2.0;
+  if (s.statistics_interval > 0.0)
+    m.statistics = std::floor(s.duration / s.statistics_interval) + 2.0;
   if (s.field_interval > 0.0)
     m.field_rows = (std::floor(s.duration / s.field_interval) + 2.0) *
                    (std::ceil(p.container.height / s.field_slab) + fluid_rows);
@@ -92,8 +93,8 @@ void require_fits_in_memory(const Scene& scene, const DemScene& s) {
   constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
   std::ostringstream o;
   o.precision(3);
-  o << "particles.count = " << s.count << " in a " << number_text(s.parameters.container.width) << " x "
-    << number_text(s.parameters.container.height) << " m container";
+  o << "particles.count = " << s.count << " in a " << number_text(s.parameters.container.width)
+    << " x " << number_text(s.parameters.container.height) << " m container";
   if (s.fluid) o << " with " << m.fluid_cells << " fluid cells";
   o << ", " << m.statistics << " statistics rows and " << m.field_rows
     << " field rows (dem.duration / dem.statistics_interval, dem.field_interval)";
@@ -203,7 +204,8 @@ void read_run_and_outputs(const Scene& scene, DemScene& s) {
   s.field_slab = scene.number("dem.field_slab");
   s.probe_heights = scene.numbers("dem.probe_heights");
   s.probe_thickness = scene.number("dem.probe_thickness");
-  s.slab_depth = scene.has("channel.depth") ? scene.number("channel.depth") : scene.number("particles.diameter");
+  s.slab_depth = scene.has("channel.depth") ? scene.number("channel.depth")
+                                            : scene.number("particles.diameter");
 }
 
 // CFD-DEM ([fluid]): the fluid, its grid and kernel, the optional forces, checked against
@@ -219,7 +221,8 @@ void read_fluid(const Scene& scene, DemScene& s) {
   c.cell_height = scene.has("fluid.cell_height") ? scene.number("fluid.cell_height") : 0.0;
   c.exact_face_voidage = scene.string("fluid.face_voidage") == "exact";
   c.mapped_voidage = scene.string("fluid.voidage") == "mapped";
-  c.smoothing_width = scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
+  c.smoothing_width =
+      scene.has("fluid.smoothing_width") ? scene.number("fluid.smoothing_width") : 2.0 * d;
   c.fluid_time_step = scene.number("fluid.time_step");
   c.side_walls = scene.string("fluid.side_walls") == "free_slip" ? SideWallCondition::free_slip
                                                                  : SideWallCondition::no_slip;
@@ -235,8 +238,10 @@ void read_fluid(const Scene& scene, DemScene& s) {
                     " m): an unresolved CFD-DEM cell must hold particles; use >= 2-3 d "
                     "(PHYSICS.md §4; absent: 2.5 d)");
   if (c.cell_size > 0.5 * p.container.width)
-    fail(scene, "fluid.cell_size = " + number_text(c.cell_size) + " m leaves fewer than 2 cells "
-                    "across channel.width = " + number_text(p.container.width) +
+    fail(scene, "fluid.cell_size = " + number_text(c.cell_size) +
+                    " m leaves fewer than 2 cells "
+                    "across channel.width = " +
+                    number_text(p.container.width) +
                     " m; the allowed range is [particles.diameter, channel.width / 2]");
   if (scene.has("fluid.cell_height") &&
       (c.cell_height < d || c.cell_height > 0.5 * p.container.height))
@@ -264,20 +269,24 @@ void read_fluid(const Scene& scene, DemScene& s) {
     if (c.fluid_time_step > bound)
       fail(scene, "fluid.time_step = " + number_text(c.fluid_time_step) +
                       " s exceeds the coupling stability bound of the explicit particle drag, "
-                      "m_p/beta_p = " + number_text(bound) +
+                      "m_p/beta_p = " +
+                      number_text(bound) +
                       " s (a packed bed, eps = 0.4, at the inflow slip, and a bead at its terminal "
-                      "slip); the allowed range is (0, " + number_text(bound) + "] s");
+                      "slip); the allowed range is (0, " +
+                      number_text(bound) + "] s");
   }
 }
 
 // Step counters are int64 and times step * dt: at most 2^53 steps in a run.
 void require_exact_step_numbers(const Scene& scene, const DemScene& s, double dt) {
-  const double steps = ((s.settle ? s.settle_max_time : 0.0) + (s.fluid ? s.fluidize_time : 0.0) + s.duration) / dt;
+  const double steps =
+      ((s.settle ? s.settle_max_time : 0.0) + (s.fluid ? s.fluidize_time : 0.0) + s.duration) / dt;
   if (!(steps <= 9.007199254740992e15))
-    fail(scene, "dem.settle_max_time + dem.fluidize_time + dem.duration = " +
-                    number_text(steps * dt) + " s at dt = " + number_text(dt) + " s is " +
-                    number_text(steps) + " steps, beyond 2^53 (step numbers and times stay exact below); "
-                    "use a larger dem.time_step or a shorter run");
+    fail(scene,
+         "dem.settle_max_time + dem.fluidize_time + dem.duration = " + number_text(steps * dt) +
+             " s at dt = " + number_text(dt) + " s is " + number_text(steps) +
+             " steps, beyond 2^53 (step numbers and times stay exact below); "
+             "use a larger dem.time_step or a shorter run");
 }
 
 }  // namespace

@@ -20,7 +20,6 @@ nlohmann::json contact_constants_json(const ContactConstants& k) {
           {"warnings", k.warnings}};
 }
 
-
 nlohmann::json run_summary_json(const DemScene& ds, const ContactConstants& k, const RunReport& r,
                                 const std::filesystem::path& dir) {
   const double t_end = static_cast<double>(r.end_step) * k.time_step;
@@ -84,7 +83,8 @@ nlohmann::json run_summary_json(const DemScene& ds, const ContactConstants& k, c
                   {"fluid_mass_residual", r.fluid_mass_residual},
                   {"fluid_csv", (dir / "fluid.csv").string()},
                   {"fluid_pvd", (dir / "fluid.pvd").string()}};
-  if (r.fluid && (r.momentum_balance.extra_particles_z != 0.0 || r.momentum_balance.implicit_added_mass_z != 0.0)) {
+  if (r.fluid && (r.momentum_balance.extra_particles_z != 0.0 ||
+                  r.momentum_balance.implicit_added_mass_z != 0.0)) {
     j["fluid"]["optional_forces_on_particles_z"] = r.momentum_balance.extra_particles_z;
     j["fluid"]["implicit_added_mass_rate_z"] = r.momentum_balance.implicit_added_mass_z;
     j["fluid"]["optional_forces_source_on_fluid_z"] = r.momentum_balance.extra_fluid_z;

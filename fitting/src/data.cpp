@@ -99,8 +99,8 @@ bool WaveformFitOptions::is_valid(std::string* error) const {
          check(phase_bins >= 4, error, "phase_bins", phase_bins, "must be >= 4") &&
          check(relative_step > 0.0 && relative_step < 0.1, error, "relative_step", relative_step,
                "allowed (0, 0.1)") &&
-         check(sensitivity_step > 0.0 && sensitivity_step < 1e-3, error, "sensitivity_step", sensitivity_step,
-               "allowed (0, 1e-3)") &&
+         check(sensitivity_step > 0.0 && sensitivity_step < 1e-3, error, "sensitivity_step",
+               sensitivity_step, "allowed (0, 1e-3)") &&
          check(threads >= 0 && threads <= 1024, error, "threads", threads, "allowed [0, 1024]");
 }
 

@@ -28,9 +28,12 @@ double measured_packing(const RunDirectory& run) {
 
 std::string to_string(FitMethod m) {
   switch (m) {
-    case FitMethod::stress: return "stress";
-    case FitMethod::response: return "response";
-    case FitMethod::waveform: return "waveform";
+    case FitMethod::stress:
+      return "stress";
+    case FitMethod::response:
+      return "response";
+    case FitMethod::waveform:
+      return "waveform";
   }
   return "?";
 }
@@ -41,7 +44,9 @@ FitMethod fit_method_from_name(const std::string& name, const std::string& optio
   throw InputError(option + " " + name + ": allowed stress, response, waveform");
 }
 
-std::string to_string(PackingChoice p) { return p == PackingChoice::measured ? "measured" : "scene"; }
+std::string to_string(PackingChoice p) {
+  return p == PackingChoice::measured ? "measured" : "scene";
+}
 
 PackingChoice packing_choice_from_name(const std::string& name) {
   for (PackingChoice p : {PackingChoice::measured, PackingChoice::scene})

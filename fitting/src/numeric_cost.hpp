@@ -23,7 +23,8 @@ class SolverResidual final : public ceres::CostFunction {
  public:
   // threads > 1: the 2n perturbed model runs of a Jacobian go side by side (OpenMP), for a
   // model that is safe to call concurrently (the waveform fit's time integrations).
-  SolverResidual(int parameters, int residuals, ResidualModel model, double relative_step, int threads = 1)
+  SolverResidual(int parameters, int residuals, ResidualModel model, double relative_step,
+                 int threads = 1)
       : model_(std::move(model)), step_(relative_step), threads_(threads) {
     for (int i = 0; i < parameters; ++i) mutable_parameter_block_sizes()->push_back(1);
     set_num_residuals(residuals);
@@ -58,7 +59,8 @@ class SolverResidual final : public ceres::CostFunction {
       for (int j = 0; j < n; ++j) {
         if (!jacobians[j]) continue;
         const double h = step_ * std::abs(p[j]);
-        for (int i = 0; i < m; ++i) jacobians[j][i] = (shifted[2 * j][i] - shifted[2 * j + 1][i]) / (2.0 * h);
+        for (int i = 0; i < m; ++i)
+          jacobians[j][i] = (shifted[2 * j][i] - shifted[2 * j + 1][i]) / (2.0 * h);
       }
       return true;
     } catch (const std::exception&) {
@@ -74,7 +76,8 @@ class SolverResidual final : public ceres::CostFunction {
 
 // A model that gives its own derivatives: residuals at p and, where jacobians[j] is not
 // null, d residuals / d p_j into it (the waveform fit's forward sensitivities).
-using TangentModel = std::function<void(const std::vector<double>& p, double* residuals, double* const* jacobians)>;
+using TangentModel =
+    std::function<void(const std::vector<double>& p, double* residuals, double* const* jacobians)>;
 
 class TangentResidual final : public ceres::CostFunction {
  public:
@@ -83,7 +86,8 @@ class TangentResidual final : public ceres::CostFunction {
     set_num_residuals(residuals);
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     std::vector<double> p(parameter_block_sizes().size());
     for (std::size_t i = 0; i < p.size(); ++i) p[i] = parameters[i][0];
     try {
@@ -114,10 +118,12 @@ inline std::vector<double> solve_solver_cost(std::vector<double>& values, ceres:
 // ... with central differences of `model`.
 inline std::vector<double> solve_solver_model(std::vector<double>& values, int residuals,
                                               ResidualModel model, double relative_step,
-                                              const SolverOptions& solver, FitResult& r, int threads = 1) {
-  return solve_solver_cost(
-      values, new SolverResidual(static_cast<int>(values.size()), residuals, std::move(model), relative_step, threads),
-      solver, r);
+                                              const SolverOptions& solver, FitResult& r,
+                                              int threads = 1) {
+  return solve_solver_cost(values,
+                           new SolverResidual(static_cast<int>(values.size()), residuals,
+                                              std::move(model), relative_step, threads),
+                           solver, r);
 }
 
 }  // namespace voidwave::fitting::detail

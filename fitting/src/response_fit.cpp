@@ -7,18 +7,19 @@
 // Then, by default, the linearisation correction (ResponseFitOptions): a second fit to the
 // data minus the time-integrated model's departure from the linear response at the first
 // estimate, the shift carried in the standard errors.
+#include <omp.h>
+
 #include <cmath>
 #include <exception>
 #include <map>
 #include <numbers>
-#include <omp.h>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
-#include "voidwave/common/spectra.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/common/spectra.hpp"
 #include "voidwave/stability/global.hpp"
 #include "voidwave/twofluid/integrator.hpp"
 
@@ -219,9 +220,9 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
         integrated[b] = integrated_response(data[b], family, first.values, o,
                                             data[b].run.integrator.absolute_tolerance);
       } catch (const NumericalError&) {
-        integrated[b] = integrated_response(
-            data[b], family, first.values, o,
-            std::min(1e-12, data[b].run.integrator.absolute_tolerance));
+        integrated[b] =
+            integrated_response(data[b], family, first.values, o,
+                                std::min(1e-12, data[b].run.integrator.absolute_tolerance));
       }
     } catch (...) {
       failed[b] = std::current_exception();
@@ -269,7 +270,9 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
   r.report_toml =
       "# the linear model's bias against the time-integrated model at the first fit's closures "
       "(ResponseFitOptions::linearisation_correction): removed from the estimate, carried in "
-      "its standard error; statistical_error nan where the parameter is not determined\n[linearisation]\nuncorrected = " + detail::toml_numbers(first.values) +
+      "its standard error; statistical_error nan where the parameter is not "
+      "determined\n[linearisation]\nuncorrected = " +
+      detail::toml_numbers(first.values) +
       "\ncorrection = " + detail::toml_numbers(r.linearisation_correction) +
       "\nstatistical_error = " + detail::toml_numbers(r.statistical_errors) +
       "\nmax_delta = " + detail::toml_float(delta_max) +

@@ -10,9 +10,9 @@
 #include <map>
 #include <sstream>
 
+#include "solve.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/io.hpp"
-#include "solve.hpp"
 #include "voidwave/fitting/fit.hpp"
 #include "voidwave/stability/local.hpp"
 
@@ -297,7 +297,8 @@ std::string closures_toml(const FitResult& r) {
       << "\nhyperbolic = " << (h.hyperbolic() ? "true" : "false") << "\n";
   }
   if (!r.sanity.empty())
-    o << "\n# [[sanity]]: the fitted model at each run's U; not defined (nan): pressure_slope_error "
+    o << "\n# [[sanity]]: the fitted model at each run's U; not defined (nan): "
+         "pressure_slope_error "
          "when a P_p parameter is not determined, absolute_boundary when the model is not "
          "hyperbolic or no P' makes it absolutely unstable\n";
   for (const PhysicalSanity& p : r.sanity)
@@ -370,8 +371,10 @@ ClosuresFileSummary read_closures_file(const std::filesystem::path& path) {
   f.particle_pressure_error = doubles(c["particle_pressure_error"]);
   f.particle_viscosity = doubles(c["particle_viscosity"]);
   f.particle_viscosity_error = doubles(c["particle_viscosity_error"]);
-  if (const std::size_t n = f.particle_viscosity.size(); n > 0 && f.particle_viscosity_error.size() == n)
-    f.viscosity = f.particle_viscosity[n / 2], f.viscosity_error = f.particle_viscosity_error[n / 2];
+  if (const std::size_t n = f.particle_viscosity.size();
+      n > 0 && f.particle_viscosity_error.size() == n)
+    f.viscosity = f.particle_viscosity[n / 2],
+    f.viscosity_error = f.particle_viscosity_error[n / 2];
   return f;
 }
 

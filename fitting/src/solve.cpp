@@ -44,7 +44,8 @@ std::vector<bool> null_space_parameters(ceres::Problem& problem, const std::vect
 // SolverOptions::on_iteration as a Ceres iteration callback; it never stops the solve.
 class IterationReport final : public ceres::IterationCallback {
  public:
-  explicit IterationReport(const std::function<void(const SolverOptions::Iteration&)>& report) : report_(report) {}
+  explicit IterationReport(const std::function<void(const SolverOptions::Iteration&)>& report)
+      : report_(report) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     report_({s.iteration, s.cost, s.step_norm, s.iteration_time_in_seconds, s.step_is_successful});
     return ceres::SOLVER_CONTINUE;
@@ -80,7 +81,9 @@ FitResult empty_result(FitMethod method, const ClosureFamily& family,
               {},      {},      {},
               {},      {},      {},
               {},      {},      {},
-              0.0,     0.0,     {}, {}, {}, {}, {}};
+              0.0,     0.0,     {},
+              {},      {},      {},
+              {}};
   return r;
 }
 
@@ -116,14 +119,13 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
     r.converged = false;
     r.warnings.push_back("not converged: stopped at the iteration limit of " +
                          std::to_string(o.max_iterations) + " (--max-iterations) with cost " +
-                         number(summary.final_cost) +
-                         " (from " + number(summary.initial_cost) +
+                         number(summary.final_cost) + " (from " + number(summary.initial_cost) +
                          "): the values are the last iterate, not a minimum; raise the limit");
   } else if (summary.termination_type != ceres::CONVERGENCE) {
     std::ostringstream m;
-    m << "the " << to_string(r.method) << " fit did not converge (" << r.residuals.termination << " after "
-      << r.residuals.iterations << " iterations, cost " << summary.initial_cost << " -> "
-      << summary.final_cost << "): " << summary.message
+    m << "the " << to_string(r.method) << " fit did not converge (" << r.residuals.termination
+      << " after " << r.residuals.iterations << " iterations, cost " << summary.initial_cost
+      << " -> " << summary.final_cost << "): " << summary.message
       << "; no closures file written. Check the starting values and the family, or raise the "
          "iteration limit";
     throw NumericalError(m.str());

@@ -105,11 +105,11 @@ StressData read_stress_data(const RunDirectory& run, const StressFitOptions& o) 
     d.contact_pressure.push_back(-b[cc]);
   }
   if (d.size() < 10)
-    throw InputError(file + ": only " + std::to_string(d.size()) +
-                     " slab samples with min_solid_fraction = " +
-                     std::to_string(o.min_solid_fraction) + " <= phi <= max_solid_fraction = " +
-                     std::to_string(o.max_solid_fraction) + " after " + std::to_string(o.discard) +
-                     " s (need >= 10 interior slabs with finite values)");
+    throw InputError(
+        file + ": only " + std::to_string(d.size()) +
+        " slab samples with min_solid_fraction = " + std::to_string(o.min_solid_fraction) +
+        " <= phi <= max_solid_fraction = " + std::to_string(o.max_solid_fraction) + " after " +
+        std::to_string(o.discard) + " s (need >= 10 interior slabs with finite values)");
   return d;
 }
 
@@ -216,9 +216,9 @@ FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily&
     r.warnings.push_back(std::to_string(dropped) + " slab sample(s) at or above the packing " +
                          "fraction " + std::to_string(limit) + " left out of the stress fit");
   if (o.max_solid_fraction < 1.0)
-    r.warnings.push_back("slab samples with phi > max_solid_fraction = " +
-                         std::to_string(o.max_solid_fraction) +
-                         " left out (--max-solid-fraction): the fit describes the bed below it only");
+    r.warnings.push_back(
+        "slab samples with phi > max_solid_fraction = " + std::to_string(o.max_solid_fraction) +
+        " left out (--max-solid-fraction): the fit describes the bed below it only");
   for (const RunDirectory& run : runs)
     r.runs.push_back(run.path.string()), r.scene_hashes.push_back(run.scene.hash());
   add_physical_sanity(r, runs);

@@ -4,12 +4,13 @@
 // closures. The wave shape and its harmonics carry mu_p, which the linear response hardly
 // sees. Both data and model are phase-averaged by the same function (common/spectra.hpp),
 // with t = 0 the piston's phase 0 in both.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <map>
 #include <memory>
-#include <omp.h>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
@@ -98,8 +99,8 @@ std::vector<double> output_times(const TwoFluidRun& run, double discard) {
 namespace {
 
 // The scene's run with the family's closures at p and the fit's model integrator.
-TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family, const std::vector<double>& p,
-                      const WaveformFitOptions& o) {
+TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family,
+                      const std::vector<double>& p, const WaveformFitOptions& o) {
   TwoFluidRun r = detail::run_with_closures(run, family, p);
   r.integrator = o.model;
   return r;
@@ -115,7 +116,8 @@ struct Tangent {
 };
 
 std::unique_ptr<Tangent> tangent_problem(const TwoFluidRun& run, const ClosureFamily& family,
-                                         const std::vector<double>& p, const WaveformFitOptions& o) {
+                                         const std::vector<double>& p,
+                                         const WaveformFitOptions& o) {
   auto t = std::make_unique<Tangent>();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double scale = p[i] != 0.0 ? std::abs(p[i]) : 1.0;
@@ -154,7 +156,8 @@ WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
   const std::size_t probes = r.probe_heights.size(), n = tangent ? p.size() : 0;
   std::vector<std::vector<double>> phi(probes), v(probes);
   // d phi / d p_i and d v / d p_i at each probe: the sampling is linear in the state.
-  std::vector<std::vector<std::vector<double>>> dphi(n, std::vector<std::vector<double>>(probes)), dv = dphi;
+  std::vector<std::vector<std::vector<double>>> dphi(n, std::vector<std::vector<double>>(probes)),
+      dv = dphi;
   for (double time : times) {
     if (time > 0.0) in.advance_to(time);
     const double zb = piston.position(time), vb = piston.velocity(time);
@@ -163,7 +166,8 @@ WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
       const auto [ph, vel] = sample_column(column, time > 0.0 ? in.state() : y0.data(), z);
       phi[j].push_back(ph), v[j].push_back(vel + vb);
       for (std::size_t i = 0; i < n; ++i) {
-        const double* s = time > 0.0 ? in.sensitivity(static_cast<int>(i)) : tp->problem.initial[i].data();
+        const double* s =
+            time > 0.0 ? in.sensitivity(static_cast<int>(i)) : tp->problem.initial[i].data();
         const auto [dph, dvel] = sample_column(column, s, z);
         dphi[i][j].push_back(dph), dv[i][j].push_back(dvel);
       }
@@ -173,8 +177,10 @@ WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
   for (std::size_t j = 0; j < probes; ++j) add_probe(d, piston.frequency, times, phi[j], v[j], o);
   if (tangent) {
     tangent->assign(n, WaveformData{run, r.probe_heights, times, {}, {}, {}, {}});
-    for (std::size_t i = 0; i < n; ++i)  // the phase means are linear: their derivatives (spreads unused)
-      for (std::size_t j = 0; j < probes; ++j) add_probe((*tangent)[i], piston.frequency, times, dphi[i][j], dv[i][j], o);
+    for (std::size_t i = 0; i < n;
+         ++i)  // the phase means are linear: their derivatives (spreads unused)
+      for (std::size_t j = 0; j < probes; ++j)
+        add_probe((*tangent)[i], piston.frequency, times, dphi[i][j], dv[i][j], o);
   }
   return d;
 }
@@ -209,7 +215,8 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
 #pragma omp parallel for num_threads(omp_in_parallel() ? 1 : threads) schedule(dynamic)
     for (int s = 0; s < sets; ++s) {
       try {
-        runs[s] = waveform_model(data[s].run, family, p, data[s].times, o, jac ? &tangents[s] : nullptr);
+        runs[s] =
+            waveform_model(data[s].run, family, p, data[s].times, o, jac ? &tangents[s] : nullptr);
       } catch (...) {
         failed[s] = std::current_exception();
       }
@@ -223,7 +230,8 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
       const std::vector<WaveformData>& tangent = tangents[s];
       for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
         for (int b = 0; b < o.phase_bins; ++b) {
-          const double sp = sigma(d.solid_fraction_error[j][b]), sv = sigma(d.particle_velocity_error[j][b]);
+          const double sp = sigma(d.solid_fraction_error[j][b]),
+                       sv = sigma(d.particle_velocity_error[j][b]);
           for (std::size_t i = 0; jac && i < p.size(); ++i)
             if (jac[i]) {
               jac[i][k] = tangent[i].solid_fraction[j][b] / sp;
@@ -237,10 +245,12 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   std::vector<double> values = initial;
   const std::vector<double> scaled =
       o.jacobian == ModelJacobian::sensitivities
-          ? detail::solve_solver_cost(values, new detail::TangentResidual(static_cast<int>(values.size()), m, model),
-                                      o.solver, r)
+          ? detail::solve_solver_cost(
+                values, new detail::TangentResidual(static_cast<int>(values.size()), m, model),
+                o.solver, r)
           : detail::solve_solver_model(
-                values, m, [&](const std::vector<double>& p, double* res) { model(p, res, nullptr); },
+                values, m,
+                [&](const std::vector<double>& p, double* res) { model(p, res, nullptr); },
                 o.relative_step, o.solver, r, threads);
   double ss = 0.0;
   for (double x : scaled) {

@@ -19,7 +19,8 @@ ColumnParameters unforced(ColumnParameters p) {
 GlobalAnalysis::GlobalAnalysis(const ColumnParameters& p, double phi0, double solid_height,
                                const IntegratorOptions& base_options)
     : column_(unforced(p)) {
-  if (p.boundary != Boundary::piston) throw InputError("global analysis needs twofluid.boundary = \"piston\"");
+  if (p.boundary != Boundary::piston)
+    throw InputError("global analysis needs twofluid.boundary = \"piston\"");
   IntegratorOptions o = base_options;
   o.method = TimeMethod::cvode_bdf;
   base_ = steady_bed(column_, phi0, solid_height, o);
@@ -29,7 +30,8 @@ GlobalAnalysis::GlobalAnalysis(const ColumnParameters& p, double phi0, double so
   for (int i = 0; i < column_.cells(); ++i)
     if (std::abs(base_[2 * i]) < 1e-20) base_[2 * i] = 0.0;
   std::vector<double> r(column_.size());
-  if (column_.rhs(0.0, base_.data(), r.data()) != 0) throw NumericalError("global analysis: unphysical base state");
+  if (column_.rhs(0.0, base_.data(), r.data()) != 0)
+    throw NumericalError("global analysis: unphysical base state");
   for (int i = 0; i < column_.cells(); ++i) residual_ = std::max(residual_, std::abs(r[2 * i + 1]));
   jacobian_.resize(column_.jacobian_row_indices().size());
   if (column_.jacobian(0.0, base_.data(), jacobian_.data()) != 0)
@@ -54,10 +56,12 @@ ForcedResponse GlobalAnalysis::forced_response(double amplitude, double frequenc
   // dg_eff = -A w^2 Re(i e^{-iwt}) (z_b = A sin wt).
   const auto d = column_.drive_derivatives(0.0, base_.data());
   Eigen::VectorXcd b(m);
-  for (int q = 0; q < m; ++q) b[q] = amplitude * (-w * d[0][q] + C(0.0, w * w) * d[1][q] - C(0.0, w * w) * d[2][q]);
+  for (int q = 0; q < m; ++q)
+    b[q] = amplitude * (-w * d[0][q] + C(0.0, w * w) * d[1][q] - C(0.0, w * w) * d[2][q]);
   Eigen::SparseLU<Eigen::SparseMatrix<C>> lu;
   lu.compute(a);
-  if (lu.info() != Eigen::Success) throw NumericalError("global forced response: factorisation failed");
+  if (lu.info() != Eigen::Success)
+    throw NumericalError("global forced response: factorisation failed");
   const Eigen::VectorXcd x = lu.solve(b);
   ForcedResponse r{frequency, amplitude, {}, {}};
   for (int i = 0; i < column_.cells(); ++i) {
@@ -95,7 +99,8 @@ std::vector<GlobalMode> GlobalAnalysis::leading_modes(int count) const {
       if (base_[2 * i] > bed_min) in += e;
     }
     // Modes living mostly in the margin above the surface belong to the truncation, not the bed.
-    if (all > 0.0 && in / all > 0.9) modes.push_back({std::complex<double>(0.0, 1.0) * lambda, in / all});
+    if (all > 0.0 && in / all > 0.9)
+      modes.push_back({std::complex<double>(0.0, 1.0) * lambda, in / all});
   }
   std::sort(modes.begin(), modes.end(), [](const GlobalMode& a, const GlobalMode& b) {
     return a.frequency.imag() > b.frequency.imag();

@@ -44,20 +44,22 @@ RaySaddle ray_saddle(const LocalDispersion& d, double v, const RaySaddle& start)
     w -= step_w, k -= step_k;
     if (!std::isfinite(std::abs(w)) || !std::isfinite(std::abs(k))) break;
     // Converged to round-off relative to the saddle's own scale.
-    if (std::abs(step_k) <= 1e-13 * std::abs(k) + 1e-300 && std::abs(step_w) <= 1e-13 * std::abs(w) + 1e-300)
+    if (std::abs(step_k) <= 1e-13 * std::abs(k) + 1e-300 &&
+        std::abs(step_w) <= 1e-13 * std::abs(w) + 1e-300)
       return {v, w, k};
   }
   std::ostringstream m;
-  m << "ray_saddle: Newton did not converge at ray velocity v = " << v << " m/s from k = " << start.wavenumber
-    << " 1/m, omega = " << start.frequency << " rad/s";
+  m << "ray_saddle: Newton did not converge at ray velocity v = " << v
+    << " m/s from k = " << start.wavenumber << " 1/m, omega = " << start.frequency << " rad/s";
   throw NumericalError(m.str());
 }
 
 std::array<RaySaddle, 2> edge_rays(const LocalDispersion& d) {
   const GrowthMaximum peak = d.max_temporal_growth();
   if (!(peak.rate > 0.0) || !std::isfinite(peak.wavenumber))
-    throw NumericalError("edge_rays: no finite most unstable wavenumber (max Im omega = " + std::to_string(peak.rate) +
-                         " 1/s at k = " + std::to_string(peak.wavenumber) + " 1/m): no growing packet to bound");
+    throw NumericalError("edge_rays: no finite most unstable wavenumber (max Im omega = " +
+                         std::to_string(peak.rate) + " 1/s at k = " +
+                         std::to_string(peak.wavenumber) + " 1/m): no growing packet to bound");
   // The peak ray: k real, v = dw/dk (real there), by Newton from the temporal maximum.
   const complex k0(peak.wavenumber, 0.0);
   const complex w0 = d.frequencies(k0)[0];
@@ -65,8 +67,9 @@ std::array<RaySaddle, 2> edge_rays(const LocalDispersion& d) {
   const double v0 = ((d.frequencies(k0 + h)[0] - d.frequencies(k0 - h)[0]) / (2.0 * h)).real();
   const RaySaddle top = ray_saddle(d, v0, {v0, w0, k0});
   // Steps in v: a tenth of the fastest characteristic speed, halved where Newton fails.
-  const double scale = std::max({std::abs(d.dynamic_wave_speed_plus()), std::abs(d.dynamic_wave_speed_minus()),
-                                 std::abs(d.bed().kinematic_wave_speed), std::abs(v0)});
+  const double scale =
+      std::max({std::abs(d.dynamic_wave_speed_plus()), std::abs(d.dynamic_wave_speed_minus()),
+                std::abs(d.bed().kinematic_wave_speed), std::abs(v0)});
   std::array<RaySaddle, 2> edges{top, top};
   for (int side = 0; side < 2; ++side) {
     const double direction = side == 0 ? -1.0 : 1.0;
@@ -78,7 +81,8 @@ std::array<RaySaddle, 2> edge_rays(const LocalDispersion& d) {
       if (step < 1e-12 * scale) break;
       if (n > 10000)
         throw NumericalError("edge_rays: the continuation from v = " + std::to_string(v0) +
-                             " m/s found no edge on the " + (side == 0 ? "slow" : "fast") + " side");
+                             " m/s found no edge on the " + (side == 0 ? "slow" : "fast") +
+                             " side");
       try {
         const RaySaddle next = ray_saddle(d, inside.velocity + direction * step, inside);
         // A saddle that jumped (by more than half its distance from k = 0) is another one
@@ -101,10 +105,10 @@ std::array<RaySaddle, 2> edge_rays(const LocalDispersion& d) {
       // The steps shrank to nothing against a limit ray: on the fast side the saddle reaches
       // k = 0, omega = 0 at v = c_k, where sigma touches zero (the long-wave end of (D)).
       if (!(inside.growth_rate() <= 1e-6 * peak.rate))
-        throw NumericalError("edge_rays: the continuation from v = " + std::to_string(v0) + " m/s stopped at v = " +
-                             std::to_string(inside.velocity) + " m/s with sigma = " +
-                             std::to_string(inside.growth_rate()) + " 1/s > 0 on the " +
-                             (side == 0 ? "slow" : "fast") + " side");
+        throw NumericalError("edge_rays: the continuation from v = " + std::to_string(v0) +
+                             " m/s stopped at v = " + std::to_string(inside.velocity) +
+                             " m/s with sigma = " + std::to_string(inside.growth_rate()) +
+                             " 1/s > 0 on the " + (side == 0 ? "slow" : "fast") + " side");
       edges[side] = inside;
       continue;
     }

@@ -107,10 +107,14 @@ std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c
 
 std::string_view to_string(Classification c) {
   switch (c) {
-    case Classification::stable: return "stable";
-    case Classification::convective: return "convective";
-    case Classification::absolute: return "absolute";
-    case Classification::ill_posed: return "ill-posed";
+    case Classification::stable:
+      return "stable";
+    case Classification::convective:
+      return "convective";
+    case Classification::absolute:
+      return "absolute";
+    case Classification::ill_posed:
+      return "ill-posed";
   }
   return "?";
 }
@@ -156,7 +160,23 @@ void require_computable(const UniformBed& bed) {
   else if (!std::isfinite(bed.pressure_slope) || !std::isfinite(rho_t) ||
            !std::isfinite(bed.interstitial_velocity))
     what = "the closures at the uniform state are not finite";
-  if (what.empty()) return;
+  if (what.empty()) {
+    // max_temporal_growth scans k over 6 decades either side of k_s = 1/sqrt(nu tau) and
+    // k_d = 1/(c tau): those must be representable too (found by tests/stress: nu tau
+    // underflowing gave k_s = inf, a scan of "infinitely many" points, std::length_error).
+    const double u0 = bed.interstitial_velocity;
+    const double a = bed.rho2 * u0 / rho_t, b = (bed.rho2 * u0 * u0 - bed.pressure_slope) / rho_t;
+    const double ks = 1.0 / std::sqrt(nu * tau);
+    const double kd =
+        1.0 /
+        (std::max({std::abs(bed.kinematic_wave_speed), std::abs(a), std::sqrt(std::abs(b))}) * tau);
+    if (normal(1e-6 * std::min(ks, kd)) && std::isfinite(1e6 * std::max(ks, kd))) return;
+    std::ostringstream w;
+    w << "its viscous and drag wavenumbers k_s = 1/sqrt(nu tau) = " << ks
+      << " 1/m and k_d = 1/(c tau) = " << kd
+      << " 1/m are not representable six decades either side";
+    what = w.str();
+  }
   std::ostringstream m;
   m << std::setprecision(6) << "the uniform state at phi0 = " << bed.solid_fraction
     << " (U = " << bed.superficial_velocity << " m/s) cannot be analysed: " << what
@@ -363,11 +383,14 @@ double absolute_growth_rate_by_saddle_search(const LocalDispersion& d) {
 void require_well_posed(const LocalDispersion& d, const std::string& source) {
   if (d.hyperbolic()) return;
   std::ostringstream m;
-  m << source << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction << ": P'(phi0) = "
-    << d.bed().pressure_slope << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
+  m << source << ": the model is ill-posed at phi0 = " << d.bed().solid_fraction
+    << ": P'(phi0) = " << d.bed().pressure_slope
+    << " Pa is below the hyperbolicity threshold rho1 rho2' u0^2/rho_T = "
     << d.hyperbolicity_threshold()
-    << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the inviscid "
-       "limit (results would depend on the grid); raise the particle pressure (closures.particle_pressure.*) "
+    << " Pa, so the dynamic wave speeds are complex and short waves grow without bound in the "
+       "inviscid "
+       "limit (results would depend on the grid); raise the particle pressure "
+       "(closures.particle_pressure.*) "
        "or set closures.fluid_inertia = false to study the model without fluid inertia";
   throw InputError(m.str());
 }

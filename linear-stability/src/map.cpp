@@ -19,8 +19,8 @@ namespace {
 
 [[noreturn]] void not_applicable(std::string_view origin, std::string_view key,
                                  std::string_view why) {
-  throw InputError(std::string(origin) + ": " + std::string(key) + " cannot be swept here: " +
-                   std::string(why));
+  throw InputError(std::string(origin) + ": " + std::string(key) +
+                   " cannot be swept here: " + std::string(why));
 }
 
 void refresh_derived(LocalInputs& in) {
@@ -66,13 +66,18 @@ void set_number(LocalInputs& in, std::string_view key, double value, std::string
     c.added_mass = value;
   } else if (key == "closures.packing_fraction") {
     c.packing_fraction = value;
-    std::visit([&](auto& p) {
-      if constexpr (requires { p.packing; }) p.packing = value;
-      if constexpr (requires { p.kinetic.packing; }) p.kinetic.packing = p.contact.packing = value;
-    }, c.particle_pressure);
-    std::visit([&](auto& mu) {
-      if constexpr (requires { mu.packing; }) mu.packing = value;
-    }, c.particle_viscosity);
+    std::visit(
+        [&](auto& p) {
+          if constexpr (requires { p.packing; }) p.packing = value;
+          if constexpr (requires { p.kinetic.packing; })
+            p.kinetic.packing = p.contact.packing = value;
+        },
+        c.particle_pressure);
+    std::visit(
+        [&](auto& mu) {
+          if constexpr (requires { mu.packing; }) mu.packing = value;
+        },
+        c.particle_viscosity);
   } else if (key == "closures.richardson_zaki_exponent") {
     auto* rz = std::get_if<RichardsonZakiDrag>(&c.drag);
     if (!rz) not_applicable(origin, key, "closures.drag is not \"richardson-zaki\"");
@@ -115,7 +120,8 @@ MapAxis parse_map_axis(std::string_view spec, std::string_view flag) {
   const std::size_t c1 = spec.find(':', eq == spec.npos ? 0 : eq);
   const std::size_t c2 = c1 == spec.npos ? spec.npos : spec.find(':', c1 + 1);
   if (eq == spec.npos || c1 == spec.npos || c2 == spec.npos)
-    throw InputError(origin + ": expected KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:50");
+    throw InputError(origin +
+                     ": expected KEY=LO:HI:N, e.g. fluid.superficial_velocity=0.012:0.06:50");
   MapAxis axis;
   axis.key = std::string(spec.substr(0, eq));
   try {
@@ -132,7 +138,8 @@ MapAxis parse_map_axis(std::string_view spec, std::string_view flag) {
     throw InputError(origin + ": LO and HI must be numbers and N an integer (KEY=LO:HI:N)");
   }
   if (axis.count < 1 || axis.count > 100000)
-    throw InputError(origin + ": N = " + std::to_string(axis.count) + " is out of range: allowed [1, 100000]");
+    throw InputError(origin + ": N = " + std::to_string(axis.count) +
+                     " is out of range: allowed [1, 100000]");
   check_number(axis.key, axis.lo, origin);  // ranges are intervals: endpoints suffice
   check_number(axis.key, axis.hi, origin);
   return axis;
@@ -230,10 +237,10 @@ std::string map_csv(const MapResult& r, const MapAxis& x, const MapAxis& y, cons
   auto unit = [](const std::string& key) { return std::string(find_key(key)->unit); };
   s << "# voidwave stability map (PHYSICS.md §6)\n"
     << "# scene: " << scene.source() << " (hash " << scene.hash() << ")\n"
-    << "# x: " << x.key << " [" << unit(x.key) << "], " << x.count << " values in [" << x.lo
-    << ", " << x.hi << "]\n"
-    << "# y: " << y.key << " [" << unit(y.key) << "], " << y.count << " values in [" << y.lo
-    << ", " << y.hi << "]\n"
+    << "# x: " << x.key << " [" << unit(x.key) << "], " << x.count << " values in [" << x.lo << ", "
+    << x.hi << "]\n"
+    << "# y: " << y.key << " [" << unit(y.key) << "], " << y.count << " values in [" << y.lo << ", "
+    << y.hi << "]\n"
     << "# classification: 0 stable, 1 convective, 2 absolute, 3 ill-posed (not hyperbolic), "
        "4 no uniform state (U outside (U_mf, V_t))\n"
     << "# units: solid_fraction [-], wavenumber [1/m], spatial_growth_rate [1/m] (-Im k+ at "

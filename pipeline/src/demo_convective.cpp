@@ -1,7 +1,5 @@
 // voidwave demo convective (demo.hpp): the impulse responses of the linearised model on
 // the seed bed and on the bed with P' lowered past the absolute boundary.
-#include "voidwave/pipeline/demo.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,6 +17,7 @@
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/run.hpp"
+#include "voidwave/pipeline/demo.hpp"
 #include "voidwave/stability/impulse.hpp"
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/run.hpp"
@@ -170,7 +169,6 @@ void write_convective_history(const ConvectiveDemo& d, const std::vector<double>
     csv << times[i] << ',' << hc.envelope_max[i] << ',' << hc.source_envelope[i] << ','
         << ha.envelope_max[i] << ',' << ha.source_envelope[i] << '\n';
   write_file_atomically(d.dir / "convective.csv", csv.str());
-
 }
 
 // The picture's window: log10 of both envelopes (the pulse peak is 0), around the source,
@@ -246,7 +244,6 @@ void write_convective_animation(const ConvectiveDemo& d, int frames) {
      << " lc rgb '#d62728' notitle, '' index f-1 using 1:3 w l lw 2 lc rgb '#d62728' notitle\n"
      << "  unset multiplot\n}\nunset output\n";
   write_file_atomically(d.dir / "convective.gp", gp.str());
-
 }
 
 // The classic picture (Huerre & Monkewitz 1990, fig. 1): log10 of the envelope over (z, t),
@@ -265,16 +262,18 @@ void write_convective_xt(const ConvectiveDemo& d, const std::array<RaySaddle, 2>
     std::ostringstream xt;
     xt << "# voidwave demo convective: x-t diagram of log10 of the packet envelope (pulse = 0), "
           "seed scene; blank lines between times\n"
-       << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute) << "\n"
-       << std::setprecision(9)
-       << "# edge rays (sigma = 0) [m/s]: convective " << rays_c[0].velocity << " " << rays_c[1].velocity
-       << ", absolute " << rays_a[0].velocity << " " << rays_a[1].velocity << "\n"
+       << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute)
+       << "\n"
+       << std::setprecision(9) << "# edge rays (sigma = 0) [m/s]: convective " << rays_c[0].velocity
+       << " " << rays_c[1].velocity << ", absolute " << rays_a[0].velocity << " "
+       << rays_a[1].velocity << "\n"
        << "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope\n";
     for (int f = 0; f < xt_times; ++f) {
       const double t = s.end_time * f / (xt_times - 1);
       const ImpulseSnapshot a = conv.at(t), b = abs.at(t);
       for (int j = lo; j <= hi; j += xt_stride)
-        xt << t << ',' << conv.height(j) - s.grid.source << ',' << std::log10(std::max(a.envelope[j], 1e-300)) << ','
+        xt << t << ',' << conv.height(j) - s.grid.source << ','
+           << std::log10(std::max(a.envelope[j], 1e-300)) << ','
            << std::log10(std::max(b.envelope[j], 1e-300)) << '\n';
       xt << '\n';
     }
@@ -283,19 +282,25 @@ void write_convective_xt(const ConvectiveDemo& d, const std::array<RaySaddle, 2>
     g << "# voidwave demo convective: x-t diagram (data: convective-xt.csv) with the edge rays\n"
       << "set terminal pngcairo size 1400,600\nset output 'convective-xt.png'\n"
       << "set datafile separator ','\nset datafile columnheaders\n"
-      << "set xrange [" << conv.height(lo) - s.grid.source << ":" << conv.height(hi) - s.grid.source << "]\n"
-      << "set yrange [0:" << s.end_time << "]\nset cbrange [" << floor_log << ":" << top_log << "]\n"
-      << "set xlabel 'z - z_{source} [m]'\nset ylabel 't [s]'\nset cblabel \"log_{10} envelope of phi' (pulse = 0)\"\n"
+      << "set xrange [" << conv.height(lo) - s.grid.source << ":" << conv.height(hi) - s.grid.source
+      << "]\n"
+      << "set yrange [0:" << s.end_time << "]\nset cbrange [" << floor_log << ":" << top_log
+      << "]\n"
+      << "set xlabel 'z - z_{source} [m]'\nset ylabel 't [s]'\nset cblabel \"log_{10} envelope of "
+         "phi' (pulse = 0)\"\n"
       << "set palette rgb 33,13,10\nset multiplot layout 1,2\n";
-    const std::array<std::pair<const std::array<RaySaddle, 2>*, const demo::ImpulseCase*>, 2> panels{
-        std::pair{&rays_c, &s.convective}, std::pair{&rays_a, &s.absolute}};
+    const std::array<std::pair<const std::array<RaySaddle, 2>*, const demo::ImpulseCase*>, 2>
+        panels{std::pair{&rays_c, &s.convective}, std::pair{&rays_a, &s.absolute}};
     for (int p = 0; p < 2; ++p) {
       const auto& [rays, ic] = panels[p];
-      g << "$rays" << p << " << EOD\nz,t\n0,0\n" << (*rays)[0].velocity * s.end_time << "," << s.end_time << "\n\n\n0,0\n"
+      g << "$rays" << p << " << EOD\nz,t\n0,0\n"
+        << (*rays)[0].velocity * s.end_time << "," << s.end_time << "\n\n\n0,0\n"
         << (*rays)[1].velocity * s.end_time << "," << s.end_time << "\nEOD\n"
-        << "set title \"(" << (p == 0 ? "a" : "b") << ") " << caption(*ic) << "\\nedge rays (dashed) v = "
-        << fmt((*rays)[0].velocity, 3) << ", " << fmt((*rays)[1].velocity, 3) << " m/s: "
-        << (p == 0 ? "both > 0, the wedge leaves" : "opposite signs, it straddles") << " the source\"\n"
+        << "set title \"(" << (p == 0 ? "a" : "b") << ") " << caption(*ic)
+        << "\\nedge rays (dashed) v = " << fmt((*rays)[0].velocity, 3) << ", "
+        << fmt((*rays)[1].velocity, 3)
+        << " m/s: " << (p == 0 ? "both > 0, the wedge leaves" : "opposite signs, it straddles")
+        << " the source\"\n"
         << "plot 'convective-xt.csv' using 2:1:" << 3 + p << " with image notitle, $rays" << p
         << " using 1:2 with lines lw 3 dt 2 lc rgb 'black' notitle\n";
     }
@@ -338,8 +343,8 @@ int convective_demo(const std::vector<std::string>& overrides, const fs::path& d
   } else {
     // gnuplot reads the data file relative to its working directory: run it in DIR.
     auto plot = [&](const std::string& name, const std::string& what) {
-      const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + name + ".gp > " + name +
-                              "-gnuplot.log 2>&1";
+      const std::string cmd =
+          "cd '" + dir.string() + "' && gnuplot " + name + ".gp > " + name + "-gnuplot.log 2>&1";
       const bool ok = std::system(cmd.c_str()) == 0;
       if (!ok)
         err << "warning: gnuplot failed (see " << (dir / (name + "-gnuplot.log")).string()
@@ -380,7 +385,8 @@ int convective_demo(const std::vector<std::string>& overrides, const fs::path& d
   if (xt_png)
     out << "  look at " << (dir / "convective-xt.png").string()
         << " (log10 envelope over z and t, edge rays dashed):\n"
-        << "    left, the wedge leaves the source: convective; right, it straddles the source: absolute\n";
+        << "    left, the wedge leaves the source: convective; right, it straddles the source: "
+           "absolute\n";
   out << "  wrote " << (dir / "convective.csv").string()
       << " (envelope max and source amplitude vs time), " << (dir / "convective-xt.csv").string()
       << " (x-t diagram)\n";

@@ -1,7 +1,5 @@
 // voidwave demo forced-bed (demo.hpp): the piston-forced two-fluid bed at a growing and a
 // decaying superficial velocity, with their space-time diagrams.
-#include "voidwave/pipeline/demo.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,6 +17,7 @@
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/run.hpp"
+#include "voidwave/pipeline/demo.hpp"
 #include "voidwave/stability/impulse.hpp"
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/run.hpp"
@@ -31,7 +30,6 @@ namespace fs = std::filesystem;
 // The seed's second superficial velocity, at which waves born at the piston die within a
 // short distance (PHYSICS.md §1; scenes/seed.toml).
 constexpr double kDecayingSuperficialVelocity = 0.018;  // [m/s]
-
 
 // Runs a gnuplot script file; false if gnuplot failed (its messages go to `log`).
 bool run_gnuplot(const fs::path& script, const fs::path& log) {
@@ -98,8 +96,8 @@ int forced_bed_demo(const std::vector<std::string>& overrides, const fs::path& d
                     std::ostream& out, std::ostream& err) {
   const double u_seed = Scene::builtin_seed().number("fluid.superficial_velocity");
   const std::vector<demo::ForcedBedRun> runs =
-      forced_bed_runs(overrides, {u_seed, kDecayingSuperficialVelocity},
-                            demo::ForcedBedSize{}, dir / "forced-bed", err);
+      forced_bed_runs(overrides, {u_seed, kDecayingSuperficialVelocity}, demo::ForcedBedSize{},
+                      dir / "forced-bed", err);
   bool png = false;
   if (!dem::on_path("gnuplot")) {
     err << "warning: gnuplot is not on PATH: no forced-bed.png (the runs are in "

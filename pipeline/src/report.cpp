@@ -162,7 +162,8 @@ void report_regime(const Study& s, std::ostream& r) {
   r << "\n## Regime of the forcing\n\n"
     << (s.request.study == StudyKind::linear
             ? "Study **linear** (`--study linear`): every frequency forced at the piston velocity "
-              "amplitude 2πfA = " + fmt(s.request.linear_swing, 4) +
+              "amplitude 2πfA = " +
+                  fmt(s.request.linear_swing, 4) +
                   " U (equal flux swings), on the reference grid (10 mm cells, kernel 4 mm)"
             : "Study **standard**: every run at the scene's amplitude and grid")
     << ". A case is *linear* when 2πfA ≤ " << fmt(s.request.linear_swing, 4)
@@ -244,7 +245,8 @@ void report_tail(const Study& s, const Steps& steps, double wall, std::ostream& 
   for (const json& t : steps.timings())
     r << "| " << t["step"].get<std::string>() << " | " << fmt(t["seconds"].get<double>(), 4)
       << " | " << (t["cached"].get<bool>() ? "yes" : "") << " |\n";
-  r << "\nReproduce: `" << reproduce_command(s.request) << "` (rerun to continue a stopped pipeline).\n";
+  r << "\nReproduce: `" << reproduce_command(s.request)
+    << "` (rerun to continue a stopped pipeline).\n";
 }
 
 }  // namespace

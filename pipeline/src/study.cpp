@@ -225,14 +225,15 @@ Regime regime_of(const Study& s, const Case& k) {
   for (const DemRun* r : k.members) runs.push_back(fitting::RunDirectory::read(r->dir));
   g.packing = fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured).first;
   const Suspension su = suspension_from_scene(s.base);
-  g.minimum_fluidization = minimum_fluidization_velocity(su, closures_from_scene(s.base, su), g.packing);
+  g.minimum_fluidization =
+      minimum_fluidization_velocity(su, closures_from_scene(s.base, su), g.packing);
   const double v = 2.0 * std::numbers::pi * k.frequency * k.amplitude;
   g.swing = v / k.velocity;
   g.lowest_flux = k.velocity - v;
   const bool in_range = g.swing <= s.request.linear_swing * (1.0 + 1e-6);  // tag's 6 digits
   const bool fluidized = g.lowest_flux > g.minimum_fluidization;
   g.linear = in_range && fluidized;
-  g.verdict = g.linear      ? "linear"
+  g.verdict = g.linear     ? "linear"
               : !fluidized ? "nonlinear: the upstroke flux falls below U_mf"
                            : "outside the measured linear range";
   return g;
@@ -313,8 +314,8 @@ void fit_phase(Study& s, Steps& steps, std::ostream& err) {
       f.closures = fitting::read_closures_file(dir / "closures.toml");
       f.ok = f.closures.converged;  // a fit stopped at the size's iteration cap failed
       if (!f.ok)
-        f.failure = "the " + method + " fit did not converge within " +
-                    std::to_string(iterations) + " iterations (its closures.toml: converged = false)";
+        f.failure = "the " + method + " fit did not converge within " + std::to_string(iterations) +
+                    " iterations (its closures.toml: converged = false)";
     } else {
       f.failure = o.last_error;
     }

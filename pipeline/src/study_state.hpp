@@ -123,10 +123,10 @@ struct DemRun {
 // the bed in the piston frame, U - V, against U_mf at the DEM's settled packing (below it
 // the bed defluidizes on each upstroke: a nonlinear forcing).
 struct Regime {
-  double swing = std::nan("");             // V / U [-]
-  double lowest_flux = std::nan("");       // U - V [m/s]
+  double swing = std::nan("");                 // V / U [-]
+  double lowest_flux = std::nan("");           // U - V [m/s]
   double minimum_fluidization = std::nan("");  // U_mf [m/s]
-  double packing = std::nan("");           // the solid fraction U_mf is taken at [-]
+  double packing = std::nan("");               // the solid fraction U_mf is taken at [-]
   bool linear = false;
   std::string verdict;
 };

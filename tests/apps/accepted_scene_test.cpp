@@ -3,15 +3,15 @@
 // refused before any work with exit code 2 and a message naming key, value and fix, or
 // made to run; and the particle-volume guard of twofluid (exit 3 when it trips).
 #include <gtest/gtest.h>
-#include <Eigen/Dense>
 #include <unistd.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -219,12 +219,14 @@ TEST(AcceptedScene, TwofluidOutputsPastHalfThePhysicalMemoryAreRefused) {
   const auto dir = temp_dir("voidwave_tf_outputs");
   // (20000 cells: at 1e5 the empty cells' viscous rate, ~1/h^2, passes 1/min_step and that
   // refusal, require_resolvable_rates, comes first.)
-  const CliRun r = run({"twofluid", "--set", "twofluid.cells=20000", "--set", "twofluid.end_time=1000",
-                        "--set", "twofluid.output_interval=0.0002", "--out", dir.string()});
+  const CliRun r =
+      run({"twofluid", "--set", "twofluid.cells=20000", "--set", "twofluid.end_time=1000", "--set",
+           "twofluid.output_interval=0.0002", "--out", dir.string()});
   EXPECT_EQ(r.code, kExitInputError) << r.err;
-  EXPECT_NE(r.err.find("<built-in seed scene>: twofluid.end_time / twofluid.output_interval = 5e+06 "
-                       "outputs of twofluid.cells = 20000 rows each"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("<built-in seed scene>: twofluid.end_time / twofluid.output_interval = 5e+06 "
+                 "outputs of twofluid.cells = 20000 rows each"),
+      std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("(half the physical memory); use a longer twofluid.output_interval"),
             std::string::npos)
@@ -239,10 +241,10 @@ TEST(AcceptedScene, TwofluidOutputsPastHalfThePhysicalMemoryAreRefused) {
 // [A, L - A] is refused up front.
 TEST(AcceptedScene, ProbesAbovePeriodicColumnsWrapAndOutsidePistonColumnsAreRefused) {
   const auto dir = temp_dir("voidwave_probes");
-  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.length=0.04",
-                        "--set", "twofluid.initial_amplitude=0.01", "--set", "twofluid.probe_heights=[0.01, 0.09]",
-                        "--set", "twofluid.end_time=0.01", "--set", "twofluid.output_interval=0.01", "--out",
-                        dir.string()});
+  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set",
+                        "twofluid.length=0.04", "--set", "twofluid.initial_amplitude=0.01", "--set",
+                        "twofluid.probe_heights=[0.01, 0.09]", "--set", "twofluid.end_time=0.01",
+                        "--set", "twofluid.output_interval=0.01", "--out", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const CsvTable t = read_csv(dir / "probes.csv");
   ASSERT_EQ(t.rows.size(), 4u);
@@ -252,10 +254,13 @@ TEST(AcceptedScene, ProbesAbovePeriodicColumnsWrapAndOutsidePistonColumnsAreRefu
     EXPECT_EQ(t.rows[k][3], t.rows[k + 1][3]);
   }
   std::filesystem::remove_all(dir);
-  const CliRun q = run({"twofluid", "--set", "twofluid.probe_heights=[0.05, 30]", "--out", dir.string()});
+  const CliRun q =
+      run({"twofluid", "--set", "twofluid.probe_heights=[0.05, 30]", "--out", dir.string()});
   EXPECT_EQ(q.code, kExitInputError);
-  EXPECT_NE(q.err.find("twofluid.probe_heights holds 30 m, outside the column: the allowed range is [0.0015, "),
-            std::string::npos)
+  EXPECT_NE(
+      q.err.find(
+          "twofluid.probe_heights holds 30 m, outside the column: the allowed range is [0.0015, "),
+      std::string::npos)
       << q.err;
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
@@ -293,7 +298,8 @@ TEST(AcceptedScene, CvodeRecoversFromTheFreeboardsErrorTestFailures) {
          "[closures.particle_viscosity]\nmodel = \"constant\"\nvalue = 1.0\n"
          "[twofluid]\nscheme = \"muscl\"\ncells = 64\nend_time = 0.6\noutput_interval = 0.02\n"
          "checkpoint_interval = 0.0\n";
-  const CliRun r = run({"twofluid", (dir / "small.toml").string(), "--out", (dir / "run").string(), "--json"});
+  const CliRun r =
+      run({"twofluid", (dir / "small.toml").string(), "--out", (dir / "run").string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["time_reached"].get<double>(), 0.6);
@@ -318,7 +324,8 @@ TEST(AcceptedScene, GershgorinRadiusBoundsTheJacobiansSpectrum) {
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
     const std::vector<int>& starts = column.jacobian_column_starts();
     for (int j = 0; j < n; ++j)
-      for (int k = starts[j]; k < starts[j + 1]; ++k) J(column.jacobian_row_indices()[k], j) = values[k];
+      for (int k = starts[j]; k < starts[j + 1]; ++k)
+        J(column.jacobian_row_indices()[k], j) = values[k];
     const double spectral_radius = J.eigenvalues().cwiseAbs().maxCoeff();
     const double radius = gershgorin_radius(column, y, part);
     EXPECT_GT(spectral_radius, 0.0);
@@ -403,7 +410,8 @@ TEST(AcceptedScene, UnresolvableScenesOfTheStressRunAreRefusedWithTheKeyToChange
        {"the model's fastest rate at the initial state is up to", "beyond 1/min_step = 1e+14 1/s",
         "In the bed mu_p(phi) = ", "lower closures.particle_viscosity"}},
       {{"twofluid.dilute_floor=1e-12"},
-       {"It is the viscous diffusion of the empty cells", "raise twofluid.dilute_floor (default 1e-6)"}},
+       {"It is the viscous diffusion of the empty cells",
+        "raise twofluid.dilute_floor (default 1e-6)"}},
   };
   for (const auto& c : cases) {
     std::vector<std::string> args{"twofluid"};
@@ -411,8 +419,10 @@ TEST(AcceptedScene, UnresolvableScenesOfTheStressRunAreRefusedWithTheKeyToChange
     args.insert(args.end(), {"--out", dir.string()});
     const CliRun r = run(args);
     EXPECT_EQ(r.code, kExitInputError) << c.set[0] << ": " << r.err;
-    for (const std::string& f : c.said) EXPECT_NE(r.err.find(f), std::string::npos) << f << " in " << r.err;
-    EXPECT_EQ(r.err.find("twofluid: piston bed"), std::string::npos) << "the run started: " << r.err;
+    for (const std::string& f : c.said)
+      EXPECT_NE(r.err.find(f), std::string::npos) << f << " in " << r.err;
+    EXPECT_EQ(r.err.find("twofluid: piston bed"), std::string::npos)
+        << "the run started: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir)) << c.set[0] << ": work started";
   }
   // The seed bed itself is five orders of magnitude inside the bound.
@@ -432,12 +442,14 @@ TEST(AcceptedScene, UnresolvableScenesOfTheStressRunAreRefusedWithTheKeyToChange
 TEST(AcceptedScene, AStartUpThatFailsAtTheLidIsTheSteadyBedRefusal) {
   const auto dir = temp_dir("voidwave_lid_startup");
   for (const char* atol : {"1e-9", "1e-3"}) {
-    const CliRun r = run({"twofluid", "--set", "closures.particle_pressure.model=kinetic", "--set",
-                          "closures.particle_pressure.scale=2.5e5", "--set",
-                          "closures.particle_pressure.exponent=2e-5", "--set", "twofluid.cells=97",
-                          "--set", std::string("twofluid.absolute_tolerance=") + atol, "--out", dir.string()});
+    const CliRun r =
+        run({"twofluid", "--set", "closures.particle_pressure.model=kinetic", "--set",
+             "closures.particle_pressure.scale=2.5e5", "--set",
+             "closures.particle_pressure.exponent=2e-5", "--set", "twofluid.cells=97", "--set",
+             std::string("twofluid.absolute_tolerance=") + atol, "--out", dir.string()});
     EXPECT_EQ(r.code, kExitInputError) << atol << ": " << r.err;
-    EXPECT_NE(r.err.find("the steady bed of the start-up (PHYSICS.md §5) reaches z = "), std::string::npos)
+    EXPECT_NE(r.err.find("the steady bed of the start-up (PHYSICS.md §5) reaches z = "),
+              std::string::npos)
         << atol << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "fields.csv"));
   }
@@ -450,9 +462,10 @@ TEST(AcceptedScene, AStartUpThatFailsAtTheLidIsTheSteadyBedRefusal) {
 // them with the range and the reason, before any work.
 TEST(AcceptedScene, IntegratorTolerancesOutsideWhatDoublePrecisionAndPhiAllowAreRefused) {
   const auto dir = temp_dir("voidwave_tolerances");
-  for (const std::string& set :
-       {std::string("twofluid.absolute_tolerance=5e-324"), std::string("twofluid.absolute_tolerance=1"),
-        std::string("twofluid.relative_tolerance=0.1"), std::string("twofluid.relative_tolerance=1e-15")}) {
+  for (const std::string& set : {std::string("twofluid.absolute_tolerance=5e-324"),
+                                 std::string("twofluid.absolute_tolerance=1"),
+                                 std::string("twofluid.relative_tolerance=0.1"),
+                                 std::string("twofluid.relative_tolerance=1e-15")}) {
     const CliRun r = run({"twofluid", "--set", set, "--out", dir.string()});
     EXPECT_EQ(r.code, kExitInputError) << set << ": " << r.err;
     EXPECT_NE(r.err.find("is out of range: allowed ["), std::string::npos) << r.err;

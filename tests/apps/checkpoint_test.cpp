@@ -1,8 +1,8 @@
 // Damaged checkpoints are refused with a message naming the file, never taken for a fresh
 // start (issue 9), for twofluid (twofluid/run.hpp: magic, version, FNV-1a checksum) and dem
-// (dem/src/checkpoint.cpp: magic, version, lengths, FNV-1a checksum); a restart over rows written after the
-// checkpoint; the interrupt flag (common/interrupt.hpp) and the stop path it triggers; and the
-// numerical guard of the twofluid run: an explicit method with too large a fixed step stops
+// (dem/src/checkpoint.cpp: magic, version, lengths, FNV-1a checksum); a restart over rows written
+// after the checkpoint; the interrupt flag (common/interrupt.hpp) and the stop path it triggers;
+// and the numerical guard of the twofluid run: an explicit method with too large a fixed step stops
 // with the time, the place and the fix.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -206,19 +206,20 @@ TEST(Interrupt, SignalsSetTheFlagAndTheRunStopsWithACheckpoint) {
 // for it): the run stops at the last output written, with an interrupt checkpoint there,
 // and a restart from it completes the run.
 TEST(Interrupt, ASignalWithinAnOutputIntervalStopsAtTheLastOutput) {
-  const std::vector<std::string> keys{"twofluid.boundary=periodic", "twofluid.cells=16",
-                                      "twofluid.initial_amplitude=0.02", "twofluid.end_time=0.4",
-                                      "twofluid.output_interval=0.05", "twofluid.checkpoint_interval=0.1"};
+  const std::vector<std::string> keys{
+      "twofluid.boundary=periodic",      "twofluid.cells=16",
+      "twofluid.initial_amplitude=0.02", "twofluid.end_time=0.4",
+      "twofluid.output_interval=0.05",   "twofluid.checkpoint_interval=0.1"};
   const Scene scene = Scene::builtin_seed(keys);
   const TwoFluidRun tf = twofluid_run_from_scene(scene);
   const fs::path dir = temp_dir("interval");
   fs::create_directories(dir);
   // The flag is raised by the progress report of the first output (t = 0.05 s): the
   // interval (0.05, 0.1] then stops at its first right-hand side.
-  const TwoFluidResult r = run_twofluid(tf, TwoFluidFiles{dir, "# test\n", scene.to_toml(), {}},
-                                        [](double t) {
-                                          if (t > 0.0) request_interrupt(SIGTERM);
-                                        });
+  const TwoFluidResult r =
+      run_twofluid(tf, TwoFluidFiles{dir, "# test\n", scene.to_toml(), {}}, [](double t) {
+        if (t > 0.0) request_interrupt(SIGTERM);
+      });
   clear_interrupt();
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.end_time, 0.05);
@@ -251,9 +252,10 @@ TEST(Interrupt, ASignalInTheStartUpStopsBeforeAnythingIsWritten) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_NE(r.err.find("twofluid: stopped by SIGTERM in the start-up (the piston bed's steady state), "
-                       "before anything was written"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("twofluid: stopped by SIGTERM in the start-up (the piston bed's steady state), "
+                 "before anything was written"),
+      std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir / "fields.csv"));
   EXPECT_FALSE(fs::exists(dir / "twofluid.ckpt"));
@@ -314,7 +316,8 @@ TEST(DemCheckpoint, FlippedBitIsRefused) {
   put(dir / "dem.ckpt", bytes);
   const CliRun r = run(with(dem, {"--restart", (dir / "dem.ckpt").string()}));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("checksum mismatch (the file is corrupt or truncated)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checksum mismatch (the file is corrupt or truncated)"), std::string::npos)
+      << r.err;
   fs::remove_all(dir);
 }
 
@@ -336,8 +339,8 @@ TEST(TwofluidGuard, UnstableFixedStepStopsWithTimePlaceAndFix) {
   } catch (const NumericalError& e) {
     const std::string m = e.what();
     for (const char* part :
-         {"ERKStepEvolve failed", "the last accepted state (t = ", "(cell ", "z = ",
-          "with the fixed step twofluid.fixed_step = 0.001 s",
+         {"ERKStepEvolve failed", "the last accepted state (t = ", "(cell ",
+          "z = ", "with the fixed step twofluid.fixed_step = 0.001 s",
           "lower twofluid.fixed_step (try 0.0001 s) or set it to 0 for adaptive steps"})
       EXPECT_NE(m.find(part), std::string::npos) << part << "\n" << m;
   }

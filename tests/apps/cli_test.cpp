@@ -20,7 +20,8 @@ using test_support::CliRun;
 using test_support::run;
 
 std::filesystem::path temp_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("voidwave_cli_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("voidwave_cli_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::ofstream(p) << text;
@@ -37,10 +38,11 @@ TEST(Cli, JsonContractOfStability) {
   const CliRun r = run({"stability", "--json", "--frequencies", "1,2"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"phi0", "kinematic_wave_speed", "slip_exponent", "dynamic_wave_speed_plus",
-                          "dynamic_wave_speed_minus", "wallis_threshold", "max_temporal_growth_rate",
-                          "wavenumber_at_max_growth", "neutral_wavenumber", "absolute_frequency_re",
-                          "absolute_frequency_im", "classification", "forcing", "scene"})
+  for (const char* key :
+       {"phi0", "kinematic_wave_speed", "slip_exponent", "dynamic_wave_speed_plus",
+        "dynamic_wave_speed_minus", "wallis_threshold", "max_temporal_growth_rate",
+        "wavenumber_at_max_growth", "neutral_wavenumber", "absolute_frequency_re",
+        "absolute_frequency_im", "classification", "forcing", "scene"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_NEAR(j["phi0"].get<double>(), 0.428, 0.0005);
   ASSERT_EQ(j["forcing"].size(), 2u);
@@ -63,17 +65,21 @@ TEST(Cli, SetOverridesReachTheAnalysis) {
 TEST(Cli, BadOptionsAreRefusedWithAnErrorLine) {
   const CliRun r = run({"fit", "run-dir", "--method", "bogus"});
   EXPECT_EQ(r.code, 2);  // kExitInputError
-  EXPECT_EQ(r.err.rfind("error: --method: bogus not in {stress,response,waveform}\n", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind("error: --method: bogus not in {stress,response,waveform}\n", 0), 0u)
+      << r.err;
   const CliRun q = run({"stability", "--frobnicate"});
   EXPECT_EQ(q.code, 2);
-  EXPECT_EQ(q.err.rfind("error: The following argument was not expected: --frobnicate\n", 0), 0u) << q.err;
+  EXPECT_EQ(q.err.rfind("error: The following argument was not expected: --frobnicate\n", 0), 0u)
+      << q.err;
 }
 
 TEST(Cli, UnknownKeyInSceneFile) {
-  const auto p = temp_file("unknown.toml", "[fluid]\nviscosity = 1e-3\nsuperficial_velocty = 0.03\n");
+  const auto p =
+      temp_file("unknown.toml", "[fluid]\nviscosity = 1e-3\nsuperficial_velocty = 0.03\n");
   expect_input_error(run({"stability", p.string()}),
-                     p.string() + ":3: unknown key 'fluid.superficial_velocty' (did you mean "
-                                  "'fluid.superficial_velocity'?)");
+                     p.string() +
+                         ":3: unknown key 'fluid.superficial_velocty' (did you mean "
+                         "'fluid.superficial_velocity'?)");
 }
 
 TEST(Cli, NegativeViscosity) {
@@ -90,11 +96,13 @@ TEST(Cli, IllPosedParticlePressure) {
   const CliRun r = run({"stability", "--set", "closures.particle_pressure.model=linear", "--set",
                         "closures.particle_pressure.slope=0.5"});
   expect_input_error(r, "ill-posed");
-  EXPECT_NE(r.err.find("P'(phi0) = 0.5 Pa is below the hyperbolicity threshold"), std::string::npos);
+  EXPECT_NE(r.err.find("P'(phi0) = 0.5 Pa is below the hyperbolicity threshold"),
+            std::string::npos);
 }
 
 TEST(Cli, MalformedToml) {
-  const auto p = temp_file("broken.toml", "[fluid]\nviscosity = 1e-3\n[closures\ndrag = \"difelice\"\n");
+  const auto p =
+      temp_file("broken.toml", "[fluid]\nviscosity = 1e-3\n[closures\ndrag = \"difelice\"\n");
   expect_input_error(run({"stability", p.string()}), p.string() + ":3:");
 }
 
@@ -114,9 +122,10 @@ TEST(Cli, UsageErrorsExitTwo) {
 }
 
 TEST(Cli, MapWritesCsvAndRejectsBadAxes) {
-  const auto dir = std::filesystem::temp_directory_path() / ("voidwave_map_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("voidwave_map_test_" + std::to_string(::getpid()));
   const CliRun r = run({"stability", "map", "--x", "fluid.superficial_velocity=0.012:0.06:7", "--y",
-                     "base.frequency=0.5:5:5", "--out", dir.string(), "--json"});
+                        "base.frequency=0.5:5:5", "--out", dir.string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["points"].get<int>(), 35);
   std::ifstream csv(dir / "map.csv");
@@ -124,19 +133,27 @@ TEST(Cli, MapWritesCsvAndRejectsBadAxes) {
   bool header_seen = false;
   for (std::string line; std::getline(csv, line);) {
     if (line.empty() || line[0] == '#') continue;
-    if (!header_seen) { header_seen = true; EXPECT_EQ(line.rfind("x,y,classification", 0), 0u); continue; }
+    if (!header_seen) {
+      header_seen = true;
+      EXPECT_EQ(line.rfind("x,y,classification", 0), 0u);
+      continue;
+    }
     ++data_rows;
   }
   EXPECT_EQ(data_rows, 35);
   EXPECT_TRUE(std::filesystem::exists(dir / "scene.toml"));
-  expect_input_error(run({"stability", "map", "--x", "fluid.viscosity=-1:1:3", "--y", "base.frequency=1:2:2",
-                          "--out", dir.string()}), "--x fluid.viscosity=-1:1:3");
-  expect_input_error(run({"stability", "map", "--x", "closures.drag=1:2:3", "--y", "base.frequency=1:2:2",
-                          "--out", dir.string()}), "not a number key");
-  expect_input_error(run({"stability", "map", "--x", "closures.particle_viscosity.exponent=1:2:3", "--y",
-                          "base.frequency=1:2:2", "--out", dir.string()}), "is not \"divergent\"");
-  expect_input_error(run({"stability", "map", "--x", "fluid.viscosity=1e-3", "--y", "base.frequency=1:2:2",
-                          "--out", dir.string()}), "expected KEY=LO:HI:N");
+  expect_input_error(run({"stability", "map", "--x", "fluid.viscosity=-1:1:3", "--y",
+                          "base.frequency=1:2:2", "--out", dir.string()}),
+                     "--x fluid.viscosity=-1:1:3");
+  expect_input_error(run({"stability", "map", "--x", "closures.drag=1:2:3", "--y",
+                          "base.frequency=1:2:2", "--out", dir.string()}),
+                     "not a number key");
+  expect_input_error(run({"stability", "map", "--x", "closures.particle_viscosity.exponent=1:2:3",
+                          "--y", "base.frequency=1:2:2", "--out", dir.string()}),
+                     "is not \"divergent\"");
+  expect_input_error(run({"stability", "map", "--x", "fluid.viscosity=1e-3", "--y",
+                          "base.frequency=1:2:2", "--out", dir.string()}),
+                     "expected KEY=LO:HI:N");
   std::filesystem::remove_all(dir);
 }
 
@@ -156,13 +173,13 @@ int data_rows(const std::filesystem::path& csv) {
 
 TEST(CliTwofluid, PeriodicRunWritesFieldsProbesAndSummary) {
   const auto dir = temp_dir("voidwave_tf");
-  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=32", "--set",
-                        "twofluid.initial_amplitude=0.01", "--set", "twofluid.end_time=0.5", "--set",
-                        "twofluid.output_interval=0.1", "--set", "twofluid.probe_heights=[0.01, 0.02]", "--out",
-                        dir.string(), "--json"});
+  const CliRun r = run({"twofluid", "--set", "twofluid.boundary=periodic", "--set",
+                        "twofluid.cells=32", "--set", "twofluid.initial_amplitude=0.01", "--set",
+                        "twofluid.end_time=0.5", "--set", "twofluid.output_interval=0.1", "--set",
+                        "twofluid.probe_heights=[0.01, 0.02]", "--out", dir.string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["outputs"].get<int>(), 6);                    // t = 0, 0.1, ..., 0.5
+  EXPECT_EQ(j["outputs"].get<int>(), 6);  // t = 0, 0.1, ..., 0.5
   EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-12);
   EXPECT_GT(j["solver"]["steps"].get<long>(), 0);
   EXPECT_EQ(data_rows(dir / "fields.csv"), 6 * 32);
@@ -184,11 +201,13 @@ TEST(CliTwofluid, BedThatWouldLeaveTheDomain) {
 }
 
 TEST(CliTwofluid, BelowMinimumFluidization) {
-  expect_input_error(run({"twofluid", "--set", "fluid.superficial_velocity=0.005"}), "below minimum fluidization");
+  expect_input_error(run({"twofluid", "--set", "fluid.superficial_velocity=0.005"}),
+                     "below minimum fluidization");
 }
 
 TEST(CliTwofluid, PerturbationBeyondPacking) {
-  expect_input_error(run({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.initial_amplitude=0.3"}),
+  expect_input_error(run({"twofluid", "--set", "twofluid.boundary=periodic", "--set",
+                          "twofluid.initial_amplitude=0.3"}),
                      "twofluid.initial_amplitude = 0.3 takes phi outside");
 }
 
@@ -198,11 +217,19 @@ TEST(CliTwofluid, HardRegimesRunCleanly) {
   // the exact Jacobian takes both in a few hundred steps.
   const auto dir = temp_dir("voidwave_tf_hard");
   for (const std::vector<std::string>& extra :
-       {std::vector<std::string>{"--set", "fluid.superficial_velocity=0.007", "--set", "twofluid.initial_amplitude=0.002"},
-        std::vector<std::string>{"--set", "closures.particle_viscosity.value=1e4", "--set", "twofluid.cells=1024", "--set",
+       {std::vector<std::string>{"--set", "fluid.superficial_velocity=0.007", "--set",
+                                 "twofluid.initial_amplitude=0.002"},
+        std::vector<std::string>{"--set", "closures.particle_viscosity.value=1e4", "--set",
+                                 "twofluid.cells=1024", "--set",
                                  "twofluid.initial_amplitude=0.02"}}) {
-    std::vector<std::string> args{"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.end_time=0.5",
-                                  "--out", dir.string(), "--json"};
+    std::vector<std::string> args{"twofluid",
+                                  "--set",
+                                  "twofluid.boundary=periodic",
+                                  "--set",
+                                  "twofluid.end_time=0.5",
+                                  "--out",
+                                  dir.string(),
+                                  "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     const CliRun r = run(args);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -214,17 +241,19 @@ TEST(CliTwofluid, HardRegimesRunCleanly) {
 }
 
 TEST(CliTwofluid, StabilityGlobalNeedsAPistonBed) {
-  expect_input_error(run({"stability", "global", "--set", "twofluid.boundary=periodic"}), "finite piston bed");
+  expect_input_error(run({"stability", "global", "--set", "twofluid.boundary=periodic"}),
+                     "finite piston bed");
 }
 
 TEST(CliTwofluid, StabilityGlobalOnASmallBed) {
   const auto dir = temp_dir("voidwave_global");
-  const CliRun r = run({"stability", "global", "--set", "particles.count=800", "--set", "twofluid.cells=96", "--modes",
-                        "3", "--out", dir.string(), "--json"});
+  const CliRun r = run({"stability", "global", "--set", "particles.count=800", "--set",
+                        "twofluid.cells=96", "--modes", "3", "--out", dir.string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["modes"].size(), 3u);
-  EXPECT_LT(j["modes"][0]["growth_rate"].get<double>(), 0.0);  // the finite seed bed is globally stable
+  EXPECT_LT(j["modes"][0]["growth_rate"].get<double>(),
+            0.0);  // the finite seed bed is globally stable
   EXPECT_EQ(data_rows(dir / "forced-2Hz.csv"), 96);
   std::filesystem::remove_all(dir);
 }
@@ -234,14 +263,16 @@ TEST(CliAnalyze, TwofluidRunGivesTheForcingFrequencyAndAWave) {
   // spectral peak is at the forcing frequency within the spectral resolution, 8 cycles are
   // averaged, and the harmonic-vs-height fit returns a finite wave.
   const auto dir = temp_dir("voidwave_analyze");
-  CliRun r = run({"twofluid", "--set", "particles.count=800", "--set", "twofluid.cells=96", "--set",
-                  "twofluid.end_time=6", "--set", "twofluid.probe_heights=[0.02]", "--out", dir.string()});
+  CliRun r =
+      run({"twofluid", "--set", "particles.count=800", "--set", "twofluid.cells=96", "--set",
+           "twofluid.end_time=6", "--set", "twofluid.probe_heights=[0.02]", "--out", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   r = run({"analyze", dir.string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& p = j["probes"][0];
-  EXPECT_NEAR(p["peak_frequency_solid_fraction"].get<double>(), 2.0, p["spectral_resolution"].get<double>());
+  EXPECT_NEAR(p["peak_frequency_solid_fraction"].get<double>(), 2.0,
+              p["spectral_resolution"].get<double>());
   EXPECT_EQ(p["cycles_averaged"].get<int>(), 8);  // t in [2, 6] s at 2 Hz
   ASSERT_TRUE(j.contains("spatial_wave"));
   EXPECT_GT(j["spatial_wave"]["phase_speed"].get<double>(), 0.0);  // waves travel up
@@ -311,20 +342,29 @@ TEST(CliAnalyze, SeveralRunsAreAnEnsembleWithANoiseReference) {
 // voidwave pipeline (issue 8): bad study arguments are refused before any run starts, and
 // nothing is written (the output directory is not created).
 TEST(Cli, PipelineRefusesBadStudiesBeforeAnyRun) {
-  const auto out = std::filesystem::temp_directory_path() / ("voidwave_pipeline_bad_" + std::to_string(::getpid()));
-  expect_input_error(run({"pipeline", "--held-out", "5", "--out", out.string()}), "--held-out 5 Hz is not among");
-  expect_input_error(run({"pipeline", "--frequencies", "2", "--out", out.string()}), "need at least two");
-  expect_input_error(run({"pipeline", "--frequencies", "2,-1", "--held-out", "2", "--out", out.string()}),
-                     "-1 Hz is out of range");
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("voidwave_pipeline_bad_" + std::to_string(::getpid()));
+  expect_input_error(run({"pipeline", "--held-out", "5", "--out", out.string()}),
+                     "--held-out 5 Hz is not among");
+  expect_input_error(run({"pipeline", "--frequencies", "2", "--out", out.string()}),
+                     "need at least two");
+  expect_input_error(
+      run({"pipeline", "--frequencies", "2,-1", "--held-out", "2", "--out", out.string()}),
+      "-1 Hz is out of range");
   expect_input_error(run({"pipeline", "--size", "huge", "--out", out.string()}), "--size");
-  expect_input_error(run({"pipeline", "--closures-from", "guess", "--out", out.string()}), "allowed stress, response, waveform");
-  expect_input_error(run({"pipeline", "--study", "linear", "--linear-swing", "1.5", "--out", out.string()}),
-                     "--linear-swing 1.5 is out of range: allowed (0, 1)");
+  expect_input_error(run({"pipeline", "--closures-from", "guess", "--out", out.string()}),
+                     "allowed stress, response, waveform");
+  expect_input_error(
+      run({"pipeline", "--study", "linear", "--linear-swing", "1.5", "--out", out.string()}),
+      "--linear-swing 1.5 is out of range: allowed (0, 1)");
   expect_input_error(run({"pipeline", "--study", "quadratic", "--out", out.string()}), "--study");
   // A scene that is not CFD-DEM with a piston (the 1D seed scene has no [dem]).
-  const auto scene = temp_file("twofluid-only.toml", "[particles]\ndiameter = 1.0e-3\ndensity = 2500.0\n[fluid]\n"
-                                                     "density = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n");
-  expect_input_error(run({"pipeline", scene.string(), "--out", out.string()}), "needs a CFD-DEM scene");
+  const auto scene =
+      temp_file("twofluid-only.toml",
+                "[particles]\ndiameter = 1.0e-3\ndensity = 2500.0\n[fluid]\n"
+                "density = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n");
+  expect_input_error(run({"pipeline", scene.string(), "--out", out.string()}),
+                     "needs a CFD-DEM scene");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

@@ -1,13 +1,13 @@
 // Small runs against committed references (tests/regression/, regenerate with
 // tests/regression/regenerate.sh when a change of results is intended).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "cli.hpp"
 #include "voidwave/common/analysis.hpp"
@@ -24,10 +24,12 @@ TEST(Regression, SeedStabilityAnalysis) {
   const auto now = nlohmann::json::parse(out.str());
   std::ifstream f(kRef / "seed_stability.json");
   const auto ref = nlohmann::json::parse(f);
-  for (const char* key : {"phi0", "kinematic_wave_speed", "slip_exponent", "dynamic_wave_speed_plus",
-                          "wallis_threshold", "max_temporal_growth_rate", "neutral_wavenumber",
-                          "absolute_frequency_re", "absolute_frequency_im"})
-    EXPECT_NEAR(now[key].get<double>(), ref[key].get<double>(), 1e-9 * std::abs(ref[key].get<double>())) << key;
+  for (const char* key : {"phi0", "kinematic_wave_speed", "slip_exponent",
+                          "dynamic_wave_speed_plus", "wallis_threshold", "max_temporal_growth_rate",
+                          "neutral_wavenumber", "absolute_frequency_re", "absolute_frequency_im"})
+    EXPECT_NEAR(now[key].get<double>(), ref[key].get<double>(),
+                1e-9 * std::abs(ref[key].get<double>()))
+        << key;
   EXPECT_EQ(now["classification"], ref["classification"]);
   for (std::size_t i = 0; i < 3; ++i)
     for (const char* key : {"wavenumber", "spatial_growth_rate", "phase_speed"})
@@ -39,12 +41,13 @@ TEST(Regression, SeedStabilityAnalysis) {
 TEST(Regression, PeriodicTwofluidProbes) {
   // A 3 s nonlinear periodic run (rtol 1e-6): bitwise on one machine; across machines the
   // adaptive steps may differ at the tolerance level, hence 1e-6 on phi and 1e-7 m/s on v.
-  const auto dir = std::filesystem::temp_directory_path() / ("voidwave_regression_" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("voidwave_regression_" + std::to_string(::getpid()));
   std::ostringstream out, err;
-  ASSERT_EQ(run_cli({"twofluid", "--set", "twofluid.boundary=periodic", "--set", "twofluid.cells=64", "--set",
-                     "twofluid.initial_amplitude=0.02", "--set", "twofluid.end_time=3", "--set",
-                     "twofluid.output_interval=0.5", "--set", "twofluid.probe_heights=[0.01, 0.03]", "--out",
-                     dir.string()},
+  ASSERT_EQ(run_cli({"twofluid", "--set", "twofluid.boundary=periodic", "--set",
+                     "twofluid.cells=64", "--set", "twofluid.initial_amplitude=0.02", "--set",
+                     "twofluid.end_time=3", "--set", "twofluid.output_interval=0.5", "--set",
+                     "twofluid.probe_heights=[0.01, 0.03]", "--out", dir.string()},
                     out, err),
             0)
       << err.str();

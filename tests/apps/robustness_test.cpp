@@ -302,11 +302,11 @@ TEST(Robustness, CfdDemRestartsBitwiseAfterKillMinusNine) {
   const Reference whole = reference_run(cfd_dem_args(), ref, "dem.ckpt");
   ASSERT_EQ(whole.code, 0) << whole.err;
   KillCounts n;
-  kill_and_restart("cfd-dem", cfd_dem_args(), ref, whole, "dem.ckpt",
-                   {"energies.csv", "fields.csv", "probes.csv", "fluid.csv", "particles.pvd",
-                    "fluid.pvd", "dem.ckpt", "snapshots/snapshot_000001.vtp",
-                    "fluid/snapshot_000001.vti"},
-                   4, n);
+  kill_and_restart(
+      "cfd-dem", cfd_dem_args(), ref, whole, "dem.ckpt",
+      {"energies.csv", "fields.csv", "probes.csv", "fluid.csv", "particles.pvd", "fluid.pvd",
+       "dem.ckpt", "snapshots/snapshot_000001.vtp", "fluid/snapshot_000001.vti"},
+      4, n);
   std::cout << "cfd-dem: " << n.points << " kill points: " << n.mid_run << " mid-run, "
             << n.before_checkpoint << " before the first checkpoint, " << n.after_end
             << " after the end\n";
@@ -327,22 +327,24 @@ TEST(Robustness, DemStopsWithinASecondOfASignalDuringTheSettleAndContinuesBitwis
   ASSERT_EQ(whole.code, 0) << whole.err;
   Child c(with(args, {"--out", dir.string()}), dir);
   ASSERT_TRUE(c.started());
-  for (int i = 0; i < 5000 && c.err().find("dem: fresh run") == std::string::npos && !c.exited(); ++i)
+  for (int i = 0; i < 5000 && c.err().find("dem: fresh run") == std::string::npos && !c.exited();
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_FALSE(c.exited()) << c.err();
   const auto t0 = std::chrono::steady_clock::now();
   c.signal(SIGTERM);
   const int code = c.wait();
-  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double latency =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string err = c.err();
   ASSERT_EQ(code, 4) << err;
   std::cout << "SIGTERM during the settle: stopped after " << latency << " s\n";
   EXPECT_LT(latency, 1.0);
   EXPECT_NE(slurp(dir / "dem.ckpt.json").find("\"phase\": \"settle\""), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "settled.data"));  // the settle was not over
-  const Finished resumed =
-      run_to_end(with(args, {"--out", dir.string(), "--restart", (dir / "dem.ckpt").string()}), dir);
+  const Finished resumed = run_to_end(
+      with(args, {"--out", dir.string(), "--restart", (dir / "dem.ckpt").string()}), dir);
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   for (const char* f : {"dem.ckpt", "settled.data", "energies.csv", "fields.csv", "fluid.csv",
                         "snapshots/snapshot_000001.vtp"})
@@ -364,13 +366,14 @@ TEST(Robustness, EveryTwofluidGridSchemeAndBoundaryRunsOrIsRefused) {
         const std::string what = std::string(boundary) + " " + scheme + " " + std::to_string(cells);
         const Finished r = run_to_end(
             {"twofluid", "--set", std::string("twofluid.boundary=") + boundary, "--set",
-             std::string("twofluid.scheme=") + scheme, "--set", "twofluid.cells=" + std::to_string(cells),
-             "--set", "twofluid.initial_amplitude=0.01", "--set", "twofluid.end_time=0.01", "--out",
-             out.string()},
+             std::string("twofluid.scheme=") + scheme, "--set",
+             "twofluid.cells=" + std::to_string(cells), "--set", "twofluid.initial_amplitude=0.01",
+             "--set", "twofluid.end_time=0.01", "--out", out.string()},
             dir);
         if (r.code == 0) {
           ++ran;
-          EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"done\""), std::string::npos) << what;
+          EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"done\""), std::string::npos)
+              << what;
         } else {
           ++refused;
           EXPECT_EQ(r.code, 2) << what << ": " << r.err;

@@ -1,8 +1,9 @@
 // Strict scene reading (DESIGN.md "Scenes"): each bad input names source, key, value, range.
+#include "voidwave/common/scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include "voidwave/common/error.hpp"
-#include "voidwave/common/scene.hpp"
 
 namespace voidwave {
 namespace {
@@ -63,11 +64,13 @@ TEST(Scene, WrongType) {
 TEST(Scene, OutOfRangeNamesValueAndRange) {
   const std::string e = error_of("[fluid]\nviscosity = -1e-3\n");
   EXPECT_NE(e.find("fluid.viscosity = -0.001 is out of range: allowed (0, 10] Pa s"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
 }
 
 TEST(Scene, NanIsOutOfRange) {
-  EXPECT_NE(error_of("[fluid]\nsuperficial_velocity = nan\n").find("out of range"), std::string::npos);
+  EXPECT_NE(error_of("[fluid]\nsuperficial_velocity = nan\n").find("out of range"),
+            std::string::npos);
 }
 
 TEST(Scene, MalformedTomlLocated) {
@@ -83,21 +86,24 @@ TEST(Scene, StringChoice) {
 
 TEST(Scene, KeyForAnotherModelIsAConflict) {
   const std::string e = error_of(
-      "[closures.particle_pressure]\nmodel = \"kinetic\"\nslope = 3.0\nscale = 1.0\nexponent = 2.0\n");
+      "[closures.particle_pressure]\nmodel = \"kinetic\"\nslope = 3.0\nscale = 1.0\nexponent = "
+      "2.0\n");
   EXPECT_NE(e.find("closures.particle_pressure.slope applies only when "
                    "closures.particle_pressure.model = \"linear\" (here \"kinetic\")"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
 }
 
 TEST(Scene, MissingRequiredKey) {
-  const std::string e = error_of("[closures.particle_pressure]\nmodel = \"kinetic\"\nexponent = 2.0\n");
+  const std::string e =
+      error_of("[closures.particle_pressure]\nmodel = \"kinetic\"\nexponent = 2.0\n");
   EXPECT_NE(e.find("missing key 'closures.particle_pressure.scale'"), std::string::npos) << e;
 }
 
 TEST(Scene, OverridesAreTomlValuesOrBareStrings) {
-  const Scene s = Scene::builtin_seed({"fluid.superficial_velocity=0.018", "closures.fluid_inertia=false",
-                                       "closures.drag=richardson-zaki",
-                                       "closures.particle_viscosity.model=\"divergent\""});
+  const Scene s = Scene::builtin_seed(
+      {"fluid.superficial_velocity=0.018", "closures.fluid_inertia=false",
+       "closures.drag=richardson-zaki", "closures.particle_viscosity.model=\"divergent\""});
   EXPECT_DOUBLE_EQ(s.number("fluid.superficial_velocity"), 0.018);
   EXPECT_FALSE(s.boolean("closures.fluid_inertia"));
   EXPECT_EQ(s.string("closures.drag"), "richardson-zaki");
@@ -110,7 +116,8 @@ TEST(Scene, OverrideOfAModelDropsTheOldModelsKeys) {
   EXPECT_FALSE(s.has("closures.particle_pressure.contact_scale"));
   EXPECT_DOUBLE_EQ(s.number("closures.particle_pressure.slope"), 3.0);
   // ... but a key of the old model given by --set itself is still a conflict.
-  EXPECT_NE(error_of("", {"closures.particle_pressure.model=linear", "closures.particle_pressure.contact_scale=1"})
+  EXPECT_NE(error_of("", {"closures.particle_pressure.model=linear",
+                          "closures.particle_pressure.contact_scale=1"})
                 .find("applies only when"),
             std::string::npos);
   // In a file, a key of another model stays an error (see KeyForAnotherModelIsAConflict).
@@ -118,7 +125,9 @@ TEST(Scene, OverrideOfAModelDropsTheOldModelsKeys) {
 
 TEST(Scene, OverrideErrorsNameTheArgument) {
   std::string e = error_of("", {"fluid.viscosity=-2"});
-  EXPECT_NE(e.find("--set fluid.viscosity=-2: fluid.viscosity = -2 is out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("--set fluid.viscosity=-2: fluid.viscosity = -2 is out of range"),
+            std::string::npos)
+      << e;
   e = error_of("", {"fluid.speed=1"});
   EXPECT_NE(e.find("--set fluid.speed=1: unknown key 'fluid.speed'"), std::string::npos) << e;
   e = error_of("", {"novalue"});

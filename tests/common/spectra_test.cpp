@@ -1,13 +1,13 @@
 // Signal analysis on synthetic signals with known answers (issue 6): PSD of a sinusoid in
 // noise, harmonic fit, phase-locked average, travelling wave with known growth and speed,
 // random walk with known dispersion coefficient.
+#include "voidwave/common/spectra.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include "voidwave/common/spectra.hpp"
 
 namespace voidwave {
 namespace {
@@ -18,7 +18,8 @@ TEST(Spectra, SinusoidInNoise) {
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, sigma);
   std::vector<double> x(120000);  // 1200 s: 120 cycles
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.4 + a * std::sin(kTwoPi * f0 * i / fs) + noise(rng);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = 0.4 + a * std::sin(kTwoPi * f0 * i / fs) + noise(rng);
   const PowerSpectrum s = welch_psd(x, fs, 4096);
   // Peak within a tenth of a bin (df = 0.024 Hz) after parabolic refinement.
   EXPECT_NEAR(s.peak_frequency(0.1), f0, 0.1 * s.resolution());
@@ -43,10 +44,12 @@ TEST(Spectra, HarmonicFitRecoversAmplitudeAndPhaseWithinItsError) {
   std::vector<double> t, y;
   for (int i = 0; i < 4000; ++i) {
     t.push_back(i * 0.01);
-    y.push_back(0.4 + std::real(X * std::exp(std::complex<double>(0.0, -kTwoPi * f * t.back()))) + noise(rng));
+    y.push_back(0.4 + std::real(X * std::exp(std::complex<double>(0.0, -kTwoPi * f * t.back()))) +
+                noise(rng));
   }
   const Harmonic h = fit_harmonic(t, y, f);
-  EXPECT_NEAR(h.amplitude_error, 0.01 * std::sqrt(2.0 / 4000.0), 0.1 * 0.01 * std::sqrt(2.0 / 4000.0));
+  EXPECT_NEAR(h.amplitude_error, 0.01 * std::sqrt(2.0 / 4000.0),
+              0.1 * 0.01 * std::sqrt(2.0 / 4000.0));
   EXPECT_LT(std::abs(h.amplitude - X), 4.0 * h.amplitude_error);  // 4 standard errors
 }
 
@@ -64,8 +67,8 @@ TEST(Spectra, PhaseLockedAverage) {
   for (std::size_t b = 0; b < a.phase.size(); ++b) {
     // Bin b holds the samples at cycle fractions (4b+1)/100 and (4b+3)/100: its mean is the
     // mean of the sine there, up to the noise averaged over ~2 x 119 samples (4 sigma/sqrt(238)).
-    const double expected =
-        0.5 * (std::sin(kTwoPi * (4.0 * b + 1.0) / 100.0) + std::sin(kTwoPi * (4.0 * b + 3.0) / 100.0));
+    const double expected = 0.5 * (std::sin(kTwoPi * (4.0 * b + 1.0) / 100.0) +
+                                   std::sin(kTwoPi * (4.0 * b + 3.0) / 100.0));
     EXPECT_NEAR(a.mean[b], expected, 4 * 0.01 / std::sqrt(238.0)) << "bin " << b;
     EXPECT_NEAR(a.spread[b], 0.0, 0.1);
   }

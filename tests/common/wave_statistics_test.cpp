@@ -460,10 +460,10 @@ std::string header_of(const std::filesystem::path& csv) {
   return "";
 }
 
-// The summary keeps the keys the pipeline (pipeline/src/ensemble.cpp) reads, the errors are the bootstrap's
-// (and the formal ones beside them), the near field is found above fit_bottom, the CSV keeps
-// its first five columns and appends the new ones; with --noise of a still bed the verdict
-// is "above noise" (the wave is 100 times the noise's harmonic).
+// The summary keeps the keys the pipeline (pipeline/src/ensemble.cpp) reads, the errors are the
+// bootstrap's (and the formal ones beside them), the near field is found above fit_bottom, the CSV
+// keeps its first five columns and appends the new ones; with --noise of a still bed the verdict is
+// "above noise" (the wave is 100 times the noise's harmonic).
 TEST(WaveStatisticsAnalyze, SummaryKeysColumnsAndNoiseVerdict) {
   const auto root = temp_dir("voidwave_wave_statistics");
   write_run(root / "forced", true, 0.01, 11, 12.0, 0.0);

@@ -1,21 +1,22 @@
 // DEM coarse-graining into slab fields (dem/coarse_grain.hpp) and its outputs.
+#include "voidwave/dem/coarse_grain.hpp"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
-#include <fstream>
-#include <random>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "cli.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/io.hpp"
-#include "voidwave/dem/coarse_grain.hpp"
-#include "voidwave/dem/output.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
+#include "voidwave/dem/output.hpp"
 
 namespace voidwave::dem {
 namespace {
@@ -111,11 +112,12 @@ TEST(CoarseGrain, SlabProfileOfALatticeConservesVolumeAndVelocity) {
 TEST(CoarseGrain, DemRunWritesFieldsAndProbes) {
   // The dry vibrated bed (15 Hz) for 0.2 s, fields every 5 ms in 2 mm slabs of the 6 cm
   // container (30 slabs), one probe band inside the bed: 41 rows of each (t = 0 .. 0.2 s).
-  const auto dir = std::filesystem::temp_directory_path() / ("voidwave_cg_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("voidwave_cg_" + std::to_string(::getpid()));
   std::ostringstream out, err;
-  ASSERT_EQ(run_cli({"dem", VOIDWAVE_SCENES_DIR "/dry-bed.toml", "--set", "dem.duration=0.2", "--set",
-                     "dem.field_interval=0.005", "--set", "dem.probe_heights=[0.006]", "--set", "dem.png_interval=0",
-                     "--out", dir.string()},
+  ASSERT_EQ(run_cli({"dem", VOIDWAVE_SCENES_DIR "/dry-bed.toml", "--set", "dem.duration=0.2",
+                     "--set", "dem.field_interval=0.005", "--set", "dem.probe_heights=[0.006]",
+                     "--set", "dem.png_interval=0", "--out", dir.string()},
                     out, err),
             0)
       << err.str();
@@ -138,12 +140,13 @@ namespace {
 
 // The dispersion pipeline of `voidwave analyze` on synthetic snapshots (issue 6): 400 random
 // walkers (steps of sigma = 30 um per 0.05 s frame, D = sigma^2 / (2 dt) = 9e-9 m^2/s per
-// axis) on a 4 mm lattice (rms excursion 0.4 mm: no two meet), the whole bed oscillating by 1.5 mm at 2 Hz (the piston's motion,
-// which the centre-of-mass reference removes) and moving at a known velocity (read back in
-// the frames). 200 frames, D fitted over lags 1-3 s: the MSD of 400 walkers over ~50
-// independent windows is within ~3 %; 10 % allowed.
+// axis) on a 4 mm lattice (rms excursion 0.4 mm: no two meet), the whole bed oscillating by 1.5 mm
+// at 2 Hz (the piston's motion, which the centre-of-mass reference removes) and moving at a known
+// velocity (read back in the frames). 200 frames, D fitted over lags 1-3 s: the MSD of 400 walkers
+// over ~50 independent windows is within ~3 %; 10 % allowed.
 TEST(Analysis, DispersionOfRandomWalkersAndFramesFromSnapshots) {
-  const auto dir = std::filesystem::temp_directory_path() / ("voidwave_disp_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("voidwave_disp_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "snapshots");
   DemParameters par;

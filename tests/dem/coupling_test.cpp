@@ -1,5 +1,7 @@
 // CFD-DEM coupling (dem/coupling.hpp, PHYSICS.md §3–§4): conservation of the exchange,
 // the single-bead terminal velocity, restart.
+#include "voidwave/dem/coupling.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
 #include "voidwave/common/voidage_map.hpp"
-#include "voidwave/dem/coupling.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/system.hpp"
 
@@ -81,7 +82,8 @@ TEST(CfdDem, SingleBeadReachesTheDiFeliceTerminalVelocity) {
                                 cp.fluid.suspension.particle_volume();
   EXPECT_NEAR(coupling.drag_z()[0], buoyant_weight, 1e-3 * buoyant_weight);
   EXPECT_NEAR(coupling.force_z()[0] - coupling.drag_z()[0],
-              cp.fluid.suspension.fluid_density * voidwave::kGravity * cp.fluid.suspension.particle_volume(),
+              cp.fluid.suspension.fluid_density * voidwave::kGravity *
+                  cp.fluid.suspension.particle_volume(),
               1e-3 * buoyant_weight);
 }
 
@@ -124,8 +126,8 @@ TEST(CfdDem, AddedMassSlowsTheReleaseAndKeepsTheTerminalVelocity) {
       vd::bead_suspension(vd::CouplingRequest{}.fluid, p.particles));
   EXPECT_NEAR(-last[1], vt, 0.02 * vt);
   EXPECT_NEAR(last[1], last[0], 2e-3 * vt);
-  std::cout << std::setprecision(10) << "added mass: first-step ratio " << first[1] / first[0] << " (expected "
-            << 2500.0 / (2500.0 + 500.0 / eps_p) << "), v(20 ms) ratio "
+  std::cout << std::setprecision(10) << "added mass: first-step ratio " << first[1] / first[0]
+            << " (expected " << 2500.0 / (2500.0 + 500.0 / eps_p) << "), v(20 ms) ratio "
             << at20ms[1] / at20ms[0] << ", terminal " << -last[1] << " vs V_t " << vt << "\n";
 }
 
@@ -161,7 +163,11 @@ struct SmallBed {
   vd::DemParameters params;
   vd::DemSystem bed;
   SmallBed(std::int64_t count, double height, double friction = 0.3)
-      : params([&] { auto p = bead_parameters(0.02, height, 100.0); p.contact.friction_coefficient = friction; return p; }()),
+      : params([&] {
+          auto p = bead_parameters(0.02, height, 100.0);
+          p.contact.friction_coefficient = friction;
+          return p;
+        }()),
         bed(params,
             [&] {
               vd::LatticeParameters lat;
@@ -235,7 +241,8 @@ TEST(CfdDem, SeedGridDepositsTheExactVolumeOnCellsAndFaces) {
   vd::DemSystem bed(p, lattice, {1, 100});
   for (const double cell_height : {10e-3, 15e-3})
     for (const double sigma : {1e-3, 3e-3, 4e-3, 0.02 / 3.0}) {
-      SCOPED_TRACE("cell height " + std::to_string(cell_height) + " sigma " + std::to_string(sigma));
+      SCOPED_TRACE("cell height " + std::to_string(cell_height) + " sigma " +
+                   std::to_string(sigma));
       vd::CouplingRequest r = request(0.0, d);
       r.cell_size = 10e-3;
       r.cell_height = cell_height;
@@ -304,7 +311,8 @@ TEST(CfdDem, AccessibleWallKernelReadsUniformlySpreadCentresUniform) {
   double ratio[2], excluded[2], worst[2];
   for (int accessible = 0; accessible < 2; ++accessible) {
     vd::DemSystem bed(p, beads, {1, 100});
-    vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, request(0.0, d));
+    vd::CouplingParameters cp =
+        vd::coupling_parameters(p, bed.constants().time_step, request(0.0, d));
     cp.accessible_wall_kernel = accessible == 1;
     vd::CfdDemCoupling coupling(bed, cp);
     const Eigen::VectorXd& eps = coupling.fluid().voidage();
@@ -317,18 +325,22 @@ TEST(CfdDem, AccessibleWallKernelReadsUniformlySpreadCentresUniform) {
       if (z0 < 0.01 || z0 + h > 0.20) continue;  // inside the 21 cm stack, away from its ends
       for (int i = 0; i < nx; ++i) column[i] += 1.0 - eps[j * nx + i];
     }
-    const double core = (column[3] + column[4]) / 2.0;  // 7.5-12.5 mm: beyond the kernel's reach of the walls
+    const double core =
+        (column[3] + column[4]) / 2.0;  // 7.5-12.5 mm: beyond the kernel's reach of the walls
     ratio[accessible] = (column[0] + column[nx - 1]) / (2.0 * core);
     excluded[accessible] = 0.0;
-    for (int i = 0; i < nx; ++i) excluded[accessible] += (1.0 - column[i] / core) * cp.fluid.cell_width;
+    for (int i = 0; i < nx; ++i)
+      excluded[accessible] += (1.0 - column[i] / core) * cp.fluid.cell_width;
     worst[accessible] = 0.0;
-    for (int i = 0; i < nx; ++i) worst[accessible] = std::max(worst[accessible], std::abs(column[i] / core - 1.0));
+    for (int i = 0; i < nx; ++i)
+      worst[accessible] = std::max(worst[accessible], std::abs(column[i] / core - 1.0));
     const double cell = cp.fluid.cell_width * h * cp.slab_depth;
     EXPECT_NEAR((1.0 - eps.array()).sum() * cell, 2000 * cp.fluid.suspension.particle_volume(),
                 1e-12 * 2000 * cp.fluid.suspension.particle_volume());
   }
-  std::printf("wall columns / core: reflected %.4f, accessible %.4f; excluded width / d: %.4f, %.4f\n",
-              ratio[0], ratio[1], excluded[0] / d, excluded[1] / d);
+  std::printf(
+      "wall columns / core: reflected %.4f, accessible %.4f; excluded width / d: %.4f, %.4f\n",
+      ratio[0], ratio[1], excluded[0] / d, excluded[1] / d);
   EXPECT_NEAR(excluded[0], d, 0.02 * d);
   EXPECT_LT(ratio[0], 0.9);  // the wall columns read dilute ...
   EXPECT_NEAR(excluded[1], 0.0, 0.02 * d);
@@ -350,7 +362,8 @@ TEST(CfdDem, DragReactionBalancesAtEveryStepAndVolumeIsConserved) {
     coupling.advance(b.bed, cp.substeps);
     const vd::MomentumBalance& m = coupling.momentum_balance();
     drag_scale = std::max(drag_scale, std::abs(m.particles_z));
-    worst = std::max({worst, std::abs(m.particles_z - m.fluid_z), std::abs(m.particles_x - m.fluid_x)});
+    worst =
+        std::max({worst, std::abs(m.particles_z - m.fluid_z), std::abs(m.particles_x - m.fluid_x)});
     const Eigen::VectorXd& eps = coupling.fluid().voidage();
     worst_volume = std::max(worst_volume, std::abs((1.0 - eps.array()).sum() * cell - volume));
   }
@@ -379,8 +392,8 @@ TEST(CfdDem, MappedVoidageReadsTheBulkSolidFractionAndBalancesTheWeightedReactio
     r.mapped_voidage = true;
     const vd::CouplingParameters cp = vd::coupling_parameters(p, bed.constants().time_step, r);
     vd::CfdDemCoupling coupling(bed, cp);
-    const double exact = 2.0 / std::sqrt(std::numbers::pi * std::sqrt(3.0)) *
-                         std::pow(std::numbers::pi / 4.0, 1.5);
+    const double exact =
+        2.0 / std::sqrt(std::numbers::pi * std::sqrt(3.0)) * std::pow(std::numbers::pi / 4.0, 1.5);
     EXPECT_NEAR(voidwave::bulk_solid_fraction(std::numbers::pi / 6.0, 1.0), exact, 1e-15);
     EXPECT_NEAR(voidwave::bulk_solid_fraction(2.0 * 0.82 / 3.0, 1.0), 0.6366, 1e-4);  // §4: 0.64
     const Eigen::VectorXd& eps = coupling.fluid().voidage();
@@ -391,7 +404,8 @@ TEST(CfdDem, MappedVoidageReadsTheBulkSolidFractionAndBalancesTheWeightedReactio
     for (int j = 0; j < cp.fluid.cells_z; ++j) {
       const double z0 = cp.grid_bottom + j * h;
       if (z0 < -1e-12 || z0 + h > 0.02 + 1e-12) continue;
-      for (int i = 0; i < nx; ++i) worst = std::max(worst, std::abs((1.0 - eps[j * nx + i]) / exact - 1.0));
+      for (int i = 0; i < nx; ++i)
+        worst = std::max(worst, std::abs((1.0 - eps[j * nx + i]) / exact - 1.0));
       for (int i = 1; i < nx; ++i)
         worst = std::max(worst, std::abs((1.0 - faces.x[j * (nx + 1) + i]) / exact - 1.0));
     }
@@ -400,20 +414,23 @@ TEST(CfdDem, MappedVoidageReadsTheBulkSolidFractionAndBalancesTheWeightedReactio
   SmallBed b(200, 0.06);
   vd::CouplingRequest r = request(0.030, 1e-3);
   r.mapped_voidage = true;
-  const vd::CouplingParameters cp = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
+  const vd::CouplingParameters cp =
+      vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
   vd::CfdDemCoupling coupling(b.bed, cp);
   double worst = 0.0, drag_scale = 0.0;
   for (int k = 0; k < 100; ++k) {
     coupling.advance(b.bed, cp.substeps);
     const vd::MomentumBalance& m = coupling.momentum_balance();
     drag_scale = std::max(drag_scale, std::abs(m.particles_z));
-    worst = std::max({worst, std::abs(m.particles_z - m.fluid_z), std::abs(m.particles_x - m.fluid_x)});
+    worst =
+        std::max({worst, std::abs(m.particles_z - m.fluid_z), std::abs(m.particles_x - m.fluid_x)});
   }
   EXPECT_GT(drag_scale, 0.0);
   EXPECT_LT(worst, 1e-13 * drag_scale) << "drag scale " << drag_scale;
   // Not combined with the optional forces (their reactions are not weighted).
   r.added_mass = 0.5;
-  const vd::CouplingParameters bad = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
+  const vd::CouplingParameters bad =
+      vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
   EXPECT_THROW(vd::CfdDemCoupling(b.bed, bad), voidwave::InputError);
 }
 
@@ -426,7 +443,8 @@ TEST(CfdDem, AddedMassAndLiftReachTheFluidAndRestartBitwise) {
   vd::CouplingRequest r = request(0.030, 1e-3);
   r.added_mass = 0.5;
   r.saffman_lift = true;
-  const vd::CouplingParameters cp = vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
+  const vd::CouplingParameters cp =
+      vd::coupling_parameters(b.params, b.bed.constants().time_step, r);
   vd::CfdDemCoupling coupling(b.bed, cp);
   double worst = 0.0, worst_drag = 0.0, scale = 0.0, lift = 0.0, implicit = 0.0, late = 0.0;
   for (int k = 0; k < 200; ++k) {
@@ -440,7 +458,8 @@ TEST(CfdDem, AddedMassAndLiftReachTheFluidAndRestartBitwise) {
     worst = std::max({worst, std::abs(m.extra_fluid_x + px), std::abs(m.extra_fluid_z + pz)});
     worst_drag = std::max(worst_drag, std::abs(m.particles_z - m.fluid_z));
     implicit = std::max(implicit, std::abs(m.implicit_added_mass_z));
-    for (std::size_t i = 0; i < 200; ++i) lift = std::max(lift, std::hypot(coupling.lift_x()[i], coupling.lift_z()[i]));
+    for (std::size_t i = 0; i < 200; ++i)
+      lift = std::max(lift, std::hypot(coupling.lift_x()[i], coupling.lift_z()[i]));
   }
   EXPECT_GT(scale, 0.0);
   // Stability: the fluid's ∂u/∂t is implicit in its step (fluid.hpp), so once the start-up
@@ -454,8 +473,10 @@ TEST(CfdDem, AddedMassAndLiftReachTheFluidAndRestartBitwise) {
   EXPECT_GT(implicit, 0.0);  // the expanding bed accelerates: the implicit part acts
   EXPECT_GT(lift, 0.0);      // the wall shear of the no-slip channel
   EXPECT_LT(worst, 1e-12 * scale) << "scale " << scale;
-  std::printf("added mass + lift, 200 beads: summed optional forces up to %.2g of the weight, %.2g "
-              "over the last 100 steps\n", scale / weight, late / weight);
+  std::printf(
+      "added mass + lift, 200 beads: summed optional forces up to %.2g of the weight, %.2g "
+      "over the last 100 steps\n",
+      scale / weight, late / weight);
   EXPECT_LT(worst_drag, 1e-12 * std::abs(coupling.momentum_balance().particles_z));
   // Every added mass is C ρ_f V_p/ε_p with ε_p in the bed's range.
   const double vp = cp.fluid.suspension.particle_volume();
@@ -487,7 +508,8 @@ TEST(CfdDem, OneAndTwoThreadsGiveTheSameBits) {
     lat.count = 200;
     vd::DemSystem bed(p, vd::loose_lattice(lat), {t + 1, 100});
     bed.run(2000);
-    vd::CfdDemCoupling coupling(bed, vd::coupling_parameters(p, bed.constants().time_step, request(0.03, 1e-3)));
+    vd::CfdDemCoupling coupling(
+        bed, vd::coupling_parameters(p, bed.constants().time_step, request(0.03, 1e-3)));
     coupling.advance(bed, 20 * coupling.parameters().substeps + 7);
     state[t] = coupling.serialize();
     after[t] = bed.particles();
@@ -519,8 +541,8 @@ class HomogeneousBed : public ::testing::TestWithParam<BedCase> {};
 TEST_P(HomogeneousBed, ExpandsToTheDiFeliceEquilibriumAndCarriesItsWeight) {
   const BedCase c = GetParam();
   SmallBed b(500, 0.08, c.friction);
-  const vd::CouplingParameters cp = vd::coupling_parameters(
-      b.params, b.bed.constants().time_step, request(c.superficial_velocity, 1e-3));
+  const vd::CouplingParameters cp = vd::coupling_parameters(b.params, b.bed.constants().time_step,
+                                                            request(c.superficial_velocity, 1e-3));
   vd::CfdDemCoupling coupling(b.bed, cp);
   coupling.advance(b.bed, b.steps_for(1.0));
   const double vp = cp.fluid.suspension.particle_volume(), w = b.params.container.width;
@@ -556,10 +578,11 @@ TEST_P(HomogeneousBed, ExpandsToTheDiFeliceEquilibriumAndCarriesItsWeight) {
   }
   const double phi = phi_sum / samples, dp = dp_sum / samples, base = base_sum / samples,
                walls = wall_sum / samples;
-  std::printf("U = %.3f, friction %.1f: phi = %.4f (Di Felice %.4f, R-Z %.4f), dp = %.2f Pa, "
-              "buoyant weight %.2f Pa, piston %.2f Pa, walls %.2f Pa\n",
-              c.superficial_velocity, c.friction, phi, c.difelice, c.richardson_zaki, dp, buoyant,
-              base, walls);
+  std::printf(
+      "U = %.3f, friction %.1f: phi = %.4f (Di Felice %.4f, R-Z %.4f), dp = %.2f Pa, "
+      "buoyant weight %.2f Pa, piston %.2f Pa, walls %.2f Pa\n",
+      c.superficial_velocity, c.friction, phi, c.difelice, c.richardson_zaki, dp, buoyant, base,
+      walls);
   EXPECT_NEAR(phi, c.difelice, c.tolerance * c.difelice);
   EXPECT_NEAR(phi, c.richardson_zaki, c.tolerance * c.richardson_zaki);
   // The mixture's momentum balance: the fluid's pressure drop carries what the piston and
@@ -574,6 +597,7 @@ TEST_P(HomogeneousBed, ExpandsToTheDiFeliceEquilibriumAndCarriesItsWeight) {
 // Richardson-Zaki with n(Re_t = 134) = 4.45 Re_t^-0.1 = 2.74: 1 - (U/V_t)^(1/n).
 INSTANTIATE_TEST_SUITE_P(
     CfdDem, HomogeneousBed,
-    ::testing::Values(BedCase{0.030, 0.3, 0.428005, 1.0 - std::pow(0.030 / 0.134104, 1.0 / 2.7389), 0.03},
-                      BedCase{0.018, 0.0, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.03},
-                      BedCase{0.018, 0.3, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.05}));
+    ::testing::Values(
+        BedCase{0.030, 0.3, 0.428005, 1.0 - std::pow(0.030 / 0.134104, 1.0 / 2.7389), 0.03},
+        BedCase{0.018, 0.0, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.03},
+        BedCase{0.018, 0.3, 0.518195, 1.0 - std::pow(0.018 / 0.134104, 1.0 / 2.7389), 0.05}));

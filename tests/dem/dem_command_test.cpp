@@ -4,10 +4,9 @@
 #include "dem_command.hpp"
 
 #include <gtest/gtest.h>
-
-#include <csignal>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -376,7 +375,8 @@ TEST(DemCommand, RestartIntoAnotherDirectoryWarnsOfTheMissingRows) {
 // 0.0123 s is not a whole number), so the restart resumes mid sub-cycle.
 TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
   const std::vector<std::string> fluid = {"base.frequency=2", "dem.fluidize_time=0.0123",
-                                          "dem.field_interval=0.005", "dem.checkpoint_interval=0.015"};
+                                          "dem.field_interval=0.005",
+                                          "dem.checkpoint_interval=0.015"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> o = fluid;
     o.insert(o.end(), extra.begin(), extra.end());
@@ -411,10 +411,12 @@ TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
   // A dry scene cannot continue a CFD-DEM checkpoint, nor the other way round.
   std::ostringstream out, err;
   try {
-    voidwave::dem_command(bed({"base.frequency=2"}), b.string(), (b / "dem.ckpt").string(), true, out, err);
+    voidwave::dem_command(bed({"base.frequency=2"}), b.string(), (b / "dem.ckpt").string(), true,
+                          out, err);
     ADD_FAILURE() << "no InputError";
   } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the checkpoint is of a CFD-DEM run, the scene has no [fluid] section"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "the checkpoint is of a CFD-DEM run, the scene has no [fluid] section"),
               std::string::npos)
         << e.what();
   }
@@ -441,9 +443,11 @@ TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
 // start; the restart finishes the fluidize phase, starts the piston and ends bitwise where
 // the uninterrupted run ends, every output row included.
 TEST(DemCommand, CfdDemStoppedWhileFluidizingContinuesBitwise) {
-  const std::vector<std::string> o = {"base.frequency=2", "dem.fluidize_time=0.02", "dem.settle=false",
-                                      "dem.field_interval=0.005", "dem.duration=0.01"};
-  const Scene scene = Scene::from_string(kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml", o);
+  const std::vector<std::string> o = {"base.frequency=2", "dem.fluidize_time=0.02",
+                                      "dem.settle=false", "dem.field_interval=0.005",
+                                      "dem.duration=0.01"};
+  const Scene scene =
+      Scene::from_string(kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml", o);
   const fs::path a = temp_dir("fl_whole"), b = temp_dir("fl_split");
   const nlohmann::json whole = run(scene, a);
   std::ostringstream out, err;
@@ -458,7 +462,8 @@ TEST(DemCommand, CfdDemStoppedWhileFluidizingContinuesBitwise) {
   // Stopped after the first piece of the phase (the smaller of its 50 chunks and the
   // stop-check piece), before the piston start.
   const std::int64_t piece = vd::stop_check_steps(stopped["particles"].get<std::size_t>());
-  EXPECT_EQ(stopped["end_step"].get<std::int64_t>(), start - fluidize + std::min(fluidize / 50, piece));
+  EXPECT_EQ(stopped["end_step"].get<std::int64_t>(),
+            start - fluidize + std::min(fluidize / 50, piece));
   EXPECT_FALSE(fs::exists(b / "energies.csv"));
   const nlohmann::json resumed = run(scene, b, (b / "dem.ckpt").string());
   EXPECT_TRUE(resumed["restarted"].get<bool>());
@@ -490,7 +495,8 @@ TEST(DemCommand, InterruptWritesACheckpointAndTheRestartIsBitwise) {
   voidwave::clear_interrupt();
   EXPECT_EQ(code, voidwave::kExitInterrupted);
   EXPECT_NE(err.str().find("dem: stopped by SIGTERM"), std::string::npos) << err.str();
-  EXPECT_NE(err.str().find("--restart " + (b / "dem.ckpt").string()), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("--restart " + (b / "dem.ckpt").string()), std::string::npos)
+      << err.str();
   const nlohmann::json stopped = nlohmann::json::parse(out.str());
   EXPECT_EQ(stopped["status"], "interrupted");
   const nlohmann::json whole = nlohmann::json::parse(slurp(a / "summary.json"));
@@ -509,7 +515,8 @@ TEST(DemCommand, InterruptWritesACheckpointAndTheRestartIsBitwise) {
   EXPECT_EQ(resumed["settle"]["steps"], whole["settle"]["steps"]);
   EXPECT_EQ(resumed["settle"]["kinetic_energy"], whole["settle"]["kinetic_energy"]);
   EXPECT_EQ(slurp(b / "settled.data"), slurp(a / "settled.data"));
-  EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt").bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt")));
+  EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt")
+                  .bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt")));
   fs::remove_all(a);
   fs::remove_all(b);
 }

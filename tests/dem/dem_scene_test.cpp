@@ -254,11 +254,15 @@ TEST(DemSceneErrors, PistonAmplitudeThroughTheTop) {
 
 // CFD-DEM scenes (issue 5 bad inputs): each refused before any work with the key, the
 // value and the allowed range; U above the terminal velocity is a warning that says when.
-const char* const kFluid = "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n";
+const char* const kFluid =
+    "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\nsuperficial_velocity = 0.03\n";
 
 TEST(DemSceneErrors, FluidCellSmallerThanABead) {
-  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"fluid.cell_size=5e-4"}, kFluid)); });
-  EXPECT_CONTAINS(m, "tiny.toml: fluid.cell_size = 0.0005 m is smaller than a bead (particles.diameter = 0.001 m)");
+  const std::string m =
+      message_of([] { vd::dem_scene_from_scene(tiny({"fluid.cell_size=5e-4"}, kFluid)); });
+  EXPECT_CONTAINS(m,
+                  "tiny.toml: fluid.cell_size = 0.0005 m is smaller than a bead "
+                  "(particles.diameter = 0.001 m)");
   EXPECT_CONTAINS(m, ">= 2-3 d");
 }
 
@@ -267,13 +271,16 @@ TEST(DemSceneErrors, ZeroSmoothingWidth) {
   EXPECT_CONTAINS(m, "fluid.smoothing_width");
   EXPECT_CONTAINS(m, "0");
   EXPECT_CONTAINS(m, "fluid.smoothing_width = 0 is out of range: allowed (0, 1] m");
-  const std::string n = message_of([] { vd::dem_scene_from_scene(tiny({"fluid.smoothing_width=0.01"}, kFluid)); });
-  EXPECT_CONTAINS(n, "fluid.smoothing_width = 0.01 m: its kernel support 3 sigma exceeds channel.width");
+  const std::string n =
+      message_of([] { vd::dem_scene_from_scene(tiny({"fluid.smoothing_width=0.01"}, kFluid)); });
+  EXPECT_CONTAINS(
+      n, "fluid.smoothing_width = 0.01 m: its kernel support 3 sigma exceeds channel.width");
   EXPECT_CONTAINS(n, "(0, channel.width / 3]");
 }
 
 TEST(DemSceneErrors, FluidStepBeyondTheCouplingBound) {
-  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"fluid.time_step=0.02"}, kFluid)); });
+  const std::string m =
+      message_of([] { vd::dem_scene_from_scene(tiny({"fluid.time_step=0.02"}, kFluid)); });
   EXPECT_CONTAINS(m, "fluid.time_step = 0.02 s exceeds the coupling stability bound");
   EXPECT_CONTAINS(m, "m_p/beta_p = 0.0074");  // a packed bed (eps = 0.4) at U = 0.03
 }
@@ -284,24 +291,29 @@ TEST(DemScene, AddedMassAndLiftKeysReachTheCoupling) {
   const vd::DemScene off = vd::dem_scene_from_scene(tiny({}, kFluid));
   EXPECT_EQ(off.coupling.added_mass, 0.0);
   EXPECT_FALSE(off.coupling.saffman_lift);
-  const vd::DemScene on =
-      vd::dem_scene_from_scene(tiny({"closures.added_mass=0.5", "fluid.saffman_lift=true"}, kFluid));
+  const vd::DemScene on = vd::dem_scene_from_scene(
+      tiny({"closures.added_mass=0.5", "fluid.saffman_lift=true"}, kFluid));
   EXPECT_EQ(on.coupling.added_mass, 0.5);
   EXPECT_TRUE(on.coupling.saffman_lift);
-  const std::string m = message_of([] { vd::dem_scene_from_scene(tiny({"closures.added_mass=-1"}, kFluid)); });
+  const std::string m =
+      message_of([] { vd::dem_scene_from_scene(tiny({"closures.added_mass=-1"}, kFluid)); });
   EXPECT_CONTAINS(m, "closures.added_mass");
 }
 
 TEST(DemSceneErrors, SuperficialVelocityAboveTerminalWarnsOfWashOut) {
   const auto dir = temp_dir("washout");
   std::ostringstream out, err;
-  const Scene scene = tiny({"fluid.superficial_velocity=0.2", "dem.duration=1e-3", "dem.fluidize_time=0", "dem.settle=false"}, kFluid);
+  const Scene scene = tiny({"fluid.superficial_velocity=0.2", "dem.duration=1e-3",
+                            "dem.fluidize_time=0", "dem.settle=false"},
+                           kFluid);
   try {
     voidwave::dem_command(scene, dir.string(), "", true, out, err);
   } catch (const std::exception&) {
   }
   std::filesystem::remove_all(dir);
-  EXPECT_CONTAINS(err.str(), "warning: fluid.superficial_velocity = 0.2 m/s is not below the terminal velocity V_t = 0.1341 m/s");
+  EXPECT_CONTAINS(err.str(),
+                  "warning: fluid.superficial_velocity = 0.2 m/s is not below the terminal "
+                  "velocity V_t = 0.1341 m/s");
   EXPECT_CONTAINS(err.str(), "washes out");
   EXPECT_CONTAINS(err.str(), "after about");
 }
@@ -346,12 +358,14 @@ TEST(DemSceneErrors, FileParticlesOutsideTheWalls) {
 // while the lattice was built. The estimate (dem/src/scene.cpp, measured bytes a bead and a
 // cell) refuses it before any allocation; the seed's 2500 beads need ~20 MB.
 TEST(DemSceneErrors, BedPastHalfThePhysicalMemoryIsRefusedWithTheEstimate) {
-  const std::string m = message_of(
-      [] { vd::dem_scene_from_scene(tiny({"particles.count=1000000000", "dem.container_height=100"})); });
+  const std::string m = message_of([] {
+    vd::dem_scene_from_scene(tiny({"particles.count=1000000000", "dem.container_height=100"}));
+  });
   EXPECT_CONTAINS(m, "tiny.toml: particles.count = 1000000000 in a 0.01 x 100 m container, ");
   EXPECT_CONTAINS(m, "would need ~419 GiB of memory (450 B a bead");  // 1e9 x 450 B + 1e6 x 16 B
   EXPECT_CONTAINS(m, "(half the physical memory); use fewer beads");
-  EXPECT_EQ(message_of([] { vd::dem_scene_from_scene(tiny({"particles.count=2500"})); }), "no error");
+  EXPECT_EQ(message_of([] { vd::dem_scene_from_scene(tiny({"particles.count=2500"})); }),
+            "no error");
   // The CSV rows held until the end count too: 1e6 s of statistics every 1e-6 s (1e12 rows).
   const std::string r = message_of([] {
     vd::dem_scene_from_scene(tiny({"dem.duration=1e6", "dem.statistics_interval=1e-6"}));
@@ -370,10 +384,12 @@ TEST(DemSceneErrors, LatticeAboveTheContainer) {
 // missing data file were refused (exit 2) after scene.toml was written; now before.
 TEST(DemSceneErrors, BadInitialParticlesAreRefusedBeforeAnythingIsWritten) {
   for (const std::vector<std::string>& o : std::vector<std::vector<std::string>>{
-           {"dem.lattice_columns=100"}, {"dem.initial_condition=file", "dem.initial_file=missing.data"}}) {
+           {"dem.lattice_columns=100"},
+           {"dem.initial_condition=file", "dem.initial_file=missing.data"}}) {
     const auto dir = temp_dir("refused_early") / "out";
     std::ostringstream out, err;
-    const std::string m = message_of([&] { voidwave::dem_command(tiny(o), dir.string(), "", true, out, err); });
+    const std::string m =
+        message_of([&] { voidwave::dem_command(tiny(o), dir.string(), "", true, out, err); });
     EXPECT_CONTAINS(m, "tiny.toml: dem.initial_condition: ");
     EXPECT_FALSE(std::filesystem::exists(dir)) << o[0];
     std::filesystem::remove_all(dir.parent_path());
@@ -391,9 +407,11 @@ TEST(DemSceneErrors, ScalesBeyondDoublePrecisionAndFloatingBeadsAreRefused) {
     const std::string m = message_of([&] { vd::dem_scene_from_scene(tiny({o})); });
     EXPECT_CONTAINS(m, "beyond double precision");
   }
-  const std::string n = message_of([] { vd::dem_scene_from_scene(tiny({"dem.time_step=1e-290"})); });
+  const std::string n =
+      message_of([] { vd::dem_scene_from_scene(tiny({"dem.time_step=1e-290"})); });
   EXPECT_CONTAINS(n, "steps, beyond 2^53");
-  const std::string f = message_of([] { vd::dem_scene_from_scene(tiny({"particles.density=900"}, kFluid)); });
+  const std::string f =
+      message_of([] { vd::dem_scene_from_scene(tiny({"particles.density=900"}, kFluid)); });
   EXPECT_CONTAINS(f, "particles.density = 900 kg/m^3 must exceed fluid.density = 1000 kg/m^3");
 }
 

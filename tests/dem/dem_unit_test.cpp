@@ -120,13 +120,16 @@ TEST(DemContactConstants, UndampedFrequenciesBoundTheStep) {
   p.contact.restitution = 1e-300;
   p.integration.steps_per_collision = 50.0;
   const std::string m = message_of([&] { vd::derive_contact_constants(p); });
-  EXPECT_NE(m.find("exceeds pi/8: the step does not resolve the contact's undamped normal oscillation"),
-            std::string::npos) << m;
+  EXPECT_NE(
+      m.find("exceeds pi/8: the step does not resolve the contact's undamped normal oscillation"),
+      std::string::npos)
+      << m;
   p.contact.restitution = 0.9;
   p.contact.tangential_stiffness_ratio = 10.0;  // w_t = sqrt(35) w_n
   p.integration.steps_per_collision = 8.0;
-  EXPECT_NE(message_of([&] { vd::derive_contact_constants(p); }).find("undamped tangential (rolling)"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of([&] { vd::derive_contact_constants(p); }).find("undamped tangential (rolling)"),
+      std::string::npos);
 }
 
 TEST(DemContactConstants, BadFieldsAreNamed) {
@@ -480,15 +483,19 @@ TEST(DemEnergyGuard, TripsOnGrowthAndNamesTheCause) {
   EXPECT_NO_THROW(guard.check(e, 0.1));
   e.translational = 1.1 * guard.still_tolerance();
   const std::string m1 = message_of([&] { guard.check(e, 0.2); });
-  EXPECT_NE(m1.find("dry DEM energy guard: on the still base the bed's energy rose from 0.001 J (t = 0 s)"),
-            std::string::npos) << m1;
+  EXPECT_NE(
+      m1.find(
+          "dry DEM energy guard: on the still base the bed's energy rose from 0.001 J (t = 0 s)"),
+      std::string::npos)
+      << m1;
   EXPECT_NE(m1.find("t_c/dt = 25; raise dem.steps_per_collision"), std::string::npos) << m1;
   guard.reset(e, true, 0.0);  // a moving piston may add energy, up to the kinetic bound
   e.translational = 0.9 * guard.kinetic_bound();
   EXPECT_NO_THROW(guard.check(e, 0.3));
   e.translational = 1.1 * guard.kinetic_bound();
-  EXPECT_NE(message_of([&] { guard.check(e, 0.4); }).find("exceeds 10 times the bouncing-bead bound"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of([&] { guard.check(e, 0.4); }).find("exceeds 10 times the bouncing-bead bound"),
+      std::string::npos);
   p.contact.restitution = 1.0;  // no bound: Fermi acceleration is physical
   vd::EnergyGuard elastic(p, n, vd::derive_contact_constants(p).steps_per_collision);
   elastic.reset(e, true, 0.0);

@@ -74,25 +74,35 @@ TEST(Fitting, RunsOfDifferentBeadsAreNotMixedInOneFit) {
 // without one (twofluid) and --packing scene take the scene's closures.packing_fraction.
 TEST(Fitting, PackingFractionIsTheDemRunsOwnSettledPacking) {
   const fs::path a = temp("packing_a"), b = temp("packing_b"), c = temp("packing_c");
-  for (const fs::path& d : {a, b, c}) testing::write_stress_run(d, kContact, kTruth, 0.02, kSceneClosures);
+  for (const fs::path& d : {a, b, c})
+    testing::write_stress_run(d, kContact, kTruth, 0.02, kSceneClosures);
   std::ofstream(a / "summary.json") << R"({"settle": {"solid_fraction": 0.544}})";
   std::ofstream(b / "summary.json") << R"({"settle": {"solid_fraction": 0.548}})";
   std::ofstream(c / "summary.json") << R"({"settle": {"solid_fraction": null}})";
   using fitting::RunDirectory;
-  const std::vector<RunDirectory> runs{RunDirectory::read(a), RunDirectory::read(b), RunDirectory::read(c)};
+  const std::vector<RunDirectory> runs{RunDirectory::read(a), RunDirectory::read(b),
+                                       RunDirectory::read(c)};
   const double scene = runs.front().scene.number("closures.packing_fraction");
-  const auto [measured, why] = fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured);
+  const auto [measured, why] =
+      fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured);
   EXPECT_DOUBLE_EQ(measured, 0.5 * (0.544 + 0.548));
   EXPECT_NE(why.find("mean of 2 of 3 run(s)"), std::string::npos) << why;
-  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction(runs, fitting::PackingChoice::scene).first, scene);
-  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction({RunDirectory::read(c)}, fitting::PackingChoice::measured).first, scene);
-  const std::string m = message_of<InputError>([&] { fitting::packing_choice_from_name("densest"); });
+  EXPECT_DOUBLE_EQ(fitting::choose_packing_fraction(runs, fitting::PackingChoice::scene).first,
+                   scene);
+  EXPECT_DOUBLE_EQ(
+      fitting::choose_packing_fraction({RunDirectory::read(c)}, fitting::PackingChoice::measured)
+          .first,
+      scene);
+  const std::string m =
+      message_of<InputError>([&] { fitting::packing_choice_from_name("densest"); });
   EXPECT_NE(m.find("--packing densest: allowed measured, scene"), std::string::npos) << m;
   EXPECT_EQ(fitting::packing_choice_from_name("scene"), fitting::PackingChoice::scene);
   for (const fitting::FitMethod fm : fitting::kFitMethods)
     EXPECT_EQ(fitting::fit_method_from_name(to_string(fm)), fm);
-  const std::string b2 = message_of<InputError>([&] { fitting::fit_method_from_name("guess", "--closures-from"); });
-  EXPECT_NE(b2.find("--closures-from guess: allowed stress, response, waveform"), std::string::npos) << b2;
+  const std::string b2 =
+      message_of<InputError>([&] { fitting::fit_method_from_name("guess", "--closures-from"); });
+  EXPECT_NE(b2.find("--closures-from guess: allowed stress, response, waveform"), std::string::npos)
+      << b2;
   for (const fs::path& d : {a, b, c}) fs::remove_all(d);
 }
 
@@ -114,7 +124,8 @@ TEST(Fitting, StressFitBelowACapLeavesOutTheDenserSlabsAndSaysSo) {
   for (double phi : below.solid_fraction) EXPECT_LE(phi, 0.45);
   const fitting::FitResult r = fitting::fit_stress({run}, kContact, {0.1, 1.0, 1.0}, capped);
   bool said = false;
-  for (const auto& w : r.warnings) said = said || w.find("max_solid_fraction = 0.45") != std::string::npos;
+  for (const auto& w : r.warnings)
+    said = said || w.find("max_solid_fraction = 0.45") != std::string::npos;
   EXPECT_TRUE(said);
   // The data are exact closures plus noise: the capped fit still recovers the contact scale.
   EXPECT_LT(std::abs(r.values[0] - kTruth[0]), 3.0 * r.standard_errors[0]);
@@ -230,7 +241,8 @@ TEST(Fitting, ClosuresFileFromFitDrivesStabilityAndItsSanityMatchesTheLocalAnaly
   EXPECT_EQ(back.pressure_slope, *sanity["pressure_slope"].value<double>());
   EXPECT_EQ(back.absolute_boundary, p_abs);
   EXPECT_EQ(back.classification, *sanity["classification"].value<std::string>());
-  EXPECT_EQ(back.reduced_chi_square, *t.at_path("fit.residuals.reduced_chi_square").value<double>());
+  EXPECT_EQ(back.reduced_chi_square,
+            *t.at_path("fit.residuals.reduced_chi_square").value<double>());
   const std::size_t n = t.at_path("fit.curves.solid_fraction").as_array()->size();
   ASSERT_GT(n, 2u);
   EXPECT_EQ(back.solid_fraction.size(), n);

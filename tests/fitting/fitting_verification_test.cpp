@@ -21,10 +21,10 @@ using testing::digits;
 
 void report(const fitting::FitResult& r, const std::vector<double>& truth) {
   for (std::size_t i = 0; i < truth.size(); ++i)
-    std::cout << to_string(r.method) << ": " << r.keys[i] << " = " << std::setprecision(8) << r.values[i]
-              << " +- " << std::setprecision(3) << r.standard_errors[i] << " (truth " << truth[i]
-              << ", " << (r.values[i] - truth[i]) / r.standard_errors[i] << " sigma, digits "
-              << digits(r.values[i], truth[i]) << ")\n";
+    std::cout << to_string(r.method) << ": " << r.keys[i] << " = " << std::setprecision(8)
+              << r.values[i] << " +- " << std::setprecision(3) << r.standard_errors[i] << " (truth "
+              << truth[i] << ", " << (r.values[i] - truth[i]) / r.standard_errors[i]
+              << " sigma, digits " << digits(r.values[i], truth[i]) << ")\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
   std::cout << "  residuals " << r.residuals.count << ", rms " << r.residuals.rms << " "
             << r.residuals.units << ", reduced chi^2 " << r.residuals.reduced_chi_square
@@ -135,10 +135,10 @@ TEST(FittingVerification, ResponseFitErrorBoundsItsOwnModelsLinearisationBias) {
         "[closures.particle_viscosity]\nmodel = \"constant\"\nvalue = 1.0\n"
         "[twofluid]\nscheme = \"muscl\"\nend_time = 12.0\noutput_interval = 0.02\n"
         "checkpoint_interval = 0.0\n");
-    const Scene scene = Scene::from_string(
-        toml, "<response bias test>",
-        {"particles.count=1000", "twofluid.cells=160", "base.amplitude=1e-4",
-         f == 1.0 ? "base.frequency=1" : "base.frequency=2"});
+    const Scene scene =
+        Scene::from_string(toml, "<response bias test>",
+                           {"particles.count=1000", "twofluid.cells=160", "base.amplitude=1e-4",
+                            f == 1.0 ? "base.frequency=1" : "base.frequency=2"});
     const auto dir = root / (f == 1.0 ? "f1" : "f2");
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "scene.toml") << "# resolved scene\n" << scene.to_toml();
@@ -195,8 +195,9 @@ TEST(FittingVerification, WaveformSensitivitiesAgreeWithCentralDifferences) {
   const auto t1 = std::chrono::steady_clock::now();
   fitting::waveform_model(run, family, p, times, o, &tangent);
   const auto t2 = std::chrono::steady_clock::now();
-  std::cout << "model run " << std::chrono::duration<double>(t1 - t0).count() << " s, with its sensitivities "
-            << std::chrono::duration<double>(t2 - t1).count() << " s\n";
+  std::cout << "model run " << std::chrono::duration<double>(t1 - t0).count()
+            << " s, with its sensitivities " << std::chrono::duration<double>(t2 - t1).count()
+            << " s\n";
   ASSERT_EQ(tangent.size(), p.size());
   // Central differences at h = 1e-2 relative: truncation ~h^2 = 1e-4 of the derivative, and
   // the model's noise floor (~1e-6 relative, fit.hpp) over h, 1e-4. (At h = 1e-3, 1e-4 and
@@ -213,10 +214,13 @@ TEST(FittingVerification, WaveformSensitivitiesAgreeWithCentralDifferences) {
       double largest = 0.0, worst = 0.0;
       for (std::size_t j = 0; j < a.probe_heights.size(); ++j)
         for (int k = 0; k < o.phase_bins; ++k) {
-          const auto& [hi, lo, s] = velocity ? std::tie(a.particle_velocity, b.particle_velocity, tangent[i].particle_velocity)
-                                             : std::tie(a.solid_fraction, b.solid_fraction, tangent[i].solid_fraction);
+          const auto& [hi, lo, s] =
+              velocity
+                  ? std::tie(a.particle_velocity, b.particle_velocity, tangent[i].particle_velocity)
+                  : std::tie(a.solid_fraction, b.solid_fraction, tangent[i].solid_fraction);
           const double cd = (hi[j][k] - lo[j][k]) / (2.0 * h);
-          largest = std::max(largest, std::abs(cd)), worst = std::max(worst, std::abs(s[j][k] - cd));
+          largest = std::max(largest, std::abs(cd)),
+          worst = std::max(worst, std::abs(s[j][k] - cd));
         }
       std::cout << "d " << (velocity ? "v" : "phi") << " / d p" << i << ": largest " << largest
                 << ", sensitivities - central differences " << worst << "\n";

@@ -38,9 +38,12 @@ std::string frame(long step, const std::vector<Atom>& atoms, const std::string& 
                   const char* bounds = "pp pp ff") {
   std::ostringstream s;
   s.precision(17);
-  s << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << atoms.size() << "\nITEM: BOX BOUNDS " << bounds
-    << "\n0 " << kWidth << "\n0 0.001\n-0.002 0.01\nITEM: ATOMS "
-    << (columns.empty() ? "id x y z vx vy vz radius mass c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]" : columns)
+  s << "ITEM: TIMESTEP\n"
+    << step << "\nITEM: NUMBER OF ATOMS\n"
+    << atoms.size() << "\nITEM: BOX BOUNDS " << bounds << "\n0 " << kWidth
+    << "\n0 0.001\n-0.002 0.01\nITEM: ATOMS "
+    << (columns.empty() ? "id x y z vx vy vz radius mass c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]"
+                        : columns)
     << "\n";
   for (const Atom& a : atoms) {
     s << a.id << ' ' << a.x << ' ' << a.y << ' ' << a.z;
@@ -58,8 +61,9 @@ const std::vector<Atom> kAtoms = {{1, 0.0005, 0.0005, 0.0005, 0.0, 0.0, 0.01, -2
 class ImportLammps : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("voidwave-import-test-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("voidwave-import-test-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     write("scene.toml",
@@ -94,7 +98,8 @@ class ImportLammps : public ::testing::Test {
   }
   void expect_refused(const test_support::CliRun& r, const std::vector<std::string>& parts) const {
     EXPECT_EQ(r.code, 2) << r.err;
-    for (const std::string& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << "missing '" << p << "' in: " << r.err;
+    for (const std::string& p : parts)
+      EXPECT_NE(r.err.find(p), std::string::npos) << "missing '" << p << "' in: " << r.err;
     expect_nothing_written();
   }
   fs::path dir_;
@@ -109,8 +114,9 @@ TEST_F(ImportLammps, FieldsAreTheExactSlabVolumesOnTheDumpClock) {
   const auto r = import({path("dump.txt")}, {"--discard", "0.001"});
   ASSERT_EQ(r.code, 0) << r.err;
   const CsvTable t = read_csv(dir_ / "run" / "fields.csv");
-  const int time = t.column("time", "f"), z = t.column("height", "f"), phi = t.column("solid_fraction", "f"),
-            contact = t.column("stress_zz_contact", "f"), step = t.column("step", "f");
+  const int time = t.column("time", "f"), z = t.column("height", "f"),
+            phi = t.column("solid_fraction", "f"), contact = t.column("stress_zz_contact", "f"),
+            step = t.column("step", "f");
   const std::size_t slabs = 10;  // from the base (z = 0) to the box top 0.01 m, 1 mm each
   ASSERT_EQ(t.rows.size(), 2 * slabs);
   EXPECT_EQ(t.rows[0][step], 100);
@@ -120,7 +126,8 @@ TEST_F(ImportLammps, FieldsAreTheExactSlabVolumesOnTheDumpClock) {
     const double z1 = static_cast<double>(j) * kSlab, z2 = z1 + kSlab;
     double volume = 0.0, stress = 0.0;
     for (const Atom& a : moved) {
-      const double v = std::numbers::pi * kD * kD * kD / 6.0, s = dem::sphere_slab_volume(0.5 * kD, a.z, z1, z2);
+      const double v = std::numbers::pi * kD * kD * kD / 6.0,
+                   s = dem::sphere_slab_volume(0.5 * kD, a.z, z1, z2);
       volume += s, stress += s / v * a.szz;
     }
     const double cell = kWidth * kD * kSlab;  // channel.depth absent: W = d
@@ -156,8 +163,9 @@ TEST_F(ImportLammps, SeriesPatternIsOrderedByTimestepAndGzipIsRead) {
   write("dump.1000.txt", frame(1000, kAtoms));
   write("dump.200.txt", frame(200, kAtoms));
   write("other.txt", frame(100, kAtoms));
-  ASSERT_EQ(std::system(("gzip -c " + path("dump.200.txt") + " > " + path("dump.200.txt.gz") + " && rm " +
-                         path("dump.200.txt")).c_str()),
+  ASSERT_EQ(std::system(("gzip -c " + path("dump.200.txt") + " > " + path("dump.200.txt.gz") +
+                         " && rm " + path("dump.200.txt"))
+                            .c_str()),
             0);
   const auto r = import({path("dump.*.txt*")});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -181,18 +189,22 @@ TEST_F(ImportLammps, TruncatedFrameBeforeTheLastFileIsRefused) {
   const std::string f = frame(100, kAtoms);
   write("dump.100.txt", f.substr(0, f.size() - 20));
   write("dump.200.txt", frame(200, kAtoms));
-  expect_refused(import({path("dump.100.txt"), path("dump.200.txt")}),
-                 {path("dump.100.txt"), "timestep 100 is truncated", "only the last frame of the last file"});
+  expect_refused(
+      import({path("dump.100.txt"), path("dump.200.txt")}),
+      {path("dump.100.txt"), "timestep 100 is truncated", "only the last frame of the last file"});
 }
 
 TEST_F(ImportLammps, MissingColumnIsRefused) {
-  write("dump.txt", frame(0, kAtoms, "id x y z vx vz radius mass c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]"));
-  expect_refused(import({path("dump.txt")}), {path("dump.txt"), "timestep 0", "no column 'vy'", "the dump has: id x y z vx vz"});
+  write("dump.txt",
+        frame(0, kAtoms, "id x y z vx vz radius mass c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]"));
+  expect_refused(import({path("dump.txt")}), {path("dump.txt"), "timestep 0", "no column 'vy'",
+                                              "the dump has: id x y z vx vz"});
 }
 
 TEST_F(ImportLammps, TimestepsOutOfOrderAreRefused) {
   write("dump.txt", frame(200, kAtoms) + frame(100, kAtoms));
-  expect_refused(import({path("dump.txt")}), {path("dump.txt"), "timestep 100 follows timestep 200", "out of order"});
+  expect_refused(import({path("dump.txt")}),
+                 {path("dump.txt"), "timestep 100 follows timestep 200", "out of order"});
   write("a.txt", frame(100, kAtoms));
   write("b.txt", frame(100, kAtoms));
   expect_refused(import({path("a.txt"), path("b.txt")}), {"both start at timestep 100"});
@@ -207,10 +219,12 @@ TEST_F(ImportLammps, AtomLeavingTheBoxIsRefused) {
   out[1].z = 0.0125;  // box z in [-0.002, 0.01], boundary ff
   write("dump.txt", frame(0, kAtoms) + frame(100, out));
   expect_refused(import({path("dump.txt")}),
-                 {path("dump.txt") + ": timestep 100", "atom 2 has z = 0.0125 m outside the box [-0.002, 0.01] m"});
+                 {path("dump.txt") + ": timestep 100",
+                  "atom 2 has z = 0.0125 m outside the box [-0.002, 0.01] m"});
   out.pop_back();
   write("lost.txt", frame(0, kAtoms) + frame(100, out));
-  expect_refused(import({path("lost.txt")}), {"timestep 100: 2 atoms, the first frame had 3", "atoms lost"});
+  expect_refused(import({path("lost.txt")}),
+                 {"timestep 100: 2 atoms, the first frame had 3", "atoms lost"});
 }
 
 TEST_F(ImportLammps, OtherUnitsAreRefused) {
@@ -218,7 +232,8 @@ TEST_F(ImportLammps, OtherUnitsAreRefused) {
   write("log.lammps", "LAMMPS (29 Sep 2021)\nunits metal\ntimestep 0.001\n");
   expect_refused(import({path("dump.txt")}, {"--lammps-input", path("log.lammps")}),
                  {path("log.lammps") + ":2: units metal", "units si only (allowed: si"});
-  expect_refused(import({path("dump.txt")}, {"--units", "lj"}), {"--units: units lj", "allowed: si"});
+  expect_refused(import({path("dump.txt")}, {"--units", "lj"}),
+                 {"--units: units lj", "allowed: si"});
   write("nounits.lammps", "timestep 1e-5\n");
   expect_refused(import({path("dump.txt")}, {"--lammps-input", path("nounits.lammps")}),
                  {"units of the dump are not stated", "no units command"});
@@ -227,8 +242,10 @@ TEST_F(ImportLammps, OtherUnitsAreRefused) {
 TEST_F(ImportLammps, BeadsOtherThanTheScenesAreRefused) {
   write("dump.txt", frame(0, kAtoms));
   write("scene.toml",
-        "[particles]\ndiameter = 2.0e-3\ndensity = 2500.0\n[channel]\nwidth = 0.004\n[dem]\nfield_slab = 1.0e-3\n");
-  expect_refused(import({path("dump.txt")}), {"timestep 0", "diameter 0.001 m", "particles.diameter = 0.002 m"});
+        "[particles]\ndiameter = 2.0e-3\ndensity = 2500.0\n[channel]\nwidth = "
+        "0.004\n[dem]\nfield_slab = 1.0e-3\n");
+  expect_refused(import({path("dump.txt")}),
+                 {"timestep 0", "diameter 0.001 m", "particles.diameter = 0.002 m"});
   write("scene.toml", "[particles]\ndiameter = 1.0e-3\n[channel]\nwidth = 0.004\n");
   expect_refused(import({path("dump.txt")}), {"no [dem] section"});
 }
@@ -239,7 +256,8 @@ TEST_F(ImportLammps, ExistingDirectoryThatIsNotAnImportIsKept) {
   std::ofstream(dir_ / "run" / "mine.txt") << "keep";
   const auto r = import({path("dump.txt")});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("is not the run directory of an earlier voidwave import"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not the run directory of an earlier voidwave import"), std::string::npos)
+      << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "run" / "mine.txt"));
   fs::remove_all(dir_ / "run");
   ASSERT_EQ(import({path("dump.txt")}).code, 0);

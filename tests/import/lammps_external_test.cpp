@@ -35,7 +35,8 @@ std::string find_lammps() {
   std::istringstream dirs(path ? path : "");
   for (std::string dir; std::getline(dirs, dir, ':');)
     for (const char* name : {"lmp", "lmp_serial", "lmp_mpi"})
-      if (!dir.empty() && ::access((fs::path(dir) / name).c_str(), X_OK) == 0) return (fs::path(dir) / name).string();
+      if (!dir.empty() && ::access((fs::path(dir) / name).c_str(), X_OK) == 0)
+        return (fs::path(dir) / name).string();
   return "";
 }
 
@@ -60,7 +61,9 @@ std::vector<Frame> read_frames(const fs::path& file) {
     std::istringstream h(line);
     std::vector<std::string> names;
     for (std::string w; h >> w;) names.push_back(w);
-    const auto col = [&](const std::string& c) { return std::find(names.begin(), names.end(), c) - names.begin() - 2; };
+    const auto col = [&](const std::string& c) {
+      return std::find(names.begin(), names.end(), c) - names.begin() - 2;
+    };
     for (long i = 0; i < std::stol(n); ++i) {
       std::getline(in, line);
       std::istringstream s(line);
@@ -83,19 +86,24 @@ double below(double r, double c, double z) {
 
 TEST(ImportLammpsExternal, DebianLammpsBedImportsWithExactSlabsWeightAndAStressFit) {
   const std::string lmp = find_lammps();
-  ASSERT_FALSE(lmp.empty()) << "no lmp, lmp_serial or lmp_mpi on PATH: scripts/setup.sh installs the Debian "
-                               "package lammps";
-  const fs::path dir = fs::temp_directory_path() / ("voidwave-lammps-external-" + std::to_string(::getpid()));
+  ASSERT_FALSE(lmp.empty())
+      << "no lmp, lmp_serial or lmp_mpi on PATH: scripts/setup.sh installs the Debian "
+         "package lammps";
+  const fs::path dir =
+      fs::temp_directory_path() / ("voidwave-lammps-external-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string source = VOIDWAVE_IMPORT_DATA_DIR;
-  const std::string cmd = "cd '" + dir.string() + "' && '" + lmp + "' -in '" + source +
-                          "/in.vibrated_bed' -log log.lammps -screen none -var dump dump.txt > lmp.out 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << "LAMMPS failed: " << cmd << " (see " << dir / "lmp.out" << ")";
+  const std::string cmd =
+      "cd '" + dir.string() + "' && '" + lmp + "' -in '" + source +
+      "/in.vibrated_bed' -log log.lammps -screen none -var dump dump.txt > lmp.out 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "LAMMPS failed: " << cmd << " (see " << dir / "lmp.out"
+                                         << ")";
 
   const auto r = test_support::run({"import", "lammps", (dir / "dump.txt").string(), "--scene",
-                                    source + "/vibrated_bed.toml", "--out", (dir / "run").string(), "--vertical",
-                                    "y", "--discard", "0.4", "--lammps-input", (dir / "log.lammps").string()});
+                                    source + "/vibrated_bed.toml", "--out", (dir / "run").string(),
+                                    "--vertical", "y", "--discard", "0.4", "--lammps-input",
+                                    (dir / "log.lammps").string()});
   ASSERT_EQ(r.code, 0) << r.err;
 
   // (a) φ(z) of every imported frame against the cap formula: W = d (2D bed), width 15 mm,

@@ -2,20 +2,21 @@
 // dispersion relation (D) it is derived from (PHYSICS.md §6), the impulse response against
 // the Briggs–Bers classification (convective: the source empties; absolute: it grows at
 // Im omega0), the forced two-fluid bed's spatial growth against the seed's regimes (§1, §5).
+#include "voidwave/pipeline/demo.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "cli_run.hpp"
-#include "voidwave/pipeline/demo.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 #include "voidwave/stability/impulse.hpp"
@@ -135,7 +136,8 @@ TEST(DemoConvective, EdgeRaysBracketThePacket) {
   // v = 0 is the Briggs-Bers double root omega0 (a different computation: the cubic of
   // local.cpp), to Newton's round-off.
   const demo::ConvectiveSetup& s = setup();
-  const std::array<RaySaddle, 2> c = edge_rays(s.convective.dispersion), a = edge_rays(s.absolute.dispersion);
+  const std::array<RaySaddle, 2> c = edge_rays(s.convective.dispersion),
+                                 a = edge_rays(s.absolute.dispersion);
   EXPECT_GT(c[0].velocity, 0.0);
   EXPECT_GT(c[1].velocity, c[0].velocity);
   EXPECT_LT(a[0].velocity, 0.0);
@@ -143,12 +145,15 @@ TEST(DemoConvective, EdgeRaysBracketThePacket) {
   for (const RaySaddle& r : {c[0], c[1], a[0], a[1]}) EXPECT_NEAR(r.growth_rate(), 0.0, 1e-9);
   for (const auto& [ic, edges] : {std::pair{&s.convective, c}, std::pair{&s.absolute, a}}) {
     const RaySaddle at0 = ray_saddle(ic->dispersion, 0.0, edges[0]);
-    EXPECT_NEAR(std::abs(at0.frequency - ic->absolute.frequency), 0.0, 1e-9 * std::abs(ic->absolute.frequency));
-    EXPECT_NEAR(std::abs(at0.wavenumber - ic->absolute.wavenumber), 0.0, 1e-9 * std::abs(ic->absolute.wavenumber));
+    EXPECT_NEAR(std::abs(at0.frequency - ic->absolute.frequency), 0.0,
+                1e-9 * std::abs(ic->absolute.frequency));
+    EXPECT_NEAR(std::abs(at0.wavenumber - ic->absolute.wavenumber), 0.0,
+                1e-9 * std::abs(ic->absolute.wavenumber));
     // The computed packet: its peak at the shown end time travelled at a speed between the edges.
     const ImpulseResponse r(ic->dispersion, s.grid);
     const ImpulseSnapshot last = r.at(s.end_time);
-    const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) - last.envelope.begin());
+    const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) -
+                                      last.envelope.begin());
     const double speed = (r.height(peak) - s.grid.source) / s.end_time;
     EXPECT_GT(speed, edges[0].velocity);
     EXPECT_LT(speed, edges[1].velocity);
@@ -168,15 +173,17 @@ TEST(DemoCli, ConvectiveWritesTheXtDiagramWithTheEdgeRays) {
   bool header = false;
   while (std::getline(in, line)) {
     if (line.rfind("# edge rays", 0) == 0) rays = line;
-    if (line == "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope") header = true;
+    if (line == "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope")
+      header = true;
     if (!line.empty() && line[0] != '#' && !line.starts_with("time")) ++rows;
   }
   ASSERT_TRUE(header);
   EXPECT_GT(rows, 1000);
   // "# edge rays (sigma = 0) [m/s]: convective V1 V2, absolute V3 V4"
   double c1 = 0, c2 = 0, a1 = 0, a2 = 0;
-  ASSERT_EQ(std::sscanf(rays.c_str(), "# edge rays (sigma = 0) [m/s]: convective %lf %lf, absolute %lf %lf", &c1, &c2, &a1,
-                        &a2),
+  ASSERT_EQ(std::sscanf(rays.c_str(),
+                        "# edge rays (sigma = 0) [m/s]: convective %lf %lf, absolute %lf %lf", &c1,
+                        &c2, &a1, &a2),
             4)
       << rays;
   EXPECT_GT(c1, 0.0);

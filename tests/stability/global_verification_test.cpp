@@ -35,8 +35,10 @@ TEST(GlobalAnalysis, ForcedResponseMatchesTimeIntegratedHarmonic) {
   tight.absolute_tolerance = 1e-14;
   const GlobalAnalysis g(p, phi0, solid, tight);
   for (const GlobalMode& m : g.leading_modes(3))
-    std::cout << "global mode omega = " << m.frequency << " 1/s, bed fraction " << m.bed_fraction << "\n";
-  ASSERT_LT(g.leading_modes(1).at(0).frequency.imag(), 0.0) << "the finite bed must be globally stable";
+    std::cout << "global mode omega = " << m.frequency << " 1/s, bed fraction " << m.bed_fraction
+              << "\n";
+  ASSERT_LT(g.leading_modes(1).at(0).frequency.imag(), 0.0)
+      << "the finite bed must be globally stable";
   const double amp = 1e-5, f = 2.0, w = 2.0 * std::numbers::pi * f;
   const ForcedResponse lin = g.forced_response(amp, f);
 
@@ -69,7 +71,8 @@ TEST(GlobalAnalysis, ForcedResponseMatchesTimeIntegratedHarmonic) {
   }
   std::cout << "max |harmonic - global| / max |global| = " << err / scale << " over " << surface - 8
             << " cells\n";
-  EXPECT_LT(err / scale, 0.02);  // the bound; measured ~1e-3 (time-integration and projection error)
+  EXPECT_LT(err / scale,
+            0.02);  // the bound; measured ~1e-3 (time-integration and projection error)
 }
 
 TEST(GlobalAnalysis, ForcedResponseOnALongBedFollowsTheLocalSpatialBranch) {
@@ -102,8 +105,9 @@ TEST(GlobalAnalysis, ForcedResponseOnALongBedFollowsTheLocalSpatialBranch) {
   const double wavenumber = (n * szp - sz * sp) / (n * szz - sz * sz);  // x ~ exp(i k z): arg = k z
   const LocalDispersion d(uniform_bed(p.suspension, p.closures, p.superficial_velocity));
   const complex kp = d.downstream_wavenumber(w).wavenumber;
-  std::cout << "global: -Im k+ = " << growth << " 1/m, Re k+ = " << wavenumber << " 1/m, phase speed "
-            << w / wavenumber << " m/s; local: " << -kp.imag() << ", " << kp.real() << ", " << w / kp.real() << "\n";
+  std::cout << "global: -Im k+ = " << growth << " 1/m, Re k+ = " << wavenumber
+            << " 1/m, phase speed " << w / wavenumber << " m/s; local: " << -kp.imag() << ", "
+            << kp.real() << ", " << w / kp.real() << "\n";
   EXPECT_NEAR(growth, -kp.imag(), 0.03 * std::abs(kp.imag()));
   EXPECT_NEAR(w / wavenumber, w / kp.real(), 0.03 * w / kp.real());
 }

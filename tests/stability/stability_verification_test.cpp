@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <iostream>
 #include <iomanip>
+#include <iostream>
 #include <numbers>
 #include <sstream>
 
@@ -53,9 +53,11 @@ TEST(LocalStability, LongWaveGrowthRate) {
   for (double p : {3.0, 6.0, 12.0}) {  // unstable, unstable, stable (Wallis 10.43 Pa)
     const LocalDispersion d = seed({slope(p)});
     const double ck = d.bed().kinematic_wave_speed;
-    const double expected = d.tau() * (ck - d.dynamic_wave_speed_plus()) * (ck - d.dynamic_wave_speed_minus());
+    const double expected =
+        d.tau() * (ck - d.dynamic_wave_speed_plus()) * (ck - d.dynamic_wave_speed_minus());
     const double k = 1e-3 * ks(d);
-    EXPECT_NEAR(d.temporal_growth_rate(k) / (k * k), expected, 1e-5 * d.tau() * ck * ck) << "P' = " << p;
+    EXPECT_NEAR(d.temporal_growth_rate(k) / (k * k), expected, 1e-5 * d.tau() * ck * ck)
+        << "P' = " << p;
   }
 }
 
@@ -112,8 +114,12 @@ TEST(LocalStability, SpatialBranchSolvesTheDispersionRelation) {
 TEST(LocalStability, DownstreamBranchDecaysInAStableBedAndGrowsInAnUnstableOne) {
   // Briggs–Bers, not a sign guess: a stable bed damps the forcing downstream (Im k+ > 0);
   // a convectively unstable bed amplifies it at frequencies inside the unstable band.
-  EXPECT_GT(seed({slope(12.0)}).downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.imag(), 0.0);
-  EXPECT_LT(seed({slope(3.0)}).downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.imag(), 0.0);
+  EXPECT_GT(
+      seed({slope(12.0)}).downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.imag(),
+      0.0);
+  EXPECT_LT(
+      seed({slope(3.0)}).downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.imag(),
+      0.0);
   // Re k+ > 0: the waves travel up, away from the piston.
   EXPECT_GT(seed().downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber.real(), 0.0);
 }
@@ -128,7 +134,8 @@ TEST(LocalStability, GasterRelationForWeakGrowth) {
     const complex kp = d.downstream_wavenumber(w).wavenumber;
     const double kr = kp.real(), h = 1e-5 * kr;
     const double sigma = d.temporal_growth_rate(kr);
-    const double cg = (d.frequencies(kr + h)[0].real() - d.frequencies(kr - h)[0].real()) / (2.0 * h);
+    const double cg =
+        (d.frequencies(kr + h)[0].real() - d.frequencies(kr - h)[0].real()) / (2.0 * h);
     return std::abs(-kp.imag() - sigma / cg) / std::abs(kp.imag());
   };
   const double strong = gaster_error(0.3), weak = gaster_error(0.9);
@@ -140,9 +147,12 @@ TEST(LocalStability, GasterRelationForWeakGrowth) {
 TEST(LocalStability, AbsoluteFrequencyMatchesSaddleSearch) {
   // Cubic double root against min over Im k of max over Re k of Im omega; the search is
   // converged to ~1e-9 of the rate scale by golden sections on a 401 x 201 grid.
-  for (const auto& o : std::vector<std::vector<std::string>>{
-           {}, {slope(2.0)}, {slope(6.0)}, {slope(1.0), "closures.fluid_inertia=false"},
-           {"closures.particle_viscosity.value=10"}}) {
+  for (const auto& o :
+       std::vector<std::vector<std::string>>{{},
+                                             {slope(2.0)},
+                                             {slope(6.0)},
+                                             {slope(1.0), "closures.fluid_inertia=false"},
+                                             {"closures.particle_viscosity.value=10"}}) {
     const LocalDispersion d = seed(o);
     const double cubic = d.absolute_mode().frequency.imag();
     const double search = absolute_growth_rate_by_saddle_search(d);
@@ -162,7 +172,11 @@ TEST(LocalStability, AbsoluteWavenumberIsADoubleRoot) {
 // P' where Im omega0 = 0, by bisection between a convective and an absolute bed.
 double absolute_boundary(const std::vector<std::string>& base) {
   double lo = 0.01, hi = seed(base).wallis_threshold();
-  auto with = [&](double p) { auto o = base; o.push_back(slope(p)); return seed(o); };
+  auto with = [&](double p) {
+    auto o = base;
+    o.push_back(slope(p));
+    return seed(o);
+  };
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
     (with(mid).absolute_mode().frequency.imag() > 0.0 ? lo : hi) = mid;
@@ -181,8 +195,9 @@ TEST(LocalStability, AbsoluteConvectiveBoundaryWithoutFluidInertiaAtLargeNuTau) 
     const LocalDispersion d = seed(base);
     const double expected = d.bed().rho1 * std::pow(d.bed().kinematic_wave_speed, 2) / 4.0;
     const double rel = std::abs(absolute_boundary(base) - expected) / expected;
-    std::cout << "mu_p = " << mu << " Pa s: P'_abs = " << absolute_boundary(base) << " Pa vs rho_p c_k^2/4 = " << expected
-              << " Pa (relative difference " << rel << ")\n";
+    std::cout << "mu_p = " << mu << " Pa s: P'_abs = " << absolute_boundary(base)
+              << " Pa vs rho_p c_k^2/4 = " << expected << " Pa (relative difference " << rel
+              << ")\n";
     EXPECT_LT(rel, previous) << "mu_p = " << mu;
     previous = rel;
   }
@@ -217,8 +232,9 @@ TEST(LocalStability, AgreesWithTheScipyAnchorClosedForm) {
   // lambda = 2 cm: growth 0.29998813 1/s, phase speed 0.04816287 m/s; lambda = 5 cm:
   // 0.13705702 1/s, 0.06096581 m/s. Eight digits quoted: tolerance 1e-7 relative.
   const LocalDispersion d = seed();
-  const struct { double lambda, growth, speed; } ref[] = {{0.02, 0.29998813, 0.04816287},
-                                                          {0.05, 0.13705702, 0.06096581}};
+  const struct {
+    double lambda, growth, speed;
+  } ref[] = {{0.02, 0.29998813, 0.04816287}, {0.05, 0.13705702, 0.06096581}};
   for (const auto& r : ref) {
     const double k = 2.0 * std::numbers::pi / r.lambda;
     const complex w = d.frequencies(k)[0];

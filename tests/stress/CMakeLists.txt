@@ -17,9 +17,9 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(stress_stability PROPERTIES LABELS verification TIMEOUT 120)
   # The other commands (stress_commands.py: twofluid, stability map and global, dem, CFD-DEM,
   # analyze and fit on small generated runs). CI replays one reproducer of every defect
-  # fixed so far (regressions-commands/, ~4 s); its random sizes (--size ci, seed 19, ~35 s;
-  # --size long, ~25 min) are run by hand until the open defects of results/stress/README.md
-  # are fixed (the CI size still finds some).
+  # fixed so far (regressions-commands/, ~6 s) and runs the random CI size (--size ci,
+  # seed 19, ~35 s); the long size (~12 min, zero failures: results/stress/README.md) is a
+  # benchmark, run by hand.
   add_test(NAME stress_commands_replay
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stress_commands.py
       --voidwave $<TARGET_FILE:voidwave> --schema-dump $<TARGET_FILE:voidwave_scene_schema_dump>
@@ -27,4 +27,9 @@ if(Python3_Interpreter_FOUND)
       --draws-fit 0 --draws-analyze 0 --replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions-commands
       --failures ${CMAKE_CURRENT_BINARY_DIR}/failures-commands)
   set_tests_properties(stress_commands_replay PROPERTIES LABELS verification TIMEOUT 120)
+  add_test(NAME stress_commands_ci
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stress_commands.py
+      --voidwave $<TARGET_FILE:voidwave> --schema-dump $<TARGET_FILE:voidwave_scene_schema_dump>
+      --size ci --failures ${CMAKE_CURRENT_BINARY_DIR}/failures-commands-ci)
+  set_tests_properties(stress_commands_ci PROPERTIES LABELS verification TIMEOUT 240)
 endif()

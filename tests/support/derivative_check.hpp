@@ -3,12 +3,11 @@
 // against a central finite difference. Central differences with h = 1e-5 max(|x|, 1e-3)
 // have truncation error ~ h^2 |f'''|/6 and round-off ~ 1e-16 |f|/h, both below 1e-8
 // relative for the smooth closures here; 1e-6 leaves a margin of 100.
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include <ceres/jet.h>
 
 namespace voidwave::testing {
 

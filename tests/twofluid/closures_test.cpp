@@ -1,10 +1,11 @@
 // Closures: every family's derivative checked by the one helper; limits and shapes.
+#include "voidwave/twofluid/closures.hpp"
+
 #include <gtest/gtest.h>
 
 #include "derivative_check.hpp"
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
-#include "voidwave/twofluid/closures.hpp"
 
 namespace voidwave {
 namespace {
@@ -19,12 +20,14 @@ TEST(Closures, ParticlePressureDerivatives) {
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kc(p); }, phi);
     // The closed-form slopes used by the 1D model equal the Jet derivatives.
-    for (const ParticlePressure& pp : {ParticlePressure(lin), ParticlePressure(kin), ParticlePressure(kc),
-                                       ParticlePressure(ContactPressure{0.2, 0.64})}) {
+    for (const ParticlePressure& pp :
+         {ParticlePressure(lin), ParticlePressure(kin), ParticlePressure(kc),
+          ParticlePressure(ContactPressure{0.2, 0.64})}) {
       const Closures c{DiFeliceDrag{}, pp, ConstantViscosity{1.0}, 0.0, true, 0.64};
       const double jet = c.pressure(ceres::Jet<double, 1>(phi, 0)).v[0];
       EXPECT_NEAR(c.pressure_slope(phi), jet, 1e-12 * std::max(1.0, std::abs(jet)));
-      expect_jet_derivative_matches_finite_difference([&](auto p) { return c.pressure_slope(p); }, phi);
+      expect_jet_derivative_matches_finite_difference([&](auto p) { return c.pressure_slope(p); },
+                                                      phi);
     }
   }
 }
@@ -49,9 +52,12 @@ TEST(Closures, DragDerivativesInSolidFractionAndSlip) {
   const RichardsonZakiDrag rz{0.134, 2.7};
   for (double phi : {0.05, 0.3, 0.428, 0.55}) {
     for (double w : {1e-3, 0.018, 0.03, 0.1}) {
-      expect_jet_derivative_matches_finite_difference([&](auto p) { return df.normalized(s, p, decltype(p)(w)); }, phi);
-      expect_jet_derivative_matches_finite_difference([&](auto x) { return df.normalized(s, decltype(x)(phi), x); }, w);
-      expect_jet_derivative_matches_finite_difference([&](auto p) { return rz.normalized(s, p, decltype(p)(w)); }, phi);
+      expect_jet_derivative_matches_finite_difference(
+          [&](auto p) { return df.normalized(s, p, decltype(p)(w)); }, phi);
+      expect_jet_derivative_matches_finite_difference(
+          [&](auto x) { return df.normalized(s, decltype(x)(phi), x); }, w);
+      expect_jet_derivative_matches_finite_difference(
+          [&](auto p) { return rz.normalized(s, p, decltype(p)(w)); }, phi);
     }
   }
 }
@@ -95,7 +101,8 @@ TEST(Closures, DragIsStokesLikeAtZeroSlip) {
   const double f1 = DiFeliceDrag::particle_force(s, 0.6, 1e-9);
   EXPECT_TRUE(std::isfinite(f1));
   EXPECT_DOUBLE_EQ(DiFeliceDrag::particle_force(s, 0.6, 0.0), 0.0);
-  EXPECT_DOUBLE_EQ(DiFeliceDrag::particle_force(s, 0.6, -0.01), -DiFeliceDrag::particle_force(s, 0.6, 0.01));
+  EXPECT_DOUBLE_EQ(DiFeliceDrag::particle_force(s, 0.6, -0.01),
+                   -DiFeliceDrag::particle_force(s, 0.6, 0.01));
 }
 
 }  // namespace

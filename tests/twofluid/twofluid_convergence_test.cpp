@@ -32,7 +32,8 @@ ManufacturedSource source_for(const TwoFluidColumn& col) {
   return [&col](double t, double* sp, double* sv) {
     const ColumnParameters& p = col.parameters();
     const double h = col.cell_width();
-    const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)},
+                 gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
     const Drive<double> d = p.drive(t);
     for (int i = 0; i < col.cells(); ++i) {
       double avg = 0.0;
@@ -95,7 +96,8 @@ void expect_order(Scheme scheme, double expected, double slack) {
   double prev_p = 0, prev_v = 0;
   for (int n : {16, 32, 64, 128}) {
     const auto [ep, ev] = mms_error(scheme, n);
-    const double op = prev_p > 0 ? std::log2(prev_p / ep) : 0, ov = prev_v > 0 ? std::log2(prev_v / ev) : 0;
+    const double op = prev_p > 0 ? std::log2(prev_p / ep) : 0,
+                 ov = prev_v > 0 ? std::log2(prev_v / ev) : 0;
     std::cout << "| | " << n << " | " << ep << " | " << op << " | " << ev << " | " << ov << " |\n";
     if (n >= 64) {  // asymptotic range
       EXPECT_GT(op, expected - slack) << to_string(scheme) << " phi, N = " << n;
@@ -108,8 +110,12 @@ void expect_order(Scheme scheme, double expected, double slack) {
 // Observed in the asymptotic range (N = 64, 128): 2.00 (central2), 4.00 (central4), 2.01
 // (muscl: the limiters are inactive on this smooth field, van Leer's clipping at the two
 // extrema costs nothing visible in L2). Slack 0.2-0.3 for pre-asymptotic terms.
-TEST(TwoFluidConvergence, Central2IsSecondOrderInSpace) { expect_order(Scheme::central2, 2.0, 0.2); }
-TEST(TwoFluidConvergence, Central4IsFourthOrderInSpace) { expect_order(Scheme::central4, 4.0, 0.3); }
+TEST(TwoFluidConvergence, Central2IsSecondOrderInSpace) {
+  expect_order(Scheme::central2, 2.0, 0.2);
+}
+TEST(TwoFluidConvergence, Central4IsFourthOrderInSpace) {
+  expect_order(Scheme::central4, 4.0, 0.3);
+}
 TEST(TwoFluidConvergence, MusclIsSecondOrderInSpace) { expect_order(Scheme::muscl, 2.0, 0.2); }
 
 TEST(TwoFluidConvergence, ArkodeImexFixedStepOrderInTime) {
@@ -141,7 +147,8 @@ TEST(TwoFluidConvergence, ArkodeImexFixedStepOrderInTime) {
     in.advance_to(t_end);
     double e = 0, nrm = 0;
     for (int i = 0; i < col.cells(); ++i)
-      e += std::pow(in.state()[2 * i] - ref.state()[2 * i], 2), nrm += std::pow(ref.state()[2 * i] - phi0, 2);
+      e += std::pow(in.state()[2 * i] - ref.state()[2 * i], 2),
+          nrm += std::pow(ref.state()[2 * i] - phi0, 2);
     e = std::sqrt(e / nrm);
     const double order = prev > 0 ? std::log2(prev / e) : 0;
     std::cout << "| " << t_end / steps << " | " << e << " | " << order << " |\n";

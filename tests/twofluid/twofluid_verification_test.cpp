@@ -27,7 +27,8 @@ ColumnParameters periodic_case(double length, int cells, Scheme scheme) {
 TEST(TwoFluid, UniformPeriodicColumnStaysUniform) {
   for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
     const TwoFluidColumn col(periodic_case(0.05, 64, s));
-    const double phi0 = uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
+    const double phi0 =
+        uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
     ColumnIntegrator in(col, col.cosine_state(phi0, 0.0, 1), 0.0, {});
     in.advance_to(2.0);
     double dphi = 0.0, vmax = 0.0;
@@ -45,7 +46,8 @@ TEST(TwoFluid, UniformPeriodicColumnStaysUniform) {
 TEST(TwoFluid, ParticleVolumeConservedToRoundOff) {
   for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
     const TwoFluidColumn col(periodic_case(0.05, 100, s));
-    const double phi0 = uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
+    const double phi0 =
+        uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
     const std::vector<double> y0 = col.cosine_state(phi0, 0.02, 1);
     ColumnIntegrator in(col, y0, 0.0, {});
     in.advance_to(2.0);
@@ -83,7 +85,8 @@ TEST(TwoFluid, SteadyBedOfAStiffFittedPressureSettles) {
   p.closures.particle_viscosity = ConstantViscosity{0.80577011812449106};
   const double phi0 = uniform_solid_fraction(p.suspension, p.closures, 0.03);
   // As twofluid_run_from_scene: 2500 beads in the 2 cm x d slab, the column twice the bed.
-  const double solid = 2500 * p.suspension.particle_volume() / (0.02 * p.suspension.particle_diameter);
+  const double solid =
+      2500 * p.suspension.particle_volume() / (0.02 * p.suspension.particle_diameter);
   p.length = 2.0 * solid / phi0;
   p.cells = 256;
   const TwoFluidColumn col(p);
@@ -93,7 +96,8 @@ TEST(TwoFluid, SteadyBedOfAStiffFittedPressureSettles) {
   for (int i = 0; i < col.cells(); ++i)
     beads = std::max(beads, std::min(1.0, y[2 * i] / phi0) * std::abs(y[2 * i + 1]));
   EXPECT_LT(beads, 1e-7);
-  EXPECT_NEAR(col.particle_volume(y.data()), col.particle_volume(col.bed_state(phi0, solid).data()), 1e-9 * solid);
+  EXPECT_NEAR(col.particle_volume(y.data()), col.particle_volume(col.bed_state(phi0, solid).data()),
+              1e-9 * solid);
 }
 
 TEST(TwoFluid, LinearPressurePassingPackingStopsWithAClearMessage) {
@@ -140,7 +144,8 @@ ModeFit fourier_mode(const ColumnParameters& p, const LocalDispersion& d) {
     const double t = 0.25 + j * 0.025;
     in.advance_to(t);
     complex A(0.0);
-    for (int i = 0; i < col.cells(); ++i) A += (in.state()[2 * i] - phi0) * std::exp(complex(0.0, -k * col.cell_centre(i)));
+    for (int i = 0; i < col.cells(); ++i)
+      A += (in.state()[2 * i] - phi0) * std::exp(complex(0.0, -k * col.cell_centre(i)));
     double a = std::arg(A);
     if (j > 0) {
       while (a + unwrap - prev > std::numbers::pi) unwrap -= 2.0 * std::numbers::pi;
@@ -152,7 +157,8 @@ ModeFit fourier_mode(const ColumnParameters& p, const LocalDispersion& d) {
   auto slope = [&](const std::vector<double>& f) {
     double st = 0, sf = 0, stt = 0, stf = 0;
     const double n = static_cast<double>(ts.size());
-    for (std::size_t i = 0; i < ts.size(); ++i) st += ts[i], sf += f[i], stt += ts[i] * ts[i], stf += ts[i] * f[i];
+    for (std::size_t i = 0; i < ts.size(); ++i)
+      st += ts[i], sf += f[i], stt += ts[i] * ts[i], stf += ts[i] * f[i];
     return (n * stf - st * sf) / (n * stt - st * st);
   };
   return {slope(lnA), -slope(argA) / k};
@@ -162,7 +168,9 @@ TEST(TwoFluid, FourierModeMatchesLocalDispersionRelation) {
   // Several wavelengths and P': unstable and stable modes. 64 cells per wavelength with the
   // fourth-order scheme: discretisation error ~ (kh)^4/100 ~ 1e-6; the bound is the 1 %
   // that the issue asks for.
-  struct Case { double lambda, slope; } cases[] = {{0.02, 3.0}, {0.05, 3.0}, {0.01, 3.0}, {0.03, 12.0}};
+  struct Case {
+    double lambda, slope;
+  } cases[] = {{0.02, 3.0}, {0.05, 3.0}, {0.01, 3.0}, {0.03, 12.0}};
   for (const auto& c : cases) {
     ColumnParameters p = periodic_case(c.lambda, 64, Scheme::central4);
     p.closures.particle_pressure = LinearPressure{c.slope};
@@ -219,10 +227,12 @@ TEST(TwoFluid, JacobianMatchesFiniteDifferences) {
         col.rhs(t, yp.data(), fp.data());
         col.rhs(t, ym.data(), fm.data());
         double colmax = 0.0;
-        for (int r = 0; r < col.size(); ++r) colmax = std::max(colmax, std::abs((fp[r] - fm[r]) / (2 * h)));
+        for (int r = 0; r < col.size(); ++r)
+          colmax = std::max(colmax, std::abs((fp[r] - fm[r]) / (2 * h)));
         for (int r = 0; r < col.size(); ++r)
           ASSERT_NEAR(dense[r * col.size() + q], (fp[r] - fm[r]) / (2 * h), 1e-5 * colmax + 1e-9)
-              << to_string(s) << (bc == Boundary::piston ? " piston" : " periodic") << " row " << r << " col " << q;
+              << to_string(s) << (bc == Boundary::piston ? " piston" : " periodic") << " row " << r
+              << " col " << q;
       }
     }
   }
@@ -253,21 +263,25 @@ TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
   constexpr int modes = 40;
   int fastest = 1;
   for (int n = 1; n <= modes; ++n)
-    if (d.temporal_growth_rate(2 * std::numbers::pi * n / L) > d.temporal_growth_rate(2 * std::numbers::pi * fastest / L))
+    if (d.temporal_growth_rate(2 * std::numbers::pi * n / L) >
+        d.temporal_growth_rate(2 * std::numbers::pi * fastest / L))
       fastest = n;
   const TwoFluidColumn col(p);
   std::vector<double> y(col.size(), 0.0), phase(modes + 1);
   unsigned s = 12345;
-  for (int n = 1; n <= modes; ++n) s = s * 1103515245u + 12345u, phase[n] = 2 * std::numbers::pi * (s >> 8) / 16777216.0;
+  for (int n = 1; n <= modes; ++n)
+    s = s * 1103515245u + 12345u, phase[n] = 2 * std::numbers::pi * (s >> 8) / 16777216.0;
   for (int i = 0; i < col.cells(); ++i) {
     y[2 * i] = phi0;
-    for (int n = 1; n <= modes; ++n) y[2 * i] += 1e-4 * std::cos(2 * std::numbers::pi * n * col.cell_centre(i) / L + phase[n]);
+    for (int n = 1; n <= modes; ++n)
+      y[2 * i] += 1e-4 * std::cos(2 * std::numbers::pi * n * col.cell_centre(i) / L + phase[n]);
   }
   ColumnIntegrator in(col, y, 0.0, {});
   auto mode = [&](int n) {
     complex a(0.0);
     for (int i = 0; i < col.cells(); ++i)
-      a += (in.state()[2 * i] - phi0) * std::exp(complex(0.0, -2 * std::numbers::pi * n * col.cell_centre(i) / L));
+      a += (in.state()[2 * i] - phi0) *
+           std::exp(complex(0.0, -2 * std::numbers::pi * n * col.cell_centre(i) / L));
     return 2.0 * a / static_cast<double>(col.cells());
   };
   auto dominant = [&] {
@@ -294,18 +308,20 @@ TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
   const double speed = -total / (k * 8.0);  // mode ~ exp(-i omega t): arg falls at omega
   const double a40 = std::abs(mode(fastest));
   double lo = 1.0, hi = 0.0;
-  for (int i = 0; i < col.cells(); ++i) lo = std::min(lo, in.state()[2 * i]), hi = std::max(hi, in.state()[2 * i]);
+  for (int i = 0; i < col.cells(); ++i)
+    lo = std::min(lo, in.state()[2 * i]), hi = std::max(hi, in.state()[2 * i]);
   const double c_plus = d.dynamic_wave_speed_plus(), c_lin = d.frequencies(k)[0].real() / k;
-  std::cout << "fastest mode n = " << fastest << "; saturated amplitude " << a32 << " -> " << a40 << ", phi in [" << lo
-            << ", " << hi << "]; wave speed " << speed << " m/s, c+ = " << c_plus << ", linear " << c_lin
+  std::cout << "fastest mode n = " << fastest << "; saturated amplitude " << a32 << " -> " << a40
+            << ", phi in [" << lo << ", " << hi << "]; wave speed " << speed
+            << " m/s, c+ = " << c_plus << ", linear " << c_lin
             << ", c_k = " << d.bed().kinematic_wave_speed << "\n";
-  EXPECT_NEAR(a40 / a32, 1.0, 0.25);              // saturated: amplitude no longer grows e^(0.3 t)
-  EXPECT_LT(hi, p.closures.packing_fraction);     // bounded below packing
+  EXPECT_NEAR(a40 / a32, 1.0, 0.25);           // saturated: amplitude no longer grows e^(0.3 t)
+  EXPECT_LT(hi, p.closures.packing_fraction);  // bounded below packing
   const double rho2 = d.bed().rho2, u0 = d.bed().interstitial_velocity;
   const double p_eff = d.bed().rho1 * speed * speed + rho2 * (speed - u0) * (speed - u0);
   const Closures& c = p.closures;
-  std::cout << "effective P' = " << p_eff << " Pa; P_p' over the wave: " << c.pressure_slope(lo) << " .. "
-            << c.pressure_slope(hi) << " Pa\n";
+  std::cout << "effective P' = " << p_eff << " Pa; P_p' over the wave: " << c.pressure_slope(lo)
+            << " .. " << c.pressure_slope(hi) << " Pa\n";
   EXPECT_GT(p_eff, c.pressure_slope(lo));
   EXPECT_LT(p_eff, c.pressure_slope(hi));
   EXPECT_GT(speed, c_plus);  // finite-amplitude waves: faster than c+(phi0) ...

@@ -14,8 +14,9 @@ Suspension suspension_from_scene(const Scene& scene) {
   s.particle_diameter = scene.number("particles.diameter");
   s.particle_density = scene.number("particles.density");
   if (!scene.has_section("fluid"))
-    throw InputError(scene.source() + ": this command needs a [fluid] section (a dry scene has no "
-                                      "drag, no uniform fluidized state)");
+    throw InputError(scene.source() +
+                     ": this command needs a [fluid] section (a dry scene has no "
+                     "drag, no uniform fluidized state)");
   s.fluid_density = scene.number("fluid.density");
   s.fluid_viscosity = scene.number("fluid.viscosity");
   if (!(s.particle_density > s.fluid_density)) {
@@ -51,8 +52,8 @@ Closures closures_from_scene(const Scene& scene, const Suspension& s) {
   if (pp == "linear") {
     c.particle_pressure = LinearPressure{scene.number("closures.particle_pressure.slope")};
   } else if (pp == "contact") {
-    c.particle_pressure =
-        ContactPressure{scene.number("closures.particle_pressure.contact_scale"), c.packing_fraction};
+    c.particle_pressure = ContactPressure{scene.number("closures.particle_pressure.contact_scale"),
+                                          c.packing_fraction};
   } else {
     const KineticPressure kinetic{scene.number("closures.particle_pressure.scale"),
                                   scene.number("closures.particle_pressure.exponent"),
@@ -92,7 +93,10 @@ double uniform_solid_fraction(const Suspension& s, const Closures& c, double U) 
   double lo = 0.0, hi = 1.0, phi = 0.5;
   for (int iter = 0; iter < 200; ++iter) {
     const Jet h = log(c.normalized_drag(s, Jet(phi, 0), Jet(U)));
-    if (h.a > 0.0) hi = phi; else lo = phi;
+    if (h.a > 0.0)
+      hi = phi;
+    else
+      lo = phi;
     double next = phi - h.a / h.v[0];
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket: bisect
     const bool done = std::abs(next - phi) < 1e-15 || hi - lo < 1e-15;
@@ -112,17 +116,22 @@ double uniform_solid_fraction(const Suspension& s, const Closures& c, double U) 
 double minimum_fluidization_velocity(const Suspension& s, const Closures& c, double packing) {
   if (!(packing > 0.0 && packing < 1.0)) {
     std::ostringstream m;
-    m << "minimum fluidization: the packing solid fraction " << packing << " is out of range: allowed (0, 1)";
+    m << "minimum fluidization: the packing solid fraction " << packing
+      << " is out of range: allowed (0, 1)";
     throw InputError(m.str());
   }
   // f(packing, U) increases with U from 0 (no slip) through 1 at U_mf, which lies below the
   // terminal velocity V_t (f(0, V_t) = 1 and f grows with phi): bisection on [0, V_t].
   require_representable(s);
   double lo = 0.0, hi = difelice_terminal_velocity(s);
-  for (int k = 0; k < 60 && !(c.normalized_drag(s, packing, hi) > 1.0); ++k) lo = hi, hi *= 2.0;  // another drag law
+  for (int k = 0; k < 60 && !(c.normalized_drag(s, packing, hi) > 1.0); ++k)
+    lo = hi, hi *= 2.0;  // another drag law
   for (int iter = 0; iter < 200 && hi - lo > 1e-15 * hi; ++iter) {
     const double mid = 0.5 * (lo + hi);
-    if (c.normalized_drag(s, packing, mid) > 1.0) hi = mid; else lo = mid;
+    if (c.normalized_drag(s, packing, mid) > 1.0)
+      hi = mid;
+    else
+      lo = mid;
   }
   return 0.5 * (lo + hi);
 }

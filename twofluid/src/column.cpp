@@ -22,9 +22,12 @@ Scheme scheme_from_name(std::string_view name) {
 
 std::string_view to_string(Scheme s) {
   switch (s) {
-    case Scheme::muscl: return "muscl";
-    case Scheme::central2: return "central2";
-    case Scheme::central4: return "central4";
+    case Scheme::muscl:
+      return "muscl";
+    case Scheme::central2:
+      return "central2";
+    case Scheme::central4:
+      return "central4";
   }
   return "?";
 }
@@ -58,7 +61,9 @@ std::vector<int> band_colouring(int cells, int conflict_distance, bool periodic)
 
 TwoFluidColumn::TwoFluidColumn(ColumnParameters p) : p_(std::move(p)) {
   const int n = p_.cells;
-  if (n < 8) throw InputError("twofluid.cells = " + std::to_string(n) + " is out of range: allowed [8, 1000000]");
+  if (n < 8)
+    throw InputError("twofluid.cells = " + std::to_string(n) +
+                     " is out of range: allowed [8, 1000000]");
   h_ = p_.length / n;
   radius_ = p_.scheme == Scheme::central4 ? 4 : 3;
   const bool periodic = p_.boundary == Boundary::periodic;
@@ -67,7 +72,8 @@ TwoFluidColumn::TwoFluidColumn(ColumnParameters p) : p_(std::move(p)) {
   const std::vector<int> cell_colour = band_colouring(n, 2 * radius_, periodic);
   colours_ = 2 * (*std::max_element(cell_colour.begin(), cell_colour.end()) + 1);
   colour_.resize(2 * n);
-  for (int i = 0; i < n; ++i) colour_[2 * i] = 2 * cell_colour[i], colour_[2 * i + 1] = 2 * cell_colour[i] + 1;
+  for (int i = 0; i < n; ++i)
+    colour_[2 * i] = 2 * cell_colour[i], colour_[2 * i + 1] = 2 * cell_colour[i] + 1;
   // Sparsity: unknowns of cell c reach the rows of cells within the stencil radius.
   col_ptr_.assign(1, 0);
   for (int q = 0; q < 2 * n; ++q) {
@@ -75,8 +81,10 @@ TwoFluidColumn::TwoFluidColumn(ColumnParameters p) : p_(std::move(p)) {
     std::set<int> rows;
     for (int o = -radius_; o <= radius_; ++o) {
       int i = c + o;
-      if (periodic) i = detail::wrap(i, n);
-      else if (i < 0 || i >= n) continue;
+      if (periodic)
+        i = detail::wrap(i, n);
+      else if (i < 0 || i >= n)
+        continue;
       rows.insert(2 * i);
       rows.insert(2 * i + 1);
     }
@@ -103,7 +111,8 @@ int TwoFluidColumn::jacobian(double t, const double* y, double* values, RhsPart 
   const int m = size();
   std::vector<JacobianJet> yj(m), fj(m);
   const Drive<double> d = p_.drive(t);
-  const Drive<JacobianJet> dj{JacobianJet(d.flux), JacobianJet(d.flux_rate), JacobianJet(d.gravity)};
+  const Drive<JacobianJet> dj{JacobianJet(d.flux), JacobianJet(d.flux_rate),
+                              JacobianJet(d.gravity)};
   // One pass per kMaxColours colours: one pass on every grid but the shortest periodic
   // rings (central4 on 17 cells: 34 colours, a complete graph).
   for (int first = 0; first < colours_; first += kMaxColours) {
@@ -122,7 +131,8 @@ int TwoFluidColumn::jacobian(double t, const double* y, double* values, RhsPart 
   return 0;
 }
 
-std::array<std::vector<double>, 3> TwoFluidColumn::drive_derivatives(double t, const double* y) const {
+std::array<std::vector<double>, 3> TwoFluidColumn::drive_derivatives(double t,
+                                                                     const double* y) const {
   using J3 = ceres::Jet<double, 3>;
   const int m = size();
   std::vector<J3> yj(y, y + m), fj(m);

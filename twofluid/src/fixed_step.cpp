@@ -2,8 +2,8 @@
 // require_stable_fixed_step, require_resolvable_rates; issue 19).
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
@@ -11,8 +11,8 @@
 
 namespace voidwave {
 
-double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y,
-                         RhsPart part, int* row) {
+double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y, RhsPart part,
+                         int* row) {
   const std::vector<int>& starts = column.jacobian_column_starts();
   const std::vector<int>& rows = column.jacobian_row_indices();
   std::vector<double> values(rows.size());
@@ -29,7 +29,8 @@ double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>
 namespace {
 std::vector<double> initial_column_state(const TwoFluidColumn& column, const TwoFluidRun& run) {
   return run.column.boundary == Boundary::periodic
-             ? column.cosine_state(run.uniform_solid_fraction, run.initial_amplitude, run.initial_mode)
+             ? column.cosine_state(run.uniform_solid_fraction, run.initial_amplitude,
+                                   run.initial_mode)
              : column.bed_state(run.uniform_solid_fraction, run.solid_height);
 }
 }  // namespace
@@ -47,18 +48,21 @@ void require_resolvable_rates(const TwoFluidRun& run, const std::string& source)
   std::ostringstream m;
   m << std::setprecision(3) << source << ": the model's fastest rate at the initial state is up to "
     << radius << " 1/s (the Jacobian's Gershgorin radius, largest in "
-    << (row % 2 == 0 ? "phi" : "v") << " of cell " << cell << ", phi = " << phi << " at z = "
-    << column.cell_centre(cell) << " m), beyond 1/min_step = " << limit
+    << (row % 2 == 0 ? "phi" : "v") << " of cell " << cell << ", phi = " << phi
+    << " at z = " << column.cell_centre(cell) << " m), beyond 1/min_step = " << limit
     << " 1/s: no step of at least " << run.integrator.min_step
     << " s can follow it, and the start from a sharp bed excites it. ";
   if (phi < 1e-3)
-    m << "It is the viscous diffusion of the empty cells, mu_p(0) / (rho_p (phi + dilute_floor)) / h^2 = "
+    m << "It is the viscous diffusion of the empty cells, mu_p(0) / (rho_p (phi + dilute_floor)) / "
+         "h^2 = "
       << c.viscosity(0.0) << " Pa s / (" << run.column.suspension.particle_density << " kg/m^3 x "
       << run.column.dilute_floor << ") / (" << column.cell_width()
-      << " m)^2: raise twofluid.dilute_floor (default 1e-6) or use fewer twofluid.cells (the rate goes as 1/h^2)";
+      << " m)^2: raise twofluid.dilute_floor (default 1e-6) or use fewer twofluid.cells (the rate "
+         "goes as 1/h^2)";
   else
-    m << "In the bed mu_p(phi) = " << c.viscosity(phi) << " Pa s and P_p'(phi) = " << c.pressure_slope(phi)
-      << " Pa at phi = " << phi << " (closures.packing_fraction = " << c.packing_fraction
+    m << "In the bed mu_p(phi) = " << c.viscosity(phi)
+      << " Pa s and P_p'(phi) = " << c.pressure_slope(phi) << " Pa at phi = " << phi
+      << " (closures.packing_fraction = " << c.packing_fraction
       << "): lower closures.particle_viscosity or closures.particle_pressure (a divergent family's "
          "exponent near packing), or use fewer twofluid.cells (the rate goes as 1/h^2)";
   throw InputError(m.str());

@@ -3,15 +3,16 @@
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <nvector/nvector_serial.h>
 #include <sstream>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
@@ -32,9 +33,12 @@ TimeMethod time_method_from_name(std::string_view name) {
 
 std::string_view to_string(TimeMethod m) {
   switch (m) {
-    case TimeMethod::cvode_bdf: return "cvode-bdf";
-    case TimeMethod::arkode_imex: return "arkode-imex";
-    case TimeMethod::arkode_erk: return "arkode-erk";
+    case TimeMethod::cvode_bdf:
+      return "cvode-bdf";
+    case TimeMethod::arkode_imex:
+      return "arkode-imex";
+    case TimeMethod::arkode_erk:
+      return "arkode-erk";
   }
   return "?";
 }
@@ -49,7 +53,7 @@ struct ColumnIntegrator::Impl {
   void* mem = nullptr;
   const SensitivityProblem* sensitivities = nullptr;
   N_Vector constraints = nullptr;  // phi >= 0 (1.0), v free (0.0)
-  N_Vector* ys = nullptr;  // the sensitivities (initial, then at t)
+  N_Vector* ys = nullptr;          // the sensitivities (initial, then at t)
   int sensitivity_count = 0;
   double t = 0.0;
   std::exception_ptr pending;  // an exception caught in a callback, rethrown after the call
@@ -57,9 +61,12 @@ struct ColumnIntegrator::Impl {
   explicit Impl(const TwoFluidColumn& c, const IntegratorOptions& o) : column(c), options(o) {}
   ~Impl() {
     if (mem) {
-      if (options.method == TimeMethod::cvode_bdf) CVodeFree(&mem);
-      else if (options.method == TimeMethod::arkode_imex) ARKStepFree(&mem);
-      else ERKStepFree(&mem);
+      if (options.method == TimeMethod::cvode_bdf)
+        CVodeFree(&mem);
+      else if (options.method == TimeMethod::arkode_imex)
+        ARKStepFree(&mem);
+      else
+        ERKStepFree(&mem);
     }
     if (ys) N_VDestroyVectorArray(ys, sensitivity_count);
     if (ls) SUNLinSolFree(ls);
@@ -91,7 +98,8 @@ struct ColumnIntegrator::Impl {
       pending = std::make_exception_ptr(IntegrationInterrupted());
       return -1;  // unrecoverable: SUNDIALS returns at once
     }
-    return guarded([&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
+    return guarded(
+        [&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
   }
 
   // SensitivityProblem's right-hand sides, all n at once: J(t, y) s_i with the model's exact
@@ -106,14 +114,16 @@ struct ColumnIntegrator::Impl {
       const double* f0 = N_VGetArrayPointer(ydot);
       const auto& cp = column.jacobian_column_starts();
       const auto& ri = column.jacobian_row_indices();
-      if (!(tt == cached_t) || cached_y.size() != size || !std::equal(y0, y0 + size, cached_y.begin())) {
+      if (!(tt == cached_t) || cached_y.size() != size ||
+          !std::equal(y0, y0 + size, cached_y.begin())) {
         jacobian_values.resize(ri.size());
         int flag = column.jacobian(tt, y0, jacobian_values.data(), RhsPart::all);
         if (flag != 0) return flag;
         parameter_rates.resize(size * static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) {
           double* rate = parameter_rates.data() + size * static_cast<std::size_t>(i);
-          flag = sensitivities->columns[static_cast<std::size_t>(i)]->rhs(tt, y0, rate, RhsPart::all);
+          flag =
+              sensitivities->columns[static_cast<std::size_t>(i)]->rhs(tt, y0, rate, RhsPart::all);
           if (flag != 0) return flag;
           const double d = sensitivities->steps[static_cast<std::size_t>(i)];
           for (std::size_t k = 0; k < size; ++k) rate[k] = (rate[k] - f0[k]) / d;
@@ -125,7 +135,9 @@ struct ColumnIntegrator::Impl {
         double* out = N_VGetArrayPointer(ySdot[i]);
         std::copy_n(parameter_rates.data() + size * static_cast<std::size_t>(i), size, out);
         for (std::size_t c = 0; c < size; ++c)
-          for (int k = cp[c]; k < cp[c + 1]; ++k) out[ri[static_cast<std::size_t>(k)]] += jacobian_values[static_cast<std::size_t>(k)] * si[c];
+          for (int k = cp[c]; k < cp[c + 1]; ++k)
+            out[ri[static_cast<std::size_t>(k)]] +=
+                jacobian_values[static_cast<std::size_t>(k)] * si[c];
       }
       return 0;
     });
@@ -156,17 +168,19 @@ std::string state_summary(const TwoFluidColumn& c, const double* y, double t) {
   for (int i = 0; i < c.cells(); ++i) {
     for (int q = 0; q < 2; ++q)
       if (!std::isfinite(y[2 * i + q])) {
-        m << "the state at t = " << t << " s has " << (q == 0 ? "phi" : "v") << " = " << y[2 * i + q] << " in cell "
-          << i << " (z = " << (q == 0 ? c.cell_centre(i) : c.face(i)) << " m)";
+        m << "the state at t = " << t << " s has " << (q == 0 ? "phi" : "v") << " = "
+          << y[2 * i + q] << " in cell " << i << " (z = " << (q == 0 ? c.cell_centre(i) : c.face(i))
+          << " m)";
         return m.str();
       }
     if (y[2 * i] < y[2 * lo]) lo = i;
     if (y[2 * i] > y[2 * hi]) hi = i;
     if (std::abs(y[2 * i + 1]) > std::abs(y[2 * fast + 1])) fast = i;
   }
-  m << "the last accepted state (t = " << t << " s) has phi from " << y[2 * lo] << " (cell " << lo << ", z = "
-    << c.cell_centre(lo) << " m) to " << y[2 * hi] << " (cell " << hi << ", z = " << c.cell_centre(hi)
-    << " m) and its largest |v| = " << std::abs(y[2 * fast + 1]) << " m/s at z = " << c.face(fast) << " m";
+  m << "the last accepted state (t = " << t << " s) has phi from " << y[2 * lo] << " (cell " << lo
+    << ", z = " << c.cell_centre(lo) << " m) to " << y[2 * hi] << " (cell " << hi
+    << ", z = " << c.cell_centre(hi) << " m) and its largest |v| = " << std::abs(y[2 * fast + 1])
+    << " m/s at z = " << c.face(fast) << " m";
   return m.str();
 }
 // A step the phi >= 0 constraint could not accept (ARK_CONSTR_FAIL, CV_CONSTR_FAIL): the cell
@@ -177,12 +191,14 @@ std::string fastest_emptying(const TwoFluidColumn& c, const double* y, double t)
   int worst = -1;
   double shortest = std::numeric_limits<double>::infinity();
   for (int i = 0; i < c.cells(); ++i)
-    if (rate[2 * i] < 0.0 && y[2 * i] / -rate[2 * i] < shortest) shortest = y[2 * i] / -rate[2 * i], worst = i;
+    if (rate[2 * i] < 0.0 && y[2 * i] / -rate[2 * i] < shortest)
+      shortest = y[2 * i] / -rate[2 * i], worst = i;
   if (worst < 0) return "";
   std::ostringstream m;
-  m << "; the rate there empties cell " << worst << " (z = " << c.cell_centre(worst) << " m, phi = " << y[2 * worst]
-    << ", dphi/dt = " << rate[2 * worst] << " 1/s, v below and above " << (worst > 0 ? y[2 * worst - 1] : 0.0)
-    << " and " << y[2 * worst + 1] << " m/s) in " << shortest << " s";
+  m << "; the rate there empties cell " << worst << " (z = " << c.cell_centre(worst)
+    << " m, phi = " << y[2 * worst] << ", dphi/dt = " << rate[2 * worst]
+    << " 1/s, v below and above " << (worst > 0 ? y[2 * worst - 1] : 0.0) << " and "
+    << y[2 * worst + 1] << " m/s) in " << shortest << " s";
   return m.str();
 }
 
@@ -192,36 +208,42 @@ std::string worst_local_error(const Impl& s) {
   const sunindextype n = s.column.size();
   N_Vector e = N_VNew_Serial(n, s.ctx), w = N_VNew_Serial(n, s.ctx);
   std::ostringstream m;
-  if (e && w && CVodeGetEstLocalErrors(s.mem, e) == CV_SUCCESS && CVodeGetErrWeights(s.mem, w) == CV_SUCCESS) {
-    const double *ep = N_VGetArrayPointer(e), *wp = N_VGetArrayPointer(w), *y = N_VGetArrayPointer(s.y);
+  if (e && w && CVodeGetEstLocalErrors(s.mem, e) == CV_SUCCESS &&
+      CVodeGetErrWeights(s.mem, w) == CV_SUCCESS) {
+    const double *ep = N_VGetArrayPointer(e), *wp = N_VGetArrayPointer(w),
+                 *y = N_VGetArrayPointer(s.y);
     sunindextype worst = 0;
     for (sunindextype k = 1; k < n; ++k)
       if (std::abs(ep[k] * wp[k]) > std::abs(ep[worst] * wp[worst])) worst = k;
     const int i = static_cast<int>(worst / 2);
     const bool phi = worst % 2 == 0;
-    m << "; the largest weighted local error (" << std::abs(ep[worst] * wp[worst]) << " of the tolerance) is in "
-      << (phi ? "phi" : "v") << " of cell " << i << " (z = " << (phi ? s.column.cell_centre(i) : s.column.face(i))
-      << " m, value " << y[worst] << ", error estimate " << ep[worst] << ")";
+    m << "; the largest weighted local error (" << std::abs(ep[worst] * wp[worst])
+      << " of the tolerance) is in " << (phi ? "phi" : "v") << " of cell " << i
+      << " (z = " << (phi ? s.column.cell_centre(i) : s.column.face(i)) << " m, value " << y[worst]
+      << ", error estimate " << ep[worst] << ")";
   }
   if (e) N_VDestroy(e);
   if (w) N_VDestroy(w);
   return m.str();
 }
-int rhs_all(double t, N_Vector y, N_Vector yd, void* u) { return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::all); }
+int rhs_all(double t, N_Vector y, N_Vector yd, void* u) {
+  return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::all);
+}
 int rhs_transport(double t, N_Vector y, N_Vector yd, void* u) {
   return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::transport);
 }
 int rhs_relaxation(double t, N_Vector y, N_Vector yd, void* u) {
   return static_cast<Impl*>(u)->rhs(t, y, yd, RhsPart::relaxation);
 }
-int rhs_sensitivities(int n, double t, N_Vector y, N_Vector yd, N_Vector* yS, N_Vector* ySd, void* u, N_Vector,
-                      N_Vector) {
+int rhs_sensitivities(int n, double t, N_Vector y, N_Vector yd, N_Vector* yS, N_Vector* ySd,
+                      void* u, N_Vector, N_Vector) {
   return static_cast<Impl*>(u)->sensitivity_rhs(n, t, y, yd, yS, ySd);
 }
 int jac_all(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vector, N_Vector, N_Vector) {
   return static_cast<Impl*>(u)->jacobian(t, y, J, RhsPart::all);
 }
-int jac_relaxation(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vector, N_Vector, N_Vector) {
+int jac_relaxation(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vector, N_Vector,
+                   N_Vector) {
   return static_cast<Impl*>(u)->jacobian(t, y, J, RhsPart::relaxation);
 }
 }  // namespace
@@ -229,15 +251,19 @@ int jac_relaxation(double t, N_Vector y, N_Vector, SUNMatrix J, void* u, N_Vecto
 namespace {
 void add_sensitivities(Impl& s, const SensitivityProblem& p) {
   const int n = static_cast<int>(p.columns.size());
-  if (p.steps.size() != p.columns.size() || p.initial.size() != p.columns.size() || p.scales.size() != p.columns.size() || n == 0)
-    throw std::logic_error("ColumnIntegrator: a sensitivity problem needs columns, steps, initial and scales of one size");
+  if (p.steps.size() != p.columns.size() || p.initial.size() != p.columns.size() ||
+      p.scales.size() != p.columns.size() || n == 0)
+    throw std::logic_error(
+        "ColumnIntegrator: a sensitivity problem needs columns, steps, initial and scales of one "
+        "size");
   s.sensitivities = &p;
   s.sensitivity_count = n;
   s.ys = N_VCloneVectorArray(n, s.y);
   if (!s.ys) throw NumericalError("N_VCloneVectorArray failed");
   for (int i = 0; i < n; ++i) {
     const std::vector<double>& s0 = p.initial[static_cast<std::size_t>(i)];
-    if (static_cast<sunindextype>(s0.size()) != N_VGetLength(s.y)) throw std::logic_error("ColumnIntegrator: sensitivity size");
+    if (static_cast<sunindextype>(s0.size()) != N_VGetLength(s.y))
+      throw std::logic_error("ColumnIntegrator: sensitivity size");
     std::copy(s0.begin(), s0.end(), N_VGetArrayPointer(s.ys[i]));
   }
   s.check(CVodeSensInit(s.mem, n, CV_STAGGERED, rhs_sensitivities, s.ys), "CVodeSensInit");
@@ -251,12 +277,14 @@ void add_sensitivities(Impl& s, const SensitivityProblem& p) {
 }  // namespace
 
 ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0,
-                                   double t0, const IntegratorOptions& o, const SensitivityProblem* sens)
+                                   double t0, const IntegratorOptions& o,
+                                   const SensitivityProblem* sens)
     : impl_(std::make_unique<Impl>(column, o)) {
   Impl& s = *impl_;
   s.t = t0;
   const sunindextype n = column.size();
-  if (static_cast<sunindextype>(y0.size()) != n) throw std::logic_error("ColumnIntegrator: state size");
+  if (static_cast<sunindextype>(y0.size()) != n)
+    throw std::logic_error("ColumnIntegrator: state size");
   if (SUNContext_Create(nullptr, &s.ctx) != 0) throw NumericalError("SUNContext_Create failed");
   s.y = N_VNew_Serial(n, s.ctx);
   if (!s.y) throw NumericalError("N_VNew_Serial failed");
@@ -291,7 +319,8 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.mem = CVodeCreate(CV_BDF, s.ctx);
       if (!s.mem) throw NumericalError("CVodeCreate failed");
       s.check(CVodeInit(s.mem, rhs_all, t0, s.y), "CVodeInit");
-      s.check(CVodeSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
+      s.check(CVodeSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance),
+              "CVodeSStolerances");
       s.check(CVodeSetUserData(s.mem, &s), "CVodeSetUserData");
       s.check(CVodeSetLinearSolver(s.mem, s.ls, s.jac), "CVodeSetLinearSolver");
       s.check(CVodeSetJacFn(s.mem, jac_all), "CVodeSetJacFn");
@@ -309,7 +338,8 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
     case TimeMethod::arkode_imex:
       s.mem = ARKStepCreate(rhs_transport, rhs_relaxation, t0, s.y, s.ctx);
       if (!s.mem) throw NumericalError("ARKStepCreate failed");
-      s.check(ARKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "ARKStepSStolerances");
+      s.check(ARKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance),
+              "ARKStepSStolerances");
       s.check(ARKStepSetUserData(s.mem, &s), "ARKStepSetUserData");
       s.check(ARKStepSetLinearSolver(s.mem, s.ls, s.jac), "ARKStepSetLinearSolver");
       s.check(ARKStepSetJacFn(s.mem, jac_relaxation), "ARKStepSetJacFn");
@@ -326,7 +356,8 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       // (A fixed step cannot be redone smaller: SUNDIALS refuses constraints with it.)
       if (o.fixed_step <= 0.0) {
         s.check(ARKStepSetConstraints(s.mem, s.constraints), "ARKStepSetConstraints");
-        s.check(ARKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails), "ARKStepSetMaxNumConstrFails");
+        s.check(ARKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails),
+                "ARKStepSetMaxNumConstrFails");
       }
       if (o.fixed_step > 0.0) {
         // No step-size adaptivity to fall back on: solve each stage to convergence with a
@@ -339,15 +370,18 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
     case TimeMethod::arkode_erk:
       s.mem = ERKStepCreate(rhs_all, t0, s.y, s.ctx);
       if (!s.mem) throw NumericalError("ERKStepCreate failed");
-      s.check(ERKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "ERKStepSStolerances");
+      s.check(ERKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance),
+              "ERKStepSStolerances");
       s.check(ERKStepSetUserData(s.mem, &s), "ERKStepSetUserData");
       s.check(ERKStepSetMaxNumSteps(s.mem, o.max_steps), "ERKStepSetMaxNumSteps");
       if (o.fixed_step <= 0.0) s.check(ERKStepSetMinStep(s.mem, o.min_step), "ERKStepSetMinStep");
       if (o.arkode_order > 0) s.check(ERKStepSetOrder(s.mem, o.arkode_order), "ERKStepSetOrder");
-      if (o.fixed_step > 0.0) s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
+      if (o.fixed_step > 0.0)
+        s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
       else {
         s.check(ERKStepSetConstraints(s.mem, s.constraints), "ERKStepSetConstraints");
-        s.check(ERKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails), "ERKStepSetMaxNumConstrFails");
+        s.check(ERKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails),
+                "ERKStepSetMaxNumConstrFails");
       }
       break;
   }
@@ -368,9 +402,13 @@ void ColumnIntegrator::advance_to(double tout) {
       }
       break;
     case TimeMethod::arkode_imex:
-      flag = ARKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ARKStepEvolve"; break;
+      flag = ARKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL);
+      name = "ARKStepEvolve";
+      break;
     case TimeMethod::arkode_erk:
-      flag = ERKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL); name = "ERKStepEvolve"; break;
+      flag = ERKStepEvolve(s.mem, tout, s.y, &s.t, ARK_NORMAL);
+      name = "ERKStepEvolve";
+      break;
   }
   if (s.pending) {
     std::exception_ptr e = s.pending;
@@ -379,20 +417,24 @@ void ColumnIntegrator::advance_to(double tout) {
   }
   if (flag < 0) {
     std::ostringstream m;
-    m << name << " failed with flag " << flag << " at t = " << s.t << " s (target " << tout << " s)";
+    m << name << " failed with flag " << flag << " at t = " << s.t << " s (target " << tout
+      << " s)";
     if (flag == -3 || flag == -4 || flag == -8 || flag == -9 || flag == -10)
       m << ": repeated failures, usually an unphysical state (phi < 0 or phi reaching "
            "closures.packing_fraction: with a linear particle pressure nothing stops phi passing "
            "packing, use a diverging family) or too coarse a grid for the gradients";
     if (flag == -1) m << ": more than max_steps steps (stiff or very long run)";
     m << "; " << state_summary(s.column, N_VGetArrayPointer(s.y), s.t);
-    if (flag == ARK_CONSTR_FAIL || flag == CV_CONSTR_FAIL) m << fastest_emptying(s.column, N_VGetArrayPointer(s.y), s.t);
-    if (s.options.method == TimeMethod::cvode_bdf && flag == CV_ERR_FAILURE) m << worst_local_error(s);
+    if (flag == ARK_CONSTR_FAIL || flag == CV_CONSTR_FAIL)
+      m << fastest_emptying(s.column, N_VGetArrayPointer(s.y), s.t);
+    if (s.options.method == TimeMethod::cvode_bdf && flag == CV_ERR_FAILURE)
+      m << worst_local_error(s);
     if (s.options.fixed_step > 0.0)
       m << "; with the fixed step twofluid.fixed_step = " << s.options.fixed_step
-        << " s nothing can shrink the step to recover: it is probably above the stability limit of the "
-           "explicit method; lower twofluid.fixed_step (try " << s.options.fixed_step / 10.0
-        << " s) or set it to 0 for adaptive steps";
+        << " s nothing can shrink the step to recover: it is probably above the stability limit of "
+           "the "
+           "explicit method; lower twofluid.fixed_step (try "
+        << s.options.fixed_step / 10.0 << " s) or set it to 0 for adaptive steps";
     throw NumericalError(m.str());
   }
   // The steps keep phi >= 0 (the constraint), but the output at tout is the integrator's
@@ -409,7 +451,8 @@ void ColumnIntegrator::advance_to(double tout) {
 double ColumnIntegrator::time() const { return impl_->t; }
 const double* ColumnIntegrator::state() const { return N_VGetArrayPointer(impl_->y); }
 const double* ColumnIntegrator::sensitivity(int i) const {
-  if (!impl_->ys || i < 0 || i >= impl_->sensitivity_count) throw std::logic_error("ColumnIntegrator: no such sensitivity");
+  if (!impl_->ys || i < 0 || i >= impl_->sensitivity_count)
+    throw std::logic_error("ColumnIntegrator: no such sensitivity");
   return N_VGetArrayPointer(impl_->ys[i]);
 }
 std::vector<double> ColumnIntegrator::state_copy() const {

@@ -42,7 +42,7 @@ constexpr std::uint32_t kByteOrder = 0x01020304u;
 
 struct TwoFluidCheckpoint {
   std::string scene_toml;
-  bool scheduled = true;   // written at a scheduled checkpoint time (integrator restarted there)
+  bool scheduled = true;    // written at a scheduled checkpoint time (integrator restarted there)
   std::int64_t output = 0;  // index k of the last output written, t = time_of(k)
   double time = 0.0;
   double volume0 = 0.0;
@@ -101,8 +101,9 @@ class Decoder {
 
 template <class Coder, class Stats>
 void stats_fields(Stats& s, Coder&& f) {
-  for (auto* v : {&s.steps, &s.rhs_evaluations, &s.implicit_rhs_evaluations, &s.jacobian_evaluations,
-                  &s.linear_setups, &s.nonlinear_iterations, &s.nonlinear_failures, &s.error_test_failures})
+  for (auto* v :
+       {&s.steps, &s.rhs_evaluations, &s.implicit_rhs_evaluations, &s.jacobian_evaluations,
+        &s.linear_setups, &s.nonlinear_iterations, &s.nonlinear_failures, &s.error_test_failures})
     f(*v);
 }
 
@@ -143,13 +144,14 @@ TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
   const std::string bytes = read_whole_file(file, ok);
   if (!ok) throw InputError(name + ": cannot read the checkpoint file");
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    throw InputError(name + ": not a voidwave twofluid checkpoint (no VWTFCKP1 magic at its start)");
+    throw InputError(name +
+                     ": not a voidwave twofluid checkpoint (no VWTFCKP1 magic at its start)");
   Decoder d(bytes, name);
   char magic[sizeof kMagic];
   d.take(magic, sizeof magic);
   if (const auto v = d.value<std::uint32_t>(); v != kVersion)
-    throw InputError(name + ": twofluid checkpoint format version " + std::to_string(v) + ", this build reads " +
-                     std::to_string(kVersion));
+    throw InputError(name + ": twofluid checkpoint format version " + std::to_string(v) +
+                     ", this build reads " + std::to_string(kVersion));
   if (d.value<std::uint32_t>() != kByteOrder)
     throw InputError(name + ": written on a machine of other byte order");
   // The checksum before any field: a truncated or damaged file is named as such, not by
@@ -158,8 +160,10 @@ TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
   if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - 8)) != stored)
-    d.corrupt("checksum mismatch: the file is truncated or damaged; restart from an intact copy or run again "
-              "without --restart");
+    d.corrupt(
+        "checksum mismatch: the file is truncated or damaged; restart from an intact copy or run "
+        "again "
+        "without --restart");
   Decoder body(std::string_view(bytes).substr(0, bytes.size() - 8), name);
   body.take(magic, sizeof magic);
   body.value<std::uint32_t>();
@@ -188,7 +192,8 @@ bool restart_may_change(const std::string& flat_key) {
   return flat_key == "/twofluid/end_time" || flat_key == "/twofluid/checkpoint_interval";
 }
 
-void require_same_scene(const TwoFluidCheckpoint& c, const std::string& scene_toml, const std::string& name) {
+void require_same_scene(const TwoFluidCheckpoint& c, const std::string& scene_toml,
+                        const std::string& name) {
   if (scene_toml.empty() || c.scene_toml == scene_toml) return;
   const nlohmann::json have = Scene::from_string(c.scene_toml, name).to_json().flatten();
   const nlohmann::json want = Scene::from_string(scene_toml, "scene").to_json().flatten();
@@ -203,16 +208,16 @@ void require_same_scene(const TwoFluidCheckpoint& c, const std::string& scene_to
     if (restart_may_change(k) || text(have, k) == text(want, k)) continue;
     std::string dotted = k.substr(1);
     std::replace(dotted.begin(), dotted.end(), '/', '.');
-    throw InputError(name + ": the checkpoint has " + dotted + " = " + text(have, k) + ", the scene " +
-                     text(want, k) +
+    throw InputError(name + ": the checkpoint has " + dotted + " = " + text(have, k) +
+                     ", the scene " + text(want, k) +
                      "; a restart continues the same run (only twofluid.end_time and "
                      "twofluid.checkpoint_interval may change)");
   }
 }
 
 // The CSV bytes of the run directory up to the checkpoint: the prefix it recorded.
-std::string recorded_prefix(const std::filesystem::path& csv, std::uint64_t bytes, std::uint64_t hash,
-                            const std::string& name) {
+std::string recorded_prefix(const std::filesystem::path& csv, std::uint64_t bytes,
+                            std::uint64_t hash, const std::string& name) {
   bool ok = false;
   std::string text = read_whole_file(csv, ok);
   if (!ok || text.size() < bytes || fnv1a(std::string_view(text).substr(0, bytes)) != hash)
@@ -308,9 +313,9 @@ void require_steady_bed_fits(const TwoFluidColumn& column, const std::vector<dou
   if (top < n - margin) return;
   const double height = column.cell_centre(top) + 0.5 * column.cell_width();
   std::ostringstream m;
-  m << std::setprecision(3) << source << ": the steady bed of the start-up (PHYSICS.md §5) reaches z = "
-    << height << " m (phi > 1e-3), within the top 10 % of twofluid.length = "
-    << column.parameters().length
+  m << std::setprecision(3) << source
+    << ": the steady bed of the start-up (PHYSICS.md §5) reaches z = " << height
+    << " m (phi > 1e-3), within the top 10 % of twofluid.length = " << column.parameters().length
     << " m: the bed would leave the domain; raise twofluid.length above " << 1.2 * height
     << " m at least (a particle pressure this stiff spreads the bed's surface over many bed "
        "heights, and may spread it further with more room), or stiffen less: "
@@ -349,12 +354,13 @@ void check_state(const TwoFluidColumn& column, const TwoFluidRun& run, double t,
     if (!std::isfinite(state[i])) {
       std::ostringstream m;
       m << "twofluid: at t = " << t << " s the solution is not finite: "
-        << (i % 2 == 0 ? "solid_fraction" : "particle_velocity") << " = " << state[i] << " in cell " << i / 2
-        << " (" << (i % 2 == 0 ? column.cell_centre(i / 2) : column.face(i / 2))
+        << (i % 2 == 0 ? "solid_fraction" : "particle_velocity") << " = " << state[i] << " in cell "
+        << i / 2 << " (" << (i % 2 == 0 ? column.cell_centre(i / 2) : column.face(i / 2))
         << " m above the piston); ";
       if (run.integrator.fixed_step > 0.0)
         m << "the fixed step twofluid.fixed_step = " << run.integrator.fixed_step
-          << " s is above the stability limit of the explicit method (a wave must not cross a cell of "
+          << " s is above the stability limit of the explicit method (a wave must not cross a cell "
+             "of "
           << column.cell_width() << " m in one step): lower twofluid.fixed_step (try "
           << run.integrator.fixed_step / 10.0 << " s) or set it to 0 for adaptive steps";
       else
@@ -366,8 +372,9 @@ void check_state(const TwoFluidColumn& column, const TwoFluidRun& run, double t,
     for (int i = top; i < column.cells(); ++i)
       if (state[2 * i] > 1e-3) {
         std::ostringstream m;
-        m << "twofluid: at t = " << t << " s the bed reaches the top 5 % of the domain (phi = "
-          << state[2 * i] << " at z = " << column.cell_centre(i)
+        m << "twofluid: at t = " << t
+          << " s the bed reaches the top 5 % of the domain (phi = " << state[2 * i]
+          << " at z = " << column.cell_centre(i)
           << " m): the bed would leave the domain; raise twofluid.length";
         throw NumericalError(m.str());
       }
@@ -375,7 +382,8 @@ void check_state(const TwoFluidColumn& column, const TwoFluidRun& run, double t,
 }
 
 TwoFluidResult run_twofluid(const TwoFluidRun& run, const std::filesystem::path& out_dir,
-                            const std::string& csv_header, const std::function<void(double)>& progress) {
+                            const std::string& csv_header,
+                            const std::function<void(double)>& progress) {
   TwoFluidRun once = run;
   once.checkpoint_interval = 0.0;
   return run_twofluid(once, TwoFluidFiles{out_dir, csv_header, {}, {}}, progress);
@@ -387,12 +395,17 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
   const TwoFluidColumn column(run.column);
   const PistonMotion& piston = run.column.piston;
   const bool to_files = !files.dir.empty();
-  const std::filesystem::path fields_path = files.dir / "fields.csv", probes_path = files.dir / "probes.csv",
+  const std::filesystem::path fields_path = files.dir / "fields.csv",
+                              probes_path = files.dir / "probes.csv",
                               checkpoint_path = files.dir / kTwoFluidCheckpointName;
   const long n_out = std::lround(run.end_time / run.output_interval);
   // Checkpoints every `every` outputs (twofluid_run_from_scene checked the whole multiple).
-  const long every = run.checkpoint_interval > 0.0 ? std::lround(run.checkpoint_interval / run.output_interval) : 0;
-  auto time_of = [&](long k) { return std::min(static_cast<double>(k) * run.output_interval, run.end_time); };
+  const long every = run.checkpoint_interval > 0.0
+                         ? std::lround(run.checkpoint_interval / run.output_interval)
+                         : 0;
+  auto time_of = [&](long k) {
+    return std::min(static_cast<double>(k) * run.output_interval, run.end_time);
+  };
   // A signal stops the start-up or an output interval at the next right-hand side.
   IntegratorOptions options = run.integrator;
   options.stop_on_interrupt = true;
@@ -427,11 +440,12 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     const std::string name = "--restart " + files.restart.string();
     const TwoFluidCheckpoint c = load_checkpoint(files.restart);
     require_same_scene(c, files.scene_toml, name);
-    if (static_cast<int>(c.state.size()) != column.size()) throw InputError(name + ": state size differs from the grid");
+    if (static_cast<int>(c.state.size()) != column.size())
+      throw InputError(name + ": state size differs from the grid");
     if (c.output > n_out || time_of(c.output) != c.time)
       throw InputError(name + ": the checkpoint (t = " + std::to_string(c.time) +
-                       " s) lies beyond the end of the run (twofluid.end_time = " + std::to_string(run.end_time) +
-                       " s); raise twofluid.end_time");
+                       " s) lies beyond the end of the run (twofluid.end_time = " +
+                       std::to_string(run.end_time) + " s); raise twofluid.end_time");
     if (to_files) {
       fields = recorded_prefix(fields_path, c.fields_bytes, c.fields_hash, name);
       probes = recorded_prefix(probes_path, c.probes_bytes, c.probes_hash, name);
@@ -470,12 +484,15 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     write(0.0, y.data());
   }
 
-  auto save = [&](long k, bool scheduled, const IntegratorStats& stats, const std::vector<double>& state) {
+  auto save = [&](long k, bool scheduled, const IntegratorStats& stats,
+                  const std::vector<double>& state) {
     if (!to_files) return;
     write_file_atomically(fields_path, fields);
     write_file_atomically(probes_path, probes);
-    TwoFluidCheckpoint c{files.scene_toml, scheduled, k, time_of(k), volume0, stats,
-                         fields.size(), fnv1a(fields), probes.size(), fnv1a(probes), state};
+    TwoFluidCheckpoint c{files.scene_toml, scheduled,     k,
+                         time_of(k),       volume0,       stats,
+                         fields.size(),    fnv1a(fields), probes.size(),
+                         fnv1a(probes),    state};
     write_file_atomically(checkpoint_path, encode(c));
     ++result.checkpoints;
     result.checkpoint = checkpoint_path;
@@ -536,8 +553,10 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
       write_file_atomically(probes_path, probes);
     }
   }
-  result.particle_volume_drift = std::abs(column.particle_volume(result.final_state.data()) - volume0) / volume0;
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.particle_volume_drift =
+      std::abs(column.particle_volume(result.final_state.data()) - volume0) / volume0;
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

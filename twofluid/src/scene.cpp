@@ -1,5 +1,5 @@
 // TwoFluidRun from a scene and the checks before any work (run.hpp).
-#include "voidwave/twofluid/run.hpp"
+#include "voidwave/common/scene.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,7 +16,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
-#include "voidwave/common/scene.hpp"
+#include "voidwave/twofluid/run.hpp"
 
 namespace voidwave {
 
@@ -26,7 +26,8 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   p.suspension = suspension_from_scene(scene);
   p.closures = closures_from_scene(scene, p.suspension);
   p.superficial_velocity = scene.number("fluid.superficial_velocity");
-  p.boundary = scene.string("twofluid.boundary") == "periodic" ? Boundary::periodic : Boundary::piston;
+  p.boundary =
+      scene.string("twofluid.boundary") == "periodic" ? Boundary::periodic : Boundary::piston;
   p.scheme = scheme_from_name(scene.string("twofluid.scheme"));
   // Central point values of phi at the faces are not bounded: at the free surface of a
   // piston bed (phi0 ~ 0.43 below, phi ~ 0 above) the mass flux pulls phi below zero in
@@ -42,10 +43,12 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   p.dilute_floor = scene.number("twofluid.dilute_floor");
   if (p.boundary == Boundary::piston && scene.has_section("base"))
     p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
-  r.uniform_solid_fraction = uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
-  const double depth = scene.has("channel.depth") ? scene.number("channel.depth") : p.suspension.particle_diameter;
-  r.solid_height = static_cast<double>(scene.integer("particles.count")) * p.suspension.particle_volume() /
-                   (scene.number("channel.width") * depth);
+  r.uniform_solid_fraction =
+      uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+  const double depth =
+      scene.has("channel.depth") ? scene.number("channel.depth") : p.suspension.particle_diameter;
+  r.solid_height = static_cast<double>(scene.integer("particles.count")) *
+                   p.suspension.particle_volume() / (scene.number("channel.width") * depth);
   const double bed_height = r.solid_height / r.uniform_solid_fraction;
   if (!std::isfinite(bed_height) || !(r.solid_height > 0.0)) {  // found by tests/stress
     std::ostringstream m;
@@ -65,8 +68,9 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   if (p.boundary == Boundary::piston && bed_height < 10.0 * p.suspension.particle_diameter) {
     std::ostringstream m;
     m << scene.source() << ": the uniform bed would be " << bed_height << " m tall, "
-      << bed_height / p.suspension.particle_diameter << " bead diameters (particles.count = "
-      << scene.integer("particles.count") << " beads of particles.diameter = " << p.suspension.particle_diameter
+      << bed_height / p.suspension.particle_diameter
+      << " bead diameters (particles.count = " << scene.integer("particles.count")
+      << " beads of particles.diameter = " << p.suspension.particle_diameter
       << " m in channel.width x channel.depth, at phi0 = " << r.uniform_solid_fraction
       << "): a continuum model needs at least 10; raise particles.count or narrow the channel";
     throw InputError(m.str());
@@ -76,8 +80,9 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   if (p.boundary == Boundary::periodic && p.length < 10.0 * p.suspension.particle_diameter) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.length = " << p.length << " m is "
-      << p.length / p.suspension.particle_diameter << " bead diameters (particles.diameter = "
-      << p.suspension.particle_diameter << " m): a periodic column's length is its longest wave, and "
+      << p.length / p.suspension.particle_diameter
+      << " bead diameters (particles.diameter = " << p.suspension.particle_diameter
+      << " m): a periodic column's length is its longest wave, and "
       << "a continuum model needs at least 10 beads across it; allowed twofluid.length >= "
       << 10.0 * p.suspension.particle_diameter << " m";
     throw InputError(m.str());
@@ -86,17 +91,20 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   // with no floor the empty cells' particle velocity is 0/0 (found by the stress tester:
   // CVODE flag -9 at t = 0).
   if (p.boundary == Boundary::piston && !(p.dilute_floor > 0.0))
-    throw InputError(scene.source() + ": twofluid.dilute_floor = 0 on a piston bed: the particle "
-                     "velocity of the empty cells above the bed is undefined (the forces per particle "
-                     "divide by phi + dilute_floor); allowed (0, 0.01], default 1e-6 (0 only with "
-                     "twofluid.boundary = \"periodic\")");
+    throw InputError(
+        scene.source() +
+        ": twofluid.dilute_floor = 0 on a piston bed: the particle "
+        "velocity of the empty cells above the bed is undefined (the forces per particle "
+        "divide by phi + dilute_floor); allowed (0, 0.01], default 1e-6 (0 only with "
+        "twofluid.boundary = \"periodic\")");
   if (p.boundary == Boundary::piston && p.length < 1.2 * bed_height) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.length = " << p.length
       << " m is too short: the bed would leave the domain. particles.count = "
       << scene.integer("particles.count") << " beads in the channel hold a solid height of "
-      << r.solid_height << " m, a uniform bed of height " << bed_height << " m at phi0 = "
-      << r.uniform_solid_fraction << "; allowed twofluid.length >= " << 1.2 * bed_height
+      << r.solid_height << " m, a uniform bed of height " << bed_height
+      << " m at phi0 = " << r.uniform_solid_fraction
+      << "; allowed twofluid.length >= " << 1.2 * bed_height
       << " m (1.2 bed heights: room for the surface and the waves)";
     throw InputError(m.str());
   }
@@ -118,14 +126,16 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.end_time = " << r.end_time
       << " s is not a whole number of twofluid.output_interval = " << r.output_interval
-      << " s (outputs are at multiples of the interval up to the end); allowed: end_time = n output_interval, n >= 1";
+      << " s (outputs are at multiples of the interval up to the end); allowed: end_time = n "
+         "output_interval, n >= 1";
     throw InputError(m.str());
   }
   if (r.checkpoint_interval > 0.0 && !whole_multiple(r.checkpoint_interval, r.output_interval)) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.checkpoint_interval = " << r.checkpoint_interval
       << " s is not a whole number of twofluid.output_interval = " << r.output_interval
-      << " s (checkpoints are taken at output times); allowed: 0 (none) or n output_interval, n >= 1";
+      << " s (checkpoints are taken at output times); allowed: 0 (none) or n output_interval, n >= "
+         "1";
     throw InputError(m.str());
   }
   r.probe_heights = scene.numbers("twofluid.probe_heights");
@@ -153,8 +163,10 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
       r.uniform_solid_fraction - r.initial_amplitude < 0.0) {
     std::ostringstream m;
     m << scene.source() << ": twofluid.initial_amplitude = " << r.initial_amplitude
-      << " takes phi outside [0, closures.packing_fraction) around phi0 = " << r.uniform_solid_fraction
-      << "; allowed [0, " << std::min(r.uniform_solid_fraction, p.closures.packing_fraction - r.uniform_solid_fraction) << ")";
+      << " takes phi outside [0, closures.packing_fraction) around phi0 = "
+      << r.uniform_solid_fraction << "; allowed [0, "
+      << std::min(r.uniform_solid_fraction, p.closures.packing_fraction - r.uniform_solid_fraction)
+      << ")";
     throw InputError(m.str());
   }
   r.source = scene.source();
@@ -166,14 +178,17 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
 void require_outputs_fit_in_memory(const TwoFluidRun& run, const std::string& source) {
   constexpr double kRowBytes = 2.0 * 56.0, GiB = 1024.0 * 1024.0 * 1024.0;
   const double outputs = std::floor(run.end_time / run.output_interval + 0.5) + 1.0;
-  const double rows = outputs * (run.column.cells + 1.0 + static_cast<double>(run.probe_heights.size()));
+  const double rows =
+      outputs * (run.column.cells + 1.0 + static_cast<double>(run.probe_heights.size()));
   const double bytes = 16e6 + kRowBytes * rows, limit = 0.5 * physical_memory_bytes();
   if (limit <= 0.0 || bytes <= limit) return;
   std::ostringstream m;
-  m << std::setprecision(3) << source << ": twofluid.end_time / twofluid.output_interval = " << outputs - 1.0
+  m << std::setprecision(3) << source
+    << ": twofluid.end_time / twofluid.output_interval = " << outputs - 1.0
     << " outputs of twofluid.cells = " << run.column.cells << " rows each (" << rows
-    << " rows of fields.csv and probes.csv, held in memory until the run ends) would need ~" << bytes / GiB
-    << " GiB (" << kRowBytes << " B a row, measured upper bound); the limit is " << limit / GiB
+    << " rows of fields.csv and probes.csv, held in memory until the run ends) would need ~"
+    << bytes / GiB << " GiB (" << kRowBytes << " B a row, measured upper bound); the limit is "
+    << limit / GiB
     << " GiB (half the physical memory); use a longer twofluid.output_interval, a shorter "
        "twofluid.end_time or fewer cells";
   throw InputError(m.str());

@@ -15,12 +15,12 @@
 namespace voidwave {
 
 struct AnalysisOptions {
-  double discard = 2.0;         // initial transient left out [s]
-  int phase_bins = 20;          // bins per forcing cycle
-  double fit_bottom = 0.02;     // height range of the spatial wave fit [m]
+  double discard = 2.0;           // initial transient left out [s]
+  int phase_bins = 20;            // bins per forcing cycle
+  double fit_bottom = 0.02;       // height range of the spatial wave fit [m]
   double fit_top_fraction = 0.8;  // ... up to this fraction of the mean bed height
-  double frequency = 0.0;       // reference frequency [Hz]; 0: base.frequency (unforced
-                                // runs need one: the 2 Hz content of a still bed is its noise)
+  double frequency = 0.0;         // reference frequency [Hz]; 0: base.frequency (unforced
+                                  // runs need one: the 2 Hz content of a still bed is its noise)
   // DEM runs with snapshots (particles.pvd): particle dispersion, the mean-square
   // displacement relative to the bed's centre of mass, D fitted over lags in
   // [dispersion_min_lag, dispersion_max_lag] (0: a third of the record after discard).

@@ -32,7 +32,8 @@ struct DiFeliceDrag final {
       const T x = 1.5 - log10(reynolds);
       chi = 3.7 - 0.65 * exp(-0.5 * x * x);
     }
-    const T root = 0.63 * sqrt(speed) + 4.8 * sqrt(s.fluid_viscosity / (s.fluid_density * d * voidage));
+    const T root =
+        0.63 * sqrt(speed) + 4.8 * sqrt(s.fluid_viscosity / (s.fluid_density * d * voidage));
     return (std::numbers::pi * d * d / 8.0) * s.fluid_density * root * root *
            pow(voidage, 2.0 - chi) * slip_velocity;
   }

@@ -47,9 +47,9 @@ inline PlaneForce saffman_mei_lift(const Suspension& s, double slip_x, double sl
   const double d = s.particle_diameter;
   const double re = s.fluid_density * d * slip / s.fluid_viscosity;
   const double beta = d * omega / (2.0 * slip);
-  const double mei = re <= 40.0 ? (1.0 - 0.3314 * std::sqrt(beta)) * std::exp(-0.1 * re) +
-                                      0.3314 * std::sqrt(beta)
-                                : 0.0524 * std::sqrt(beta * re);
+  const double mei =
+      re <= 40.0 ? (1.0 - 0.3314 * std::sqrt(beta)) * std::exp(-0.1 * re) + 0.3314 * std::sqrt(beta)
+                 : 0.0524 * std::sqrt(beta * re);
   const double k = 1.615 * d * d * std::sqrt(s.fluid_density * s.fluid_viscosity / omega) * mei;
   return {-k * slip_z * vorticity_y, k * slip_x * vorticity_y};
 }

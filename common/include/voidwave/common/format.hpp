@@ -33,6 +33,8 @@ inline std::string join(const std::vector<std::string>& v, const std::string& se
 }
 
 // A JSON number, or null where the quantity is not defined (NaN, inf).
-inline nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+inline nlohmann::json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
 
 }  // namespace voidwave

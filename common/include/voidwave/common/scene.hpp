@@ -5,15 +5,15 @@
 // InputError naming the source (file:line or the --set argument), the key, the value and
 // the allowed range. After reading, every key of every present section has a value
 // (defaults filled in), so modules read numbers without checking again.
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
-#include <toml++/toml.h>
 
 namespace voidwave {
 
@@ -30,15 +30,15 @@ struct ValueRange {
 
 // A key that applies only when a selector key (a string) has one of the given values.
 struct KeyCondition {
-  std::string_view selector;  // e.g. "closures.particle_pressure.model"; empty: always
+  std::string_view selector;               // e.g. "closures.particle_pressure.model"; empty: always
   std::vector<std::string_view> values{};  // e.g. {"linear"}
 };
 
 struct KeySpec {
   std::string_view path;  // dotted, e.g. "fluid.superficial_velocity"
   ValueKind kind;
-  std::string_view unit;  // SI unit, "" for dimensionless
-  std::string_view help;  // what it is, and why its default is what it is
+  std::string_view unit;          // SI unit, "" for dimensionless
+  std::string_view help;          // what it is, and why its default is what it is
   std::string_view default_toml;  // TOML literal; "" = none (required unless derived)
   bool derived = false;           // absent: the module derives it and reports the value
   ValueRange range{};
@@ -84,12 +84,13 @@ class Scene {
   bool has_section(std::string_view section) const;
 
   const std::string& source() const { return source_; }
-  std::string to_toml() const;      // the resolved scene
-  nlohmann::json to_json() const;   // the resolved scene as a JSON object
-  std::string hash() const;         // 16 hex digits, FNV-1a of to_toml()
+  std::string to_toml() const;     // the resolved scene
+  nlohmann::json to_json() const;  // the resolved scene as a JSON object
+  std::string hash() const;        // 16 hex digits, FNV-1a of to_toml()
 
  private:
-  Scene(toml::table table, std::string source) : table_(std::move(table)), source_(std::move(source)) {}
+  Scene(toml::table table, std::string source)
+      : table_(std::move(table)), source_(std::move(source)) {}
   const toml::node& leaf(std::string_view key) const;
 
   toml::table table_;

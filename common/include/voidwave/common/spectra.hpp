@@ -28,18 +28,19 @@ struct Harmonic {
   std::complex<double> amplitude;  // X
   double amplitude_error;          // standard error of |X|
 };
-Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& signal, double frequency);
+Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& signal,
+                      double frequency);
 
 // Phase-locked ensemble average over cycles of period 1/frequency: `bins` phase bins from
 // t = t0 on, mean and standard deviation over the cycles in each bin.
 struct PhaseAverage {
-  std::vector<double> phase;  // [rad], bin centres in [0, 2 pi)
+  std::vector<double> phase;         // [rad], bin centres in [0, 2 pi)
   std::vector<double> mean, spread;  // NaN (not defined) in a bin with 0 samples; spread with < 2
-  std::vector<int> samples;           // per bin (non-finite samples of the signal left out)
+  std::vector<int> samples;          // per bin (non-finite samples of the signal left out)
   int cycles = 0;
 };
-PhaseAverage phase_average(const std::vector<double>& t, const std::vector<double>& signal, double frequency,
-                           int bins, double t0 = 0.0);
+PhaseAverage phase_average(const std::vector<double>& t, const std::vector<double>& signal,
+                           double frequency, int bins, double t0 = 0.0);
 
 // Travelling wave from the forcing harmonic versus height, X(z) ~ C exp(i k z): spatial
 // growth rate -Im k = d ln|X|/dz and wavenumber Re k = d arg X/dz by weighted least
@@ -49,8 +50,8 @@ struct SpatialWave {
   double wavenumber, wavenumber_error;                    // [1/m]
   double phase_speed, phase_speed_error;                  // [m/s]
 };
-SpatialWave fit_spatial_wave(const std::vector<double>& z, const std::vector<std::complex<double>>& harmonic,
-                             double frequency);
+SpatialWave fit_spatial_wave(const std::vector<double>& z,
+                             const std::vector<std::complex<double>>& harmonic, double frequency);
 
 // Mean-square displacement <|r(t0+tau) - r(t0)|^2> of one coordinate averaged over
 // particles and origins, and the dispersion coefficient D = slope / 2 of its linear part
@@ -60,6 +61,7 @@ struct Dispersion {
   double coefficient;  // [m^2/s]
 };
 // positions[i][n]: coordinate of particle i at sample n (uniform dt).
-Dispersion dispersion(const std::vector<std::vector<double>>& positions, double dt, double tau_min, double tau_max);
+Dispersion dispersion(const std::vector<std::vector<double>>& positions, double dt, double tau_min,
+                      double tau_max);
 
 }  // namespace voidwave

@@ -18,7 +18,8 @@ struct BandAverage {
   double solid_fraction;     // [-]
   double particle_velocity;  // volume-weighted mean v_z [m/s]; NaN where the band is empty
 };
-BandAverage band_average(const ParticleSet& p, double diameter, double width, double depth, double z1, double z2);
+BandAverage band_average(const ParticleSet& p, double diameter, double width, double depth,
+                         double z1, double z2);
 
 // The packing of a settled bed in the same φ definition (PHYSICS.md §4 "One definition of
 // φ"): the solid fraction of the band between 0.2 and 0.8 of the bed's height (the top of
@@ -27,15 +28,16 @@ BandAverage band_average(const ParticleSet& p, double diameter, double width, do
 double settled_solid_fraction(const ParticleSet& p, double diameter, double width, double depth);
 
 // Slabs [j dz, (j+1) dz) for j = 0 .. floor(top/dz) - 1.
-std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width, double depth, double dz,
-                                      double top);
+std::vector<BandAverage> slab_profile(const ParticleSet& p, double diameter, double width,
+                                      double depth, double dz, double top);
 
 // Kinetic part of the particle stress in the same slabs (PHYSICS.md §8):
 // σ^k_zz = −Σ_i w_ij m (v_z,i − v̄_j)² / V_j, w_ij the share of sphere i's volume in slab j,
 // v̄_j the slab's volume-weighted mean of profile (slab_profile); V_j = width depth dz [Pa].
 // Negative: −σ_zz is the (positive) particle pressure.
-std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density, double width,
-                                           double depth, double dz, const std::vector<BandAverage>& profile);
+std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter, double density,
+                                           double width, double depth, double dz,
+                                           const std::vector<BandAverage>& profile);
 
 // Contact part of σ_zz in the same slabs from per-atom virials (PHYSICS.md §8), e.g. LAMMPS
 // `compute stress/atom ... virial` read by dem/lammps_dump.hpp: σ^c_zz,j = Σ_i w_ij s_i / V_j,
@@ -43,7 +45,8 @@ std::vector<double> slab_kinetic_stress_zz(const ParticleSet& p, double diameter
 // compression, w_ij the share of sphere i's volume in slab j, V_j = width depth dz [Pa].
 // Deposited with the weights of the kinetic part, not along the branch vectors as
 // DemSystem::contact_stress_zz: the two agree where the stress varies linearly over a bead.
-std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, double width, double depth, double dz,
-                                        std::size_t slabs, const std::vector<double>& atom_stress_volume);
+std::vector<double> slab_atom_stress_zz(const ParticleSet& p, double diameter, double width,
+                                        double depth, double dz, std::size_t slabs,
+                                        const std::vector<double>& atom_stress_volume);
 
 }  // namespace voidwave::dem

@@ -79,14 +79,14 @@
 namespace voidwave::dem {
 
 struct CouplingParameters {
-  FluidParameters fluid;          // grid, U, walls; fluid.time_step = substeps × dt_DEM
-  double grid_bottom = 0.0;       // z_0: lab height of the grid's bottom (inflow) face [m]
-  double slab_depth = 1.0e-3;     // W [m] (PHYSICS.md §4; default d)
-  double smoothing_width = 2e-3;  // σ of the kernel [m] (support ±3σ)
-  int substeps = 50;              // N DEM steps per fluid step
+  FluidParameters fluid;                // grid, U, walls; fluid.time_step = substeps × dt_DEM
+  double grid_bottom = 0.0;             // z_0: lab height of the grid's bottom (inflow) face [m]
+  double slab_depth = 1.0e-3;           // W [m] (PHYSICS.md §4; default d)
+  double smoothing_width = 2e-3;        // σ of the kernel [m] (support ±3σ)
+  int substeps = 50;                    // N DEM steps per fluid step
   bool pressure_gradient_force = true;  // −V_p ∇p (model A); off only for tests
-  double added_mass = 0.0;        // C (closures.added_mass; 0: none, model A)
-  bool saffman_lift = false;      // Saffman–Mei lift (fluid.saffman_lift)
+  double added_mass = 0.0;              // C (closures.added_mass; 0: none, model A)
+  bool saffman_lift = false;            // Saffman–Mei lift (fluid.saffman_lift)
   // fluid.wall_kernel: false (reflected, the default): the kernel sits on the bead centre,
   // mirrored at the side walls: the exact bead volume per cell (PHYSICS.md §4), which
   // leaves out the walls' excluded layers (no centre within d/2 of a wall): centres spread
@@ -125,9 +125,9 @@ struct MomentumBalance {
   // Optional forces: on the particles Σ_p (m_a D_f u/Dt + F_L) (explicit parts) and
   // Σ_p m_a (v^n − v^{n−1})/dt_f (the implicit part's impulse rate over the last step); the
   // fluid took their difference with the opposite sign.
-  double extra_particles_x = 0.0, extra_particles_z = 0.0;  // [N]
+  double extra_particles_x = 0.0, extra_particles_z = 0.0;          // [N]
   double implicit_added_mass_x = 0.0, implicit_added_mass_z = 0.0;  // [N]
-  double extra_fluid_x = 0.0, extra_fluid_z = 0.0;  // [N]
+  double extra_fluid_x = 0.0, extra_fluid_z = 0.0;                  // [N]
 };
 
 class CfdDemCoupling {
@@ -188,8 +188,9 @@ class CfdDemCoupling {
   void validate(const DemSystem& bed) const;
   void set_constants(const DemSystem& bed);
   void compute_weights(const ParticleSet& p, double base);
-  void axis_weights(double s, double low, double length, int cells, bool faces, Weights1D& out) const;
-  Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;  // slab: 1 − φ_slab
+  void axis_weights(double s, double low, double length, int cells, bool faces,
+                    Weights1D& out) const;
+  Eigen::VectorXd deposit_voidage(const ParticleSet& p) const;                // slab: 1 − φ_slab
   FluidSolver::FaceVoidage deposit_face_voidage(const ParticleSet& p) const;  // the fluid's
   // The fluid's voidage of a slab voidage (fluid.voidage; the identity for slab).
   double fluid_voidage(double slab_voidage) const;
@@ -217,7 +218,7 @@ class CfdDemCoupling {
   double particle_volume_ = 0.0, particle_mass_ = 0.0, cell_volume_ = 0.0, half_width_ = 0.0;
   Suspension suspension_;
   std::vector<ParticleWeights> weights_;
-  std::vector<double> beta_;  // β_p of the last exchange [kg/s]
+  std::vector<double> beta_;             // β_p of the last exchange [kg/s]
   std::vector<double> reaction_weight_;  // w_p of the last exchange (mapped; else empty)
   std::vector<double> force_x_, force_z_, drag_x_, drag_z_;
   // Optional forces (extras_on()): the particles' velocity and added mass at the last
@@ -232,21 +233,21 @@ class CfdDemCoupling {
 };
 
 // The grid and sub-cycling for a bed: cells of about `cell_size` wide fitting the width
-// exactly and `cell_height` high (0: square cells), the bottom at the first multiple of the cell below the piston's lowest
-// position −A, the top at or above the container height; N = round(fluid_time_step /
-// dt_DEM) ≥ 1 and fluid.time_step = N dt_DEM exactly.
+// exactly and `cell_height` high (0: square cells), the bottom at the first multiple of the cell
+// below the piston's lowest position −A, the top at or above the container height; N =
+// round(fluid_time_step / dt_DEM) ≥ 1 and fluid.time_step = N dt_DEM exactly.
 struct CouplingRequest {
-  Suspension fluid;               // ρ_f, μ_f (the particle fields are the bed's)
+  Suspension fluid;                     // ρ_f, μ_f (the particle fields are the bed's)
   double superficial_velocity = 0.030;  // U [m/s]
-  double cell_size = 2.5e-3;      // [m]
-  double cell_height = 0.0;       // [m]; 0: the cell width (square cells)
-  double slab_depth = 1.0e-3;     // W [m]
-  double smoothing_width = 2e-3;  // σ [m]
-  double fluid_time_step = 1e-4;  // requested dt_f [s]
+  double cell_size = 2.5e-3;            // [m]
+  double cell_height = 0.0;             // [m]; 0: the cell width (square cells)
+  double slab_depth = 1.0e-3;           // W [m]
+  double smoothing_width = 2e-3;        // σ [m]
+  double fluid_time_step = 1e-4;        // requested dt_f [s]
   SideWallCondition side_walls = SideWallCondition::no_slip;
-  double added_mass = 0.0;        // C
+  double added_mass = 0.0;  // C
   bool saffman_lift = false;
-  bool incremental_projection = true;  // fluid.projection (fluid.hpp)
+  bool incremental_projection = true;   // fluid.projection (fluid.hpp)
   bool accessible_wall_kernel = false;  // fluid.wall_kernel = "accessible"
   bool exact_face_voidage = true;       // fluid.face_voidage = "exact"
   bool mapped_voidage = false;          // fluid.voidage = "mapped"
@@ -267,6 +268,7 @@ double coupling_time_step_bound(const Suspension& s, double superficial_velocity
 // velocity V_t (Di Felice): at U >= V_t it washes out, its beads rising at about
 // U/eps - V_t >= U - V_t, the first reaching the top (container_height [m]) by
 // H / (U - V_t). Empty when U < V_t, else the warning the dem command prints (with the keys).
-std::string wash_out_warning(const Suspension& s, double superficial_velocity, double container_height);
+std::string wash_out_warning(const Suspension& s, double superficial_velocity,
+                             double container_height);
 
 }  // namespace voidwave::dem

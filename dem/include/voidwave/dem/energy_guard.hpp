@@ -30,8 +30,8 @@ class EnergyGuard {
   void reset(const Energies& e, bool piston_moving, double time);
   // Throws NumericalError naming the energies, the times and the likely cause.
   void check(const Energies& e, double time) const;
-  double still_tolerance() const { return still_tolerance_; }    // [J]
-  double kinetic_bound() const { return kinetic_bound_; }        // [J]; inf for e = 1
+  double still_tolerance() const { return still_tolerance_; }  // [J]
+  double kinetic_bound() const { return kinetic_bound_; }      // [J]; inf for e = 1
 
  private:
   double still_tolerance_ = 0.0, kinetic_bound_ = 0.0, reference_ = 0.0, reference_time_ = 0.0;

@@ -31,8 +31,8 @@ namespace voidwave::dem {
 struct DumpFrame {
   std::int64_t timestep = 0;
   double time = std::numeric_limits<double>::quiet_NaN();  // ITEM: TIME [s]; NaN if absent
-  std::array<std::array<double, 2>, 3> box{};                // lo, hi per axis [m]
-  std::array<std::string, 3> boundary;                       // "pp", "ff", "fm", ...
+  std::array<std::array<double, 2>, 3> box{};              // lo, hi per axis [m]
+  std::array<std::string, 3> boundary;                     // "pp", "ff", "fm", ...
   std::vector<std::int64_t> id;
   std::array<std::vector<double>, 3> position;  // [m]
   std::array<std::vector<double>, 3> velocity;  // [m/s]
@@ -52,11 +52,11 @@ struct DumpReadOptions {
 
 struct DumpFileInfo {
   std::filesystem::path path;
-  std::string hash;                    // 16 hex digits, FNV-1a of the file's bytes (as stored)
+  std::string hash;  // 16 hex digits, FNV-1a of the file's bytes (as stored)
   std::int64_t first_timestep = 0, last_timestep = 0;
-  std::int64_t frames = 0;             // complete frames read
-  std::string stress_compute;          // the compute whose column was read; empty: none
-  std::vector<std::string> columns;    // of the first frame
+  std::int64_t frames = 0;           // complete frames read
+  std::string stress_compute;        // the compute whose column was read; empty: none
+  std::vector<std::string> columns;  // of the first frame
 };
 
 // The first TIMESTEP of a dump file (to order a series); throws InputError if it has none.

@@ -34,31 +34,33 @@
 namespace voidwave::dem {
 
 struct LammpsImportRequest {
-  std::vector<std::string> dumps;       // files or '*' patterns (lammps_dump.hpp)
-  std::filesystem::path scene;          // the scene file (TOML)
-  std::vector<std::string> overrides;   // --set key=value
-  std::filesystem::path out;            // the run directory to create
-  char vertical = 'z';                  // LAMMPS axis that points up: 'y' (2D runs) or 'z'
-  double discard = 0.0;                 // LAMMPS time the base starts to move [s]; frames before are left out
-  double origin = 0.0;                  // LAMMPS coordinate of the mean base position [m]
-  std::string units;                    // --units; empty: the units command of lammps_input
-  std::filesystem::path lammps_input;   // input script or log.lammps; empty: none
-  double time_step = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: ITEM: TIME or lammps_input
-  std::string stress_compute;           // compute stress/atom ID; empty: the only one in the dump
+  std::vector<std::string> dumps;      // files or '*' patterns (lammps_dump.hpp)
+  std::filesystem::path scene;         // the scene file (TOML)
+  std::vector<std::string> overrides;  // --set key=value
+  std::filesystem::path out;           // the run directory to create
+  char vertical = 'z';                 // LAMMPS axis that points up: 'y' (2D runs) or 'z'
+  double discard = 0.0;  // LAMMPS time the base starts to move [s]; frames before are left out
+  double origin = 0.0;   // LAMMPS coordinate of the mean base position [m]
+  std::string units;     // --units; empty: the units command of lammps_input
+  std::filesystem::path lammps_input;  // input script or log.lammps; empty: none
+  double time_step =
+      std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: ITEM: TIME or lammps_input
+  std::string stress_compute;  // compute stress/atom ID; empty: the only one in the dump
 };
 
 struct LammpsImportReport {
   std::filesystem::path out;
   std::vector<DumpFileInfo> files;
-  std::int64_t frames = 0;           // written to fields.csv
-  std::int64_t frames_discarded = 0; // before `discard`
+  std::int64_t frames = 0;            // written to fields.csv
+  std::int64_t frames_discarded = 0;  // before `discard`
   std::int64_t particles = 0;
-  double diameter = 0.0, density = 0.0;              // [m], [kg/m^3]
-  double settled_solid_fraction = std::numeric_limits<double>::quiet_NaN();  // NaN: no settled frame
-  double end_time = 0.0;             // of the last frame, fields' clock [s]
-  bool contact_stress = false;       // stress_zz_contact from a stress/atom compute (else NaN)
+  double diameter = 0.0, density = 0.0;  // [m], [kg/m^3]
+  double settled_solid_fraction =
+      std::numeric_limits<double>::quiet_NaN();  // NaN: no settled frame
+  double end_time = 0.0;                         // of the last frame, fields' clock [s]
+  bool contact_stress = false;  // stress_zz_contact from a stress/atom compute (else NaN)
   std::vector<std::string> warnings;
-  std::string summary_json;          // the summary.json written
+  std::string summary_json;  // the summary.json written
 };
 
 // Throws InputError (bad request, scene, units, dump: naming file, timestep, column or atom,

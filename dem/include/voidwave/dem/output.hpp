@@ -37,15 +37,18 @@ std::string energies_csv_header(const std::string& preamble = "");
 std::string energies_csv_row(const DemSystem& system);
 
 // `preamble`: comment lines first; `sampling`: when the rows were taken.
-std::string fields_csv_header(const std::string& preamble,
-                              std::string_view sampling = "every dem.field_interval after the settle phase");
+std::string fields_csv_header(
+    const std::string& preamble,
+    std::string_view sampling = "every dem.field_interval after the settle phase");
 // time [s] since the piston started; height [m] (slab centre above the mean piston position);
 // stresses [Pa], negative in compression.
 std::string fields_csv_row(std::int64_t step, double time, double height, double solid_fraction,
-                           double particle_velocity, double stress_zz_kinetic, double stress_zz_contact);
-std::string probes_csv_header(const std::string& preamble, std::string_view sampling = "every dem.field_interval");
-std::string probes_csv_row(std::int64_t step, double time, double probe_height, double solid_fraction,
-                           double particle_velocity);
+                           double particle_velocity, double stress_zz_kinetic,
+                           double stress_zz_contact);
+std::string probes_csv_header(const std::string& preamble,
+                              std::string_view sampling = "every dem.field_interval");
+std::string probes_csv_row(std::int64_t step, double time, double probe_height,
+                           double solid_fraction, double particle_velocity);
 
 // `title`: the first line (one line, without "atoms"). Positions to 17 digits (exact).
 std::string lammps_data(const DemSystem& system, const std::string& title);

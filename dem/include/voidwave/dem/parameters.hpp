@@ -56,10 +56,10 @@ struct PistonParameters {
 };
 
 struct IntegrationParameters {
-  double time_step = 0.0;                  // dt [s]; 0: t_c / steps_per_collision
-  double steps_per_collision = 50.0;       // N = t_c / dt [-] when time_step = 0
-  double gravity = kGravity;               // g [m/s²] (PHYSICS.md, shared), acting along −z; >= 0
-  double neighbour_skin = 1.0e-4;          // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
+  double time_step = 0.0;             // dt [s]; 0: t_c / steps_per_collision
+  double steps_per_collision = 50.0;  // N = t_c / dt [-] when time_step = 0
+  double gravity = kGravity;          // g [m/s²] (PHYSICS.md, shared), acting along −z; >= 0
+  double neighbour_skin = 1.0e-4;     // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
   double initial_overlap_tolerance = 0.0;  // overlap accepted at start [m] (a settled bed
                                            // read from a file overlaps by ~mg/k_n)
 };

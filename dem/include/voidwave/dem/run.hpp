@@ -20,8 +20,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <limits>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,11 +44,11 @@ using ProgressCallback = std::function<void(const RunProgress&)>;
 
 struct RunReport {
   bool restarted = false;
-  bool interrupted = false;                // SIGINT/SIGTERM (common/interrupt.hpp): stopped
-                                           // after a checkpoint at end_step; --restart
-                                           // continues bitwise
-  std::int64_t restart_step = 0;           // step of the checkpoint restarted from
-  SettleReport settle;                     // of the original run (kept in dem.ckpt.json)
+  bool interrupted = false;       // SIGINT/SIGTERM (common/interrupt.hpp): stopped
+                                  // after a checkpoint at end_step; --restart
+                                  // continues bitwise
+  std::int64_t restart_step = 0;  // step of the checkpoint restarted from
+  SettleReport settle;            // of the original run (kept in dem.ckpt.json)
   // The settled bed's interior solid fraction (coarse_grain.hpp settled_solid_fraction, in
   // the W-slab definition of the fields): the DEM's own packing, φ_max of its fits. NaN
   // without a settle phase (or in a run file written before 2026-12-17).
@@ -68,7 +68,7 @@ struct RunReport {
   // CFD-DEM (the scene has [fluid]).
   bool fluid = false;
   std::int64_t fluidize_steps = 0;
-  CouplingTimers timers;             // wall time split of this invocation [s]
+  CouplingTimers timers;  // wall time split of this invocation [s]
   std::int64_t fluid_steps = 0;
   int substeps = 0, fluid_cells_x = 0, fluid_cells_z = 0;
   double fluid_time_step = 0.0;

@@ -7,8 +7,8 @@
 #pragma once
 
 #include <filesystem>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "voidwave/common/scene.hpp"
 #include "voidwave/dem/coupling.hpp"
@@ -30,23 +30,23 @@ struct DemScene {
   RandomInsertionParameters insertion;
   std::filesystem::path initial_file;
   bool settle = true;
-  double settle_kinetic_energy = 1e-10;  // [J]
-  double settle_check_interval = 0.1;    // [s]
-  double settle_max_time = 3.0;          // [s]
-  double duration = 10.0;                // simulated time with the piston on [s]
-  double snapshot_interval = 0.1;        // [s]; 0: none
-  double statistics_interval = 1e-3;     // [s]; 0: none
-  double png_interval = 0.5;             // [s]; 0: none
-  double checkpoint_interval = 1.0;      // [s]; 0: only at the end
-  double field_interval = 0.01;          // fields.csv / probes.csv rows [s]; 0: none
-  double field_slab = 2.0e-3;            // slab height of fields.csv [m]
+  double settle_kinetic_energy = 1e-10;     // [J]
+  double settle_check_interval = 0.1;       // [s]
+  double settle_max_time = 3.0;             // [s]
+  double duration = 10.0;                   // simulated time with the piston on [s]
+  double snapshot_interval = 0.1;           // [s]; 0: none
+  double statistics_interval = 1e-3;        // [s]; 0: none
+  double png_interval = 0.5;                // [s]; 0: none
+  double checkpoint_interval = 1.0;         // [s]; 0: only at the end
+  double field_interval = 0.01;             // fields.csv / probes.csv rows [s]; 0: none
+  double field_slab = 2.0e-3;               // slab height of fields.csv [m]
   std::vector<double> probe_heights{0.05};  // probe band centres [m]
-  double probe_thickness = 5.0e-3;       // [m]
-  double slab_depth = 1.0e-3;            // W of the 2D bed (channel.depth, default d) [m]
+  double probe_thickness = 5.0e-3;          // [m]
+  double slab_depth = 1.0e-3;               // W of the 2D bed (channel.depth, default d) [m]
   // CFD-DEM (the scene has [fluid]): the fluid coupling of dem/coupling.hpp.
   bool fluid = false;
-  CouplingRequest coupling;              // fluid.*, W = slab_depth
-  double fluidize_time = 3.0;            // at U on the still base before the piston [s]
+  CouplingRequest coupling;    // fluid.*, W = slab_depth
+  double fluidize_time = 3.0;  // at U on the still base before the piston [s]
 };
 
 // Throws InputError unless the scene is a DEM scene ([dem] present); with [fluid] it is a

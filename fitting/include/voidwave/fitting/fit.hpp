@@ -56,11 +56,11 @@ struct SolverOptions {
   bool keep_at_iteration_limit = false;
   // Called after every Ceres iteration, for a progress display; empty: none.
   struct Iteration {
-    int number;         // 0: the starting point
-    double cost;        // half the sum of squared scaled residuals [-]
-    double step;        // norm of the parameter step of the iteration (0 at the start)
-    double seconds;     // wall time of the iteration [s]
-    bool step_taken;    // false: the trial step was rejected (the trust region shrinks)
+    int number;       // 0: the starting point
+    double cost;      // half the sum of squared scaled residuals [-]
+    double step;      // norm of the parameter step of the iteration (0 at the start)
+    double seconds;   // wall time of the iteration [s]
+    bool step_taken;  // false: the trial step was rejected (the trust region shrinks)
   };
   std::function<void(const Iteration&)> on_iteration = {};
   bool is_valid(std::string* error) const;
@@ -117,8 +117,8 @@ enum class ModelJacobian { central_differences, sensitivities };
 
 struct WaveformFitOptions {
   SolverOptions solver = kSolverFitTolerances;
-  double discard = 2.0;         // transient left out of the phase averages [s]
-  int phase_bins = 20;          // per forcing cycle
+  double discard = 2.0;  // transient left out of the phase averages [s]
+  int phase_bins = 20;   // per forcing cycle
   ModelJacobian jacobian = ModelJacobian::central_differences;
   // Central-difference step relative to each parameter [-]: of whole model runs
   // (central_differences), of the initial steady bed (sensitivities).
@@ -177,8 +177,9 @@ struct HyperbolicityScan {
 
 // The three fits (PHYSICS.md §6–§8), by their command-line names.
 enum class FitMethod { stress, response, waveform };
-inline constexpr FitMethod kFitMethods[] = {FitMethod::stress, FitMethod::response, FitMethod::waveform};
-std::string to_string(FitMethod m);                 // "stress", "response", "waveform"
+inline constexpr FitMethod kFitMethods[] = {FitMethod::stress, FitMethod::response,
+                                            FitMethod::waveform};
+std::string to_string(FitMethod m);  // "stress", "response", "waveform"
 // InputError "OPTION NAME: allowed stress, response, waveform" for any other name.
 FitMethod fit_method_from_name(const std::string& name, const std::string& option = "--method");
 
@@ -295,7 +296,8 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
 // parameter (its means; its errors mean nothing), from the model run's forward sensitivities.
 WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
                             const std::vector<double>& p, const std::vector<double>& times,
-                            const WaveformFitOptions& options, std::vector<WaveformData>* tangent = nullptr);
+                            const WaveformFitOptions& options,
+                            std::vector<WaveformData>* tangent = nullptr);
 // The sample times of a twofluid run of `run`: every output_interval from `discard` on.
 std::vector<double> output_times(const TwoFluidRun& run, double discard);
 FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamily& family,
@@ -309,7 +311,7 @@ namespace voidwave::fitting {
 
 // Where φ_max of the fitted closures comes from (RunFitOptions::packing).
 enum class PackingChoice { measured, scene };
-std::string to_string(PackingChoice p);                       // "measured", "scene"
+std::string to_string(PackingChoice p);                           // "measured", "scene"
 PackingChoice packing_choice_from_name(const std::string& name);  // InputError naming the choices
 
 struct RunFitOptions {

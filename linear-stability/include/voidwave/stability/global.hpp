@@ -16,8 +16,8 @@
 namespace voidwave {
 
 struct ForcedResponse {
-  double frequency;                 // f [Hz]
-  double amplitude;                 // A [m]
+  double frequency;                                     // f [Hz]
+  double amplitude;                                     // A [m]
   std::vector<std::complex<double>> solid_fraction;     // x_phi at cell centres
   std::vector<std::complex<double>> particle_velocity;  // x_v at faces (piston frame) [m/s]
 };

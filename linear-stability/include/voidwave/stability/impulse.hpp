@@ -44,10 +44,12 @@ UniformBed with_pressure_slope(UniformBed bed, double pressure_slope);
 // sigma(v) = Im(omega - v k) at the saddle of omega(k) - v k, dw/dk(k*) = v (Huerre &
 // Monkewitz 1990, §3): the packet is where sigma > 0, between the edge rays sigma = 0.
 struct RaySaddle {
-  double velocity;  // v [m/s]
+  double velocity;     // v [m/s]
   complex frequency;   // omega(k*) [rad/s]
   complex wavenumber;  // k* [1/m]
-  double growth_rate() const { return (frequency - velocity * wavenumber).imag(); }  // sigma(v) [1/s]
+  double growth_rate() const {
+    return (frequency - velocity * wavenumber).imag();
+  }  // sigma(v) [1/s]
 };
 // The saddle of ray v by Newton on (D) = 0, dD/dk + v dD/domega = 0 from `start` (a saddle
 // of a nearby ray). NumericalError when Newton does not converge.

@@ -4,7 +4,8 @@
 //   rho1 w^2 + rho2'(w - u0 k)^2 - P' k^2 + i(mu_p/phi0) k^2 w + i(m drho g/U)(w - c_k k) = 0,
 // divided by rho_T = rho1 + rho2':
 //   w^2 - 2a w k + b k^2 + i nu k^2 w + (i/tau)(w - c_k k) = 0,
-//   a = rho2' u0/rho_T, b = (rho2' u0^2 - P')/rho_T, nu = mu_p/(phi0 rho_T), tau = rho_T U/(m drho g).
+//   a = rho2' u0/rho_T, b = (rho2' u0^2 - P')/rho_T, nu = mu_p/(phi0 rho_T), tau = rho_T U/(m drho
+//   g).
 // Temporal problem: k real, quadratic in w; spatial: w real, quadratic in k.
 #include <array>
 #include <complex>
@@ -27,10 +28,10 @@ struct UniformBed {
   double kinematic_wave_speed;   // c_k [m/s]
   double slip_exponent;          // m [-]
   double rho1;                   // rho_p + C rho_f/(1-phi0) [kg/m^3]
-  double rho2;                   // rho2' = rho_f (1 + C/(1-phi0)) phi0/(1-phi0), 0 without fluid inertia
-  double pressure_slope;         // P' = P_p'(phi0) [Pa]
-  double particle_viscosity;     // mu_p(phi0) [Pa s]
-  double density_difference;     // rho_p - rho_f [kg/m^3]
+  double rho2;            // rho2' = rho_f (1 + C/(1-phi0)) phi0/(1-phi0), 0 without fluid inertia
+  double pressure_slope;  // P' = P_p'(phi0) [Pa]
+  double particle_viscosity;  // mu_p(phi0) [Pa s]
+  double density_difference;  // rho_p - rho_f [kg/m^3]
 
   double rho_total() const { return rho1 + rho2; }
 };
@@ -72,9 +73,9 @@ class LocalDispersion {
   double nu() const { return nu_; }    // nu_T [m^2/s]
   double tau() const { return tau_; }  // tau_T [s]
 
-  complex residual(complex omega, complex k) const;          // left side of (D)/rho_T
-  std::array<complex, 2> frequencies(complex k) const;       // omega(k), larger Im first
-  std::array<complex, 2> wavenumbers(complex omega) const;   // k(omega), larger Im first
+  complex residual(complex omega, complex k) const;         // left side of (D)/rho_T
+  std::array<complex, 2> frequencies(complex k) const;      // omega(k), larger Im first
+  std::array<complex, 2> wavenumbers(complex omega) const;  // k(omega), larger Im first
 
   // Hyperbolicity of the inviscid model: a^2 - b >= 0, i.e. P' >= rho1 rho2' u0^2 / rho_T.
   double hyperbolicity_threshold() const;  // [Pa]

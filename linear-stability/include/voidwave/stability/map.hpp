@@ -15,8 +15,8 @@ class Scene;
 struct LocalInputs {
   Suspension suspension;
   Closures closures;
-  double superficial_velocity;  // U [m/s]
-  double forcing_frequency;     // f [Hz]; NaN when the scene has no [base]
+  double superficial_velocity;            // U [m/s]
+  double forcing_frequency;               // f [Hz]; NaN when the scene has no [base]
   bool derived_richardson_zaki_exponent;  // n from the correlation, recomputed per point
 };
 LocalInputs local_inputs_from_scene(const Scene& scene);
@@ -39,13 +39,13 @@ inline constexpr int kNoUniformState = 4;
 
 struct MapPoint {
   double x, y;
-  int classification;            // Classification as int, or kNoUniformState
-  double solid_fraction;         // phi0
-  double wavenumber;             // Re k+ at the forcing frequency [1/m]
-  double spatial_growth_rate;    // -Im k+ [1/m]
-  double phase_speed;            // omega / Re k+ [m/s]
-  double absolute_growth_rate;   // Im omega0 [1/s]
-  double wallis_margin;          // (P'_Wallis - P') / P'_Wallis [-]: > 0 long waves unstable
+  int classification;           // Classification as int, or kNoUniformState
+  double solid_fraction;        // phi0
+  double wavenumber;            // Re k+ at the forcing frequency [1/m]
+  double spatial_growth_rate;   // -Im k+ [1/m]
+  double phase_speed;           // omega / Re k+ [m/s]
+  double absolute_growth_rate;  // Im omega0 [1/s]
+  double wallis_margin;         // (P'_Wallis - P') / P'_Wallis [-]: > 0 long waves unstable
 };
 
 MapPoint evaluate_map_point(LocalInputs inputs, const MapAxis& x, int i, const MapAxis& y, int j);

@@ -1,10 +1,9 @@
 #pragma once
 // The typed results of `voidwave stability` (local, PHYSICS.md §6) and the forced-response
 // table of `voidwave stability global`: what the command prints, writes and returns as JSON.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "voidwave/stability/global.hpp"
 #include "voidwave/stability/local.hpp"
@@ -24,8 +23,8 @@ struct ForcedWavenumber {
 
 struct LocalStability {
   UniformBed bed;
-  double terminal_velocity;  // Di Felice V_t [m/s]
-  double nu, tau;            // the coefficients of (D) [m^2/s], [s]
+  double terminal_velocity;                                  // Di Felice V_t [m/s]
+  double nu, tau;                                            // the coefficients of (D) [m^2/s], [s]
   double dynamic_wave_speed_plus, dynamic_wave_speed_minus;  // c+, c- [m/s]
   double wallis_threshold, hyperbolicity_threshold;          // on P' [Pa]
   GrowthMaximum max_growth;

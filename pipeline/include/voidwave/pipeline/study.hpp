@@ -55,7 +55,7 @@ struct StudyRequest {
   // amplitude of the seed bed's ladder whose response scales with A (results/loop/README.md,
   // "Where is the linear regime?"). Also the limit by which the report calls a case linear.
   double linear_swing = std::numbers::pi / 15.0;
-  bool json = false;         // the summary as JSON on OUT (else a short text summary)
+  bool json = false;  // the summary as JSON on OUT (else a short text summary)
 };
 
 // Runs (or continues) the study; the exit code (0 done, 2 bad input, 3 numerical failure,

@@ -3,11 +3,11 @@
 // particle pressure P_p(phi), particle viscosity mu_p(phi). The only physics shared by
 // twofluid, linear-stability and fitting; everything is templated on the scalar type so
 // that ceres::Jet differentiates it (STYLE.md habit 1). SI units.
+#include <ceres/jet.h>
+
 #include <cmath>
 #include <utility>
 #include <variant>
-
-#include <ceres/jet.h>
 
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/properties.hpp"
@@ -28,9 +28,13 @@ template <class S = double>
 struct BasicLinearPressure final {
   S slope;  // P' [Pa]
   template <class T>
-  ClosureValue<S, T> operator()(const T& phi) const { return slope * phi; }
+  ClosureValue<S, T> operator()(const T& phi) const {
+    return slope * phi;
+  }
   template <class T>
-  ClosureValue<S, T> derivative(const T&) const { return ClosureValue<S, T>(slope); }
+  ClosureValue<S, T> derivative(const T&) const {
+    return ClosureValue<S, T>(slope);
+  }
 };
 
 // P_p = scale phi (1 - phi/phi_max)^exponent: a fluctuation ("kinetic") pressure that
@@ -61,7 +65,9 @@ struct BasicContactPressure final {
   S contact_scale;  // [Pa]
   S packing;        // phi_max [-]
   template <class T>
-  ClosureValue<S, T> operator()(const T& phi) const { return contact_scale * phi / (packing - phi); }
+  ClosureValue<S, T> operator()(const T& phi) const {
+    return contact_scale * phi / (packing - phi);
+  }
   template <class T>
   ClosureValue<S, T> derivative(const T& phi) const {
     const ClosureValue<S, T> gap = packing - phi;
@@ -75,9 +81,13 @@ struct BasicKineticContactPressure final {
   BasicKineticPressure<S> kinetic;
   BasicContactPressure<S> contact;
   template <class T>
-  ClosureValue<S, T> operator()(const T& phi) const { return kinetic(phi) + contact(phi); }
+  ClosureValue<S, T> operator()(const T& phi) const {
+    return kinetic(phi) + contact(phi);
+  }
   template <class T>
-  ClosureValue<S, T> derivative(const T& phi) const { return kinetic.derivative(phi) + contact.derivative(phi); }
+  ClosureValue<S, T> derivative(const T& phi) const {
+    return kinetic.derivative(phi) + contact.derivative(phi);
+  }
 };
 
 using LinearPressure = BasicLinearPressure<>;
@@ -93,9 +103,13 @@ template <class S = double>
 struct BasicConstantViscosity final {
   S value;  // [Pa s]
   template <class T>
-  ClosureValue<S, T> operator()(const T&) const { return ClosureValue<S, T>(value); }
+  ClosureValue<S, T> operator()(const T&) const {
+    return ClosureValue<S, T>(value);
+  }
   template <class T>
-  ClosureValue<S, T> derivative(const T&) const { return ClosureValue<S, T>(0.0); }
+  ClosureValue<S, T> derivative(const T&) const {
+    return ClosureValue<S, T>(0.0);
+  }
 };
 
 // mu_p = value (1 - phi/phi_max)^-exponent (exponent 2: Quemada 1977).
@@ -126,8 +140,8 @@ struct Closures {
   DragLaw drag = DiFeliceDrag{};
   ParticlePressure particle_pressure = LinearPressure{3.0};
   ParticleViscosity particle_viscosity = ConstantViscosity{1.0};
-  double added_mass = 0.0;     // C [-]
-  bool fluid_inertia = true;   // false: rho_2' = 0 (PHYSICS.md §6)
+  double added_mass = 0.0;         // C [-]
+  bool fluid_inertia = true;       // false: rho_2' = 0 (PHYSICS.md §6)
   double packing_fraction = 0.64;  // phi_max [-]
 
   template <class T>

@@ -124,7 +124,7 @@ class TwoFluidColumn {
  private:
   ColumnParameters p_;
   double h_;
-  int radius_;  // stencil radius in cells of one row of the Jacobian
+  int radius_;               // stencil radius in cells of one row of the Jacobian
   std::vector<int> colour_;  // per unknown
   int colours_;              // Jet components needed: 2 per cell colour
   std::vector<int> col_ptr_, row_idx_;

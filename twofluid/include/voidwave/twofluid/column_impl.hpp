@@ -10,18 +10,20 @@ namespace voidwave {
 namespace detail {
 inline double value_of(double x) { return x; }
 template <class T, int N>
-double value_of(const ceres::Jet<T, N>& x) { return x.a; }
+double value_of(const ceres::Jet<T, N>& x) {
+  return x.a;
+}
 inline int wrap(int i, int n) { return ((i % n) + n) % n; }
 }  // namespace detail
 
 // Point values at one face that the momentum equation needs.
 template <class T>
 struct FaceState {
-  T phi, phi_z;          // solid fraction and its gradient [-], [1/m]
-  T phi_drag;            // solid fraction at which drag is evaluated (see rhs) [-]
-  T v, v_z, v_zz;        // particle velocity and derivatives [m/s], [1/s], [1/(m s)]
-  T u, u_z;              // fluid velocity and gradient [m/s], [1/s]
-  T phi_t;               // d phi/dt [1/s]
+  T phi, phi_z;    // solid fraction and its gradient [-], [1/m]
+  T phi_drag;      // solid fraction at which drag is evaluated (see rhs) [-]
+  T v, v_z, v_zz;  // particle velocity and derivatives [m/s], [1/s], [1/(m s)]
+  T u, u_z;        // fluid velocity and gradient [m/s], [1/s]
+  T phi_t;         // d phi/dt [1/s]
 };
 
 // d_t v of PHYSICS.md §5 at one point (see column.hpp for the equation), restricted to
@@ -107,7 +109,8 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
   };
   auto d2 = [&](const T* f, int i) -> T {
     if (fourth)
-      return (-f[i - 2] + 16.0 * f[i - 1] - 30.0 * f[i] + 16.0 * f[i + 1] - f[i + 2]) / (12.0 * h * h);
+      return (-f[i - 2] + 16.0 * f[i - 1] - 30.0 * f[i] + 16.0 * f[i + 1] - f[i + 2]) /
+             (12.0 * h * h);
     return (f[i + 1] - 2.0 * f[i] + f[i - 1]) / (h * h);
   };
 
@@ -139,7 +142,8 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
         // The limited face value lies in [0, 2 phi_upwind] in exact arithmetic; rounding can
         // leave it at -1e-138 beside an empty cell, an outflow from phi = 0 that no step of
         // the phi >= 0 constraint can accept (ARK_CONSTR_FAIL, found by tests/stress).
-        const T face = V[i] >= 0.0 ? P[i] + 0.5 * van_leer_slope(i) : P[i + 1] - 0.5 * van_leer_slope(i + 1);
+        const T face =
+            V[i] >= 0.0 ? P[i] + 0.5 * van_leer_slope(i) : P[i + 1] - 0.5 * van_leer_slope(i + 1);
         return (face > 0.0 ? face : T(0.0)) * V[i];
       }
       return at_face(P, i) * V[i];

@@ -1,10 +1,11 @@
 #pragma once
 // Time integration of TwoFluidColumn with SUNDIALS (SUNDIALS examples are the model):
 // CVODE BDF (from the CVODES library, which can also carry forward sensitivities) with the
-// KLU sparse direct solver and the exact (automatic-differentiation) Jacobian; ARKODE ARKStep IMEX (transport explicit, drag/buoyancy/viscosity implicit);
-// ARKODE ERKStep (explicit, for comparison). SUNDIALS objects live in RAII wrappers; C++
-// exceptions never cross the C boundary: callbacks catch them, return -1, and the
-// integrator rethrows after the SUNDIALS call. Every SUNDIALS call is checked.
+// KLU sparse direct solver and the exact (automatic-differentiation) Jacobian; ARKODE ARKStep IMEX
+// (transport explicit, drag/buoyancy/viscosity implicit); ARKODE ERKStep (explicit, for
+// comparison). SUNDIALS objects live in RAII wrappers; C++ exceptions never cross the C boundary:
+// callbacks catch them, return -1, and the integrator rethrows after the SUNDIALS call. Every
+// SUNDIALS call is checked.
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,8 +30,8 @@ struct IntegratorOptions {
   // started as a step) needs ~1e-12 s at tight tolerances. Steps below 1e-14 s mean the
   // solution is heading for an unphysical state (phi -> phi_max) rather than resolving physics.
   double min_step = 1e-14;
-  double fixed_step = 0.0;           // ARKODE only: > 0 fixes the step [s] (order studies)
-  int arkode_order = 0;              // ARKODE method order; 0: SUNDIALS default
+  double fixed_step = 0.0;  // ARKODE only: > 0 fixes the step [s] (order studies)
+  int arkode_order = 0;     // ARKODE method order; 0: SUNDIALS default
   // true: every right-hand side evaluation polls interrupted() (common/interrupt.hpp) and
   // advance_to throws IntegrationInterrupted at the first after a signal, so that a run
   // stops within one evaluation however long its output interval (run_twofluid).
@@ -46,8 +47,7 @@ class IntegrationInterrupted : public std::runtime_error {
 
 struct IntegratorStats {
   long steps = 0, rhs_evaluations = 0, implicit_rhs_evaluations = 0, jacobian_evaluations = 0,
-       linear_setups = 0, nonlinear_iterations = 0, nonlinear_failures = 0,
-       error_test_failures = 0;
+       linear_setups = 0, nonlinear_iterations = 0, nonlinear_failures = 0, error_test_failures = 0;
 };
 
 // Forward sensitivities s_i = dy/dp_i of a cvode-bdf run with respect to n model parameters
@@ -71,7 +71,8 @@ struct SensitivityProblem {
 class ColumnIntegrator {
  public:
   ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0, double t0,
-                   const IntegratorOptions& options, const SensitivityProblem* sensitivities = nullptr);
+                   const IntegratorOptions& options,
+                   const SensitivityProblem* sensitivities = nullptr);
   ~ColumnIntegrator();
   ColumnIntegrator(const ColumnIntegrator&) = delete;
   ColumnIntegrator& operator=(const ColumnIntegrator&) = delete;

@@ -48,13 +48,13 @@ class Scene;
 struct TwoFluidRun {
   ColumnParameters column;
   IntegratorOptions integrator;
-  double end_time = 10.0;          // [s]
-  double output_interval = 0.01;   // [s]
-  double checkpoint_interval = 1.0;  // [s], a whole number of output intervals; 0: none
+  double end_time = 10.0;                   // [s]
+  double output_interval = 0.01;            // [s]
+  double checkpoint_interval = 1.0;         // [s], a whole number of output intervals; 0: none
   std::vector<double> probe_heights{0.05};  // [m], lab frame
-  double initial_amplitude = 0.0;  // periodic cosine perturbation [-]
+  double initial_amplitude = 0.0;           // periodic cosine perturbation [-]
   int initial_mode = 1;
-  double solid_height = 0.0;       // piston: particle volume per cross-section [m]
+  double solid_height = 0.0;            // piston: particle volume per cross-section [m]
   double uniform_solid_fraction = 0.0;  // phi0 at U
   std::string source = "twofluid";      // the scene's name, for messages
 };
@@ -68,8 +68,8 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene);
 // |J|) at the initial state. Throws InputError, naming `source`, the key and the allowed
 // range, above the bound; called by twofluid_run_from_scene (fixed_step.cpp).
 inline constexpr double kExplicitStabilityLimit = 2.0;
-double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y,
-                         RhsPart part, int* row = nullptr);  // row: where the largest sum is
+double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y, RhsPart part,
+                         int* row = nullptr);  // row: where the largest sum is
 void require_stable_fixed_step(const TwoFluidRun& run, const std::string& source);
 // Any method: the same radius must stay below 1 / integrator.min_step. Above it the model
 // has dynamics faster than the smallest step the integrator may take, and the start from a
@@ -113,13 +113,13 @@ struct TwoFluidResult {
   double particle_volume_drift = 0.0;  // relative
   int outputs = 0;
   std::vector<double> final_state;
-  double end_time = 0.0;       // time reached [s] (< run.end_time when interrupted)
-  bool interrupted = false;    // stopped by SIGINT/SIGTERM (common/interrupt.hpp)
-  int checkpoints = 0;         // written by this process
+  double end_time = 0.0;             // time reached [s] (< run.end_time when interrupted)
+  bool interrupted = false;          // stopped by SIGINT/SIGTERM (common/interrupt.hpp)
+  int checkpoints = 0;               // written by this process
   std::filesystem::path checkpoint;  // the last one written (empty: none)
   bool restarted = false;
-  double restart_time = 0.0;         // [s]
-  bool restart_scheduled = true;     // false: from an interrupt checkpoint (not bitwise)
+  double restart_time = 0.0;      // [s]
+  bool restart_scheduled = true;  // false: from an interrupt checkpoint (not bitwise)
 };
 
 struct TwoFluidFiles {
