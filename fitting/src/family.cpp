@@ -3,29 +3,32 @@
 #include <iomanip>
 #include <sstream>
 
+#include "voidwave/common/enum_names.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 
 namespace voidwave::fitting {
 
+namespace {
+constexpr EnumNames<PressureModel, 4> kPressureNames{
+    {{PressureModel::linear, "linear"},
+     {PressureModel::contact, "contact"},
+     {PressureModel::kinetic, "kinetic"},
+     {PressureModel::kinetic_contact, "kinetic-contact"}}};
+constexpr EnumNames<ViscosityModel, 2> kViscosityNames{
+    {{ViscosityModel::constant, "constant"}, {ViscosityModel::divergent, "divergent"}}};
+}  // namespace
+
 ClosureFamily::ClosureFamily(const std::string& p, const std::string& v, double packing)
     : packing_(packing) {
-  if (p == "linear")
-    pressure_ = PressureModel::linear;
-  else if (p == "contact")
-    pressure_ = PressureModel::contact;
-  else if (p == "kinetic")
-    pressure_ = PressureModel::kinetic;
-  else if (p == "kinetic-contact")
-    pressure_ = PressureModel::kinetic_contact;
+  if (const auto m = value_of(kPressureNames, p))
+    pressure_ = *m;
   else
     throw InputError("closures.particle_pressure.model = \"" + p +
                      "\" is not a fit family: choose one of \"linear\", \"contact\", \"kinetic\", "
                      "\"kinetic-contact\"");
-  if (v == "constant")
-    viscosity_ = ViscosityModel::constant;
-  else if (v == "divergent")
-    viscosity_ = ViscosityModel::divergent;
+  if (const auto m = value_of(kViscosityNames, v))
+    viscosity_ = *m;
   else
     throw InputError("closures.particle_viscosity.model = \"" + v +
                      "\" is not a fit family: choose one of \"constant\", \"divergent\"");
@@ -43,21 +46,11 @@ ClosureFamily ClosureFamily::from_scene(const Scene& scene) {
 }
 
 std::string ClosureFamily::pressure_name() const {
-  switch (pressure_) {
-    case PressureModel::linear:
-      return "linear";
-    case PressureModel::contact:
-      return "contact";
-    case PressureModel::kinetic:
-      return "kinetic";
-    case PressureModel::kinetic_contact:
-      return "kinetic-contact";
-  }
-  return "?";
+  return std::string(name_of(kPressureNames, pressure_));
 }
 
 std::string ClosureFamily::viscosity_name() const {
-  return viscosity_ == ViscosityModel::constant ? "constant" : "divergent";
+  return std::string(name_of(kViscosityNames, viscosity_));
 }
 
 int ClosureFamily::pressure_parameters() const {

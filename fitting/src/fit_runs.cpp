@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "voidwave/common/enum_names.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/fitting/fit.hpp"
 
@@ -26,31 +27,25 @@ double measured_packing(const RunDirectory& run) {
 
 }  // namespace
 
-std::string to_string(FitMethod m) {
-  switch (m) {
-    case FitMethod::stress:
-      return "stress";
-    case FitMethod::response:
-      return "response";
-    case FitMethod::waveform:
-      return "waveform";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<FitMethod, 3> kFitMethodNames{{{FitMethod::stress, "stress"},
+                                                   {FitMethod::response, "response"},
+                                                   {FitMethod::waveform, "waveform"}}};
+constexpr EnumNames<PackingChoice, 2> kPackingChoiceNames{
+    {{PackingChoice::measured, "measured"}, {PackingChoice::scene, "scene"}}};
+}  // namespace
+
+std::string to_string(FitMethod m) { return std::string(name_of(kFitMethodNames, m)); }
 
 FitMethod fit_method_from_name(const std::string& name, const std::string& option) {
-  for (FitMethod m : kFitMethods)
-    if (to_string(m) == name) return m;
+  if (const auto m = value_of(kFitMethodNames, name)) return *m;
   throw InputError(option + " " + name + ": allowed stress, response, waveform");
 }
 
-std::string to_string(PackingChoice p) {
-  return p == PackingChoice::measured ? "measured" : "scene";
-}
+std::string to_string(PackingChoice p) { return std::string(name_of(kPackingChoiceNames, p)); }
 
 PackingChoice packing_choice_from_name(const std::string& name) {
-  for (PackingChoice p : {PackingChoice::measured, PackingChoice::scene})
-    if (to_string(p) == name) return p;
+  if (const auto p = value_of(kPackingChoiceNames, name)) return *p;
   throw InputError("--packing " + name + ": allowed measured, scene");
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "voidwave/common/enum_names.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
 
@@ -105,19 +106,15 @@ std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c
   return r;
 }
 
-std::string_view to_string(Classification c) {
-  switch (c) {
-    case Classification::stable:
-      return "stable";
-    case Classification::convective:
-      return "convective";
-    case Classification::absolute:
-      return "absolute";
-    case Classification::ill_posed:
-      return "ill-posed";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<Classification, 4> kClassificationNames{
+    {{Classification::stable, "stable"},
+     {Classification::convective, "convective"},
+     {Classification::absolute, "absolute"},
+     {Classification::ill_posed, "ill-posed"}}};
+}  // namespace
+
+std::string_view to_string(Classification c) { return name_of(kClassificationNames, c); }
 
 UniformBed uniform_bed(const Suspension& s, const Closures& c, double U) {
   UniformBed bed{};

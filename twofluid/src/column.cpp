@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "voidwave/common/enum_names.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 
@@ -13,24 +14,17 @@ constexpr int kMaxColours = 32;
 using JacobianJet = ceres::Jet<double, kMaxColours>;
 }  // namespace
 
+namespace {
+constexpr EnumNames<Scheme, 3> kSchemeNames{
+    {{Scheme::muscl, "muscl"}, {Scheme::central2, "central2"}, {Scheme::central4, "central4"}}};
+}  // namespace
+
 Scheme scheme_from_name(std::string_view name) {
-  if (name == "muscl") return Scheme::muscl;
-  if (name == "central2") return Scheme::central2;
-  if (name == "central4") return Scheme::central4;
+  if (const auto s = value_of(kSchemeNames, name)) return *s;
   throw InputError("unknown scheme '" + std::string(name) + "'");
 }
 
-std::string_view to_string(Scheme s) {
-  switch (s) {
-    case Scheme::muscl:
-      return "muscl";
-    case Scheme::central2:
-      return "central2";
-    case Scheme::central4:
-      return "central4";
-  }
-  return "?";
-}
+std::string_view to_string(Scheme s) { return name_of(kSchemeNames, s); }
 
 std::vector<int> band_colouring(int cells, int conflict_distance, bool periodic) {
   const int n = cells, span = conflict_distance + 1;  // any `span` consecutive cells conflict

@@ -14,6 +14,7 @@
 #include <limits>
 #include <sstream>
 
+#include "voidwave/common/enum_names.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
 
@@ -24,24 +25,18 @@ namespace voidwave {
 // tests/stress: ARK-IMEX and ERK runs stopped with flag -19, ARK_CONSTR_FAIL).
 constexpr int kMaxConstraintFails = 50;
 
+namespace {
+constexpr EnumNames<TimeMethod, 3> kTimeMethodNames{{{TimeMethod::cvode_bdf, "cvode-bdf"},
+                                                     {TimeMethod::arkode_imex, "arkode-imex"},
+                                                     {TimeMethod::arkode_erk, "arkode-erk"}}};
+}  // namespace
+
 TimeMethod time_method_from_name(std::string_view name) {
-  if (name == "cvode-bdf") return TimeMethod::cvode_bdf;
-  if (name == "arkode-imex") return TimeMethod::arkode_imex;
-  if (name == "arkode-erk") return TimeMethod::arkode_erk;
+  if (const auto m = value_of(kTimeMethodNames, name)) return *m;
   throw InputError("unknown time method '" + std::string(name) + "'");
 }
 
-std::string_view to_string(TimeMethod m) {
-  switch (m) {
-    case TimeMethod::cvode_bdf:
-      return "cvode-bdf";
-    case TimeMethod::arkode_imex:
-      return "arkode-imex";
-    case TimeMethod::arkode_erk:
-      return "arkode-erk";
-  }
-  return "?";
-}
+std::string_view to_string(TimeMethod m) { return name_of(kTimeMethodNames, m); }
 
 struct ColumnIntegrator::Impl {
   const TwoFluidColumn& column;
