@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -87,37 +86,7 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
     return 0;
   }
 
-  const UniformBed& bed = r.bed;
-  out << "voidwave stability: " << scene.source() << "\n\n"
-      << "uniform state (PHYSICS.md §3, §6)\n"
-      << "  terminal velocity V_t        " << fmt(r.terminal_velocity) << " m/s\n"
-      << "  solid fraction phi0          " << fmt(bed.solid_fraction) << "\n"
-      << "  interstitial velocity u0     " << fmt(bed.interstitial_velocity) << " m/s\n"
-      << "  kinematic wave speed c_k     " << fmt(bed.kinematic_wave_speed) << " m/s\n"
-      << "  slip exponent m              " << fmt(bed.slip_exponent) << "\n"
-      << "  P'(phi0), mu_p(phi0)         " << fmt(bed.pressure_slope) << " Pa, "
-      << fmt(bed.particle_viscosity) << " Pa s\n"
-      << "waves\n"
-      << "  dynamic wave speeds c+, c-   " << fmt(r.dynamic_wave_speed_plus) << ", "
-      << fmt(r.dynamic_wave_speed_minus) << " m/s\n"
-      << "  Wallis threshold on P'       " << fmt(r.wallis_threshold)
-      << " Pa (long waves unstable below)\n"
-      << "  hyperbolicity threshold      " << fmt(r.hyperbolicity_threshold)
-      << " Pa (ill-posed below)\n"
-      << "  neutral wavenumber k_c       " << fmt(r.neutral_wavenumber) << " 1/m\n"
-      << "  max temporal growth          " << fmt(r.max_growth.rate)
-      << " 1/s at k = " << fmt(r.max_growth.wavenumber) << " 1/m\n"
-      << "  absolute frequency omega0    " << fmt(r.absolute.frequency.real()) << " + "
-      << fmt(r.absolute.frequency.imag()) << " i rad/s\n"
-      << "  classification               " << to_string(r.classification) << "\n";
-  if (!r.forcing.empty()) {
-    out << "forced response, downstream branch k+ (Briggs–Bers)\n"
-        << "  f [Hz]      Re k+ [1/m]   -Im k+ [1/m]   phase speed [m/s]\n";
-    for (const ForcedWavenumber& f : r.forcing)
-      out << "  " << std::setw(10) << fmt(f.frequency) << "  " << std::setw(12) << fmt(f.wavenumber)
-          << "  " << std::setw(13) << fmt(f.spatial_growth_rate) << "  " << std::setw(12)
-          << fmt(f.phase_speed) << (f.pinched ? "  (pinched: absolute)" : "") << "\n";
-  }
+  out << text_report(r, scene.source());
   return 0;
 }
 
@@ -175,66 +144,26 @@ int stability_map(const SceneOptions& o, const std::string& xs, const std::strin
 int stability_global(const SceneOptions& o, const std::vector<double>& frequencies_arg,
                      int mode_count, std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
-  TwoFluidRun run = twofluid_run_from_scene(scene);
-  if (run.column.boundary != Boundary::piston)
-    throw InputError(
-        scene.source() +
-        ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
-  const LocalDispersion local(
-      uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
-  require_well_posed(local, scene.source());
+  const TwoFluidRun run = twofluid_run_from_scene(scene);
   std::vector<double> frequencies = frequencies_arg;
   const double amplitude = scene.has_section("base") ? scene.number("base.amplitude") : 0.0;
   if (frequencies.empty() && scene.has_section("base"))
     frequencies.push_back(scene.number("base.frequency"));
-  err << "stability global: base state of the unforced bed (" << run.column.cells << " cells, "
-      << to_string(run.column.scheme) << ") by time integration of the twofluid model...\n";
-  const GlobalAnalysis g(run.column, run.uniform_solid_fraction, run.solid_height, run.integrator);
-  err << "  base state residual max |dv/dt| = " << fmt(g.base_residual(), 3) << " m/s^2\n";
-  nlohmann::json modes = nlohmann::json::array();
-  if (mode_count > 0) {
-    err << "  eigenvalues of the " << g.column().size() << " x " << g.column().size()
-        << " global operator...\n";
-    for (const GlobalMode& m : g.leading_modes(mode_count))
-      modes.push_back({{"frequency_re", m.frequency.real()},
-                       {"growth_rate", m.frequency.imag()},
-                       {"bed_fraction", m.bed_fraction}});
-  }
+  const GlobalStability g =
+      global_stability(run, frequencies, amplitude, mode_count, scene.source(),
+                       "scene " + scene.source() + " (hash " + scene.hash() + ")", err);
   const std::filesystem::path dir =
       o.out_dir.empty() ? std::filesystem::path("global-out") : std::filesystem::path(o.out_dir);
-  nlohmann::json forced = nlohmann::json::array();
-  for (double f : frequencies) {
-    if (!(f > 0.0))
-      throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
-    const ForcedResponse r = g.forced_response(amplitude > 0.0 ? amplitude : 1.0, f);
-    const std::string csv =
-        forced_response_csv(g, r, f, "scene " + scene.source() + " (hash " + scene.hash() + ")");
-    const std::string name = "forced-" + fmt(f, 4) + "Hz.csv";
-    write_file_atomically(dir / name, csv);
-    const SpatialMode k = local.downstream_wavenumber(2.0 * std::numbers::pi * f);
-    forced.push_back({{"frequency", f},
-                      {"amplitude", r.amplitude},
-                      {"csv", (dir / name).string()},
-                      {"local_spatial_growth_rate", k.spatial_growth_rate()},
-                      {"local_wavenumber", k.wavenumber.real()}});
-  }
-  nlohmann::json j{{"base_residual", g.base_residual()}, {"modes", modes}, {"forced", forced}};
+  for (const GlobalForcing& f : g.forcing)
+    write_file_atomically(dir / forced_response_file_name(f.frequency), f.csv);
+  nlohmann::json j = to_json(g, dir);
   add_scene_keys(j, "stability global", scene);
   write_file_atomically(dir / "global.json", j.dump(2) + "\n");
   if (o.json) {
     out << j.dump(2) << "\n";
     return 0;
   }
-  out << "voidwave stability global: " << scene.source() << "\n";
-  if (!modes.empty()) {
-    out << "least stable global modes (omega = Re + i growth)\n";
-    for (const auto& m : modes)
-      out << "  " << std::setw(12) << fmt(m["frequency_re"]) << " rad/s   growth " << std::setw(12)
-          << fmt(m["growth_rate"]) << " 1/s   in bed " << fmt(m["bed_fraction"], 3) << "\n";
-  }
-  for (const auto& f : forced)
-    out << "forced response at " << fmt(f["frequency"]) << " Hz: " << f["csv"].get<std::string>()
-        << " (local branch: -Im k+ = " << fmt(f["local_spatial_growth_rate"]) << " 1/m)\n";
+  out << text_report(g, scene.source(), dir);
   return 0;
 }
 

@@ -94,4 +94,107 @@ std::string forced_response_csv(const GlobalAnalysis& g, const ForcedResponse& r
   return csv.str();
 }
 
+GlobalStability global_stability(const TwoFluidRun& run, const std::vector<double>& frequencies,
+                                 double amplitude, int mode_count, const std::string& source,
+                                 const std::string& provenance, std::ostream& log) {
+  if (run.column.boundary != Boundary::piston)
+    throw InputError(
+        source +
+        ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
+  const LocalDispersion local(
+      uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
+  require_well_posed(local, source);
+  log << "stability global: base state of the unforced bed (" << run.column.cells << " cells, "
+      << to_string(run.column.scheme) << ") by time integration of the twofluid model...\n";
+  const GlobalAnalysis g(run.column, run.uniform_solid_fraction, run.solid_height, run.integrator);
+  log << "  base state residual max |dv/dt| = " << fmt(g.base_residual(), 3) << " m/s^2\n";
+  GlobalStability s{g.base_residual(), {}, {}};
+  if (mode_count > 0) {
+    log << "  eigenvalues of the " << g.column().size() << " x " << g.column().size()
+        << " global operator...\n";
+    s.modes = g.leading_modes(mode_count);
+  }
+  for (double f : frequencies) {
+    if (!(f > 0.0))
+      throw InputError("--frequencies: " + fmt(f) + " Hz is out of range: allowed (0, inf)");
+    const ForcedResponse r = g.forced_response(amplitude > 0.0 ? amplitude : 1.0, f);
+    s.forcing.push_back({f, r.amplitude, forced_response_csv(g, r, f, provenance),
+                         local.downstream_wavenumber(2.0 * std::numbers::pi * f)});
+  }
+  return s;
+}
+
+std::string forced_response_file_name(double frequency) {
+  return "forced-" + fmt(frequency, 4) + "Hz.csv";
+}
+
+std::string text_report(const LocalStability& r, const std::string& source) {
+  std::ostringstream o;
+  const UniformBed& bed = r.bed;
+  o << "voidwave stability: " << source << "\n\n"
+    << "uniform state (PHYSICS.md §3, §6)\n"
+    << "  terminal velocity V_t        " << fmt(r.terminal_velocity) << " m/s\n"
+    << "  solid fraction phi0          " << fmt(bed.solid_fraction) << "\n"
+    << "  interstitial velocity u0     " << fmt(bed.interstitial_velocity) << " m/s\n"
+    << "  kinematic wave speed c_k     " << fmt(bed.kinematic_wave_speed) << " m/s\n"
+    << "  slip exponent m              " << fmt(bed.slip_exponent) << "\n"
+    << "  P'(phi0), mu_p(phi0)         " << fmt(bed.pressure_slope) << " Pa, "
+    << fmt(bed.particle_viscosity) << " Pa s\n"
+    << "waves\n"
+    << "  dynamic wave speeds c+, c-   " << fmt(r.dynamic_wave_speed_plus) << ", "
+    << fmt(r.dynamic_wave_speed_minus) << " m/s\n"
+    << "  Wallis threshold on P'       " << fmt(r.wallis_threshold)
+    << " Pa (long waves unstable below)\n"
+    << "  hyperbolicity threshold      " << fmt(r.hyperbolicity_threshold)
+    << " Pa (ill-posed below)\n"
+    << "  neutral wavenumber k_c       " << fmt(r.neutral_wavenumber) << " 1/m\n"
+    << "  max temporal growth          " << fmt(r.max_growth.rate)
+    << " 1/s at k = " << fmt(r.max_growth.wavenumber) << " 1/m\n"
+    << "  absolute frequency omega0    " << fmt(r.absolute.frequency.real()) << " + "
+    << fmt(r.absolute.frequency.imag()) << " i rad/s\n"
+    << "  classification               " << to_string(r.classification) << "\n";
+  if (!r.forcing.empty()) {
+    o << "forced response, downstream branch k+ (Briggs–Bers)\n"
+      << "  f [Hz]      Re k+ [1/m]   -Im k+ [1/m]   phase speed [m/s]\n";
+    for (const ForcedWavenumber& f : r.forcing)
+      o << "  " << std::setw(10) << fmt(f.frequency) << "  " << std::setw(12) << fmt(f.wavenumber)
+        << "  " << std::setw(13) << fmt(f.spatial_growth_rate) << "  " << std::setw(12)
+        << fmt(f.phase_speed) << (f.pinched ? "  (pinched: absolute)" : "") << "\n";
+  }
+  return o.str();
+}
+
+nlohmann::json to_json(const GlobalStability& g, const std::filesystem::path& dir) {
+  nlohmann::json modes = nlohmann::json::array();
+  for (const GlobalMode& m : g.modes)
+    modes.push_back({{"frequency_re", m.frequency.real()},
+                     {"growth_rate", m.frequency.imag()},
+                     {"bed_fraction", m.bed_fraction}});
+  nlohmann::json forced = nlohmann::json::array();
+  for (const GlobalForcing& f : g.forcing)
+    forced.push_back({{"frequency", f.frequency},
+                      {"amplitude", f.amplitude},
+                      {"csv", (dir / forced_response_file_name(f.frequency)).string()},
+                      {"local_spatial_growth_rate", f.local.spatial_growth_rate()},
+                      {"local_wavenumber", f.local.wavenumber.real()}});
+  return {{"base_residual", g.base_residual}, {"modes", modes}, {"forced", forced}};
+}
+
+std::string text_report(const GlobalStability& g, const std::string& source,
+                        const std::filesystem::path& dir) {
+  std::ostringstream o;
+  o << "voidwave stability global: " << source << "\n";
+  if (!g.modes.empty()) {
+    o << "least stable global modes (omega = Re + i growth)\n";
+    for (const GlobalMode& m : g.modes)
+      o << "  " << std::setw(12) << fmt(m.frequency.real()) << " rad/s   growth " << std::setw(12)
+        << fmt(m.frequency.imag()) << " 1/s   in bed " << fmt(m.bed_fraction, 3) << "\n";
+  }
+  for (const GlobalForcing& f : g.forcing)
+    o << "forced response at " << fmt(f.frequency)
+      << " Hz: " << (dir / forced_response_file_name(f.frequency)).string()
+      << " (local branch: -Im k+ = " << fmt(f.local.spatial_growth_rate()) << " 1/m)\n";
+  return o.str();
+}
+
 }  // namespace voidwave

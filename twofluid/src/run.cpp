@@ -381,6 +381,51 @@ void check_state(const TwoFluidColumn& column, const TwoFluidRun& run, double t,
   }
 }
 
+namespace {
+
+// fields.csv and probes.csv: their column lines (after the caller's header) and the rows of
+// one output, sampled in the lab frame (the column moves with the piston).
+constexpr const char* kFieldsColumns =
+    "# time [s], height [m] above the mean piston position (lab frame), "
+    "solid_fraction [-], particle_velocity [m/s] (lab frame)\n"
+    "time,height,solid_fraction,particle_velocity\n";
+constexpr const char* kProbesColumns =
+    "# time [s], probe_height [m] (lab frame), solid_fraction [-], "
+    "particle_velocity [m/s] (lab frame)\n"
+    "time,probe_height,solid_fraction,particle_velocity\n";
+
+void append_output_rows(const TwoFluidColumn& column, const TwoFluidRun& run, double t,
+                        const double* y, std::string& fields, std::string& probes) {
+  const PistonMotion& piston = run.column.piston;
+  const double zb = piston.position(t), vb = piston.velocity(t);
+  char line[128];
+  for (int i = 0; i < column.cells(); ++i) {
+    const double height = column.cell_centre(i);
+    const auto [phi, v] = sample_column(column, y, height - zb);
+    std::snprintf(line, sizeof line, "%.6f,%.6e,%.9e,%.9e\n", t, height, phi, v + vb);
+    fields += line;
+  }
+  fields += '\n';
+  for (double hgt : run.probe_heights) {
+    const auto [phi, v] = sample_column(column, y, hgt - zb);
+    std::snprintf(line, sizeof line, "%.6f,%.6e,%.9e,%.9e\n", t, hgt, phi, v + vb);
+    probes += line;
+  }
+}
+
+// Temporary files of a killed write_file_atomically (NAME.tmp.PID) in a restarted run's
+// directory: never complete.
+void remove_partial_writes(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    for (const char* stem : {"fields.csv.tmp.", "probes.csv.tmp.", "twofluid.ckpt.tmp."})
+      if (f.starts_with(stem)) std::filesystem::remove(e.path(), ec);
+  }
+}
+
+}  // namespace
+
 TwoFluidResult run_twofluid(const TwoFluidRun& run, const std::filesystem::path& out_dir,
                             const std::string& csv_header,
                             const std::function<void(double)>& progress) {
@@ -393,7 +438,6 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
                             const std::function<void(double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   const TwoFluidColumn column(run.column);
-  const PistonMotion& piston = run.column.piston;
   const bool to_files = !files.dir.empty();
   const std::filesystem::path fields_path = files.dir / "fields.csv",
                               probes_path = files.dir / "probes.csv",
@@ -413,22 +457,7 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
   TwoFluidResult result;
   std::string fields, probes;  // the CSV files' full contents so far
   auto write = [&](double t, const double* y) {
-    const double zb = piston.position(t), vb = piston.velocity(t);
-    char line[128];
-    if (to_files) {
-      for (int i = 0; i < column.cells(); ++i) {
-        const double height = column.cell_centre(i);
-        const auto [phi, v] = sample_column(column, y, height - zb);
-        std::snprintf(line, sizeof line, "%.6f,%.6e,%.9e,%.9e\n", t, height, phi, v + vb);
-        fields += line;
-      }
-      fields += '\n';
-      for (double hgt : run.probe_heights) {
-        const auto [phi, v] = sample_column(column, y, hgt - zb);
-        std::snprintf(line, sizeof line, "%.6f,%.6e,%.9e,%.9e\n", t, hgt, phi, v + vb);
-        probes += line;
-      }
-    }
+    if (to_files) append_output_rows(column, run, t, y, fields, probes);
     ++result.outputs;
   };
 
@@ -449,13 +478,7 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     if (to_files) {
       fields = recorded_prefix(fields_path, c.fields_bytes, c.fields_hash, name);
       probes = recorded_prefix(probes_path, c.probes_bytes, c.probes_hash, name);
-      // Temporary files of a killed write_file_atomically (NAME.tmp.PID): never complete.
-      std::error_code ec;
-      for (const auto& e : std::filesystem::directory_iterator(files.dir, ec)) {
-        const std::string f = e.path().filename().string();
-        for (const char* stem : {"fields.csv.tmp.", "probes.csv.tmp.", "twofluid.ckpt.tmp."})
-          if (f.starts_with(stem)) std::filesystem::remove(e.path(), ec);
-      }
+      remove_partial_writes(files.dir);
     }
     y = c.state;
     volume0 = c.volume0;
@@ -473,14 +496,8 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     stoppable.integrator = options;
     y = initial_state(column, stoppable, fits);  // steady_bed checked every state it returns
     volume0 = column.particle_volume(y.data());
-    fields = files.csv_header +
-             "# time [s], height [m] above the mean piston position (lab frame), "
-             "solid_fraction [-], particle_velocity [m/s] (lab frame)\n"
-             "time,height,solid_fraction,particle_velocity\n";
-    probes = files.csv_header +
-             "# time [s], probe_height [m] (lab frame), solid_fraction [-], "
-             "particle_velocity [m/s] (lab frame)\n"
-             "time,probe_height,solid_fraction,particle_velocity\n";
+    fields = files.csv_header + kFieldsColumns;
+    probes = files.csv_header + kProbesColumns;
     write(0.0, y.data());
   }
 

@@ -20,48 +20,13 @@
 
 namespace voidwave {
 
-TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
-  TwoFluidRun r;
-  ColumnParameters& p = r.column;
-  p.suspension = suspension_from_scene(scene);
-  p.closures = closures_from_scene(scene, p.suspension);
-  p.superficial_velocity = scene.number("fluid.superficial_velocity");
-  p.boundary =
-      scene.string("twofluid.boundary") == "periodic" ? Boundary::periodic : Boundary::piston;
-  p.scheme = scheme_from_name(scene.string("twofluid.scheme"));
-  // Central point values of phi at the faces are not bounded: at the free surface of a
-  // piston bed (phi0 ~ 0.43 below, phi ~ 0 above) the mass flux pulls phi below zero in
-  // the first microseconds (measured on the seed bed, central2 and central4 on 64 to 1024
-  // cells: CVODE stops at t = 3e-6 to 1e-5 s with phi at -1e-8 in the first cell above the
-  // bed, in the steady-bed start-up). Refused before any work.
-  if (p.boundary == Boundary::piston && p.scheme != Scheme::muscl)
-    throw InputError(
-        scene.source() + ": twofluid.scheme = \"" + std::string(to_string(p.scheme)) +
-        "\": central schemes are not bounded at the free surface of a piston bed (phi -> 0 "
-        "above it); use twofluid.scheme = \"muscl\", or twofluid.boundary = \"periodic\"");
-  p.cells = static_cast<int>(scene.integer("twofluid.cells"));
-  p.dilute_floor = scene.number("twofluid.dilute_floor");
-  if (p.boundary == Boundary::piston && scene.has_section("base"))
-    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
-  r.uniform_solid_fraction =
-      uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
-  const double depth =
-      scene.has("channel.depth") ? scene.number("channel.depth") : p.suspension.particle_diameter;
-  r.solid_height = static_cast<double>(scene.integer("particles.count")) *
-                   p.suspension.particle_volume() / (scene.number("channel.width") * depth);
-  const double bed_height = r.solid_height / r.uniform_solid_fraction;
-  if (!std::isfinite(bed_height) || !(r.solid_height > 0.0)) {  // found by tests/stress
-    std::ostringstream m;
-    m << scene.source() << ": particles.count = " << scene.integer("particles.count")
-      << " beads in channel.width x depth = " << scene.number("channel.width") << " x " << depth
-      << " m give a solid height of " << r.solid_height
-      << " m, beyond double precision; use a physical channel";
-    throw InputError(m.str());
-  }
-  if (scene.has("twofluid.length"))
-    p.length = scene.number("twofluid.length");
-  else
-    p.length = p.boundary == Boundary::piston ? 2.0 * bed_height : 0.05;
+namespace {
+
+// The domain a continuum model can resolve, refused up front otherwise (each found by
+// tests/stress): enough beads across the bed or the period, a dilute floor above a piston
+// bed, room above it.
+void require_resolvable_domain(const Scene& scene, const TwoFluidRun& r, double bed_height) {
+  const ColumnParameters& p = r.column;
   // A continuum model of the bed needs many beads across it (the seed's is 150 d tall);
   // below 10 d the 1D model is outside its validity, and its start-up fails (found by the
   // stress tester: a 4.6 d bed on 12 cells, CVODE flag -3 at its surface).
@@ -108,6 +73,53 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
       << " m (1.2 bed heights: room for the surface and the waves)";
     throw InputError(m.str());
   }
+}
+
+}  // namespace
+
+TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
+  TwoFluidRun r;
+  ColumnParameters& p = r.column;
+  p.suspension = suspension_from_scene(scene);
+  p.closures = closures_from_scene(scene, p.suspension);
+  p.superficial_velocity = scene.number("fluid.superficial_velocity");
+  p.boundary =
+      scene.string("twofluid.boundary") == "periodic" ? Boundary::periodic : Boundary::piston;
+  p.scheme = scheme_from_name(scene.string("twofluid.scheme"));
+  // Central point values of phi at the faces are not bounded: at the free surface of a
+  // piston bed (phi0 ~ 0.43 below, phi ~ 0 above) the mass flux pulls phi below zero in
+  // the first microseconds (measured on the seed bed, central2 and central4 on 64 to 1024
+  // cells: CVODE stops at t = 3e-6 to 1e-5 s with phi at -1e-8 in the first cell above the
+  // bed, in the steady-bed start-up). Refused before any work.
+  if (p.boundary == Boundary::piston && p.scheme != Scheme::muscl)
+    throw InputError(
+        scene.source() + ": twofluid.scheme = \"" + std::string(to_string(p.scheme)) +
+        "\": central schemes are not bounded at the free surface of a piston bed (phi -> 0 "
+        "above it); use twofluid.scheme = \"muscl\", or twofluid.boundary = \"periodic\"");
+  p.cells = static_cast<int>(scene.integer("twofluid.cells"));
+  p.dilute_floor = scene.number("twofluid.dilute_floor");
+  if (p.boundary == Boundary::piston && scene.has_section("base"))
+    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
+  r.uniform_solid_fraction =
+      uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+  const double depth =
+      scene.has("channel.depth") ? scene.number("channel.depth") : p.suspension.particle_diameter;
+  r.solid_height = static_cast<double>(scene.integer("particles.count")) *
+                   p.suspension.particle_volume() / (scene.number("channel.width") * depth);
+  const double bed_height = r.solid_height / r.uniform_solid_fraction;
+  if (!std::isfinite(bed_height) || !(r.solid_height > 0.0)) {  // found by tests/stress
+    std::ostringstream m;
+    m << scene.source() << ": particles.count = " << scene.integer("particles.count")
+      << " beads in channel.width x depth = " << scene.number("channel.width") << " x " << depth
+      << " m give a solid height of " << r.solid_height
+      << " m, beyond double precision; use a physical channel";
+    throw InputError(m.str());
+  }
+  if (scene.has("twofluid.length"))
+    p.length = scene.number("twofluid.length");
+  else
+    p.length = p.boundary == Boundary::piston ? 2.0 * bed_height : 0.05;
+  require_resolvable_domain(scene, r, bed_height);
   IntegratorOptions& o = r.integrator;
   o.method = time_method_from_name(scene.string("twofluid.method"));
   o.relative_tolerance = scene.number("twofluid.relative_tolerance");
