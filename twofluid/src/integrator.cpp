@@ -285,10 +285,10 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
   if (!s.y) throw NumericalError("N_VNew_Serial failed");
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(s.y));
   // phi >= 0 at every step (SUNDIALS' inequality constraints: a step whose solution breaks
-  // one is redone with a smaller step). Without it BDF and RK steps accept phi below zero by
-  // up to the absolute tolerance above a piston bed, and the next steps' right-hand sides
-  // divide by phi + dilute_floor there (issue 19: 9 of 1000 stress draws stopped with phi
-  // at -1e-8 to -4e-8, 3 wrote phi down to -4e-9). The constraint needs a start that
+  // one is redone with a smaller step). Without it BDF and RK steps accepted phi below zero
+  // by up to the absolute tolerance above a piston bed, where the right-hand side then
+  // refused phi < -1e-8 (issue 19: 7 of 1000 stress draws stopped with phi at -1e-8 to
+  // -4e-8, 3 wrote phi down to -4e-9). The constraint needs a start that
   // holds it: a negative initial phi (the start-up's steady bed, a checkpoint written from
   // an interpolated output, both within the tolerance of zero) starts at 0.
   s.constraints = N_VNew_Serial(n, s.ctx);
@@ -427,8 +427,7 @@ void ColumnIntegrator::advance_to(double tout) {
     if (s.options.fixed_step > 0.0)
       m << "; with the fixed step twofluid.fixed_step = " << s.options.fixed_step
         << " s nothing can shrink the step to recover: it is probably above the stability limit of "
-           "the "
-           "explicit method; lower twofluid.fixed_step (try "
+           "the explicit method; lower twofluid.fixed_step (try "
         << s.options.fixed_step / 10.0 << " s) or set it to 0 for adaptive steps";
     throw NumericalError(m.str());
   }

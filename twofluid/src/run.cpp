@@ -162,8 +162,7 @@ TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
   if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - 8)) != stored)
     d.corrupt(
         "checksum mismatch: the file is truncated or damaged; restart from an intact copy or run "
-        "again "
-        "without --restart");
+        "again without --restart");
   Decoder body(std::string_view(bytes).substr(0, bytes.size() - 8), name);
   body.take(magic, sizeof magic);
   body.value<std::uint32_t>();
@@ -359,8 +358,8 @@ void check_state(const TwoFluidColumn& column, const TwoFluidRun& run, double t,
         << " m above the piston); ";
       if (run.integrator.fixed_step > 0.0)
         m << "the fixed step twofluid.fixed_step = " << run.integrator.fixed_step
-          << " s is above the stability limit of the explicit method (a wave must not cross a cell "
-             "of "
+          << " s is above the stability limit of the explicit method (a wave must not cross a "
+             "cell of "
           << column.cell_width() << " m in one step): lower twofluid.fixed_step (try "
           << run.integrator.fixed_step / 10.0 << " s) or set it to 0 for adaptive steps";
       else
