@@ -42,8 +42,6 @@ FitMethod fit_method_from_name(const std::string& name, const std::string& optio
   throw InputError(option + " " + name + ": allowed stress, response, waveform");
 }
 
-std::string to_string(PackingChoice p) { return std::string(name_of(kPackingChoiceNames, p)); }
-
 PackingChoice packing_choice_from_name(const std::string& name) {
   if (const auto p = value_of(kPackingChoiceNames, name)) return *p;
   throw InputError("--packing " + name + ": allowed measured, scene");

@@ -311,7 +311,6 @@ namespace voidwave::fitting {
 
 // Where φ_max of the fitted closures comes from (RunFitOptions::packing).
 enum class PackingChoice { measured, scene };
-std::string to_string(PackingChoice p);                           // "measured", "scene"
 PackingChoice packing_choice_from_name(const std::string& name);  // InputError naming the choices
 
 struct RunFitOptions {
