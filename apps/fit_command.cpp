@@ -48,14 +48,18 @@ void add_fit_command(CLI::App& app, FitCommand& command) {
                      "Ceres iteration limit (default 100; a fit stopped by a limit given here "
                      "is written with converged = false and a warning, without it exit 3)");
   c->app
-      ->add_option(
-          "--jacobian", c->options.waveform.jacobian,
-          "waveform: how the model is differentiated: central (default: two model runs per "
-          "parameter) or sensitivities (the forward sensitivities of one model run: more "
-          "accurate, slower)")
+      ->add_option("--jacobian", c->options.waveform.jacobian,
+                   "waveform: how the model is differentiated: sensitivities (default: the forward "
+                   "sensitivities of one model run, exact to its tolerance) or central (two model "
+                   "runs per parameter)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, fitting::ModelJacobian>{
           {"sensitivities", fitting::ModelJacobian::sensitivities},
           {"central", fitting::ModelJacobian::central_differences}}));
+  c->app
+      ->add_option("--model-tolerance", c->options.waveform.model_tolerance,
+                   "waveform: the model runs' relative tolerance, the absolute 1e-3 of it "
+                   "(default 1e-6 with sensitivities, 1e-8 with central differences)")
+      ->check(CLI::Range(1e-12, 1e-3));
   c->app->add_flag("--print", c->print, "also print the written closures.toml on stdout");
 }
 

@@ -87,6 +87,15 @@ bool ResponseFitOptions::is_valid(std::string* error) const {
                "allowed (0, 0.1)");
 }
 
+IntegratorOptions WaveformFitOptions::model_integrator() const {
+  IntegratorOptions m = model;
+  m.relative_tolerance = model_tolerance > 0.0                      ? model_tolerance
+                         : jacobian == ModelJacobian::sensitivities ? 1e-6
+                                                                    : 1e-8;
+  m.absolute_tolerance = 1e-3 * m.relative_tolerance;
+  return m;
+}
+
 bool WaveformFitOptions::is_valid(std::string* error) const {
   if (jacobian == ModelJacobian::sensitivities && model.method != TimeMethod::cvode_bdf) {
     if (error)
@@ -101,7 +110,9 @@ bool WaveformFitOptions::is_valid(std::string* error) const {
                "allowed (0, 0.1)") &&
          check(sensitivity_step > 0.0 && sensitivity_step < 1e-3, error, "sensitivity_step",
                sensitivity_step, "allowed (0, 1e-3)") &&
-         check(threads >= 0 && threads <= 1024, error, "threads", threads, "allowed [0, 1024]");
+         check(threads >= 0 && threads <= 1024, error, "threads", threads, "allowed [0, 1024]") &&
+         check(model_tolerance == 0.0 || (model_tolerance >= 1e-12 && model_tolerance <= 1e-3),
+               error, "model_tolerance", model_tolerance, "allowed 0 (default) or [1e-12, 1e-3]");
 }
 
 }  // namespace voidwave::fitting

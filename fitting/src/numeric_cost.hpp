@@ -8,6 +8,7 @@
 // that Ceres rejects the step and retries a shorter one (STYLE.md habit 4).
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <functional>
@@ -79,6 +80,12 @@ class SolverResidual final : public ceres::CostFunction {
 using TangentModel =
     std::function<void(const std::vector<double>& p, double* residuals, double* const* jacobians)>;
 
+// Ceres asks for the residuals alone at a trial point and, once the step is accepted, for
+// the residuals and Jacobian at the same point again. A tangent model gives both from one
+// run (the sensitivities cost ~1.2 plain runs more, results/waveform-fit-speed/), so every
+// evaluation computes both and the last is kept: an accepted step's Jacobian (and the
+// covariance's, at the end) is then free, and every cost Ceres compares comes from the same
+// kind of run (a run with sensitivities may take other steps than a plain one).
 class TangentResidual final : public ceres::CostFunction {
  public:
   TangentResidual(int parameters, int residuals, TangentModel model) : model_(std::move(model)) {
@@ -88,10 +95,24 @@ class TangentResidual final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    std::vector<double> p(parameter_block_sizes().size());
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = parameters[i][0];
+    const std::size_t n = parameter_block_sizes().size(),
+                      m = static_cast<std::size_t>(num_residuals());
+    std::vector<double> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = parameters[i][0];
     try {
-      model_(p, residuals, jacobians);
+      if (p != cached_p_) {
+        cached_p_.clear();
+        cached_residuals_.resize(m);
+        cached_jacobian_.assign(n, std::vector<double>(m));
+        std::vector<double*> columns;
+        for (auto& c : cached_jacobian_) columns.push_back(c.data());
+        model_(p, cached_residuals_.data(), columns.data());
+        cached_p_ = p;
+      }
+      std::copy(cached_residuals_.begin(), cached_residuals_.end(), residuals);
+      for (std::size_t j = 0; jacobians && j < n; ++j)
+        if (jacobians[j])
+          std::copy(cached_jacobian_[j].begin(), cached_jacobian_[j].end(), jacobians[j]);
       return true;
     } catch (const std::exception&) {
       return false;
@@ -100,6 +121,10 @@ class TangentResidual final : public ceres::CostFunction {
 
  private:
   TangentModel model_;
+  // The last evaluation (Ceres calls a cost function from one thread at a time here: one
+  // residual block).
+  mutable std::vector<double> cached_p_, cached_residuals_;
+  mutable std::vector<std::vector<double>> cached_jacobian_;
 };
 
 // The fits whose model is a solver (response, waveform): one residual block `cost` over

@@ -102,7 +102,7 @@ namespace {
 TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family,
                       const std::vector<double>& p, const WaveformFitOptions& o) {
   TwoFluidRun r = detail::run_with_closures(run, family, p);
-  r.integrator = o.model;
+  r.integrator = o.model_integrator();
   return r;
 }
 
@@ -200,7 +200,7 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
     m += 2 * static_cast<int>(d.probe_heights.size()) * o.phase_bins;
   }
   // A noise-free bin (spread 0) gets the floor: 1e-6 in phi, 1e-6 m/s in v, far below any
-  // measured spread and above the model's integration error (~1e-8).
+  // measured spread and at or above the model's integration error (model_tolerance).
   auto sigma = [](double e) { return std::max(e, 1e-6); };
   // Residual k of data set d, probe j, bin b: (model - data) / error, phi then v.
   // Model runs side by side (OpenMP, dynamic: they differ in length), a failure rethrown

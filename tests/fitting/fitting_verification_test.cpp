@@ -187,6 +187,7 @@ TEST(FittingVerification, WaveformSensitivitiesAgreeWithCentralDifferences) {
   fitting::WaveformFitOptions o;
   o.discard = 1.0;
   o.jacobian = fitting::ModelJacobian::sensitivities;
+  o.model_tolerance = 1e-8;  // the central differences' noise floor below (fit.hpp)
   const TwoFluidRun run = twofluid_run_from_scene(scene);
   const std::vector<double> p{0.3, 0.7}, times = fitting::output_times(run, o.discard);
   std::vector<fitting::WaveformData> tangent;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <utility>
 
 #include "voidwave/common/error.hpp"
 #include "voidwave/stability/local.hpp"
@@ -191,6 +192,25 @@ TEST(TwoFluid, FourierModeMatchesLocalDispersionRelation) {
 namespace voidwave {
 namespace {
 
+// A 24-cell column of `scheme` and `boundary` on 5 cm, forced at 1 mm, 2 Hz, and a state on
+// it that is non-uniform in phi and v (the Jacobian tests' bed; v = 0 on the piston face).
+std::pair<TwoFluidColumn, std::vector<double>> nonuniform_column(Boundary boundary, Scheme scheme) {
+  ColumnParameters p;
+  p.boundary = boundary;
+  p.scheme = scheme;
+  p.length = 0.05;
+  p.cells = 24;
+  p.piston = {1e-3, 2.0};
+  TwoFluidColumn col(p);
+  std::vector<double> y = col.cosine_state(0.43, 0.03, 1);
+  for (int i = 0; i < col.cells(); ++i) {
+    y[2 * i] += 0.01 * std::sin(7.0 * i);
+    y[2 * i + 1] = 1e-3 * std::cos(3.0 * i);
+  }
+  if (boundary == Boundary::piston) y[2 * col.cells() - 1] = 0.0;
+  return {std::move(col), std::move(y)};
+}
+
 // The automatic-differentiation Jacobian (sparse, coloured) against central finite
 // differences of the same rhs, column by column, on a non-uniform state of each scheme and
 // boundary. FD error ~ h^2 |f'''| + eps |f|/h with h = 1e-7: agreement to ~1e-6 of the
@@ -198,19 +218,7 @@ namespace {
 TEST(TwoFluid, JacobianMatchesFiniteDifferences) {
   for (Boundary bc : {Boundary::periodic, Boundary::piston}) {
     for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
-      ColumnParameters p;
-      p.boundary = bc;
-      p.scheme = s;
-      p.length = 0.05;
-      p.cells = 24;
-      p.piston = {1e-3, 2.0};
-      const TwoFluidColumn col(p);
-      std::vector<double> y = col.cosine_state(0.43, 0.03, 1);
-      for (int i = 0; i < col.cells(); ++i) {
-        y[2 * i] += 0.01 * std::sin(7.0 * i);
-        y[2 * i + 1] = 1e-3 * std::cos(3.0 * i);
-      }
-      if (bc == Boundary::piston) y[2 * col.cells() - 1] = 0.0;
+      const auto [col, y] = nonuniform_column(bc, s);
       const double t = 0.1;
       std::vector<double> values(col.jacobian_row_indices().size());
       ASSERT_EQ(col.jacobian(t, y.data(), values.data()), 0);
@@ -252,6 +260,44 @@ namespace {
 // the wave spans. Measured: c_s = 0.0534 m/s, i.e. an effective P' of 7.1 Pa (P_p' spans
 // 1.7-16.6 Pa over the wave), not c+(phi0) = 0.033 m/s: waves born near c+ at the Hopf point
 // (small amplitude, k near k_c) are not what a far-from-threshold column saturates into.
+
+// J s by narrow jets (jacobian_times, the sensitivities' right-hand side) against the sparse
+// Jacobian's product, for 1 to 6 directions (widths 1-4 and a second pass): both are exact
+// derivatives of one rhs, so they agree to round-off (1e-12 of the product's largest entry).
+TEST(TwoFluid, JacobianTimesMatchesJacobianProduct) {
+  for (Boundary bc : {Boundary::periodic, Boundary::piston}) {
+    for (Scheme sc : {Scheme::muscl, Scheme::central4}) {
+      const auto [col, y] = nonuniform_column(bc, sc);
+      const double t = 0.1;
+      std::vector<double> values(col.jacobian_row_indices().size());
+      ASSERT_EQ(col.jacobian(t, y.data(), values.data()), 0);
+      const auto& cp = col.jacobian_column_starts();
+      const auto& ri = col.jacobian_row_indices();
+      for (int n = 1; n <= 6; ++n) {
+        std::vector<std::vector<double>> s(n, std::vector<double>(col.size())),
+            out(n, std::vector<double>(col.size()));
+        std::vector<const double*> sp;
+        std::vector<double*> op;
+        for (int i = 0; i < n; ++i) {
+          for (int q = 0; q < col.size(); ++q) s[i][q] = std::cos(0.37 * q * (i + 1) + i);
+          sp.push_back(s[i].data()), op.push_back(out[i].data());
+        }
+        ASSERT_EQ(col.jacobian_times(t, y.data(), n, sp.data(), op.data()), 0);
+        for (int i = 0; i < n; ++i) {
+          std::vector<double> product(col.size(), 0.0);
+          for (int q = 0; q < col.size(); ++q)
+            for (int k = cp[q]; k < cp[q + 1]; ++k) product[ri[k]] += values[k] * s[i][q];
+          double largest = 0.0;
+          for (double v : product) largest = std::max(largest, std::abs(v));
+          ASSERT_GT(largest, 0.0);
+          for (int r = 0; r < col.size(); ++r)
+            ASSERT_NEAR(out[i][r], product[r], 1e-12 * largest)
+                << to_string(sc) << " n " << n << " direction " << i << " row " << r;
+        }
+      }
+    }
+  }
+}
 TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
   ColumnParameters p;
   p.boundary = Boundary::periodic;

@@ -125,6 +125,54 @@ int TwoFluidColumn::jacobian(double t, const double* y, double* values, RhsPart 
   return 0;
 }
 
+namespace {
+// The directional derivatives J s[i], i < W, of column.rhs at (d, y): one pass with jets of
+// width W whose component i is s[i].
+template <int W>
+int directional_pass(const TwoFluidColumn& column, const Drive<double>& d, const double* y,
+                     const double* const* s, double* const* out, RhsPart part) {
+  using Jet = ceres::Jet<double, W>;
+  const int m = column.size();
+  std::vector<Jet> yj(m), fj(m);
+  for (int q = 0; q < m; ++q) {
+    yj[q] = Jet(y[q]);
+    for (int i = 0; i < W; ++i) yj[q].v[i] = s[i][q];
+  }
+  const int rc = column.rhs(Drive<Jet>{Jet(d.flux), Jet(d.flux_rate), Jet(d.gravity)}, yj.data(),
+                            fj.data(), part);
+  if (rc != 0) return rc;
+  for (int q = 0; q < m; ++q)
+    for (int i = 0; i < W; ++i) out[i][q] = fj[q].v[i];
+  return 0;
+}
+}  // namespace
+
+int TwoFluidColumn::jacobian_times(double t, const double* y, int n, const double* const* s,
+                                   double* const* out, RhsPart part) const {
+  const Drive<double> d = p_.drive(t);
+  for (int first = 0; first < n; first += 4) {
+    const double* const* si = s + first;
+    double* const* oi = out + first;
+    int rc = 0;
+    switch (std::min(n - first, 4)) {
+      case 1:
+        rc = directional_pass<1>(*this, d, y, si, oi, part);
+        break;
+      case 2:
+        rc = directional_pass<2>(*this, d, y, si, oi, part);
+        break;
+      case 3:
+        rc = directional_pass<3>(*this, d, y, si, oi, part);
+        break;
+      default:
+        rc = directional_pass<4>(*this, d, y, si, oi, part);
+        break;
+    }
+    if (rc != 0) return rc;
+  }
+  return 0;
+}
+
 std::array<std::vector<double>, 3> TwoFluidColumn::drive_derivatives(double t,
                                                                      const double* y) const {
   using J3 = ceres::Jet<double, 3>;

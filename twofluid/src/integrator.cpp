@@ -97,27 +97,23 @@ struct ColumnIntegrator::Impl {
         [&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
   }
 
-  // SensitivityProblem's right-hand sides, all n at once: J(t, y) s_i with the model's exact
-  // (automatic-differentiation) Jacobian, plus df/dp_i = (f_{p + δ_i e_i}(t, y) - f_p(t, y)) / δ_i.
-  // The staggered corrector calls this several times at one (t, y): J and df/dp are kept for it.
-  std::vector<double> cached_y, jacobian_values, parameter_rates;
+  // SensitivityProblem's right-hand sides, all n at once: J(t, y) s_i exactly by narrow jets
+  // (TwoFluidColumn::jacobian_times), plus df/dp_i = (f_{p + δ_i e_i}(t, y) - f_p(t, y)) / δ_i.
+  // The staggered corrector calls this several times at one (t, y) with new s_i: df/dp is
+  // kept for it.
+  std::vector<double> cached_y, parameter_rates;
   double cached_t = std::nan("");
   int sensitivity_rhs(int n, double tt, N_Vector yy, N_Vector ydot, N_Vector* yS, N_Vector* ySdot) {
     return guarded([&] {
       const std::size_t size = static_cast<std::size_t>(N_VGetLength(yy));
       const double* y0 = N_VGetArrayPointer(yy);
       const double* f0 = N_VGetArrayPointer(ydot);
-      const auto& cp = column.jacobian_column_starts();
-      const auto& ri = column.jacobian_row_indices();
       if (!(tt == cached_t) || cached_y.size() != size ||
           !std::equal(y0, y0 + size, cached_y.begin())) {
-        jacobian_values.resize(ri.size());
-        int flag = column.jacobian(tt, y0, jacobian_values.data(), RhsPart::all);
-        if (flag != 0) return flag;
         parameter_rates.resize(size * static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) {
           double* rate = parameter_rates.data() + size * static_cast<std::size_t>(i);
-          flag =
+          const int flag =
               sensitivities->columns[static_cast<std::size_t>(i)]->rhs(tt, y0, rate, RhsPart::all);
           if (flag != 0) return flag;
           const double d = sensitivities->steps[static_cast<std::size_t>(i)];
@@ -125,14 +121,17 @@ struct ColumnIntegrator::Impl {
         }
         cached_y.assign(y0, y0 + size), cached_t = tt;
       }
+      std::vector<const double*> s(static_cast<std::size_t>(n));
+      std::vector<double*> out(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
+        s[static_cast<std::size_t>(i)] = N_VGetArrayPointer(yS[i]),
+        out[static_cast<std::size_t>(i)] = N_VGetArrayPointer(ySdot[i]);
+      const int flag = column.jacobian_times(tt, y0, n, s.data(), out.data(), RhsPart::all);
+      if (flag != 0) return flag;
       for (int i = 0; i < n; ++i) {
-        const double* si = N_VGetArrayPointer(yS[i]);
-        double* out = N_VGetArrayPointer(ySdot[i]);
-        std::copy_n(parameter_rates.data() + size * static_cast<std::size_t>(i), size, out);
-        for (std::size_t c = 0; c < size; ++c)
-          for (int k = cp[c]; k < cp[c + 1]; ++k)
-            out[ri[static_cast<std::size_t>(k)]] +=
-                jacobian_values[static_cast<std::size_t>(k)] * si[c];
+        const double* rate = parameter_rates.data() + size * static_cast<std::size_t>(i);
+        double* o = out[static_cast<std::size_t>(i)];
+        for (std::size_t k = 0; k < size; ++k) o[k] += rate[k];
       }
       return 0;
     });

@@ -119,7 +119,7 @@ struct WaveformFitOptions {
   SolverOptions solver = kSolverFitTolerances;
   double discard = 2.0;  // transient left out of the phase averages [s]
   int phase_bins = 20;   // per forcing cycle
-  ModelJacobian jacobian = ModelJacobian::central_differences;
+  ModelJacobian jacobian = ModelJacobian::sensitivities;
   // Central-difference step relative to each parameter [-]: of whole model runs
   // (central_differences), of the initial steady bed (sensitivities).
   double relative_step = 1e-3;
@@ -130,9 +130,16 @@ struct WaveformFitOptions {
   // sets' runs; 0: one per available core. The runs are independent: the result is the
   // same for any value.
   int threads = 0;
-  // Model runs: tolerance tight enough that the integration error (~1e-8 relative) is far
-  // below the finite-difference truncation (~step^2 ~ 1e-6) and the data noise.
-  IntegratorOptions model{TimeMethod::cvode_bdf, 1e-8, 1e-11};
+  // The model runs' method and limits; their tolerances are model_tolerance's.
+  IntegratorOptions model{TimeMethod::cvode_bdf};
+  // The model runs' relative tolerance [-], absolute 1e-3 of it (phi ~ 0.5, v ~ 1e-3 m/s);
+  // 0: the Jacobian's own default, 1e-6 with sensitivities (their derivatives are the
+  // integrated model's, the tolerance bounds only the integration error: on the quick
+  // study the fit at 1e-6 is that at 1e-8 to 1e-3 of its standard errors,
+  // results/waveform-fit-speed/), 1e-8 with central differences (their noise is
+  // tolerance / relative_step, 1e-5 of a derivative at 1e-8, far below the truncation ~step^2).
+  double model_tolerance = 0.0;
+  IntegratorOptions model_integrator() const;  // model with its tolerances resolved
   bool is_valid(std::string* error) const;
 };
 

@@ -111,6 +111,11 @@ class TwoFluidColumn {
   const std::vector<int>& jacobian_column_starts() const { return col_ptr_; }
   const std::vector<int>& jacobian_row_indices() const { return row_idx_; }
   int jacobian(double t, const double* y, double* values, RhsPart part = RhsPart::all) const;
+  // out[i] = J(t, y) s[i] for i < n, exactly (forward-mode automatic differentiation of the
+  // same rhs along the directions s[i]: one rhs pass with jets of width <= 4 per four
+  // directions, where jacobian() needs one of width 32). Returns rhs's code.
+  int jacobian_times(double t, const double* y, int n, const double* const* s, double* const* out,
+                     RhsPart part = RhsPart::all) const;
   // d(ydot)/d(j), d/d(j'), d/d(g_eff) at fixed y: the response to the piston forcing.
   std::array<std::vector<double>, 3> drive_derivatives(double t, const double* y) const;
 

@@ -54,13 +54,13 @@ struct IntegratorStats {
 // (CVODES, staggered corrector; the steps are chosen for the state alone, the sensitivities'
 // error weights are those of |p_i|): columns[i] is the column at p + steps[i] e_i (the same
 // run otherwise), initial[i] = dy0/dp_i, scales[i] = |p_i| (or 1 where p_i = 0). The problem
-// must outlive the integrator. The sensitivity right-hand side is J(t, y) s_i + df/dp_i:
-// the model's exact (automatic-differentiation) Jacobian, evaluated once per (t, y), and
-// df/dp_i by the forward difference (f_{p + δ_i e_i} - f_p) / δ_i, δ_i ~ 1e-7 |p_i| (the
-// square root of double round-off: truncation and round-off both near 1e-7). That Jacobian
-// per step makes a run with two sensitivities cost ~8x a plain run. A directional
-// difference (f_{p + δ e_i}(y + δ s_i) - f_p(y)) / δ instead of J s_i costs 3.3x but stalled
-// the staggered corrector on the quick study's beds (results/waveform-fit-speed/).
+// must outlive the integrator. The sensitivity right-hand side is J(t, y) s_i + df/dp_i: J s_i
+// exactly, by automatic differentiation along s_i (TwoFluidColumn::jacobian_times, one rhs
+// pass with narrow jets), and df/dp_i by the forward difference (f_{p + δ_i e_i} - f_p) / δ_i,
+// δ_i ~ 1e-7 |p_i| (the square root of double round-off: truncation and round-off both near
+// 1e-7). A run with two sensitivities costs ~2.2 plain runs (results/waveform-fit-speed/); the
+// full coloured Jacobian per (t, y) instead cost 8, and a directional difference
+// (f_{p + δ e_i}(y + δ s_i) - f_p(y)) / δ for J s_i stalled the staggered corrector.
 struct SensitivityProblem {
   std::vector<const TwoFluidColumn*> columns;
   std::vector<double> steps;
