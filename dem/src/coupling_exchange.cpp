@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "coupling_detail.hpp"
+#include "voidwave/common/dispatch.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
 #include "voidwave/common/voidage_map.hpp"
@@ -157,16 +158,26 @@ void CfdDemCoupling::exchange(DemSystem& bed) {
   x.mapped = params_.mapped_voidage;
   if (x.mapped) x.bulk = x.slab.unaryExpr([this](double e) { return fluid_voidage(e); });
   x.extras = extras_on();
-  particle_drag_coefficients(x);
-  if (x.extras) extra_forces(x.p, x.ux_at, x.uz_at, x.eps_at, x.source_x, x.source_z);
-  deposit_reaction(bed, x);
+  const bool added_mass = params_.added_mass > 0.0;  // implies extras
+  dispatch_flags(
+      [&]<bool kMapped, bool kExtras, bool kAddedMass>() {
+        particle_drag_coefficients<kMapped, kExtras>(x);
+        if constexpr (kExtras)
+          extra_forces(x.p, x.ux_at, x.uz_at, x.eps_at, x.source_x, x.source_z);
+        deposit_reaction<kMapped, kExtras, kAddedMass>(bed, x);
+      },
+      x.mapped, x.extras, added_mass);
   timers_.coupling += seconds_since(t0);
 
   step_fluid(x);
 
   const auto t2 = Clock::now();
   fluid_momentum_balance(x);
-  particle_forces(x);
+  dispatch_flags(
+      [&]<bool kMapped, bool kExtras, bool kAddedMass, bool kPressureGradient>() {
+        particle_forces<kMapped, kExtras, kAddedMass, kPressureGradient>(x);
+      },
+      x.mapped, x.extras, added_mass, params_.pressure_gradient_force);
   bed.set_external_forces(force_x_, force_z_, params_.added_mass > 0.0 ? &added_mass_ : nullptr);
   timers_.coupling += seconds_since(t2);
 }
@@ -190,21 +201,21 @@ void CfdDemCoupling::check_solid_fraction(const DemSystem& bed, const Eigen::Vec
 
 // Interpolation and drag coefficients: independent per particle (β_p, the reaction
 // weights; ε_p, u_p for the optional forces).
+template <bool kMapped, bool kExtras>
 void CfdDemCoupling::particle_drag_coefficients(Exchange& x) {
   const ParticleSet& p = x.p;
   const std::size_t n = x.n;
   const int nx = params_.fluid.cells_x;
-  const bool mapped = x.mapped, extras = x.extras;
   const Eigen::VectorXd& slab = x.slab;
   const Eigen::VectorXd& eps = x.eps();
   const double w_over_d = params_.slab_depth / suspension_.particle_diameter;
-  reaction_weight_.assign(mapped ? n : 0, 1.0);
+  reaction_weight_.assign(kMapped ? n : 0, 1.0);
   const Eigen::VectorXd& u = fluid_.x_velocity();
   const Eigen::VectorXd& w = fluid_.z_velocity();
   beta_.assign(n, 0.0);
-  x.eps_at.assign(extras ? n : 0, 0.0);
-  x.ux_at.assign(extras ? n : 0, 0.0);
-  x.uz_at.assign(extras ? n : 0, 0.0);
+  x.eps_at.assign(kExtras ? n : 0, 0.0);
+  x.ux_at.assign(kExtras ? n : 0, 0.0);
+  x.uz_at.assign(kExtras ? n : 0, 0.0);
   std::vector<double>& eps_at = x.eps_at;
   std::vector<double>& ux_at = x.ux_at;
   std::vector<double>& uz_at = x.uz_at;
@@ -214,14 +225,14 @@ void CfdDemCoupling::particle_drag_coefficients(Exchange& x) {
     const auto k = static_cast<std::size_t>(kk);
     const ParticleWeights& pw = weights_[k];
     const double eps_p = interpolate(eps.data(), nx, pw.cx, pw.cz);
-    if (mapped)  // the 3D number density this bead stands for (voidage_map.hpp)
+    if constexpr (kMapped)  // the 3D number density this bead stands for (voidage_map.hpp)
       reaction_weight_[k] =
           bulk_number_weight(1.0 - interpolate(slab.data(), nx, pw.cx, pw.cz), w_over_d);
     const double ux = interpolate(u.data(), nx + 1, pw.fx, pw.cz);
     const double uz = interpolate(w.data(), nx, pw.cx, pw.fz);
     const double slip = std::hypot(ux - p.velocity_x[k], uz - p.velocity_z[k]);
     beta_[k] = drag_coefficient(suspension_, eps_p, slip);
-    if (extras) {
+    if constexpr (kExtras) {
       eps_at[k] = eps_p;
       ux_at[k] = ux;
       uz_at[k] = uz;
@@ -232,12 +243,12 @@ void CfdDemCoupling::particle_drag_coefficients(Exchange& x) {
 // The particles' reaction on the faces (coefficient B and momentum M, the added mass's
 // inertia A, the optional forces' source), in particle order, and the explicit drag's
 // stability number (NumericalError above 1).
+template <bool kMapped, bool kExtras, bool kAddedMass>
 void CfdDemCoupling::deposit_reaction(const DemSystem& bed, Exchange& x) {
   const ParticleSet& p = x.p;
   const std::size_t n = x.n;
   const FluidParameters& f = params_.fluid;
   const int nx = f.cells_x;
-  const bool mapped = x.mapped, extras = x.extras;
   const Eigen::Index nxf = fluid_.x_velocity().size(), nzf = fluid_.z_velocity().size();
   x.drag = {Eigen::VectorXd::Zero(nxf),
             Eigen::VectorXd::Zero(nzf),
@@ -252,11 +263,11 @@ void CfdDemCoupling::deposit_reaction(const DemSystem& bed, Exchange& x) {
   Eigen::VectorXd& source_faces_z = x.source_faces_z;
   const double inv_cell = 1.0 / cell_volume_;
   // Deposition onto the faces, in particle order (a fixed order: bitwise reproducible).
-  if (extras) {
+  if constexpr (kExtras) {
     source_faces_x = Eigen::VectorXd::Zero(nxf);
     source_faces_z = Eigen::VectorXd::Zero(nzf);
   }
-  if (params_.added_mass > 0.0) {
+  if constexpr (kAddedMass) {
     drag.inertia_x = Eigen::VectorXd::Zero(nxf);
     drag.inertia_z = Eigen::VectorXd::Zero(nzf);
   }
@@ -270,7 +281,7 @@ void CfdDemCoupling::deposit_reaction(const DemSystem& bed, Exchange& x) {
       worst_stability = stability;
       worst_particle = k;
     }
-    const double bv = (mapped ? beta * reaction_weight_[k] : beta) * inv_cell;
+    const double bv = (kMapped ? beta * reaction_weight_[k] : beta) * inv_cell;
     for (int b = 0; b < pw.cz.count; ++b) {
       const Eigen::Index base = Eigen::Index(pw.cz.first + b) * (nx + 1) + pw.fx.first;
       const double wb = bv * pw.cz.w[b];
@@ -289,15 +300,15 @@ void CfdDemCoupling::deposit_reaction(const DemSystem& bed, Exchange& x) {
         drag.momentum_z[base + a] += c * p.velocity_z[k];
       }
     }
-    if (params_.added_mass > 0.0) {  // the fluid's implicit added-mass inertia A (fluid.hpp)
+    if constexpr (kAddedMass) {  // the fluid's implicit added-mass inertia A (fluid.hpp)
       const double av = added_mass_[k] * inv_cell;
       deposit_on_faces(pw, nx, av, av, drag.inertia_x, drag.inertia_z);
     }
-    if (extras)  // −(B u* − M) takes the source as part of M
+    if constexpr (kExtras)  // −(B u* − M) takes the source as part of M
       deposit_on_faces(pw, nx, source_x[k] * inv_cell, source_z[k] * inv_cell, source_faces_x,
                        source_faces_z);
   }
-  if (extras) {
+  if constexpr (kExtras) {
     drag.momentum_x += source_faces_x;
     drag.momentum_z += source_faces_z;
   }
@@ -360,12 +371,12 @@ void CfdDemCoupling::fluid_momentum_balance(const Exchange& x) {
 
 // The forces on the particles from u*, p^{n+1} (and the optional forces), and their sums
 // in particle order for the momentum balance.
+template <bool kMapped, bool kExtras, bool kAddedMass, bool kPressureGradient>
 void CfdDemCoupling::particle_forces(const Exchange& x) {
   const ParticleSet& p = x.p;
   const std::size_t n = x.n;
   const FluidParameters& f = params_.fluid;
   const int nx = f.cells_x;
-  const bool mapped = x.mapped, extras = x.extras;
   const auto count = static_cast<std::int64_t>(n);
   const Eigen::VectorXd& us = fluid_.drag_velocity_x();
   const Eigen::VectorXd& ws = fluid_.drag_velocity_z();
@@ -405,12 +416,12 @@ void CfdDemCoupling::particle_forces(const Exchange& x) {
     }
     drag_x_[k] = beta_[k] * (ux - p.velocity_x[k]);
     drag_z_[k] = beta_[k] * (uz - p.velocity_z[k]);
-    const double px = params_.pressure_gradient_force ? -particle_volume_ * gx : 0.0;
-    const double pz = params_.pressure_gradient_force ? -particle_volume_ * gz : 0.0;
+    const double px = kPressureGradient ? -particle_volume_ * gx : 0.0;
+    const double pz = kPressureGradient ? -particle_volume_ * gz : 0.0;
     pressure_z[k] = pz;
     force_x_[k] = drag_x_[k] + px;
     force_z_[k] = drag_z_[k] + pz;
-    if (params_.added_mass > 0.0) {  // + m_a ∂u/∂t, with the step the fluid took
+    if constexpr (kAddedMass) {  // + m_a ∂u/∂t, with the step the fluid took
       const Eigen::VectorXd& un = fluid_.x_velocity();
       const Eigen::VectorXd& wn = fluid_.z_velocity();
       const double inv_dt = 1.0 / f.time_step;
@@ -423,12 +434,12 @@ void CfdDemCoupling::particle_forces(const Exchange& x) {
                    interpolate(before_z_.data(), nx, pw.cx, pw.fz)) *
                   inv_dt;
     }
-    if (extras) {
+    if constexpr (kExtras) {
       force_x_[k] += am_x_[k] + lift_x_[k];
       force_z_[k] += am_z_[k] + lift_z_[k];
     }
   }
-  if (extras) {
+  if constexpr (kExtras) {
     balance_.extra_particles_x = balance_.extra_particles_z = 0.0;
     balance_.implicit_added_mass_x = balance_.implicit_added_mass_z = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -439,7 +450,7 @@ void CfdDemCoupling::particle_forces(const Exchange& x) {
     }
   }
   for (std::size_t k = 0; k < n; ++k) {  // sums in particle order
-    const double wk = mapped ? reaction_weight_[k] : 1.0;
+    const double wk = kMapped ? reaction_weight_[k] : 1.0;
     balance_.particles_x += wk * drag_x_[k];
     balance_.particles_z += wk * drag_z_[k];
     balance_.pressure_z += pressure_z[k];

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "system_detail.hpp"
+#include "voidwave/common/dispatch.hpp"
 #include "voidwave/dem/contact_law.hpp"
 #include "voidwave/dem/system.hpp"
 
@@ -62,22 +63,8 @@ class StepBarrier {
   int threads_;
 };
 
-// Calls f.template operator()<kTangential, kCohesion, kMovingBase, kExternal>() once:
-// the physics switches are resolved here, outside every loop (STYLE.md habit 2).
-template <bool... kFlags, class F>
-void dispatch_flags(F&& f) {
-  f.template operator()<kFlags...>();
-}
-
-template <bool... kFlags, class F, class... Rest>
-void dispatch_flags(F&& f, bool first, Rest... rest) {
-  if (first) {
-    dispatch_flags<kFlags..., true>(std::forward<F>(f), rest...);
-  } else {
-    dispatch_flags<kFlags..., false>(std::forward<F>(f), rest...);
-  }
-}
-
+// Calls f.template operator()<kTangential, kCohesion, kMovingBase, kExternal>() once
+// (common/dispatch.hpp).
 template <class F>
 void dispatch(bool tangential, bool cohesion, bool moving_base, bool external, F&& f) {
   // Cohesion only acts through the tangential cap: no tangential law, no cohesion.

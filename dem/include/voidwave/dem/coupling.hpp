@@ -199,10 +199,16 @@ class CfdDemCoupling {
   struct Exchange;
   void exchange(DemSystem& bed);
   void check_solid_fraction(const DemSystem& bed, const Eigen::VectorXd& slab) const;
+  // The per-particle passes take the scene's switches as template arguments, resolved once
+  // per exchange (common/dispatch.hpp): fluid.voidage = mapped, the optional forces
+  // (extras_on()), added mass, the pressure-gradient force.
+  template <bool kMapped, bool kExtras>
   void particle_drag_coefficients(Exchange& x);
+  template <bool kMapped, bool kExtras, bool kAddedMass>
   void deposit_reaction(const DemSystem& bed, Exchange& x);
   void step_fluid(const Exchange& x);
   void fluid_momentum_balance(const Exchange& x);
+  template <bool kMapped, bool kExtras, bool kAddedMass, bool kPressureGradient>
   void particle_forces(const Exchange& x);
   // The optional forces from u^n at the particles (u_p, ε_p given): am_x_/am_z_, lift_x_/
   // lift_z_, the implicit added mass's impulse rate and the source on the fluid per
