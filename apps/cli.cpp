@@ -69,14 +69,14 @@ Scene load_scene(const SceneOptions& o, std::ostream& err) {
 
 // --- voidwave stability --------------------------------------------------------------
 
-int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg, std::ostream& out,
-              std::ostream& err) {
+int stability_command(const SceneOptions& o, const std::vector<double>& frequencies_arg,
+                      std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
-  const LocalInputs in = local_inputs_from_scene(scene);
+  const stability::LocalInputs in = stability::local_inputs_from_scene(scene);
   std::vector<double> frequencies = frequencies_arg;
   if (frequencies.empty() && std::isfinite(in.forcing_frequency))
     frequencies.push_back(in.forcing_frequency);
-  const LocalStability r = local_stability(in, frequencies, scene.source());
+  const stability::LocalStability r = local_stability(in, frequencies, scene.source());
   nlohmann::json j = to_json(r);
   add_scene_keys(j, "stability", scene);
   if (!o.out_dir.empty())
@@ -86,7 +86,7 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
     return 0;
   }
 
-  out << text_report(r, scene.source());
+  out << stability::text_report(r, scene.source());
   return 0;
 }
 
@@ -94,48 +94,29 @@ int stability(const SceneOptions& o, const std::vector<double>& frequencies_arg,
 
 int stability_map(const SceneOptions& o, const std::string& xs, const std::string& ys,
                   std::ostream& out, std::ostream& err) {
-  const MapAxis x = parse_map_axis(xs, "--x");
-  const MapAxis y = parse_map_axis(ys, "--y");
+  const stability::MapAxis x = stability::parse_map_axis(xs, "--x"),
+                           y = stability::parse_map_axis(ys, "--y");
   const Scene scene = load_scene(o, err);
-  const LocalInputs in = local_inputs_from_scene(scene);
+  const stability::LocalInputs in = stability::local_inputs_from_scene(scene);
   // Fail on keys that do not apply before any work (set_number throws for them).
-  LocalInputs probe = in;
-  set_number(probe, x.key, x.lo, "--x");
+  stability::LocalInputs probe = in;
+  stability::set_number(probe, x.key, x.lo, "--x");
   set_number(probe, y.key, y.lo, "--y");
   if (!std::isfinite(probe.forcing_frequency))
     err << "warning: the scene has no [base] and no axis is base.frequency: the map has "
            "classification only, no forced response\n";
   err << "map: " << x.count << " x " << y.count << " points\n";
-  const MapResult r = compute_map(in, x, y);
+  const stability::MapResult r = compute_map(in, x, y);
   const double rate = static_cast<double>(r.points.size()) / r.seconds;
   err << "map: " << r.points.size() << " points in " << fmt(r.seconds, 3) << " s on " << r.threads
       << " threads: " << fmt(rate, 3) << " points/s, " << fmt(rate / r.threads, 3)
       << " points/s per core\n";
   const std::filesystem::path dir(o.out_dir);
-  write_file_atomically(dir / "map.csv", map_csv(r, x, y, scene));
+  write_file_atomically(dir / "map.csv", stability::map_csv(r, x, y, scene));
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
                                                 scene.hash() + ")\n" + scene.to_toml() + "\n");
-  int counts[5] = {0, 0, 0, 0, 0};
-  for (const MapPoint& p : r.points) ++counts[p.classification];
-  nlohmann::json j{{"command", "stability map"},
-                   {"csv", (dir / "map.csv").string()},
-                   {"points", r.points.size()},
-                   {"seconds", r.seconds},
-                   {"threads", r.threads},
-                   {"points_per_second", rate},
-                   {"points_per_second_per_core", rate / r.threads},
-                   {"counts",
-                    {{"stable", counts[0]},
-                     {"convective", counts[1]},
-                     {"absolute", counts[2]},
-                     {"ill-posed", counts[3]},
-                     {"no uniform state", counts[4]}}}};
-  if (o.json)
-    out << j.dump(2) << "\n";
-  else
-    out << "wrote " << (dir / "map.csv").string() << ": " << counts[0] << " stable, " << counts[1]
-        << " convective, " << counts[2] << " absolute, " << counts[3] << " ill-posed, " << counts[4]
-        << " without a uniform state\n";
+  const nlohmann::json j = to_json(r, (dir / "map.csv").string());
+  out << (o.json ? j.dump(2) + "\n" : stability::text_summary(r, (dir / "map.csv").string()));
   return 0;
 }
 
@@ -144,18 +125,18 @@ int stability_map(const SceneOptions& o, const std::string& xs, const std::strin
 int stability_global(const SceneOptions& o, const std::vector<double>& frequencies_arg,
                      int mode_count, std::ostream& out, std::ostream& err) {
   const Scene scene = load_scene(o, err);
-  const TwoFluidRun run = twofluid_run_from_scene(scene);
+  const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(scene);
   std::vector<double> frequencies = frequencies_arg;
   const double amplitude = scene.has_section("base") ? scene.number("base.amplitude") : 0.0;
   if (frequencies.empty() && scene.has_section("base"))
     frequencies.push_back(scene.number("base.frequency"));
-  const GlobalStability g =
-      global_stability(run, frequencies, amplitude, mode_count, scene.source(),
-                       "scene " + scene.source() + " (hash " + scene.hash() + ")", err);
+  const stability::GlobalStability g =
+      stability::global_stability(run, frequencies, amplitude, mode_count, scene.source(),
+                                  "scene " + scene.source() + " (hash " + scene.hash() + ")", err);
   const std::filesystem::path dir =
       o.out_dir.empty() ? std::filesystem::path("global-out") : std::filesystem::path(o.out_dir);
-  for (const GlobalForcing& f : g.forcing)
-    write_file_atomically(dir / forced_response_file_name(f.frequency), f.csv);
+  for (const stability::GlobalForcing& f : g.forcing)
+    write_file_atomically(dir / stability::forced_response_file_name(f.frequency), f.csv);
   nlohmann::json j = to_json(g, dir);
   add_scene_keys(j, "stability global", scene);
   write_file_atomically(dir / "global.json", j.dump(2) + "\n");
@@ -163,7 +144,7 @@ int stability_global(const SceneOptions& o, const std::vector<double>& frequenci
     out << j.dump(2) << "\n";
     return 0;
   }
-  out << text_report(g, scene.source(), dir);
+  out << stability::text_report(g, scene.source(), dir);
   return 0;
 }
 
@@ -181,26 +162,27 @@ std::string restart_command(const SceneOptions& o, const std::filesystem::path& 
   return c + " --out " + quoted(dir.string()) + " --restart " + quoted(checkpoint.string());
 }
 
-int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& out,
-             std::ostream& err) {
+int twofluid_command(const SceneOptions& o, const std::string& restart, std::ostream& out,
+                     std::ostream& err) {
   const Scene scene = load_scene(o, err);
-  const TwoFluidRun run = twofluid_run_from_scene(scene);
-  require_outputs_fit_in_memory(run, scene.source());
-  const LocalDispersion d(
-      uniform_bed(run.column.suspension, run.column.closures, run.column.superficial_velocity));
-  require_well_posed(d, scene.source());
+  const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(scene);
+  twofluid::require_outputs_fit_in_memory(run, scene.source());
+  const stability::LocalDispersion d(stability::uniform_bed(
+      run.column.suspension, run.column.closures, run.column.superficial_velocity));
+  stability::require_well_posed(d, scene.source());
   // A restart writes into the checkpoint's directory unless --out says otherwise.
   std::filesystem::path dir = !o.out_dir.empty() ? std::filesystem::path(o.out_dir)
                               : !restart.empty() ? std::filesystem::path(restart).parent_path()
                                                  : std::filesystem::path("twofluid-out");
   if (dir.empty()) dir = ".";
   err << "twofluid: "
-      << (run.column.boundary == Boundary::piston ? "piston bed" : "periodic column") << ", "
-      << run.column.cells << " cells over " << run.column.length << " m, "
+      << (run.column.boundary == twofluid::Boundary::piston ? "piston bed" : "periodic column")
+      << ", " << run.column.cells << " cells over " << run.column.length << " m, "
       << to_string(run.column.scheme) << ", " << to_string(run.integrator.method)
       << ", phi0 = " << fmt(run.uniform_solid_fraction)
-      << (run.column.boundary == Boundary::piston ? ", solid height " + fmt(run.solid_height) + " m"
-                                                  : "")
+      << (run.column.boundary == twofluid::Boundary::piston
+              ? ", solid height " + fmt(run.solid_height) + " m"
+              : "")
       << ", to t = " << run.end_time << " s; output in " << dir.string()
       << (restart.empty() ? "" : "; restart from " + restart) << "\n";
   ProgressLine line(err);
@@ -208,10 +190,11 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
   const std::string header =
       "# voidwave twofluid, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
   install_interrupt_handlers();
-  TwoFluidResult r;
+  twofluid::TwoFluidResult r;
   try {
-    r = run_twofluid(run, TwoFluidFiles{dir, header, scene.to_toml(), restart}, progress);
-  } catch (const IntegrationInterrupted&) {  // in the start-up, before the first output
+    r = twofluid::run_twofluid(run, twofluid::TwoFluidFiles{dir, header, scene.to_toml(), restart},
+                               progress);
+  } catch (const twofluid::IntegrationInterrupted&) {  // in the start-up, before the first output
     line.end_line();
     err << "twofluid: stopped by " << interrupt_signal_name()
         << " in the start-up (the piston bed's steady state), before anything was written; "
@@ -224,7 +207,7 @@ int twofluid(const SceneOptions& o, const std::string& restart, std::ostream& ou
         << " s, not a scheduled checkpoint time): the result equals an uninterrupted run to the "
            "integrator "
            "tolerance, not bitwise\n";
-  nlohmann::json j = run_summary_json(run, r, dir);
+  nlohmann::json j = twofluid::run_summary_json(run, r, dir);
   add_scene_keys(j, "twofluid", scene);
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
@@ -341,8 +324,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   try {
     if (map->parsed()) return stability_map(mo, xs, ys, out, err);
     if (gl->parsed()) return stability_global(go, frequencies, mode_count, out, err);
-    if (st->parsed()) return stability(so, frequencies, out, err);
-    if (tf->parsed()) return twofluid(to, tf_restart, out, err);
+    if (st->parsed()) return stability_command(so, frequencies, out, err);
+    if (tf->parsed()) return twofluid_command(to, tf_restart, out, err);
     if (analyze.app->parsed()) return run_analyze_command(analyze, out);
     if (fit.app->parsed()) return run_fit_command(fit, out, err);
     if (pipe.app->parsed()) return run_pipeline_command(pipe, out, err);

@@ -11,45 +11,51 @@
 namespace {
 using namespace voidwave;
 
-const LocalInputs& seed_inputs() {
-  static const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed());
+const stability::LocalInputs& seed_inputs() {
+  static const stability::LocalInputs in =
+      stability::local_inputs_from_scene(Scene::builtin_seed());
   return in;
 }
 
 void BM_UniformBed(benchmark::State& st) {
-  const LocalInputs& in = seed_inputs();
+  const stability::LocalInputs& in = seed_inputs();
   for (auto _ : st)
-    benchmark::DoNotOptimize(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+    benchmark::DoNotOptimize(
+        stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
 }
 BENCHMARK(BM_UniformBed);
 
 void BM_Classify(benchmark::State& st) {
-  const LocalInputs& in = seed_inputs();
-  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalInputs& in = seed_inputs();
+  const stability::LocalDispersion d(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
   for (auto _ : st) benchmark::DoNotOptimize(d.classify());
 }
 BENCHMARK(BM_Classify);
 
 void BM_DownstreamWavenumber(benchmark::State& st) {
-  const LocalInputs& in = seed_inputs();
-  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalInputs& in = seed_inputs();
+  const stability::LocalDispersion d(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
   for (auto _ : st) benchmark::DoNotOptimize(d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0));
 }
 BENCHMARK(BM_DownstreamWavenumber);
 
 void BM_MaxTemporalGrowth(benchmark::State& st) {
-  const LocalInputs& in = seed_inputs();
-  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalInputs& in = seed_inputs();
+  const stability::LocalDispersion d(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
   for (auto _ : st) benchmark::DoNotOptimize(d.max_temporal_growth());
 }
 BENCHMARK(BM_MaxTemporalGrowth);
 
 void BM_MapPoint(benchmark::State& st) {
-  const MapAxis x{"fluid.superficial_velocity", 0.012, 0.12, 64};
-  const MapAxis y{"base.frequency", 0.2, 6.0, 64};
+  const stability::MapAxis x{"fluid.superficial_velocity", 0.012, 0.12, 64};
+  const stability::MapAxis y{"base.frequency", 0.2, 6.0, 64};
   int n = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(evaluate_map_point(seed_inputs(), x, n % 64, y, (n / 64) % 64));
+    benchmark::DoNotOptimize(
+        stability::evaluate_map_point(seed_inputs(), x, n % 64, y, (n / 64) % 64));
     ++n;
   }
   st.SetItemsProcessed(st.iterations());

@@ -51,8 +51,8 @@ int main(int argc, char** argv) {
     const std::vector<double> v = split(line);
     ref2.push_back(v[1]), ref10.push_back(v[2]);
   }
-  const TimeMethod method = time_method_from_name(argv[2]);
-  const Scheme scheme = scheme_from_name(argv[3]);
+  const twofluid::TimeMethod method = twofluid::time_method_from_name(argv[2]);
+  const twofluid::Scheme scheme = twofluid::scheme_from_name(argv[3]);
   const int reps = argc > 6 ? std::stoi(argv[6]) : 3;
   const double atol_factor = argc > 7 ? std::stod(argv[7]) : 1e-3;  // atol = rtol * factor
   std::cout << "method,scheme,cells,rtol,wall_s,err_t2,err_t10,steps,rhs,jac\n";
@@ -65,22 +65,22 @@ int main(int argc, char** argv) {
     for (double rtol : split(argv[5])) {
       std::vector<double> walls;
       double e2 = 0.0, e10 = 0.0;
-      IntegratorStats st;
+      twofluid::IntegratorStats st;
       for (int rep = 0; rep < reps; ++rep) {
         const auto t0 = std::chrono::steady_clock::now();
-        ColumnParameters p;
-        p.boundary = Boundary::periodic;
+        twofluid::ColumnParameters p;
+        p.boundary = twofluid::Boundary::periodic;
         p.scheme = scheme;
         p.length = 0.05;
         p.cells = n;
-        const TwoFluidColumn col(p);
+        const twofluid::TwoFluidColumn col(p);
         const double phi0 =
-            uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
-        IntegratorOptions o;
+            twofluid::uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+        twofluid::IntegratorOptions o;
         o.method = method;
         o.relative_tolerance = rtol;
         o.absolute_tolerance = rtol * atol_factor;
-        ColumnIntegrator in(col, col.cosine_state(phi0, 0.02, 1), 0.0, o);
+        twofluid::ColumnIntegrator in(col, col.cosine_state(phi0, 0.02, 1), 0.0, o);
         std::vector<double> phi(n);
         in.advance_to(2.0);
         for (int i = 0; i < n; ++i) phi[i] = in.state()[2 * i];

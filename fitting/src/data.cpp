@@ -87,8 +87,8 @@ bool ResponseFitOptions::is_valid(std::string* error) const {
                "allowed (0, 0.1)");
 }
 
-IntegratorOptions WaveformFitOptions::model_integrator() const {
-  IntegratorOptions m = model;
+twofluid::IntegratorOptions WaveformFitOptions::model_integrator() const {
+  twofluid::IntegratorOptions m = model;
   m.relative_tolerance = model_tolerance > 0.0                      ? model_tolerance
                          : jacobian == ModelJacobian::sensitivities ? 1e-6
                                                                     : 1e-8;
@@ -97,7 +97,7 @@ IntegratorOptions WaveformFitOptions::model_integrator() const {
 }
 
 bool WaveformFitOptions::is_valid(std::string* error) const {
-  if (jacobian == ModelJacobian::sensitivities && model.method != TimeMethod::cvode_bdf) {
+  if (jacobian == ModelJacobian::sensitivities && model.method != twofluid::TimeMethod::cvode_bdf) {
     if (error)
       *error = "jacobian = sensitivities needs the cvode-bdf model integrator (model.method = " +
                std::string(to_string(model.method)) + "): use central differences";

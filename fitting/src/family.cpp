@@ -112,30 +112,31 @@ std::vector<double> ClosureFamily::values_from_scene(const Scene& scene) const {
 }
 
 double ClosureFamily::pressure_slope(const double* p, double phi) const {
-  return apply(Closures{}, p).pressure_slope(phi);
+  return apply(twofluid::Closures{}, p).pressure_slope(phi);
 }
 
-Closures ClosureFamily::apply(Closures c, const double* p) const {
+twofluid::Closures ClosureFamily::apply(twofluid::Closures c, const double* p) const {
   c.packing_fraction = packing_;
   switch (pressure_) {
     case PressureModel::linear:
-      c.particle_pressure = LinearPressure{p[0]};
+      c.particle_pressure = twofluid::LinearPressure{p[0]};
       break;
     case PressureModel::contact:
-      c.particle_pressure = ContactPressure{p[0], packing_};
+      c.particle_pressure = twofluid::ContactPressure{p[0], packing_};
       break;
     case PressureModel::kinetic:
-      c.particle_pressure = KineticPressure{p[0], p[1], packing_};
+      c.particle_pressure = twofluid::KineticPressure{p[0], p[1], packing_};
       break;
     case PressureModel::kinetic_contact:
-      c.particle_pressure = KineticContactPressure{{p[0], p[1], packing_}, {p[2], packing_}};
+      c.particle_pressure =
+          twofluid::KineticContactPressure{{p[0], p[1], packing_}, {p[2], packing_}};
       break;
   }
   const double* q = p + pressure_parameters();
   if (viscosity_ == ViscosityModel::constant)
-    c.particle_viscosity = ConstantViscosity{q[0]};
+    c.particle_viscosity = twofluid::ConstantViscosity{q[0]};
   else
-    c.particle_viscosity = DivergentViscosity{q[0], q[1], packing_};
+    c.particle_viscosity = twofluid::DivergentViscosity{q[0], q[1], packing_};
   return c;
 }
 

@@ -28,7 +28,7 @@ namespace {
 using C = std::complex<double>;
 
 // Runs that differ only in the forcing share one base state and one linear operator.
-bool same_bed(const ColumnParameters& a, const ColumnParameters& b) {
+bool same_bed(const twofluid::ColumnParameters& a, const twofluid::ColumnParameters& b) {
   return a.superficial_velocity == b.superficial_velocity && a.cells == b.cells &&
          a.length == b.length && a.scheme == b.scheme && a.dilute_floor == b.dilute_floor;
 }
@@ -41,13 +41,13 @@ ResponseData read_response_data(const RunDirectory& run, const ResponseFitOption
         scene_file +
         ": no [base]: the run is not forced, it has no forcing harmonic (the response fit "
         "needs small-amplitude forced runs)");
-  ResponseData d{twofluid_run_from_scene(run.scene),
+  ResponseData d{twofluid::twofluid_run_from_scene(run.scene),
                  run.scene.number("base.amplitude"),
                  run.scene.number("base.frequency"),
                  {},
                  {},
                  {}};
-  if (d.run.column.boundary != Boundary::piston)
+  if (d.run.column.boundary != twofluid::Boundary::piston)
     throw InputError(
         scene_file +
         ": twofluid.boundary = \"periodic\": the response fit needs the piston-forced bed");
@@ -92,17 +92,17 @@ std::vector<std::vector<C>> response_models(const std::vector<ResponseData>& dat
   std::vector<bool> done(data.size(), false);
   for (std::size_t a = 0; a < data.size(); ++a) {
     if (done[a]) continue;
-    ColumnParameters col = data[a].run.column;
+    twofluid::ColumnParameters col = data[a].run.column;
     col.closures = family.apply(col.closures, p.data());
     const double phi0 =
-        uniform_solid_fraction(col.suspension, col.closures, col.superficial_velocity);
-    const GlobalAnalysis g(col, phi0, data[a].run.solid_height, o.base_state);
-    const TwoFluidColumn& c = g.column();
+        twofluid::uniform_solid_fraction(col.suspension, col.closures, col.superficial_velocity);
+    const stability::GlobalAnalysis g(col, phi0, data[a].run.solid_height, o.base_state);
+    const twofluid::TwoFluidColumn& c = g.column();
     const std::vector<double>& base = g.base_state();
     for (std::size_t b = a; b < data.size(); ++b) {
       if (done[b] || !same_bed(data[a].run.column, data[b].run.column)) continue;
       const ResponseData& d = data[b];
-      const ForcedResponse r = g.forced_response(d.amplitude, d.frequency);
+      const stability::ForcedResponse r = g.forced_response(d.amplitude, d.frequency);
       // Lab height z is piston-frame height z - z_b(t): phi_lab = phi_base(z) + Re[x e^{-iwt}]
       // - phi_base'(z) z_b(t), and z_b = A sin wt = Re[i A e^{-iwt}].
       for (double z : d.heights) {
@@ -166,12 +166,12 @@ FitResult fit_linear_response(const std::vector<ResponseData>& data, const Closu
 std::vector<C> integrated_response(const ResponseData& d, const ClosureFamily& family,
                                    const std::vector<double>& p, const ResponseFitOptions& o,
                                    double absolute_tolerance) {
-  TwoFluidRun r = detail::run_with_closures(d.run, family, p);
+  twofluid::TwoFluidRun r = detail::run_with_closures(d.run, family, p);
   r.integrator.absolute_tolerance = absolute_tolerance;
   const double end = d.record_end > o.discard ? d.record_end : r.end_time;
-  const TwoFluidColumn column(r.column);
-  const std::vector<double> y0 = initial_state(column, r);
-  ColumnIntegrator in(column, y0, 0.0, r.integrator);
+  const twofluid::TwoFluidColumn column(r.column);
+  const std::vector<double> y0 = twofluid::initial_state(column, r);
+  twofluid::ColumnIntegrator in(column, y0, 0.0, r.integrator);
   std::vector<double> times;
   std::vector<std::vector<double>> phi(d.heights.size());
   const long n = std::lround(end / r.output_interval);
@@ -182,7 +182,7 @@ std::vector<C> integrated_response(const ResponseData& d, const ClosureFamily& f
     times.push_back(t);
     const double zb = r.column.piston.position(t);
     for (std::size_t j = 0; j < d.heights.size(); ++j)
-      phi[j].push_back(sample_column(column, in.state(), d.heights[j] - zb).first);
+      phi[j].push_back(twofluid::sample_column(column, in.state(), d.heights[j] - zb).first);
   }
   std::vector<C> x;
   for (const auto& s : phi) x.push_back(fit_harmonic(times, s, d.frequency).amplitude);

@@ -56,12 +56,12 @@ std::string fmt(double x) {
 // P' below which the uniform bed is absolutely unstable (Im omega0 > 0), by bisection on P'
 // with the local analysis' own absolute mode; NaN when no P' above the hyperbolicity
 // threshold is absolutely unstable.
-double absolute_boundary(UniformBed bed) {
+double absolute_boundary(stability::UniformBed bed) {
   auto absolute_growth = [&](double p) {
     bed.pressure_slope = p;
-    return LocalDispersion(bed).absolute_mode().frequency.imag();
+    return stability::LocalDispersion(bed).absolute_mode().frequency.imag();
   };
-  const LocalDispersion d(bed);
+  const stability::LocalDispersion d(bed);
   double lo = std::max(d.hyperbolicity_threshold() * (1.0 + 1e-9), 1e-9),
          hi = std::max(d.wallis_threshold(), 2.0 * lo);
   if (!(absolute_growth(lo) > 0.0)) return kNaN;
@@ -74,7 +74,7 @@ double absolute_boundary(UniformBed bed) {
 }
 // The superficial velocity that fluidizes the bed uniformly at solid fraction phi:
 // f(phi, U) = 1, f increasing in the slip (bisection on a doubling bracket).
-double fluidizing_velocity(const Suspension& s, const Closures& c, double phi) {
+double fluidizing_velocity(const Suspension& s, const twofluid::Closures& c, double phi) {
   double lo = 0.0, hi = 1e-3;
   for (int i = 0; i < 60 && c.normalized_drag(s, phi, hi) < 1.0; ++i) lo = hi, hi *= 2.0;
   for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
@@ -84,7 +84,7 @@ double fluidizing_velocity(const Suspension& s, const Closures& c, double phi) {
   return 0.5 * (lo + hi);
 }
 
-void scan_hyperbolicity(FitResult& r, const Suspension& s, const Closures& c) {
+void scan_hyperbolicity(FitResult& r, const Suspension& s, const twofluid::Closures& c) {
   HyperbolicityScan& h = r.hyperbolicity;
   h.solid_fraction_lo = r.data_solid_fraction_lo;
   h.solid_fraction_hi = std::min(r.data_solid_fraction_hi, 0.999 * c.packing_fraction);
@@ -92,7 +92,8 @@ void scan_hyperbolicity(FitResult& r, const Suspension& s, const Closures& c) {
   for (int k = 0; k <= 40; ++k) {
     const double phi = h.solid_fraction_lo + (h.solid_fraction_hi - h.solid_fraction_lo) * k / 40.0;
     try {
-      const LocalDispersion d(uniform_bed(s, c, fluidizing_velocity(s, c, phi)));
+      const stability::LocalDispersion d(
+          stability::uniform_bed(s, c, fluidizing_velocity(s, c, phi)));
       const double margin = d.bed().pressure_slope - d.hyperbolicity_threshold();
       if (margin < h.min_margin)
         h.min_margin = margin, h.at_solid_fraction = d.bed().solid_fraction;
@@ -128,22 +129,24 @@ void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
   const int np = r.family.pressure_parameters();
   if (r.data_solid_fraction_hi > r.data_solid_fraction_lo) {
     const Scene& scene = by_velocity.begin()->second->scene;
-    const Suspension s = suspension_from_scene(scene);
-    scan_hyperbolicity(r, s, r.family.apply(closures_from_scene(scene, s), r.values.data()));
+    const Suspension s = twofluid::suspension_from_scene(scene);
+    scan_hyperbolicity(r, s,
+                       r.family.apply(twofluid::closures_from_scene(scene, s), r.values.data()));
   }
   for (const auto& [U, run] : by_velocity) {
-    const Suspension s = suspension_from_scene(run->scene);
-    const Closures c = r.family.apply(closures_from_scene(run->scene, s), r.values.data());
+    const Suspension s = twofluid::suspension_from_scene(run->scene);
+    const twofluid::Closures c =
+        r.family.apply(twofluid::closures_from_scene(run->scene, s), r.values.data());
     PhysicalSanity p{};
     p.superficial_velocity = U;
-    UniformBed bed{};
+    stability::UniformBed bed{};
     try {
-      bed = uniform_bed(s, c, U);
+      bed = stability::uniform_bed(s, c, U);
     } catch (const InputError& e) {
       r.warnings.push_back(std::string("physical sanity not checked: ") + e.what());
       continue;
     }
-    const LocalDispersion d(bed);
+    const stability::LocalDispersion d(bed);
     p.solid_fraction = bed.solid_fraction;
     p.pressure_slope = bed.pressure_slope;
     // Delta method: var P' = g^T C g over the pressure parameters (central differences of

@@ -230,12 +230,12 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   return residuals;
 }
 
-TwoFluidRun run_with_closures(const TwoFluidRun& run, const ClosureFamily& family,
-                              const std::vector<double>& p) {
-  TwoFluidRun r = run;
+twofluid::TwoFluidRun run_with_closures(const twofluid::TwoFluidRun& run,
+                                        const ClosureFamily& family, const std::vector<double>& p) {
+  twofluid::TwoFluidRun r = run;
   r.column.closures = family.apply(r.column.closures, p.data());
-  r.uniform_solid_fraction =
-      uniform_solid_fraction(r.column.suspension, r.column.closures, r.column.superficial_velocity);
+  r.uniform_solid_fraction = twofluid::uniform_solid_fraction(
+      r.column.suspension, r.column.closures, r.column.superficial_velocity);
   return r;
 }
 

@@ -31,8 +31,8 @@ std::string toml_numbers(const std::vector<double>& v);
 
 // The run with the family's closures at p and its uniform phi0 at U (the solver-based fits'
 // trial model).
-TwoFluidRun run_with_closures(const TwoFluidRun& run, const ClosureFamily& family,
-                              const std::vector<double>& p);
+twofluid::TwoFluidRun run_with_closures(const twofluid::TwoFluidRun& run,
+                                        const ClosureFamily& family, const std::vector<double>& p);
 void check_initial(const ClosureFamily& family, const std::vector<double>& initial);
 
 }  // namespace voidwave::fitting::detail

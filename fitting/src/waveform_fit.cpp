@@ -47,7 +47,7 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
   if (!run.scene.has_section("base"))
     throw InputError(scene_file +
                      ": no [base]: the run is not forced, there is no phase-locked waveform");
-  WaveformData d{twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}, {}};
+  WaveformData d{twofluid::twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}, {}};
   const double f = run.scene.number("base.frequency");
   const std::filesystem::path path = run.path / "probes.csv";
   const CsvTable t = read_csv(path);
@@ -86,7 +86,7 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
   return d;
 }
 
-std::vector<double> output_times(const TwoFluidRun& run, double discard) {
+std::vector<double> output_times(const twofluid::TwoFluidRun& run, double discard) {
   std::vector<double> t;
   const long n_out = std::lround(run.end_time / run.output_interval);
   for (long k = 0; k <= n_out; ++k) {  // the output times of run_twofluid
@@ -99,9 +99,9 @@ std::vector<double> output_times(const TwoFluidRun& run, double discard) {
 namespace {
 
 // The scene's run with the family's closures at p and the fit's model integrator.
-TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family,
-                      const std::vector<double>& p, const WaveformFitOptions& o) {
-  TwoFluidRun r = detail::run_with_closures(run, family, p);
+twofluid::TwoFluidRun trial_run(const twofluid::TwoFluidRun& run, const ClosureFamily& family,
+                                const std::vector<double>& p, const WaveformFitOptions& o) {
+  twofluid::TwoFluidRun r = detail::run_with_closures(run, family, p);
   r.integrator = o.model_integrator();
   return r;
 }
@@ -111,24 +111,25 @@ TwoFluidRun trial_run(const TwoFluidRun& run, const ClosureFamily& family,
 // derivatives by central differences at relative_step (the steady bed is itself the end of
 // an integration, whose tolerance bounds how small a step it can be differenced at).
 struct Tangent {
-  std::vector<std::unique_ptr<TwoFluidColumn>> columns;
-  SensitivityProblem problem;
+  std::vector<std::unique_ptr<twofluid::TwoFluidColumn>> columns;
+  twofluid::SensitivityProblem problem;
 };
 
-std::unique_ptr<Tangent> tangent_problem(const TwoFluidRun& run, const ClosureFamily& family,
-                                         const std::vector<double>& p,
+std::unique_ptr<Tangent> tangent_problem(const twofluid::TwoFluidRun& run,
+                                         const ClosureFamily& family, const std::vector<double>& p,
                                          const WaveformFitOptions& o) {
   auto t = std::make_unique<Tangent>();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double scale = p[i] != 0.0 ? std::abs(p[i]) : 1.0;
     std::vector<double> q = p;
     q[i] = p[i] + o.sensitivity_step * scale;
-    t->columns.push_back(std::make_unique<TwoFluidColumn>(trial_run(run, family, q, o).column));
+    t->columns.push_back(
+        std::make_unique<twofluid::TwoFluidColumn>(trial_run(run, family, q, o).column));
     auto bed = [&](double step) {
       std::vector<double> b = p;
       b[i] = p[i] + step;
-      const TwoFluidRun r = trial_run(run, family, b, o);
-      return initial_state(TwoFluidColumn(r.column), r);
+      const twofluid::TwoFluidRun r = trial_run(run, family, b, o);
+      return twofluid::initial_state(twofluid::TwoFluidColumn(r.column), r);
     };
     const double h = o.relative_step * scale;
     const std::vector<double> up = bed(h), down = bed(-h);
@@ -144,15 +145,15 @@ std::unique_ptr<Tangent> tangent_problem(const TwoFluidRun& run, const ClosureFa
 
 }  // namespace
 
-WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
+WaveformData waveform_model(const twofluid::TwoFluidRun& run, const ClosureFamily& family,
                             const std::vector<double>& p, const std::vector<double>& times,
                             const WaveformFitOptions& o, std::vector<WaveformData>* tangent) {
-  const TwoFluidRun r = trial_run(run, family, p, o);
-  const TwoFluidColumn column(r.column);
-  const std::vector<double> y0 = initial_state(column, r);
+  const twofluid::TwoFluidRun r = trial_run(run, family, p, o);
+  const twofluid::TwoFluidColumn column(r.column);
+  const std::vector<double> y0 = twofluid::initial_state(column, r);
   const std::unique_ptr<Tangent> tp = tangent ? tangent_problem(run, family, p, o) : nullptr;
-  ColumnIntegrator in(column, y0, 0.0, r.integrator, tp ? &tp->problem : nullptr);
-  const PistonMotion& piston = r.column.piston;
+  twofluid::ColumnIntegrator in(column, y0, 0.0, r.integrator, tp ? &tp->problem : nullptr);
+  const twofluid::PistonMotion& piston = r.column.piston;
   const std::size_t probes = r.probe_heights.size(), n = tangent ? p.size() : 0;
   std::vector<std::vector<double>> phi(probes), v(probes);
   // d phi / d p_i and d v / d p_i at each probe: the sampling is linear in the state.
@@ -163,7 +164,8 @@ WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
     const double zb = piston.position(time), vb = piston.velocity(time);
     for (std::size_t j = 0; j < probes; ++j) {
       const double z = r.probe_heights[j] - zb;
-      const auto [ph, vel] = sample_column(column, time > 0.0 ? in.state() : y0.data(), z);
+      const auto [ph, vel] =
+          twofluid::sample_column(column, time > 0.0 ? in.state() : y0.data(), z);
       phi[j].push_back(ph), v[j].push_back(vel + vb);
       for (std::size_t i = 0; i < n; ++i) {
         const double* s =

@@ -8,22 +8,22 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/twofluid/run.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 namespace {
-ColumnParameters unforced(ColumnParameters p) {
+twofluid::ColumnParameters unforced(twofluid::ColumnParameters p) {
   p.piston = {};
   return p;
 }
 }  // namespace
 
-GlobalAnalysis::GlobalAnalysis(const ColumnParameters& p, double phi0, double solid_height,
-                               const IntegratorOptions& base_options)
+GlobalAnalysis::GlobalAnalysis(const twofluid::ColumnParameters& p, double phi0,
+                               double solid_height, const twofluid::IntegratorOptions& base_options)
     : column_(unforced(p)) {
-  if (p.boundary != Boundary::piston)
+  if (p.boundary != twofluid::Boundary::piston)
     throw InputError("global analysis needs twofluid.boundary = \"piston\"");
-  IntegratorOptions o = base_options;
-  o.method = TimeMethod::cvode_bdf;
-  base_ = steady_bed(column_, phi0, solid_height, o);
+  twofluid::IntegratorOptions o = base_options;
+  o.method = twofluid::TimeMethod::cvode_bdf;
+  base_ = twofluid::steady_bed(column_, phi0, solid_height, o);
   // The atmosphere above the bed decays to ~1e-300: flush phi below 1e-20 to zero (nothing
   // physical is lost) so that the operator carries no subnormal numbers, which would make
   // the dense eigen-solver orders of magnitude slower.
@@ -109,4 +109,4 @@ std::vector<GlobalMode> GlobalAnalysis::leading_modes(int count) const {
   return modes;
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

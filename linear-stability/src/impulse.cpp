@@ -12,7 +12,7 @@
 
 #include "voidwave/common/error.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 
 Eigen::Matrix2cd linearised_operator(const LocalDispersion& d, double k) {
   // PHYSICS.md §6, the system in impulse.hpp; its determinant in omega = i lambda is (D)/rho_T.
@@ -251,4 +251,4 @@ ImpulseSnapshot ImpulseResponse::at(double t) const {
   return s;
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

@@ -12,7 +12,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -116,12 +116,12 @@ constexpr EnumNames<Classification, 4> kClassificationNames{
 
 std::string_view to_string(Classification c) { return name_of(kClassificationNames, c); }
 
-UniformBed uniform_bed(const Suspension& s, const Closures& c, double U) {
+UniformBed uniform_bed(const Suspension& s, const twofluid::Closures& c, double U) {
   UniformBed bed{};
-  bed.solid_fraction = uniform_solid_fraction(s, c, U);
+  bed.solid_fraction = twofluid::uniform_solid_fraction(s, c, U);
   const double phi0 = bed.solid_fraction;
   const double eps0 = 1.0 - phi0;
-  const DragSlopes slopes = drag_slopes(s, c, phi0, U);
+  const twofluid::DragSlopes slopes = drag_slopes(s, c, phi0, U);
   bed.superficial_velocity = U;
   bed.interstitial_velocity = U / eps0;
   bed.kinematic_wave_speed = slopes.kinematic_wave_speed;
@@ -392,4 +392,4 @@ void require_well_posed(const LocalDispersion& d, const std::string& source) {
   throw InputError(m.str());
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -14,7 +15,7 @@
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 namespace {
 
 [[noreturn]] void not_applicable(std::string_view origin, std::string_view key,
@@ -38,8 +39,8 @@ void refresh_derived(LocalInputs& in) {
 
 LocalInputs local_inputs_from_scene(const Scene& scene) {
   LocalInputs in;
-  in.suspension = suspension_from_scene(scene);
-  in.closures = closures_from_scene(scene, in.suspension);
+  in.suspension = twofluid::suspension_from_scene(scene);
+  in.closures = twofluid::closures_from_scene(scene, in.suspension);
   in.superficial_velocity = scene.number("fluid.superficial_velocity");
   in.forcing_frequency = scene.has_section("base") ? scene.number("base.frequency")
                                                    : std::numeric_limits<double>::quiet_NaN();
@@ -49,7 +50,7 @@ LocalInputs local_inputs_from_scene(const Scene& scene) {
 
 void set_number(LocalInputs& in, std::string_view key, double value, std::string_view origin) {
   check_number(key, value, origin);
-  Closures& c = in.closures;
+  twofluid::Closures& c = in.closures;
   if (key == "particles.diameter") {
     in.suspension.particle_diameter = value;
   } else if (key == "particles.density") {
@@ -84,26 +85,28 @@ void set_number(LocalInputs& in, std::string_view key, double value, std::string
     rz->exponent = value;
     in.derived_richardson_zaki_exponent = false;
   } else if (key == "closures.particle_pressure.slope") {
-    auto* p = std::get_if<LinearPressure>(&c.particle_pressure);
+    auto* p = std::get_if<twofluid::LinearPressure>(&c.particle_pressure);
     if (!p) not_applicable(origin, key, "closures.particle_pressure.model is not \"linear\"");
     p->slope = value;
   } else if (key == "closures.particle_pressure.scale" ||
              key == "closures.particle_pressure.exponent") {
-    KineticPressure* k = nullptr;
-    if (auto* p = std::get_if<KineticPressure>(&c.particle_pressure)) k = p;
-    if (auto* p = std::get_if<KineticContactPressure>(&c.particle_pressure)) k = &p->kinetic;
+    twofluid::KineticPressure* k = nullptr;
+    if (auto* p = std::get_if<twofluid::KineticPressure>(&c.particle_pressure)) k = p;
+    if (auto* p = std::get_if<twofluid::KineticContactPressure>(&c.particle_pressure))
+      k = &p->kinetic;
     if (!k) not_applicable(origin, key, "closures.particle_pressure.model has no kinetic part");
     (key.ends_with("scale") ? k->scale : k->exponent) = value;
   } else if (key == "closures.particle_pressure.contact_scale") {
-    ContactPressure* k = nullptr;
-    if (auto* p = std::get_if<ContactPressure>(&c.particle_pressure)) k = p;
-    if (auto* p = std::get_if<KineticContactPressure>(&c.particle_pressure)) k = &p->contact;
+    twofluid::ContactPressure* k = nullptr;
+    if (auto* p = std::get_if<twofluid::ContactPressure>(&c.particle_pressure)) k = p;
+    if (auto* p = std::get_if<twofluid::KineticContactPressure>(&c.particle_pressure))
+      k = &p->contact;
     if (!k) not_applicable(origin, key, "closures.particle_pressure.model has no contact part");
     k->contact_scale = value;
   } else if (key == "closures.particle_viscosity.value") {
     std::visit([&](auto& mu) { mu.value = value; }, c.particle_viscosity);
   } else if (key == "closures.particle_viscosity.exponent") {
-    auto* mu = std::get_if<DivergentViscosity>(&c.particle_viscosity);
+    auto* mu = std::get_if<twofluid::DivergentViscosity>(&c.particle_viscosity);
     if (!mu) not_applicable(origin, key, "closures.particle_viscosity.model is not \"divergent\"");
     mu->exponent = value;
   } else {
@@ -261,4 +264,38 @@ std::string map_csv(const MapResult& r, const MapAxis& x, const MapAxis& y, cons
   return s.str();
 }
 
-}  // namespace voidwave
+namespace {
+std::array<int, 5> classification_counts(const MapResult& r) {
+  std::array<int, 5> counts{};
+  for (const MapPoint& p : r.points) ++counts[static_cast<std::size_t>(p.classification)];
+  return counts;
+}
+}  // namespace
+
+nlohmann::json to_json(const MapResult& r, const std::string& csv) {
+  const std::array<int, 5> counts = classification_counts(r);
+  const double rate = static_cast<double>(r.points.size()) / r.seconds;
+  return {{"command", "stability map"},
+          {"csv", csv},
+          {"points", r.points.size()},
+          {"seconds", r.seconds},
+          {"threads", r.threads},
+          {"points_per_second", rate},
+          {"points_per_second_per_core", rate / r.threads},
+          {"counts",
+           {{"stable", counts[0]},
+            {"convective", counts[1]},
+            {"absolute", counts[2]},
+            {"ill-posed", counts[3]},
+            {"no uniform state", counts[4]}}}};
+}
+
+std::string text_summary(const MapResult& r, const std::string& csv) {
+  const std::array<int, 5> c = classification_counts(r);
+  std::ostringstream s;
+  s << "wrote " << csv << ": " << c[0] << " stable, " << c[1] << " convective, " << c[2]
+    << " absolute, " << c[3] << " ill-posed, " << c[4] << " without a uniform state\n";
+  return s.str();
+}
+
+}  // namespace voidwave::stability

@@ -9,7 +9,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/format.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 
 LocalStability local_stability(const LocalInputs& in, const std::vector<double>& frequencies,
                                const std::string& source) {
@@ -80,7 +80,7 @@ nlohmann::json to_json(const LocalStability& s) {
 
 std::string forced_response_csv(const GlobalAnalysis& g, const ForcedResponse& r, double frequency,
                                 const std::string& provenance) {
-  const TwoFluidColumn& col = g.column();
+  const twofluid::TwoFluidColumn& col = g.column();
   std::ostringstream csv;
   csv << "# voidwave stability global: forced response at f = " << frequency
       << " Hz, A = " << r.amplitude << " m (linear), " << provenance << "\n"
@@ -94,10 +94,11 @@ std::string forced_response_csv(const GlobalAnalysis& g, const ForcedResponse& r
   return csv.str();
 }
 
-GlobalStability global_stability(const TwoFluidRun& run, const std::vector<double>& frequencies,
-                                 double amplitude, int mode_count, const std::string& source,
+GlobalStability global_stability(const twofluid::TwoFluidRun& run,
+                                 const std::vector<double>& frequencies, double amplitude,
+                                 int mode_count, const std::string& source,
                                  const std::string& provenance, std::ostream& log) {
-  if (run.column.boundary != Boundary::piston)
+  if (run.column.boundary != twofluid::Boundary::piston)
     throw InputError(
         source +
         ": stability global analyses the finite piston bed: set twofluid.boundary = \"piston\"");
@@ -197,4 +198,4 @@ std::string text_report(const GlobalStability& g, const std::string& source,
   return o.str();
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

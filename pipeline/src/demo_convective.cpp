@@ -40,8 +40,8 @@ double log_slope(const std::vector<double>& t, const std::vector<double>& y, dou
 
 // --- convective --------------------------------------------------------------------------
 
-demo::ImpulseCase impulse_case(std::string label, const UniformBed& bed) {
-  const LocalDispersion d(bed);
+demo::ImpulseCase impulse_case(std::string label, const stability::UniformBed& bed) {
+  const stability::LocalDispersion d(bed);
   return {std::move(label), d, d.classify(), d.absolute_mode()};
 }
 
@@ -57,24 +57,25 @@ namespace demo {
 
 ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, double end_time_scale) {
   const Scene scene = Scene::builtin_seed(overrides);
-  const LocalInputs in = local_inputs_from_scene(scene);
-  const UniformBed bed = uniform_bed(in.suspension, in.closures, in.superficial_velocity);
-  const LocalDispersion d(bed);
-  if (d.classify() != Classification::convective)
+  const stability::LocalInputs in = stability::local_inputs_from_scene(scene);
+  const stability::UniformBed bed =
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity);
+  const stability::LocalDispersion d(bed);
+  if (d.classify() != stability::Classification::convective)
     throw InputError(scene.source() +
                      ": demo convective starts from a convectively unstable bed; at U = " +
                      fmt(bed.superficial_velocity, 4) + " m/s, P' = " + fmt(bed.pressure_slope, 4) +
                      " Pa it is " + std::string(to_string(d.classify())) + " (PHYSICS.md §6)");
-  const double boundary = absolute_boundary_pressure_slope(bed);
+  const double boundary = stability::absolute_boundary_pressure_slope(bed);
   const double threshold = d.hyperbolicity_threshold();
   ConvectiveSetup s{
       impulse_case("seed bed", bed),
-      impulse_case("P' lowered", with_pressure_slope(bed, 0.5 * (threshold + boundary))),
+      impulse_case("P' lowered", stability::with_pressure_slope(bed, 0.5 * (threshold + boundary))),
       threshold,
       boundary,
-      ImpulseGrid{},
+      stability::ImpulseGrid{},
       0.0};
-  if (s.absolute.classification != Classification::absolute)
+  if (s.absolute.classification != stability::Classification::absolute)
     throw NumericalError(
         "demo convective: P' = " + fmt(s.absolute.dispersion.bed().pressure_slope, 4) +
         " Pa below the absolute boundary is " + std::string(to_string(s.absolute.classification)));
@@ -101,8 +102,8 @@ ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, doub
     while (s.grid.spacing() > 0.25 * s.grid.pulse_width) s.grid.points *= 2;
     bool wraps = false;
     for (const ImpulseCase* ic : {&s.convective, &s.absolute}) {
-      const ImpulseResponse r(ic->dispersion, s.grid);
-      const ImpulseSnapshot snap = r.at(s.end_time);
+      const stability::ImpulseResponse r(ic->dispersion, s.grid);
+      const stability::ImpulseSnapshot snap = r.at(s.end_time);
       const int n = s.grid.points, opposite = (r.source_index() + n / 2) % n;
       double far = 0.0, all = 0.0;
       for (int j = 0; j < n; ++j) all = std::max(all, std::abs(snap.solid_fraction[j]));
@@ -119,10 +120,11 @@ ConvectiveSetup convective_setup(const std::vector<std::string>& overrides, doub
   return s;
 }
 
-ImpulseHistory impulse_history(const ImpulseResponse& r, const std::vector<double>& times) {
+ImpulseHistory impulse_history(const stability::ImpulseResponse& r,
+                               const std::vector<double>& times) {
   ImpulseHistory h;
   for (double t : times) {
-    const ImpulseSnapshot s = r.at(t);
+    const stability::ImpulseSnapshot s = r.at(t);
     h.time.push_back(t);
     h.envelope_max.push_back(s.envelope_max());
     h.source_envelope.push_back(s.envelope_at(r.source_index()));
@@ -139,8 +141,8 @@ namespace {
 // pictures (everything above 1e-3 of either final maximum, with a margin).
 struct ConvectiveDemo {
   const demo::ConvectiveSetup& s;
-  const ImpulseResponse& conv;
-  const ImpulseResponse& abs;
+  const stability::ImpulseResponse& conv;
+  const stability::ImpulseResponse& abs;
   fs::path dir;
   int lo = 0, hi = 0;       // grid window of the pictures
   double floor_log = -3.0;  // envelopes below 1e-3 of the pulse are drawn at the axis
@@ -175,12 +177,12 @@ void write_convective_history(const ConvectiveDemo& d, const std::vector<double>
 // holding everything above 1e-3 of either final maximum. A log scale because the absolute
 // packet's peak also runs downstream (at the fastest-growing ray, PHYSICS.md §6): what tells
 // the two apart is the level at the source and the trailing edge, orders of magnitude down.
-void set_picture_window(ConvectiveDemo& d, const ImpulseSnapshot& last) {
+void set_picture_window(ConvectiveDemo& d, const stability::ImpulseSnapshot& last) {
   const demo::ConvectiveSetup& s = d.s;
-  const ImpulseResponse& abs = d.abs;
-  const ImpulseSnapshot last_abs = abs.at(s.end_time);
+  const stability::ImpulseResponse& abs = d.abs;
+  const stability::ImpulseSnapshot last_abs = abs.at(s.end_time);
   int lo = s.grid.points, hi = 0;
-  for (const ImpulseSnapshot* snap : {&last, &last_abs})
+  for (const stability::ImpulseSnapshot* snap : {&last, &last_abs})
     for (int j = 0; j < s.grid.points; ++j)
       if (snap->envelope[j] > 1e-3 * snap->envelope_max())
         lo = std::min(lo, j), hi = std::max(hi, j);
@@ -193,8 +195,8 @@ void set_picture_window(ConvectiveDemo& d, const ImpulseSnapshot& last) {
 // convective.gif: the frames' data (convective-frames.dat) and the gnuplot script.
 void write_convective_animation(const ConvectiveDemo& d, int frames) {
   const demo::ConvectiveSetup& s = d.s;
-  const ImpulseResponse& conv = d.conv;
-  const ImpulseResponse& abs = d.abs;
+  const stability::ImpulseResponse& conv = d.conv;
+  const stability::ImpulseResponse& abs = d.abs;
   const int lo = d.lo, hi = d.hi;
   const double floor_log = d.floor_log, top_log = d.top_log;
   const int stride = std::max(1, (hi - lo) / 1000);
@@ -204,7 +206,7 @@ void write_convective_animation(const ConvectiveDemo& d, int frames) {
   auto log_level = [&](double e) { return std::max(floor_log, std::log10(e)); };
   for (int f = 0; f < frames; ++f) {
     const double t = s.end_time * f / (frames - 1);
-    const ImpulseSnapshot a = conv.at(t), b = abs.at(t);
+    const stability::ImpulseSnapshot a = conv.at(t), b = abs.at(t);
     for (int j = lo; j <= hi; j += stride)
       data << conv.height(j) - s.grid.source << ' ' << log_level(a.envelope[j]) << ' '
            << log_level(b.envelope[j]) << '\n';
@@ -249,11 +251,11 @@ void write_convective_animation(const ConvectiveDemo& d, int frames) {
 // The classic picture (Huerre & Monkewitz 1990, fig. 1): log10 of the envelope over (z, t),
 // with the edge rays z - z_s = v t of the linear theory (sigma(v) = 0, stability/impulse.hpp)
 // bounding the packet: a wedge leaving the source (convective), or straddling it (absolute).
-void write_convective_xt(const ConvectiveDemo& d, const std::array<RaySaddle, 2>& rays_c,
-                         const std::array<RaySaddle, 2>& rays_a) {
+void write_convective_xt(const ConvectiveDemo& d, const std::array<stability::RaySaddle, 2>& rays_c,
+                         const std::array<stability::RaySaddle, 2>& rays_a) {
   const demo::ConvectiveSetup& s = d.s;
-  const ImpulseResponse& conv = d.conv;
-  const ImpulseResponse& abs = d.abs;
+  const stability::ImpulseResponse& conv = d.conv;
+  const stability::ImpulseResponse& abs = d.abs;
   const int lo = d.lo, hi = d.hi;
   const double floor_log = d.floor_log, top_log = d.top_log;
   {
@@ -270,7 +272,7 @@ void write_convective_xt(const ConvectiveDemo& d, const std::array<RaySaddle, 2>
        << "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope\n";
     for (int f = 0; f < xt_times; ++f) {
       const double t = s.end_time * f / (xt_times - 1);
-      const ImpulseSnapshot a = conv.at(t), b = abs.at(t);
+      const stability::ImpulseSnapshot a = conv.at(t), b = abs.at(t);
       for (int j = lo; j <= hi; j += xt_stride)
         xt << t << ',' << conv.height(j) - s.grid.source << ','
            << std::log10(std::max(a.envelope[j], 1e-300)) << ','
@@ -289,7 +291,8 @@ void write_convective_xt(const ConvectiveDemo& d, const std::array<RaySaddle, 2>
       << "set xlabel 'z - z_{source} [m]'\nset ylabel 't [s]'\nset cblabel \"log_{10} envelope of "
          "phi' (pulse = 0)\"\n"
       << "set palette rgb 33,13,10\nset multiplot layout 1,2\n";
-    const std::array<std::pair<const std::array<RaySaddle, 2>*, const demo::ImpulseCase*>, 2>
+    const std::array<
+        std::pair<const std::array<stability::RaySaddle, 2>*, const demo::ImpulseCase*>, 2>
         panels{std::pair{&rays_c, &s.convective}, std::pair{&rays_a, &s.absolute}};
     for (int p = 0; p < 2; ++p) {
       const auto& [rays, ic] = panels[p];
@@ -316,7 +319,8 @@ namespace demo {
 int convective_demo(const std::vector<std::string>& overrides, const fs::path& dir,
                     std::ostream& out, std::ostream& err) {
   const demo::ConvectiveSetup s = convective_setup(overrides);
-  const ImpulseResponse conv(s.convective.dispersion, s.grid), abs(s.absolute.dispersion, s.grid);
+  const stability::ImpulseResponse conv(s.convective.dispersion, s.grid),
+      abs(s.absolute.dispersion, s.grid);
   constexpr int samples = 401, frames = 61;
   std::vector<double> times;
   for (int i = 0; i < samples; ++i) times.push_back(s.end_time * i / (samples - 1));
@@ -327,14 +331,14 @@ int convective_demo(const std::vector<std::string>& overrides, const fs::path& d
 
   // What happened: late-time rates (second half), where the convective packet went.
   const double t0 = 0.5 * s.end_time, t1 = s.end_time;
-  const ImpulseSnapshot last = conv.at(s.end_time);
+  const stability::ImpulseSnapshot last = conv.at(s.end_time);
   const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) -
                                     last.envelope.begin());
   const double travelled = conv.height(peak) - s.grid.source;
   set_picture_window(d, last);
   write_convective_animation(d, frames);
-  const std::array<RaySaddle, 2> rays_c = edge_rays(s.convective.dispersion),
-                                 rays_a = edge_rays(s.absolute.dispersion);
+  const std::array<stability::RaySaddle, 2> rays_c = edge_rays(s.convective.dispersion),
+                                            rays_a = edge_rays(s.absolute.dispersion);
   write_convective_xt(d, rays_c, rays_a);
   bool gif = false, xt_png = false;
   if (!dem::on_path("gnuplot")) {

@@ -62,14 +62,14 @@ std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overri
     o.insert(o.end(), overrides.begin(), overrides.end());
     o.push_back("fluid.superficial_velocity=" + fmt(u, 17));
     const Scene scene = Scene::builtin_seed(o);
-    const TwoFluidRun run = twofluid_run_from_scene(scene);
+    const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(scene);
     fs::path run_dir = dir / "u";
     run_dir += fixed(u, 3);  // (not "u" + fixed(): GCC 12's -Wrestrict false positive)
     err << "demo forced-bed: U = " << u << " m/s, " << run.column.cells << " cells, "
         << run.end_time << " s into " << run_dir.string() << "\n";
     const std::string header =
         "# voidwave demo forced-bed, scene " + scene.source() + " (hash " + scene.hash() + ")\n";
-    const TwoFluidResult r = run_twofluid(run, run_dir, header);
+    const twofluid::TwoFluidResult r = run_twofluid(run, run_dir, header);
     write_file_atomically(run_dir / "scene.toml", "# resolved scene: " + scene.source() +
                                                       " (hash " + scene.hash() + ")\n" +
                                                       scene.to_toml() + "\n");
@@ -79,7 +79,8 @@ std::vector<ForcedBedRun> forced_bed_runs(const std::vector<std::string>& overri
     if (!a.contains("spatial_wave"))
       throw NumericalError("demo forced-bed: too few heights in the fit range at U = " + fmt(u, 4) +
                            " m/s");
-    const LocalDispersion local(uniform_bed(run.column.suspension, run.column.closures, u));
+    const stability::LocalDispersion local(
+        stability::uniform_bed(run.column.suspension, run.column.closures, u));
     const double omega = 2.0 * std::numbers::pi * scene.number("base.frequency");
     runs.push_back({u, a["spatial_wave"]["spatial_growth_rate"].get<double>(),
                     a["spatial_wave"]["spatial_growth_rate_error"].get<double>(),

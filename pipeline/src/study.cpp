@@ -63,7 +63,7 @@ Scene base_scene(const StudyRequest& c, const StudySize& size) {
       std::any_of(c.overrides.begin(), c.overrides.end(),
                   [](const std::string& o) { return o.rfind("twofluid.cells", 0) == 0; });
   if (!cells_set && base.has_section("dem") && base.has_section("fluid")) {
-    const TwoFluidRun tf = twofluid_run_from_scene(base);
+    const twofluid::TwoFluidRun tf = twofluid::twofluid_run_from_scene(base);
     const long cells =
         std::max(32L, std::lround(tf.column.length / base.number("particles.diameter")));
     base_sets.insert(base_sets.begin(), "twofluid.cells=" + std::to_string(cells));
@@ -224,9 +224,9 @@ Regime regime_of(const Study& s, const Case& k) {
   std::vector<fitting::RunDirectory> runs;
   for (const DemRun* r : k.members) runs.push_back(fitting::RunDirectory::read(r->dir));
   g.packing = fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured).first;
-  const Suspension su = suspension_from_scene(s.base);
-  g.minimum_fluidization =
-      minimum_fluidization_velocity(su, closures_from_scene(s.base, su), g.packing);
+  const Suspension su = twofluid::suspension_from_scene(s.base);
+  g.minimum_fluidization = twofluid::minimum_fluidization_velocity(
+      su, twofluid::closures_from_scene(s.base, su), g.packing);
   const double v = 2.0 * std::numbers::pi * k.frequency * k.amplitude;
   g.swing = v / k.velocity;
   g.lowest_flux = k.velocity - v;

@@ -92,7 +92,7 @@ TEST(AcceptedScene, BandColouringIsProperAndMinimalOnEveryGrid) {
   for (int d : {6, 8}) {
     for (bool periodic : {false, true}) {
       for (int n = 8; n <= 1100; ++n) {
-        const std::vector<int> c = band_colouring(n, d, periodic);
+        const std::vector<int> c = twofluid::band_colouring(n, d, periodic);
         ASSERT_EQ(static_cast<int>(c.size()), n);
         for (int i = 0; i < n; ++i)
           for (int o = 1; o <= d; ++o) {
@@ -148,18 +148,18 @@ TEST(AcceptedScene, MapTooLargeIsRefusedWithTheEstimate) {
 }
 
 TEST(AcceptedScene, MapBudgetLimits) {
-  const MapAxis u{"fluid.superficial_velocity", 0.01, 0.05, 3162},
+  const stability::MapAxis u{"fluid.superficial_velocity", 0.01, 0.05, 3162},
       f{"base.frequency", 0.5, 5.0, 3162};
-  EXPECT_NO_THROW(require_map_fits(u, f, 0.0));  // 9.998e6 points: under the cap
-  MapAxis f2 = f;
+  EXPECT_NO_THROW(stability::require_map_fits(u, f, 0.0));  // 9.998e6 points: under the cap
+  stability::MapAxis f2 = f;
   f2.count = 3163;  // 1.0001e7 points
-  EXPECT_THROW(require_map_fits(u, f2, 0.0), InputError);
+  EXPECT_THROW(stability::require_map_fits(u, f2, 0.0), InputError);
   // The memory bound, here 100 MB: 10^6 points need 522 MB.
-  const MapAxis a{"fluid.superficial_velocity", 0.01, 0.05, 1000},
+  const stability::MapAxis a{"fluid.superficial_velocity", 0.01, 0.05, 1000},
       b{"base.frequency", 0.5, 5.0, 1000};
-  EXPECT_NO_THROW(require_map_fits(a, b, 1e9));
+  EXPECT_NO_THROW(stability::require_map_fits(a, b, 1e9));
   try {
-    require_map_fits(a, b, 1e8);
+    stability::require_map_fits(a, b, 1e8);
     FAIL() << "10^6 points in 100 MB";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("1e+06 points would need ~0.486 GiB of memory"),
@@ -177,20 +177,20 @@ TEST(AcceptedScene, MapBudgetLimits) {
 TEST(AcceptedScene, ParticleVolumeGuardTripsAboveItsBound) {
   // A doctored state: the seed-like periodic column with one cell's phi raised by 1e-6,
   // a relative change of the total 1e-6 / (0.428 * 64) = 3.7e-8 > 1e-8.
-  ColumnParameters p;
-  p.boundary = Boundary::periodic;
+  twofluid::ColumnParameters p;
+  p.boundary = twofluid::Boundary::periodic;
   p.length = 0.05;
   p.cells = 64;
-  const TwoFluidColumn col(p);
+  const twofluid::TwoFluidColumn col(p);
   std::vector<double> y = col.cosine_state(0.428, 0.01, 1);
   const double v0 = col.particle_volume(y.data());
-  EXPECT_EQ(check_particle_volume(0.5, v0, v0), 0.0);
+  EXPECT_EQ(twofluid::check_particle_volume(0.5, v0, v0), 0.0);
   y[20] += 1e-9;  // 3.7e-11 relative: round-off would be 1e-15, far below, still passes
-  EXPECT_LT(check_particle_volume(0.5, col.particle_volume(y.data()), v0),
-            kParticleVolumeDriftBound);
+  EXPECT_LT(twofluid::check_particle_volume(0.5, col.particle_volume(y.data()), v0),
+            twofluid::kParticleVolumeDriftBound);
   y[20] += 1e-6;
   try {
-    check_particle_volume(1.5, col.particle_volume(y.data()), v0);
+    twofluid::check_particle_volume(1.5, col.particle_volume(y.data()), v0);
     FAIL() << "a drift of 3.7e-8 passed";
   } catch (const NumericalError& e) {
     const std::string m = e.what();
@@ -199,7 +199,7 @@ TEST(AcceptedScene, ParticleVolumeGuardTripsAboveItsBound) {
           "the bound is 1e-08", "conservation broke", "report the scene"})
       EXPECT_NE(m.find(fragment), std::string::npos) << fragment << "\n" << m;
   }
-  EXPECT_THROW(check_particle_volume(1.0, std::nan(""), v0), NumericalError);
+  EXPECT_THROW(twofluid::check_particle_volume(1.0, std::nan(""), v0), NumericalError);
 }
 
 // The seed scene run (piston, forced at 2 Hz, 10 s): the guard checks every output; the
@@ -209,7 +209,7 @@ TEST(AcceptedScene, SeedRunDriftIsFarBelowTheGuard) {
   const CliRun r = run({"twofluid", "--out", dir.string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const double drift = nlohmann::json::parse(r.out)["particle_volume_drift"].get<double>();
-  EXPECT_LT(drift, 1e-5 * kParticleVolumeDriftBound);
+  EXPECT_LT(drift, 1e-5 * twofluid::kParticleVolumeDriftBound);
   std::filesystem::remove_all(dir);
 }
 
@@ -277,7 +277,7 @@ TEST(AcceptedScene, ArkodeImexRunsTheSeedBed) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["time_reached"].get<double>(), 0.2);
-  EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-5 * kParticleVolumeDriftBound);
+  EXPECT_LT(j["particle_volume_drift"].get<double>(), 1e-5 * twofluid::kParticleVolumeDriftBound);
   std::filesystem::remove_all(dir);
 }
 
@@ -303,7 +303,7 @@ TEST(AcceptedScene, CvodeRecoversFromTheFreeboardsErrorTestFailures) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["time_reached"].get<double>(), 0.6);
-  EXPECT_LT(j["particle_volume_drift"].get<double>(), kParticleVolumeDriftBound);
+  EXPECT_LT(j["particle_volume_drift"].get<double>(), twofluid::kParticleVolumeDriftBound);
   std::filesystem::remove_all(dir);
 }
 
@@ -313,11 +313,11 @@ TEST(AcceptedScene, CvodeRecoversFromTheFreeboardsErrorTestFailures) {
 // Jacobian (dense, Eigen) is at most the largest row sum of |J|, for the whole right-hand
 // side (arkode-erk) and for the transport alone (arkode-imex's explicit part).
 TEST(AcceptedScene, GershgorinRadiusBoundsTheJacobiansSpectrum) {
-  const TwoFluidRun run =
-      twofluid_run_from_scene(Scene::builtin_seed({"twofluid.cells=24", "twofluid.length=0.3"}));
-  const TwoFluidColumn column(run.column);
+  const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(
+      Scene::builtin_seed({"twofluid.cells=24", "twofluid.length=0.3"}));
+  const twofluid::TwoFluidColumn column(run.column);
   const std::vector<double> y = column.bed_state(run.uniform_solid_fraction, run.solid_height);
-  for (const RhsPart part : {RhsPart::all, RhsPart::transport}) {
+  for (const twofluid::RhsPart part : {twofluid::RhsPart::all, twofluid::RhsPart::transport}) {
     const int n = column.size();
     std::vector<double> values(column.jacobian_row_indices().size());
     ASSERT_EQ(column.jacobian(0.0, y.data(), values.data(), part), 0);
@@ -327,7 +327,7 @@ TEST(AcceptedScene, GershgorinRadiusBoundsTheJacobiansSpectrum) {
       for (int k = starts[j]; k < starts[j + 1]; ++k)
         J(column.jacobian_row_indices()[k], j) = values[k];
     const double spectral_radius = J.eigenvalues().cwiseAbs().maxCoeff();
-    const double radius = gershgorin_radius(column, y, part);
+    const double radius = twofluid::gershgorin_radius(column, y, part);
     EXPECT_GT(spectral_radius, 0.0);
     EXPECT_LE(spectral_radius, radius * (1.0 + 1e-12));
   }
@@ -341,12 +341,12 @@ TEST(AcceptedScene, ExplicitFixedStepAboveTheStabilityBoundIsRefusedUpFront) {
   const std::vector<std::string> keys{"twofluid.method=arkode-erk", "twofluid.cells=32",
                                       "twofluid.end_time=0.02", "twofluid.output_interval=0.01",
                                       "twofluid.checkpoint_interval=0"};
-  const TwoFluidRun base = twofluid_run_from_scene(Scene::builtin_seed(keys));
-  const TwoFluidColumn column(base.column);
-  const double bound =
-      kExplicitStabilityLimit /
-      gershgorin_radius(column, column.bed_state(base.uniform_solid_fraction, base.solid_height),
-                        RhsPart::all);
+  const twofluid::TwoFluidRun base = twofluid::twofluid_run_from_scene(Scene::builtin_seed(keys));
+  const twofluid::TwoFluidColumn column(base.column);
+  const double bound = twofluid::kExplicitStabilityLimit /
+                       twofluid::gershgorin_radius(
+                           column, column.bed_state(base.uniform_solid_fraction, base.solid_height),
+                           twofluid::RhsPart::all);
   ASSERT_TRUE(std::isfinite(bound) && bound > 0.0);
   auto args = [&](double step) {
     std::vector<std::string> a{"twofluid", "--out", dir.string(), "--json"};
@@ -426,10 +426,11 @@ TEST(AcceptedScene, UnresolvableScenesOfTheStressRunAreRefusedWithTheKeyToChange
     EXPECT_FALSE(std::filesystem::exists(dir)) << c.set[0] << ": work started";
   }
   // The seed bed itself is five orders of magnitude inside the bound.
-  const TwoFluidRun seed = twofluid_run_from_scene(Scene::builtin_seed({}));
-  const TwoFluidColumn column(seed.column);
-  const double radius = gershgorin_radius(
-      column, column.bed_state(seed.uniform_solid_fraction, seed.solid_height), RhsPart::all);
+  const twofluid::TwoFluidRun seed = twofluid::twofluid_run_from_scene(Scene::builtin_seed({}));
+  const twofluid::TwoFluidColumn column(seed.column);
+  const double radius = twofluid::gershgorin_radius(
+      column, column.bed_state(seed.uniform_solid_fraction, seed.solid_height),
+      twofluid::RhsPart::all);
   EXPECT_GT(radius, 1e8);
   EXPECT_LT(radius, 1e10);
 }

@@ -211,13 +211,13 @@ TEST(Interrupt, ASignalWithinAnOutputIntervalStopsAtTheLastOutput) {
       "twofluid.initial_amplitude=0.02", "twofluid.end_time=0.4",
       "twofluid.output_interval=0.05",   "twofluid.checkpoint_interval=0.1"};
   const Scene scene = Scene::builtin_seed(keys);
-  const TwoFluidRun tf = twofluid_run_from_scene(scene);
+  const twofluid::TwoFluidRun tf = twofluid::twofluid_run_from_scene(scene);
   const fs::path dir = temp_dir("interval");
   fs::create_directories(dir);
   // The flag is raised by the progress report of the first output (t = 0.05 s): the
   // interval (0.05, 0.1] then stops at its first right-hand side.
-  const TwoFluidResult r =
-      run_twofluid(tf, TwoFluidFiles{dir, "# test\n", scene.to_toml(), {}}, [](double t) {
+  const twofluid::TwoFluidResult r =
+      run_twofluid(tf, twofluid::TwoFluidFiles{dir, "# test\n", scene.to_toml(), {}}, [](double t) {
         if (t > 0.0) request_interrupt(SIGTERM);
       });
   clear_interrupt();
@@ -226,9 +226,9 @@ TEST(Interrupt, ASignalWithinAnOutputIntervalStopsAtTheLastOutput) {
   EXPECT_EQ(r.outputs, 2);  // t = 0 and 0.05 s: nothing of the interrupted interval
   EXPECT_EQ(r.final_state.size(), 32u);
   ASSERT_TRUE(fs::exists(dir / "twofluid.ckpt"));
-  const TwoFluidResult whole = run_twofluid(tf, fs::path(), "");
-  const TwoFluidResult resumed =
-      run_twofluid(tf, TwoFluidFiles{dir, "# test\n", scene.to_toml(), dir / "twofluid.ckpt"});
+  const twofluid::TwoFluidResult whole = run_twofluid(tf, fs::path(), "");
+  const twofluid::TwoFluidResult resumed = run_twofluid(
+      tf, twofluid::TwoFluidFiles{dir, "# test\n", scene.to_toml(), dir / "twofluid.ckpt"});
   EXPECT_FALSE(resumed.interrupted);
   EXPECT_FALSE(resumed.restart_scheduled);
   EXPECT_EQ(resumed.restart_time, 0.05);
@@ -331,10 +331,10 @@ TEST(TwofluidGuard, UnstableFixedStepStopsWithTimePlaceAndFix) {
   const std::vector<std::string> keys{"twofluid.boundary=periodic", "twofluid.cells=64",
                                       "twofluid.initial_amplitude=0.02", "twofluid.end_time=0.5",
                                       "twofluid.method=arkode-erk"};
-  TwoFluidRun unstable = twofluid_run_from_scene(Scene::builtin_seed(keys));
+  twofluid::TwoFluidRun unstable = twofluid::twofluid_run_from_scene(Scene::builtin_seed(keys));
   unstable.integrator.fixed_step = 1e-3;
   try {
-    run_twofluid(unstable, fs::path(), "");
+    twofluid::run_twofluid(unstable, fs::path(), "");
     ADD_FAILURE() << "the 1 ms explicit step ran";
   } catch (const NumericalError& e) {
     const std::string m = e.what();

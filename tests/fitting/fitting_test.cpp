@@ -223,17 +223,17 @@ TEST(Fitting, ClosuresFileFromFitDrivesStabilityAndItsSanityMatchesTheLocalAnaly
               1e-9);
   EXPECT_EQ(j["scene"]["closures"]["particle_viscosity"]["model"], "divergent");
   // The absolute boundary is where the local analysis' absolute growth rate changes sign.
-  Closures c;
-  c.particle_pressure = ContactPressure{scale, 0.64};
-  c.particle_viscosity =
-      DivergentViscosity{*t.at_path("closures.particle_viscosity.value").value<double>(),
-                         *t.at_path("closures.particle_viscosity.exponent").value<double>(), 0.64};
-  UniformBed bed = uniform_bed(Suspension{}, c, 0.03);
+  twofluid::Closures c;
+  c.particle_pressure = twofluid::ContactPressure{scale, 0.64};
+  c.particle_viscosity = twofluid::DivergentViscosity{
+      *t.at_path("closures.particle_viscosity.value").value<double>(),
+      *t.at_path("closures.particle_viscosity.exponent").value<double>(), 0.64};
+  stability::UniformBed bed = stability::uniform_bed(Suspension{}, c, 0.03);
   const double p_abs = *sanity["absolute_boundary"].value<double>();
   bed.pressure_slope = p_abs * (1.0 - 1e-6);
-  EXPECT_GT(LocalDispersion(bed).absolute_mode().frequency.imag(), 0.0);
+  EXPECT_GT(stability::LocalDispersion(bed).absolute_mode().frequency.imag(), 0.0);
   bed.pressure_slope = p_abs * (1.0 + 1e-6);
-  EXPECT_LT(LocalDispersion(bed).absolute_mode().frequency.imag(), 0.0);
+  EXPECT_LT(stability::LocalDispersion(bed).absolute_mode().frequency.imag(), 0.0);
   // read_closures_file (what the pipeline reports) gives back the file's own entries.
   const fitting::ClosuresFileSummary back = fitting::read_closures_file(out);
   EXPECT_EQ(back.pressure_model, "contact");

@@ -79,7 +79,7 @@ TEST(FittingVerification, ResponseFitRecoversPressureSlopeAndViscosity) {
   std::mt19937_64 rng(7);
   for (const auto& [U, f] : std::vector<std::pair<double, double>>{{0.03, 1.0}, {0.03, 2.0}}) {
     const Scene scene = small_bed("[closures.particle_pressure]\nmodel = \"linear\"\n[twofluid]\n");
-    fitting::ResponseData d{twofluid_run_from_scene(scene), 1e-4, f, {}, {}, {}};
+    fitting::ResponseData d{twofluid::twofluid_run_from_scene(scene), 1e-4, f, {}, {}, {}};
     d.run.column.superficial_velocity = U;
     d.run.uniform_solid_fraction =
         uniform_solid_fraction(d.run.column.suspension, d.run.column.closures, U);
@@ -142,7 +142,7 @@ TEST(FittingVerification, ResponseFitErrorBoundsItsOwnModelsLinearisationBias) {
     const auto dir = root / (f == 1.0 ? "f1" : "f2");
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "scene.toml") << "# resolved scene\n" << scene.to_toml();
-    run_twofluid(twofluid_run_from_scene(scene), dir, "# response bias test\n");
+    twofluid::run_twofluid(twofluid::twofluid_run_from_scene(scene), dir, "# response bias test\n");
     fitting::ResponseData d = fitting::read_response_data(fitting::RunDirectory::read(dir), o);
     double peak = 0.0;
     for (const auto& v : d.harmonic) peak = std::max(peak, std::abs(v));
@@ -188,7 +188,7 @@ TEST(FittingVerification, WaveformSensitivitiesAgreeWithCentralDifferences) {
   o.discard = 1.0;
   o.jacobian = fitting::ModelJacobian::sensitivities;
   o.model_tolerance = 1e-8;  // the central differences' noise floor below (fit.hpp)
-  const TwoFluidRun run = twofluid_run_from_scene(scene);
+  const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(scene);
   const std::vector<double> p{0.3, 0.7}, times = fitting::output_times(run, o.discard);
   std::vector<fitting::WaveformData> tangent;
   const auto t0 = std::chrono::steady_clock::now();
@@ -241,7 +241,7 @@ TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
   fitting::WaveformFitOptions o;
   o.discard = 1.0;
   const auto start = std::chrono::steady_clock::now();
-  const TwoFluidRun run = twofluid_run_from_scene(scene);
+  const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(scene);
   fitting::WaveformData d =
       fitting::waveform_model(run, family, truth, fitting::output_times(run, o.discard), o);
   std::cout << "waveform model: "

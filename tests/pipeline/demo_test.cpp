@@ -52,14 +52,15 @@ TEST(DemoConvective, LinearisedOperatorEigenvaluesAreTheDispersionRelation) {
   // formula: both backward stable, so they agree to a few ulps of the largest |omega|;
   // 1e-10 relative leaves room for the conditioning of the 2x2 problem.
   for (const demo::ImpulseCase* c : {&setup().convective, &setup().absolute}) {
-    const LocalDispersion& d = c->dispersion;
+    const stability::LocalDispersion& d = c->dispersion;
     for (double k : {0.0, 1.0, 30.0, 282.7, 531.0, 2000.0, 2e4, -300.0}) {
-      const Eigen::ComplexEigenSolver<Eigen::Matrix2cd> eig(linearised_operator(d, k));
+      const Eigen::ComplexEigenSolver<Eigen::Matrix2cd> eig(stability::linearised_operator(d, k));
       ASSERT_EQ(eig.info(), Eigen::Success);
-      std::array<complex, 2> omega{complex(0.0, 1.0) * eig.eigenvalues()(0),
-                                   complex(0.0, 1.0) * eig.eigenvalues()(1)};  // omega = i lambda
+      std::array<stability::complex, 2> omega{
+          stability::complex(0.0, 1.0) * eig.eigenvalues()(0),
+          stability::complex(0.0, 1.0) * eig.eigenvalues()(1)};  // omega = i lambda
       if (omega[1].imag() > omega[0].imag()) std::swap(omega[0], omega[1]);
-      const std::array<complex, 2> expected = d.frequencies(k);
+      const std::array<stability::complex, 2> expected = d.frequencies(k);
       const double scale = std::max(std::abs(expected[0]), std::abs(expected[1]));
       for (int b = 0; b < 2; ++b)
         EXPECT_LT(std::abs(omega[b] - expected[b]), 1e-10 * scale)
@@ -72,20 +73,24 @@ TEST(DemoConvective, LinearisedOperatorEigenvaluesAreTheDispersionRelation) {
 TEST(DemoConvective, AbsoluteBoundaryIsWhereImOmega0ChangesSign) {
   // Bisection to 1e-12 relative: 1e-6 of P' on either side is already on the right side.
   const demo::ConvectiveSetup& s = setup();
-  const UniformBed& bed = s.convective.dispersion.bed();
+  const stability::UniformBed& bed = s.convective.dispersion.bed();
   EXPECT_GT(s.absolute_boundary, s.hyperbolicity_threshold);
   EXPECT_LT(s.absolute_boundary, bed.pressure_slope);
-  EXPECT_EQ(LocalDispersion(with_pressure_slope(bed, s.absolute_boundary * (1 - 1e-6))).classify(),
-            Classification::absolute);
-  EXPECT_EQ(LocalDispersion(with_pressure_slope(bed, s.absolute_boundary * (1 + 1e-6))).classify(),
-            Classification::convective);
-  EXPECT_EQ(s.convective.classification, Classification::convective);
-  EXPECT_EQ(s.absolute.classification, Classification::absolute);
+  EXPECT_EQ(stability::LocalDispersion(
+                stability::with_pressure_slope(bed, s.absolute_boundary * (1 - 1e-6)))
+                .classify(),
+            stability::Classification::absolute);
+  EXPECT_EQ(stability::LocalDispersion(
+                stability::with_pressure_slope(bed, s.absolute_boundary * (1 + 1e-6)))
+                .classify(),
+            stability::Classification::convective);
+  EXPECT_EQ(s.convective.classification, stability::Classification::convective);
+  EXPECT_EQ(s.absolute.classification, stability::Classification::absolute);
 }
 
 TEST(DemoConvective, ConvectivePacketGrowsWhileTheSourceEmpties) {
   const demo::ConvectiveSetup& s = setup();
-  const ImpulseResponse r(s.convective.dispersion, s.grid);
+  const stability::ImpulseResponse r(s.convective.dispersion, s.grid);
   const std::vector<double> t = late_times(s);
   const demo::ImpulseHistory h = demo::impulse_history(r, t);
   // The maximum grows (towards the largest temporal growth 0.31 1/s, less spreading) at every
@@ -119,7 +124,7 @@ TEST(DemoConvective, AbsolutePacketGrowsAtTheSourceAtImOmega0) {
   // + O(1/(t0 t1)); the t^-1/2 term is corrected for, the remaining O(1/(t0 t1)) ~ 1/(10 s x
   // 20 s) times an O(1) c is a few 1e-3 1/s: 5 % of Im omega0 (0.14 1/s) bounds it.
   const demo::ConvectiveSetup& s = setup();
-  const ImpulseResponse r(s.absolute.dispersion, s.grid);
+  const stability::ImpulseResponse r(s.absolute.dispersion, s.grid);
   const std::vector<double> t = late_times(s);
   const demo::ImpulseHistory h = demo::impulse_history(r, t);
   const double rate = log_slope(t, h.source_envelope);
@@ -136,22 +141,23 @@ TEST(DemoConvective, EdgeRaysBracketThePacket) {
   // v = 0 is the Briggs-Bers double root omega0 (a different computation: the cubic of
   // local.cpp), to Newton's round-off.
   const demo::ConvectiveSetup& s = setup();
-  const std::array<RaySaddle, 2> c = edge_rays(s.convective.dispersion),
-                                 a = edge_rays(s.absolute.dispersion);
+  const std::array<stability::RaySaddle, 2> c = edge_rays(s.convective.dispersion),
+                                            a = edge_rays(s.absolute.dispersion);
   EXPECT_GT(c[0].velocity, 0.0);
   EXPECT_GT(c[1].velocity, c[0].velocity);
   EXPECT_LT(a[0].velocity, 0.0);
   EXPECT_GT(a[1].velocity, 0.0);
-  for (const RaySaddle& r : {c[0], c[1], a[0], a[1]}) EXPECT_NEAR(r.growth_rate(), 0.0, 1e-9);
+  for (const stability::RaySaddle& r : {c[0], c[1], a[0], a[1]})
+    EXPECT_NEAR(r.growth_rate(), 0.0, 1e-9);
   for (const auto& [ic, edges] : {std::pair{&s.convective, c}, std::pair{&s.absolute, a}}) {
-    const RaySaddle at0 = ray_saddle(ic->dispersion, 0.0, edges[0]);
+    const stability::RaySaddle at0 = ray_saddle(ic->dispersion, 0.0, edges[0]);
     EXPECT_NEAR(std::abs(at0.frequency - ic->absolute.frequency), 0.0,
                 1e-9 * std::abs(ic->absolute.frequency));
     EXPECT_NEAR(std::abs(at0.wavenumber - ic->absolute.wavenumber), 0.0,
                 1e-9 * std::abs(ic->absolute.wavenumber));
     // The computed packet: its peak at the shown end time travelled at a speed between the edges.
-    const ImpulseResponse r(ic->dispersion, s.grid);
-    const ImpulseSnapshot last = r.at(s.end_time);
+    const stability::ImpulseResponse r(ic->dispersion, s.grid);
+    const stability::ImpulseSnapshot last = r.at(s.end_time);
     const int peak = static_cast<int>(std::max_element(last.envelope.begin(), last.envelope.end()) -
                                       last.envelope.begin());
     const double speed = (r.height(peak) - s.grid.source) / s.end_time;
@@ -190,7 +196,7 @@ TEST(DemoCli, ConvectiveWritesTheXtDiagramWithTheEdgeRays) {
   EXPECT_GT(c2, 0.0);
   EXPECT_LT(a1, 0.0);
   EXPECT_GT(a2, 0.0);
-  const std::array<RaySaddle, 2> c = edge_rays(setup().convective.dispersion);
+  const std::array<stability::RaySaddle, 2> c = edge_rays(setup().convective.dispersion);
   EXPECT_NEAR(c1, c[0].velocity, 1e-8 * std::abs(c[0].velocity));  // 9 digits in the CSV
   std::filesystem::remove_all(dir);
 }

@@ -17,34 +17,35 @@ using C = std::complex<double>;
 
 // Seed suspension at U = 0.03 m/s with a linear P' = 6 Pa (convective, well away from the
 // absolute boundary near 3 Pa), mu_p = 1 Pa s.
-ColumnParameters bed(double length, int cells) {
-  ColumnParameters p;
-  p.closures.particle_pressure = LinearPressure{6.0};
-  p.boundary = Boundary::piston;
+twofluid::ColumnParameters bed(double length, int cells) {
+  twofluid::ColumnParameters p;
+  p.closures.particle_pressure = twofluid::LinearPressure{6.0};
+  p.boundary = twofluid::Boundary::piston;
   p.length = length;
   p.cells = cells;
   return p;
 }
 
 TEST(GlobalAnalysis, ForcedResponseMatchesTimeIntegratedHarmonic) {
-  ColumnParameters p = bed(0.15, 100);
-  const double phi0 = uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+  twofluid::ColumnParameters p = bed(0.15, 100);
+  const double phi0 =
+      twofluid::uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
   const double solid = 0.04;  // bed height 0.093 m
-  IntegratorOptions tight;
+  twofluid::IntegratorOptions tight;
   tight.relative_tolerance = 1e-8;
   tight.absolute_tolerance = 1e-14;
-  const GlobalAnalysis g(p, phi0, solid, tight);
-  for (const GlobalMode& m : g.leading_modes(3))
+  const stability::GlobalAnalysis g(p, phi0, solid, tight);
+  for (const stability::GlobalMode& m : g.leading_modes(3))
     std::cout << "global mode omega = " << m.frequency << " 1/s, bed fraction " << m.bed_fraction
               << "\n";
   ASSERT_LT(g.leading_modes(1).at(0).frequency.imag(), 0.0)
       << "the finite bed must be globally stable";
   const double amp = 1e-5, f = 2.0, w = 2.0 * std::numbers::pi * f;
-  const ForcedResponse lin = g.forced_response(amp, f);
+  const stability::ForcedResponse lin = g.forced_response(amp, f);
 
   p.piston = {amp, f};
-  const TwoFluidColumn forced(p);
-  ColumnIntegrator in(forced, g.base_state(), 0.0, tight);
+  const twofluid::TwoFluidColumn forced(p);
+  twofluid::ColumnIntegrator in(forced, g.base_state(), 0.0, tight);
   // Transients leave the bed (waves run up and out at ~0.05 m/s; global modes decay):
   // discard 10 s, then project phi - phi_base on exp(i w t) over 4 whole periods.
   const int per_period = 40, periods = 4;
@@ -80,12 +81,13 @@ TEST(GlobalAnalysis, ForcedResponseOnALongBedFollowsTheLocalSpatialBranch) {
   // piston's near field and from the waves reflected at the surface): slopes -Im k+ and
   // Re k+. Grid h = 0.5 mm, k h = 0.12 at 2 Hz: second-order dispersion error ~ (kh)^2/12
   // ~ 1e-3 on the phase speed; the bound is 3 %.
-  ColumnParameters p = bed(0.42, 840);
-  const double phi0 = uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
-  const GlobalAnalysis g(p, phi0, 0.13);  // bed height 0.30 m
+  twofluid::ColumnParameters p = bed(0.42, 840);
+  const double phi0 =
+      twofluid::uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+  const stability::GlobalAnalysis g(p, phi0, 0.13);  // bed height 0.30 m
   const double f = 2.0, w = 2.0 * std::numbers::pi * f;
-  const ForcedResponse r = g.forced_response(1e-5, f);
-  const TwoFluidColumn& col = g.column();
+  const stability::ForcedResponse r = g.forced_response(1e-5, f);
+  const twofluid::TwoFluidColumn& col = g.column();
   double sz = 0, sa = 0, sp = 0, szz = 0, sza = 0, szp = 0, n = 0, unwrap = 0, prev = 0;
   bool first = true;
   for (int i = 0; i < col.cells(); ++i) {
@@ -103,8 +105,9 @@ TEST(GlobalAnalysis, ForcedResponseOnALongBedFollowsTheLocalSpatialBranch) {
   }
   const double growth = (n * sza - sz * sa) / (n * szz - sz * sz);
   const double wavenumber = (n * szp - sz * sp) / (n * szz - sz * sz);  // x ~ exp(i k z): arg = k z
-  const LocalDispersion d(uniform_bed(p.suspension, p.closures, p.superficial_velocity));
-  const complex kp = d.downstream_wavenumber(w).wavenumber;
+  const stability::LocalDispersion d(
+      stability::uniform_bed(p.suspension, p.closures, p.superficial_velocity));
+  const stability::complex kp = d.downstream_wavenumber(w).wavenumber;
   std::cout << "global: -Im k+ = " << growth << " 1/m, Re k+ = " << wavenumber
             << " 1/m, phase speed " << w / wavenumber << " m/s; local: " << -kp.imag() << ", "
             << kp.real() << ", " << w / kp.real() << "\n";

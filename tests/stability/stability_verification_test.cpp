@@ -18,12 +18,13 @@ namespace {
 
 // The seed bed with the anchors' reference closures: linear P_p (P' = 3 Pa unless
 // overridden), mu_p = 1 Pa s.
-LocalDispersion seed(const std::vector<std::string>& overrides = {}) {
+stability::LocalDispersion seed(const std::vector<std::string>& overrides = {}) {
   std::vector<std::string> o{"closures.particle_pressure.model=linear",
                              "closures.particle_pressure.slope=3"};
   o.insert(o.end(), overrides.begin(), overrides.end());
-  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(o));
-  return LocalDispersion(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalInputs in = stability::local_inputs_from_scene(Scene::builtin_seed(o));
+  return stability::LocalDispersion(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
 }
 
 std::string slope(double p) {
@@ -32,13 +33,13 @@ std::string slope(double p) {
   return s.str();
 }
 
-double ks(const LocalDispersion& d) { return 1.0 / std::sqrt(d.nu() * d.tau()); }
+double ks(const stability::LocalDispersion& d) { return 1.0 / std::sqrt(d.nu() * d.tau()); }
 
 TEST(LocalStability, LongWavePhaseSpeedTendsToKinematicWaveSpeed) {
   // omega = c_k k + i tau (c_k-c+)(c_k-c-) k^2 + O(k^3): the phase speed error is O(k^2),
   // so it must fall by 4 per halving of k and be < 1e-5 relative at k = 1e-3 k_s
   // (k_s = 1/sqrt(nu tau), the scale where viscosity and drag relaxation compete).
-  const LocalDispersion d = seed();
+  const stability::LocalDispersion d = seed();
   const double ck = d.bed().kinematic_wave_speed;
   auto err = [&](double k) { return std::abs(d.frequencies(k)[0].real() / k - ck) / ck; };
   const double k = 1e-3 * ks(d);
@@ -51,7 +52,7 @@ TEST(LocalStability, LongWaveGrowthRate) {
   // it is below 1e-5 of the coefficient's natural scale tau c_k^2 (near Wallis the
   // coefficient itself vanishes, so a relative bound would not be meaningful).
   for (double p : {3.0, 6.0, 12.0}) {  // unstable, unstable, stable (Wallis 10.43 Pa)
-    const LocalDispersion d = seed({slope(p)});
+    const stability::LocalDispersion d = seed({slope(p)});
     const double ck = d.bed().kinematic_wave_speed;
     const double expected =
         d.tau() * (ck - d.dynamic_wave_speed_plus()) * (ck - d.dynamic_wave_speed_minus());
@@ -62,7 +63,7 @@ TEST(LocalStability, LongWaveGrowthRate) {
 }
 
 TEST(LocalStability, NeutralWavenumberFromClosedForm) {
-  const LocalDispersion d = seed();
+  const stability::LocalDispersion d = seed();
   const double kc = d.neutral_wavenumber();
   ASSERT_TRUE(std::isfinite(kc));
   const double rate_scale = 1.0 / d.tau();
@@ -76,20 +77,20 @@ TEST(LocalStability, ShortWaveLimit) {
   // Im omega -> b/nu as k -> inf, with relative correction O(1/(nu tau k^2)).
   for (const auto& o : std::vector<std::vector<std::string>>{
            {}, {slope(0.5), "closures.fluid_inertia=false"}, {slope(1.7)}}) {
-    const LocalDispersion d = seed(o);
+    const stability::LocalDispersion d = seed(o);
     const double k = 1e4 * ks(d);
     EXPECT_NEAR(d.temporal_growth_rate(k), d.b() / d.nu(), 1e-6 * std::abs(d.b() / d.nu()));
   }
 }
 
 TEST(LocalStability, GrowthPassesZeroAtTheWallisThreshold) {
-  const LocalDispersion d0 = seed();
+  const stability::LocalDispersion d0 = seed();
   const double pw = d0.wallis_threshold();
   // At P' = P'_W exactly, c+ = c_k (generalised Wallis criterion).
-  const LocalDispersion dw = seed({slope(pw)});
+  const stability::LocalDispersion dw = seed({slope(pw)});
   EXPECT_NEAR(dw.dynamic_wave_speed_plus(), dw.bed().kinematic_wave_speed, 1e-9);
   EXPECT_GT(seed({slope(0.99 * pw)}).max_temporal_growth().rate, 0.0);
-  const GrowthMaximum above = seed({slope(1.01 * pw)}).max_temporal_growth();
+  const stability::GrowthMaximum above = seed({slope(1.01 * pw)}).max_temporal_growth();
   EXPECT_LE(above.rate, 0.0);
   // Just below, the maximum growth is small and tends to zero linearly in (P'_W - P').
   const double g1 = seed({slope(0.99 * pw)}).max_temporal_growth().rate;
@@ -100,10 +101,10 @@ TEST(LocalStability, GrowthPassesZeroAtTheWallisThreshold) {
 TEST(LocalStability, SpatialBranchSolvesTheDispersionRelation) {
   // omega(k+(omega_f)) = omega_f on one branch, to round-off.
   for (double p : {3.0, 6.0, 12.0}) {
-    const LocalDispersion d = seed({slope(p)});
+    const stability::LocalDispersion d = seed({slope(p)});
     for (double f : {0.5, 1.0, 2.0, 3.0, 10.0}) {
       const double w = 2.0 * std::numbers::pi * f;
-      const complex k = d.downstream_wavenumber(w).wavenumber;
+      const stability::complex k = d.downstream_wavenumber(w).wavenumber;
       const auto ws = d.frequencies(k);
       const double e = std::min(std::abs(ws[0] - w), std::abs(ws[1] - w));
       EXPECT_LT(e, 1e-10 * w) << "P' = " << p << ", f = " << f;
@@ -129,9 +130,9 @@ TEST(LocalStability, GasterRelationForWeakGrowth) {
   // k_r = Re k+ and c_g = d Re omega/dk there; the error is higher order in the growth.
   const double pw = seed().wallis_threshold();
   auto gaster_error = [&](double frac) {
-    const LocalDispersion d = seed({slope(frac * pw)});
+    const stability::LocalDispersion d = seed({slope(frac * pw)});
     const double w = 2.0 * std::numbers::pi * 0.5;
-    const complex kp = d.downstream_wavenumber(w).wavenumber;
+    const stability::complex kp = d.downstream_wavenumber(w).wavenumber;
     const double kr = kp.real(), h = 1e-5 * kr;
     const double sigma = d.temporal_growth_rate(kr);
     const double cg =
@@ -153,17 +154,17 @@ TEST(LocalStability, AbsoluteFrequencyMatchesSaddleSearch) {
                                              {slope(6.0)},
                                              {slope(1.0), "closures.fluid_inertia=false"},
                                              {"closures.particle_viscosity.value=10"}}) {
-    const LocalDispersion d = seed(o);
+    const stability::LocalDispersion d = seed(o);
     const double cubic = d.absolute_mode().frequency.imag();
-    const double search = absolute_growth_rate_by_saddle_search(d);
+    const double search = stability::absolute_growth_rate_by_saddle_search(d);
     std::cout << "Im omega0: cubic " << cubic << ", saddle search " << search << " 1/s\n";
     EXPECT_NEAR(cubic, search, 1e-6 / d.tau()) << (o.empty() ? "seed" : o[0]);
   }
 }
 
 TEST(LocalStability, AbsoluteWavenumberIsADoubleRoot) {
-  const LocalDispersion d = seed();
-  const AbsoluteMode m = d.absolute_mode();
+  const stability::LocalDispersion d = seed();
+  const stability::AbsoluteMode m = d.absolute_mode();
   const auto ks2 = d.wavenumbers(m.frequency);
   EXPECT_LT(std::abs(ks2[0] - ks2[1]), 1e-6 * std::abs(m.wavenumber));
   EXPECT_LT(std::abs(d.residual(m.frequency, m.wavenumber)), 1e-9 * std::norm(m.frequency));
@@ -192,7 +193,7 @@ TEST(LocalStability, AbsoluteConvectiveBoundaryWithoutFluidInertiaAtLargeNuTau) 
   for (double mu : {10.0, 100.0, 1000.0}) {
     const std::vector<std::string> base{"closures.fluid_inertia=false",
                                         "closures.particle_viscosity.value=" + std::to_string(mu)};
-    const LocalDispersion d = seed(base);
+    const stability::LocalDispersion d = seed(base);
     const double expected = d.bed().rho1 * std::pow(d.bed().kinematic_wave_speed, 2) / 4.0;
     const double rel = std::abs(absolute_boundary(base) - expected) / expected;
     std::cout << "mu_p = " << mu << " Pa s: P'_abs = " << absolute_boundary(base)
@@ -207,23 +208,26 @@ TEST(LocalStability, AbsoluteConvectiveBoundaryWithoutFluidInertiaAtLargeNuTau) 
 TEST(LocalStability, ClassificationAgreesWithNumericalGrowthAndPinch) {
   // Sweep P' from the hyperbolicity threshold to beyond Wallis: stable exactly when the
   // numerically maximised growth is <= 0; absolute exactly when Im omega0 > 0.
-  const LocalDispersion d0 = seed();
+  const stability::LocalDispersion d0 = seed();
   int seen[4] = {0, 0, 0, 0};
   for (double p = 1.0; p < 14.0; p += 0.25) {
-    const LocalDispersion d = seed({slope(p)});
-    const Classification c = d.classify();
+    const stability::LocalDispersion d = seed({slope(p)});
+    const stability::Classification c = d.classify();
     ++seen[static_cast<int>(c)];
-    if (c == Classification::ill_posed) {
+    if (c == stability::Classification::ill_posed) {
       EXPECT_LT(p, d0.hyperbolicity_threshold());
       continue;
     }
-    EXPECT_EQ(c == Classification::stable, d.max_temporal_growth().rate <= 0.0) << "P' = " << p;
-    if (c != Classification::stable) {
-      EXPECT_EQ(c == Classification::absolute, absolute_growth_rate_by_saddle_search(d) > 0.0)
+    EXPECT_EQ(c == stability::Classification::stable, d.max_temporal_growth().rate <= 0.0)
+        << "P' = " << p;
+    if (c != stability::Classification::stable) {
+      EXPECT_EQ(c == stability::Classification::absolute,
+                stability::absolute_growth_rate_by_saddle_search(d) > 0.0)
           << "P' = " << p;
     }
   }
-  for (int c = 0; c < 4; ++c) EXPECT_GT(seen[c], 0) << to_string(static_cast<Classification>(c));
+  for (int c = 0; c < 4; ++c)
+    EXPECT_GT(seen[c], 0) << to_string(static_cast<stability::Classification>(c));
 }
 
 TEST(LocalStability, AgreesWithTheScipyAnchorClosedForm) {
@@ -231,13 +235,13 @@ TEST(LocalStability, AgreesWithTheScipyAnchorClosedForm) {
   // relation (independent code) at U = 0.03, P' = 3 Pa, mu_p = 1 Pa s (our seed closures):
   // lambda = 2 cm: growth 0.29998813 1/s, phase speed 0.04816287 m/s; lambda = 5 cm:
   // 0.13705702 1/s, 0.06096581 m/s. Eight digits quoted: tolerance 1e-7 relative.
-  const LocalDispersion d = seed();
+  const stability::LocalDispersion d = seed();
   const struct {
     double lambda, growth, speed;
   } ref[] = {{0.02, 0.29998813, 0.04816287}, {0.05, 0.13705702, 0.06096581}};
   for (const auto& r : ref) {
     const double k = 2.0 * std::numbers::pi / r.lambda;
-    const complex w = d.frequencies(k)[0];
+    const stability::complex w = d.frequencies(k)[0];
     EXPECT_NEAR(w.imag(), r.growth, 1e-7 * r.growth) << "lambda = " << r.lambda;
     EXPECT_NEAR(w.real() / k, r.speed, 1e-7 * r.speed) << "lambda = " << r.lambda;
   }
@@ -255,17 +259,17 @@ namespace {
 // Roots of a cubic with three scales at once (1e-3, 1, 1e12: the shape of the double-root
 // cubic at small nu), each to round-off relative to itself.
 TEST(LocalStability, CubicRootsWithDisparateScales) {
-  const complex r1(1e-3, 2e-3), r2(-1.0, 0.5), r3(3e11, -1e12);
-  const complex lead(0.0, -4e-9);  // c3 = -4i nu, as in (D)
-  const complex c2 = -lead * (r1 + r2 + r3), c1 = lead * (r1 * r2 + r1 * r3 + r2 * r3),
-                c0 = -lead * r1 * r2 * r3;
-  const std::array<complex, 3> r = cubic_roots(lead, c2, c1, c0);
+  const stability::complex r1(1e-3, 2e-3), r2(-1.0, 0.5), r3(3e11, -1e12);
+  const stability::complex lead(0.0, -4e-9);  // c3 = -4i nu, as in (D)
+  const stability::complex c2 = -lead * (r1 + r2 + r3), c1 = lead * (r1 * r2 + r1 * r3 + r2 * r3),
+                           c0 = -lead * r1 * r2 * r3;
+  const std::array<stability::complex, 3> r = stability::cubic_roots(lead, c2, c1, c0);
   EXPECT_LT(std::abs(r[0] - r2), 1e-12 * std::abs(r2));  // sorted by Im: r2, r1, r3
   EXPECT_LT(std::abs(r[1] - r1), 1e-12 * std::abs(r1));
   EXPECT_LT(std::abs(r[2] - r3), 1e-12 * std::abs(r3));
-  const std::array<complex, 3> q =
-      cubic_roots(0.0, 1.0, -complex(1.0, 1.0), complex(0.0, 1.0));  // c3 = 0
-  EXPECT_LT(std::abs(q[0] - complex(0.0, 1.0)), 1e-15);
+  const std::array<stability::complex, 3> q = stability::cubic_roots(
+      0.0, 1.0, -stability::complex(1.0, 1.0), stability::complex(0.0, 1.0));  // c3 = 0
+  EXPECT_LT(std::abs(q[0] - stability::complex(0.0, 1.0)), 1e-15);
   EXPECT_LT(std::abs(q[1] - 1.0), 1e-15);
   EXPECT_EQ(q[2].imag(), -std::numeric_limits<double>::infinity());
 }
@@ -284,46 +288,47 @@ TEST(LocalStability, InviscidLimitIsSmooth) {
     s << std::setprecision(17) << "closures.particle_viscosity.value=" << mu;
     return seed({s.str()});
   };
-  const LocalDispersion ref = with_mu(1e-30);
-  const AbsoluteMode m0 = ref.absolute_mode();
+  const stability::LocalDispersion ref = with_mu(1e-30);
+  const stability::AbsoluteMode m0 = ref.absolute_mode();
   const double g0 = ref.max_temporal_growth().rate;
-  const complex kp0 = ref.downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber;
+  const stability::complex kp0 = ref.downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber;
   for (double mu : {1e-12, 1e-16, 1e-40, 1e-100, 1e-200, 1e-300}) {
-    const LocalDispersion d = with_mu(mu);
-    const AbsoluteMode m = d.absolute_mode();
+    const stability::LocalDispersion d = with_mu(mu);
+    const stability::AbsoluteMode m = d.absolute_mode();
     EXPECT_LT(std::abs(m.frequency - m0.frequency), 1e-9 * std::abs(m0.frequency)) << mu;
     EXPECT_LT(std::abs(m.wavenumber - m0.wavenumber), 1e-9 * std::abs(m0.wavenumber)) << mu;
     EXPECT_LT(std::abs(d.residual(m.frequency, m.wavenumber)), 1e-9 * std::norm(m.frequency)) << mu;
-    EXPECT_EQ(d.classify(), Classification::convective) << mu;
+    EXPECT_EQ(d.classify(), stability::Classification::convective) << mu;
     if (mu < 1e-30) {
       EXPECT_NEAR(d.max_temporal_growth().rate, g0, 1e-9 * g0) << mu;
     }
-    const complex kp = d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber;
+    const stability::complex kp = d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0).wavenumber;
     EXPECT_LT(std::abs(kp - kp0), 1e-9 * std::abs(kp0)) << mu;
   }
   // Independently: Im omega0 from the saddle search at 1e-12 Pa s (its grid spans the
   // viscous scale k_s, which at 1e-30 lies beyond its reach).
-  const LocalDispersion small = with_mu(1e-12);
-  EXPECT_NEAR(small.absolute_mode().frequency.imag(), absolute_growth_rate_by_saddle_search(small),
-              1e-6 / small.tau());
+  const stability::LocalDispersion small = with_mu(1e-12);
+  EXPECT_NEAR(small.absolute_mode().frequency.imag(),
+              stability::absolute_growth_rate_by_saddle_search(small), 1e-6 / small.tau());
 }
 
 // A stiff contact pressure near packing and a small mu_p (P'(phi0) = 1.6e6 Pa, mu_p =
 // 1.2e-6 Pa s; the stress test's draw, shrunk to its closures): Cardano gave Im omega0 =
 // -30 1/s, not a double root; the saddle search finds -3.4e-4 1/s.
 TEST(LocalStability, DoubleRootOfAStiffPressureWithSmallViscosity) {
-  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(
+  const stability::LocalInputs in = stability::local_inputs_from_scene(Scene::builtin_seed(
       {"fluid.superficial_velocity=0.0403694433057257", "closures.added_mass=4.08859263720308",
        "closures.fluid_inertia=false", "closures.particle_pressure.model=kinetic-contact",
        "closures.particle_pressure.scale=812067.3520164125",
        "closures.particle_pressure.exponent=0.30461520321282887",
        "closures.particle_pressure.contact_scale=146360.39591925286",
        "closures.particle_viscosity.value=1.1622595433545968e-06"}));
-  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
-  const AbsoluteMode m = d.absolute_mode();
+  const stability::LocalDispersion d(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::AbsoluteMode m = d.absolute_mode();
   const auto k = d.wavenumbers(m.frequency);
   EXPECT_LT(std::abs(k[0] - k[1]), 1e-6 * std::abs(m.wavenumber));
-  const double search = absolute_growth_rate_by_saddle_search(d);
+  const double search = stability::absolute_growth_rate_by_saddle_search(d);
   std::cout << "P' = " << d.bed().pressure_slope << " Pa: Im omega0 cubic " << m.frequency.imag()
             << ", saddle search " << search << " 1/s\n";
   EXPECT_NEAR(m.frequency.imag(), search, 1e-6 / d.tau());
@@ -341,15 +346,16 @@ namespace {
 // Now: the interior peak, checked against a dense scan (2000 points across 4 decades:
 // spacing 0.5 %, so the scan's best lies within ~1e-5 of the true peak, below it).
 TEST(LocalStability, GrowthMaximumWithAnInteriorPeakAboveTheShortWaveLimit) {
-  const LocalInputs in = local_inputs_from_scene(Scene::builtin_seed(
+  const stability::LocalInputs in = stability::local_inputs_from_scene(Scene::builtin_seed(
       {"particles.diameter=0.0008138105985824451", "particles.density=2186.4633470802382",
        "fluid.density=1199.6305274084702", "fluid.viscosity=0.0009606041878189751",
        "closures.added_mass=1.3538184023331383", "closures.packing_fraction=0.5910933032522516",
        "closures.particle_pressure.model=linear",
        "closures.particle_pressure.slope=2.5001818903101807"}));
-  const LocalDispersion d(uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalDispersion d(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
   ASSERT_GT(d.b(), 0.0);
-  const GrowthMaximum g = d.max_temporal_growth();
+  const stability::GrowthMaximum g = d.max_temporal_growth();
   double scan = -1.0;
   for (int j = 0; j <= 2000; ++j)
     scan = std::max(scan, d.temporal_growth_rate(std::pow(10.0, 1.0 + 4.0 * j / 2000)));

@@ -12,18 +12,20 @@ namespace {
 using testing::expect_jet_derivative_matches_finite_difference;
 
 TEST(Closures, ParticlePressureDerivatives) {
-  const LinearPressure lin{3.0};
-  const KineticPressure kin{10.0, 2.0, 0.64};
-  const KineticContactPressure kc{kin, {0.5, 0.64}};
+  const twofluid::LinearPressure lin{3.0};
+  const twofluid::KineticPressure kin{10.0, 2.0, 0.64};
+  const twofluid::KineticContactPressure kc{kin, {0.5, 0.64}};
   for (double phi : {0.1, 0.3, 0.428, 0.518, 0.6}) {
     expect_jet_derivative_matches_finite_difference([&](auto p) { return lin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kin(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return kc(p); }, phi);
     // The closed-form slopes used by the 1D model equal the Jet derivatives.
-    for (const ParticlePressure& pp :
-         {ParticlePressure(lin), ParticlePressure(kin), ParticlePressure(kc),
-          ParticlePressure(ContactPressure{0.2, 0.64})}) {
-      const Closures c{DiFeliceDrag{}, pp, ConstantViscosity{1.0}, 0.0, true, 0.64};
+    for (const twofluid::ParticlePressure& pp :
+         {twofluid::ParticlePressure(lin), twofluid::ParticlePressure(kin),
+          twofluid::ParticlePressure(kc),
+          twofluid::ParticlePressure(twofluid::ContactPressure{0.2, 0.64})}) {
+      const twofluid::Closures c{DiFeliceDrag{}, pp,  twofluid::ConstantViscosity{1.0}, 0.0,
+                                 true,           0.64};
       const double jet = c.pressure(ceres::Jet<double, 1>(phi, 0)).v[0];
       EXPECT_NEAR(c.pressure_slope(phi), jet, 1e-12 * std::max(1.0, std::abs(jet)));
       expect_jet_derivative_matches_finite_difference([&](auto p) { return c.pressure_slope(p); },
@@ -33,13 +35,15 @@ TEST(Closures, ParticlePressureDerivatives) {
 }
 
 TEST(Closures, ParticleViscosityDerivatives) {
-  const ConstantViscosity c{1.0};
-  const DivergentViscosity d{0.1, 2.0, 0.64};
+  const twofluid::ConstantViscosity c{1.0};
+  const twofluid::DivergentViscosity d{0.1, 2.0, 0.64};
   for (double phi : {0.1, 0.3, 0.428, 0.6}) {
     expect_jet_derivative_matches_finite_difference([&](auto p) { return c(p); }, phi);
     expect_jet_derivative_matches_finite_difference([&](auto p) { return d(p); }, phi);
-    for (const ParticleViscosity& mv : {ParticleViscosity(c), ParticleViscosity(d)}) {
-      const Closures cl{DiFeliceDrag{}, LinearPressure{3.0}, mv, 0.0, true, 0.64};
+    for (const twofluid::ParticleViscosity& mv :
+         {twofluid::ParticleViscosity(c), twofluid::ParticleViscosity(d)}) {
+      const twofluid::Closures cl{
+          DiFeliceDrag{}, twofluid::LinearPressure{3.0}, mv, 0.0, true, 0.64};
       const double jet = cl.viscosity(ceres::Jet<double, 1>(phi, 0)).v[0];
       EXPECT_NEAR(cl.viscosity_slope(phi), jet, 1e-12 * std::max(1.0, std::abs(jet)));
     }
@@ -66,23 +70,25 @@ TEST(Closures, DragDerivativesInSolidFractionAndSlip) {
 // the uniform state just above it sits just below packing (the same law from the other side).
 TEST(Closures, MinimumFluidizationIsWhereThePackedBedIsJustCarried) {
   const Suspension s;
-  const Closures c;
+  const twofluid::Closures c;
   for (double packing : {0.55, 0.5729, 0.64}) {
-    const double umf = minimum_fluidization_velocity(s, c, packing);
+    const double umf = twofluid::minimum_fluidization_velocity(s, c, packing);
     EXPECT_NEAR(c.normalized_drag(s, packing, umf), 1.0, 1e-12) << packing;
     EXPECT_GT(umf, 0.0);
     EXPECT_LT(umf, difelice_terminal_velocity(s));
-    Closures loose = c;
+    twofluid::Closures loose = c;
     loose.packing_fraction = 0.99;  // so that phi0 near packing is allowed
-    EXPECT_NEAR(uniform_solid_fraction(s, loose, umf * (1.0 + 1e-9)), packing, 1e-7) << packing;
+    EXPECT_NEAR(twofluid::uniform_solid_fraction(s, loose, umf * (1.0 + 1e-9)), packing, 1e-7)
+        << packing;
   }
-  EXPECT_THROW(minimum_fluidization_velocity(s, c, 1.0), InputError);
+  EXPECT_THROW(twofluid::minimum_fluidization_velocity(s, c, 1.0), InputError);
 }
 
 TEST(Closures, KineticPressurePeaksAtPackingOverOnePlusExponent) {
   // d/dphi [phi (1 - phi/phi_max)^beta] = 0 at phi = phi_max/(1 + beta): non-monotonic.
-  const KineticPressure kin{10.0, 2.0, 0.64};
-  const Closures c{DiFeliceDrag{}, kin, ConstantViscosity{1.0}, 0.0, true, 0.64};
+  const twofluid::KineticPressure kin{10.0, 2.0, 0.64};
+  const twofluid::Closures c{DiFeliceDrag{}, kin, twofluid::ConstantViscosity{1.0}, 0.0,
+                             true,           0.64};
   const double peak = 0.64 / 3.0;
   EXPECT_NEAR(c.pressure_slope(peak), 0.0, 1e-12);
   EXPECT_GT(c.pressure_slope(peak - 0.05), 0.0);
@@ -90,7 +96,7 @@ TEST(Closures, KineticPressurePeaksAtPackingOverOnePlusExponent) {
 }
 
 TEST(Closures, KineticContactPressureDivergesAtPacking) {
-  const KineticContactPressure kc{{10.0, 2.0, 0.64}, {0.5, 0.64}};
+  const twofluid::KineticContactPressure kc{{10.0, 2.0, 0.64}, {0.5, 0.64}};
   EXPECT_GT(kc(0.6399), 1e3);  // 0.5 * 0.64 / 1e-4 = 3200 Pa
   EXPECT_GT(kc(0.6399), kc(0.63));
 }

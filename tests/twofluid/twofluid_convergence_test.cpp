@@ -28,13 +28,13 @@ Exact exact(double x, double t) {
           kB * s,         kB * kK * c,  -kB * kK * kK * s, -kB * kW * c};
 }
 
-ManufacturedSource source_for(const TwoFluidColumn& col) {
+twofluid::ManufacturedSource source_for(const twofluid::TwoFluidColumn& col) {
   return [&col](double t, double* sp, double* sv) {
-    const ColumnParameters& p = col.parameters();
+    const twofluid::ColumnParameters& p = col.parameters();
     const double h = col.cell_width();
     const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)},
                  gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
-    const Drive<double> d = p.drive(t);
+    const twofluid::Drive<double> d = p.drive(t);
     for (int i = 0; i < col.cells(); ++i) {
       double avg = 0.0;
       for (int q = 0; q < 3; ++q) {
@@ -43,7 +43,7 @@ ManufacturedSource source_for(const TwoFluidColumn& col) {
       }
       sp[i] = avg;
       const Exact e = exact(col.face(i), t);
-      FaceState<double> f;
+      twofluid::FaceState<double> f;
       f.phi = f.phi_drag = e.phi;
       f.phi_z = e.phi_x;
       f.v = e.v, f.v_z = e.v_x, f.v_zz = e.v_xx;
@@ -51,19 +51,20 @@ ManufacturedSource source_for(const TwoFluidColumn& col) {
       f.u = flux / eps;
       f.u_z = (-(e.phi_x * e.v + e.phi * e.v_x) * eps + flux * e.phi_x) / (eps * eps);
       f.phi_t = -(e.phi_x * e.v + e.phi * e.v_x);
-      sv[i] = e.v_t - momentum_rate(p.suspension, p.closures, d, f, RhsPart::all, p.dilute_floor);
+      sv[i] = e.v_t - twofluid::momentum_rate(p.suspension, p.closures, d, f,
+                                              twofluid::RhsPart::all, p.dilute_floor);
     }
   };
 }
 
 // Relative L2 error of phi (cell averages) and v (faces) at t_end.
-std::pair<double, double> mms_error(Scheme scheme, int n) {
-  ColumnParameters p;
-  p.boundary = Boundary::periodic;
+std::pair<double, double> mms_error(twofluid::Scheme scheme, int n) {
+  twofluid::ColumnParameters p;
+  p.boundary = twofluid::Boundary::periodic;
   p.scheme = scheme;
   p.length = kL;
   p.cells = n;
-  TwoFluidColumn col(p);
+  twofluid::TwoFluidColumn col(p);
   col.set_source(source_for(col));
   const double h = col.cell_width();
   std::vector<double> y(col.size());
@@ -75,10 +76,10 @@ std::pair<double, double> mms_error(Scheme scheme, int n) {
     }
   };
   exact_state(0.0, y);
-  IntegratorOptions o;
+  twofluid::IntegratorOptions o;
   o.relative_tolerance = 1e-11;
   o.absolute_tolerance = 1e-14;
-  ColumnIntegrator in(col, y, 0.0, o);
+  twofluid::ColumnIntegrator in(col, y, 0.0, o);
   const double t_end = 0.5;
   in.advance_to(t_end);
   std::vector<double> ye(col.size());
@@ -91,7 +92,7 @@ std::pair<double, double> mms_error(Scheme scheme, int n) {
   return {std::sqrt(ep / np), std::sqrt(ev / nv)};
 }
 
-void expect_order(Scheme scheme, double expected, double slack) {
+void expect_order(twofluid::Scheme scheme, double expected, double slack) {
   std::cout << "| " << to_string(scheme) << " | N | err phi | order | err v | order |\n";
   double prev_p = 0, prev_v = 0;
   for (int n : {16, 32, 64, 128}) {
@@ -111,39 +112,42 @@ void expect_order(Scheme scheme, double expected, double slack) {
 // (muscl: the limiters are inactive on this smooth field, van Leer's clipping at the two
 // extrema costs nothing visible in L2). Slack 0.2-0.3 for pre-asymptotic terms.
 TEST(TwoFluidConvergence, Central2IsSecondOrderInSpace) {
-  expect_order(Scheme::central2, 2.0, 0.2);
+  expect_order(twofluid::Scheme::central2, 2.0, 0.2);
 }
 TEST(TwoFluidConvergence, Central4IsFourthOrderInSpace) {
-  expect_order(Scheme::central4, 4.0, 0.3);
+  expect_order(twofluid::Scheme::central4, 4.0, 0.3);
 }
-TEST(TwoFluidConvergence, MusclIsSecondOrderInSpace) { expect_order(Scheme::muscl, 2.0, 0.2); }
+TEST(TwoFluidConvergence, MusclIsSecondOrderInSpace) {
+  expect_order(twofluid::Scheme::muscl, 2.0, 0.2);
+}
 
 TEST(TwoFluidConvergence, ArkodeImexFixedStepOrderInTime) {
   // Same grid (central4, 64 cells, the anchor's case with a 0.02 cosine), fixed steps of
   // ARKStep's 4th-order IMEX table against a CVODE solution at rtol 1e-12: the time error
   // alone. The explicit (transport) part needs dt below ~h/c = 8 ms.
-  ColumnParameters p;
-  p.boundary = Boundary::periodic;
-  p.scheme = Scheme::central4;
+  twofluid::ColumnParameters p;
+  p.boundary = twofluid::Boundary::periodic;
+  p.scheme = twofluid::Scheme::central4;
   p.length = kL;
   p.cells = 64;
-  const TwoFluidColumn col(p);
-  const double phi0 = uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
+  const twofluid::TwoFluidColumn col(p);
+  const double phi0 =
+      twofluid::uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
   const std::vector<double> y0 = col.cosine_state(phi0, 0.02, 1);
   const double t_end = 0.4;
-  IntegratorOptions ref_o;
+  twofluid::IntegratorOptions ref_o;
   ref_o.relative_tolerance = 1e-12;
   ref_o.absolute_tolerance = 1e-15;
-  ColumnIntegrator ref(col, y0, 0.0, ref_o);
+  twofluid::ColumnIntegrator ref(col, y0, 0.0, ref_o);
   ref.advance_to(t_end);
   double prev = 0;
   std::cout << "| dt | err phi | order |\n";
   for (int steps : {100, 200, 400}) {
-    IntegratorOptions o;
-    o.method = TimeMethod::arkode_imex;
+    twofluid::IntegratorOptions o;
+    o.method = twofluid::TimeMethod::arkode_imex;
     o.fixed_step = t_end / steps;
     o.arkode_order = 4;
-    ColumnIntegrator in(col, y0, 0.0, o);
+    twofluid::ColumnIntegrator in(col, y0, 0.0, o);
     in.advance_to(t_end);
     double e = 0, nrm = 0;
     for (int i = 0; i < col.cells(); ++i)

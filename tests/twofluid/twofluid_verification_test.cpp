@@ -16,9 +16,9 @@
 namespace voidwave {
 namespace {
 
-ColumnParameters periodic_case(double length, int cells, Scheme scheme) {
-  ColumnParameters p;  // seed suspension, Di Felice, P' = 3 Pa, mu_p = 1 Pa s
-  p.boundary = Boundary::periodic;
+twofluid::ColumnParameters periodic_case(double length, int cells, twofluid::Scheme scheme) {
+  twofluid::ColumnParameters p;  // seed suspension, Di Felice, P' = 3 Pa, mu_p = 1 Pa s
+  p.boundary = twofluid::Boundary::periodic;
   p.scheme = scheme;
   p.length = length;
   p.cells = cells;
@@ -26,11 +26,12 @@ ColumnParameters periodic_case(double length, int cells, Scheme scheme) {
 }
 
 TEST(TwoFluid, UniformPeriodicColumnStaysUniform) {
-  for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
-    const TwoFluidColumn col(periodic_case(0.05, 64, s));
-    const double phi0 =
-        uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
-    ColumnIntegrator in(col, col.cosine_state(phi0, 0.0, 1), 0.0, {});
+  for (twofluid::Scheme s :
+       {twofluid::Scheme::muscl, twofluid::Scheme::central2, twofluid::Scheme::central4}) {
+    const twofluid::TwoFluidColumn col(periodic_case(0.05, 64, s));
+    const double phi0 = twofluid::uniform_solid_fraction(col.parameters().suspension,
+                                                         col.parameters().closures, 0.03);
+    twofluid::ColumnIntegrator in(col, col.cosine_state(phi0, 0.0, 1), 0.0, {});
     in.advance_to(2.0);
     double dphi = 0.0, vmax = 0.0;
     for (int i = 0; i < col.cells(); ++i) {
@@ -45,12 +46,13 @@ TEST(TwoFluid, UniformPeriodicColumnStaysUniform) {
 }
 
 TEST(TwoFluid, ParticleVolumeConservedToRoundOff) {
-  for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
-    const TwoFluidColumn col(periodic_case(0.05, 100, s));
-    const double phi0 =
-        uniform_solid_fraction(col.parameters().suspension, col.parameters().closures, 0.03);
+  for (twofluid::Scheme s :
+       {twofluid::Scheme::muscl, twofluid::Scheme::central2, twofluid::Scheme::central4}) {
+    const twofluid::TwoFluidColumn col(periodic_case(0.05, 100, s));
+    const double phi0 = twofluid::uniform_solid_fraction(col.parameters().suspension,
+                                                         col.parameters().closures, 0.03);
     const std::vector<double> y0 = col.cosine_state(phi0, 0.02, 1);
-    ColumnIntegrator in(col, y0, 0.0, {});
+    twofluid::ColumnIntegrator in(col, y0, 0.0, {});
     in.advance_to(2.0);
     const double v0 = col.particle_volume(y0.data()), v1 = col.particle_volume(in.state());
     EXPECT_LT(std::abs(v1 - v0) / v0, 1e-12) << to_string(s);
@@ -59,14 +61,14 @@ TEST(TwoFluid, ParticleVolumeConservedToRoundOff) {
 
 TEST(TwoFluid, ParticleVolumeConservedInTheForcedPistonBed) {
   // The seed forcing (A = 1.5 mm, f = 2 Hz: the flux swings by +-63 %), seed closures.
-  ColumnParameters p;
-  p.closures.particle_pressure = ContactPressure{0.2107, 0.64};
+  twofluid::ColumnParameters p;
+  p.closures.particle_pressure = twofluid::ContactPressure{0.2107, 0.64};
   p.length = 0.2;
   p.cells = 128;
   p.piston = {1.5e-3, 2.0};
-  const TwoFluidColumn col(p);
+  const twofluid::TwoFluidColumn col(p);
   const std::vector<double> y0 = col.bed_state(0.428, 0.05);
-  ColumnIntegrator in(col, y0, 0.0, {});
+  twofluid::ColumnIntegrator in(col, y0, 0.0, {});
   in.advance_to(2.0);
   const double v0 = col.particle_volume(y0.data()), v1 = col.particle_volume(in.state());
   EXPECT_LT(std::abs(v1 - v0) / v0, 1e-12);
@@ -81,18 +83,18 @@ TEST(TwoFluid, ParticleVolumeConservedInTheForcedPistonBed) {
 // state. Asserted: a state, at rest where the beads are (phi/phi0-weighted |v| below the
 // 1e-7 m/s it accepts), holding the solid volume to 1e-9 (the integrator's tolerance).
 TEST(TwoFluid, SteadyBedOfAStiffFittedPressureSettles) {
-  ColumnParameters p;
-  p.closures.particle_pressure = ContactPressure{7.296273402392902, 0.64};
-  p.closures.particle_viscosity = ConstantViscosity{0.80577011812449106};
-  const double phi0 = uniform_solid_fraction(p.suspension, p.closures, 0.03);
+  twofluid::ColumnParameters p;
+  p.closures.particle_pressure = twofluid::ContactPressure{7.296273402392902, 0.64};
+  p.closures.particle_viscosity = twofluid::ConstantViscosity{0.80577011812449106};
+  const double phi0 = twofluid::uniform_solid_fraction(p.suspension, p.closures, 0.03);
   // As twofluid_run_from_scene: 2500 beads in the 2 cm x d slab, the column twice the bed.
   const double solid =
       2500 * p.suspension.particle_volume() / (0.02 * p.suspension.particle_diameter);
   p.length = 2.0 * solid / phi0;
   p.cells = 256;
-  const TwoFluidColumn col(p);
+  const twofluid::TwoFluidColumn col(p);
   std::vector<double> y;
-  ASSERT_NO_THROW(y = steady_bed(col, phi0, solid, {}));
+  ASSERT_NO_THROW(y = twofluid::steady_bed(col, phi0, solid, {}));
   double beads = 0.0;
   for (int i = 0; i < col.cells(); ++i)
     beads = std::max(beads, std::min(1.0, y[2 * i] / phi0) * std::abs(y[2 * i + 1]));
@@ -105,12 +107,12 @@ TEST(TwoFluid, LinearPressurePassingPackingStopsWithAClearMessage) {
   // PHYSICS.md §5: with a linear P_p nothing stops phi passing packing (the anchor's run
   // reaches 0.61 at 10 s). The rhs returns SUNDIALS' recoverable code at phi >= phi_max,
   // CVODE gives up, and the message says why.
-  ColumnParameters p;
-  p.boundary = Boundary::periodic;
+  twofluid::ColumnParameters p;
+  p.boundary = twofluid::Boundary::periodic;
   p.length = 0.05;
   p.cells = 64;
-  const TwoFluidColumn col(p);
-  ColumnIntegrator in(col, col.cosine_state(0.428, 0.02, 1), 0.0, {});
+  const twofluid::TwoFluidColumn col(p);
+  twofluid::ColumnIntegrator in(col, col.cosine_state(0.428, 0.02, 1), 0.0, {});
   try {
     in.advance_to(60.0);
     FAIL() << "phi should have reached packing";
@@ -127,26 +129,27 @@ struct ModeFit {
 // Growth rate and phase speed of one small Fourier mode: least squares of ln|A| and arg A
 // on t in [0.25, 3] s, A(t) the discrete Fourier coefficient of phi. The initial v is the
 // least-stable linear eigenvector, and the other root decays at > 200 1/s.
-ModeFit fourier_mode(const ColumnParameters& p, const LocalDispersion& d) {
-  const TwoFluidColumn col(p);
+ModeFit fourier_mode(const twofluid::ColumnParameters& p, const stability::LocalDispersion& d) {
+  const twofluid::TwoFluidColumn col(p);
   const double phi0 = d.bed().solid_fraction, L = p.length, k = 2.0 * std::numbers::pi / L;
   const double amp = 1e-6;
   std::vector<double> y = col.cosine_state(phi0, amp, 1);
-  const complex w = d.frequencies(k)[0];
+  const stability::complex w = d.frequencies(k)[0];
   for (int i = 0; i < col.cells(); ++i)
-    y[2 * i + 1] = amp * std::real(w / (phi0 * k) * std::exp(complex(0.0, k * col.face(i))));
-  IntegratorOptions o;
+    y[2 * i + 1] =
+        amp * std::real(w / (phi0 * k) * std::exp(stability::complex(0.0, k * col.face(i))));
+  twofluid::IntegratorOptions o;
   o.relative_tolerance = 1e-10;
   o.absolute_tolerance = 1e-16;
-  ColumnIntegrator in(col, y, 0.0, o);
+  twofluid::ColumnIntegrator in(col, y, 0.0, o);
   std::vector<double> ts, lnA, argA;
   double unwrap = 0.0, prev = 0.0;
   for (int j = 0; j <= 110; ++j) {
     const double t = 0.25 + j * 0.025;
     in.advance_to(t);
-    complex A(0.0);
+    stability::complex A(0.0);
     for (int i = 0; i < col.cells(); ++i)
-      A += (in.state()[2 * i] - phi0) * std::exp(complex(0.0, -k * col.cell_centre(i)));
+      A += (in.state()[2 * i] - phi0) * std::exp(stability::complex(0.0, -k * col.cell_centre(i)));
     double a = std::arg(A);
     if (j > 0) {
       while (a + unwrap - prev > std::numbers::pi) unwrap -= 2.0 * std::numbers::pi;
@@ -173,11 +176,12 @@ TEST(TwoFluid, FourierModeMatchesLocalDispersionRelation) {
     double lambda, slope;
   } cases[] = {{0.02, 3.0}, {0.05, 3.0}, {0.01, 3.0}, {0.03, 12.0}};
   for (const auto& c : cases) {
-    ColumnParameters p = periodic_case(c.lambda, 64, Scheme::central4);
-    p.closures.particle_pressure = LinearPressure{c.slope};
-    const LocalDispersion d(uniform_bed(p.suspension, p.closures, p.superficial_velocity));
+    twofluid::ColumnParameters p = periodic_case(c.lambda, 64, twofluid::Scheme::central4);
+    p.closures.particle_pressure = twofluid::LinearPressure{c.slope};
+    const stability::LocalDispersion d(
+        stability::uniform_bed(p.suspension, p.closures, p.superficial_velocity));
     const double k = 2.0 * std::numbers::pi / c.lambda;
-    const complex w = d.frequencies(k)[0];
+    const stability::complex w = d.frequencies(k)[0];
     const ModeFit m = fourier_mode(p, d);
     std::cout << "lambda " << c.lambda << " P' " << c.slope << ": growth " << m.growth << " vs "
               << w.imag() << ", speed " << m.speed << " vs " << w.real() / k << "\n";
@@ -194,20 +198,21 @@ namespace {
 
 // A 24-cell column of `scheme` and `boundary` on 5 cm, forced at 1 mm, 2 Hz, and a state on
 // it that is non-uniform in phi and v (the Jacobian tests' bed; v = 0 on the piston face).
-std::pair<TwoFluidColumn, std::vector<double>> nonuniform_column(Boundary boundary, Scheme scheme) {
-  ColumnParameters p;
+std::pair<twofluid::TwoFluidColumn, std::vector<double>> nonuniform_column(
+    twofluid::Boundary boundary, twofluid::Scheme scheme) {
+  twofluid::ColumnParameters p;
   p.boundary = boundary;
   p.scheme = scheme;
   p.length = 0.05;
   p.cells = 24;
   p.piston = {1e-3, 2.0};
-  TwoFluidColumn col(p);
+  twofluid::TwoFluidColumn col(p);
   std::vector<double> y = col.cosine_state(0.43, 0.03, 1);
   for (int i = 0; i < col.cells(); ++i) {
     y[2 * i] += 0.01 * std::sin(7.0 * i);
     y[2 * i + 1] = 1e-3 * std::cos(3.0 * i);
   }
-  if (boundary == Boundary::piston) y[2 * col.cells() - 1] = 0.0;
+  if (boundary == twofluid::Boundary::piston) y[2 * col.cells() - 1] = 0.0;
   return {std::move(col), std::move(y)};
 }
 
@@ -216,8 +221,9 @@ std::pair<TwoFluidColumn, std::vector<double>> nonuniform_column(Boundary bounda
 // boundary. FD error ~ h^2 |f'''| + eps |f|/h with h = 1e-7: agreement to ~1e-6 of the
 // column's largest entry.
 TEST(TwoFluid, JacobianMatchesFiniteDifferences) {
-  for (Boundary bc : {Boundary::periodic, Boundary::piston}) {
-    for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
+  for (twofluid::Boundary bc : {twofluid::Boundary::periodic, twofluid::Boundary::piston}) {
+    for (twofluid::Scheme s :
+         {twofluid::Scheme::muscl, twofluid::Scheme::central2, twofluid::Scheme::central4}) {
       const auto [col, y] = nonuniform_column(bc, s);
       const double t = 0.1;
       std::vector<double> values(col.jacobian_row_indices().size());
@@ -239,8 +245,8 @@ TEST(TwoFluid, JacobianMatchesFiniteDifferences) {
           colmax = std::max(colmax, std::abs((fp[r] - fm[r]) / (2 * h)));
         for (int r = 0; r < col.size(); ++r)
           ASSERT_NEAR(dense[r * col.size() + q], (fp[r] - fm[r]) / (2 * h), 1e-5 * colmax + 1e-9)
-              << to_string(s) << (bc == Boundary::piston ? " piston" : " periodic") << " row " << r
-              << " col " << q;
+              << to_string(s) << (bc == twofluid::Boundary::piston ? " piston" : " periodic")
+              << " row " << r << " col " << q;
       }
     }
   }
@@ -265,8 +271,8 @@ namespace {
 // Jacobian's product, for 1 to 6 directions (widths 1-4 and a second pass): both are exact
 // derivatives of one rhs, so they agree to round-off (1e-12 of the product's largest entry).
 TEST(TwoFluid, JacobianTimesMatchesJacobianProduct) {
-  for (Boundary bc : {Boundary::periodic, Boundary::piston}) {
-    for (Scheme sc : {Scheme::muscl, Scheme::central4}) {
+  for (twofluid::Boundary bc : {twofluid::Boundary::periodic, twofluid::Boundary::piston}) {
+    for (twofluid::Scheme sc : {twofluid::Scheme::muscl, twofluid::Scheme::central4}) {
       const auto [col, y] = nonuniform_column(bc, sc);
       const double t = 0.1;
       std::vector<double> values(col.jacobian_row_indices().size());
@@ -299,12 +305,13 @@ TEST(TwoFluid, JacobianTimesMatchesJacobianProduct) {
   }
 }
 TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
-  ColumnParameters p;
-  p.boundary = Boundary::periodic;
-  p.closures.particle_pressure = ContactPressure{0.2107, 0.64};  // the seed scene's
+  twofluid::ColumnParameters p;
+  p.boundary = twofluid::Boundary::periodic;
+  p.closures.particle_pressure = twofluid::ContactPressure{0.2107, 0.64};  // the seed scene's
   p.length = 0.2;
   p.cells = 256;
-  const LocalDispersion d(uniform_bed(p.suspension, p.closures, p.superficial_velocity));
+  const stability::LocalDispersion d(
+      stability::uniform_bed(p.suspension, p.closures, p.superficial_velocity));
   const double phi0 = d.bed().solid_fraction, L = p.length;
   constexpr int modes = 40;
   int fastest = 1;
@@ -312,7 +319,7 @@ TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
     if (d.temporal_growth_rate(2 * std::numbers::pi * n / L) >
         d.temporal_growth_rate(2 * std::numbers::pi * fastest / L))
       fastest = n;
-  const TwoFluidColumn col(p);
+  const twofluid::TwoFluidColumn col(p);
   std::vector<double> y(col.size(), 0.0), phase(modes + 1);
   unsigned s = 12345;
   for (int n = 1; n <= modes; ++n)
@@ -322,12 +329,12 @@ TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
     for (int n = 1; n <= modes; ++n)
       y[2 * i] += 1e-4 * std::cos(2 * std::numbers::pi * n * col.cell_centre(i) / L + phase[n]);
   }
-  ColumnIntegrator in(col, y, 0.0, {});
+  twofluid::ColumnIntegrator in(col, y, 0.0, {});
   auto mode = [&](int n) {
-    complex a(0.0);
+    stability::complex a(0.0);
     for (int i = 0; i < col.cells(); ++i)
       a += (in.state()[2 * i] - phi0) *
-           std::exp(complex(0.0, -2 * std::numbers::pi * n * col.cell_centre(i) / L));
+           std::exp(stability::complex(0.0, -2 * std::numbers::pi * n * col.cell_centre(i) / L));
     return 2.0 * a / static_cast<double>(col.cells());
   };
   auto dominant = [&] {
@@ -365,7 +372,7 @@ TEST(TwoFluid, UnstableColumnSaturatesIntoTravellingWaves) {
   EXPECT_LT(hi, p.closures.packing_fraction);  // bounded below packing
   const double rho2 = d.bed().rho2, u0 = d.bed().interstitial_velocity;
   const double p_eff = d.bed().rho1 * speed * speed + rho2 * (speed - u0) * (speed - u0);
-  const Closures& c = p.closures;
+  const twofluid::Closures& c = p.closures;
   std::cout << "effective P' = " << p_eff << " Pa; P_p' over the wave: " << c.pressure_slope(lo)
             << " .. " << c.pressure_slope(hi) << " Pa\n";
   EXPECT_GT(p_eff, c.pressure_slope(lo));
@@ -388,9 +395,10 @@ namespace {
 // sparsity pattern.
 TEST(TwoFluid, ColouredJacobianMatchesDenseFiniteDifferencesOnOddRings) {
   for (int cells : {9, 13, 17, 19, 29, 31, 37}) {
-    for (Scheme s : {Scheme::muscl, Scheme::central2, Scheme::central4}) {
-      ColumnParameters p = periodic_case(0.02, cells, s);
-      const TwoFluidColumn col(p);
+    for (twofluid::Scheme s :
+         {twofluid::Scheme::muscl, twofluid::Scheme::central2, twofluid::Scheme::central4}) {
+      twofluid::ColumnParameters p = periodic_case(0.02, cells, s);
+      const twofluid::TwoFluidColumn col(p);
       std::vector<double> y = col.cosine_state(0.43, 0.03, 1);
       for (int i = 0; i < col.cells(); ++i) {
         y[2 * i] += 0.01 * std::sin(7.0 * i);

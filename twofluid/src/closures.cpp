@@ -7,7 +7,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 Suspension suspension_from_scene(const Scene& scene) {
   Suspension s;
@@ -142,4 +142,4 @@ DragSlopes drag_slopes(const Suspension& s, const Closures& c, double phi0, doub
   return {phi0 * f.v[0] / f.v[1], U * f.v[1] / f.a};
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

@@ -8,7 +8,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/scene.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 namespace {
 constexpr int kMaxColours = 32;
 using JacobianJet = ceres::Jet<double, kMaxColours>;
@@ -216,4 +216,4 @@ std::vector<double> TwoFluidColumn::bed_state(double phi0, double solid_height) 
   return y;
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

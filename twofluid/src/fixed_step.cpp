@@ -9,7 +9,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/twofluid/run.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 double gershgorin_radius(const TwoFluidColumn& column, const std::vector<double>& y, RhsPart part,
                          int* row) {
@@ -91,4 +91,4 @@ void require_stable_fixed_step(const TwoFluidRun& run, const std::string& source
   throw InputError(m.str());
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

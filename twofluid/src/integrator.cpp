@@ -18,7 +18,7 @@
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 // ARKODE's limit on the step's retries for the phi >= 0 constraint (default 10), raised as
 // the error-test limit is below: a step beside an emptying cell may need more (found by
@@ -485,4 +485,4 @@ IntegratorStats ColumnIntegrator::stats() const {
   return st;
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

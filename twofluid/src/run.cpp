@@ -17,7 +17,7 @@
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/scene.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -576,4 +576,4 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
   return result;
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

@@ -18,7 +18,7 @@
 #include "voidwave/common/io.hpp"
 #include "voidwave/twofluid/run.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 namespace {
 
@@ -206,4 +206,4 @@ void require_outputs_fit_in_memory(const TwoFluidRun& run, const std::string& so
   throw InputError(m.str());
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

@@ -1,7 +1,7 @@
 // summary.json of `voidwave twofluid` (run.hpp: run_summary_json).
 #include "voidwave/twofluid/run.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 nlohmann::json run_summary_json(const TwoFluidRun& run, const TwoFluidResult& r,
                                 const std::filesystem::path& dir) {
@@ -33,4 +33,4 @@ nlohmann::json run_summary_json(const TwoFluidRun& run, const TwoFluidResult& r,
             {"error_test_failures", s.error_test_failures}}}};
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

@@ -50,37 +50,37 @@ class ClosureFamily {
 
   // P_p(phi) [Pa] and mu_p(phi) [Pa s] with parameters p (S = double or ceres::Jet).
   template <class S, class T>
-  ClosureValue<S, T> pressure(const S* p, const T& phi) const {
+  twofluid::ClosureValue<S, T> pressure(const S* p, const T& phi) const {
     const S pm(packing_);
     switch (pressure_) {
       case PressureModel::linear:
-        return BasicLinearPressure<S>{p[0]}(phi);
+        return twofluid::BasicLinearPressure<S>{p[0]}(phi);
       case PressureModel::contact:
-        return BasicContactPressure<S>{p[0], pm}(phi);
+        return twofluid::BasicContactPressure<S>{p[0], pm}(phi);
       case PressureModel::kinetic:
-        return BasicKineticPressure<S>{p[0], p[1], pm}(phi);
+        return twofluid::BasicKineticPressure<S>{p[0], p[1], pm}(phi);
       case PressureModel::kinetic_contact:
-        return BasicKineticContactPressure<S>{{p[0], p[1], pm}, {p[2], pm}}(phi);
+        return twofluid::BasicKineticContactPressure<S>{{p[0], p[1], pm}, {p[2], pm}}(phi);
     }
-    return ClosureValue<S, T>(0.0);
+    return twofluid::ClosureValue<S, T>(0.0);
   }
   template <class S, class T>
-  ClosureValue<S, T> viscosity(const S* p, const T& phi) const {
+  twofluid::ClosureValue<S, T> viscosity(const S* p, const T& phi) const {
     const S* q = p + pressure_parameters();
     const S pm(packing_);
     switch (viscosity_) {
       case ViscosityModel::constant:
-        return BasicConstantViscosity<S>{q[0]}(phi);
+        return twofluid::BasicConstantViscosity<S>{q[0]}(phi);
       case ViscosityModel::divergent:
-        return BasicDivergentViscosity<S>{q[0], q[1], pm}(phi);
+        return twofluid::BasicDivergentViscosity<S>{q[0], q[1], pm}(phi);
     }
-    return ClosureValue<S, T>(0.0);
+    return twofluid::ClosureValue<S, T>(0.0);
   }
   // dP_p/dphi [Pa] (closed form of the family, as the 1D model uses it).
   double pressure_slope(const double* p, double phi) const;
 
   // `base` with P_p, mu_p and phi_max replaced by this family at parameters p.
-  Closures apply(Closures base, const double* p) const;
+  twofluid::Closures apply(twofluid::Closures base, const double* p) const;
   // Scene overrides ("closures.particle_pressure.model=\"contact\"", ...) that select this
   // family with parameters p; keys where `keep[i]` is false are left out.
   std::vector<std::string> scene_overrides(const std::vector<double>& p,

@@ -92,7 +92,8 @@ struct ResponseFitOptions {
   double fit_bottom = 0.005;      // heights below are left out [m] (piston near field)
   double fit_top_fraction = 0.7;  // ... and above this fraction of the mean bed height [-]
   double relative_step = 1e-4;    // central-difference step, relative to each parameter [-]
-  IntegratorOptions base_state{TimeMethod::cvode_bdf, 1e-9, 1e-13};  // steady bed of the model
+  twofluid::IntegratorOptions base_state{twofluid::TimeMethod::cvode_bdf, 1e-9,
+                                         1e-13};  // steady bed of the model
   // The linear response of the discretised model is not the time-integrated (limited,
   // nonlinear) model's small-amplitude response: on its own model's noise-free data the fit
   // landed 1.9 % from P' while reporting +-0.07 % (issue 16). With the correction (default),
@@ -131,7 +132,7 @@ struct WaveformFitOptions {
   // same for any value.
   int threads = 0;
   // The model runs' method and limits; their tolerances are model_tolerance's.
-  IntegratorOptions model{TimeMethod::cvode_bdf};
+  twofluid::IntegratorOptions model{twofluid::TimeMethod::cvode_bdf};
   // The model runs' relative tolerance [-], absolute 1e-3 of it (phi ~ 0.5, v ~ 1e-3 m/s);
   // 0: the Jacobian's own default, 1e-6 with sensitivities (their derivatives are the
   // integrated model's, the tolerance bounds only the integration error: on the quick
@@ -139,7 +140,7 @@ struct WaveformFitOptions {
   // results/waveform-fit-speed/), 1e-8 with central differences (their noise is
   // tolerance / relative_step, 1e-5 of a derivative at 1e-8, far below the truncation ~step^2).
   double model_tolerance = 0.0;
-  IntegratorOptions model_integrator() const;  // model with its tolerances resolved
+  twofluid::IntegratorOptions model_integrator() const;  // model with its tolerances resolved
   bool is_valid(std::string* error) const;
 };
 
@@ -269,7 +270,7 @@ FitResult fit_stress(const std::vector<RunDirectory>& runs, const ClosureFamily&
 // --- forced-response fit (PHYSICS.md §6) -----------------------------------------------
 
 struct ResponseData {
-  TwoFluidRun run;                             // the run's scene as the twofluid model reads it
+  twofluid::TwoFluidRun run;                   // the run's scene as the twofluid model reads it
   double amplitude, frequency;                 // piston A [m], f [Hz]
   std::vector<double> heights;                 // lab frame [m]
   std::vector<std::complex<double>> harmonic;  // X: phi = mean + Re[X exp(-i 2 pi f t)]
@@ -288,7 +289,7 @@ FitResult fit_response(const std::vector<ResponseData>& data, const ClosureFamil
 // --- waveform fit (PHYSICS.md §7) --------------------------------------------------------
 
 struct WaveformData {
-  TwoFluidRun run;                    // scene of the run (forcing, probes, closures)
+  twofluid::TwoFluidRun run;          // scene of the run (forcing, probes, closures)
   std::vector<double> probe_heights;  // [m]
   // Sample times after the discard [s], the same for every probe; the model is sampled at
   // exactly these times, so that data and model fall into the same phase bins.
@@ -301,12 +302,12 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
 // Phase averages of the time-integrated twofluid model with parameters p sampled at `times`
 // (errors zero). With `tangent`, also their derivatives d/dp_i, one WaveformData per
 // parameter (its means; its errors mean nothing), from the model run's forward sensitivities.
-WaveformData waveform_model(const TwoFluidRun& run, const ClosureFamily& family,
+WaveformData waveform_model(const twofluid::TwoFluidRun& run, const ClosureFamily& family,
                             const std::vector<double>& p, const std::vector<double>& times,
                             const WaveformFitOptions& options,
                             std::vector<WaveformData>* tangent = nullptr);
 // The sample times of a twofluid run of `run`: every output_interval from `discard` on.
-std::vector<double> output_times(const TwoFluidRun& run, double discard);
+std::vector<double> output_times(const twofluid::TwoFluidRun& run, double discard);
 FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamily& family,
                        const std::vector<double>& initial, const WaveformFitOptions& options);
 

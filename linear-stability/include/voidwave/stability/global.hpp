@@ -13,7 +13,7 @@
 #include "voidwave/twofluid/column.hpp"
 #include "voidwave/twofluid/integrator.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 
 struct ForcedResponse {
   double frequency;                                     // f [Hz]
@@ -30,10 +30,10 @@ struct GlobalMode {
 class GlobalAnalysis {
  public:
   // p.boundary must be piston; p.piston is ignored for the base state.
-  GlobalAnalysis(const ColumnParameters& p, double phi0, double solid_height,
-                 const IntegratorOptions& base_options = {});
+  GlobalAnalysis(const twofluid::ColumnParameters& p, double phi0, double solid_height,
+                 const twofluid::IntegratorOptions& base_options = {});
 
-  const TwoFluidColumn& column() const { return column_; }
+  const twofluid::TwoFluidColumn& column() const { return column_; }
   const std::vector<double>& base_state() const { return base_; }
   double base_residual() const { return residual_; }  // max |rhs(base)| over the v rows [m/s^2]
 
@@ -45,10 +45,10 @@ class GlobalAnalysis {
   std::vector<GlobalMode> leading_modes(int count) const;
 
  private:
-  TwoFluidColumn column_;
+  twofluid::TwoFluidColumn column_;
   std::vector<double> base_;
   std::vector<double> jacobian_;  // CSC values of the column's pattern
   double residual_ = 0.0;
 };
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

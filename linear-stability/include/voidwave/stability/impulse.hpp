@@ -28,7 +28,7 @@
 
 #include "voidwave/stability/local.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 
 // The absolute/convective boundary in P' (Briggs–Bers, PHYSICS.md §6) of `bed` with every
 // other coefficient held: the P' in (hyperbolicity threshold, bed.pressure_slope] where
@@ -104,4 +104,4 @@ class ImpulseResponse {
   std::unique_ptr<Fft> fft_;
 };
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

@@ -16,7 +16,7 @@
 #include "voidwave/common/properties.hpp"
 #include "voidwave/twofluid/closures.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 
 using complex = std::complex<double>;
 
@@ -39,7 +39,8 @@ struct UniformBed {
 // phi0, c_k, m, rho1, rho2', P', mu_p of a suspension at superficial velocity U. Throws
 // InputError when there is no uniform state (uniform_solid_fraction) or its coefficients
 // cannot be computed (require_computable).
-UniformBed uniform_bed(const Suspension& s, const Closures& c, double superficial_velocity);
+UniformBed uniform_bed(const Suspension& s, const twofluid::Closures& c,
+                       double superficial_velocity);
 // Throws InputError, naming the coefficients, unless nu = mu_p/(phi0 rho_T) and the drag
 // relaxation time tau are positive normal doubles and c_k, m, P', rho_T, u0 are finite.
 void require_computable(const UniformBed& bed);
@@ -117,4 +118,4 @@ double absolute_growth_rate_by_saddle_search(const LocalDispersion& d);
 // unless d is hyperbolic.
 void require_well_posed(const LocalDispersion& d, const std::string& source);
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

@@ -2,6 +2,7 @@
 // Stability maps: any two numeric scene keys swept on a grid; at each point the local
 // analysis of PHYSICS.md §6 (classification, and the spatial branch at the forcing
 // frequency). The scene is read and validated once; each point only resets numbers.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,11 +11,14 @@
 
 namespace voidwave {
 class Scene;
+}  // namespace voidwave
+
+namespace voidwave::stability {
 
 // Everything the local analysis reads from a scene, as numbers.
 struct LocalInputs {
   Suspension suspension;
-  Closures closures;
+  twofluid::Closures closures;
   double superficial_velocity;            // U [m/s]
   double forcing_frequency;               // f [Hz]; NaN when the scene has no [base]
   bool derived_richardson_zaki_exponent;  // n from the correlation, recomputed per point
@@ -76,4 +80,9 @@ MapResult compute_map(const LocalInputs& base, const MapAxis& x, const MapAxis& 
 
 std::string map_csv(const MapResult& r, const MapAxis& x, const MapAxis& y, const Scene& scene);
 
-}  // namespace voidwave
+// The sweep's summary written beside map.csv (at `csv`): points, time, rate, and the count
+// of each classification; and the one line `voidwave stability map` prints of it.
+nlohmann::json to_json(const MapResult& r, const std::string& csv);
+std::string text_summary(const MapResult& r, const std::string& csv);
+
+}  // namespace voidwave::stability

@@ -12,7 +12,7 @@
 #include "voidwave/stability/map.hpp"
 #include "voidwave/twofluid/run.hpp"
 
-namespace voidwave {
+namespace voidwave::stability {
 
 // The downstream branch k+ at one forcing frequency (Briggs–Bers).
 struct ForcedWavenumber {
@@ -68,8 +68,9 @@ struct GlobalStability {
 };
 // Throws InputError naming `source` for a periodic column, an ill-posed bed or a frequency
 // outside (0, inf); `log` gets a line before each long phase (base state, eigenvalues).
-GlobalStability global_stability(const TwoFluidRun& run, const std::vector<double>& frequencies,
-                                 double amplitude, int mode_count, const std::string& source,
+GlobalStability global_stability(const twofluid::TwoFluidRun& run,
+                                 const std::vector<double>& frequencies, double amplitude,
+                                 int mode_count, const std::string& source,
                                  const std::string& provenance, std::ostream& log);
 // The forced-response file name of frequency f ("forced-2Hz.csv").
 std::string forced_response_file_name(double frequency);
@@ -78,4 +79,4 @@ nlohmann::json to_json(const GlobalStability& g, const std::filesystem::path& di
 std::string text_report(const GlobalStability& g, const std::string& source,
                         const std::filesystem::path& dir);
 
-}  // namespace voidwave
+}  // namespace voidwave::stability

@@ -25,9 +25,9 @@ namespace demo {
 
 struct ImpulseCase {
   std::string label;  // "seed bed" / "P' lowered"
-  LocalDispersion dispersion;
-  Classification classification;
-  AbsoluteMode absolute;  // omega0, k0
+  stability::LocalDispersion dispersion;
+  stability::Classification classification;
+  stability::AbsoluteMode absolute;  // omega0, k0
 };
 
 struct ConvectiveSetup {
@@ -35,7 +35,7 @@ struct ConvectiveSetup {
   ImpulseCase absolute;            // P' halfway between hyperbolicity and the boundary
   double hyperbolicity_threshold;  // [Pa]
   double absolute_boundary;        // P' where Im omega0 = 0 [Pa]
-  ImpulseGrid grid;                // long enough that neither packet wraps by end_time
+  stability::ImpulseGrid grid;     // long enough that neither packet wraps by end_time
   double end_time;                 // [s]
 };
 // From a scene's uniform state; end_time_scale scales the shown time (tests use < 1).
@@ -47,7 +47,8 @@ struct ImpulseHistory {
   std::vector<double> envelope_max;     // max over z of the packet envelope [-]
   std::vector<double> source_envelope;  // the envelope at the source [-]
 };
-ImpulseHistory impulse_history(const ImpulseResponse& r, const std::vector<double>& times);
+ImpulseHistory impulse_history(const stability::ImpulseResponse& r,
+                               const std::vector<double>& times);
 
 // --- forced-bed ------------------------------------------------------------------------
 

@@ -14,6 +14,9 @@
 
 namespace voidwave {
 class Scene;
+}  // namespace voidwave
+
+namespace voidwave::twofluid {
 
 // Each closure family is a template on the type S of its parameters (double in model runs;
 // ceres::Jet when fitting/ differentiates a residual with respect to the parameters) and
@@ -188,4 +191,4 @@ struct DragSlopes {
 DragSlopes drag_slopes(const Suspension& s, const Closures& c, double phi0,
                        double superficial_velocity);
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

@@ -29,7 +29,7 @@
 
 #include "voidwave/twofluid/closures.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 enum class Boundary { periodic, piston };
 enum class Scheme { muscl, central2, central4 };
 enum class RhsPart { all, transport, relaxation };  // relaxation = drag + viscosity (IMEX implicit)
@@ -136,6 +136,6 @@ class TwoFluidColumn {
   ManufacturedSource source_;
 };
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid
 
 #include "voidwave/twofluid/column_impl.hpp"

@@ -5,7 +5,7 @@
 
 #include "voidwave/common/fluid_forces.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 namespace detail {
 inline double value_of(double x) { return x; }
@@ -198,4 +198,4 @@ int TwoFluidColumn::rhs(const Drive<T>& d, const T* y, T* ydot, RhsPart part) co
   return 0;
 }
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

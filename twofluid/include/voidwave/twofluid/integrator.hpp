@@ -14,7 +14,7 @@
 
 #include "voidwave/twofluid/column.hpp"
 
-namespace voidwave {
+namespace voidwave::twofluid {
 
 enum class TimeMethod { cvode_bdf, arkode_imex, arkode_erk };
 TimeMethod time_method_from_name(std::string_view name);
@@ -93,4 +93,4 @@ class ColumnIntegrator {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid

@@ -44,6 +44,9 @@
 
 namespace voidwave {
 class Scene;
+}  // namespace voidwave
+
+namespace voidwave::twofluid {
 
 struct TwoFluidRun {
   ColumnParameters column;
@@ -170,4 +173,4 @@ double check_particle_volume(double t, double volume, double volume0);
 // the column (a periodic column has no outside: z is read modulo its length).
 std::pair<double, double> sample_column(const TwoFluidColumn& c, const double* y, double z);
 
-}  // namespace voidwave
+}  // namespace voidwave::twofluid
