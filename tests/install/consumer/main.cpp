@@ -13,11 +13,11 @@ int main() {
   try {
     const voidwave::Scene scene =
         voidwave::Scene::from_file(std::string(VOIDWAVE_SCENES_DIR) + "/seed.toml");
-    const voidwave::LocalInputs in = voidwave::local_inputs_from_scene(scene);
-    const voidwave::LocalDispersion d(
-        voidwave::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+    const voidwave::stability::LocalInputs in = voidwave::stability::local_inputs_from_scene(scene);
+    const voidwave::stability::LocalDispersion d(
+        voidwave::stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
     std::printf("%.17g %s\n", d.max_temporal_growth().rate,
-                std::string(voidwave::to_string(d.classify())).c_str());
+                std::string(voidwave::stability::to_string(d.classify())).c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());
