@@ -35,26 +35,10 @@ std::uint64_t checksum(const char* p, std::size_t n) {
 }
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 
+// The parameters in the table's order (parameters.hpp), the checkpoint's layout.
 template <class F>
 void for_each_parameter(DemParameters& p, F&& f) {
-  f(p.particles.diameter);
-  f(p.particles.density);
-  f(p.contact.collision_time);
-  f(p.contact.normal_stiffness);
-  f(p.contact.restitution);
-  f(p.contact.friction_coefficient);
-  f(p.contact.cohesion);
-  f(p.contact.tangential_stiffness_ratio);
-  f(p.contact.tangential_damping_ratio);
-  f(p.container.width);
-  f(p.container.height);
-  f(p.piston.amplitude);
-  f(p.piston.frequency);
-  f(p.integration.time_step);
-  f(p.integration.steps_per_collision);
-  f(p.integration.gravity);
-  f(p.integration.neighbour_skin);
-  f(p.integration.initial_overlap_tolerance);
+  for (const DemParameterField& field : dem_parameter_fields()) f(field.field(p));
 }
 
 class Writer {

@@ -77,7 +77,8 @@ Suspension bead_suspension(const Suspension& fluid, const ParticleProperties& be
 
 double coupling_time_step_bound(const Suspension& s, double superficial_velocity) {
   const double mass = s.particle_mass();
-  const double packed_voidage = 0.4;
+  // The densest fluidized state the bound covers, φ = 0.6 (coupling.hpp): ε = 1 − φ.
+  constexpr double packed_voidage = 1.0 - 0.6;
   const double slip = std::max(superficial_velocity, 1e-6) / packed_voidage;
   const double packed = drag_coefficient(s, packed_voidage, slip) / mass;
   const double terminal = difelice_terminal_velocity(s);

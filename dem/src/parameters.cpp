@@ -195,4 +195,44 @@ std::string describe(const ContactConstants& c) {
   return s.str();
 }
 
+const std::vector<DemParameterField>& dem_parameter_fields() {
+  using P = DemParameters&;
+  static const std::vector<DemParameterField> fields{
+      {"particles.diameter", "particles.diameter", true,
+       [](P p) -> double& { return p.particles.diameter; }},
+      {"particles.density", "particles.density", true,
+       [](P p) -> double& { return p.particles.density; }},
+      {"contact.collision_time", "dem.collision_time", true,
+       [](P p) -> double& { return p.contact.collision_time; }},
+      {"contact.normal_stiffness", "dem.normal_stiffness", true,
+       [](P p) -> double& { return p.contact.normal_stiffness; }},
+      {"contact.restitution", "dem.restitution", true,
+       [](P p) -> double& { return p.contact.restitution; }},
+      {"contact.friction_coefficient", "dem.friction_coefficient", true,
+       [](P p) -> double& { return p.contact.friction_coefficient; }},
+      {"contact.cohesion", "dem.cohesion", true, [](P p) -> double& { return p.contact.cohesion; }},
+      {"contact.tangential_stiffness_ratio", "dem.tangential_stiffness_ratio", true,
+       [](P p) -> double& { return p.contact.tangential_stiffness_ratio; }},
+      {"contact.tangential_damping_ratio", "dem.tangential_damping_ratio", true,
+       [](P p) -> double& { return p.contact.tangential_damping_ratio; }},
+      {"container.width", "channel.width", true, [](P p) -> double& { return p.container.width; }},
+      {"container.height", "dem.container_height", true,
+       [](P p) -> double& { return p.container.height; }},
+      {"piston.amplitude", "base.amplitude", false,
+       [](P p) -> double& { return p.piston.amplitude; }},
+      {"piston.frequency", "base.frequency", false,
+       [](P p) -> double& { return p.piston.frequency; }},
+      {"integration.time_step", "dem.time_step", true,
+       [](P p) -> double& { return p.integration.time_step; }},
+      {"integration.steps_per_collision", "dem.steps_per_collision", true,
+       [](P p) -> double& { return p.integration.steps_per_collision; }},
+      {"integration.gravity", "", true, [](P p) -> double& { return p.integration.gravity; }},
+      {"integration.neighbour_skin", "dem.neighbour_skin", true,
+       [](P p) -> double& { return p.integration.neighbour_skin; }},
+      {"integration.initial_overlap_tolerance", "dem.initial_overlap_tolerance", false,
+       [](P p) -> double& { return p.integration.initial_overlap_tolerance; }},
+  };
+  return fields;
+}
+
 }  // namespace voidwave::dem

@@ -22,25 +22,6 @@ std::int64_t steps_of(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
 
-// Every parameter the dynamics reads, for checking a restart against the scene.
-std::vector<std::pair<const char*, double>> parameter_list(const DemParameters& p) {
-  return {{"particles.diameter", p.particles.diameter},
-          {"particles.density", p.particles.density},
-          {"contact.collision_time", p.contact.collision_time},
-          {"contact.normal_stiffness", p.contact.normal_stiffness},
-          {"contact.restitution", p.contact.restitution},
-          {"contact.friction_coefficient", p.contact.friction_coefficient},
-          {"contact.cohesion", p.contact.cohesion},
-          {"contact.tangential_stiffness_ratio", p.contact.tangential_stiffness_ratio},
-          {"contact.tangential_damping_ratio", p.contact.tangential_damping_ratio},
-          {"container.width", p.container.width},
-          {"container.height", p.container.height},
-          {"integration.time_step", p.integration.time_step},
-          {"integration.steps_per_collision", p.integration.steps_per_collision},
-          {"integration.gravity", p.integration.gravity},
-          {"integration.neighbour_skin", p.integration.neighbour_skin}};
-}
-
 }  // namespace
 
 std::string number_text(double v) {
@@ -105,14 +86,15 @@ DemSystem load_same_physics(const fs::path& restart, const DemScene& scene,
   } catch (const ParameterError& e) {
     throw InputError("--restart " + restart.string() + ": " + in_scene_terms(e.what()));
   }
-  const auto have = parameter_list(sys->parameters()), want = parameter_list(fixed_base);
-  for (std::size_t i = 0; i < have.size(); ++i)
-    if (have[i].second != want[i].second)
+  for (const DemParameterField& field : dem_parameter_fields()) {
+    const double have = field.value(sys->parameters()), want = field.value(fixed_base);
+    if (field.fixed_on_restart && have != want)
       throw InputError("--restart " + restart.string() + ": the checkpoint has " +
-                       in_scene_terms(have[i].first) + " = " + number_text(have[i].second) +
-                       ", the scene " + number_text(want[i].second) +
+                       in_scene_terms(field.name) + " = " + number_text(have) + ", the scene " +
+                       number_text(want) +
                        "; a restart continues the same physics (only dem.duration, the output "
                        "intervals and dem.threads may change)");
+  }
   return std::move(*sys);
 }
 

@@ -13,26 +13,6 @@
 namespace voidwave::dem {
 namespace {
 
-// Library field -> scene key (common/src/scene_schema*.cpp).
-constexpr std::pair<const char*, const char*> kSceneNames[] = {
-    {"contact.collision_time", "dem.collision_time"},
-    {"contact.normal_stiffness", "dem.normal_stiffness"},
-    {"contact.restitution", "dem.restitution"},
-    {"contact.friction_coefficient", "dem.friction_coefficient"},
-    {"contact.cohesion", "dem.cohesion"},
-    {"contact.tangential_stiffness_ratio", "dem.tangential_stiffness_ratio"},
-    {"contact.tangential_damping_ratio", "dem.tangential_damping_ratio"},
-    {"container.width", "channel.width"},
-    {"container.height", "dem.container_height"},
-    {"piston.amplitude", "base.amplitude"},
-    {"piston.frequency", "base.frequency"},
-    {"integration.time_step", "dem.time_step"},
-    {"integration.steps_per_collision", "dem.steps_per_collision"},
-    {"integration.neighbour_skin", "dem.neighbour_skin"},
-    {"integration.initial_overlap_tolerance", "dem.initial_overlap_tolerance"},
-    {"execution.threads", "dem.threads"},
-};
-
 [[noreturn]] void fail(const Scene& scene, const std::string& message) {
   throw InputError(scene.source() + ": " + message);
 }
@@ -293,8 +273,13 @@ void require_exact_step_numbers(const Scene& scene, const DemScene& s, double dt
 
 std::string in_scene_terms(const std::string& library_message) {
   std::string m = library_message;
-  for (const auto& [from, to] : kSceneNames) {
-    const std::string f(from), t(to);
+  // Library name -> scene key: the parameters' table (parameters.hpp) and the one execution
+  // option a library message names.
+  std::vector<std::pair<std::string, std::string>> names{{"execution.threads", "dem.threads"}};
+  for (const DemParameterField& field : dem_parameter_fields())
+    if (*field.scene_key && std::string_view(field.name) != field.scene_key)
+      names.emplace_back(field.name, field.scene_key);
+  for (const auto& [f, t] : names) {
     for (std::size_t pos = m.find(f); pos != std::string::npos; pos = m.find(f, pos + t.size()))
       m.replace(pos, f.size(), t);
   }

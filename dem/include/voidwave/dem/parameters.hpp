@@ -72,6 +72,20 @@ struct DemParameters {
   IntegrationParameters integration;
 };
 
+// The one table of DemParameters' numbers, in the checkpoint's order: the library's name
+// (the one ParameterError messages use), the scene key ("" where the scene has none), whether
+// a restart must keep it (the physics a restart continues; the piston and the start-up
+// overlap tolerance may change), and the field. Checkpoints, the restart check and the
+// scene-terms translation of messages all read it.
+struct DemParameterField {
+  const char* name;
+  const char* scene_key;
+  bool fixed_on_restart;
+  double& (*field)(DemParameters&);
+  double value(const DemParameters& p) const { return field(const_cast<DemParameters&>(p)); }
+};
+const std::vector<DemParameterField>& dem_parameter_fields();
+
 // Not physics: how the run is executed. Results do not depend on these (see
 // DemSystem for the reproducibility guarantees).
 struct ExecutionOptions {
