@@ -24,7 +24,7 @@ gtest_discover_tests(voidwave_unit_tests PROPERTIES LABELS unit)
 # Wave statistics (issue 16): block bootstrap, near field, weighting, coherence, noise verdict,
 # band speed, ensembles on synthetic fields with known answers; `voidwave analyze`'s library
 # side on synthetic run directories. Needs only voidwave_common.
-add_executable(voidwave_statistics_tests common/wave_statistics_test.cpp)
+add_executable(voidwave_statistics_tests common/wave_statistics_test.cpp common/analyze_test.cpp)
 target_link_libraries(voidwave_statistics_tests PRIVATE voidwave_common GTest::gtest_main)
 gtest_discover_tests(voidwave_statistics_tests PROPERTIES LABELS unit)
 
