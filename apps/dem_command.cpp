@@ -45,6 +45,27 @@ void print_run(const dem::DemScene& ds, const dem::RunReport& r, double t_end,
         << fmt(r.momentum_balance.fluid_z, 6) << " N\n";
 }
 
+// The CFD-DEM's grid, steps and bounds (dem/coupling.hpp), and the wash-out warning.
+void print_coupling(const dem::DemScene& ds, const dem::ContactConstants& k, std::ostream& err) {
+  const dem::CouplingParameters cp =
+      dem::coupling_parameters(ds.parameters, k.time_step, ds.coupling);
+  const Suspension& su = cp.fluid.suspension;  // the liquid and the bed's beads
+  const double vt = difelice_terminal_velocity(su);
+  err << "dem: CFD-DEM (dem/coupling.hpp): U = " << fmt(ds.coupling.superficial_velocity, 4)
+      << " m/s, fluid grid " << cp.fluid.cells_x << " x " << cp.fluid.cells_z << " cells of "
+      << fmt(cp.fluid.cell_width * 1e3, 4) << " mm from z = " << fmt(cp.grid_bottom * 1e3, 4)
+      << " mm, kernel sigma " << fmt(cp.smoothing_width * 1e3, 4)
+      << " mm, slab W = " << fmt(cp.slab_depth * 1e3, 4) << " mm, fluid step "
+      << fmt(cp.fluid.time_step, 6) << " s = " << cp.substeps
+      << " DEM steps (coupling bound m_p/beta_p = "
+      << fmt(dem::coupling_time_step_bound(su, ds.coupling.superficial_velocity), 3)
+      << " s), Di Felice V_t = " << fmt(vt, 4) << " m/s\n";
+  if (const std::string w = dem::wash_out_warning(su, ds.coupling.superficial_velocity,
+                                                  ds.parameters.container.height);
+      !w.empty())
+    err << "warning: " << w << "\n";
+}
+
 }  // namespace
 
 int dem_command(const Scene& scene, const std::string& out_dir,
@@ -73,25 +94,7 @@ int dem_command(const Scene& scene, const std::string& out_dir,
   write_file_atomically(dir / "scene.toml", "# resolved scene: " + scene.source() + " (hash " +
                                                 scene.hash() + ")\n# derived by voidwave dem:\n" +
                                                 derived_comment + scene.to_toml() + "\n");
-  if (ds.fluid) {
-    const dem::CouplingParameters cp =
-        dem::coupling_parameters(ds.parameters, k.time_step, ds.coupling);
-    const Suspension& su = cp.fluid.suspension;  // the liquid and the bed's beads
-    const double vt = difelice_terminal_velocity(su);
-    err << "dem: CFD-DEM (dem/coupling.hpp): U = " << fmt(ds.coupling.superficial_velocity, 4)
-        << " m/s, fluid grid " << cp.fluid.cells_x << " x " << cp.fluid.cells_z << " cells of "
-        << fmt(cp.fluid.cell_width * 1e3, 4) << " mm from z = " << fmt(cp.grid_bottom * 1e3, 4)
-        << " mm, kernel sigma " << fmt(cp.smoothing_width * 1e3, 4)
-        << " mm, slab W = " << fmt(cp.slab_depth * 1e3, 4) << " mm, fluid step "
-        << fmt(cp.fluid.time_step, 6) << " s = " << cp.substeps
-        << " DEM steps (coupling bound m_p/beta_p = "
-        << fmt(dem::coupling_time_step_bound(su, ds.coupling.superficial_velocity), 3)
-        << " s), Di Felice V_t = " << fmt(vt, 4) << " m/s\n";
-    if (const std::string w = dem::wash_out_warning(su, ds.coupling.superficial_velocity,
-                                                    ds.parameters.container.height);
-        !w.empty())
-      err << "warning: " << w << "\n";
-  }
+  if (ds.fluid) print_coupling(ds, k, err);
   err << "dem: "
       << (restart_checkpoint.empty() ? "fresh run" : "restart from " + restart_checkpoint) << ", "
       << (ds.settle && restart_checkpoint.empty() ? "settle, then " : "")

@@ -433,6 +433,31 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const std::filesystem::path&
   return run_twofluid(once, TwoFluidFiles{out_dir, csv_header, {}, {}}, progress);
 }
 
+namespace {
+// The checkpoint a run continues from (files.restart), checked against the scene, the grid
+// and the run's n_out outputs at time_of(k); with files, the CSV records up to it.
+TwoFluidCheckpoint resume(const TwoFluidRun& run, const TwoFluidFiles& files,
+                          const TwoFluidColumn& column, long n_out,
+                          const std::function<double(long)>& time_of, std::string& fields,
+                          std::string& probes) {
+  const std::string name = "--restart " + files.restart.string();
+  TwoFluidCheckpoint c = load_checkpoint(files.restart);
+  require_same_scene(c, files.scene_toml, name);
+  if (static_cast<int>(c.state.size()) != column.size())
+    throw InputError(name + ": state size differs from the grid");
+  if (c.output > n_out || time_of(c.output) != c.time)
+    throw InputError(name + ": the checkpoint (t = " + std::to_string(c.time) +
+                     " s) lies beyond the end of the run (twofluid.end_time = " +
+                     std::to_string(run.end_time) + " s); raise twofluid.end_time");
+  if (!files.dir.empty()) {
+    fields = recorded_prefix(files.dir / "fields.csv", c.fields_bytes, c.fields_hash, name);
+    probes = recorded_prefix(files.dir / "probes.csv", c.probes_bytes, c.probes_hash, name);
+    remove_partial_writes(files.dir);
+  }
+  return c;
+}
+}  // namespace
+
 TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
                             const std::function<void(double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -465,20 +490,7 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
   long k0 = 0;
   IntegratorStats finished;  // of the integrators before the current one
   if (!files.restart.empty()) {
-    const std::string name = "--restart " + files.restart.string();
-    const TwoFluidCheckpoint c = load_checkpoint(files.restart);
-    require_same_scene(c, files.scene_toml, name);
-    if (static_cast<int>(c.state.size()) != column.size())
-      throw InputError(name + ": state size differs from the grid");
-    if (c.output > n_out || time_of(c.output) != c.time)
-      throw InputError(name + ": the checkpoint (t = " + std::to_string(c.time) +
-                       " s) lies beyond the end of the run (twofluid.end_time = " +
-                       std::to_string(run.end_time) + " s); raise twofluid.end_time");
-    if (to_files) {
-      fields = recorded_prefix(fields_path, c.fields_bytes, c.fields_hash, name);
-      probes = recorded_prefix(probes_path, c.probes_bytes, c.probes_hash, name);
-      remove_partial_writes(files.dir);
-    }
+    const TwoFluidCheckpoint c = resume(run, files, column, n_out, time_of, fields, probes);
     y = c.state;
     volume0 = c.volume0;
     k0 = c.output;
