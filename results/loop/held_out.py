@@ -88,6 +88,8 @@ def main():
                 'speed_within_goal': abs(cm - c_dem) <= max(0.1 * abs(c_dem), 2 * e_c),
                 'dem_growth_resolved': e_g <= max(0.15 * abs(g_dem), 1.0),
                 'fit_range_lo': lo, 'fit_range_hi': hi})
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    case, pred = (os.path.relpath(os.path.abspath(p), root) for p in (case, pred))
     with open(out_csv, 'w', newline='') as fo:
         fo.write(f'# results/loop/held_out.py: held-out f = {f:g} Hz, DEM {case} ({members} members, '
                  f'member-scatter errors), predictions from {pred}; global slopes over {lo:.3f}-{hi:.3f} m\n')

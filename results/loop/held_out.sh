@@ -12,8 +12,8 @@
 #     1e-12, analysed as the DEM is), the local k+ of the uniform bed and the global forced
 #     response of the finite bed;
 #   held_out.py: held-out.csv; summary.py: summary.json's held_out.
-# usage: results/loop/held_out.sh [-P jobs]   (8 members of ~7 min on one core, then the fits: the
-#   waveform fit did not converge in 78 min on 2 shared cores, results/loop/README.md)
+# usage: results/loop/held_out.sh [-P jobs]   (12 members of 4.5-7.5 min on one core, then the fits
+#   and predictions: 41 min on 2 cores, the waveform fit 2.5 min of it; results/loop/README.md)
 # env: VOIDWAVE_BIN, OUT (the members: default results/seed/out/ensemble), PRED (default out/held-out).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
