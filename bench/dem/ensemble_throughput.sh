@@ -10,8 +10,10 @@
 #                 ensembles ran before issue 18
 #   side-by-side  members side by side, one per core, one thread each: what `voidwave
 #                 pipeline` does by default (--jobs)
-#   side-by-side-N30  the same with dem.steps_per_collision = 30 instead of 50 (its own
-#                 settled bed): the DEM step lever, opt-in (results/cfd-dem-sensitivity/)
+#   side-by-side-N30, side-by-side-N20  the same with dem.steps_per_collision = 30 or 20
+#                 instead of 50 (each its own settled bed): the DEM step lever, opt-in
+#                 (results/cfd-dem-sensitivity/, results/ensemble-throughput/; 20 is
+#                 PHYSICS.md §2's lower bound)
 # and LAMMPS's serial rate on the anchor bed (../shared/anchors/lammps/), measured in the
 # same run, by which the figure is scaled to the reference machine (8.76e6 particle-steps/s).
 #
@@ -36,7 +38,7 @@ if ! command -v lmp > /dev/null; then
 fi
 
 # One settled and fluidized bed per DEM step: settle and fluidize once, restart from it.
-for n in 50 30; do
+for n in 50 30 20; do
   if [ ! -f "$out/start-N$n/dem.ckpt" ]; then
     echo "settling and fluidizing the N = $n bed ..." >&2
     "$bin" dem "$scene" --set dem.duration=0.01 --set dem.steps_per_collision=$n --set dem.threads="$cores" \
@@ -91,6 +93,7 @@ for rep in $(seq 1 "$reps"); do
   ensemble sequential 50
   ensemble side-by-side 50
   ensemble side-by-side-N30 30
+  ensemble side-by-side-N20 20
 done
 
 python3 - "$out/rates.txt" "$members" "$duration" "$cores" <<'PY'
@@ -102,7 +105,7 @@ lmp = med("lammps")
 base = med("sequential")
 print(f"Ensemble throughput, seed scene U = 0.030 vibrated, 2500 beads, {members} members x {duration} s, {cores} cores")
 print("configuration      member-sim s/wall s  wall [s]  vs sequential   (medians)")
-for name in ("sequential", "side-by-side", "side-by-side-N30"):
+for name in ("sequential", "side-by-side", "side-by-side-N30", "side-by-side-N20"):
     print(f"{name:<18} {med(name):19.4f} {med(name, 2):9.1f} {med(name) / base:12.2f}x")
 x = med("side-by-side")
 print(f"member-simulated s per wall s: {x:.4f}")
@@ -110,4 +113,6 @@ print(f"LAMMPS anchor serial particle-steps/s: {lmp:.4e}")
 print(f"scaled to 8.76e6: {x * 8.76e6 / lmp:.4f}")
 x30 = med("side-by-side-N30")
 print(f"with dem.steps_per_collision = 30: member-simulated s per wall s: {x30:.4f}, scaled to 8.76e6: {x30 * 8.76e6 / lmp:.4f}")
+x20 = med("side-by-side-N20")
+print(f"with dem.steps_per_collision = 20: member-simulated s per wall s: {x20:.4f}, scaled to 8.76e6: {x20 * 8.76e6 / lmp:.4f}")
 PY
