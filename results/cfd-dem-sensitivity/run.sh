@@ -36,7 +36,6 @@ cell-2.0mm fluid.cell_size=2.0e-3
 cell-4.0mm fluid.cell_size=4.0e-3
 sigma-1.5mm fluid.smoothing_width=1.5e-3
 sigma-3.0mm fluid.smoothing_width=3.0e-3
-N-20 dem.steps_per_collision=20
 N-30 dem.steps_per_collision=30
 N-80 dem.steps_per_collision=80
 kn-500 dem.normal_stiffness=500
