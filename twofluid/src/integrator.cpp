@@ -103,6 +103,8 @@ struct ColumnIntegrator::Impl {
   // kept for it.
   std::vector<double> cached_y, parameter_rates;
   double cached_t = std::nan("");
+  std::vector<const double*> directions;  // s_i of the current call (kept: no allocation)
+  std::vector<double*> products;          // where J s_i + df/dp_i go
   int sensitivity_rhs(int n, double tt, N_Vector yy, N_Vector ydot, N_Vector* yS, N_Vector* ySdot) {
     return guarded([&] {
       const std::size_t size = static_cast<std::size_t>(N_VGetLength(yy));
@@ -121,16 +123,18 @@ struct ColumnIntegrator::Impl {
         }
         cached_y.assign(y0, y0 + size), cached_t = tt;
       }
-      std::vector<const double*> s(static_cast<std::size_t>(n));
-      std::vector<double*> out(static_cast<std::size_t>(n));
-      for (int i = 0; i < n; ++i)
-        s[static_cast<std::size_t>(i)] = N_VGetArrayPointer(yS[i]),
-        out[static_cast<std::size_t>(i)] = N_VGetArrayPointer(ySdot[i]);
-      const int flag = column.jacobian_times(tt, y0, n, s.data(), out.data(), RhsPart::all);
+      directions.resize(static_cast<std::size_t>(n));
+      products.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        directions[static_cast<std::size_t>(i)] = N_VGetArrayPointer(yS[i]);
+        products[static_cast<std::size_t>(i)] = N_VGetArrayPointer(ySdot[i]);
+      }
+      const int flag =
+          column.jacobian_times(tt, y0, n, directions.data(), products.data(), RhsPart::all);
       if (flag != 0) return flag;
       for (int i = 0; i < n; ++i) {
         const double* rate = parameter_rates.data() + size * static_cast<std::size_t>(i);
-        double* o = out[static_cast<std::size_t>(i)];
+        double* o = products[static_cast<std::size_t>(i)];
         for (std::size_t k = 0; k < size; ++k) o[k] += rate[k];
       }
       return 0;
