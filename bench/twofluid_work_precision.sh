@@ -14,14 +14,8 @@ anchor="$root/../shared/anchors/twofluid-scipy"
 wp="$root/build/bench/twofluid_work_precision"
 mkdir -p "$out"
 
-need=()
-for p in python3-numpy python3-scipy; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if [ ${#need[@]} -gt 0 ]; then
-  sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${need[@]}" >&2
-fi
+. "$root/scripts/lib/packages.sh"
+install_missing twofluid_work_precision python3-numpy python3-scipy
 
 # The anchor reads its reference from ref_cache.npz: rebuild it from the shipped
 # ref_profiles.csv in a scratch copy (the anchor folder is read-only).

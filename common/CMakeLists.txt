@@ -7,6 +7,7 @@ configure_file(src/builtin_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_sce
 
 add_library(voidwave_common
   src/drag.cpp
+  src/properties.cpp
   src/io.cpp
   src/interrupt.cpp
   src/progress.cpp

@@ -19,17 +19,8 @@ packages=(
 # python3: the results/ scripts and the pipeline test's checks.
 # lammps: `lmp` for the external example of `voidwave import lammps` (tests/import/, issue 21).
 # clang-format: the tree's formatting check (scripts/check_format.sh, ctest clang_format).
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing ${missing[*]}" >&2
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
-fi
+. scripts/lib/packages.sh
+install_missing setup "${packages[@]}"
 
 build_dir="${VOIDWAVE_BUILD_DIR:-build}"
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then

@@ -7,6 +7,9 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 # one method against another), regression (small scenes against committed references).
 add_executable(voidwave_unit_tests
   common/scene_test.cpp
+  common/properties_test.cpp
+  common/fluid_forces_test.cpp
+  common/bytes_test.cpp
   common/spectra_test.cpp
   dem/coarse_grain_test.cpp
   twofluid/closures_test.cpp
@@ -101,6 +104,11 @@ gtest_discover_tests(voidwave_robustness_tests PROPERTIES LABELS verification)
 add_executable(voidwave_demo_tests pipeline/demo_test.cpp)
 target_link_libraries(voidwave_demo_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(voidwave_demo_tests PROPERTIES LABELS verification)
+# The figures' gnuplot scripts (pipeline/src/gnuplot.hpp, pipeline/gnuplot/*.gp).
+add_executable(voidwave_gnuplot_tests pipeline/gnuplot_test.cpp)
+target_include_directories(voidwave_gnuplot_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
+target_link_libraries(voidwave_gnuplot_tests PRIVATE voidwave_pipeline GTest::gtest_main)
+gtest_discover_tests(voidwave_gnuplot_tests PROPERTIES LABELS unit)
 
 # The tree is clang-format clean (issue 20; scripts/check_format.sh says how to fix it).
 add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)

@@ -5,9 +5,12 @@
 // the step counter, the particle arrays in storage order, the neighbour list with its
 // tangential history, the held external force; version 2 adds an attachment (the caller's
 // bytes, e.g. the CFD-DEM fluid state, coupling.hpp) and ends with an FNV-1a 64 checksum
-// of everything before it, so a corrupt or truncated file is refused, never half-read.
+// of everything before it, so a corrupt or truncated file is refused, never half-read;
+// version 3 stores the piston's frequency f where 1 and 2 stored 2 pi f (the piston is a
+// PistonMotion, common/piston.hpp, whose angular frequency is derived, not stored).
 // Everything a step reads is stored, so a restarted run performs the same floating-point
-// operations in the same order as the original one. Version 1 files are still read.
+// operations in the same order as the original one. Versions 1 and 2 are still read (their
+// piston frequency is 2 pi f / 2 pi, which may differ from f in the last bit).
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,8 +18,10 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <string>
 
+#include "voidwave/common/bytes.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/dem/system.hpp"
 
@@ -24,7 +29,7 @@ namespace voidwave::dem {
 namespace {
 
 constexpr char kMagic[8] = {'V', 'W', 'D', 'E', 'M', 'C', 'K', '1'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 
 // The checksum of dem.ckpt: FNV-1a 64 (common/io.hpp) from this basis, the standard offset
 // basis with its last digit lost. Kept: any basis makes as good a checksum, and it is what
@@ -41,71 +46,12 @@ void for_each_parameter(DemParameters& p, F&& f) {
   for (const DemParameterField& field : dem_parameter_fields()) f(field.field(p));
 }
 
-class Writer {
- public:
-  template <class T>
-  void value(const T& v) {
-    const auto* b = reinterpret_cast<const char*>(&v);
-    bytes_.insert(bytes_.end(), b, b + sizeof(T));
-  }
-  template <class T>
-  void array(const std::vector<T>& v) {
-    value(static_cast<std::uint64_t>(v.size()));
-    const auto* b = reinterpret_cast<const char*>(v.data());
-    bytes_.insert(bytes_.end(), b, b + v.size() * sizeof(T));
-  }
-  const std::vector<char>& bytes() const { return bytes_; }
-  void raw(const char* p, std::size_t n) { bytes_.insert(bytes_.end(), p, p + n); }
-
- private:
-  std::vector<char> bytes_;
-};
-
-class Reader {
- public:
-  Reader(std::vector<char> bytes, std::string name) : bytes_(std::move(bytes)), name_(name) {}
-  template <class T>
-  T value() {
-    T v;
-    take(&v, sizeof(T));
-    return v;
-  }
-  template <class T>
-  std::vector<T> array(std::uint64_t expected_size) {
-    const auto n = value<std::uint64_t>();
-    if (n != expected_size) {
-      throw CheckpointError(name_ + ": inconsistent array length " + std::to_string(n) +
-                            " (expected " + std::to_string(expected_size) + ")");
-    }
-    std::vector<T> v(n);
-    take(v.data(), n * sizeof(T));
-    return v;
-  }
-  template <class T>
-  std::vector<T> array_any() {
-    const auto n = value<std::uint64_t>();
-    if (n > (bytes_.size() - pos_) / sizeof(T)) {
-      throw CheckpointError(name_ + ": truncated or corrupt (array of " + std::to_string(n) +
-                            " elements)");
-    }
-    std::vector<T> v(n);
-    take(v.data(), n * sizeof(T));
-    return v;
-  }
-  void take(void* out, std::size_t n) {
-    if (n > bytes_.size() - pos_) throw CheckpointError(name_ + ": truncated file");
-    if (n == 0) return;  // an empty array: out may be null, memcpy must not see it
-    std::memcpy(out, bytes_.data() + pos_, n);
-    pos_ += n;
-  }
-  bool at_end() const { return pos_ == bytes_.size(); }
-  std::size_t remaining() const { return bytes_.size() - pos_; }
-
- private:
-  std::vector<char> bytes_;
-  std::string name_;
-  std::size_t pos_ = 0;
-};
+// The reader of a checkpoint's fields: a shortfall is a CheckpointError naming the file.
+ByteReader checkpoint_reader(std::string_view bytes, const std::filesystem::path& file) {
+  return ByteReader(bytes, [name = file.string()](const std::string& what) {
+    throw CheckpointError(name + ": corrupt or incomplete checkpoint (" + what + ")");
+  });
+}
 
 }  // namespace
 
@@ -115,21 +61,21 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file) const {
 
 void DemSystem::save_checkpoint(const std::filesystem::path& file,
                                 const std::string& attachment) const {
-  Writer w;
+  ByteWriter w;
   w.raw(kMagic, sizeof kMagic);
   w.value(kVersion);
   w.value(kByteOrder);
   DemParameters p = params_;
   for_each_parameter(p, [&](double& v) { w.value(v); });
-  w.value(piston_amplitude_);
-  w.value(piston_angular_frequency_);
+  w.value(piston_.amplitude);
+  w.value(piston_.frequency);
   w.value(piston_on_time_);
   w.value(step_);
   w.value(rebuilds_);
   w.value(static_cast<std::uint64_t>(size()));
   w.array(id_);
   for (const auto* v : {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &x_ref_, &z_ref_,
-                        &xi_left_, &xi_right_, &xi_base_}) {
+                        &xi_left_, &xi_right_, &xi_piston_}) {
     w.array(*v);
   }
   w.array(row_begin_);
@@ -178,14 +124,14 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
                                      const ExecutionOptions& execution, std::string* attachment) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw CheckpointError("cannot open checkpoint " + file.string());
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::uint32_t version = 0;
   if (bytes.size() >= sizeof kMagic + sizeof version &&
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0)
     std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
-  if (version != 0 && version != 1 && version != kVersion)
+  if (version > kVersion)
     throw CheckpointError(file.string() + ": format version " + std::to_string(version) +
-                          ", this build reads 1 and " + std::to_string(kVersion));
+                          ", this build reads 1 to " + std::to_string(kVersion));
   if (version >= 2) {
     std::uint64_t stored = 0;
     if (bytes.size() < sizeof kMagic + 8 + sizeof stored)
@@ -197,15 +143,15 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
                             "from an intact checkpoint or run from the start");
     bytes.resize(bytes.size() - sizeof stored);
   }
-  Reader r(std::move(bytes), "checkpoint " + file.string());
+  ByteReader r = checkpoint_reader(bytes, file);
   char magic[sizeof kMagic];
   r.take(magic, sizeof magic);
   if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
     throw CheckpointError(file.string() + " is not a voidwave DEM checkpoint");
   }
-  if (const auto v = r.value<std::uint32_t>(); v != kVersion && v != 1) {
+  if (const auto v = r.value<std::uint32_t>(); v == 0 || v > kVersion) {
     throw CheckpointError(file.string() + ": format version " + std::to_string(v) +
-                          ", this build reads " + std::to_string(kVersion));
+                          ", this build reads 1 to " + std::to_string(kVersion));
   }
   if (r.value<std::uint32_t>() != kByteOrder) {
     throw CheckpointError(file.string() + ": written on a machine of other byte order");
@@ -213,29 +159,30 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
   DemParameters p;
   for_each_parameter(p, [&](double& v) { v = r.value<double>(); });
   DemSystem s(p, execution);
-  s.piston_amplitude_ = r.value<double>();
-  s.piston_angular_frequency_ = r.value<double>();
+  s.piston_.amplitude = r.value<double>();
+  s.piston_.frequency = r.value<double>();
+  if (version < 3) s.piston_.frequency /= 2.0 * std::numbers::pi;  // stored 2 pi f
   s.piston_on_time_ = r.value<double>();
   s.step_ = r.value<std::int64_t>();
   s.rebuilds_ = r.value<std::int64_t>();
   const auto n = r.value<std::uint64_t>();
-  s.id_ = r.array<std::int64_t>(n);
+  s.id_ = r.array<std::vector<std::int64_t>>(n);
   for (auto* v : {&s.x_, &s.z_, &s.vx_, &s.vz_, &s.spin_, &s.fx_, &s.fz_, &s.torque_, &s.x_ref_,
-                  &s.z_ref_, &s.xi_left_, &s.xi_right_, &s.xi_base_}) {
-    *v = r.array<double>(n);
+                  &s.z_ref_, &s.xi_left_, &s.xi_right_, &s.xi_piston_}) {
+    *v = r.array<std::vector<double>>(n);
   }
-  s.row_begin_ = r.array<std::int32_t>(n + 1);
-  s.partner_ = r.array_any<std::int32_t>();
-  s.xi_pair_ = r.array<double>(s.partner_.size());
+  s.row_begin_ = r.array<std::vector<std::int32_t>>(n + 1);
+  s.partner_ = r.array_any<std::vector<std::int32_t>>();
+  s.xi_pair_ = r.array<std::vector<double>>(s.partner_.size());
   const auto external = r.value<std::uint8_t>();
   s.has_external_ = external != 0;
   if (s.has_external_) {
-    s.ext_fx_ = r.array<double>(n);
-    s.ext_fz_ = r.array<double>(n);
+    s.ext_fx_ = r.array<std::vector<double>>(n);
+    s.ext_fz_ = r.array<std::vector<double>>(n);
   }
   if (external == 2) {
-    s.ext_inv_mass_ = r.array<double>(n);
-    s.ext_gravity_factor_ = r.array<double>(n);
+    s.ext_inv_mass_ = r.array<std::vector<double>>(n);
+    s.ext_gravity_factor_ = r.array<std::vector<double>>(n);
   } else if (s.has_external_) {
     s.ext_inv_mass_.assign(n, s.inv_mass_);
     s.ext_gravity_factor_.assign(n, 1.0);

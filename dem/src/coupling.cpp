@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "coupling_detail.hpp"
+#include "voidwave/common/bytes.hpp"
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/fluid_forces.hpp"
@@ -27,48 +28,11 @@ double triweight_primitive(double t) {
   return 0.5 + (35.0 / 32.0) * t * (1.0 - t2 + t2 * t2 * (3.0 / 5.0) - t2 * t2 * t2 / 7.0);
 }
 
-// Byte stream helpers for serialize().
-struct Out {
-  std::string bytes;
-  template <class T>
-  void value(const T& v) {
-    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  template <class V>  // Eigen::VectorXd or std::vector<double>
-  void vector(const V& v) {
-    value(static_cast<std::int64_t>(v.size()));
-    bytes.append(reinterpret_cast<const char*>(v.data()), sizeof(double) * v.size());
-  }
-};
-struct In {
-  const std::string& bytes;
-  std::size_t at = 0;
-  template <class T>
-  T value() {
-    if (at + sizeof(T) > bytes.size())
-      throw InputError("CFD-DEM checkpoint: the fluid state is truncated");
-    T v;
-    std::memcpy(&v, bytes.data() + at, sizeof(T));
-    at += sizeof(T);
-    return v;
-  }
-  template <class V>
-  V vector(std::int64_t expected) {
-    const auto n = value<std::int64_t>();
-    if (n != expected || at + sizeof(double) * static_cast<std::size_t>(n) > bytes.size())
-      throw InputError("CFD-DEM checkpoint: a fluid field has " + std::to_string(n) +
-                       " values where the scene's grid needs " + std::to_string(expected));
-    V v(n);
-    if (n > 0) std::memcpy(v.data(), bytes.data() + at, sizeof(double) * n);
-    at += sizeof(double) * n;
-    return v;
-  }
-};
 constexpr std::uint64_t kStateMagic = 0x564443464c554944ull;  // "VDCFLUID"
 
 }  // namespace
 
-Suspension bead_suspension(const Suspension& fluid, const ParticleProperties& beads) {
+Suspension particle_suspension(const Suspension& fluid, const ParticleProperties& beads) {
   Suspension s = fluid;
   s.particle_diameter = beads.diameter;
   s.particle_density = beads.density;
@@ -105,7 +69,7 @@ std::string wash_out_warning(const Suspension& s, double superficial_velocity,
 CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time_step,
                                        const CouplingRequest& r) {
   CouplingParameters c;
-  c.fluid.suspension = bead_suspension(r.fluid, bed.particles);
+  c.fluid.suspension = particle_suspension(r.fluid, bed.particles);
   c.fluid.superficial_velocity = r.superficial_velocity;
   c.fluid.side_walls = r.side_walls;
   c.fluid.incremental_projection = r.incremental_projection;
@@ -132,7 +96,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
 }
 
 void CfdDemCoupling::set_constants(const DemSystem& bed) {
-  suspension_ = bead_suspension(params_.fluid.suspension, bed.parameters().particles);
+  suspension_ = particle_suspension(params_.fluid.suspension, bed.parameters().particles);
   particle_volume_ = suspension_.particle_volume();
   particle_mass_ = suspension_.particle_mass();
   cell_volume_ = params_.fluid.cell_width * params_.fluid.cell_height * params_.slab_depth;
@@ -181,7 +145,10 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
           }(),
           Eigen::VectorXd::Ones(Eigen::Index(params.fluid.cells_x) * params.fluid.cells_z)) {
   set_constants(bed);
-  In in{bytes};
+  ByteReader in(bytes, [](const std::string& what) {
+    throw InputError("CFD-DEM checkpoint: its fluid state is damaged or not on the scene's grid (" +
+                     what + ")");
+  });
   if (in.value<std::uint64_t>() != kStateMagic)
     throw InputError("CFD-DEM checkpoint: no fluid state in it (a dry DEM checkpoint?)");
   const Eigen::Index cells = Eigen::Index(params_.fluid.cells_x) * params_.fluid.cells_z;
@@ -197,77 +164,47 @@ CfdDemCoupling::CfdDemCoupling(DemSystem& bed, const CouplingParameters& params,
         " with " + std::to_string(params_.substeps) + "; a restart continues the same physics");
   start_step_ = in.value<std::int64_t>();
   FluidSolver::State st;
-  st.voidage = in.vector<Eigen::VectorXd>(cells);
-  st.x_velocity = in.vector<Eigen::VectorXd>(xf);
-  st.z_velocity = in.vector<Eigen::VectorXd>(zf);
-  st.pressure = in.vector<Eigen::VectorXd>(cells);
+  st.voidage = in.array<Eigen::VectorXd>(cells);
+  st.x_velocity = in.array<Eigen::VectorXd>(xf);
+  st.z_velocity = in.array<Eigen::VectorXd>(zf);
+  st.pressure = in.array<Eigen::VectorXd>(cells);
   st.time = in.value<double>();
   st.steps = in.value<std::int64_t>();
-  st.face_x = in.vector<Eigen::VectorXd>(xf);
-  st.face_z = in.vector<Eigen::VectorXd>(zf);
+  st.face_x = in.array<Eigen::VectorXd>(xf);
+  st.face_z = in.array<Eigen::VectorXd>(zf);
   const auto n = static_cast<std::int64_t>(bed.size());
-  force_x_ = in.vector<std::vector<double>>(n);
-  force_z_ = in.vector<std::vector<double>>(n);
-  drag_x_ = in.vector<std::vector<double>>(n);
-  drag_z_ = in.vector<std::vector<double>>(n);
-  beta_ = in.vector<std::vector<double>>(n);
-  balance_.particles_x = in.value<double>();
-  balance_.particles_z = in.value<double>();
-  balance_.fluid_x = in.value<double>();
-  balance_.fluid_z = in.value<double>();
-  balance_.pressure_z = in.value<double>();
-  max_stability_ = in.value<double>();
-  if (extras_on()) {
-    const auto np = static_cast<std::int64_t>(bed.size());
-    for (auto* v : {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
-      *v = in.vector<std::vector<double>>(np);
-    for (double* b :
-         {&balance_.extra_particles_x, &balance_.extra_particles_z, &balance_.implicit_added_mass_x,
-          &balance_.implicit_added_mass_z, &balance_.extra_fluid_x, &balance_.extra_fluid_z})
-      *b = in.value<double>();
+  for (const bool extras : {false, true}) {
+    if (extras && !extras_on()) break;  // checkpoints of model-A runs keep their layout
+    for (std::vector<double>* v : saved_arrays(*this, extras))
+      *v = in.array<std::vector<double>>(n);
+    for (double* b : saved_sums(*this, extras)) *b = in.value<double>();
   }
-  if (in.at != bytes.size())
-    throw InputError("CFD-DEM checkpoint: trailing data after the fluid state");
+  if (!in.at_end()) throw InputError("CFD-DEM checkpoint: trailing data after the fluid state");
   fluid_.restore(st);
 }
 
 std::string CfdDemCoupling::serialize() const {
-  Out out;
+  ByteWriter out;
   out.value(kStateMagic);
   out.value(static_cast<std::int32_t>(params_.fluid.cells_x));
   out.value(static_cast<std::int32_t>(params_.fluid.cells_z));
   out.value(static_cast<std::int32_t>(params_.substeps));
   out.value(start_step_);
   const FluidSolver::State st = fluid_.state();
-  out.vector(st.voidage);
-  out.vector(st.x_velocity);
-  out.vector(st.z_velocity);
-  out.vector(st.pressure);
+  out.array(st.voidage);
+  out.array(st.x_velocity);
+  out.array(st.z_velocity);
+  out.array(st.pressure);
   out.value(st.time);
   out.value(st.steps);
-  out.vector(st.face_x);
-  out.vector(st.face_z);
-  out.vector(force_x_);
-  out.vector(force_z_);
-  out.vector(drag_x_);
-  out.vector(drag_z_);
-  out.vector(beta_);
-  out.value(balance_.particles_x);
-  out.value(balance_.particles_z);
-  out.value(balance_.fluid_x);
-  out.value(balance_.fluid_z);
-  out.value(balance_.pressure_z);
-  out.value(max_stability_);
-  if (extras_on()) {  // only then: checkpoints of model-A runs keep their layout
-    for (const auto* v :
-         {&previous_vx_, &previous_vz_, &added_mass_, &am_x_, &am_z_, &lift_x_, &lift_z_})
-      out.vector(*v);
-    for (double b :
-         {balance_.extra_particles_x, balance_.extra_particles_z, balance_.implicit_added_mass_x,
-          balance_.implicit_added_mass_z, balance_.extra_fluid_x, balance_.extra_fluid_z})
-      out.value(b);
+  out.array(st.face_x);
+  out.array(st.face_z);
+  for (const bool extras : {false, true}) {
+    if (extras && !extras_on()) break;  // checkpoints of model-A runs keep their layout
+    for (const std::vector<double>* v : saved_arrays(*this, extras)) out.array(*v);
+    for (const double* b : saved_sums(*this, extras)) out.value(*b);
   }
-  return out.bytes;
+  return out.bytes();
 }
 
 void CfdDemCoupling::validate(const DemSystem& bed) const {
@@ -324,8 +261,8 @@ void CfdDemCoupling::validate(const DemSystem& bed) const {
   if (std::abs(f.time_step - params_.substeps * dt_dem) > 1e-9 * f.time_step)
     fail("fluid.time_step", f.time_step,
          "must equal substeps x DEM time step = " + format(params_.substeps * dt_dem) + " s");
-  const double bound =
-      coupling_time_step_bound(bead_suspension(f.suspension, dp.particles), f.superficial_velocity);
+  const double bound = coupling_time_step_bound(particle_suspension(f.suspension, dp.particles),
+                                                f.superficial_velocity);
   if (f.time_step > bound)
     fail("fluid.time_step", f.time_step,
          "exceeds the coupling stability bound of the explicit particle drag, m_p/beta_p = " +

@@ -150,7 +150,7 @@ class SceneRun {
   RunReport rep_;
   std::chrono::steady_clock::time_point wall_start_;
   fs::path checkpoint_, meta_file_;
-  DemParameters fixed_base_;
+  DemParameters fixed_piston_;
   bool piston_on_ = false;
   std::optional<DemSystem> sys_;
   std::optional<CfdDemCoupling> coupling_;
@@ -172,8 +172,8 @@ RunReport SceneRun::run() {
   checkpoint_ = out_dir_ / "dem.ckpt";
   meta_file_ = checkpoint_.string() + ".json";
 
-  fixed_base_ = scene_.parameters;
-  fixed_base_.piston = {};
+  fixed_piston_ = scene_.parameters;
+  fixed_piston_.piston = {};
   piston_on_ = scene_.parameters.piston.amplitude > 0.0 && scene_.parameters.piston.frequency > 0.0;
 
   // A restart from a checkpoint written during the settle phase (a signal stopped it there)
@@ -218,7 +218,7 @@ bool SceneRun::set_up() {
 // phase, settled.data and the run file's content.
 bool SceneRun::start_fresh() {
   if (resume_settle_) {
-    sys_.emplace(detail::load_same_physics(restart_, scene_, fixed_base_, nullptr));
+    sys_.emplace(detail::load_same_physics(restart_, scene_, fixed_piston_, nullptr));
     rep_.settle.steps = settle_meta_.at("steps").get<std::int64_t>();
     rep_.restarted = true;
     rep_.restart_step = sys_->step();
@@ -302,7 +302,7 @@ void SceneRun::start_from_checkpoint() {
                      " is not a voidwave dem run file (" + e.what() + ")");
   }
   std::string attachment;
-  sys_.emplace(detail::load_same_physics(restart_, scene_, fixed_base_, &attachment));
+  sys_.emplace(detail::load_same_physics(restart_, scene_, fixed_piston_, &attachment));
   check_restart_meta(attachment);
   if (scene_.fluid) {
     const CouplingParameters cp =

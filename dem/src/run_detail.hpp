@@ -97,7 +97,7 @@ std::string coupling_in_scene_terms(std::string m);
 // Loads the checkpoint of --restart: the scene may change the run length, the outputs and
 // dem.threads, not the physics (InputError naming the first parameter that differs).
 DemSystem load_same_physics(const fs::path& restart, const DemScene& scene,
-                            const DemParameters& fixed_base, std::string* attachment);
+                            const DemParameters& fixed_piston, std::string* attachment);
 // The "settle" object of a settle-phase checkpoint's companion file; null for any other.
 nlohmann::json settle_phase_meta(const fs::path& restart);
 // The bed of a fresh run on the still base (InputError in scene terms).

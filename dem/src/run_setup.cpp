@@ -77,7 +77,7 @@ std::string coupling_in_scene_terms(std::string m) {
 // Loads the checkpoint of --restart: the scene may change the run length, the outputs and
 // dem.threads, not the physics (InputError naming the first parameter that differs).
 DemSystem load_same_physics(const fs::path& restart, const DemScene& scene,
-                            const DemParameters& fixed_base, std::string* attachment) {
+                            const DemParameters& fixed_piston, std::string* attachment) {
   std::optional<DemSystem> sys;
   try {
     sys.emplace(DemSystem::load_checkpoint(restart, scene.execution, attachment));
@@ -87,7 +87,7 @@ DemSystem load_same_physics(const fs::path& restart, const DemScene& scene,
     throw InputError("--restart " + restart.string() + ": " + in_scene_terms(e.what()));
   }
   for (const DemParameterField& field : dem_parameter_fields()) {
-    const double have = field.value(sys->parameters()), want = field.value(fixed_base);
+    const double have = field.value(sys->parameters()), want = field.value(fixed_piston);
     if (field.fixed_on_restart && have != want)
       throw InputError("--restart " + restart.string() + ": the checkpoint has " +
                        in_scene_terms(field.name) + " = " + number_text(have) + ", the scene " +

@@ -33,13 +33,13 @@ std::string number_text(double v) {
 // statistics_interval, a fields row of ~47 B per slab and a fluid.csv row of ~41 B per
 // fluid row each field_interval (measured), taken with the strings' overhead as 400 B a
 // statistics output and 100 B a row.
-constexpr double kBaseBytes = 16e6, kBytesPerBead = 450.0, kBytesPerNeighbourCell = 16.0,
+constexpr double kBaseBytes = 16e6, kBytesPerParticle = 450.0, kBytesPerNeighbourCell = 16.0,
                  kBytesPerFluidCell = 600.0, kBytesPerStatistics = 400.0, kBytesPerFieldRow = 100.0;
 
 struct MemoryEstimate {
   double beads = 0.0, neighbour_cells = 0.0, fluid_cells = 0.0, statistics = 0.0, field_rows = 0.0;
   double bytes() const {
-    return kBaseBytes + kBytesPerBead * beads + kBytesPerNeighbourCell * neighbour_cells +
+    return kBaseBytes + kBytesPerParticle * beads + kBytesPerNeighbourCell * neighbour_cells +
            kBytesPerFluidCell * fluid_cells + kBytesPerStatistics * statistics +
            kBytesPerFieldRow * field_rows;
   }
@@ -78,12 +78,13 @@ void require_fits_in_memory(const Scene& scene, const DemScene& s) {
   if (s.fluid) o << " with " << m.fluid_cells << " fluid cells";
   o << ", " << m.statistics << " statistics rows and " << m.field_rows
     << " field rows (dem.duration / dem.statistics_interval, dem.field_interval)";
-  o << " would need ~" << m.bytes() / GiB << " GiB of memory (" << kBytesPerBead << " B a bead, "
-    << kBytesPerFluidCell << " B a fluid cell, " << kBytesPerNeighbourCell
+  o << " would need ~" << m.bytes() / GiB << " GiB of memory (" << kBytesPerParticle
+    << " B a bead, " << kBytesPerFluidCell << " B a fluid cell, " << kBytesPerNeighbourCell
     << " B a d x d neighbour cell, " << kBytesPerStatistics << " B a statistics output, "
     << kBytesPerFieldRow << " B a field row: measured upper bounds); the limit is " << limit / GiB
     << " GiB (half the physical memory); use fewer beads (at most ~"
-    << std::floor(std::max(0.0, limit - (m.bytes() - kBytesPerBead * m.beads)) / kBytesPerBead)
+    << std::floor(std::max(0.0, limit - (m.bytes() - kBytesPerParticle * m.beads)) /
+                  kBytesPerParticle)
     << " here), a lower dem.container_height, larger fluid cells or longer output intervals";
   fail(scene, o.str());
 }
@@ -171,19 +172,23 @@ void read_initial_condition(const Scene& scene, DemScene& s) {
 
 // The settle phase, the run length and the outputs' intervals.
 void read_run_and_outputs(const Scene& scene, DemScene& s) {
+  // The scene keys that are one DemScene number each (their ranges: the schema's,
+  // common/src/scene_schema_dem.cpp).
+  static constexpr std::pair<const char*, double DemScene::*> kNumbers[] = {
+      {"dem.settle_kinetic_energy", &DemScene::settle_kinetic_energy},
+      {"dem.settle_check_interval", &DemScene::settle_check_interval},
+      {"dem.settle_max_time", &DemScene::settle_max_time},
+      {"dem.duration", &DemScene::duration},
+      {"dem.snapshot_interval", &DemScene::snapshot_interval},
+      {"dem.statistics_interval", &DemScene::statistics_interval},
+      {"dem.png_interval", &DemScene::png_interval},
+      {"dem.checkpoint_interval", &DemScene::checkpoint_interval},
+      {"dem.field_interval", &DemScene::field_interval},
+      {"dem.field_slab", &DemScene::field_slab},
+      {"dem.probe_thickness", &DemScene::probe_thickness}};
+  for (const auto& [key, member] : kNumbers) s.*member = scene.number(key);
   s.settle = scene.boolean("dem.settle");
-  s.settle_kinetic_energy = scene.number("dem.settle_kinetic_energy");
-  s.settle_check_interval = scene.number("dem.settle_check_interval");
-  s.settle_max_time = scene.number("dem.settle_max_time");
-  s.duration = scene.number("dem.duration");
-  s.snapshot_interval = scene.number("dem.snapshot_interval");
-  s.statistics_interval = scene.number("dem.statistics_interval");
-  s.png_interval = scene.number("dem.png_interval");
-  s.checkpoint_interval = scene.number("dem.checkpoint_interval");
-  s.field_interval = scene.number("dem.field_interval");
-  s.field_slab = scene.number("dem.field_slab");
   s.probe_heights = scene.numbers("dem.probe_heights");
-  s.probe_thickness = scene.number("dem.probe_thickness");
   s.slab_depth = scene.has("channel.depth") ? scene.number("channel.depth")
                                             : scene.number("particles.diameter");
 }
@@ -194,8 +199,7 @@ void read_fluid(const Scene& scene, DemScene& s) {
   const DemParameters& p = s.parameters;
   const double d = p.particles.diameter;
   CouplingRequest& c = s.coupling;
-  c.fluid.fluid_density = scene.number("fluid.density");
-  c.fluid.fluid_viscosity = scene.number("fluid.viscosity");
+  c.fluid = suspension_from_scene(scene);  // the beads sink; the drag law is representable
   c.superficial_velocity = scene.number("fluid.superficial_velocity");
   c.cell_size = scene.has("fluid.cell_size") ? scene.number("fluid.cell_size") : 2.5 * d;
   c.cell_height = scene.has("fluid.cell_height") ? scene.number("fluid.cell_height") : 0.0;
@@ -234,18 +238,9 @@ void read_fluid(const Scene& scene, DemScene& s) {
                     " m: its kernel support 3 sigma exceeds channel.width = " +
                     number_text(p.container.width) +
                     " m; the allowed range is (0, channel.width / 3]");
-  if (!(p.particles.density > c.fluid.fluid_density))
-    fail(scene, "particles.density = " + number_text(p.particles.density) +
-                    " kg/m^3 must exceed fluid.density = " + number_text(c.fluid.fluid_density) +
-                    " kg/m^3 (beads that do not sink cannot be fluidized)");
-  try {  // the drag law in double precision (found by tests/stress: Newton did not converge)
-    require_representable(bead_suspension(c.fluid, p.particles));
-  } catch (const InputError& e) {
-    fail(scene, e.what());
-  }
   {
     const double bound =
-        coupling_time_step_bound(bead_suspension(c.fluid, p.particles), c.superficial_velocity);
+        coupling_time_step_bound(particle_suspension(c.fluid, p.particles), c.superficial_velocity);
     if (c.fluid_time_step > bound)
       fail(scene, "fluid.time_step = " + number_text(c.fluid_time_step) +
                       " s exceeds the coupling stability bound of the explicit particle drag, "
@@ -300,8 +295,7 @@ DemScene dem_scene_from_scene(const Scene& scene) {
   p.particles = {scene.number("particles.diameter"), scene.number("particles.density")};
   read_contact_law(scene, p);
   p.container = {scene.number("channel.width"), scene.number("dem.container_height")};
-  if (scene.has_section("base"))
-    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
+  p.piston = piston_from_scene(scene);
   read_integration(scene, p);
   s.execution.threads = static_cast<int>(scene.integer("dem.threads"));
   double dt = 0.0;  // [s], from the contact law

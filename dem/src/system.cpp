@@ -83,9 +83,8 @@ DemSystem::DemSystem(const DemParameters& params, const ParticleSet& initial,
   torque_.assign(n, 0.0);
   xi_left_.assign(n, 0.0);
   xi_right_.assign(n, 0.0);
-  xi_base_.assign(n, 0.0);
-  piston_amplitude_ = params_.piston.amplitude;
-  piston_angular_frequency_ = 2.0 * kPi * params_.piston.frequency;
+  xi_piston_.assign(n, 0.0);
+  piston_ = params_.piston;
   piston_on_time_ = 0.0;
   validate_initial_state();
   rebuild_neighbour_list();
@@ -111,7 +110,7 @@ void DemSystem::validate_initial_state() const {
   const double r = radius_;
   const double tol = params_.integration.initial_overlap_tolerance;
   const double w = params_.container.width;
-  const double zb = base_position_at(step_);
+  const double zb = piston_position_at(step_);
   for (std::size_t i = 0; i < size(); ++i) {
     const std::string who = "initial particle " + std::to_string(id_[i]) + " at (x, z) = (" +
                             str(x_[i]) + ", " + str(z_[i]) + ") m";
@@ -136,27 +135,24 @@ void DemSystem::validate_initial_state() const {
   }
 }
 
-double DemSystem::base_position_at(std::int64_t step) const {
-  if (piston_amplitude_ == 0.0 || piston_angular_frequency_ == 0.0) return 0.0;
-  const double t = static_cast<double>(step) * constants_.time_step - piston_on_time_;
-  return piston_amplitude_ * std::sin(piston_angular_frequency_ * t);
+double DemSystem::piston_position_at(std::int64_t step) const {
+  if (piston_.amplitude == 0.0 || piston_.frequency == 0.0) return 0.0;
+  return piston_.position(static_cast<double>(step) * constants_.time_step - piston_on_time_);
 }
 
-double DemSystem::base_velocity_at(std::int64_t step) const {
-  if (piston_amplitude_ == 0.0 || piston_angular_frequency_ == 0.0) return 0.0;
-  const double t = static_cast<double>(step) * constants_.time_step - piston_on_time_;
-  return piston_amplitude_ * piston_angular_frequency_ * std::cos(piston_angular_frequency_ * t);
+double DemSystem::piston_velocity_at(std::int64_t step) const {
+  if (piston_.amplitude == 0.0 || piston_.frequency == 0.0) return 0.0;
+  return piston_.velocity(static_cast<double>(step) * constants_.time_step - piston_on_time_);
 }
 
-double DemSystem::piston_position() const { return base_position_at(step_); }
-double DemSystem::piston_velocity() const { return base_velocity_at(step_); }
+double DemSystem::piston_position() const { return piston_position_at(step_); }
+double DemSystem::piston_velocity() const { return piston_velocity_at(step_); }
 
-void DemSystem::start_piston(const PistonParameters& piston) {
+void DemSystem::start_piston(const PistonMotion& piston) {
   DemParameters check = params_;
   check.piston = piston;
   (void)derive_contact_constants(check);  // validates amplitude and frequency
-  piston_amplitude_ = piston.amplitude;
-  piston_angular_frequency_ = 2.0 * kPi * piston.frequency;
+  piston_ = piston;
   piston_on_time_ = time();
 }
 
@@ -237,7 +233,7 @@ bool DemSystem::bitwise_equal(const DemSystem& o) const {
          same_bits(vx_, o.vx_) && same_bits(vz_, o.vz_) && same_bits(spin_, o.spin_) &&
          same_bits(fx_, o.fx_) && same_bits(fz_, o.fz_) && same_bits(torque_, o.torque_) &&
          same_bits(xi_left_, o.xi_left_) && same_bits(xi_right_, o.xi_right_) &&
-         same_bits(xi_base_, o.xi_base_) && same_bits(row_begin_, o.row_begin_) &&
+         same_bits(xi_piston_, o.xi_piston_) && same_bits(row_begin_, o.row_begin_) &&
          same_bits(partner_, o.partner_) && same_bits(xi_pair_, o.xi_pair_) &&
          same_bits(x_ref_, o.x_ref_) && same_bits(z_ref_, o.z_ref_) &&
          same_bits(ext_fx_, o.ext_fx_) && same_bits(ext_fz_, o.ext_fz_) &&

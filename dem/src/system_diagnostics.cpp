@@ -16,8 +16,8 @@ void DemSystem::check_health() const {
   const double r = radius_;
   const double d = params_.particles.diameter;
   const double width = params_.container.width;
-  const double zb = base_position_at(step_);
-  const double gamma = piston_amplitude_ * piston_angular_frequency_ * piston_angular_frequency_ /
+  const double zb = piston_position_at(step_);
+  const double gamma = piston_.amplitude * piston_.omega() * piston_.omega() /
                        std::max(params_.integration.gravity, 1e-300);
   auto cause = [&]() {
     return "; likely cause: a time step too large for the contact (t_c/dt = " +
@@ -56,7 +56,7 @@ Energies DemSystem::energies() const {
   const double g = params_.integration.gravity;
   const double kn = constants_.normal_stiffness, kt = constants_.tangential_stiffness;
   const double d = params_.particles.diameter, r = radius_;
-  const double zb = base_position_at(step_);
+  const double zb = piston_position_at(step_);
   for (std::size_t i = 0; i < size(); ++i) {
     e.translational += 0.5 * mass_ * (vx_[i] * vx_[i] + vz_[i] * vz_[i]);
     e.rotational += 0.5 * inertia * spin_[i] * spin_[i];
@@ -66,7 +66,7 @@ Energies DemSystem::energies() const {
     }
     e.tangential_elastic +=
         0.5 * kt *
-        (xi_left_[i] * xi_left_[i] + xi_right_[i] * xi_right_[i] + xi_base_[i] * xi_base_[i]);
+        (xi_left_[i] * xi_left_[i] + xi_right_[i] * xi_right_[i] + xi_piston_[i] * xi_piston_[i]);
     for (auto k = row_begin_[i]; k < row_begin_[i + 1]; ++k) {
       const auto j = static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)]);
       const double overlap = d - std::hypot(x_[j] - x_[i], z_[j] - z_[i]);
@@ -81,8 +81,8 @@ Energies DemSystem::energies() const {
 ContactStatistics DemSystem::contact_statistics() const {
   ContactStatistics s;
   const double d = params_.particles.diameter, r = radius_;
-  const double zb = base_position_at(step_);
-  const double vb = base_velocity_at(step_);
+  const double zb = piston_position_at(step_);
+  const double vb = piston_velocity_at(step_);
   double sum_overlap = 0.0;
   s.bed_top = -1e300;
   for (std::size_t i = 0; i < size(); ++i) {
@@ -143,7 +143,7 @@ std::vector<double> DemSystem::contact_stress_zz(double dz, std::size_t slabs, d
       // reaction = force on j from i; branch l = z_j − z_i: f_z l_z is symmetric in i, j.
       add(std::min(z_[i], z_[j]), std::max(z_[i], z_[j]), reaction_z_[kk] * (z_[j] - z_[i]));
     }
-  const double zb = base_position_at(step_), vb = base_velocity_at(step_);
+  const double zb = piston_position_at(step_), vb = piston_velocity_at(step_);
   for (std::size_t i = 0; i < size(); ++i) {
     const double ob = zb + radius_ - z_[i];
     if (ob > 0.0) {

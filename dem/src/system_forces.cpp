@@ -63,12 +63,12 @@ class StepBarrier {
   int threads_;
 };
 
-// Calls f.template operator()<kTangential, kCohesion, kMovingBase, kExternal>() once
+// Calls f.template operator()<kTangential, kCohesion, kMovingPiston, kExternal>() once
 // (common/dispatch.hpp).
 template <class F>
-void dispatch(bool tangential, bool cohesion, bool moving_base, bool external, F&& f) {
+void dispatch(bool tangential, bool cohesion, bool moving_piston, bool external, F&& f) {
   // Cohesion only acts through the tangential cap: no tangential law, no cohesion.
-  dispatch_flags(std::forward<F>(f), tangential, cohesion && tangential, moving_base, external);
+  dispatch_flags(std::forward<F>(f), tangential, cohesion && tangential, moving_piston, external);
 }
 
 }  // namespace
@@ -145,8 +145,8 @@ void DemSystem::pair_pass(std::size_t begin, std::size_t end) {
   }
 }
 
-template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal, bool kKick>
-void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, double base_vz) {
+template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal, bool kKick>
+void DemSystem::force_pass(std::size_t begin, std::size_t end, double piston_z, double piston_vz) {
   const double r = radius_;
   const double width = params_.container.width;
   const double dt = constants_.time_step;
@@ -157,9 +157,9 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, do
       constants_.normal_stiffness,          constants_.normal_damping_wall,
       constants_.tangential_stiffness,      constants_.tangential_damping_wall,
       params_.contact.friction_coefficient, params_.contact.cohesion};
-  if constexpr (!kMovingBase) {
-    base_z = 0.0;
-    base_vz = 0.0;
+  if constexpr (!kMovingPiston) {
+    piston_z = 0.0;
+    piston_vz = 0.0;
   }
   const double* __restrict x = x_.data();
   const double* __restrict z = z_.data();
@@ -179,7 +179,7 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, do
   double* __restrict out_t = torque_.data();
   double* __restrict xi_l = xi_left_.data();
   double* __restrict xi_r = xi_right_.data();
-  double* __restrict xi_b = xi_base_.data();
+  double* __restrict xi_b = xi_piston_.data();
 
   for (std::size_t i = begin; i < end; ++i) {
     double fx = row_fx[i], fz = row_fz[i];
@@ -215,10 +215,10 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double base_z, do
     } else if constexpr (kTangential) {
       xi_r[i] = 0.0;
     }
-    // Piston z = z_b(t), moving at base_vz: n = (0, −1), t = (1, 0).
-    const double overlap_b = base_z + r - z[i];
+    // Piston z = z_b(t), moving at piston_vz: n = (0, −1), t = (1, 0).
+    const double overlap_b = piston_z + r - z[i];
     if (overlap_b > 0.0) {
-      const double approach = kMovingBase ? base_vz - vz[i] : -vz[i];
+      const double approach = kMovingPiston ? piston_vz - vz[i] : -vz[i];
       const auto f = spring_dashpot_force<kTangential, kCohesion>(
           law, overlap_b, approach, vx[i] - wr, dt, kTangential ? xi_b[i] : unused);
       fx += f.tangential;
@@ -251,15 +251,15 @@ void DemSystem::compute_initial_forces() {
   const bool tangential =
       params_.contact.friction_coefficient > 0.0 || params_.contact.cohesion > 0.0;
   const bool cohesion = params_.contact.cohesion > 0.0;
-  const bool moving = piston_amplitude_ > 0.0 && piston_angular_frequency_ > 0.0;
-  const double zb = base_position_at(step_), vb = base_velocity_at(step_);
+  const bool moving = piston_.moving();
+  const double zb = piston_position_at(step_), vb = piston_velocity_at(step_);
   dispatch(tangential, cohesion, moving, has_external_, [&]<bool kT, bool kC, bool kM, bool kE>() {
     pair_pass<kT, kC>(0, size());
     force_pass<kT, kC, kM, kE, false>(0, size(), zb, vb);
   });
 }
 
-template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal>
+template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal>
 void DemSystem::run_steps(std::int64_t steps) {
   const std::size_t n = size();
   const double dt = constants_.time_step;
@@ -325,12 +325,12 @@ void DemSystem::run_steps(std::int64_t steps) {
       barrier->arrive_and_wait();
       const std::int64_t next = step0 + s + 1;
       double zb = 0.0, vb = 0.0;
-      if constexpr (kMovingBase) {
-        zb = base_position_at(next);
-        vb = base_velocity_at(next);
+      if constexpr (kMovingPiston) {
+        zb = piston_position_at(next);
+        vb = piston_velocity_at(next);
       }
-      force_pass<kTangential, kCohesion, kMovingBase, kExternal, true>(range.begin, range.end, zb,
-                                                                       vb);
+      force_pass<kTangential, kCohesion, kMovingPiston, kExternal, true>(range.begin, range.end, zb,
+                                                                         vb);
       // No barrier here: force_pass and the next kick-drift touch only this thread's
       // particles, and no thread writes shared data before the barrier that follows the
       // next kick-drift, which every thread reaches only after its force_pass.
@@ -350,7 +350,7 @@ void DemSystem::run(std::int64_t steps) {
   const bool tangential =
       params_.contact.friction_coefficient > 0.0 || params_.contact.cohesion > 0.0;
   const bool cohesion = params_.contact.cohesion > 0.0;
-  const bool moving = piston_amplitude_ > 0.0 && piston_angular_frequency_ > 0.0;
+  const bool moving = piston_.moving();
   while (steps > 0) {
     const std::int64_t chunk = std::min(steps, health_check_interval_);
     dispatch(tangential, cohesion, moving, has_external_,

@@ -115,7 +115,7 @@ void DemSystem::rebuild_neighbour_list() {
   {
     std::vector<double> tmp;
     for (auto* v :
-         {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &xi_left_, &xi_right_, &xi_base_}) {
+         {&x_, &z_, &vx_, &vz_, &spin_, &fx_, &fz_, &torque_, &xi_left_, &xi_right_, &xi_piston_}) {
       permute(*v, order, tmp);
     }
     if (has_external_) {

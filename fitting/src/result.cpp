@@ -129,12 +129,12 @@ void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
   const int np = r.family.pressure_parameters();
   if (r.data_solid_fraction_hi > r.data_solid_fraction_lo) {
     const Scene& scene = by_velocity.begin()->second->scene;
-    const Suspension s = twofluid::suspension_from_scene(scene);
+    const Suspension s = suspension_from_scene(scene);
     scan_hyperbolicity(r, s,
                        r.family.apply(twofluid::closures_from_scene(scene, s), r.values.data()));
   }
   for (const auto& [U, run] : by_velocity) {
-    const Suspension s = twofluid::suspension_from_scene(run->scene);
+    const Suspension s = suspension_from_scene(run->scene);
     const twofluid::Closures c =
         r.family.apply(twofluid::closures_from_scene(run->scene, s), r.values.data());
     PhysicalSanity p{};
@@ -199,8 +199,11 @@ void add_physical_sanity(FitResult& r, const std::vector<RunDirectory>& runs) {
   }
 }
 
-std::string closures_toml(const FitResult& r) {
-  std::ostringstream o;
+namespace {
+
+// closures.toml's sections (closures_toml), each written onto o.
+// The header and [closures]: the determined parameters of each family.
+void closures_section(std::ostream& o, const FitResult& r) {
   const std::size_t n = r.values.size();
   const int np = r.family.pressure_parameters();
   o << "# voidwave fit --method " << to_string(r.method)
@@ -230,7 +233,11 @@ std::string closures_toml(const FitResult& r) {
   };
   family_table("particle_pressure", r.family.pressure_name(), 0, np);
   family_table("particle_viscosity", r.family.viscosity_name(), np, n);
+}
 
+// [fit] and [fit.residuals]: the fit's values, errors, covariance and residual statistics.
+void fit_section(std::ostream& o, const FitResult& r) {
+  const std::size_t n = r.values.size();
   auto row = [&](const Eigen::MatrixXd& m, std::size_t i) {
     return toml_array(n, [&](std::size_t j) { return toml_number(m(i, j)); });
   };
@@ -258,6 +265,11 @@ std::string closures_toml(const FitResult& r) {
     << "\nfinal_cost = " << toml_number(r.residuals.final_cost)
     << "\niterations = " << r.residuals.iterations
     << "\ntermination = " << toml_string(r.residuals.termination) << "\n";
+}
+
+// [fit.curves]: P_p(phi), mu_p(phi) with their standard errors.
+void curves_section(std::ostream& o, const FitResult& r) {
+  const std::size_t n = r.values.size();
   // P_p(phi), mu_p(phi) with standard errors by the delta method (var = g^T C g, g by
   // central differences of relative step 1e-6) for plots with uncertainty bands.
   std::vector<double> grid, pp, pe, mu, me;
@@ -290,6 +302,10 @@ std::string closures_toml(const FitResult& r) {
     << "[fit.curves]\nsolid_fraction = " << list(grid) << "\nparticle_pressure = " << list(pp)
     << "\nparticle_pressure_error = " << list(pe) << "\nparticle_viscosity = " << list(mu)
     << "\nparticle_viscosity_error = " << list(me) << "\n";
+}
+
+// [fit.hyperbolicity] and [[sanity]]: the fitted model's checks.
+void checks_section(std::ostream& o, const FitResult& r) {
   if (r.hyperbolicity.checked) {
     const HyperbolicityScan& h = r.hyperbolicity;
     o << "\n# hyperbolicity over the data's solid fractions: min of P'(phi) - rho1 rho2' "
@@ -315,6 +331,10 @@ std::string closures_toml(const FitResult& r) {
       << "\nhyperbolic = " << (p.hyperbolic ? "true" : "false")
       << "\nclassification = " << toml_string(p.classification)
       << "\nverdict = " << toml_string(p.verdict) << "\n";
+}
+
+// [provenance]: the runs and scenes the fit read.
+void provenance_section(std::ostream& o, const FitResult& r) {
   o << "\n[provenance]\nruns = "
     << toml_array(r.runs.size(), [&](std::size_t i) { return toml_string(r.runs[i]); })
     << "\nscene_hashes = "
@@ -324,6 +344,17 @@ std::string closures_toml(const FitResult& r) {
   if (!r.packing_source.empty())
     o << "packing_fraction = " << toml_string(r.packing_source) << "\n";
   if (!r.report_toml.empty()) o << "\n" << r.report_toml;
+}
+
+}  // namespace
+
+std::string closures_toml(const FitResult& r) {
+  std::ostringstream o;
+  closures_section(o, r);
+  fit_section(o, r);
+  curves_section(o, r);
+  checks_section(o, r);
+  provenance_section(o, r);
   return o.str();
 }
 

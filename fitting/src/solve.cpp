@@ -96,8 +96,11 @@ void add_parameter_blocks(ceres::Problem& problem, std::vector<double>& values) 
   }
 }
 
-std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<double>& values,
-                                       const SolverOptions& o, bool inflate, FitResult& r) {
+namespace {
+
+// Ceres on the problem; the iterations and the termination into r. NumericalError unless it
+// converged (or stopped at the iteration limit with o.keep_at_iteration_limit: a warning).
+void solve(ceres::Problem& problem, const SolverOptions& o, FitResult& r) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
@@ -130,10 +133,13 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
          "iteration limit";
     throw NumericalError(m.str());
   }
-  const int n = static_cast<int>(values.size());
-  std::vector<double*> blocks;
-  for (double& v : values) blocks.push_back(&v);
+}
 
+// The residuals at the solution without the loss function, their count and reduced chi^2
+// into r; `factor`: the covariance's inflation, chi^2/dof when `inflate` (at least 1).
+std::vector<double> final_residuals(ceres::Problem& problem, const std::vector<double*>& blocks,
+                                    bool inflate, FitResult& r, double& factor) {
+  const int n = static_cast<int>(blocks.size());
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
   eo.apply_loss_function = false;
@@ -144,7 +150,7 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
   const int dof = std::max<int>(1, static_cast<int>(residuals.size()) - n);
   r.residuals.count = static_cast<int>(residuals.size());
   r.residuals.reduced_chi_square = chi2 / dof;
-  const double factor = inflate ? std::max(1.0, r.residuals.reduced_chi_square) : 1.0;
+  factor = inflate ? std::max(1.0, r.residuals.reduced_chi_square) : 1.0;
   // Fits with stated data errors: chi^2/dof > 4 is beyond any noise fluctuation for dof >= 10
   // (its spread is sqrt(2/dof)): the model does not describe the data within their errors.
   if (inflate && r.residuals.reduced_chi_square > 4.0)
@@ -153,6 +159,15 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
         ": the model misses the data by more than their errors (systematic misfit); the standard "
         "errors are inflated by sqrt(chi^2) but do not bound a model error");
 
+  return residuals;
+}
+
+// The values, which of them the data determine, their covariance (times `factor`),
+// standard errors and correlations into r.
+void estimate_errors(ceres::Problem& problem, const std::vector<double*>& blocks,
+                     const std::vector<double>& values, double factor, const SolverOptions& o,
+                     FitResult& r) {
+  const int n = static_cast<int>(values.size());
   r.values = values;
   r.determined.assign(n, true);
   for (int i = 0; i < n; ++i)
@@ -227,6 +242,18 @@ std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<doub
     for (int b = 0; b < n; ++b)
       if (usable[a] && usable[b])
         r.correlation(a, b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+}
+
+}  // namespace
+
+std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<double>& values,
+                                       const SolverOptions& o, bool inflate, FitResult& r) {
+  solve(problem, o, r);
+  std::vector<double*> blocks;
+  for (double& v : values) blocks.push_back(&v);
+  double factor = 1.0;
+  std::vector<double> residuals = final_residuals(problem, blocks, inflate, r, factor);
+  estimate_errors(problem, blocks, values, factor, o, r);
   return residuals;
 }
 

@@ -153,7 +153,7 @@ WaveformData waveform_model(const twofluid::TwoFluidRun& run, const ClosureFamil
   const std::vector<double> y0 = twofluid::initial_state(column, r);
   const std::unique_ptr<Tangent> tp = tangent ? tangent_problem(run, family, p, o) : nullptr;
   twofluid::ColumnIntegrator in(column, y0, 0.0, r.integrator, tp ? &tp->problem : nullptr);
-  const twofluid::PistonMotion& piston = r.column.piston;
+  const PistonMotion& piston = r.column.piston;
   const std::size_t probes = r.probe_heights.size(), n = tangent ? p.size() : 0;
   std::vector<std::vector<double>> phi(probes), v(probes);
   // d phi / d p_i and d v / d p_i at each probe: the sampling is linear in the state.

@@ -39,7 +39,7 @@ void refresh_derived(LocalInputs& in) {
 
 LocalInputs local_inputs_from_scene(const Scene& scene) {
   LocalInputs in;
-  in.suspension = twofluid::suspension_from_scene(scene);
+  in.suspension = suspension_from_scene(scene);
   in.closures = twofluid::closures_from_scene(scene, in.suspension);
   in.superficial_velocity = scene.number("fluid.superficial_velocity");
   in.forcing_frequency = scene.has_section("base") ? scene.number("base.frequency")

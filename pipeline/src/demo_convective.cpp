@@ -11,6 +11,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "gnuplot.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/format.hpp"
@@ -192,17 +193,17 @@ void set_picture_window(ConvectiveDemo& d, const stability::ImpulseSnapshot& las
   d.lo = lo, d.hi = hi;
 }
 
-// convective.gif: the frames' data (convective-frames.dat) and the gnuplot script.
-void write_convective_animation(const ConvectiveDemo& d, int frames) {
+// convective.gif: the frames' data (convective-frames.dat), and its gnuplot script.
+pipeline::GnuplotScript write_convective_animation(const ConvectiveDemo& d, int frames) {
   const demo::ConvectiveSetup& s = d.s;
   const stability::ImpulseResponse& conv = d.conv;
   const stability::ImpulseResponse& abs = d.abs;
   const int lo = d.lo, hi = d.hi;
   const double floor_log = d.floor_log, top_log = d.top_log;
   const int stride = std::max(1, (hi - lo) / 1000);
-  std::ostringstream data, captions;
+  std::ostringstream data;
   data << std::setprecision(6);
-  captions << std::setprecision(4);
+  std::vector<double> time, ma, mb, sa, sb;
   auto log_level = [&](double e) { return std::max(floor_log, std::log10(e)); };
   for (int f = 0; f < frames; ++f) {
     const double t = s.end_time * f / (frames - 1);
@@ -211,105 +212,73 @@ void write_convective_animation(const ConvectiveDemo& d, int frames) {
       data << conv.height(j) - s.grid.source << ' ' << log_level(a.envelope[j]) << ' '
            << log_level(b.envelope[j]) << '\n';
     data << "\n\n";
-    const int k = f + 1, js = conv.source_index();
-    captions << "t[" << k << "] = " << t << "; ma[" << k << "] = " << a.envelope_max() << "; mb["
-             << k << "] = " << b.envelope_max() << "; sa[" << k << "] = " << a.envelope[js]
-             << "; sb[" << k << "] = " << b.envelope[js] << "\n";
+    const int js = conv.source_index();
+    time.push_back(t), ma.push_back(a.envelope_max()), mb.push_back(b.envelope_max());
+    sa.push_back(a.envelope[js]), sb.push_back(b.envelope[js]);
   }
   write_file_atomically(d.dir / "convective-frames.dat", data.str());
-  std::ostringstream gp;
-  gp << "# voidwave demo convective: the frames of convective.gif (data: convective-frames.dat)\n"
-     << "set terminal gif animate delay 10 loop 0 size 960,720\n"
-     << "set output 'convective.gif'\n"
-     << "array t[" << frames << "]; array ma[" << frames << "]; array mb[" << frames
-     << "]; array sa[" << frames << "]; array sb[" << frames << "]\n"
-     << captions.str() << "set xrange [" << conv.height(lo) - s.grid.source << ":"
-     << conv.height(hi) - s.grid.source << "]\nset yrange [" << floor_log << ":" << top_log
-     << "]\nset xlabel 'z - z_{source} [m]'\n"
-     << "set ylabel \"log_{10} envelope of phi' (pulse = 0)\"\nset grid ytics\nset style fill "
-        "transparent solid 0.35\n"
-     << "set arrow 1 from 0," << floor_log << " to 0," << top_log
-     << " nohead dt 2 lw 2 lc rgb 'black'\n"
-     << "set label 1 'source' at 0," << top_log - 0.3 << " offset 0.5,0\n"
-     << "do for [f=1:" << frames << "] {\n"
-     << "  set multiplot layout 2,1\n"
-     << "  set title sprintf(\"(a) seed bed: " << caption(s.convective)
-     << "\\nt = %.1f s: max %.3g, at the source %.2g x pulse: grows while it travels away\", t[f], "
-        "ma[f], sa[f])\n"
-     << "  plot 'convective-frames.dat' index f-1 using 1:2 with filledcurves y1=" << floor_log
-     << " lc rgb '#1f77b4' notitle, '' index f-1 using 1:2 w l lw 2 lc rgb '#1f77b4' notitle\n"
-     << "  set title sprintf(\"(b) P' lowered past the absolute boundary ("
-     << fmt(s.absolute_boundary, 3) << " Pa): " << caption(s.absolute)
-     << "\\nt = %.1f s: max %.3g, at the source %.2g x pulse: grows in place, "
-        "spreads both ways\", t[f], mb[f], sb[f])\n"
-     << "  plot 'convective-frames.dat' index f-1 using 1:3 with filledcurves y1=" << floor_log
-     << " lc rgb '#d62728' notitle, '' index f-1 using 1:3 w l lw 2 lc rgb '#d62728' notitle\n"
-     << "  unset multiplot\n}\nunset output\n";
-  write_file_atomically(d.dir / "convective.gp", gp.str());
+  pipeline::GnuplotScript gp(
+      "convective",
+      "voidwave demo convective: the frames of convective.gif (data: convective-frames.dat)");
+  gp.number("x_low", conv.height(lo) - s.grid.source)
+      .number("x_high", conv.height(hi) - s.grid.source)
+      .number("floor_log", floor_log)
+      .number("top_log", top_log)
+      .text("caption_a", caption(s.convective))
+      .text("caption_b", caption(s.absolute))
+      .text("boundary", fmt(s.absolute_boundary, 3))
+      .numbers("t", time)
+      .numbers("ma", ma)
+      .numbers("mb", mb)
+      .numbers("sa", sa)
+      .numbers("sb", sb);
+  return gp;
 }
 
 // The classic picture (Huerre & Monkewitz 1990, fig. 1): log10 of the envelope over (z, t),
 // with the edge rays z - z_s = v t of the linear theory (sigma(v) = 0, stability/impulse.hpp)
 // bounding the packet: a wedge leaving the source (convective), or straddling it (absolute).
-void write_convective_xt(const ConvectiveDemo& d, const std::array<stability::RaySaddle, 2>& rays_c,
-                         const std::array<stability::RaySaddle, 2>& rays_a) {
+pipeline::GnuplotScript write_convective_xt(const ConvectiveDemo& d,
+                                            const std::array<stability::RaySaddle, 2>& rays_c,
+                                            const std::array<stability::RaySaddle, 2>& rays_a) {
   const demo::ConvectiveSetup& s = d.s;
   const stability::ImpulseResponse& conv = d.conv;
   const stability::ImpulseResponse& abs = d.abs;
   const int lo = d.lo, hi = d.hi;
   const double floor_log = d.floor_log, top_log = d.top_log;
-  {
-    constexpr int xt_times = 81;
-    const int xt_stride = std::max(1, (hi - lo) / 300);
-    std::ostringstream xt;
-    xt << "# voidwave demo convective: x-t diagram of log10 of the packet envelope (pulse = 0), "
-          "seed scene; blank lines between times\n"
-       << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute)
-       << "\n"
-       << std::setprecision(9) << "# edge rays (sigma = 0) [m/s]: convective " << rays_c[0].velocity
-       << " " << rays_c[1].velocity << ", absolute " << rays_a[0].velocity << " "
-       << rays_a[1].velocity << "\n"
-       << "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope\n";
-    for (int f = 0; f < xt_times; ++f) {
-      const double t = s.end_time * f / (xt_times - 1);
-      const stability::ImpulseSnapshot a = conv.at(t), b = abs.at(t);
-      for (int j = lo; j <= hi; j += xt_stride)
-        xt << t << ',' << conv.height(j) - s.grid.source << ','
-           << std::log10(std::max(a.envelope[j], 1e-300)) << ','
-           << std::log10(std::max(b.envelope[j], 1e-300)) << '\n';
-      xt << '\n';
-    }
-    write_file_atomically(d.dir / "convective-xt.csv", xt.str());
-    std::ostringstream g;
-    g << "# voidwave demo convective: x-t diagram (data: convective-xt.csv) with the edge rays\n"
-      << "set terminal pngcairo size 1400,600\nset output 'convective-xt.png'\n"
-      << "set datafile separator ','\nset datafile columnheaders\n"
-      << "set xrange [" << conv.height(lo) - s.grid.source << ":" << conv.height(hi) - s.grid.source
-      << "]\n"
-      << "set yrange [0:" << s.end_time << "]\nset cbrange [" << floor_log << ":" << top_log
-      << "]\n"
-      << "set xlabel 'z - z_{source} [m]'\nset ylabel 't [s]'\nset cblabel \"log_{10} envelope of "
-         "phi' (pulse = 0)\"\n"
-      << "set palette rgb 33,13,10\nset multiplot layout 1,2\n";
-    const std::array<
-        std::pair<const std::array<stability::RaySaddle, 2>*, const demo::ImpulseCase*>, 2>
-        panels{std::pair{&rays_c, &s.convective}, std::pair{&rays_a, &s.absolute}};
-    for (int p = 0; p < 2; ++p) {
-      const auto& [rays, ic] = panels[p];
-      g << "$rays" << p << " << EOD\nz,t\n0,0\n"
-        << (*rays)[0].velocity * s.end_time << "," << s.end_time << "\n\n\n0,0\n"
-        << (*rays)[1].velocity * s.end_time << "," << s.end_time << "\nEOD\n"
-        << "set title \"(" << (p == 0 ? "a" : "b") << ") " << caption(*ic)
-        << "\\nedge rays (dashed) v = " << fmt((*rays)[0].velocity, 3) << ", "
-        << fmt((*rays)[1].velocity, 3)
-        << " m/s: " << (p == 0 ? "both > 0, the wedge leaves" : "opposite signs, it straddles")
-        << " the source\"\n"
-        << "plot 'convective-xt.csv' using 2:1:" << 3 + p << " with image notitle, $rays" << p
-        << " using 1:2 with lines lw 3 dt 2 lc rgb 'black' notitle\n";
-    }
-    g << "unset multiplot\nunset output\n";
-    write_file_atomically(d.dir / "convective-xt.gp", g.str());
+  constexpr int xt_times = 81;
+  const int xt_stride = std::max(1, (hi - lo) / 300);
+  std::ostringstream xt;
+  xt << "# voidwave demo convective: x-t diagram of log10 of the packet envelope (pulse = 0), "
+        "seed scene; blank lines between times\n"
+     << "# convective: " << caption(s.convective) << "\n# absolute: " << caption(s.absolute) << "\n"
+     << std::setprecision(9) << "# edge rays (sigma = 0) [m/s]: convective " << rays_c[0].velocity
+     << " " << rays_c[1].velocity << ", absolute " << rays_a[0].velocity << " "
+     << rays_a[1].velocity << "\n"
+     << "time,z_minus_source,convective_log10_envelope,absolute_log10_envelope\n";
+  for (int f = 0; f < xt_times; ++f) {
+    const double t = s.end_time * f / (xt_times - 1);
+    const stability::ImpulseSnapshot a = conv.at(t), b = abs.at(t);
+    for (int j = lo; j <= hi; j += xt_stride)
+      xt << t << ',' << conv.height(j) - s.grid.source << ','
+         << std::log10(std::max(a.envelope[j], 1e-300)) << ','
+         << std::log10(std::max(b.envelope[j], 1e-300)) << '\n';
+    xt << '\n';
   }
+  write_file_atomically(d.dir / "convective-xt.csv", xt.str());
+  pipeline::GnuplotScript g(
+      "convective-xt",
+      "voidwave demo convective: x-t diagram (data: convective-xt.csv) with the edge rays");
+  g.number("x_low", conv.height(lo) - s.grid.source)
+      .number("x_high", conv.height(hi) - s.grid.source)
+      .number("end_time", s.end_time)
+      .number("floor_log", floor_log)
+      .number("top_log", top_log)
+      .text("caption_a", caption(s.convective))
+      .text("caption_b", caption(s.absolute))
+      .numbers("rays_a", {rays_c[0].velocity, rays_c[1].velocity})
+      .numbers("rays_b", {rays_a[0].velocity, rays_a[1].velocity});
+  return g;
 }
 
 }  // namespace
@@ -336,28 +305,17 @@ int convective_demo(const std::vector<std::string>& overrides, const fs::path& d
                                     last.envelope.begin());
   const double travelled = conv.height(peak) - s.grid.source;
   set_picture_window(d, last);
-  write_convective_animation(d, frames);
+  const pipeline::GnuplotScript animation = write_convective_animation(d, frames);
   const std::array<stability::RaySaddle, 2> rays_c = edge_rays(s.convective.dispersion),
                                             rays_a = edge_rays(s.absolute.dispersion);
-  write_convective_xt(d, rays_c, rays_a);
-  bool gif = false, xt_png = false;
-  if (!dem::on_path("gnuplot")) {
+  const pipeline::GnuplotScript xt = write_convective_xt(d, rays_c, rays_a);
+  const bool gnuplot = pipeline::gnuplot_found();
+  if (!gnuplot)
     err << "warning: gnuplot is not on PATH: wrote " << (dir / "convective.csv").string()
         << ", no GIF\n";
-  } else {
-    // gnuplot reads the data file relative to its working directory: run it in DIR.
-    auto plot = [&](const std::string& name, const std::string& what) {
-      const std::string cmd =
-          "cd '" + dir.string() + "' && gnuplot " + name + ".gp > " + name + "-gnuplot.log 2>&1";
-      const bool ok = std::system(cmd.c_str()) == 0;
-      if (!ok)
-        err << "warning: gnuplot failed (see " << (dir / (name + "-gnuplot.log")).string()
-            << "): no " << what << "\n";
-      return ok;
-    };
-    gif = plot("convective", "GIF");
-    xt_png = plot("convective-xt", "x-t PNG");
-  }
+  // gnuplot reads the data files relative to its working directory: the scripts run in DIR.
+  const bool gif = animation.write(dir, gnuplot, err, "");
+  const bool xt_png = xt.write(dir, gnuplot, err, "");
 
   const auto& bc = s.convective.dispersion.bed();
   out << "voidwave demo convective: impulse response of the linearised model (PHYSICS.md §6), seed "

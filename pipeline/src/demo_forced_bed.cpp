@@ -11,6 +11,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "gnuplot.hpp"
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/format.hpp"
@@ -30,12 +31,6 @@ namespace fs = std::filesystem;
 // The seed's second superficial velocity, at which waves born at the piston die within a
 // short distance (PHYSICS.md §1; scenes/seed.toml).
 constexpr double kDecayingSuperficialVelocity = 0.018;  // [m/s]
-
-// Runs a gnuplot script file; false if gnuplot failed (its messages go to `log`).
-bool run_gnuplot(const fs::path& script, const fs::path& log) {
-  const std::string cmd = "gnuplot '" + script.string() + "' > '" + log.string() + "' 2>&1";
-  return std::system(cmd.c_str()) == 0;
-}
 
 }  // namespace
 
@@ -100,35 +95,33 @@ int forced_bed_demo(const std::vector<std::string>& overrides, const fs::path& d
       forced_bed_runs(overrides, {u_seed, kDecayingSuperficialVelocity}, demo::ForcedBedSize{},
                       dir / "forced-bed", err);
   bool png = false;
-  if (!dem::on_path("gnuplot")) {
+  if (!pipeline::gnuplot_found()) {
     err << "warning: gnuplot is not on PATH: no forced-bed.png (the runs are in "
         << (dir / "forced-bed").string() << ")\n";
   } else {
-    std::ostringstream gp;
-    gp << "# voidwave demo forced-bed: space-time diagrams of phi(z,t)\n"
-       << "set datafile separator ','\nset datafile columnheaders\n"
-       << "set terminal pngcairo size 1400,600\nset output '" << (dir / "forced-bed.png").string()
-       << "'\n"
-       << "set multiplot layout 1," << runs.size() << "\nset view map\nset xlabel 't [s]'\n"
-       << "set ylabel 'height above the mean piston position [m]'\nset cblabel 'solid fraction'\n"
-       << "set palette rgb 33,13,10\n";
     // One colour half-width for both panels, from the larger probe rms: the forcing is the
     // same, so saturation marks where the harmonic is larger than at the probe (5 cm).
     double spread = 0.0;
     for (const demo::ForcedBedRun& r : runs) spread = std::max(spread, 2.5 * r.probe_rms);
-    for (const demo::ForcedBedRun& r : runs)
-      gp << "set yrange [0:" << 0.95 * r.bed_height << "]\nset cbrange ["
-         << r.probe_solid_fraction - spread << ":" << r.probe_solid_fraction + spread << "]\n"
-         << "set title \"U = " << fixed(r.superficial_velocity, 3)
-         << " m/s: -Im k = " << fmt(r.spatial_growth_rate, 3) << " 1/m ("
-         << (r.spatial_growth_rate > 0 ? "grows" : "decays") << " up the bed)\"\n"
-         << "splot '" << (r.dir / "analysis" / "spacetime.csv").string()
-         << "' using 1:2:3 with pm3d notitle\n";
-    gp << "unset multiplot\n";
-    write_file_atomically(dir / "forced-bed.gp", gp.str());
-    png = run_gnuplot(dir / "forced-bed.gp", dir / "forced-bed-gnuplot.log");
-    if (!png)
-      err << "warning: gnuplot failed (see " << (dir / "forced-bed-gnuplot.log").string() << ")\n";
+    std::vector<std::string> spacetime, title;
+    std::vector<double> y_max, cb_low, cb_high;
+    for (const demo::ForcedBedRun& r : runs) {
+      spacetime.push_back(fs::relative(r.dir / "analysis" / "spacetime.csv", dir).string());
+      title.push_back("U = " + fixed(r.superficial_velocity, 3) +
+                      " m/s: -Im k = " + fmt(r.spatial_growth_rate, 3) + " 1/m (" +
+                      (r.spatial_growth_rate > 0 ? "grows" : "decays") + " up the bed)");
+      y_max.push_back(0.95 * r.bed_height);
+      cb_low.push_back(r.probe_solid_fraction - spread);
+      cb_high.push_back(r.probe_solid_fraction + spread);
+    }
+    pipeline::GnuplotScript gp("forced-bed",
+                               "voidwave demo forced-bed: space-time diagrams of phi(z,t)");
+    gp.texts("spacetime", spacetime)
+        .texts("panel_title", title)
+        .numbers("y_max", y_max)
+        .numbers("cb_low", cb_low)
+        .numbers("cb_high", cb_high);
+    png = gp.write(dir, true, err, "");
   }
   out << "voidwave demo forced-bed: the piston-forced two-fluid bed (PHYSICS.md §4–§5), seed "
          "scene, A = "

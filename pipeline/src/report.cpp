@@ -90,8 +90,8 @@ json summary_json(const Study& s, const Steps& steps, double wall) {
                      {"wave", wave_json(wave_of(r.analysis))}});
   json failures = json::object();
   for (const auto& [k, v] : s.model_failures) failures[k] = v;
-  const json results{{"scene", s.base.source()},
-                     {"scene_hash", s.base.hash()},
+  const json results{{"scene", s.scene.source()},
+                     {"scene_hash", s.scene.hash()},
                      {"size", s.request.size},
                      {"study", study_name(s.request.study)},
                      {"linear_swing", s.request.linear_swing},
@@ -121,7 +121,7 @@ json summary_json(const Study& s, const Steps& steps, double wall) {
 // The title, what was run, and the forcing-harmonic table of every case.
 void report_cases(const Study& s, std::ostream& r) {
   r << "# voidwave pipeline report\n\n"
-    << "Scene: `" << s.base.source() << "` (resolved in `scene.toml`, hash " << s.base.hash()
+    << "Scene: `" << s.scene.source() << "` (resolved in `scene.toml`, hash " << s.scene.hash()
     << "), size **" << s.request.size << "**: " << s.size.description << ". " << s.runs.size()
     << " CFD-DEM runs: U = " << number_list(s.velocities, ", ")
     << " m/s, f = " << number_list(s.freqs, ", ") << " Hz, " << s.members

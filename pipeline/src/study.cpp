@@ -37,54 +37,54 @@ std::vector<std::string> with_sets(std::vector<std::string> args,
   return args;
 }
 
-// --- phase 0: the base scene and the study's lists ------------------------------------------
+// --- phase 0: the study scene and the study's lists ------------------------------------------
 
-// The base scene: the user's (or the built-in CFD-DEM seed), the size's keys, --set last.
-Scene base_scene(const StudyRequest& c, const StudySize& size) {
+// The study scene: the user's (or the built-in CFD-DEM seed), the size's keys, --set last.
+Scene study_scene(const StudyRequest& c, const StudySize& size) {
   fitting::fit_method_from_name(c.closures_from, "--closures-from");  // refuses any other name
   if (c.study == StudyKind::linear && !(c.linear_swing > 0.0 && c.linear_swing < 1.0))
     throw InputError("--linear-swing " + fmt(c.linear_swing) +
                      " is out of range: allowed (0, 1) (the piston velocity amplitude over U; at 1 "
                      "the flux through the bed stops on every upstroke)");
-  std::vector<std::string> base_sets = size.dem_sets;
+  std::vector<std::string> scene_sets = size.dem_sets;
   if (c.study == StudyKind::linear)  // the reference grid (results/seed/README.md); --set wins
-    base_sets.insert(base_sets.end(), {"fluid.cell_size=0.01", "fluid.cell_height=0.01",
-                                       "fluid.smoothing_width=0.004"});
-  base_sets.insert(base_sets.end(), c.overrides.begin(), c.overrides.end());
+    scene_sets.insert(scene_sets.end(), {"fluid.cell_size=0.01", "fluid.cell_height=0.01",
+                                         "fluid.smoothing_width=0.004"});
+  scene_sets.insert(scene_sets.end(), c.overrides.begin(), c.overrides.end());
   auto resolve = [&](const std::vector<std::string>& sets) {
     return c.scene_path.empty() ? Scene::builtin_seed_dem(sets)
                                 : Scene::from_file(c.scene_path, sets);
   };
-  Scene base = resolve(base_sets);
+  Scene scene = resolve(scene_sets);
   // The fits' and models' twofluid grid: cells of about one bead over the domain (twice the
   // bed), as twofluid.cells' default is for the seed bed; a smaller DEM bed would otherwise
   // get cells of a fraction of a bead and a stiff, slow model. --set twofluid.cells wins.
   const bool cells_set =
       std::any_of(c.overrides.begin(), c.overrides.end(),
                   [](const std::string& o) { return o.rfind("twofluid.cells", 0) == 0; });
-  if (!cells_set && base.has_section("dem") && base.has_section("fluid")) {
-    const twofluid::TwoFluidRun tf = twofluid::twofluid_run_from_scene(base);
+  if (!cells_set && scene.has_section("dem") && scene.has_section("fluid")) {
+    const twofluid::TwoFluidRun tf = twofluid::twofluid_run_from_scene(scene);
     const long cells =
-        std::max(32L, std::lround(tf.column.length / base.number("particles.diameter")));
-    base_sets.insert(base_sets.begin(), "twofluid.cells=" + std::to_string(cells));
-    base = resolve(base_sets);
+        std::max(32L, std::lround(tf.column.length / scene.number("particles.diameter")));
+    scene_sets.insert(scene_sets.begin(), "twofluid.cells=" + std::to_string(cells));
+    scene = resolve(scene_sets);
   }
-  if (!base.has_section("dem") || !base.has_section("fluid") || !base.has_section("base"))
-    throw InputError(base.source() +
+  if (!scene.has_section("dem") || !scene.has_section("fluid") || !scene.has_section("base"))
+    throw InputError(scene.source() +
                      ": the pipeline needs a CFD-DEM scene with a vibrated piston: [dem], [fluid] "
                      "and [base] sections (e.g. scenes/seed-dem-u030-vibrated.toml)");
-  return base;
+  return scene;
 }
 
-// What the study reads of the base scene and the request: its velocities, frequencies,
+// What the study reads of the study scene and the request: its velocities, frequencies,
 // members, probes and output paths.
 void resolve_study(Study& s) {
   const StudyRequest& c = s.request;
-  s.u0 = s.base.number("fluid.superficial_velocity");
+  s.u0 = s.scene.number("fluid.superficial_velocity");
   s.velocities = c.velocities.empty() ? std::vector<double>{s.u0} : c.velocities;
   if (c.velocities.empty() && s.size.second_velocity) s.velocities.push_back(0.6 * s.u0);
   s.freqs = c.frequencies.empty() ? s.size.frequencies : c.frequencies;
-  s.held = c.held_out > 0.0 ? c.held_out : s.base.number("base.frequency");
+  s.held = c.held_out > 0.0 ? c.held_out : s.scene.number("base.frequency");
   if (std::find(s.freqs.begin(), s.freqs.end(), s.held) == s.freqs.end())
     throw InputError("--held-out " + fmt(s.held) + " Hz is not among the forcing frequencies " +
                      number_list(s.freqs, ",") +
@@ -98,9 +98,9 @@ void resolve_study(Study& s) {
     if (!(u > 0.0))
       throw InputError("--velocities: " + fmt(u) + " m/s is out of range: allowed (0, inf)");
   s.members = c.members > 0 ? c.members : s.size.members;
-  s.seed0 = s.base.integer("dem.seed");
-  s.duration = s.base.number("dem.duration");
-  s.probes = s.base.numbers("dem.probe_heights");
+  s.seed0 = s.scene.integer("dem.seed");
+  s.duration = s.scene.number("dem.duration");
+  s.probes = s.scene.numbers("dem.probe_heights");
   s.probe_list = "[";
   for (std::size_t i = 0; i < s.probes.size(); ++i)
     s.probe_list += (i ? ", " : "") + tag(s.probes[i]);
@@ -117,7 +117,7 @@ void resolve_study(Study& s) {
 // that gives every frequency the piston velocity amplitude linear_swing U (to the digits of
 // its --set, so that the runs and the report agree).
 double case_amplitude(const Study& s, double u, double f) {
-  if (s.request.study != StudyKind::linear) return s.base.number("base.amplitude");
+  if (s.request.study != StudyKind::linear) return s.scene.number("base.amplitude");
   return std::stod(tag(s.request.linear_swing * u / (2.0 * std::numbers::pi * f)));
 }
 
@@ -139,9 +139,9 @@ void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
       }
   if (s.ranks.rank() == 0)
     err << "pipeline: " << s.runs.size() << " CFD-DEM runs (" << s.velocities.size() << " U x "
-        << s.freqs.size() << " f x " << s.members << " members) of " << s.base.source() << ", size "
-        << s.request.size << ", " << s.ranks.size() << " rank(s); output in " << s.root.string()
-        << "\n";
+        << s.freqs.size() << " f x " << s.members << " members) of " << s.scene.source()
+        << ", size " << s.request.size << ", " << s.ranks.size() << " rank(s); output in "
+        << s.root.string() << "\n";
   // The study's steps, for its progress line: this rank's DEM runs; on rank 0 everything
   // after them, with the held-out case's models for the two other fits (an upper bound: a
   // failed fit or model run skips its own).
@@ -224,9 +224,9 @@ Regime regime_of(const Study& s, const Case& k) {
   std::vector<fitting::RunDirectory> runs;
   for (const DemRun* r : k.members) runs.push_back(fitting::RunDirectory::read(r->dir));
   g.packing = fitting::choose_packing_fraction(runs, fitting::PackingChoice::measured).first;
-  const Suspension su = twofluid::suspension_from_scene(s.base);
+  const Suspension su = suspension_from_scene(s.scene);
   g.minimum_fluidization = twofluid::minimum_fluidization_velocity(
-      su, twofluid::closures_from_scene(s.base, su), g.packing);
+      su, twofluid::closures_from_scene(s.scene, su), g.packing);
   const double v = 2.0 * std::numbers::pi * k.frequency * k.amplitude;
   g.swing = v / k.velocity;
   g.lowest_flux = k.velocity - v;
@@ -383,7 +383,7 @@ bool run_local(Study& s, Steps& steps, const FitSummary& fit, double u, json& re
                                 "--frequencies", s.freq_list,
                                 "--json"};
   const std::string key =
-      fnv1a_hex(key_of(args, s.root) + s.base.hash());  // with the fit's key (its directory)
+      fnv1a_hex(key_of(args, s.root) + s.scene.hash());  // with the fit's key (its directory)
   const fs::path dir = s.root / "stability" / (fit.method + "-U" + tag(u) + "-" + key);
   const std::string label = "stability (" + fit.method + " closures) U=" + tag(u);
   const StepOutcome o = steps.run({label, dir, key, args});
@@ -408,7 +408,7 @@ void run_global(Study& s, Steps& steps) {
   for (double u : s.velocities) {
     const std::string key =
         fnv1a_hex("global" + tag(u) + s.freq_list +
-                  primary.closures.file.parent_path().filename().string() + s.base.hash());
+                  primary.closures.file.parent_path().filename().string() + s.scene.hash());
     const fs::path dir = s.root / "global" / (primary.method + "-U" + tag(u) + "-" + key);
     const std::vector<std::string> args{"stability",
                                         "global",
@@ -517,7 +517,7 @@ void map_phase(Study& s, Steps& steps) {
                                        s.xaxis,
                                        "--y",
                                        s.yaxis};
-  const std::string key = fnv1a_hex(key_of(args0, s.root) + s.base.hash());
+  const std::string key = fnv1a_hex(key_of(args0, s.root) + s.scene.hash());
   const fs::path dir = s.root / "map" / (primary.method + "-" + key);
   std::vector<std::string> args = args0;
   args.insert(args.end(), {"--out", dir.string(), "--json"});
@@ -543,14 +543,14 @@ int study(const StudyRequest& request, const CommandRunner& runner, std::ostream
           std::ostream& err) {
   const Ranks ranks;
   StudySize size = study_size(request.size);
-  Scene base = base_scene(request, size);
-  Study s(request, ranks, std::move(size), std::move(base));
+  Scene scene = study_scene(request, size);
+  Study s(request, ranks, std::move(size), std::move(scene));
   resolve_study(s);
   if (ranks.rank() == 0) {
     fs::create_directories(s.figures);
-    write_file_atomically(s.scene_file, "# voidwave pipeline: resolved base scene (" +
-                                            s.base.source() + ", --size " + request.size +
-                                            ", hash " + s.base.hash() + ")\n" + s.base.to_toml() +
+    write_file_atomically(s.scene_file, "# voidwave pipeline: resolved study scene (" +
+                                            s.scene.source() + ", --size " + request.size +
+                                            ", hash " + s.scene.hash() + ")\n" + s.scene.to_toml() +
                                             "\n");
   }
   ranks.max_status(0);  // the scene file exists before any rank reads it

@@ -153,14 +153,14 @@ struct Prediction {  // a converged fit's closures predicting a held-out case
 };
 
 struct Study {
-  Study(const StudyRequest& request, const Ranks& ranks, StudySize size, Scene base)
-      : request(request), ranks(ranks), size(std::move(size)), base(std::move(base)) {}
+  Study(const StudyRequest& request, const Ranks& ranks, StudySize size, Scene scene)
+      : request(request), ranks(ranks), size(std::move(size)), scene(std::move(scene)) {}
   const StudyRequest& request;
   const Ranks& ranks;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   StudySize size;
-  // The resolved base scene and what the study reads of it.
-  Scene base;
+  // The resolved study scene and what the study reads of it.
+  Scene scene;
   double u0 = 0.0, held = 0.0, duration = 0.0;
   std::vector<double> velocities, freqs, probes;
   int members = 0;

@@ -26,13 +26,10 @@ here="$(cd "$(dirname "$0")" && pwd)"
 bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scene="$here/../../scenes/seed-dem-u030-still.toml"
 out="$here/out"
-jobs=1
-while [ $# -gt 0 ]; do
-  case "$1" in
-    -P) jobs="$2"; shift 2 ;;
-    *) echo "usage: $0 [-P jobs]" >&2; exit 2 ;;
-  esac
-done
+usage="[-P jobs]"
+. "$here/../lib/options.sh"
+results_options "$@"
+[ $smoke = 0 ] || results_usage
 mkdir -p "$out"
 cat > "$out/cases.txt" <<CASES
 default

@@ -20,14 +20,11 @@ here="$(cd "$(dirname "$0")" && pwd)"
 bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scene="$here/../../scenes/seed-dem-u030-vibrated.toml"
 out="$here/out"
-duration=5 jobs=1
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --smoke) duration=0.5; shift ;;
-    -P) jobs="$2"; shift 2 ;;
-    *) echo "usage: $0 [--smoke] [-P jobs]" >&2; exit 2 ;;
-  esac
-done
+usage="[--smoke] [-P jobs]"
+. "$here/../lib/options.sh"
+results_options "$@"
+duration=5
+[ $smoke = 1 ] && duration=0.5
 mkdir -p "$out"
 cat > "$out/cases.txt" <<CASES
 default

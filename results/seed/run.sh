@@ -23,14 +23,9 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scenes="$here/../../scenes"
-smoke=0 jobs=1
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --smoke) smoke=1; shift ;;
-    -P) jobs="$2"; shift 2 ;;
-    *) echo "usage: $0 [--smoke] [-P jobs]" >&2; exit 2 ;;
-  esac
-done
+usage="[--smoke] [-P jobs]"
+. "$here/../lib/options.sh"
+results_options "$@"
 if [ $smoke = 1 ]; then
   out="$here/out/smoke" figs="$here/out/smoke" probe=0.010 discard=0.25 window_z=0.008
   sets=(--set particles.count=300 --set dem.container_height=0.06 --set dem.settle_max_time=0.5

@@ -286,9 +286,9 @@ TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
   } cases[] = {
       {"truncated to half", good.substr(0, good.size() / 2), "truncated"},
       {"last byte lost", good.substr(0, good.size() - 1), "truncated"},
-      {"empty", "", "truncated file"},
+      {"empty", "", "corrupt or incomplete checkpoint (truncated)"},
       {"other magic", magic, "is not a voidwave DEM checkpoint"},
-      {"other version", version, "format version 7, this build reads 1 and 2"},
+      {"other version", version, "format version 7, this build reads 1 to 3"},
   };
   for (const auto& c : cases) {
     put(copy, c.bytes);

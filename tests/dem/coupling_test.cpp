@@ -13,7 +13,6 @@
 
 #include "voidwave/common/drag.hpp"
 #include "voidwave/common/error.hpp"
-#include "voidwave/common/fluid_forces.hpp"
 #include "voidwave/common/voidage_map.hpp"
 #include "voidwave/dem/initial_conditions.hpp"
 #include "voidwave/dem/system.hpp"
@@ -123,35 +122,12 @@ TEST(CfdDem, AddedMassSlowsTheReleaseAndKeepsTheTerminalVelocity) {
   EXPECT_NEAR(first[1] / first[0], 2500.0 / (2500.0 + 500.0 / eps_p), 1e-6);
   EXPECT_LT(std::abs(at20ms[1]), 0.95 * std::abs(at20ms[0]));  // measured 0.839
   const double vt = voidwave::difelice_terminal_velocity(
-      vd::bead_suspension(vd::CouplingRequest{}.fluid, p.particles));
+      vd::particle_suspension(vd::CouplingRequest{}.fluid, p.particles));
   EXPECT_NEAR(-last[1], vt, 0.02 * vt);
   EXPECT_NEAR(last[1], last[0], 2e-3 * vt);
   std::cout << std::setprecision(10) << "added mass: first-step ratio " << first[1] / first[0]
             << " (expected " << 2500.0 / (2500.0 + 500.0 / eps_p) << "), v(20 ms) ratio "
             << at20ms[1] / at20ms[0] << ", terminal " << -last[1] << " vs V_t " << vt << "\n";
-}
-
-// The Saffman-Mei lift (common/fluid_forces.hpp) against the literature formula evaluated by
-// hand for a 1 mm bead in water, slip 0.01 m/s up, shear du_z/dx = 10 1/s (ω_y = −10 1/s):
-// Re_s = 10, β = 0.5, Mei's f = (1 − 0.3314 √0.5) e^−1 + 0.3314 √0.5 = 0.516008,
-// F_x = 1.615 d² √(ρμ/|ω|) f |u_r||ω| = 2.63529e-8 N, towards the faster fluid (+x); and
-// at Re_s = 60 (Mei's second branch, f = 0.0524 √(βRe_s) = 0.117170) 3.59038e-8 N. A bead
-// that leads the fluid drifts the other way; no shear or no slip, no lift.
-TEST(CfdDem, SaffmanMeiLiftMatchesTheFormulaAndPointsToTheFasterFluid) {
-  voidwave::Suspension s;
-  s.particle_diameter = 1e-3;
-  s.fluid_density = 1000.0;
-  s.fluid_viscosity = 1e-3;
-  const voidwave::PlaneForce lag = voidwave::saffman_mei_lift(s, 0.0, 0.01, -10.0);
-  EXPECT_NEAR(lag.x, 2.63529e-8, 1e-5 * 2.63529e-8);
-  EXPECT_EQ(lag.z, 0.0);
-  const voidwave::PlaneForce fast = voidwave::saffman_mei_lift(s, 0.0, 0.06, -10.0);
-  EXPECT_NEAR(fast.x, 3.59038e-8, 1e-5 * 3.59038e-8);
-  EXPECT_LT(voidwave::saffman_mei_lift(s, 0.0, -0.01, -10.0).x, 0.0);  // leading bead
-  EXPECT_EQ(voidwave::saffman_mei_lift(s, 0.0, 0.01, 0.0).x, 0.0);
-  EXPECT_EQ(voidwave::saffman_mei_lift(s, 0.0, 0.0, -10.0).x, 0.0);
-  // Horizontal slip in a shear: the lift is vertical, u_rx ω_y.
-  EXPECT_LT(voidwave::saffman_mei_lift(s, 0.01, 0.0, -10.0).z, 0.0);
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -198,6 +199,14 @@ TEST(DemoCli, ConvectiveWritesTheXtDiagramWithTheEdgeRays) {
   EXPECT_GT(a2, 0.0);
   const std::array<stability::RaySaddle, 2> c = edge_rays(setup().convective.dispersion);
   EXPECT_NEAR(c1, c[0].velocity, 1e-8 * std::abs(c[0].velocity));  // 9 digits in the CSV
+  // The pictures, where gnuplot is installed (pipeline/gnuplot/convective*.gp).
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0)
+    for (const char* picture : {"convective.gif", "convective-xt.png"}) {
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(dir / picture, ec);
+      EXPECT_FALSE(ec) << picture << " missing: " << r.err;
+      EXPECT_GT(size, 1000u) << picture << ": " << r.err;
+    }
   std::filesystem::remove_all(dir);
 }
 

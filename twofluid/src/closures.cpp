@@ -9,31 +9,6 @@
 
 namespace voidwave::twofluid {
 
-Suspension suspension_from_scene(const Scene& scene) {
-  Suspension s;
-  s.particle_diameter = scene.number("particles.diameter");
-  s.particle_density = scene.number("particles.density");
-  if (!scene.has_section("fluid"))
-    throw InputError(scene.source() +
-                     ": this command needs a [fluid] section (a dry scene has no "
-                     "drag, no uniform fluidized state)");
-  s.fluid_density = scene.number("fluid.density");
-  s.fluid_viscosity = scene.number("fluid.viscosity");
-  if (!(s.particle_density > s.fluid_density)) {
-    std::ostringstream m;
-    m << scene.source() << ": particles.density = " << s.particle_density
-      << " kg/m^3 must exceed fluid.density = " << s.fluid_density
-      << " kg/m^3 (beads that do not sink cannot be fluidized)";
-    throw InputError(m.str());
-  }
-  try {
-    require_representable(s);
-  } catch (const InputError& e) {
-    throw InputError(scene.source() + ": " + e.what());
-  }
-  return s;
-}
-
 Closures closures_from_scene(const Scene& scene, const Suspension& s) {
   Closures c;
   c.packing_fraction = scene.number("closures.packing_fraction");

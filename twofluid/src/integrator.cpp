@@ -456,33 +456,41 @@ std::vector<double> ColumnIntegrator::state_copy() const {
   return std::vector<double>(state(), state() + impl_->column.size());
 }
 
+namespace {
+
+// The counters CVODE and ARKStep share, read by each one's getters (same signatures).
+template <auto steps, auto jacobians, auto setups, auto iterations, auto failures,
+          auto error_failures>
+void implicit_stats(void* mem, IntegratorStats& st) {
+  steps(mem, &st.steps);
+  jacobians(mem, &st.jacobian_evaluations);
+  setups(mem, &st.linear_setups);
+  iterations(mem, &st.nonlinear_iterations);
+  failures(mem, &st.nonlinear_failures);
+  error_failures(mem, &st.error_test_failures);
+}
+
+}  // namespace
+
 IntegratorStats ColumnIntegrator::stats() const {
   const Impl& s = *impl_;
   IntegratorStats st;
-  long v = 0;
   switch (s.options.method) {
     case TimeMethod::cvode_bdf:
-      CVodeGetNumSteps(s.mem, &st.steps);
+      implicit_stats<CVodeGetNumSteps, CVodeGetNumJacEvals, CVodeGetNumLinSolvSetups,
+                     CVodeGetNumNonlinSolvIters, CVodeGetNumNonlinSolvConvFails,
+                     CVodeGetNumErrTestFails>(s.mem, st);
       CVodeGetNumRhsEvals(s.mem, &st.rhs_evaluations);
-      CVodeGetNumJacEvals(s.mem, &st.jacobian_evaluations);
-      CVodeGetNumLinSolvSetups(s.mem, &st.linear_setups);
-      CVodeGetNumNonlinSolvIters(s.mem, &st.nonlinear_iterations);
-      CVodeGetNumNonlinSolvConvFails(s.mem, &st.nonlinear_failures);
-      CVodeGetNumErrTestFails(s.mem, &st.error_test_failures);
       break;
     case TimeMethod::arkode_imex:
-      ARKStepGetNumSteps(s.mem, &st.steps);
+      implicit_stats<ARKStepGetNumSteps, ARKStepGetNumJacEvals, ARKStepGetNumLinSolvSetups,
+                     ARKStepGetNumNonlinSolvIters, ARKStepGetNumNonlinSolvConvFails,
+                     ARKStepGetNumErrTestFails>(s.mem, st);
       ARKStepGetNumRhsEvals(s.mem, &st.rhs_evaluations, &st.implicit_rhs_evaluations);
-      ARKStepGetNumJacEvals(s.mem, &st.jacobian_evaluations);
-      ARKStepGetNumLinSolvSetups(s.mem, &st.linear_setups);
-      ARKStepGetNumNonlinSolvIters(s.mem, &st.nonlinear_iterations);
-      ARKStepGetNumNonlinSolvConvFails(s.mem, &st.nonlinear_failures);
-      ARKStepGetNumErrTestFails(s.mem, &st.error_test_failures);
       break;
     case TimeMethod::arkode_erk:
       ERKStepGetNumSteps(s.mem, &st.steps);
-      ERKStepGetNumRhsEvals(s.mem, &v);
-      st.rhs_evaluations = v;
+      ERKStepGetNumRhsEvals(s.mem, &st.rhs_evaluations);
       ERKStepGetNumErrTestFails(s.mem, &st.error_test_failures);
       break;
   }

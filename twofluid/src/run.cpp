@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "voidwave/common/bytes.hpp"
 #include "voidwave/common/error.hpp"
 #include "voidwave/common/interrupt.hpp"
 #include "voidwave/common/io.hpp"
@@ -51,53 +52,14 @@ struct TwoFluidCheckpoint {
   std::vector<double> state;
 };
 
-class Encoder {
- public:
-  template <class T>
-  void value(const T& v) {
-    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void text(const std::string& s) {
-    value(static_cast<std::uint64_t>(s.size()));
-    bytes_ += s;
-  }
-  std::string& bytes() { return bytes_; }
+[[noreturn]] void corrupt(const std::string& name, const std::string& what) {
+  throw InputError(name + ": corrupt twofluid checkpoint (" + what + ")");
+}
 
- private:
-  std::string bytes_;
-};
-
-class Decoder {
- public:
-  Decoder(std::string_view bytes, std::string name) : bytes_(bytes), name_(std::move(name)) {}
-  template <class T>
-  T value() {
-    T v;
-    take(&v, sizeof(T));
-    return v;
-  }
-  std::string text() {
-    const auto n = value<std::uint64_t>();
-    if (n > bytes_.size() - pos_) corrupt("a string longer than the file");
-    std::string s(bytes_.substr(pos_, n));
-    pos_ += n;
-    return s;
-  }
-  void take(void* out, std::size_t n) {
-    if (n > bytes_.size() - pos_) corrupt("truncated");
-    if (n > 0) std::memcpy(out, bytes_.data() + pos_, n);
-    pos_ += n;
-  }
-  bool at_end() const { return pos_ == bytes_.size(); }
-  [[noreturn]] void corrupt(const std::string& what) const {
-    throw InputError(name_ + ": corrupt twofluid checkpoint (" + what + ")");
-  }
-
- private:
-  std::string_view bytes_;
-  std::string name_;
-  std::size_t pos_ = 0;
-};
+// The reader of a checkpoint's fields: a shortfall is an InputError naming the file.
+ByteReader checkpoint_reader(std::string_view bytes, const std::string& name) {
+  return ByteReader(bytes, [name](const std::string& what) { corrupt(name, what); });
+}
 
 template <class Coder, class Stats>
 void stats_fields(Stats& s, Coder&& f) {
@@ -108,8 +70,8 @@ void stats_fields(Stats& s, Coder&& f) {
 }
 
 std::string encode(const TwoFluidCheckpoint& c) {
-  Encoder e;
-  e.bytes().append(kMagic, sizeof kMagic);
+  ByteWriter e;
+  e.raw(kMagic, sizeof kMagic);
   e.value(kVersion);
   e.value(kByteOrder);
   e.text(c.scene_toml);
@@ -120,8 +82,7 @@ std::string encode(const TwoFluidCheckpoint& c) {
   IntegratorStats st = c.stats;
   stats_fields(st, [&](long& v) { e.value(static_cast<std::int64_t>(v)); });
   for (std::uint64_t v : {c.fields_bytes, c.fields_hash, c.probes_bytes, c.probes_hash}) e.value(v);
-  e.value(static_cast<std::uint64_t>(c.state.size()));
-  e.bytes().append(reinterpret_cast<const char*>(c.state.data()), c.state.size() * sizeof(double));
+  e.array(c.state);
   e.value(fnv1a(e.bytes()));
   return std::move(e.bytes());
 }
@@ -146,7 +107,7 @@ TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw InputError(name +
                      ": not a voidwave twofluid checkpoint (no VWTFCKP1 magic at its start)");
-  Decoder d(bytes, name);
+  ByteReader d = checkpoint_reader(bytes, name);
   char magic[sizeof kMagic];
   d.take(magic, sizeof magic);
   if (const auto v = d.value<std::uint32_t>(); v != kVersion)
@@ -156,14 +117,15 @@ TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
     throw InputError(name + ": written on a machine of other byte order");
   // The checksum before any field: a truncated or damaged file is named as such, not by
   // whichever field happens to look wrong.
-  if (bytes.size() < sizeof kMagic + 8 + 8) d.corrupt("truncated");
+  if (bytes.size() < sizeof kMagic + 8 + 8) corrupt(name, "truncated");
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
   if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - 8)) != stored)
-    d.corrupt(
+    corrupt(
+        name,
         "checksum mismatch: the file is truncated or damaged; restart from an intact copy or run "
         "again without --restart");
-  Decoder body(std::string_view(bytes).substr(0, bytes.size() - 8), name);
+  ByteReader body = checkpoint_reader(std::string_view(bytes).substr(0, bytes.size() - 8), name);
   body.take(magic, sizeof magic);
   body.value<std::uint32_t>();
   body.value<std::uint32_t>();
@@ -178,11 +140,8 @@ TwoFluidCheckpoint load_checkpoint(const std::filesystem::path& file) {
   c.fields_hash = body.value<std::uint64_t>();
   c.probes_bytes = body.value<std::uint64_t>();
   c.probes_hash = body.value<std::uint64_t>();
-  const auto n = body.value<std::uint64_t>();
-  if (n > (bytes.size() / sizeof(double))) body.corrupt("state size " + std::to_string(n));
-  c.state.resize(n);
-  body.take(c.state.data(), n * sizeof(double));
-  if (!body.at_end()) body.corrupt("trailing data");
+  c.state = body.array_any<std::vector<double>>();
+  if (!body.at_end()) corrupt(name, "trailing data");
   return c;
 }
 

@@ -98,8 +98,7 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
         "above it); use twofluid.scheme = \"muscl\", or twofluid.boundary = \"periodic\"");
   p.cells = static_cast<int>(scene.integer("twofluid.cells"));
   p.dilute_floor = scene.number("twofluid.dilute_floor");
-  if (p.boundary == Boundary::piston && scene.has_section("base"))
-    p.piston = {scene.number("base.amplitude"), scene.number("base.frequency")};
+  if (p.boundary == Boundary::piston) p.piston = piston_from_scene(scene);
   r.uniform_solid_fraction =
       uniform_solid_fraction(p.suspension, p.closures, p.superficial_velocity);
   const double depth =

@@ -66,8 +66,8 @@ using DragLaw = std::variant<DiFeliceDrag, RichardsonZakiDrag>;
 // Throws InputError naming the four values unless the beads' weight, Stokes velocity,
 // viscous velocity mu_f/(rho_f d) and Archimedes number each lie in [1e-150, 1e150]: the
 // range in which the drag law can be evaluated in double precision (physical suspensions
-// lie within 1e+-30). twofluid's suspension_from_scene and uniform_solid_fraction and the
-// CFD-DEM scene reader call it.
+// lie within 1e+-30). suspension_from_scene (properties.hpp) and twofluid's
+// uniform_solid_fraction call it.
 void require_representable(const Suspension& s);
 
 double difelice_terminal_velocity(const Suspension& s);

@@ -5,6 +5,8 @@
 
 namespace voidwave {
 
+class Scene;
+
 // Gravitational acceleration, PHYSICS.md preamble (exact by definition of the spec).
 inline constexpr double kGravity = 9.81;  // m/s^2
 
@@ -20,5 +22,11 @@ struct Suspension {
   }
   double particle_mass() const { return particle_density * particle_volume(); }  // [kg]
 };
+
+// The scene's [particles] and [fluid] (particles.diameter, particles.density, fluid.density,
+// fluid.viscosity), read once for every module. InputError naming the scene if it has no
+// [fluid] (a dry scene has no drag), if the beads do not sink, or if the drag law is not
+// representable in double precision (drag.hpp, require_representable).
+Suspension suspension_from_scene(const Scene& scene);
 
 }  // namespace voidwave

@@ -92,8 +92,9 @@ struct HarmonicSums {
 //    of each component from the scatter of the block harmonics X_b (NaN below 2 blocks).
 //  coherence gamma^2 = |mean_b X_b|^2 / mean_b |X_b|^2: the magnitude-squared coherence at f
 //    between the forcing and the response over the blocks. The piston moves as
-//    z_b = A sin(2 pi f t) from t = 0 (twofluid's PistonMotion, DEM's base_position_at, both
-//    from base.amplitude and base.frequency; fields.csv's time starts with the piston), so
+//    z_b = A sin(2 pi f t) from t = 0 (PistonMotion, common/piston.hpp, in the twofluid
+//    column and the DEM alike, from base.amplitude and base.frequency; fields.csv's time
+//    starts with the piston), so
 //    its harmonic is the same i A in every block and the cross-spectrum of block b is
 //    X_b (i A)^*: gamma^2 is 1 for a response locked to the forcing and 1 / n_b on average
 //    for pure noise.

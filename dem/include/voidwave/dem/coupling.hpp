@@ -236,6 +236,29 @@ class CfdDemCoupling {
   CouplingTimers timers_;
   MomentumBalance balance_;
   double max_stability_ = 0.0;
+
+  // What a checkpoint holds after the fluid state, in its order (serialize and the restoring
+  // constructor read these lists): the per-particle arrays, then the sums; the optional
+  // forces' (`extras`) after them, only when extras_on(). Self: this class, const or not.
+  template <class Self>
+  static auto saved_arrays(Self& c, bool extras) {
+    using Array = decltype(&c.force_x_);
+    if (extras)
+      return std::vector<Array>{&c.previous_vx_, &c.previous_vz_, &c.added_mass_, &c.am_x_,
+                                &c.am_z_,        &c.lift_x_,      &c.lift_z_};
+    return std::vector<Array>{&c.force_x_, &c.force_z_, &c.drag_x_, &c.drag_z_, &c.beta_};
+  }
+  template <class Self>
+  static auto saved_sums(Self& c, bool extras) {
+    using Sum = decltype(&c.max_stability_);
+    auto& b = c.balance_;
+    if (extras)
+      return std::vector<Sum>{&b.extra_particles_x,     &b.extra_particles_z,
+                              &b.implicit_added_mass_x, &b.implicit_added_mass_z,
+                              &b.extra_fluid_x,         &b.extra_fluid_z};
+    return std::vector<Sum>{&b.particles_x, &b.particles_z, &b.fluid_x,
+                            &b.fluid_z,     &b.pressure_z,  &c.max_stability_};
+  }
 };
 
 // The grid and sub-cycling for a bed: cells of about `cell_size` wide fitting the width
@@ -263,7 +286,7 @@ CouplingParameters coupling_parameters(const DemParameters& bed, double dem_time
 
 // The liquid of `fluid` (ρ_f, μ_f) with the beads of the DEM (d, ρ_p): the suspension the
 // drag law needs.
-Suspension bead_suspension(const Suspension& fluid, const ParticleProperties& beads);
+Suspension particle_suspension(const Suspension& fluid, const ParticleProperties& beads);
 
 // The explicit-drag bound for the particles: the largest β_p/m_p of a bead in the
 // fluidized states the scene can reach (a packed bed at φ = 0.6 with the interstitial slip

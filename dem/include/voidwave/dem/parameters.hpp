@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "voidwave/common/piston.hpp"
 #include "voidwave/common/properties.hpp"
 
 namespace voidwave::dem {
@@ -49,12 +50,6 @@ struct ContainerParameters {
   double height = 0.25;  // highest centre position a particle may reach [m]
 };
 
-// z_b(t) = A sin(2π f (t − t_on)); A = 0 or f = 0 is a fixed base.
-struct PistonParameters {
-  double amplitude = 0.0;  // A [m], >= 0
-  double frequency = 0.0;  // f [Hz], >= 0
-};
-
 struct IntegrationParameters {
   double time_step = 0.0;             // dt [s]; 0: t_c / steps_per_collision
   double steps_per_collision = 50.0;  // N = t_c / dt [-] when time_step = 0
@@ -68,7 +63,7 @@ struct DemParameters {
   ParticleProperties particles;
   ContactParameters contact;
   ContainerParameters container;
-  PistonParameters piston;
+  PistonMotion piston;  // z_b(t) = A sin(2π f (t − t_on)) (common/piston.hpp)
   IntegrationParameters integration;
 };
 

@@ -98,7 +98,7 @@ class DemSystem {
 
   // Switches the piston motion on with phase zero now (z_b = A sin(2πf (t − now))), e.g.
   // after a settle phase; amplitude 0 stops it (the base stays where it is at 0).
-  void start_piston(const PistonParameters& piston);
+  void start_piston(const PistonMotion& piston);
 
   // Extra force on each particle (id order) [N], held until the next call, e.g. the
   // fluid force f_fluid of PHYSICS.md §2 eq. (1) set by a coupling between run() calls.
@@ -139,10 +139,10 @@ class DemSystem {
 
  private:
   DemSystem(const DemParameters& params, const ExecutionOptions& execution);
-  template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal>
+  template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal>
   void run_steps(std::int64_t steps);
-  template <bool kTangential, bool kCohesion, bool kMovingBase, bool kExternal, bool kKick>
-  void force_pass(std::size_t begin, std::size_t end, double base_z, double base_vz);
+  template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal, bool kKick>
+  void force_pass(std::size_t begin, std::size_t end, double piston_z, double piston_vz);
   template <bool kTangential, bool kCohesion>
   void pair_pass(std::size_t begin, std::size_t end);
   void compute_initial_forces();
@@ -150,8 +150,8 @@ class DemSystem {
   void build_incoming_lists();
   void check_health() const;
   void validate_initial_state() const;
-  double base_position_at(std::int64_t step) const;
-  double base_velocity_at(std::int64_t step) const;
+  double piston_position_at(std::int64_t step) const;
+  double piston_velocity_at(std::int64_t step) const;
 
   DemParameters params_;
   ContactConstants constants_;
@@ -166,15 +166,16 @@ class DemSystem {
 
   std::int64_t step_ = 0;
   std::int64_t rebuilds_ = 0;
-  double piston_amplitude_ = 0.0, piston_angular_frequency_ = 0.0, piston_on_time_ = 0.0;
+  PistonMotion piston_;          // the motion now (start_piston may change it from params_)
+  double piston_on_time_ = 0.0;  // t_on [s]
 
   // Particle state, storage (cell-sorted) order.
   std::vector<std::int64_t> id_;
   std::vector<double> x_, z_, vx_, vz_, spin_;
-  std::vector<double> fx_, fz_, torque_;              // total contact force / torque
-  std::vector<double> row_fx_, row_fz_, row_torque_;  // pair-pass partial sums
-  std::vector<double> x_ref_, z_ref_;                 // positions at the last rebuild
-  std::vector<double> xi_left_, xi_right_, xi_base_;  // wall tangential history [m]
+  std::vector<double> fx_, fz_, torque_;                // total contact force / torque
+  std::vector<double> row_fx_, row_fz_, row_torque_;    // pair-pass partial sums
+  std::vector<double> x_ref_, z_ref_;                   // positions at the last rebuild
+  std::vector<double> xi_left_, xi_right_, xi_piston_;  // wall tangential history [m]
   bool has_external_ = false;
   std::vector<double> ext_fx_, ext_fz_;  // external force, storage order [N]
   // With external forces: 1/(m + m_a) [1/kg] and m/(m + m_a) [-] per particle (storage

@@ -169,7 +169,7 @@ struct Closures {
   }
 };
 
-Suspension suspension_from_scene(const Scene& scene);
+// The scene's [closures] for this suspension (suspension_from_scene: common/properties.hpp).
 Closures closures_from_scene(const Scene& scene, const Suspension& suspension);
 
 // --- the uniformly fluidized state ---------------------------------------------------------

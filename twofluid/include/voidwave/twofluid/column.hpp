@@ -27,6 +27,7 @@
 #include <string_view>
 #include <vector>
 
+#include "voidwave/common/piston.hpp"
 #include "voidwave/twofluid/closures.hpp"
 
 namespace voidwave::twofluid {
@@ -36,18 +37,6 @@ enum class RhsPart { all, transport, relaxation };  // relaxation = drag + visco
 
 Scheme scheme_from_name(std::string_view name);
 std::string_view to_string(Scheme s);
-
-// Piston motion z_b = A sin(2 pi f t), PHYSICS.md §1 and §4.
-struct PistonMotion {
-  double amplitude = 0.0;  // A [m]
-  double frequency = 0.0;  // f [Hz]
-  double omega() const { return 2.0 * std::numbers::pi * frequency; }
-  double position(double t) const { return amplitude * std::sin(omega() * t); }
-  double velocity(double t) const { return amplitude * omega() * std::cos(omega() * t); }
-  double acceleration(double t) const {
-    return -amplitude * omega() * omega() * std::sin(omega() * t);
-  }
-};
 
 // The instantaneous drive of the column: mixture flux j, its rate j', effective gravity.
 template <class T>

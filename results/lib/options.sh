@@ -1,0 +1,18 @@
+# Sourced by the results/ run scripts that take [--smoke] [-P jobs].
+# results_options "$@": sets smoke (1 with --smoke, else 0) and jobs (-P N: runs at a time,
+# default 1); anything else is results_usage. results_usage: prints "usage: SCRIPT $usage"
+# (the script sets `usage` before) and exits 2.
+results_usage() {
+  echo "usage: $0 $usage" >&2
+  exit 2
+}
+results_options() {
+  smoke=0 jobs=1
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --smoke) smoke=1; shift ;;
+      -P) [ $# -ge 2 ] || results_usage; jobs="$2"; shift 2 ;;
+      *) results_usage ;;
+    esac
+  done
+}
