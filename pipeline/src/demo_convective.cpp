@@ -193,13 +193,27 @@ void set_picture_window(ConvectiveDemo& d, const stability::ImpulseSnapshot& las
   d.lo = lo, d.hi = hi;
 }
 
+// A picture's gnuplot script with the variables both share: the window in z - z_source and
+// in log10 of the envelope, the two cases' captions.
+pipeline::GnuplotScript picture_script(const ConvectiveDemo& d, const std::string& name,
+                                       const std::string& heading) {
+  pipeline::GnuplotScript g(name, heading);
+  g.number("x_low", d.conv.height(d.lo) - d.s.grid.source)
+      .number("x_high", d.conv.height(d.hi) - d.s.grid.source)
+      .number("floor_log", d.floor_log)
+      .number("top_log", d.top_log)
+      .text("caption_a", caption(d.s.convective))
+      .text("caption_b", caption(d.s.absolute));
+  return g;
+}
+
 // convective.gif: the frames' data (convective-frames.dat), and its gnuplot script.
 pipeline::GnuplotScript write_convective_animation(const ConvectiveDemo& d, int frames) {
   const demo::ConvectiveSetup& s = d.s;
   const stability::ImpulseResponse& conv = d.conv;
   const stability::ImpulseResponse& abs = d.abs;
   const int lo = d.lo, hi = d.hi;
-  const double floor_log = d.floor_log, top_log = d.top_log;
+  const double floor_log = d.floor_log;
   const int stride = std::max(1, (hi - lo) / 1000);
   std::ostringstream data;
   data << std::setprecision(6);
@@ -217,16 +231,10 @@ pipeline::GnuplotScript write_convective_animation(const ConvectiveDemo& d, int 
     sa.push_back(a.envelope[js]), sb.push_back(b.envelope[js]);
   }
   write_file_atomically(d.dir / "convective-frames.dat", data.str());
-  pipeline::GnuplotScript gp(
-      "convective",
+  pipeline::GnuplotScript gp = picture_script(
+      d, "convective",
       "voidwave demo convective: the frames of convective.gif (data: convective-frames.dat)");
-  gp.number("x_low", conv.height(lo) - s.grid.source)
-      .number("x_high", conv.height(hi) - s.grid.source)
-      .number("floor_log", floor_log)
-      .number("top_log", top_log)
-      .text("caption_a", caption(s.convective))
-      .text("caption_b", caption(s.absolute))
-      .text("boundary", fmt(s.absolute_boundary, 3))
+  gp.text("boundary", fmt(s.absolute_boundary, 3))
       .numbers("t", time)
       .numbers("ma", ma)
       .numbers("mb", mb)
@@ -245,7 +253,6 @@ pipeline::GnuplotScript write_convective_xt(const ConvectiveDemo& d,
   const stability::ImpulseResponse& conv = d.conv;
   const stability::ImpulseResponse& abs = d.abs;
   const int lo = d.lo, hi = d.hi;
-  const double floor_log = d.floor_log, top_log = d.top_log;
   constexpr int xt_times = 81;
   const int xt_stride = std::max(1, (hi - lo) / 300);
   std::ostringstream xt;
@@ -266,16 +273,10 @@ pipeline::GnuplotScript write_convective_xt(const ConvectiveDemo& d,
     xt << '\n';
   }
   write_file_atomically(d.dir / "convective-xt.csv", xt.str());
-  pipeline::GnuplotScript g(
-      "convective-xt",
+  pipeline::GnuplotScript g = picture_script(
+      d, "convective-xt",
       "voidwave demo convective: x-t diagram (data: convective-xt.csv) with the edge rays");
-  g.number("x_low", conv.height(lo) - s.grid.source)
-      .number("x_high", conv.height(hi) - s.grid.source)
-      .number("end_time", s.end_time)
-      .number("floor_log", floor_log)
-      .number("top_log", top_log)
-      .text("caption_a", caption(s.convective))
-      .text("caption_b", caption(s.absolute))
+  g.number("end_time", s.end_time)
       .numbers("rays_a", {rays_c[0].velocity, rays_c[1].velocity})
       .numbers("rays_b", {rays_a[0].velocity, rays_a[1].velocity});
   return g;
