@@ -11,6 +11,7 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "numeric_cost.hpp"
 #include "solve.hpp"
@@ -47,7 +48,10 @@ WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOption
   if (!run.scene.has_section("base"))
     throw InputError(scene_file +
                      ": no [base]: the run is not forced, there is no phase-locked waveform");
-  WaveformData d{twofluid::twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}, {}};
+  nlohmann::json model_scene = run.scene.to_json();
+  model_scene.erase("dem");
+  WaveformData d{
+      twofluid::twofluid_run_from_scene(run.scene), {}, {}, {}, {}, {}, {}, model_scene.dump()};
   const double f = run.scene.number("base.frequency");
   const std::filesystem::path path = run.path / "probes.csv";
   const CsvTable t = read_csv(path);
@@ -175,10 +179,10 @@ WaveformData waveform_model(const twofluid::TwoFluidRun& run, const ClosureFamil
       }
     }
   }
-  WaveformData d{run, r.probe_heights, times, {}, {}, {}, {}};
+  WaveformData d{run, r.probe_heights, times, {}, {}, {}, {}, {}};
   for (std::size_t j = 0; j < probes; ++j) add_probe(d, piston.frequency, times, phi[j], v[j], o);
   if (tangent) {
-    tangent->assign(n, WaveformData{run, r.probe_heights, times, {}, {}, {}, {}});
+    tangent->assign(n, WaveformData{run, r.probe_heights, times, {}, {}, {}, {}, {}});
     for (std::size_t i = 0; i < n;
          ++i)  // the phase means are linear: their derivatives (spreads unused)
       for (std::size_t j = 0; j < probes; ++j)
@@ -209,18 +213,33 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
   // after all have ended: the central differences' 2n perturbed runs, and in each the data
   // sets' runs (one thread each inside a Jacobian's parallel region).
   const int threads = std::max(1, o.threads > 0 ? o.threads : available_cores());
+  // The model runs: one per distinct (model_key, times); model_of[s] is data set s's. The
+  // model is deterministic, so a shared run is the run each set would have had, bit for bit.
+  std::vector<int> model_of(data.size()), distinct;
+  for (std::size_t s = 0; s < data.size(); ++s) {
+    model_of[s] = static_cast<int>(distinct.size());
+    for (std::size_t u = 0; u < distinct.size(); ++u) {
+      const WaveformData& e = data[distinct[u]];
+      if (!data[s].model_key.empty() && e.model_key == data[s].model_key &&
+          e.times == data[s].times) {
+        model_of[s] = static_cast<int>(u);
+        break;
+      }
+    }
+    if (model_of[s] == static_cast<int>(distinct.size())) distinct.push_back(static_cast<int>(s));
+  }
   auto model = [&](const std::vector<double>& p, double* res, double* const* jac) {
-    const int sets = static_cast<int>(data.size());
-    std::vector<WaveformData> runs(data.size());
-    std::vector<std::vector<WaveformData>> tangents(data.size());
-    std::vector<std::exception_ptr> failed(data.size());
+    const int runs_needed = static_cast<int>(distinct.size());
+    std::vector<WaveformData> runs(distinct.size());
+    std::vector<std::vector<WaveformData>> tangents(distinct.size());
+    std::vector<std::exception_ptr> failed(distinct.size());
 #pragma omp parallel for num_threads(omp_in_parallel() ? 1 : threads) schedule(dynamic)
-    for (int s = 0; s < sets; ++s) {
+    for (int u = 0; u < runs_needed; ++u) {
+      const WaveformData& d = data[distinct[u]];
       try {
-        runs[s] =
-            waveform_model(data[s].run, family, p, data[s].times, o, jac ? &tangents[s] : nullptr);
+        runs[u] = waveform_model(d.run, family, p, d.times, o, jac ? &tangents[u] : nullptr);
       } catch (...) {
-        failed[s] = std::current_exception();
+        failed[u] = std::current_exception();
       }
     }
     for (const std::exception_ptr& e : failed)
@@ -228,8 +247,8 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
     int k = 0;
     for (std::size_t s = 0; s < data.size(); ++s) {
       const WaveformData& d = data[s];
-      const WaveformData& w = runs[s];
-      const std::vector<WaveformData>& tangent = tangents[s];
+      const WaveformData& w = runs[model_of[s]];
+      const std::vector<WaveformData>& tangent = tangents[model_of[s]];
       for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
         for (int b = 0; b < o.phase_bins; ++b) {
           const double sp = sigma(d.solid_fraction_error[j][b]),

@@ -268,5 +268,35 @@ TEST(FittingVerification, WaveformFitRecoversContactPressureAndViscosity) {
               3.0 * std::sqrt(2.0 / 118));  // 120 residuals, 2 parameters
 }
 
+// Data sets with one model_key (an ensemble's members) share one model run: the fit is the
+// fit with a run for each, bit for bit (the model is deterministic), at half the runs here.
+TEST(FittingVerification, WaveformFitSharesTheModelRunOfAnEnsemble) {
+  const ClosureFamily family("contact", "constant", 0.64);
+  const Scene scene = forced_bed_scene();
+  fitting::WaveformFitOptions o;
+  o.discard = 1.0;
+  o.solver.max_iterations = 3;
+  o.solver.keep_at_iteration_limit = true;
+  const twofluid::TwoFluidRun run = twofluid::twofluid_run_from_scene(scene);
+  const fitting::WaveformData clean =
+      fitting::waveform_model(run, family, {0.2107, 1.0}, fitting::output_times(run, o.discard), o);
+  std::vector<fitting::WaveformData> members(2, clean);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gp(0.0, 0.002), gv(0.0, 2e-4);
+  for (fitting::WaveformData& d : members)
+    for (std::size_t j = 0; j < d.probe_heights.size(); ++j)
+      for (int b = 0; b < o.phase_bins; ++b) {
+        d.solid_fraction[j][b] += gp(rng), d.solid_fraction_error[j][b] = 0.002;
+        d.particle_velocity[j][b] += gv(rng), d.particle_velocity_error[j][b] = 2e-4;
+      }
+  const fitting::FitResult apart = fitting::fit_waveform(members, family, {0.3, 0.7}, o);
+  for (fitting::WaveformData& d : members) d.model_key = "one ensemble";
+  const fitting::FitResult shared = fitting::fit_waveform(members, family, {0.3, 0.7}, o);
+  EXPECT_EQ(shared.values, apart.values);
+  EXPECT_EQ(shared.standard_errors, apart.standard_errors);
+  EXPECT_EQ(shared.residuals.final_cost, apart.residuals.final_cost);
+  EXPECT_EQ(shared.residuals.iterations, apart.residuals.iterations);
+}
+
 }  // namespace
 }  // namespace voidwave

@@ -297,6 +297,10 @@ struct WaveformData {
   // Per probe, per phase bin: phase-locked mean and its standard error, of phi [-] and v [m/s].
   std::vector<std::vector<double>> solid_fraction, solid_fraction_error;
   std::vector<std::vector<double>> particle_velocity, particle_velocity_error;
+  // What the model run depends on: the run's scene without its [dem] section (which the
+  // twofluid model does not read). Data sets with the same key and times share one model
+  // run in fit_waveform (the members of one ensemble: they differ only in dem.seed).
+  std::string model_key;
 };
 WaveformData read_waveform_data(const RunDirectory& run, const WaveformFitOptions& options);
 // Phase averages of the time-integrated twofluid model with parameters p sampled at `times`
