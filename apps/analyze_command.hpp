@@ -6,11 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "voidwave/common/analysis.hpp"
-
-namespace CLI {
-class App;
-}
 
 namespace voidwave {
 

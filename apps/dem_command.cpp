@@ -142,11 +142,10 @@ int dem_command(const Scene& scene, const std::string& out_dir,
         std::string("the DEM run blew up at step ") + std::to_string(e.step()) +
         (e.particle_id() >= 0 ? ", particle " + std::to_string(e.particle_id()) : std::string()) +
         ": " + dem::in_scene_terms(e.what());
-    const nlohmann::json failed{
-        {"command", "dem"},           {"scene_source", scene.source()},
-        {"scene_hash", scene.hash()}, {"status", "blew up"},
-        {"step", e.step()},           {"particle", e.particle_id()},
-        {"message", message},         {"derived", dem::contact_constants_json(k)}};
+    const nlohmann::json failed{{"command", "dem"},           {"scene_source", scene.source()},
+                                {"scene_hash", scene.hash()}, {"status", "blew up"},
+                                {"step", e.step()},           {"particle", e.particle_id()},
+                                {"message", message},         {"derived", nlohmann::json(k)}};
     write_file_atomically(dir / "summary.json", failed.dump(2) + "\n");
     throw NumericalError(message);
   } catch (const NumericalError& e) {  // the fluid coupling's guards

@@ -6,11 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "voidwave/fitting/fit.hpp"
-
-namespace CLI {
-class App;
-}
 
 namespace voidwave {
 

@@ -5,11 +5,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "command.hpp"
 #include "voidwave/dem/lammps_import.hpp"
-
-namespace CLI {
-class App;
-}
 
 namespace voidwave {
 

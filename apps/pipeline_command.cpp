@@ -33,17 +33,16 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
   cmd->app->add_option(
       "--out", c->out_dir,
       "output directory (default pipeline-out); rerun to continue a stopped pipeline");
-  cmd->app
-      ->add_option("--frequencies", c->frequencies,
-                   "forcing frequencies [Hz] (default: the size's, 1,2,3)")
-      ->delimiter(',');
+  // A list option: values separated by commas or given one by one.
+  const auto list = [cmd](const char* name, std::vector<double>& values, const char* help) {
+    cmd->app->add_option(name, values, help)->delimiter(',');
+  };
+  list("--frequencies", c->frequencies, "forcing frequencies [Hz] (default: the size's, 1,2,3)");
   cmd->app->add_option(
       "--held-out", c->held_out,
       "frequency left out of the fits and predicted [Hz] (default base.frequency)");
-  cmd->app
-      ->add_option("--velocities", c->velocities,
-                   "superficial velocities [m/s] (default: the scene's; full adds 0.6 U)")
-      ->delimiter(',');
+  list("--velocities", c->velocities,
+       "superficial velocities [m/s] (default: the scene's; full adds 0.6 U)");
   cmd->app->add_option("--members", c->members,
                        "ensemble members per (U, f) (default: the size's)");
   cmd->app

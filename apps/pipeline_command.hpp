@@ -4,11 +4,8 @@
 // pipeline::run_study (pipeline/include/voidwave/pipeline/study.hpp says what it does).
 #include <iosfwd>
 
+#include "command.hpp"
 #include "voidwave/pipeline/study.hpp"
-
-namespace CLI {
-class App;
-}
 
 namespace voidwave {
 

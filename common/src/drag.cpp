@@ -48,10 +48,7 @@ void require_representable(const Suspension& s) {
   const auto fits = [](double x) { return x >= 1e-150 && x <= 1e150; };
   if (fits(weight) && fits(stokes) && fits(viscous) && fits(archimedes)) return;
   std::ostringstream m;
-  m << std::setprecision(6) << "particles.diameter = " << d
-    << " m, particles.density = " << s.particle_density
-    << " kg/m^3, fluid.density = " << s.fluid_density
-    << " kg/m^3, fluid.viscosity = " << s.fluid_viscosity << " Pa s: the beads' weight " << weight
+  m << std::setprecision(6) << describe(s, 6) << ": the beads' weight " << weight
     << " N, Stokes velocity " << stokes << " m/s, viscous velocity "
     << "mu_f/(rho_f d) " << viscous << " m/s and Archimedes number " << archimedes
     << " must each lie in [1e-150, 1e150] for the drag law to be evaluated in double precision; "

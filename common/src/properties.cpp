@@ -12,16 +12,21 @@
 
 namespace voidwave {
 
+std::string describe(const Suspension& s, int digits) {
+  std::ostringstream m;
+  m << std::setprecision(digits);
+  for (const auto& f : kSuspensionFields)
+    m << (&f == kSuspensionFields ? "" : ", ") << f.key << " = " << s.*f.member << ' ' << f.unit;
+  return m.str();
+}
+
 Suspension suspension_from_scene(const Scene& scene) {
-  Suspension s;
-  s.particle_diameter = scene.number("particles.diameter");
-  s.particle_density = scene.number("particles.density");
   if (!scene.has_section("fluid"))
     throw InputError(scene.source() +
                      ": this command needs a [fluid] section (a dry scene has no "
                      "drag, no uniform fluidized state)");
-  s.fluid_density = scene.number("fluid.density");
-  s.fluid_viscosity = scene.number("fluid.viscosity");
+  Suspension s;
+  for (const auto& f : kSuspensionFields) s.*f.member = scene.number(f.key);
   if (!(s.particle_density > s.fluid_density)) {
     std::ostringstream m;
     m << std::setprecision(12) << scene.source() << ": particles.density = " << s.particle_density
@@ -38,8 +43,10 @@ Suspension suspension_from_scene(const Scene& scene) {
 }
 
 PistonMotion piston_from_scene(const Scene& scene) {
-  if (!scene.has_section("base")) return {};
-  return {scene.number("base.amplitude"), scene.number("base.frequency")};
+  PistonMotion p;
+  if (scene.has_section("base"))
+    for (const auto& f : kPistonFields) p.*f.member = scene.number(f.key);
+  return p;
 }
 
 }  // namespace voidwave

@@ -1,7 +1,5 @@
 #include "voidwave/common/spectra.hpp"
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,36 +8,28 @@
 #include <stdexcept>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/fftw.hpp"
 
 namespace voidwave {
 namespace {
 
-// RAII real-to-complex FFTW plan of fixed size with its own aligned buffers.
+// A real-to-complex FFTW plan of fixed size with its own aligned buffers.
 class RealFft {
  public:
   explicit RealFft(std::size_t n)
-      : n_(n),
-        in_(fftw_alloc_real(n)),
+      : in_(fftw_alloc_real(n)),
         out_(fftw_alloc_complex(n / 2 + 1)),
-        plan_(fftw_plan_dft_r2c_1d(static_cast<int>(n), in_, out_, FFTW_ESTIMATE)) {
+        plan_(fftw_plan_dft_r2c_1d(static_cast<int>(n), in_.get(), out_.get(), FFTW_ESTIMATE)) {
     if (!in_ || !out_ || !plan_) throw std::runtime_error("FFTW: plan creation failed");
   }
-  ~RealFft() {
-    fftw_destroy_plan(plan_);
-    fftw_free(in_);
-    fftw_free(out_);
-  }
-  RealFft(const RealFft&) = delete;
-  RealFft& operator=(const RealFft&) = delete;
-  double* input() { return in_; }
-  void execute() { fftw_execute(plan_); }
+  double* input() { return in_.get(); }
+  void execute() { fftw_execute(plan_.get()); }
   std::complex<double> output(std::size_t k) const { return {out_[k][0], out_[k][1]}; }
 
  private:
-  std::size_t n_;
-  double* in_;
-  fftw_complex* out_;
-  fftw_plan plan_;
+  FftwBuffer<double> in_;
+  FftwBuffer<fftw_complex> out_;
+  FftwPlan plan_;  // last: destroyed before the buffers
 };
 
 struct LinearFit {
@@ -172,20 +162,25 @@ PhaseAverage phase_average(const std::vector<double>& t, const std::vector<doubl
   return a;
 }
 
+double unwrap_angle(double angle, std::optional<double> previous, double& offset) {
+  double a = angle + offset;
+  if (previous) {
+    while (a - *previous > std::numbers::pi)
+      a -= 2 * std::numbers::pi, offset -= 2 * std::numbers::pi;
+    while (a - *previous < -std::numbers::pi)
+      a += 2 * std::numbers::pi, offset += 2 * std::numbers::pi;
+  }
+  return a;
+}
+
 SpatialWave fit_spatial_wave(const std::vector<double>& z,
                              const std::vector<std::complex<double>>& x, double f) {
   std::vector<double> ln, ph;
   double unwrap = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     ln.push_back(std::log(std::abs(x[i])));
-    double a = std::arg(x[i]) + unwrap;
-    if (i > 0) {
-      while (a - ph.back() > std::numbers::pi)
-        a -= 2 * std::numbers::pi, unwrap -= 2 * std::numbers::pi;
-      while (a - ph.back() < -std::numbers::pi)
-        a += 2 * std::numbers::pi, unwrap += 2 * std::numbers::pi;
-    }
-    ph.push_back(a);
+    ph.push_back(
+        unwrap_angle(std::arg(x[i]), i > 0 ? std::optional(ph.back()) : std::nullopt, unwrap));
   }
   const LinearFit g = fit_line(z, ln), k = fit_line(z, ph);
   const double w = 2.0 * std::numbers::pi * f;

@@ -10,6 +10,7 @@
 
 #include "statistics_detail.hpp"
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/spectra.hpp"
 
 namespace voidwave {
 namespace {
@@ -252,14 +253,8 @@ SpatialWave fit_spatial_wave_weighted(const std::vector<double>& z,
   double unwrap = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     ln.push_back(std::log(std::abs(x[i])));
-    double a = std::arg(x[i]) + unwrap;
-    if (i > 0) {
-      while (a - phase.back() > std::numbers::pi)
-        a -= 2 * std::numbers::pi, unwrap -= 2 * std::numbers::pi;
-      while (a - phase.back() < -std::numbers::pi)
-        a += 2 * std::numbers::pi, unwrap += 2 * std::numbers::pi;
-    }
-    phase.push_back(a);
+    phase.push_back(
+        unwrap_angle(std::arg(x[i]), i > 0 ? std::optional(phase.back()) : std::nullopt, unwrap));
     // w = |X|^2 / sigma^2, a height without a finite error or harmonic weighs nothing.
     double wi = 1.0;
     if (!sigma.empty())

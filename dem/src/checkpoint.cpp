@@ -215,14 +215,7 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
       throw CheckpointError(file.string() + ": neighbour index out of range");
     }
   }
-  const std::size_t n_pairs = s.partner_.size();
-  s.reaction_x_.assign(n_pairs, 0.0);
-  s.reaction_z_.assign(n_pairs, 0.0);
-  s.reaction_torque_.assign(n_pairs, 0.0);
-  s.row_fx_.assign(n, 0.0);
-  s.row_fz_.assign(n, 0.0);
-  s.row_torque_.assign(n, 0.0);
-  s.build_incoming_lists();
+  s.prepare_pair_buffers();
   return s;
 }
 

@@ -104,14 +104,9 @@ void CfdDemCoupling::extra_forces(const ParticleSet& p, const std::vector<double
       dxuz[node] = (w[zf] - w[zf - 1]) / dx;
     }
   const double c_am = params_.added_mass;
-  am_x_.assign(n, 0.0);
-  am_z_.assign(n, 0.0);
-  lift_x_.assign(n, 0.0);
-  lift_z_.assign(n, 0.0);
-  implicit_x_.assign(n, 0.0);
-  implicit_z_.assign(n, 0.0);
-  source_x.assign(n, 0.0);
-  source_z.assign(n, 0.0);
+  for (auto* zeroed :
+       {&am_x_, &am_z_, &lift_x_, &lift_z_, &implicit_x_, &implicit_z_, &source_x, &source_z})
+    zeroed->assign(n, 0.0);
   std::vector<double> mass(n, 0.0);
   const auto count = static_cast<std::int64_t>(n);
 #pragma omp parallel for num_threads(threads_) schedule(static)
@@ -381,10 +376,7 @@ void CfdDemCoupling::particle_forces(const Exchange& x) {
   const Eigen::VectorXd& us = fluid_.drag_velocity_x();
   const Eigen::VectorXd& ws = fluid_.drag_velocity_z();
   const Eigen::VectorXd& pr = fluid_.pressure();
-  force_x_.assign(n, 0.0);
-  force_z_.assign(n, 0.0);
-  drag_x_.assign(n, 0.0);
-  drag_z_.assign(n, 0.0);
+  for (auto* zeroed : {&force_x_, &force_z_, &drag_x_, &drag_z_}) zeroed->assign(n, 0.0);
   const double dx = f.cell_width, dz = f.cell_height;
   std::vector<double> pressure_z(n, 0.0);
 #pragma omp parallel for num_threads(threads_) schedule(static)

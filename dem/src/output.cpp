@@ -46,15 +46,26 @@ std::string pvd_collection(const std::vector<std::pair<double, std::string>>& en
   return s.str();
 }
 
-std::string energies_csv_header(const std::string& preamble) {
+std::string commented(const std::string& preamble) {
   std::ostringstream s;
   std::istringstream lines(preamble);
   for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
-  s << "# units: time s; energies J; overlaps m; bed_top, piston_position m; base_force N\n"
-    << "time,translational,rotational,gravitational,normal_elastic,tangential_elastic,"
-       "particle_contacts,wall_contacts,base_contacts,coordination,max_overlap,"
-       "mean_overlap,base_force,bed_top,piston_position\n";
   return s.str();
+}
+
+std::string csv_header(const std::string& preamble, const CsvHeaderText& text) {
+  std::string h = commented(preamble);
+  if (!text.what.empty()) h.append("# ").append(text.what).append("\n");
+  h.append("# units: ").append(text.units).append("\n").append(text.columns).append("\n");
+  return h;
+}
+
+std::string energies_csv_header(const std::string& preamble) {
+  return csv_header(
+      preamble, {"", "time s; energies J; overlaps m; bed_top, piston_position m; base_force N",
+                 "time,translational,rotational,gravitational,normal_elastic,tangential_elastic,"
+                 "particle_contacts,wall_contacts,base_contacts,coordination,max_overlap,"
+                 "mean_overlap,base_force,bed_top,piston_position"});
 }
 
 std::string energies_csv_row(const DemSystem& system) {
@@ -71,25 +82,20 @@ std::string energies_csv_row(const DemSystem& system) {
   return buf;
 }
 
-std::string commented(const std::string& preamble) {
-  std::ostringstream s;
-  std::istringstream lines(preamble);
-  for (std::string line; std::getline(lines, line);) s << "# " << line << '\n';
-  return s.str();
-}
-
 std::string fields_csv_header(const std::string& preamble, std::string_view sampling) {
-  return commented(preamble) +
-         "# coarse-grained fields (dem/coarse_grain.hpp): slabs of dem.field_slab over the channel "
-         "width x depth W, " +
-         std::string(sampling) +
-         "\n"
-         "# units: step -; time s since the piston started (its phase time); height m (slab "
-         "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
-         "(volume-weighted vertical); stress_zz_kinetic, stress_zz_contact Pa (particle stress "
-         "sigma_zz of PHYSICS.md §8, negative in compression: -sigma_zz is the particle "
-         "pressure)\n"
-         "step,time,height,solid_fraction,particle_velocity,stress_zz_kinetic,stress_zz_contact\n";
+  const std::string what =
+      "coarse-grained fields (dem/coarse_grain.hpp): slabs of dem.field_slab over the channel "
+      "width x depth W, " +
+      std::string(sampling);
+  return csv_header(
+      preamble,
+      {what,
+       "step -; time s since the piston started (its phase time); height m (slab "
+       "centre above the mean piston position); solid_fraction -; particle_velocity m/s "
+       "(volume-weighted vertical); stress_zz_kinetic, stress_zz_contact Pa (particle stress "
+       "sigma_zz of PHYSICS.md §8, negative in compression: -sigma_zz is the particle "
+       "pressure)",
+       "step,time,height,solid_fraction,particle_velocity,stress_zz_kinetic,stress_zz_contact"});
 }
 
 std::string fields_csv_row(std::int64_t step, double time, double height, double solid_fraction,
@@ -103,13 +109,13 @@ std::string fields_csv_row(std::int64_t step, double time, double height, double
 }
 
 std::string probes_csv_header(const std::string& preamble, std::string_view sampling) {
-  return commented(preamble) +
-         "# probe bands of dem.probe_thickness centred at dem.probe_heights, " +
-         std::string(sampling) +
-         "\n"
-         "# units: step -; time s since the piston started; probe_height m; solid_fraction -; "
-         "particle_velocity m/s\n"
-         "step,time,probe_height,solid_fraction,particle_velocity\n";
+  const std::string what =
+      "probe bands of dem.probe_thickness centred at dem.probe_heights, " + std::string(sampling);
+  return csv_header(preamble,
+                    {what,
+                     "step -; time s since the piston started; probe_height m; solid_fraction -; "
+                     "particle_velocity m/s",
+                     "step,time,probe_height,solid_fraction,particle_velocity"});
 }
 
 std::string probes_csv_row(std::int64_t step, double time, double probe_height,

@@ -27,15 +27,12 @@
 
 namespace voidwave::dem {
 namespace fs = std::filesystem;
-using detail::contacts_header;
 using detail::contacts_row;
 using detail::coupling_in_scene_terms;
 using detail::coupling_json;
-using detail::energies_header;
 using detail::energies_row;
 using detail::existing_rows;
 using detail::field_rows;
-using detail::fluid_header;
 using detail::fluid_rows;
 using detail::fluid_vti;
 using detail::kMetaFormat;
@@ -412,9 +409,9 @@ SceneRun::Outputs SceneRun::open_outputs() {
 
   // Outputs of the run so far (a restart keeps those up to its checkpoint).
   const std::int64_t done = s.step() - start_;  // production steps already run
-  o.e_header = energies_header(preamble_);
-  o.c_header = contacts_header(preamble_);
-  o.fl_header = fluid_header(preamble_);
+  o.e_header = csv_header(preamble_, detail::kEnergiesHeader);
+  o.c_header = csv_header(preamble_, detail::kContactsHeader);
+  o.fl_header = csv_header(preamble_, detail::kFluidHeader);
   o.f_header = fields_csv_header(preamble_);
   o.p_header = probes_csv_header(preamble_);
   if (!production_here_) {

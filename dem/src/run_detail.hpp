@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "voidwave/dem/coupling.hpp"
+#include "voidwave/dem/output.hpp"
 #include "voidwave/dem/run.hpp"
 #include "voidwave/dem/scene.hpp"
 #include "voidwave/dem/system.hpp"
@@ -59,9 +60,28 @@ class Schedule {
 // --- the run directory's files (run_outputs.cpp) -------------------------------------------
 
 // CSV headers: the preamble as comment lines, then what the rows hold, units, columns.
-std::string energies_header(const std::string& preamble);
-std::string contacts_header(const std::string& preamble);
-std::string fluid_header(const std::string& preamble);
+// The headers (csv_header, output.hpp) of energies.csv, contacts.csv and fluid.csv.
+inline constexpr CsvHeaderText kEnergiesHeader{
+    "energies of the bed: one row every dem.statistics_interval after the settle phase",
+    "step -; time, piston_time s (piston_time = t - t_on, the piston phase time); energies J "
+    "(gravitational: m g z, zero at z = 0); piston_position m; piston_velocity m/s",
+    "step,time,piston_time,translational,rotational,gravitational,normal_elastic,"
+    "tangential_elastic,total,piston_position,piston_velocity"};
+inline constexpr CsvHeaderText kContactsHeader{
+    "contact statistics: one row every dem.statistics_interval after the settle phase",
+    "step -; time, piston_time s; contacts - (pairs; wall columns count particles touching the "
+    "wall); coordination - (2 pairs / N, and with wall contacts); overlaps m; base_force N "
+    "(normal force of the piston on the bed); bed_top m (max z + d/2)",
+    "step,time,piston_time,particle_contacts,left_wall_contacts,right_wall_contacts,"
+    "base_contacts,coordination,coordination_with_walls,max_overlap,mean_overlap,base_force,"
+    "bed_top"};
+inline constexpr CsvHeaderText kFluidHeader{
+    "CFD-DEM fluid (dem/coupling.hpp): row means over the channel width of the fluid grid's "
+    "cells, every dem.field_interval after the piston start",
+    "step -; time s since the piston started; height m (cell centre, lab frame); voidage -; "
+    "fluid_velocity m/s (vertical, interstitial); pressure Pa (outlet = 0, hydrostatic "
+    "included)",
+    "step,time,height,voidage,fluid_velocity,pressure"};
 // One row of energies.csv / contacts.csv at the bed's step (`start`: the piston start S).
 std::string energies_row(const DemSystem& s, std::int64_t start);
 std::string contacts_row(const DemSystem& s, std::int64_t start);

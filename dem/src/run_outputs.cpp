@@ -18,28 +18,6 @@
 
 namespace voidwave::dem::detail {
 
-std::string energies_header(const std::string& preamble) {
-  return commented(preamble) +
-         "# energies of the bed: one row every dem.statistics_interval after the settle phase\n"
-         "# units: step -; time, piston_time s (piston_time = t - t_on, the piston phase time); "
-         "energies J (gravitational: m g z, zero at z = 0); piston_position m; piston_velocity "
-         "m/s\n"
-         "step,time,piston_time,translational,rotational,gravitational,normal_elastic,"
-         "tangential_elastic,total,piston_position,piston_velocity\n";
-}
-
-std::string contacts_header(const std::string& preamble) {
-  return commented(preamble) +
-         "# contact statistics: one row every dem.statistics_interval after the settle phase\n"
-         "# units: step -; time, piston_time s; contacts - (pairs; wall columns count "
-         "particles touching the wall); coordination - (2 pairs / N, and with wall contacts); "
-         "overlaps m; base_force N (normal force of the piston on the bed); bed_top m "
-         "(max z + d/2)\n"
-         "step,time,piston_time,particle_contacts,left_wall_contacts,right_wall_contacts,"
-         "base_contacts,coordination,coordination_with_walls,max_overlap,mean_overlap,"
-         "base_force,bed_top\n";
-}
-
 void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start,
                 std::vector<std::string>& fields, std::vector<std::string>& probes) {
   const ParticleSet p = s.particles();
@@ -70,16 +48,6 @@ void field_rows(const DemSystem& s, const DemScene& scene, std::int64_t start,
     probes.push_back(
         probes_csv_row(s.step(), t, h, phi_out(b.solid_fraction), b.particle_velocity));
   }
-}
-
-std::string fluid_header(const std::string& preamble) {
-  return commented(preamble) +
-         "# CFD-DEM fluid (dem/coupling.hpp): row means over the channel width of the fluid "
-         "grid's cells, every dem.field_interval after the piston start\n"
-         "# units: step -; time s since the piston started; height m (cell centre, lab frame); "
-         "voidage -; fluid_velocity m/s (vertical, interstitial); pressure Pa (outlet = 0, "
-         "hydrostatic included)\n"
-         "step,time,height,voidage,fluid_velocity,pressure\n";
 }
 
 void fluid_rows(const DemSystem& s, const CfdDemCoupling& c, std::int64_t start,

@@ -5,26 +5,11 @@
 
 namespace voidwave::dem {
 
-nlohmann::json contact_constants_json(const ContactConstants& k) {
-  return {{"normal_stiffness", k.normal_stiffness},
-          {"tangential_stiffness", k.tangential_stiffness},
-          {"damping_ratio", k.damping_ratio},
-          {"normal_damping_particle", k.normal_damping_particle},
-          {"normal_damping_wall", k.normal_damping_wall},
-          {"tangential_damping_particle", k.tangential_damping_particle},
-          {"tangential_damping_wall", k.tangential_damping_wall},
-          {"collision_time_particle", k.collision_time_particle},
-          {"collision_time_wall", k.collision_time_wall},
-          {"time_step", k.time_step},
-          {"steps_per_collision", k.steps_per_collision},
-          {"warnings", k.warnings}};
-}
-
 nlohmann::json run_summary_json(const DemScene& ds, const ContactConstants& k, const RunReport& r,
                                 const std::filesystem::path& dir) {
   const double t_end = static_cast<double>(r.end_step) * k.time_step;
   nlohmann::json j{{"status", "done"},
-                   {"derived", contact_constants_json(k)},
+                   {"derived", nlohmann::json(k)},
                    {"particles", r.particles},
                    {"settle",
                     {{"enabled", ds.settle},

@@ -78,12 +78,8 @@ DemSystem::DemSystem(const DemParameters& params, const ParticleSet& initial,
   vx_ = initial.velocity_x;
   vz_ = initial.velocity_z;
   spin_ = initial.spin;
-  fx_.assign(n, 0.0);
-  fz_.assign(n, 0.0);
-  torque_.assign(n, 0.0);
-  xi_left_.assign(n, 0.0);
-  xi_right_.assign(n, 0.0);
-  xi_piston_.assign(n, 0.0);
+  for (auto* zeroed : {&fx_, &fz_, &torque_, &xi_left_, &xi_right_, &xi_piston_})
+    zeroed->assign(n, 0.0);
   piston_ = params_.piston;
   piston_on_time_ = 0.0;
   validate_initial_state();

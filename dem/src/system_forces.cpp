@@ -19,6 +19,12 @@ namespace {
 
 using detail::kSlotStride;
 
+// The force kernels' unaliased views of the arrays they read and write (__restrict: no two
+// views overlap, so the compiler may keep values in registers across the stores).
+using Read = const double* __restrict;
+using Write = double* __restrict;
+using Indices = const std::int32_t* __restrict;
+
 struct Range {
   std::size_t begin, end;
 };
@@ -83,20 +89,13 @@ void DemSystem::pair_pass(std::size_t begin, std::size_t end) {
       constants_.normal_stiffness,          constants_.normal_damping_particle,
       constants_.tangential_stiffness,      constants_.tangential_damping_particle,
       params_.contact.friction_coefficient, params_.contact.cohesion};
-  const double* __restrict x = x_.data();
-  const double* __restrict z = z_.data();
-  const double* __restrict vx = vx_.data();
-  const double* __restrict vz = vz_.data();
-  const double* __restrict w = spin_.data();
-  const std::int32_t* __restrict row = row_begin_.data();
-  const std::int32_t* __restrict partner = partner_.data();
-  double* __restrict xi = xi_pair_.data();
-  double* __restrict rx = reaction_x_.data();
-  double* __restrict rz = reaction_z_.data();
-  double* __restrict rt = reaction_torque_.data();
-  double* __restrict row_fx = row_fx_.data();
-  double* __restrict row_fz = row_fz_.data();
-  double* __restrict row_t = row_torque_.data();
+  // By role: the state, the neighbour list (CSR rows), the pairs' tangential springs, each
+  // pair's reaction on its partner and each row's sum on i (written).
+  Read x = x_.data(), z = z_.data(), vx = vx_.data(), vz = vz_.data(), w = spin_.data();
+  Indices row = row_begin_.data(), partner = partner_.data();
+  Write xi = xi_pair_.data();
+  Write rx = reaction_x_.data(), rz = reaction_z_.data(), rt = reaction_torque_.data();
+  Write row_fx = row_fx_.data(), row_fz = row_fz_.data(), row_t = row_torque_.data();
 
   for (std::size_t i = begin; i < end; ++i) {
     const double xi_x = x[i], xi_z = z[i], vxi = vx[i], vzi = vz[i];
@@ -161,25 +160,15 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double piston_z, 
     piston_z = 0.0;
     piston_vz = 0.0;
   }
-  const double* __restrict x = x_.data();
-  const double* __restrict z = z_.data();
-  double* __restrict vx = vx_.data();
-  double* __restrict vz = vz_.data();
-  double* __restrict w = spin_.data();
-  const std::int32_t* __restrict in_begin = in_begin_.data();
-  const std::int32_t* __restrict in_pair = in_pair_.data();
-  const double* __restrict rx = reaction_x_.data();
-  const double* __restrict rz = reaction_z_.data();
-  const double* __restrict rt = reaction_torque_.data();
-  const double* __restrict row_fx = row_fx_.data();
-  const double* __restrict row_fz = row_fz_.data();
-  const double* __restrict row_t = row_torque_.data();
-  double* __restrict out_fx = fx_.data();
-  double* __restrict out_fz = fz_.data();
-  double* __restrict out_t = torque_.data();
-  double* __restrict xi_l = xi_left_.data();
-  double* __restrict xi_r = xi_right_.data();
-  double* __restrict xi_b = xi_piston_.data();
+  // By role: positions, velocities (kicked), the incoming lists (CSR by partner), the pair
+  // pass's output, the forces (written), the walls' and the piston's tangential springs.
+  Read x = x_.data(), z = z_.data();
+  Write vx = vx_.data(), vz = vz_.data(), w = spin_.data();
+  Indices in_begin = in_begin_.data(), in_pair = in_pair_.data();
+  Read rx = reaction_x_.data(), rz = reaction_z_.data(), rt = reaction_torque_.data();
+  Read row_fx = row_fx_.data(), row_fz = row_fz_.data(), row_t = row_torque_.data();
+  Write out_fx = fx_.data(), out_fz = fz_.data(), out_t = torque_.data();
+  Write xi_l = xi_left_.data(), xi_r = xi_right_.data(), xi_b = xi_piston_.data();
 
   for (std::size_t i = begin; i < end; ++i) {
     double fx = row_fx[i], fz = row_fz[i];

@@ -158,25 +158,21 @@ void DemSystem::rebuild_neighbour_list() {
     }
     row_begin_[i + 1] = static_cast<std::int32_t>(partner_.size());
   }
-  const std::size_t n_pairs = partner_.size();
-  xi_pair_.assign(n_pairs, 0.0);
-  reaction_x_.assign(n_pairs, 0.0);
-  reaction_z_.assign(n_pairs, 0.0);
-  reaction_torque_.assign(n_pairs, 0.0);
-  row_fx_.assign(n, 0.0);
-  row_fz_.assign(n, 0.0);
-  row_torque_.assign(n, 0.0);
+  xi_pair_.assign(partner_.size(), 0.0);
 
   // 4. Carry the tangential history over by particle ids.
   if (!history.hist.empty()) carry_history(history, n, row_begin_, partner_, id_, xi_pair_);
-  build_incoming_lists();
+  prepare_pair_buffers();
   x_ref_ = x_;
   z_ref_ = z_;
   ++rebuilds_;
 }
 
-void DemSystem::build_incoming_lists() {
-  const std::size_t n = size();
+void DemSystem::prepare_pair_buffers() {
+  const std::size_t n = size(), n_pairs = partner_.size();
+  for (auto* pair_buffer : {&reaction_x_, &reaction_z_, &reaction_torque_})
+    pair_buffer->assign(n_pairs, 0.0);
+  for (auto* row_buffer : {&row_fx_, &row_fz_, &row_torque_}) row_buffer->assign(n, 0.0);
   in_begin_.assign(n + 1, 0);
   for (const auto j : partner_) ++in_begin_[static_cast<std::size_t>(j) + 1];
   for (std::size_t j = 0; j < n; ++j) in_begin_[j + 1] += in_begin_[j];

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/properties.hpp"
 #include "voidwave/fitting/fit.hpp"
 
 namespace voidwave::fitting {
@@ -34,8 +35,8 @@ RunDirectory RunDirectory::read(const std::filesystem::path& path) {
 
 void require_same_suspension(const std::vector<RunDirectory>& runs) {
   if (runs.empty()) throw InputError("fit: no run directories given");
-  for (const char* key :
-       {"particles.diameter", "particles.density", "fluid.density", "fluid.viscosity"}) {
+  for (const auto& field : kSuspensionFields) {
+    const char* key = field.key;
     for (const RunDirectory& r : runs) {
       if (r.scene.has(key) != runs.front().scene.has(key))
         throw InputError(

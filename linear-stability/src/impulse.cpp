@@ -1,7 +1,5 @@
 #include "voidwave/stability/impulse.hpp"
 
-#include <fftw3.h>
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -11,6 +9,7 @@
 #include <string>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/fftw.hpp"
 
 namespace voidwave::stability {
 
@@ -171,25 +170,16 @@ double ImpulseSnapshot::envelope_max() const {
   return *std::max_element(envelope.begin(), envelope.end());
 }
 
-// RAII complex FFTW plans of fixed size (forward and backward share the buffer).
+// Complex FFTW plans of fixed size (forward and backward share the buffer).
 struct ImpulseResponse::Fft {
   explicit Fft(int n)
-      : n(n),
-        data(fftw_alloc_complex(n)),
-        forward(fftw_plan_dft_1d(n, data, data, FFTW_FORWARD, FFTW_ESTIMATE)),
-        backward(fftw_plan_dft_1d(n, data, data, FFTW_BACKWARD, FFTW_ESTIMATE)) {
+      : data(fftw_alloc_complex(n)),
+        forward(fftw_plan_dft_1d(n, data.get(), data.get(), FFTW_FORWARD, FFTW_ESTIMATE)),
+        backward(fftw_plan_dft_1d(n, data.get(), data.get(), FFTW_BACKWARD, FFTW_ESTIMATE)) {
     if (!data || !forward || !backward) throw NumericalError("FFTW: plan creation failed");
   }
-  ~Fft() {
-    fftw_destroy_plan(forward);
-    fftw_destroy_plan(backward);
-    fftw_free(data);
-  }
-  Fft(const Fft&) = delete;
-  Fft& operator=(const Fft&) = delete;
-  int n;
-  fftw_complex* data;
-  fftw_plan forward, backward;
+  FftwBuffer<fftw_complex> data;
+  FftwPlan forward, backward;  // after the buffer: destroyed before it
 };
 
 ImpulseResponse::ImpulseResponse(const LocalDispersion& d, const ImpulseGrid& grid) : grid_(grid) {
@@ -204,7 +194,7 @@ ImpulseResponse::ImpulseResponse(const LocalDispersion& d, const ImpulseGrid& gr
     fft_->data[j][0] = grid_.pulse_amplitude * std::exp(-0.5 * x * x / (sigma * sigma));
     fft_->data[j][1] = 0.0;
   }
-  fftw_execute(fft_->forward);
+  fftw_execute(fft_->forward.get());
   const int half = n / 2;
   lambda1_.resize(half), lambda2_.resize(half), c1_.resize(half), c2_.resize(half);
   for (int j = 0; j < half; ++j) {
@@ -241,7 +231,7 @@ ImpulseSnapshot ImpulseResponse::at(double t) const {
         2.0 * (c1_[j] * std::exp(lambda1_[j] * t) + c2_[j] * std::exp(lambda2_[j] * t));
     fft_->data[j][0] = x.real(), fft_->data[j][1] = x.imag();
   }
-  fftw_execute(fft_->backward);
+  fftw_execute(fft_->backward.get());
   const complex mean = c1_[0] * std::exp(lambda1_[0] * t) + c2_[0] * std::exp(lambda2_[0] * t);
   ImpulseSnapshot s{t, std::vector<double>(n), std::vector<double>(n)};
   for (int j = 0; j < n; ++j) {

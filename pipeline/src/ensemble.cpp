@@ -10,6 +10,7 @@
 #include "voidwave/common/analysis.hpp"
 #include "voidwave/common/format.hpp"
 #include "voidwave/common/io.hpp"
+#include "voidwave/common/spectra.hpp"
 
 namespace voidwave::pipeline {
 
@@ -77,10 +78,11 @@ Profile read_profile(const fs::path& csv, const std::string& amplitude_column,
 }
 
 namespace {
+// Each phase within pi of the one below it (common/spectra.hpp), from its own value.
 void unwrap(std::vector<double>& phase) {
   for (std::size_t i = 1; i < phase.size(); ++i) {
-    while (phase[i] - phase[i - 1] > std::numbers::pi) phase[i] -= 2.0 * std::numbers::pi;
-    while (phase[i] - phase[i - 1] < -std::numbers::pi) phase[i] += 2.0 * std::numbers::pi;
+    double turns = 0.0;
+    phase[i] = unwrap_angle(phase[i], phase[i - 1], turns);
   }
 }
 }  // namespace

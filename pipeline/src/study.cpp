@@ -345,6 +345,13 @@ void fit_phase(Study& s, Steps& steps, std::ostream& err) {
 
 // --- phase 4: the models with the fitted closures ---------------------------------------------
 
+// `voidwave COMMAND... SCENE --closures FILE`: a model of the study scene with FIT's closures.
+std::vector<std::string> with_closures(std::vector<std::string> command, const Study& s,
+                                       const FitSummary& fit) {
+  command.insert(command.end(), {s.scene_file.string(), "--closures", fit.closures.file.string()});
+  return command;
+}
+
 // A twofluid run of case K with FIT's closures, analysed like the DEM. False (and the
 // failure recorded) when the model cannot be run with these closures.
 bool run_twofluid(Study& s, Steps& steps, const FitSummary& fit, const Case& k, Wave& w,
@@ -360,8 +367,7 @@ bool run_twofluid(Study& s, Steps& steps, const FitSummary& fit, const Case& k, 
       "twofluid (" + fit.method + " closures) U=" + tag(k.velocity) + " f=" + tag(k.frequency);
   run_dir = s.root / "twofluid" /
             (fit.method + "-U" + tag(k.velocity) + "-f" + tag(k.frequency) + "-" + hash);
-  std::vector<std::string> args = with_sets(
-      {"twofluid", s.scene_file.string(), "--closures", fit.closures.file.string()}, sets);
+  std::vector<std::string> args = with_sets(with_closures({"twofluid"}, s, fit), sets);
   args.insert(args.end(), {"--out", run_dir.string(), "--json"});
   StepOutcome o = steps.run({label, run_dir, hash, args});
   if (o.code == kExitInterrupted) require_done(o, label, run_dir);
@@ -377,11 +383,9 @@ bool run_twofluid(Study& s, Steps& steps, const FitSummary& fit, const Case& k, 
 
 // Local stability (PHYSICS.md §6) at U for all frequencies: k+ per frequency, classification.
 bool run_local(Study& s, Steps& steps, const FitSummary& fit, double u, json& result) {
-  std::vector<std::string> args{"stability",     s.scene_file.string(),
-                                "--closures",    fit.closures.file.string(),
-                                "--set",         "fluid.superficial_velocity=" + tag(u),
-                                "--frequencies", s.freq_list,
-                                "--json"};
+  std::vector<std::string> args = with_closures({"stability"}, s, fit);
+  args.insert(args.end(), {"--set", "fluid.superficial_velocity=" + tag(u), "--frequencies",
+                           s.freq_list, "--json"});
   const std::string key =
       fnv1a_hex(key_of(args, s.root) + s.scene.hash());  // with the fit's key (its directory)
   const fs::path dir = s.root / "stability" / (fit.method + "-U" + tag(u) + "-" + key);
@@ -410,20 +414,9 @@ void run_global(Study& s, Steps& steps) {
         fnv1a_hex("global" + tag(u) + s.freq_list +
                   primary.closures.file.parent_path().filename().string() + s.scene.hash());
     const fs::path dir = s.root / "global" / (primary.method + "-U" + tag(u) + "-" + key);
-    const std::vector<std::string> args{"stability",
-                                        "global",
-                                        s.scene_file.string(),
-                                        "--closures",
-                                        primary.closures.file.string(),
-                                        "--set",
-                                        "fluid.superficial_velocity=" + tag(u),
-                                        "--frequencies",
-                                        s.freq_list,
-                                        "--modes",
-                                        "0",
-                                        "--out",
-                                        dir.string(),
-                                        "--json"};
+    std::vector<std::string> args = with_closures({"stability", "global"}, s, primary);
+    args.insert(args.end(), {"--set", "fluid.superficial_velocity=" + tag(u), "--frequencies",
+                             s.freq_list, "--modes", "0", "--out", dir.string(), "--json"});
     const std::string label = "stability global (" + primary.method + " closures) U=" + tag(u);
     const StepOutcome o = steps.run({label, dir, key, args});
     if (o.code == kExitInterrupted) require_done(o, label, dir);
@@ -508,15 +501,8 @@ void map_phase(Study& s, Steps& steps) {
   // The DEM cases go on the map when its axes are U and f.
   s.map_has_cases = s.xaxis.rfind("fluid.superficial_velocity=", 0) == 0 &&
                     s.yaxis.rfind("base.frequency=", 0) == 0;
-  const std::vector<std::string> args0{"stability",
-                                       "map",
-                                       s.scene_file.string(),
-                                       "--closures",
-                                       primary.closures.file.string(),
-                                       "--x",
-                                       s.xaxis,
-                                       "--y",
-                                       s.yaxis};
+  std::vector<std::string> args0 = with_closures({"stability", "map"}, s, primary);
+  args0.insert(args0.end(), {"--x", s.xaxis, "--y", s.yaxis});
   const std::string key = fnv1a_hex(key_of(args0, s.root) + s.scene.hash());
   const fs::path dir = s.root / "map" / (primary.method + "-" + key);
   std::vector<std::string> args = args0;

@@ -23,12 +23,9 @@
 # usage: results/cfd-dem-homogeneity/run.sh [-P jobs]   (needs build/apps/voidwave; ~4 min a run, 8 for width-4cm)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scene="$here/../../scenes/seed-dem-u030-still.toml"
-out="$here/out"
 usage="[-P jobs]"
-. "$here/../lib/options.sh"
-results_options "$@"
+. "$here/../lib/options.sh" "$@"
 [ $smoke = 0 ] || results_usage
 mkdir -p "$out"
 cat > "$out/cases.txt" <<CASES

@@ -17,12 +17,9 @@
 # usage: results/cfd-dem-sensitivity/run.sh [--smoke] [-P jobs]   (needs build/apps/voidwave)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scene="$here/../../scenes/seed-dem-u030-vibrated.toml"
-out="$here/out"
 usage="[--smoke] [-P jobs]"
-. "$here/../lib/options.sh"
-results_options "$@"
+. "$here/../lib/options.sh" "$@"
 duration=5
 [ $smoke = 1 ] && duration=0.5
 mkdir -p "$out"

@@ -1,7 +1,10 @@
-# Sourced by the results/ run scripts that take [--smoke] [-P jobs].
-# results_options "$@": sets smoke (1 with --smoke, else 0) and jobs (-P N: runs at a time,
-# default 1); anything else is results_usage. results_usage: prints "usage: SCRIPT $usage"
-# (the script sets `usage` before) and exits 2.
+# Sourced by the results/ run scripts that take [--smoke] [-P jobs], with the script's
+# arguments: `. "$here/../lib/options.sh" "$@"` (the script sets `here`, its own folder, and
+# `usage` before). Sets bin (the voidwave binary: VOIDWAVE_BIN or the build tree's), out
+# ($here/out), smoke (1 with --smoke, else 0) and jobs (-P N: runs at a time, default 1);
+# anything else is results_usage: prints "usage: SCRIPT $usage" and exits 2.
+bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
+out="$here/out"
 results_usage() {
   echo "usage: $0 $usage" >&2
   exit 2
@@ -16,3 +19,4 @@ results_options() {
     esac
   done
 }
+results_options "$@"

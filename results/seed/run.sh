@@ -21,11 +21,9 @@
 #          PNGs there too (the committed PNGs are the full study's)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-bin="${VOIDWAVE_BIN:-$here/../../build/apps/voidwave}"
 scenes="$here/../../scenes"
 usage="[--smoke] [-P jobs]"
-. "$here/../lib/options.sh"
-results_options "$@"
+. "$here/../lib/options.sh" "$@"
 if [ $smoke = 1 ]; then
   out="$here/out/smoke" figs="$here/out/smoke" probe=0.010 discard=0.25 window_z=0.008
   sets=(--set particles.count=300 --set dem.container_height=0.06 --set dem.settle_max_time=0.5

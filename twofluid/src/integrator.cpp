@@ -274,6 +274,90 @@ void add_sensitivities(Impl& s, const SensitivityProblem& p) {
 }
 }  // namespace
 
+namespace {
+
+// The options the three SUNDIALS steppers share, set through each package's own functions
+// (nullptr: the package has no such option).
+struct Stepper {
+  const char* name;  // the functions' prefix, for the error messages
+  int (*tolerances)(void*, sunrealtype, sunrealtype);
+  int (*user_data)(void*, void*);
+  int (*max_steps)(void*, long int);
+  int (*min_step)(void*, sunrealtype);
+  int (*constraints)(void*, N_Vector);
+  int (*max_constraint_fails)(void*, int);
+  int (*order)(void*, int);
+  int (*fixed_step)(void*, sunrealtype);
+  // The implicit steppers' (CVODE, ARKStep's implicit part).
+  int (*linear_solver)(void*, SUNLinearSolver, SUNMatrix);
+  int (*jacobian)(void*, CVLsJacFn);
+  int (*max_error_test_fails)(void*, int);
+};
+constexpr Stepper kCvode{
+    "CVode",         CVodeSStolerances,    CVodeSetUserData, CVodeSetMaxNumSteps,
+    CVodeSetMinStep, CVodeSetConstraints,  nullptr,          nullptr,
+    nullptr,         CVodeSetLinearSolver, CVodeSetJacFn,    CVodeSetMaxErrTestFails};
+constexpr Stepper kArkStep{"ARKStep",
+                           ARKStepSStolerances,
+                           ARKStepSetUserData,
+                           ARKStepSetMaxNumSteps,
+                           ARKStepSetMinStep,
+                           ARKStepSetConstraints,
+                           ARKStepSetMaxNumConstrFails,
+                           ARKStepSetOrder,
+                           ARKStepSetFixedStep,
+                           ARKStepSetLinearSolver,
+                           ARKStepSetJacFn,
+                           ARKStepSetMaxErrTestFails};
+constexpr Stepper kErkStep{"ERKStep",
+                           ERKStepSStolerances,
+                           ERKStepSetUserData,
+                           ERKStepSetMaxNumSteps,
+                           ERKStepSetMinStep,
+                           ERKStepSetConstraints,
+                           ERKStepSetMaxNumConstrFails,
+                           ERKStepSetOrder,
+                           ERKStepSetFixedStep,
+                           nullptr,
+                           nullptr,
+                           nullptr};
+
+void configure(Impl& s, const Stepper& api, const IntegratorOptions& o, CVLsJacFn jacobian) {
+  const auto set = [&](int flag, const char* option) {
+    s.check(flag, (std::string(api.name) + option).c_str());
+  };
+  set(api.tolerances(s.mem, o.relative_tolerance, o.absolute_tolerance), "SStolerances");
+  set(api.user_data(s.mem, &s), "SetUserData");
+  if (api.linear_solver) {
+    set(api.linear_solver(s.mem, s.ls, s.jac), "SetLinearSolver");
+    set(api.jacobian(s.mem, jacobian), "SetJacFn");
+    // Above a piston bed the viscous diffusivity mu_p / (rho_p (phi + dilute_floor)) reaches
+    // ~400 m^2/s (seed closures, floor 1e-6): the implicit stages damp it, but the error
+    // estimate does not, and a step may need more than SUNDIALS' default 7 error-test
+    // failures to shrink to what it accepts (arkode-imex: the seed bed stopped at t = 0.09 s
+    // with flag -3; cvode-bdf: the muscl piston bed of
+    // AcceptedScene.CvodeRecoversFromTheFreeboardsErrorTestFailures at t = 0.31 s, the seed
+    // DEM scene with its response closures at 0.16 s; issue 19). 50 lets it recover (ARK-IMEX
+    // then runs the seed bed at ~10x the cost of cvode-bdf: 8707 steps against 857 over
+    // 0.5 s, 256 cells). Only a step that would have failed reaches the limit: other runs are
+    // unchanged bit for bit.
+    set(api.max_error_test_fails(s.mem, 50), "SetMaxErrTestFails");
+  }
+  set(api.max_steps(s.mem, o.max_steps), "SetMaxNumSteps");
+  if (api.order && o.arkode_order > 0) set(api.order(s.mem, o.arkode_order), "SetOrder");
+  if (api.fixed_step && o.fixed_step > 0.0) {
+    // A fixed step cannot be redone smaller: SUNDIALS refuses constraints with it.
+    set(api.fixed_step(s.mem, o.fixed_step), "SetFixedStep");
+    return;
+  }
+  set(api.min_step(s.mem, o.min_step), "SetMinStep");
+  set(api.constraints(s.mem, s.constraints), "SetConstraints");
+  if (api.max_constraint_fails)
+    set(api.max_constraint_fails(s.mem, kMaxConstraintFails), "SetMaxNumConstrFails");
+}
+
+}  // namespace
+
 ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vector<double>& y0,
                                    double t0, const IntegratorOptions& o,
                                    const SensitivityProblem* sens)
@@ -317,50 +401,16 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
       s.mem = CVodeCreate(CV_BDF, s.ctx);
       if (!s.mem) throw NumericalError("CVodeCreate failed");
       s.check(CVodeInit(s.mem, rhs_all, t0, s.y), "CVodeInit");
-      s.check(CVodeSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance),
-              "CVodeSStolerances");
-      s.check(CVodeSetUserData(s.mem, &s), "CVodeSetUserData");
-      s.check(CVodeSetLinearSolver(s.mem, s.ls, s.jac), "CVodeSetLinearSolver");
-      s.check(CVodeSetJacFn(s.mem, jac_all), "CVodeSetJacFn");
-      s.check(CVodeSetMaxNumSteps(s.mem, o.max_steps), "CVodeSetMaxNumSteps");
-      // The same freeboard stiffness as for arkode-imex below: a step can need more than the
-      // default 7 error-test failures before its size is one CVODE accepts (the muscl piston
-      // bed of AcceptedScene.CvodeRecoversFromTheFreeboardsErrorTestFailures stopped at
-      // t = 0.31 s, the seed DEM scene with its response closures at 0.16 s; issue 19). Only a
-      // step that would have failed reaches the limit: other runs are unchanged bit for bit.
-      s.check(CVodeSetMaxErrTestFails(s.mem, 50), "CVodeSetMaxErrTestFails");
-      s.check(CVodeSetMinStep(s.mem, o.min_step), "CVodeSetMinStep");
-      s.check(CVodeSetConstraints(s.mem, s.constraints), "CVodeSetConstraints");
+      configure(s, kCvode, o, jac_all);
       if (sens) add_sensitivities(s, *sens);
       break;
     case TimeMethod::arkode_imex:
       s.mem = ARKStepCreate(rhs_transport, rhs_relaxation, t0, s.y, s.ctx);
       if (!s.mem) throw NumericalError("ARKStepCreate failed");
-      s.check(ARKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance),
-              "ARKStepSStolerances");
-      s.check(ARKStepSetUserData(s.mem, &s), "ARKStepSetUserData");
-      s.check(ARKStepSetLinearSolver(s.mem, s.ls, s.jac), "ARKStepSetLinearSolver");
-      s.check(ARKStepSetJacFn(s.mem, jac_relaxation), "ARKStepSetJacFn");
-      s.check(ARKStepSetMaxNumSteps(s.mem, o.max_steps), "ARKStepSetMaxNumSteps");
-      if (o.fixed_step <= 0.0) s.check(ARKStepSetMinStep(s.mem, o.min_step), "ARKStepSetMinStep");
-      if (o.arkode_order > 0) s.check(ARKStepSetOrder(s.mem, o.arkode_order), "ARKStepSetOrder");
-      // Above a piston bed the viscous diffusivity mu_p / (rho_p (phi + dilute_floor)) reaches
-      // ~400 m^2/s (seed closures, floor 1e-6): the implicit stages damp it, but the embedded
-      // error estimate of the ARK pair does not, and a step may need more than SUNDIALS'
-      // default 7 error-test failures to shrink to what it accepts (the seed bed stopped at
-      // t = 0.09 s with flag -3; issue 19). 50 lets it recover; it then runs the seed bed at
-      // ~10x the cost of cvode-bdf (8707 steps against 857 over 0.5 s, 256 cells).
-      s.check(ARKStepSetMaxErrTestFails(s.mem, 50), "ARKStepSetMaxErrTestFails");
-      // (A fixed step cannot be redone smaller: SUNDIALS refuses constraints with it.)
-      if (o.fixed_step <= 0.0) {
-        s.check(ARKStepSetConstraints(s.mem, s.constraints), "ARKStepSetConstraints");
-        s.check(ARKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails),
-                "ARKStepSetMaxNumConstrFails");
-      }
+      configure(s, kArkStep, o, jac_relaxation);
       if (o.fixed_step > 0.0) {
         // No step-size adaptivity to fall back on: solve each stage to convergence with a
         // fresh Jacobian.
-        s.check(ARKStepSetFixedStep(s.mem, o.fixed_step), "ARKStepSetFixedStep");
         s.check(ARKStepSetMaxNonlinIters(s.mem, 20), "ARKStepSetMaxNonlinIters");
         s.check(ARKStepSetLSetupFrequency(s.mem, 1), "ARKStepSetLSetupFrequency");
       }
@@ -368,19 +418,7 @@ ColumnIntegrator::ColumnIntegrator(const TwoFluidColumn& column, const std::vect
     case TimeMethod::arkode_erk:
       s.mem = ERKStepCreate(rhs_all, t0, s.y, s.ctx);
       if (!s.mem) throw NumericalError("ERKStepCreate failed");
-      s.check(ERKStepSStolerances(s.mem, o.relative_tolerance, o.absolute_tolerance),
-              "ERKStepSStolerances");
-      s.check(ERKStepSetUserData(s.mem, &s), "ERKStepSetUserData");
-      s.check(ERKStepSetMaxNumSteps(s.mem, o.max_steps), "ERKStepSetMaxNumSteps");
-      if (o.fixed_step <= 0.0) s.check(ERKStepSetMinStep(s.mem, o.min_step), "ERKStepSetMinStep");
-      if (o.arkode_order > 0) s.check(ERKStepSetOrder(s.mem, o.arkode_order), "ERKStepSetOrder");
-      if (o.fixed_step > 0.0)
-        s.check(ERKStepSetFixedStep(s.mem, o.fixed_step), "ERKStepSetFixedStep");
-      else {
-        s.check(ERKStepSetConstraints(s.mem, s.constraints), "ERKStepSetConstraints");
-        s.check(ERKStepSetMaxNumConstrFails(s.mem, kMaxConstraintFails),
-                "ERKStepSetMaxNumConstrFails");
-      }
+      configure(s, kErkStep, o, nullptr);
       break;
   }
 }

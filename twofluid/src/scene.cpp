@@ -129,26 +129,24 @@ TwoFluidRun twofluid_run_from_scene(const Scene& scene) {
   r.checkpoint_interval = scene.number("twofluid.checkpoint_interval");
   // Outputs at k output_interval up to end_time, checkpoints at output times: both must
   // be whole multiples (to 1e-9 relative, decimal inputs such as 0.1 / 0.01 are inexact).
-  auto whole_multiple = [](double x, double unit) {
-    const double ratio = x / unit;
-    return std::round(ratio) >= 1.0 && std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio;
+  // InputError unless twofluid.KEY = x is n twofluid.output_interval, n >= 1.
+  const auto require_whole_multiple = [&](const char* key, double x, const char* why,
+                                          const char* allowed) {
+    const double ratio = x / r.output_interval;
+    if (std::round(ratio) >= 1.0 && std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio) return;
+    std::ostringstream m;
+    m << scene.source() << ": twofluid." << key << " = " << x
+      << " s is not a whole number of twofluid.output_interval = " << r.output_interval << " s ("
+      << why << "); allowed: " << allowed;
+    throw InputError(m.str());
   };
-  if (!whole_multiple(r.end_time, r.output_interval)) {
-    std::ostringstream m;
-    m << scene.source() << ": twofluid.end_time = " << r.end_time
-      << " s is not a whole number of twofluid.output_interval = " << r.output_interval
-      << " s (outputs are at multiples of the interval up to the end); allowed: end_time = n "
-         "output_interval, n >= 1";
-    throw InputError(m.str());
-  }
-  if (r.checkpoint_interval > 0.0 && !whole_multiple(r.checkpoint_interval, r.output_interval)) {
-    std::ostringstream m;
-    m << scene.source() << ": twofluid.checkpoint_interval = " << r.checkpoint_interval
-      << " s is not a whole number of twofluid.output_interval = " << r.output_interval
-      << " s (checkpoints are taken at output times); allowed: 0 (none) or n output_interval, n >= "
-         "1";
-    throw InputError(m.str());
-  }
+  require_whole_multiple("end_time", r.end_time,
+                         "outputs are at multiples of the interval up to the end",
+                         "end_time = n output_interval, n >= 1");
+  if (r.checkpoint_interval > 0.0)
+    require_whole_multiple("checkpoint_interval", r.checkpoint_interval,
+                           "checkpoints are taken at output times",
+                           "0 (none) or n output_interval, n >= 1");
   r.probe_heights = scene.numbers("twofluid.probe_heights");
   // A probe samples the column (lab frame) at every output. On a piston bed it must lie in
   // the column whatever the piston's position, [A, L - A] (outside, its rows would be NaN);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "voidwave/common/scene_field.hpp"
+
 namespace voidwave {
 
 class Scene;
@@ -22,6 +24,11 @@ struct PistonMotion {
     return -amplitude * omega() * omega() * std::sin(omega() * t);
   }
 };
+
+// Its scene keys ([base]).
+inline constexpr SceneField<PistonMotion> kPistonFields[] = {
+    {"base.amplitude", &PistonMotion::amplitude, "m"},
+    {"base.frequency", &PistonMotion::frequency, "Hz"}};
 
 // The scene's [base] (base.amplitude, base.frequency); a fixed base when it has none.
 PistonMotion piston_from_scene(const Scene& scene);

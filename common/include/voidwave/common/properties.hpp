@@ -2,6 +2,9 @@
 // Material properties of a suspension of identical spheres in a Newtonian liquid
 // (PHYSICS.md §1). SI units. Shared by every module.
 #include <numbers>
+#include <string>
+
+#include "voidwave/common/scene_field.hpp"
 
 namespace voidwave {
 
@@ -22,6 +25,16 @@ struct Suspension {
   }
   double particle_mass() const { return particle_density * particle_volume(); }  // [kg]
 };
+
+// Its scene keys ([particles] and [fluid]), in the order they are read and described.
+inline constexpr SceneField<Suspension> kSuspensionFields[] = {
+    {"particles.diameter", &Suspension::particle_diameter, "m"},
+    {"particles.density", &Suspension::particle_density, "kg/m^3"},
+    {"fluid.density", &Suspension::fluid_density, "kg/m^3"},
+    {"fluid.viscosity", &Suspension::fluid_viscosity, "Pa s"}};
+
+// "particles.diameter = 0.001 m, particles.density = 2500 kg/m^3, ..." to `digits` digits.
+std::string describe(const Suspension& s, int digits = 6);
 
 // The scene's [particles] and [fluid] (particles.diameter, particles.density, fluid.density,
 // fluid.viscosity), read once for every module. InputError naming the scene if it has no

@@ -4,6 +4,7 @@
 // in an RAII wrapper. SI units: signals in their own units, time in s, frequency in Hz.
 #include <complex>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace voidwave {
@@ -41,6 +42,11 @@ struct PhaseAverage {
 };
 PhaseAverage phase_average(const std::vector<double>& t, const std::vector<double>& signal,
                            double frequency, int bins, double t0 = 0.0);
+
+// Phase unwrapping, one angle at a time [rad]: angle + offset, moved by whole turns to within
+// pi of `previous` (none: the first angle), the turns added to `offset` (start at 0), which
+// carries them on to the next angle.
+double unwrap_angle(double angle, std::optional<double> previous, double& offset);
 
 // Travelling wave from the forcing harmonic versus height, X(z) ~ C exp(i k z): spatial
 // growth rate -Im k = d ln|X|/dz and wavenumber Re k = d arg X/dz by weighted least

@@ -31,6 +31,12 @@ std::string pvd_collection(const std::vector<std::pair<double, std::string>>& en
 
 // Each line of `preamble` as a "# " comment line (the CSV headers' preambles).
 std::string commented(const std::string& preamble);
+// A CSV file's header: the preamble commented, "# WHAT" (none when empty), "# units: UNITS"
+// and the column names.
+struct CsvHeaderText {
+  std::string_view what, units, columns;
+};
+std::string csv_header(const std::string& preamble, const CsvHeaderText& text);
 
 // `preamble` is written as comment lines first (e.g. scene hash, resolved parameters).
 std::string energies_csv_header(const std::string& preamble = "");

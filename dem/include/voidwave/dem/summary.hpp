@@ -10,7 +10,13 @@
 
 namespace voidwave::dem {
 
-nlohmann::json contact_constants_json(const ContactConstants& k);
+// nlohmann::json(k): the derived contact constants by their member names, in SI units.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ContactConstants, normal_stiffness, tangential_stiffness,
+                                   damping_ratio, normal_damping_particle, normal_damping_wall,
+                                   tangential_damping_particle, tangential_damping_wall,
+                                   collision_time_particle, collision_time_wall, time_step,
+                                   steps_per_collision, warnings)
+
 // status "done" (the caller marks an interrupted run), the derived constants, the settle, the
 // steps and times, the final energies and contacts, the output files in `dir`, and for
 // CFD-DEM the fluid grid, timers and momentum balance.

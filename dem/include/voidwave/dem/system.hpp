@@ -147,7 +147,9 @@ class DemSystem {
   void pair_pass(std::size_t begin, std::size_t end);
   void compute_initial_forces();
   void rebuild_neighbour_list();
-  void build_incoming_lists();
+  // After a neighbour list is built or read: its incoming lists (in_begin_, in_pair_) and the
+  // force passes' per-pair and per-row buffers, zeroed.
+  void prepare_pair_buffers();
   void check_health() const;
   void validate_initial_state() const;
   double piston_position_at(std::int64_t step) const;
