@@ -4,9 +4,12 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <ostream>
 
+#include "voidwave/common/error.hpp"
 #include "voidwave/common/format.hpp"
+#include "voidwave/common/interrupt.hpp"
 #include "voidwave/fitting/fit.hpp"
 
 namespace voidwave {
@@ -83,7 +86,15 @@ int run_fit_command(const FitCommand& c, std::ostream& out, std::ostream& err) {
   };
   o.response.solver.on_iteration = o.waveform.solver.on_iteration = o.stress.solver.on_iteration;
   err << "fit: method " << to_string(o.method) << ", " << c.runs.size() << " run(s)\n";
-  const fitting::FitResult r = fitting::fit_run_directories({c.runs.begin(), c.runs.end()}, o);
+  install_interrupt_handlers();
+  std::optional<fitting::FitResult> fitted;
+  try {
+    fitted = fitting::fit_run_directories({c.runs.begin(), c.runs.end()}, o);
+  } catch (const fitting::FitInterrupted& e) {
+    err << "fit: " << e.what() << "\n";
+    return kExitInterrupted;
+  }
+  const fitting::FitResult& r = *fitted;
   fitting::write_closures_file(c.out, r);
   if (c.print) {
     out << fitting::closures_toml(r);

@@ -17,6 +17,13 @@ const stability::LocalInputs& seed_inputs() {
   return in;
 }
 
+// The seed bed's dispersion relation, built outside the timed loops.
+stability::LocalDispersion seed_dispersion() {
+  const stability::LocalInputs& in = seed_inputs();
+  return stability::LocalDispersion(
+      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+}
+
 void BM_UniformBed(benchmark::State& st) {
   const stability::LocalInputs& in = seed_inputs();
   for (auto _ : st)
@@ -26,25 +33,19 @@ void BM_UniformBed(benchmark::State& st) {
 BENCHMARK(BM_UniformBed);
 
 void BM_Classify(benchmark::State& st) {
-  const stability::LocalInputs& in = seed_inputs();
-  const stability::LocalDispersion d(
-      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalDispersion d = seed_dispersion();
   for (auto _ : st) benchmark::DoNotOptimize(d.classify());
 }
 BENCHMARK(BM_Classify);
 
 void BM_DownstreamWavenumber(benchmark::State& st) {
-  const stability::LocalInputs& in = seed_inputs();
-  const stability::LocalDispersion d(
-      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalDispersion d = seed_dispersion();
   for (auto _ : st) benchmark::DoNotOptimize(d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0));
 }
 BENCHMARK(BM_DownstreamWavenumber);
 
 void BM_MaxTemporalGrowth(benchmark::State& st) {
-  const stability::LocalInputs& in = seed_inputs();
-  const stability::LocalDispersion d(
-      stability::uniform_bed(in.suspension, in.closures, in.superficial_velocity));
+  const stability::LocalDispersion d = seed_dispersion();
   for (auto _ : st) benchmark::DoNotOptimize(d.max_temporal_growth());
 }
 BENCHMARK(BM_MaxTemporalGrowth);

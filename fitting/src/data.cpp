@@ -94,6 +94,7 @@ twofluid::IntegratorOptions WaveformFitOptions::model_integrator() const {
                          : jacobian == ModelJacobian::sensitivities ? 1e-6
                                                                     : 1e-8;
   m.absolute_tolerance = 1e-3 * m.relative_tolerance;
+  m.stop_on_interrupt = true;  // a signal ends a model run within one step (FitInterrupted)
   return m;
 }
 

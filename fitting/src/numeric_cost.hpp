@@ -5,22 +5,50 @@
 // ~ step^2 relative, round-off ~ (solver tolerance)/step; at step 1e-3..1e-4 and solver
 // tolerances 1e-8..1e-9 both stay below 1e-5 of the derivative. A model that fails at a
 // trial point (no uniform state, the integrator gives up) makes Evaluate return false, so
-// that Ceres rejects the step and retries a shorter one (STYLE.md habit 4).
+// that Ceres rejects the step and retries a shorter one (STYLE.md habit 4); so does a trial
+// point with a parameter at or below zero (every family's parameters are positive): that is
+// how these fits keep them positive without Ceres bounds (solve_solver_cost); and every
+// evaluation after SIGINT or SIGTERM (solve() then throws FitInterrupted).
 #include <ceres/ceres.h>
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "solve.hpp"
+#include "voidwave/common/interrupt.hpp"
 
 namespace voidwave::fitting::detail {
 
 using ResidualModel = std::function<void(const std::vector<double>& p, double* residuals)>;
 
-class SolverResidual final : public ceres::CostFunction {
+inline bool all_positive(const std::vector<double>& p) {
+  return std::all_of(p.begin(), p.end(), [](double x) { return x > 0.0; });
+}
+
+// The trial points whose model run failed (not those refused for a non-positive parameter
+// or after a signal), for the fit's warning (solve_solver_cost).
+class ModelFailures {
+ public:
+  int failures() const { return failures_; }
+  const std::string& last_failure() const { return last_failure_; }
+
+ protected:
+  void record_failure(const std::exception& e) const {
+    if (interrupted()) return;
+    ++failures_;
+    last_failure_ = e.what();
+  }
+
+ private:
+  mutable int failures_ = 0;
+  mutable std::string last_failure_;
+};
+
+class SolverResidual final : public ceres::CostFunction, public ModelFailures {
  public:
   // threads > 1: the 2n perturbed model runs of a Jacobian go side by side (OpenMP), for a
   // model that is safe to call concurrently (the waveform fit's time integrations).
@@ -36,6 +64,7 @@ class SolverResidual final : public ceres::CostFunction {
     const int n = static_cast<int>(parameter_block_sizes().size()), m = num_residuals();
     std::vector<double> p(n);
     for (int i = 0; i < n; ++i) p[i] = parameters[i][0];
+    if (!all_positive(p) || interrupted()) return false;
     try {
       model_(p, residuals);
       if (!jacobians) return true;
@@ -64,7 +93,8 @@ class SolverResidual final : public ceres::CostFunction {
           jacobians[j][i] = (shifted[2 * j][i] - shifted[2 * j + 1][i]) / (2.0 * h);
       }
       return true;
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
+      record_failure(e);
       return false;
     }
   }
@@ -86,7 +116,7 @@ using TangentModel =
 // evaluation computes both and the last is kept: an accepted step's Jacobian (and the
 // covariance's, at the end) is then free, and every cost Ceres compares comes from the same
 // kind of run (a run with sensitivities may take other steps than a plain one).
-class TangentResidual final : public ceres::CostFunction {
+class TangentResidual final : public ceres::CostFunction, public ModelFailures {
  public:
   TangentResidual(int parameters, int residuals, TangentModel model) : model_(std::move(model)) {
     for (int i = 0; i < parameters; ++i) mutable_parameter_block_sizes()->push_back(1);
@@ -99,6 +129,7 @@ class TangentResidual final : public ceres::CostFunction {
                       m = static_cast<std::size_t>(num_residuals());
     std::vector<double> p(n);
     for (std::size_t i = 0; i < n; ++i) p[i] = parameters[i][0];
+    if (!all_positive(p) || interrupted()) return false;
     try {
       if (p != cached_p_) {
         cached_p_.clear();
@@ -114,7 +145,8 @@ class TangentResidual final : public ceres::CostFunction {
         if (jacobians[j])
           std::copy(cached_jacobian_[j].begin(), cached_jacobian_[j].end(), jacobians[j]);
       return true;
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
+      record_failure(e);
       return false;
     }
   }
@@ -129,15 +161,34 @@ class TangentResidual final : public ceres::CostFunction {
 
 // The fits whose model is a solver (response, waveform): one residual block `cost` over
 // `values`, then solve_and_estimate (solve.hpp) with the covariance inflated by the misfit.
-// Returns the scaled residuals; `values` holds the fit.
-inline std::vector<double> solve_solver_cost(std::vector<double>& values, ceres::CostFunction* cost,
-                                             const SolverOptions& solver, FitResult& r) {
+// Returns the scaled residuals; `values` holds the fit. No Ceres bounds: on a bounded
+// problem Ceres runs a projected line search every iteration, up to 20 cost evaluations,
+// here whole model runs (the full study's waveform fit spent > 15 min in one, on points no
+// better than the iterate, issue 18), for a bound (1e-6 of the start) that never binds; the
+// cost functions refuse non-positive points instead, and a worse or failed trial step costs
+// one evaluation and shrinks the trust region.
+// A fit during which trial points failed in the model gets a warning: near the solution that
+// means the fit sits at the edge of the parameters the model can run (the full study's
+// waveform fit: the U = 0.018 m/s, 3 Hz bed jams at phi_max against the piston below a
+// contact scale, issue 18), where the cost need not have a minimum.
+template <class Cost>
+std::vector<double> solve_solver_cost(std::vector<double>& values, Cost* cost,
+                                      const SolverOptions& solver, FitResult& r) {
   ceres::Problem problem;
-  add_parameter_blocks(problem, values);
+  for (double& v : values) problem.AddParameterBlock(&v, 1);
   std::vector<double*> blocks;
   for (double& v : values) blocks.push_back(&v);
-  problem.AddResidualBlock(cost, nullptr, blocks);
-  return solve_and_estimate(problem, values, solver, true, r);
+  problem.AddResidualBlock(cost, nullptr, blocks);  // the problem owns it
+  std::vector<double> residuals = solve_and_estimate(problem, values, solver, true, r);
+  if (cost->failures() > 0)
+    r.warnings.push_back(
+        std::to_string(cost->failures()) +
+        " trial point(s) of the fit could not be run by the model (the last: " +
+        cost->last_failure() +
+        "); if they lie next to the solution, the fit stops at the edge of the parameters the "
+        "model can run rather than at a minimum of the cost, and the standard errors do not "
+        "describe the side beyond it");
+  return residuals;
 }
 
 // ... with central differences of `model`.

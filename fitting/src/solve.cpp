@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "voidwave/common/error.hpp"
+#include "voidwave/common/interrupt.hpp"
 
 namespace voidwave::fitting::detail {
 namespace {
@@ -41,14 +42,17 @@ std::vector<bool> null_space_parameters(ceres::Problem& problem, const std::vect
         if (std::abs(svd.matrixV()(c, i)) > 0.1) null[c] = true;
   return null;
 }
-// SolverOptions::on_iteration as a Ceres iteration callback; it never stops the solve.
+// SolverOptions::on_iteration (when set) as a Ceres iteration callback; it stops the solve
+// only on SIGINT or SIGTERM (solve() then throws FitInterrupted).
 class IterationReport final : public ceres::IterationCallback {
  public:
   explicit IterationReport(const std::function<void(const SolverOptions::Iteration&)>& report)
       : report_(report) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    report_({s.iteration, s.cost, s.step_norm, s.iteration_time_in_seconds, s.step_is_successful});
-    return ceres::SOLVER_CONTINUE;
+    if (report_)
+      report_(
+          {s.iteration, s.cost, s.step_norm, s.iteration_time_in_seconds, s.step_is_successful});
+    return interrupted() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -111,9 +115,15 @@ void solve(ceres::Problem& problem, const SolverOptions& o, FitResult& r) {
   so.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   so.num_threads = 1;
   IterationReport report(o.on_iteration);
-  if (o.on_iteration) so.callbacks.push_back(&report);
+  so.callbacks.push_back(&report);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (interrupted())
+    throw FitInterrupted("the " + to_string(r.method) + " fit was stopped by " +
+                         interrupt_signal_name() + " after " +
+                         std::to_string(summary.iterations.size() - 1) +
+                         " iterations; nothing written: run the same command again to start "
+                         "it over");
   r.residuals.iterations = static_cast<int>(summary.iterations.size()) - 1;
   r.residuals.initial_cost = summary.initial_cost;
   r.residuals.final_cost = summary.final_cost;

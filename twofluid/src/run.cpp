@@ -415,6 +415,45 @@ TwoFluidCheckpoint resume(const TwoFluidRun& run, const TwoFluidFiles& files,
   }
   return c;
 }
+// Where a run starts: a checkpoint's state and output (--restart, the CSV files' recorded
+// contents in fields and probes), or the start-up's steady bed (twofluid/initial.hpp),
+// written as output 0.
+struct RunStart {
+  std::vector<double> state;
+  double volume0 = 0.0;  // the particle volume at the start of the first run [m]
+  long output = 0;
+  IntegratorStats finished;  // of the integrators of the runs before
+};
+RunStart start_run(const TwoFluidRun& run, const TwoFluidFiles& files, const TwoFluidColumn& column,
+                   const IntegratorOptions& options, long n_out,
+                   const std::function<double(long)>& time_of,
+                   const std::function<void(double, const double*)>& write, TwoFluidResult& result,
+                   std::string& fields, std::string& probes) {
+  RunStart s;
+  if (!files.restart.empty()) {
+    const TwoFluidCheckpoint c = resume(run, files, column, n_out, time_of, fields, probes);
+    s.state = c.state;
+    s.volume0 = c.volume0;
+    s.output = c.output;
+    s.finished = c.stats;
+    result.outputs = static_cast<int>(c.output + 1);
+    result.restarted = true;
+    result.restart_time = c.time;
+    result.restart_scheduled = c.scheduled;
+    return s;
+  }
+  const StateCheck fits = [&](const std::vector<double>& state) {
+    require_steady_bed_fits(column, state, run.source);
+  };
+  TwoFluidRun stoppable = run;
+  stoppable.integrator = options;
+  s.state = initial_state(column, stoppable, fits);  // steady_bed checked every state it returns
+  s.volume0 = column.particle_volume(s.state.data());
+  fields = files.csv_header + kFieldsColumns;
+  probes = files.csv_header + kProbesColumns;
+  write(0.0, s.state.data());
+  return s;
+}
 }  // namespace
 
 TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
@@ -444,32 +483,12 @@ TwoFluidResult run_twofluid(const TwoFluidRun& run, const TwoFluidFiles& files,
     ++result.outputs;
   };
 
-  std::vector<double> y;
-  double volume0 = 0.0;
-  long k0 = 0;
-  IntegratorStats finished;  // of the integrators before the current one
-  if (!files.restart.empty()) {
-    const TwoFluidCheckpoint c = resume(run, files, column, n_out, time_of, fields, probes);
-    y = c.state;
-    volume0 = c.volume0;
-    k0 = c.output;
-    finished = c.stats;
-    result.outputs = static_cast<int>(k0 + 1);
-    result.restarted = true;
-    result.restart_time = c.time;
-    result.restart_scheduled = c.scheduled;
-  } else {
-    const StateCheck fits = [&](const std::vector<double>& state) {
-      require_steady_bed_fits(column, state, run.source);
-    };
-    TwoFluidRun stoppable = run;
-    stoppable.integrator = options;
-    y = initial_state(column, stoppable, fits);  // steady_bed checked every state it returns
-    volume0 = column.particle_volume(y.data());
-    fields = files.csv_header + kFieldsColumns;
-    probes = files.csv_header + kProbesColumns;
-    write(0.0, y.data());
-  }
+  RunStart begin =
+      start_run(run, files, column, options, n_out, time_of, write, result, fields, probes);
+  std::vector<double>& y = begin.state;
+  const double volume0 = begin.volume0;
+  const long k0 = begin.output;
+  IntegratorStats& finished = begin.finished;  // of the integrators before the current one
 
   auto save = [&](long k, bool scheduled, const IntegratorStats& stats,
                   const std::vector<double>& state) {

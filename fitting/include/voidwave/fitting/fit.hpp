@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,14 @@ struct WaveformFitOptions {
   double model_tolerance = 0.0;
   twofluid::IntegratorOptions model_integrator() const;  // model with its tolerances resolved
   bool is_valid(std::string* error) const;
+};
+
+// Thrown by a fit when SIGINT or SIGTERM arrived (common/interrupt.hpp) after the
+// command installed its handlers: the fit stops within one model run, returns nothing and
+// writes nothing (`voidwave fit` exits 4; rerun the command to start it over).
+class FitInterrupted : public std::runtime_error {
+ public:
+  explicit FitInterrupted(const std::string& what) : std::runtime_error(what) {}
 };
 
 // --- result ----------------------------------------------------------------------------
