@@ -33,6 +33,7 @@ find_package(OpenMP REQUIRED)
 
 include(GNUInstallDirs)
 include(cmake/voidwave_library.cmake)
+include(cmake/voidwave_gnuplot.cmake)
 set(VOIDWAVE_SCENES_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/voidwave/scenes)
 
 add_subdirectory(common)

@@ -9,6 +9,7 @@ add_library(voidwave_common
   src/drag.cpp
   src/properties.cpp
   src/io.cpp
+  src/gnuplot.cpp
   src/interrupt.cpp
   src/progress.cpp
   src/spectra.cpp

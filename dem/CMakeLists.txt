@@ -23,6 +23,8 @@ add_library(voidwave_dem
 target_include_directories(voidwave_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 voidwave_library(voidwave_dem dem)
+# The PNG snapshots' gnuplot script is a file, gnuplot/snapshot.gp, built in (run_outputs.cpp).
+voidwave_gnuplot_scripts(voidwave_dem voidwave::dem::detail gnuplot snapshot)
 target_compile_features(voidwave_dem PUBLIC cxx_std_20)
 # voidwave_common: scenes (scene.cpp), errors and atomic file writes (run.cpp).
 target_link_libraries(voidwave_dem PUBLIC voidwave_common OpenMP::OpenMP_CXX)

@@ -59,8 +59,11 @@ class Schedule {
 
 // --- the run directory's files (run_outputs.cpp) -------------------------------------------
 
-// CSV headers: the preamble as comment lines, then what the rows hold, units, columns.
-// The headers (csv_header, output.hpp) of energies.csv, contacts.csv and fluid.csv.
+// The body of dem/gnuplot/NAME.gp (generated, cmake/voidwave_gnuplot.cmake).
+std::string_view gnuplot_body(std::string_view name);
+
+// The headers of energies.csv, contacts.csv and fluid.csv (csv_header, output.hpp: the
+// preamble as comment lines, then what the rows hold, units, columns).
 inline constexpr CsvHeaderText kEnergiesHeader{
     "energies of the bed: one row every dem.statistics_interval after the settle phase",
     "step -; time, piston_time s (piston_time = t - t_on, the piston phase time); energies J "

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "run_detail.hpp"
+#include "voidwave/common/gnuplot.hpp"
 #include "voidwave/common/io.hpp"
 #include "voidwave/common/voidage_map.hpp"
 #include "voidwave/dem/coarse_grain.hpp"
@@ -162,8 +163,8 @@ std::string snapshot_name(std::int64_t k, const char* ext) {
   return buf;
 }
 
-// One PNG of the bed through gnuplot (DESIGN.md: a runtime tool, not a library): particles
-// as circles coloured by speed, the piston as a line. Returns false if gnuplot failed.
+// One PNG of the bed through gnuplot (DESIGN.md: a runtime tool, not a library): the script
+// dem/gnuplot/snapshot.gp, then the particles inline. Returns false if gnuplot failed.
 bool write_png(const DemSystem& s, const fs::path& file) {
   const ParticleSet p = s.particles();
   const double d = s.parameters().particles.diameter, w = s.parameters().container.width;
@@ -175,17 +176,20 @@ bool write_png(const DemSystem& s, const fs::path& file) {
   const int px_h = std::clamp(static_cast<int>(px_w * (hi - lo) / w), 240, 2400);
   fs::create_directories(file.parent_path());
   const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
+  GnuplotScript script("snapshot", gnuplot_body("snapshot"), "dem/gnuplot",
+                       "voidwave dem: a PNG snapshot of the bed");
+  script
+      .number("width", px_w)  // the positions to 9 digits, as the particles'
+      .number("height", px_h)
+      .text("output", tmp.string())
+      .number("x_max", 1e3 * w, 9)
+      .number("z_min", 1e3 * lo, 9)
+      .number("z_max", 1e3 * hi, 9)
+      .number("piston", 1e3 * zb, 9)
+      .number("time", s.time(), 17);
   std::FILE* g = ::popen("gnuplot >/dev/null 2>&1", "w");
   if (g == nullptr) return false;
-  std::fprintf(g,
-               "set terminal pngcairo size %d,%d\nset output '%s'\nset size ratio -1\n"
-               "set xrange [0:%.9g]\nset yrange [%.9g:%.9g]\nset xlabel 'x [mm]'\n"
-               "set ylabel 'z [mm]'\nset title 't = %.4f s'\nset cblabel 'speed [m/s]'\n"
-               "set style fill solid 1.0 noborder\n"
-               "set arrow from 0,%.9g to %.9g,%.9g nohead lw 2 lc rgb 'black'\n"
-               "plot '-' using 1:2:3:4 with circles lc palette notitle\n",
-               px_w, px_h, tmp.c_str(), 1e3 * w, 1e3 * lo, 1e3 * hi, s.time(), 1e3 * zb, 1e3 * w,
-               1e3 * zb);
+  std::fputs(script.script().c_str(), g);
   for (std::size_t i = 0; i < p.size(); ++i)
     std::fprintf(g, "%.9g %.9g %.9g %.9g\n", 1e3 * p.x[i], 1e3 * p.z[i], 0.5e3 * d,
                  std::hypot(p.velocity_x[i], p.velocity_z[i]));

@@ -42,6 +42,14 @@ class ModelFailures {
     ++failures_;
     last_failure_ = e.what();
   }
+  void record_failure(const std::exception_ptr& e) const {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      record_failure(x);
+    } catch (...) {
+    }
+  }
 
  private:
   mutable int failures_ = 0;
@@ -84,13 +92,19 @@ class SolverResidual final : public ceres::CostFunction, public ModelFailures {
           failed[k] = std::current_exception();
         }
       }
-      for (const std::exception_ptr& e : failed)
-        if (e) std::rethrow_exception(e);
+      // A column whose run on one side failed (a point next to the edge of what the model
+      // can run, which Ceres may well accept: the quick study's response fit) is taken
+      // one-sided, to O(step) instead of O(step^2); only both sides failing fails it.
       for (int j = 0; j < n; ++j) {
         if (!jacobians[j]) continue;
         const double h = step_ * std::abs(p[j]);
-        for (int i = 0; i < m; ++i)
-          jacobians[j][i] = (shifted[2 * j][i] - shifted[2 * j + 1][i]) / (2.0 * h);
+        const bool up = !failed[2 * j], down = !failed[2 * j + 1];
+        if (!up && !down) std::rethrow_exception(failed[2 * j]);
+        const double* plus = up ? shifted[2 * j].data() : residuals;
+        const double* minus = down ? shifted[2 * j + 1].data() : residuals;
+        const double width = (up && down ? 2.0 : 1.0) * h;
+        for (int i = 0; i < m; ++i) jacobians[j][i] = (plus[i] - minus[i]) / width;
+        if (!up || !down) record_failure(up ? failed[2 * j + 1] : failed[2 * j]);
       }
       return true;
     } catch (const std::exception& e) {

@@ -54,6 +54,25 @@ TEST(NumericCost, NonPositiveTrialPointsFailWithoutRunningTheModel) {
   EXPECT_EQ(runs, 2);  // one each
 }
 
+// Central differences at a point whose upper neighbour the model cannot run: that column is
+// taken one-sided (exact here: the model is linear), the failure counted.
+TEST(NumericCost, ADifferenceAcrossTheModelsEdgeIsTakenOneSided) {
+  int runs = 0;
+  detail::SolverResidual differences(
+      2, 2, [&](const std::vector<double>& p, double* r) { model(p, r, nullptr, runs); }, 1e-3);
+  const std::vector<double> p{kRunnable * (1.0 - 1e-4), 0.3};
+  const double* blocks[] = {&p[0], &p[1]};
+  double residuals[2], d0[2], d1[2];
+  double* jacobians[] = {d0, d1};
+  ASSERT_TRUE(differences.Evaluate(blocks, residuals, jacobians));
+  EXPECT_NEAR(d0[0], 1.0, 1e-9);
+  EXPECT_NEAR(d0[1], 0.0, 1e-12);
+  EXPECT_NEAR(d1[0], 0.0, 1e-12);
+  EXPECT_NEAR(d1[1], 1.0, 1e-9);
+  EXPECT_EQ(differences.failures(), 1);
+  EXPECT_EQ(differences.last_failure(), "the model cannot be run here");
+}
+
 TEST(NumericCost, AFailedTrialStepCostsOneModelRun) {
   int runs = 0;
   std::vector<double> values{1.0, 1.0};

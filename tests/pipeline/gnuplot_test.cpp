@@ -1,5 +1,6 @@
-// The figures' gnuplot scripts (pipeline/src/gnuplot.hpp): the bodies built in from
-// pipeline/gnuplot/*.gp, the variables written above them, and one body run by gnuplot.
+// The figures' gnuplot scripts (pipeline/src/gnuplot.hpp, common/gnuplot.hpp): the bodies
+// built in from pipeline/gnuplot/*.gp (and dem/gnuplot/*.gp), the variables written above
+// them, and one body run by gnuplot.
 #include "gnuplot.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,11 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+
+namespace voidwave::dem::detail {
+std::string_view gnuplot_body(std::string_view name);  // dem/src/run_detail.hpp
+}
 
 namespace voidwave::pipeline {
 namespace {
@@ -24,15 +30,25 @@ TEST(Gnuplot, EveryFigureHasItsBody) {
   EXPECT_THROW(GnuplotScript("nope", "a figure without a body"), std::logic_error);
 }
 
+// The DEM's PNG snapshot (dem/gnuplot/snapshot.gp, built into the DEM library).
+TEST(Gnuplot, TheDemSnapshotHasItsBody) {
+  EXPECT_NE(dem::detail::gnuplot_body("snapshot").find("set output output"),
+            std::string_view::npos);
+}
+
 TEST(Gnuplot, VariablesAreWrittenAboveTheBody) {
   GnuplotScript g("spectra", "a test");
   g.number("f_max", 2.5)
+      .number("z_top", 12.3456789012, 9)
+      .number("z_low", 12.3456789012)  // back to 6 digits
       .text("method", "it's")
       .numbers("y", {1.0, 0.123456789})
       .texts("files", {"a.csv", ""});
   const std::string s = g.script();
   EXPECT_EQ(s.rfind("# a test\n", 0), 0u) << s;
   EXPECT_NE(s.find("\nf_max = 2.5\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("\nz_top = 12.3456789\nz_low = 12.3457\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("the body below them is pipeline/gnuplot/spectra.gp."), std::string::npos) << s;
   EXPECT_NE(s.find("\nmethod = 'it''s'\n"), std::string::npos) << s;  // gnuplot's quote
   EXPECT_NE(s.find("\narray y[2] = [1, 0.123457]\n"), std::string::npos) << s;
   EXPECT_NE(s.find("\narray files[2] = ['a.csv', '']\n"), std::string::npos) << s;
