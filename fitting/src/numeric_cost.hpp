@@ -29,14 +29,34 @@ inline bool all_positive(const std::vector<double>& p) {
   return std::all_of(p.begin(), p.end(), [](double x) { return x > 0.0; });
 }
 
-// The trial points whose model run failed (not those refused for a non-positive parameter
-// or after a signal), for the fit's warning (solve_solver_cost).
+// What both cost functions do around their model runs: refuse a point with a parameter at
+// or below zero, and every point after a signal; count the trial points whose model run
+// failed, for the fit's warning (solve_solver_cost).
 class ModelFailures {
  public:
   int failures() const { return failures_; }
   const std::string& last_failure() const { return last_failure_; }
 
  protected:
+  // Ceres' parameter blocks (size 1 each) as one vector.
+  static std::vector<double> point(double const* const* parameters, std::size_t n) {
+    std::vector<double> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = parameters[i][0];
+    return p;
+  }
+  // Evaluate's answer: false for a refused point, or if `evaluate` (the model runs at p)
+  // threw.
+  template <class F>
+  bool evaluate_at(const std::vector<double>& p, F&& evaluate) const {
+    if (!all_positive(p) || interrupted()) return false;
+    try {
+      evaluate();
+      return true;
+    } catch (const std::exception& e) {
+      record_failure(e);
+      return false;
+    }
+  }
   void record_failure(const std::exception& e) const {
     if (interrupted()) return;
     ++failures_;
@@ -70,12 +90,10 @@ class SolverResidual final : public ceres::CostFunction, public ModelFailures {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const int n = static_cast<int>(parameter_block_sizes().size()), m = num_residuals();
-    std::vector<double> p(n);
-    for (int i = 0; i < n; ++i) p[i] = parameters[i][0];
-    if (!all_positive(p) || interrupted()) return false;
-    try {
+    const std::vector<double> p = point(parameters, static_cast<std::size_t>(n));
+    return evaluate_at(p, [&] {
       model_(p, residuals);
-      if (!jacobians) return true;
+      if (!jacobians) return;
       // Run k: parameter k / 2, plus (k even) or minus (k odd) its step.
       std::vector<std::vector<double>> shifted(2 * static_cast<std::size_t>(n));
       std::vector<std::exception_ptr> failed(shifted.size());
@@ -106,11 +124,7 @@ class SolverResidual final : public ceres::CostFunction, public ModelFailures {
         for (int i = 0; i < m; ++i) jacobians[j][i] = (plus[i] - minus[i]) / width;
         if (!up || !down) record_failure(up ? failed[2 * j + 1] : failed[2 * j]);
       }
-      return true;
-    } catch (const std::exception& e) {
-      record_failure(e);
-      return false;
-    }
+    });
   }
 
  private:
@@ -141,10 +155,8 @@ class TangentResidual final : public ceres::CostFunction, public ModelFailures {
                 double** jacobians) const override {
     const std::size_t n = parameter_block_sizes().size(),
                       m = static_cast<std::size_t>(num_residuals());
-    std::vector<double> p(n);
-    for (std::size_t i = 0; i < n; ++i) p[i] = parameters[i][0];
-    if (!all_positive(p) || interrupted()) return false;
-    try {
+    const std::vector<double> p = point(parameters, n);
+    return evaluate_at(p, [&] {
       if (p != cached_p_) {
         cached_p_.clear();
         cached_residuals_.resize(m);
@@ -158,11 +170,7 @@ class TangentResidual final : public ceres::CostFunction, public ModelFailures {
       for (std::size_t j = 0; jacobians && j < n; ++j)
         if (jacobians[j])
           std::copy(cached_jacobian_[j].begin(), cached_jacobian_[j].end(), jacobians[j]);
-      return true;
-    } catch (const std::exception& e) {
-      record_failure(e);
-      return false;
-    }
+    });
   }
 
  private:
