@@ -17,7 +17,10 @@ namespace voidwave::fitting::detail {
 std::vector<double> solve_and_estimate(ceres::Problem& problem, std::vector<double>& values,
                                        const SolverOptions& options, bool inflate, FitResult& r);
 
-// Lower bound 1e-6 x the starting value on every parameter (every family's are positive).
+// Lower bound 1e-6 x the starting value on every parameter (every family's are positive): the
+// stress fit's. The solver fits have no bounds (a bounded problem costs them a projected line
+// search of whole model runs); their cost functions refuse non-positive points
+// (numeric_cost.hpp).
 void add_parameter_blocks(ceres::Problem& problem, std::vector<double>& values);
 
 FitResult empty_result(FitMethod method, const ClosureFamily& family,

@@ -111,30 +111,30 @@ TEST(NumericCost, AFailedTrialStepCostsOneModelRun) {
 
 TEST(NumericCost, ASignalStopsTheFitWithoutAnotherModelRun) {
   int runs = 0;
-  std::vector<double> values{1.0, 1.0};
-  FitResult r =
-      detail::empty_result(FitMethod::response, ClosureFamily("linear", "constant", 0.6), values);
-  request_interrupt(SIGINT);
-  EXPECT_THROW(detail::solve_solver_model(
-                   values, 2,
-                   [&](const std::vector<double>& p, double* res) { model(p, res, nullptr, runs); },
-                   1e-3, kSolverFitTolerances, r),
-               FitInterrupted);
+  std::vector<double> values;
+  FitResult r = detail::empty_result(FitMethod::response, ClosureFamily("linear", "constant", 0.6),
+                                     {1.0, 1.0});
+  auto fit = [&](const SolverOptions& o) {
+    values = {1.0, 1.0};
+    detail::solve_solver_model(
+        values, 2, [&](const std::vector<double>& p, double* res) { model(p, res, nullptr, runs); },
+        1e-3, o, r);
+  };
+  request_interrupt(SIGINT);  // before the fit: not one model run
+  EXPECT_THROW(fit(kSolverFitTolerances), FitInterrupted);
   clear_interrupt();
   EXPECT_EQ(runs, 0);
   EXPECT_EQ(values, (std::vector<double>{1.0, 1.0}));
-  // ... and a signal during the fit: the next iteration's callback ends it.
+  // During the fit, after its first iteration: no model run after the signal.
   SolverOptions o = kSolverFitTolerances;
-  o.on_iteration = [](const SolverOptions::Iteration& i) {
-    if (i.number == 1) request_interrupt(SIGTERM);
+  int runs_at_signal = -1;
+  o.on_iteration = [&](const SolverOptions::Iteration& i) {
+    if (i.number == 1) request_interrupt(SIGTERM), runs_at_signal = runs;
   };
-  values = {1.0, 1.0};
-  EXPECT_THROW(detail::solve_solver_model(
-                   values, 2,
-                   [&](const std::vector<double>& p, double* res) { model(p, res, nullptr, runs); },
-                   1e-3, o, r),
-               FitInterrupted);
+  EXPECT_THROW(fit(o), FitInterrupted);
   clear_interrupt();
+  EXPECT_GT(runs_at_signal, 0);
+  EXPECT_EQ(runs, runs_at_signal);
 }
 
 }  // namespace
