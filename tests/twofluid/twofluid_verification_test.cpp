@@ -2,6 +2,7 @@
 // theory of §6: uniform state, conservation, one Fourier mode vs the dispersion relation.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -43,6 +44,26 @@ TEST(TwoFluid, UniformPeriodicColumnStaysUniform) {
     EXPECT_EQ(dphi, 0.0) << to_string(s);
     EXPECT_LT(vmax, 1e-12) << to_string(s);
   }
+}
+
+// IntegratorOptions::cancel: a run whose flag another thread set stops at its next
+// right-hand side with IntegrationCancelled (the waveform fit's failed evaluations), and
+// one whose flag stays clear runs as without it, bit for bit.
+TEST(TwoFluid, ACancelledIntegrationStopsAtItsNextRightHandSide) {
+  const twofluid::TwoFluidColumn col(periodic_case(0.05, 64, twofluid::Scheme::muscl));
+  const double phi0 = twofluid::uniform_solid_fraction(col.parameters().suspension,
+                                                       col.parameters().closures, 0.03);
+  const std::vector<double> y0 = col.cosine_state(phi0, 0.02, 1);
+  std::atomic<bool> cancel{false};
+  twofluid::IntegratorOptions o;
+  o.cancel = &cancel;
+  twofluid::ColumnIntegrator with_flag(col, y0, 0.0, o), without(col, y0, 0.0, {});
+  with_flag.advance_to(0.5);
+  without.advance_to(0.5);
+  for (int q = 0; q < col.size(); ++q) ASSERT_EQ(with_flag.state()[q], without.state()[q]) << q;
+  cancel = true;
+  EXPECT_THROW(with_flag.advance_to(1.0), twofluid::IntegrationCancelled);
+  EXPECT_LE(with_flag.stats().rhs_evaluations, without.stats().rhs_evaluations + 1);
 }
 
 TEST(TwoFluid, ParticleVolumeConservedToRoundOff) {

@@ -93,6 +93,10 @@ struct ColumnIntegrator::Impl {
       pending = std::make_exception_ptr(IntegrationInterrupted());
       return -1;  // unrecoverable: SUNDIALS returns at once
     }
+    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+      pending = std::make_exception_ptr(IntegrationCancelled());
+      return -1;
+    }
     return guarded(
         [&] { return column.rhs(tt, N_VGetArrayPointer(yy), N_VGetArrayPointer(ydot), part); });
   }

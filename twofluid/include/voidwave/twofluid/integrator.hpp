@@ -6,6 +6,7 @@
 // comparison). SUNDIALS objects live in RAII wrappers; C++ exceptions never cross the C boundary:
 // callbacks catch them, return -1, and the integrator rethrows after the SUNDIALS call. Every
 // SUNDIALS call is checked.
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,16 @@ struct IntegratorOptions {
   // advance_to throws IntegrationInterrupted at the first after a signal, so that a run
   // stops within one evaluation however long its output interval (run_twofluid).
   bool stop_on_interrupt = false;
+  // Set (by another thread) to stop this integration at its next right-hand side: advance_to
+  // then throws IntegrationCancelled. The waveform fit ends an evaluation's other model runs
+  // once one has failed (the evaluation has failed already). nullptr: never.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Thrown by advance_to when IntegratorOptions::cancel was set.
+class IntegrationCancelled : public std::runtime_error {
+ public:
+  IntegrationCancelled() : std::runtime_error("integration cancelled") {}
 };
 
 // Thrown by advance_to when stop_on_interrupt is set and SIGINT/SIGTERM arrived; the
