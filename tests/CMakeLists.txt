@@ -109,7 +109,8 @@ gtest_discover_tests(voidwave_robustness_tests PROPERTIES LABELS verification)
 add_executable(voidwave_demo_tests pipeline/demo_test.cpp)
 target_link_libraries(voidwave_demo_tests PRIVATE voidwave_cli GTest::gtest_main)
 gtest_discover_tests(voidwave_demo_tests PROPERTIES LABELS verification)
-# The figures' gnuplot scripts (pipeline/src/gnuplot.hpp, pipeline/gnuplot/*.gp).
+# The gnuplot scripts (common/gnuplot.hpp, pipeline/src/gnuplot.hpp, pipeline/gnuplot/*.gp,
+# dem/gnuplot/snapshot.gp).
 add_executable(voidwave_gnuplot_tests pipeline/gnuplot_test.cpp)
 target_include_directories(voidwave_gnuplot_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
 target_link_libraries(voidwave_gnuplot_tests PRIVATE voidwave_pipeline GTest::gtest_main)
