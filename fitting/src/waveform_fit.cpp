@@ -234,35 +234,25 @@ FitResult fit_waveform(const std::vector<WaveformData>& data, const ClosureFamil
     std::vector<WaveformData> runs(distinct.size());
     std::vector<std::vector<WaveformData>> tangents(distinct.size());
     std::vector<std::exception_ptr> failed(distinct.size());
-    // The first run that fails cancels the others (the evaluation has failed); what is
-    // rethrown is a failure, not a cancellation.
+    // The first run that fails cancels the others (the evaluation has failed): failed[]
+    // holds the failures only, a cancelled run leaves nothing, and the first is rethrown.
     std::atomic<bool> cancel{false};
     WaveformFitOptions oc = o;
     oc.model.cancel = &cancel;
 #pragma omp parallel for num_threads(omp_in_parallel() ? 1 : threads) schedule(dynamic)
     for (int u = 0; u < runs_needed; ++u) {
+      if (cancel) continue;  // not started yet
       const WaveformData& d = data[distinct[u]];
       try {
-        if (cancel) throw twofluid::IntegrationCancelled();  // not started yet
         runs[u] = waveform_model(d.run, family, p, d.times, oc, jac ? &tangents[u] : nullptr);
       } catch (const twofluid::IntegrationCancelled&) {
-        failed[u] = std::current_exception();
       } catch (...) {
         failed[u] = std::current_exception();
         cancel = true;
       }
     }
-    // Rethrow the first failure (a cancellation is caught here and passed over).
-    std::exception_ptr cancelled;
-    for (const std::exception_ptr& e : failed) {
-      if (!e) continue;
-      try {
-        std::rethrow_exception(e);
-      } catch (const twofluid::IntegrationCancelled&) {
-        cancelled = e;
-      }
-    }
-    if (cancelled) std::rethrow_exception(cancelled);  // not reached: only a failure cancels
+    for (const std::exception_ptr& e : failed)
+      if (e) std::rethrow_exception(e);
     int k = 0;
     for (std::size_t s = 0; s < data.size(); ++s) {
       const WaveformData& d = data[s];
