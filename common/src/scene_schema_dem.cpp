@@ -211,8 +211,9 @@ std::vector<KeySpec> dem_scene_keys() {
        "false", false},
       {"dem.duration", ValueKind::number, "s",
        "simulated time after the settle phase (piston on); default 10 s, as twofluid.end_time "
-       "(20 cycles at 2 Hz), so that the models compare",
-       "10.0", false, {0.0, 1e6, true, false}},
+       "(20 cycles at 2 Hz), so that the models compare; 0 ends the run at the piston start "
+       "with a checkpoint from which --restart may begin a production with another [base]",
+       "10.0", false, {0.0, 1e6, false, false}},
       {"dem.snapshot_interval", ValueKind::number, "s",
        "VTK particle snapshots (.vtp + .pvd); default 0.1 s (5 per 2 Hz cycle, ~0.5 MB each "
        "for 2500 beads); 0: none",

@@ -7,10 +7,14 @@
 // bytes, e.g. the CFD-DEM fluid state, coupling.hpp) and ends with an FNV-1a 64 checksum
 // of everything before it, so a corrupt or truncated file is refused, never half-read;
 // version 3 stores the piston's frequency f where 1 and 2 stored 2 pi f (the piston is a
-// PistonMotion, common/piston.hpp, whose angular frequency is derived, not stored).
+// PistonMotion, common/piston.hpp, whose angular frequency is derived, not stored);
+// version 4 adds the pair forces of the last step after the tangential history (no step
+// reads them, the contact stress of an output row at the checkpoint's step does: a run
+// that begins its production from a checkpoint writes that row, run.cpp).
 // Everything a step reads is stored, so a restarted run performs the same floating-point
-// operations in the same order as the original one. Versions 1 and 2 are still read (their
-// piston frequency is 2 pi f / 2 pi, which may differ from f in the last bit).
+// operations in the same order as the original one. Versions 1 to 3 are still read (the
+// piston frequency of 1 and 2 is 2 pi f / 2 pi, which may differ from f in the last bit;
+// their pair forces are zero until the first step).
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,7 +33,7 @@ namespace voidwave::dem {
 namespace {
 
 constexpr char kMagic[8] = {'V', 'W', 'D', 'E', 'M', 'C', 'K', '1'};
-constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kVersion = 4;
 
 // The checksum of dem.ckpt: FNV-1a 64 (common/io.hpp) from this basis, the standard offset
 // basis with its last digit lost. Kept: any basis makes as good a checksum, and it is what
@@ -81,6 +85,8 @@ void DemSystem::save_checkpoint(const std::filesystem::path& file,
   w.array(row_begin_);
   w.array(partner_);
   w.array(xi_pair_);
+  w.array(reaction_x_);
+  w.array(reaction_z_);
   // 0: no external force; 1: forces (m_a = 0); 2: forces and per-particle inertia.
   const bool inertia =
       has_external_ && std::any_of(ext_gravity_factor_.begin(), ext_gravity_factor_.end(),
@@ -174,6 +180,11 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
   s.row_begin_ = r.array<std::vector<std::int32_t>>(n + 1);
   s.partner_ = r.array_any<std::vector<std::int32_t>>();
   s.xi_pair_ = r.array<std::vector<double>>(s.partner_.size());
+  std::vector<double> reaction_x, reaction_z;
+  if (version >= 4) {
+    reaction_x = r.array<std::vector<double>>(s.partner_.size());
+    reaction_z = r.array<std::vector<double>>(s.partner_.size());
+  }
   const auto external = r.value<std::uint8_t>();
   s.has_external_ = external != 0;
   if (s.has_external_) {
@@ -216,6 +227,7 @@ DemSystem DemSystem::load_checkpoint(const std::filesystem::path& file,
     }
   }
   s.prepare_pair_buffers();
+  if (version >= 4) s.reaction_x_ = std::move(reaction_x), s.reaction_z_ = std::move(reaction_z);
   return s;
 }
 

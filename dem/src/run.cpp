@@ -3,17 +3,13 @@
 // run_outputs.cpp writes the files.
 #include "voidwave/dem/run.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
-#include <sstream>
 
 #include "run_detail.hpp"
 #include "voidwave/common/error.hpp"
@@ -41,23 +37,6 @@ using detail::Schedule;
 using detail::snapshot_name;
 using detail::write_csv;
 using detail::write_png;
-
-std::int64_t stop_check_steps(std::size_t particles) {
-  return std::max<std::int64_t>(
-      1, static_cast<std::int64_t>(3e6 / std::max(1.0, static_cast<double>(particles))));
-}
-
-bool on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return false;
-  std::istringstream dirs(path);
-  for (std::string dir; std::getline(dirs, dir, ':');) {
-    if (dir.empty()) continue;
-    const fs::path candidate = fs::path(dir) / name;
-    if (::access(candidate.c_str(), X_OK) == 0 && !fs::is_directory(candidate)) return true;
-  }
-  return false;
-}
 
 void fill_fluid_report(RunReport& rep, const CfdDemCoupling& coupling) {
   rep.fluid = true;
@@ -128,13 +107,15 @@ class SceneRun {
   bool set_up();
   bool start_fresh();
   void start_from_checkpoint();
-  void check_restart_meta(const std::string& attachment);
+  void check_restart_meta(const std::string& attachment, bool piston_may_differ);
   bool fluidize();
+  void end_at_production_start();
   void production();
   Outputs open_outputs();
   void flush(const Outputs& o);
   void save(const Outputs& o);
   void events_at(Outputs& o, std::int64_t k);
+  void report_end();
   void report_production(const Outputs& o, std::chrono::steady_clock::time_point run_start);
 
   const DemScene& scene_;
@@ -193,7 +174,10 @@ RunReport SceneRun::run() {
 
   production_here_ = s.step() <= start_ && !(restarted_past_settle_ && s.step() == start_);
   if (coupling_ && s.step() < start_ && !fluidize()) return rep_;  // a signal stopped it
-  production();
+  if (n_total_ == 0 && production_here_)
+    end_at_production_start();
+  else
+    production();
   return rep_;
 }
 
@@ -300,7 +284,15 @@ void SceneRun::start_from_checkpoint() {
   }
   std::string attachment;
   sys_.emplace(detail::load_same_physics(restart_, scene_, fixed_piston_, &attachment));
-  check_restart_meta(attachment);
+  // A checkpoint at the production start of a dem.duration = 0 run: the piston has not
+  // started, so the scene's [base] may differ; the production begins here as a fresh one.
+  const bool at_start = meta_.value("phase", "") == "production_start" && sys_->step() == start_;
+  check_restart_meta(attachment, at_start);
+  if (at_start) {
+    meta_.erase("phase");
+    meta_["piston_amplitude"] = scene_.parameters.piston.amplitude;
+    meta_["piston_frequency"] = scene_.parameters.piston.frequency;
+  }
   if (scene_.fluid) {
     const CouplingParameters cp =
         coupling_parameters(scene_.parameters, sys_->constants().time_step, scene_.coupling);
@@ -325,13 +317,14 @@ void SceneRun::start_from_checkpoint() {
   last_checkpoint_step_ = first_step_;
   rep_.restarted = true;
   rep_.restart_step = first_step_;
-  restarted_past_settle_ = true;
+  restarted_past_settle_ = !at_start;
 }
 
 // The checkpoint's piston and kind (dry DEM or CFD-DEM) against the scene's.
-void SceneRun::check_restart_meta(const std::string& attachment) {
-  if (meta_.at("piston_amplitude").get<double>() != scene_.parameters.piston.amplitude ||
-      meta_.at("piston_frequency").get<double>() != scene_.parameters.piston.frequency)
+void SceneRun::check_restart_meta(const std::string& attachment, bool piston_may_differ) {
+  if (!piston_may_differ &&
+      (meta_.at("piston_amplitude").get<double>() != scene_.parameters.piston.amplitude ||
+       meta_.at("piston_frequency").get<double>() != scene_.parameters.piston.frequency))
     throw InputError(
         "--restart " + restart_.string() + ": the checkpoint's piston (base.amplitude = " +
         number_text(meta_.at("piston_amplitude").get<double>()) + " m, base.frequency = " +
@@ -384,18 +377,35 @@ bool SceneRun::fluidize() {
                               kept_checkpoint(checkpoint_, last_checkpoint_step_, dt_) + ")",
                           e.step(), e.particle_id());
   }
-  if (rep_.interrupted) {
-    rep_.wall_seconds = wall_seconds();
-    rep_.production_start_step = start_;
-    rep_.end_step = s.step();
-    rep_.checkpoint = checkpoint_;
-    rep_.energies = s.energies();
-    rep_.contacts = s.contact_statistics();
-    rep_.particles = static_cast<std::int64_t>(s.size());
-    fill_fluid_report(rep_, *coupling_);
-    return false;
-  }
-  return true;
+  if (rep_.interrupted) report_end();
+  return !rep_.interrupted;
+}
+
+// dem.duration = 0: the run ends at the production start S with a checkpoint there, the
+// piston not started (the run file's "phase": "production_start", written first, so that a
+// kill between the two leaves an older checkpoint, which the phase does not apply to). A
+// --restart from it begins the production with the scene's [base], which may differ: the
+// pipeline's members at several frequencies share their settle and fluidize phases so.
+void SceneRun::end_at_production_start() {
+  DemSystem& s = *sys_;
+  meta_["phase"] = "production_start";
+  write_file_atomically(meta_file_, meta_.dump(2) + "\n");
+  s.save_checkpoint(checkpoint_, coupling_ ? coupling_->serialize() : std::string());
+  ++rep_.checkpoints;
+  report_end();
+}
+
+// The report's wall time and the bed, the fluid and the checkpoint where the run ends.
+void SceneRun::report_end() {
+  const DemSystem& s = *sys_;
+  rep_.wall_seconds = wall_seconds();
+  rep_.production_start_step = start_;
+  rep_.end_step = s.step();
+  rep_.checkpoint = checkpoint_;
+  rep_.energies = s.energies();
+  rep_.contacts = s.contact_statistics();
+  rep_.particles = static_cast<std::int64_t>(s.size());
+  if (coupling_) fill_fluid_report(rep_, *coupling_);
 }
 
 // The production phase's schedules and outputs; on a restart, the rows and snapshots the
@@ -557,22 +567,15 @@ void SceneRun::production() {
 void SceneRun::report_production(const Outputs& o,
                                  std::chrono::steady_clock::time_point run_start) {
   const DemSystem& s = *sys_;
-  const auto now = std::chrono::steady_clock::now();
-  rep_.wall_seconds = std::chrono::duration<double>(now - wall_start_).count();
-  const double run_seconds = std::chrono::duration<double>(now - run_start).count();
+  report_end();
+  const double run_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
   const std::int64_t run_steps = s.step() - (production_here_ ? start_ : first_step_);
   rep_.particle_steps_per_second =
       run_seconds > 0 ? static_cast<double>(s.size()) * static_cast<double>(run_steps) / run_seconds
                       : 0.0;
-  rep_.production_start_step = start_;
-  rep_.end_step = s.step();
   rep_.statistics_rows = static_cast<std::int64_t>(o.e_rows.size());
   rep_.snapshots = static_cast<std::int64_t>(o.pvd.size());
-  rep_.checkpoint = checkpoint_;
-  rep_.energies = s.energies();
-  rep_.contacts = s.contact_statistics();
-  rep_.particles = static_cast<std::int64_t>(s.size());
-  if (coupling_) fill_fluid_report(rep_, *coupling_);
   rep_.simulated_seconds_per_wall_second =
       run_seconds > 0 ? static_cast<double>(run_steps) * dt_ / run_seconds : 0.0;
 }

@@ -1,5 +1,5 @@
 // The files of a run directory (run.hpp lists them): CSV headers and rows, the fluid grid
-// as VTK, PNG snapshots through gnuplot, and the rows a restart keeps.
+// as VTK, PNG snapshots through gnuplot (and its lookup on PATH), the rows a restart keeps.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -205,3 +205,25 @@ bool write_png(const DemSystem& s, const fs::path& file) {
 }
 
 }  // namespace voidwave::dem::detail
+
+namespace voidwave::dem {
+
+std::int64_t stop_check_steps(std::size_t particles) {
+  return std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(3e6 / std::max(1.0, static_cast<double>(particles))));
+}
+
+bool on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::istringstream dirs(path);
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (dir.empty()) continue;
+    const std::filesystem::path candidate = std::filesystem::path(dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace voidwave::dem

@@ -200,6 +200,17 @@ Steps::Steps(CommandRunner runner, std::ostream& err, int rank)
       tty_(rank == 0 && &err == &std::cerr && ::isatty(2) != 0),
       start_(Clock::now()) {}
 
+bool Steps::done(const StepSpec& step) {
+  std::ifstream in(step.dir / "step.json");
+  if (!in) return false;
+  try {
+    const json j = json::parse(in);
+    return j.value("key", "") == step.key && j.value("exit", 0) == 0;
+  } catch (const json::exception&) {
+    return false;
+  }
+}
+
 bool Steps::read_back(const StepSpec& step, bool keep_failure, StepOutcome& o) {
   const fs::path marker = step.dir / "step.json";
   if (!fs::exists(marker)) return false;

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <numbers>
 #include <ostream>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "study_state.hpp"
 #include "voidwave/common/analysis.hpp"
@@ -121,6 +124,56 @@ double case_amplitude(const Study& s, double u, double f) {
   return std::stod(tag(s.request.linear_swing * u / (2.0 * std::numbers::pi * f)));
 }
 
+// Runs that differ only in base.frequency (one U, member and A) share their settle and
+// fluidize phases, which the piston does not touch (it starts at S): one dem.duration = 0
+// run (the unit's start) ends at S with a checkpoint, and each frequency's run begins its
+// production from it (--restart), bitwise the run it would be alone
+// (tests/pipeline/pipeline_test.sh). A fresh member costs settle + fluidize + production,
+// about 65 + 133 s of a 2500-bead member at the seed's 3.4 s + 10 s, so three frequencies
+// save 2 x 65 s per member. A run alone (one frequency; the linear study's A varies with f)
+// is its own unit.
+void share_starts(Study& s) {
+  std::map<std::tuple<double, double, int>, std::vector<std::size_t>> units;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const DemRun& r = s.runs[i];
+    units[{r.velocity, r.amplitude, r.member}].push_back(i);
+  }
+  int unit = 0;
+  for (const auto& [key, members] : units) {
+    for (std::size_t i : members) s.runs[i].unit = unit;
+    ++unit;
+    if (members.size() < 2) continue;
+    DemRun st = s.runs[members.front()];
+    st.frequency = std::nan("");
+    st.sets = {"fluid.superficial_velocity=" + tag(st.velocity),
+               "dem.seed=" + std::to_string(s.seed0 + st.member), "dem.duration=0"};
+    if (s.request.study == StudyKind::linear)
+      st.sets.push_back("base.amplitude=" + tag(st.amplitude));
+    st.hash = Scene::from_file(s.scene_file, st.sets).hash();
+    st.label = "dem U=" + tag(st.velocity) + " member " + std::to_string(st.member) +
+               ": settle and fluidize";
+    st.dir = s.root / "dem" /
+             ("U" + tag(st.velocity) + "-m" + std::to_string(st.member) + "-start-" + st.hash);
+    for (std::size_t i : members) s.runs[i].start = static_cast<int>(s.starts.size());
+    s.starts.push_back(st);
+  }
+}
+
+// Whether run R is this rank's (its unit dealt round robin).
+bool mine_here(const Study& s, const DemRun& r) {
+  return r.unit % s.ranks.size() == s.ranks.rank();
+}
+
+StepSpec dem_step(const DemRun& r, std::vector<std::string> args) {
+  return {r.label, r.dir, r.hash, std::move(args)};
+}
+
+// Whether run R has yet to begin its production from its unit's start: not done, and
+// no checkpoint of its own to continue from.
+bool needs_start(const DemRun& r) {
+  return r.start >= 0 && !Steps::done(dem_step(r, {})) && !fs::exists(r.dir / "dem.ckpt");
+}
+
 void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
   for (double u : s.velocities)
     for (double f : s.freqs)
@@ -137,6 +190,7 @@ void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
         r.dir = s.root / "dem" / name;
         s.runs.push_back(r);
       }
+  share_starts(s);
   if (s.ranks.rank() == 0)
     err << "pipeline: " << s.runs.size() << " CFD-DEM runs (" << s.velocities.size() << " U x "
         << s.freqs.size() << " f x " << s.members << " members) of " << s.scene.source()
@@ -145,10 +199,13 @@ void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
   // The study's steps, for its progress line: this rank's DEM runs; on rank 0 everything
   // after them, with the held-out case's models for the two other fits (an upper bound: a
   // failed fit or model run skips its own).
+  std::set<int> starts;  // the shared starts still needed here
   int mine = 0;
-  for (std::size_t i = 0; i < s.runs.size(); ++i)
-    mine += static_cast<int>(i % s.ranks.size()) == s.ranks.rank();
-  steps.plan("dem", mine);
+  for (const DemRun& r : s.runs) {
+    mine += mine_here(s, r);
+    if (mine_here(s, r) && needs_start(r)) starts.insert(r.start);
+  }
+  steps.plan("dem", mine + static_cast<int>(starts.size()));
   if (s.ranks.rank() == 0) {
     const int cases = static_cast<int>(s.velocities.size() * s.freqs.size()),
               held = static_cast<int>(s.velocities.size());
@@ -168,42 +225,62 @@ void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
 // done, else the first failure's exit code (kExitInterrupted on a signal); FAILURE names
 // the first failed run and its error.
 int run_dem_phase(const Study& s, Steps& steps, std::string& failure, std::ostream& err) {
-  std::vector<StepSpec> mine;
-  std::vector<std::size_t> mine_index;
-  for (std::size_t i = 0; i < s.runs.size(); ++i) {
-    if (static_cast<int>(i % s.ranks.size()) != s.ranks.rank()) continue;
-    mine_index.push_back(i);
-    mine.push_back({s.runs[i].label, s.runs[i].dir, s.runs[i].hash, {}});
+  // This rank's starts that one of its runs still needs, then its runs.
+  std::vector<bool> needed(s.starts.size(), false);
+  std::vector<const DemRun*> mine;
+  for (const DemRun& r : s.runs) {
+    if (!mine_here(s, r)) continue;
+    mine.push_back(&r);
+    if (needs_start(r)) needed[static_cast<std::size_t>(r.start)] = true;
   }
+  std::vector<const DemRun*> starts;
+  for (std::size_t i = 0; i < s.starts.size(); ++i)
+    if (needed[i]) starts.push_back(&s.starts[i]);
   const int share = std::max(1, available_cores() / s.ranks.size());
   const int jobs = std::max(
       1, std::min(s.request.jobs > 0 ? s.request.jobs : share, static_cast<int>(mine.size())));
   const int threads = std::max(1, share / jobs);
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    const DemRun& r = s.runs[mine_index[k]];
+  auto step = [&](const DemRun& r, const fs::path& restart) {
     std::vector<std::string> args = with_sets({"dem", s.scene_file.string()}, r.sets);
     args.insert(args.end(), {"--set", "dem.threads=" + std::to_string(threads)});
-    if (fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json"))
-      args.push_back("--restart"), args.push_back((r.dir / "dem.ckpt").string());
+    if (!restart.empty()) args.insert(args.end(), {"--restart", restart.string()});
     args.insert(args.end(), {"--out", r.dir.string(), "--json"});
-    mine[k].args = args;
-  }
+    return dem_step(r, args);
+  };
   const std::string said = steps.prefix();
-  err << said << mine.size() << " CFD-DEM run(s) here, " << jobs << " side by side on " << threads
-      << " thread(s) each (" << share << " core(s); --jobs)\n";
+  err << said << mine.size() << " CFD-DEM run(s) here";
+  if (!starts.empty()) err << " from " << starts.size() << " shared settle and fluidize run(s)";
+  err << ", " << jobs << " side by side on " << threads << " thread(s) each (" << share
+      << " core(s); --jobs)\n";
   const auto dem_start = std::chrono::steady_clock::now();
-  const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(mine, jobs, false);
+  int status = 0;
+  auto note_failure = [&](const StepSpec& spec, const StepOutcome& o) {
+    if (o.skipped || o.code == 0 || status != 0) return;
+    status = o.code;
+    failure = spec.label + ": " + o.last_error + " (log " + (spec.dir / "step.log").string() + ")";
+  };
+  std::vector<StepSpec> specs;
+  for (const DemRun* r : starts) specs.push_back(step(*r, {}));
+  const std::vector<StepOutcome> started = steps.run_side_by_side(specs, jobs, false);
+  for (std::size_t k = 0; k < specs.size(); ++k) note_failure(specs[k], started[k]);
+  specs.clear();
+  for (const DemRun* r : mine) {
+    if (status != 0) break;  // a start failed: the runs wait for a rerun
+    const bool own = fs::exists(r->dir / "dem.ckpt") && !fs::exists(r->dir / "step.json");
+    const fs::path from = own ? r->dir / "dem.ckpt"
+                          : needs_start(*r)
+                              ? s.starts[static_cast<std::size_t>(r->start)].dir / "dem.ckpt"
+                              : fs::path();
+    specs.push_back(step(*r, from));
+  }
+  const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(specs, jobs, false);
   const double dem_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
-  int status = 0;
   int computed_members = 0;
-  for (std::size_t k = 0; k < mine.size(); ++k) {
+  for (std::size_t k = 0; k < specs.size(); ++k) {
     const StepOutcome& o = dem_outcomes[k];
     computed_members += !o.cached && !o.skipped && o.code == 0;
-    if (o.skipped || o.code == 0 || status != 0) continue;
-    status = o.code;
-    failure =
-        mine[k].label + ": " + o.last_error + " (log " + (mine[k].dir / "step.log").string() + ")";
+    note_failure(specs[k], o);
   }
   if (interrupted()) status = kExitInterrupted;
   // Members per hour is what the statistics cost (issue 18): the DEM phase's rate.

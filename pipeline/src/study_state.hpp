@@ -116,6 +116,8 @@ struct DemRun {
   fs::path dir;
   std::vector<std::string> sets;
   json analysis;
+  int start = -1;  // its shared settle and fluidize run in Study::starts (-1: its own)
+  int unit = 0;    // the runs of one unit (a start and its runs) go to one MPI rank
 };
 
 // Which regime a case's forcing is in: the piston velocity amplitude V = 2 pi f A against
@@ -170,6 +172,7 @@ struct Study {
   fs::path root, scene_file, figures;
   // Filled by the phases, in order.
   std::vector<DemRun> runs;
+  std::vector<DemRun> starts;  // settle and fluidize runs (dem.duration = 0) runs share
   std::vector<std::string> analysis_opts;
   std::string analysis_key;
   std::vector<Case> cases;  // not resized after the analysis phase (Prediction points in)

@@ -14,6 +14,8 @@
 #      (kill -9) once two of them have a checkpoint: its children stop and checkpoint, the
 #      same command continues them from their checkpoints: the same results again;
 #   5. the linear study (--study linear) uninterrupted: its report and regime table.
+# The frequencies of a member share its settle and fluidize run (dem.duration = 0, a
+# directory U*-m*-start-*), whose checkpoint each frequency's run begins from.
 # usage: pipeline_test.sh VOIDWAVE_BIN WORK_DIR
 set -euo pipefail
 bin="$1" work="$2"
@@ -21,14 +23,14 @@ here="$(cd "$(dirname "$0")" && pwd)"
 rm -rf "$work" && mkdir -p "$work"
 
 # killed DIR LOG ARGS...: the smoke pipeline into DIR (stderr to LOG), killed (kill -9) once
-# two of its DEM runs have a checkpoint.
+# two of its DEM runs have a checkpoint of their own (not their shared start's).
 killed() {
   local dir=$1 log=$2
   shift 2
   "$bin" pipeline --size smoke "$@" --out "$dir" > /dev/null 2> "$log" &
   local pid=$!
   for _ in $(seq 2400); do
-    [ "$(ls "$dir"/dem/*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
+    [ "$(ls "$dir"/dem/*-f*-m*/dem.ckpt 2> /dev/null | wc -l)" -ge 2 ] && break
     kill -0 $pid 2> /dev/null || break
     sleep 0.05
   done
@@ -40,7 +42,17 @@ killed() {
 killed "$work/one" "$work/killed.log" --jobs 1
 "$bin" pipeline --size smoke --out "$work/one" --json > "$work/one.json" 2> "$work/one.log"
 grep -q "dem U=.*: done earlier" "$work/one.log" || { echo "FAIL: the finished DEM run was recomputed" >&2; exit 1; }
-grep -q -- "--restart" "$work"/one/dem/*/step.log || { echo "FAIL: the killed DEM run did not continue from its checkpoint" >&2; exit 1; }
+# continued LOG...: how many of the DEM runs' step.log show a --restart from their own checkpoint.
+continued() {
+  local n=0 log
+  for log in "$@"; do grep -q -- "--restart $(dirname "$log")/dem.ckpt" "$log" && n=$((n + 1)); done
+  echo $n
+}
+[ "$(continued "$work"/one/dem/*/step.log)" -ge 1 ] || { echo "FAIL: the killed DEM run did not continue from its checkpoint" >&2; exit 1; }
+grep -q "CFD-DEM run(s) here from [0-9]* shared settle and fluidize run(s)" "$work/killed.log" ||
+  { echo "FAIL: the frequencies of a member did not share a settle and fluidize run" >&2; exit 1; }
+grep -q -- "--restart $work/one/dem/U[^ ]*-start-[0-9a-f]*/dem.ckpt" "$work"/one/dem/*-f*-m*/step.log ||
+  { echo "FAIL: no DEM run began from its shared start's checkpoint" >&2; exit 1; }
 python3 "$here/check.py" report "$work/one"
 # The watchable pipeline (issue 21), in its non-terminal form (stderr is a file): the DEM's
 # simulated time, the fits' iterations and the whole study's progress as plain lines, no \r.
@@ -75,7 +87,7 @@ fi
 killed "$work/side" "$work/side-killed.log" --jobs 2
 grep -q "2 side by side on 1 thread(s) each" "$work/side-killed.log" || { echo "FAIL: the DEM runs did not run side by side" >&2; exit 1; }
 "$bin" pipeline --size smoke --jobs 2 --out "$work/side" --json > "$work/side.json" 2> "$work/side.log"
-[ "$(grep -l -- "--restart" "$work"/side/dem/*/step.log | wc -l)" -ge 1 ] || { echo "FAIL: no killed child continued from its checkpoint" >&2; exit 1; }
+[ "$(continued "$work"/side/dem/*/step.log)" -ge 1 ] || { echo "FAIL: no killed child continued from its checkpoint" >&2; exit 1; }
 grep -q "DEM phase: [0-9]* member(s) in [0-9.e+-]* s wall, [0-9.e+-]* member-simulated s per wall s" "$work/side.log" ||
   { echo "FAIL: no DEM phase rate line in $work/side.log" >&2; exit 1; }
 python3 "$here/check.py" same "$work/one.json" "$work/side.json"

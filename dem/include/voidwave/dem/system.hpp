@@ -130,7 +130,7 @@ class DemSystem {
   // from the lower centre, or the contact point on the piston, to the upper centre), each
   // split over the slabs in proportion to the length of its branch vector in them;
   // V = width × depth × dz [Pa]. Negative in compression. Zero before the first step after
-  // construction or a checkpoint load (the pair forces are not stored).
+  // construction (a checkpoint stores the pair forces of its last step).
   std::vector<double> contact_stress_zz(double dz, std::size_t slabs, double depth) const;
   ContactStatistics contact_statistics() const;
 

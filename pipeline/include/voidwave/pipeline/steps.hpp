@@ -72,6 +72,9 @@ class Steps {
   // bound where a step may be skipped (the analysis of a failed model run).
   void plan(const std::string& kind, int count) { kinds_[kind].planned += count; }
 
+  // Whether STEP is done (DIR/step.json holds its key and exit 0): run would read it back.
+  static bool done(const StepSpec& step);
+
   // keep_failure: a failed step is read back as failed (the same inputs fail the same way);
   // false for the DEM runs, which a rerun tries again (from their checkpoint).
   StepOutcome run(const StepSpec& step, bool keep_failure = true);
