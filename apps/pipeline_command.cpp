@@ -75,12 +75,11 @@ void add_pipeline_command(CLI::App& app, PipelineCommand& command) {
                        "(default pi/15 = 0.209: A = 0.5 mm at 2 Hz, U = 0.030 m/s, the seed "
                        "ladder's largest linear case; allowed (0, 1))");
   cmd->app->add_flag("--json", c->json, "print the summary as JSON on stdout");
-#ifdef VOIDWAVE_HAVE_MPI
+  // The macro is the pipeline library's (private): ask it.
   cmd->app->footer(
-      "MPI: yes (mpirun -np N voidwave pipeline ... deals the CFD-DEM runs over the ranks)");
-#else
-  cmd->app->footer("MPI: no (built without Open MPI: one process)");
-#endif
+      pipeline::built_with_mpi()
+          ? "MPI: yes (mpirun -np N voidwave pipeline ... deals the CFD-DEM runs over the ranks)"
+          : "MPI: no (built without Open MPI: one process)");
 }
 
 int run_pipeline_command(const PipelineCommand& c, std::ostream& out, std::ostream& err) {

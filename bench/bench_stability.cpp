@@ -32,23 +32,19 @@ void BM_UniformBed(benchmark::State& st) {
 }
 BENCHMARK(BM_UniformBed);
 
-void BM_Classify(benchmark::State& st) {
+// One query of the seed bed's dispersion relation per iteration: Q(d).
+template <class Query>
+void BM_Dispersion(benchmark::State& st, Query q) {
   const stability::LocalDispersion d = seed_dispersion();
-  for (auto _ : st) benchmark::DoNotOptimize(d.classify());
+  for (auto _ : st) benchmark::DoNotOptimize(q(d));
 }
-BENCHMARK(BM_Classify);
-
-void BM_DownstreamWavenumber(benchmark::State& st) {
-  const stability::LocalDispersion d = seed_dispersion();
-  for (auto _ : st) benchmark::DoNotOptimize(d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0));
-}
-BENCHMARK(BM_DownstreamWavenumber);
-
-void BM_MaxTemporalGrowth(benchmark::State& st) {
-  const stability::LocalDispersion d = seed_dispersion();
-  for (auto _ : st) benchmark::DoNotOptimize(d.max_temporal_growth());
-}
-BENCHMARK(BM_MaxTemporalGrowth);
+BENCHMARK_CAPTURE(BM_Dispersion, Classify,
+                  [](const stability::LocalDispersion& d) { return d.classify(); });
+BENCHMARK_CAPTURE(BM_Dispersion, DownstreamWavenumber, [](const stability::LocalDispersion& d) {
+  return d.downstream_wavenumber(2.0 * std::numbers::pi * 2.0);
+});
+BENCHMARK_CAPTURE(BM_Dispersion, MaxTemporalGrowth,
+                  [](const stability::LocalDispersion& d) { return d.max_temporal_growth(); });
 
 void BM_MapPoint(benchmark::State& st) {
   const stability::MapAxis x{"fluid.superficial_velocity", 0.012, 0.12, 64};

@@ -1,8 +1,11 @@
 # common: properties, drag law, scene reading. Used by every module.
 file(READ ${PROJECT_SOURCE_DIR}/scenes/seed.toml VOIDWAVE_SEED_SCENE)
 file(READ ${PROJECT_SOURCE_DIR}/scenes/seed-dem-u030-vibrated.toml VOIDWAVE_SEED_DEM_SCENE)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema/scene.toml VOIDWAVE_SCENE_SCHEMA)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema/dem.toml VOIDWAVE_SCENE_SCHEMA_DEM)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/seed.toml
-  ${PROJECT_SOURCE_DIR}/scenes/seed-dem-u030-vibrated.toml)
+  ${PROJECT_SOURCE_DIR}/scenes/seed-dem-u030-vibrated.toml ${CMAKE_CURRENT_SOURCE_DIR}/schema/scene.toml
+  ${CMAKE_CURRENT_SOURCE_DIR}/schema/dem.toml)
 configure_file(src/builtin_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp @ONLY)
 
 add_library(voidwave_common
@@ -18,7 +21,6 @@ add_library(voidwave_common
   src/ensemble_statistics.cpp
   src/scene.cpp
   src/scene_schema.cpp
-  src/scene_schema_dem.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenes.cpp)
 target_include_directories(voidwave_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

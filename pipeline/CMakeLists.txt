@@ -1,8 +1,8 @@
 # pipeline: `voidwave pipeline` as a library (study.hpp), and the teaching demos (demo.hpp): the whole study as named phases over
 # the modules' commands, with a step cache (steps.hpp). Runs each step through a command
 # runner its caller passes in (apps: run_cli), so it sits below apps and above the modules.
-add_library(voidwave_pipeline src/steps.cpp src/study.cpp src/size.cpp src/ranks.cpp src/ensemble.cpp
-  src/figures.cpp src/report.cpp src/demo_convective.cpp src/demo_forced_bed.cpp src/gnuplot.cpp)
+add_library(voidwave_pipeline src/steps.cpp src/study.cpp src/dem_phase.cpp src/size.cpp
+  src/ranks.cpp src/ensemble.cpp src/figures.cpp src/report.cpp src/demo_convective.cpp src/demo_forced_bed.cpp src/gnuplot.cpp)
 # The figures' gnuplot scripts are files, gnuplot/NAME.gp, built in (src/gnuplot.hpp).
 voidwave_gnuplot_scripts(voidwave_pipeline voidwave::pipeline gnuplot
   harmonic spectra closures map forced-bed convective convective-xt)

@@ -35,7 +35,7 @@ dict="$dir/scene.dict"  # read as scene.dict from $dir below
   for w in '[' ']' '=' '"' '.' ',' '#' 'true' 'false' 'inf' 'nan' '-inf' '1e308' '\n' '[[' ']]' '{' '}' "'''" '"""'; do
     printf '"%s"\n' "$(printf '%s' "$w" | sed 's/\\/\\\\/g; s/"/\\"/g')"
   done
-  sed -n 's/^ *{"\([a-z_.]*\)", *\(ValueKind\|true\|false\).*/\1/p' common/src/scene_schema.cpp common/src/scene_schema_dem.cpp |
+  sed -n 's/^path = "\([a-z_.]*\)"$/\1/p' common/schema/scene.toml common/schema/dem.toml |
     sort -u | while read -r k; do printf '"%s"\n' "$k"; printf '"%s"\n' "${k##*.}"; done
 } > "$dict"
 

@@ -173,7 +173,7 @@ void read_initial_condition(const Scene& scene, DemScene& s) {
 // The settle phase, the run length and the outputs' intervals.
 void read_run_and_outputs(const Scene& scene, DemScene& s) {
   // The scene keys that are one DemScene number each (their ranges: the schema's,
-  // common/src/scene_schema_dem.cpp).
+  // common/schema/dem.toml).
   static constexpr std::pair<const char*, double DemScene::*> kNumbers[] = {
       {"dem.settle_kinetic_energy", &DemScene::settle_kinetic_energy},
       {"dem.settle_check_interval", &DemScene::settle_check_interval},

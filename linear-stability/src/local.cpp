@@ -106,13 +106,11 @@ std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c
   return r;
 }
 
-namespace {
-constexpr EnumNames<Classification, 4> kClassificationNames{
+constexpr EnumNames<Classification, 4> kClassificationNames{  // internal linkage (constexpr)
     {{Classification::stable, "stable"},
      {Classification::convective, "convective"},
      {Classification::absolute, "absolute"},
      {Classification::ill_posed, "ill-posed"}}};
-}  // namespace
 
 std::string_view to_string(Classification c) { return name_of(kClassificationNames, c); }
 

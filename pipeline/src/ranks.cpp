@@ -20,6 +20,14 @@ namespace {
 
 }  // namespace
 
+bool built_with_mpi() {
+#ifdef VOIDWAVE_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
 Ranks::Ranks() {
 #ifdef VOIDWAVE_HAVE_MPI
   if (launched_by_mpirun()) {

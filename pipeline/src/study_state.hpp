@@ -189,6 +189,20 @@ struct Study {
   std::vector<std::string> pngs;
 };
 
+// --- the study's command lines and cases (study.cpp) ---------------------------------------
+// ARGS followed by --set S for every S of SETS.
+std::vector<std::string> with_sets(std::vector<std::string> args,
+                                   const std::vector<std::string>& sets);
+// The piston amplitude of the case (U, f) [m].
+double case_amplitude(const Study& s, double u, double f);
+
+// --- phase 1, the DEM ensemble (dem_phase.cpp) ------------------------------------------------
+// Study::runs and Study::starts, with the DEM steps counted in STEPS' plan.
+void plan_dem_runs(Study& s, Steps& steps, std::ostream& err);
+// This rank's DEM runs, side by side: 0 when all are done, else the first failure's exit
+// code (kExitInterrupted on a signal); FAILURE names the first failed run and its error.
+int run_dem_phase(const Study& s, Steps& steps, std::string& failure, std::ostream& err);
+
 // --- figures (figures.cpp): gnuplot scripts written beside their data, then run ------------
 void draw_figures(Study& s, std::ostream& err);
 

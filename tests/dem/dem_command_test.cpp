@@ -486,43 +486,65 @@ TEST(DemCommand, CfdDemStoppedWhileFluidizingContinuesBitwise) {
 
 // dem.duration = 0 ends a run at the piston start with a checkpoint there; a --restart from
 // it may change [base] (the piston has not moved) and then equals, bitwise and row for row,
-// the run at that frequency from scratch: the pipeline's frequencies share a member's settle
-// and fluidize phases so (issue 18). Any other checkpoint keeps the piston fixed.
-TEST(DemCommand, RunsAtTwoFrequenciesShareTheirSettleAndFluidizePhases) {
-  auto scene = [](const std::string& f, const std::string& duration) {
-    return Scene::from_string(kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml",
-                              {"base.frequency=" + f, "dem.fluidize_time=0.0123",
-                               "dem.field_interval=0.005", "dem.duration=" + duration});
+// the run at that piston from scratch: the pipeline's runs of a member at several
+// frequencies (and, in the linear study, amplitudes) share its settle and fluidize phases so
+// (issue 18). Not an amplitude that moves the fluid grid's bottom (one cell below -A), and
+// any other checkpoint keeps the piston fixed.
+TEST(DemCommand, RunsAtOtherPistonsShareTheirSettleAndFluidizePhases) {
+  auto scene = [](const std::string& f, const std::string& a, const std::string& duration) {
+    return Scene::from_string(
+        kBed + "[fluid]\nsuperficial_velocity = 0.03\n", "bed.toml",
+        {"base.frequency=" + f, "base.amplitude=" + a, "dem.fluidize_time=0.0123",
+         "dem.field_interval=0.005", "dem.duration=" + duration});
   };
-  const fs::path start = temp_dir("start"), a = temp_dir("f20_whole"), b = temp_dir("f20_branch");
-  const nlohmann::json ended = run(scene("2", "0"), start);
+  const fs::path start = temp_dir("start");
+  const nlohmann::json ended = run(scene("2", "1.5e-3", "0"), start);
   EXPECT_EQ(ended["end_step"], ended["production_start_step"]);
   EXPECT_FALSE(fs::exists(start / "energies.csv"));
-  const nlohmann::json whole = run(scene("20", "0.02"), a);
-  const nlohmann::json branch = run(scene("20", "0.02"), b, (start / "dem.ckpt").string());
-  EXPECT_TRUE(branch["restarted"].get<bool>());
-  EXPECT_EQ(branch["restart_step"], whole["production_start_step"]);
-  EXPECT_EQ(branch["end_step"], whole["end_step"]);
-  std::string fa, fb;
-  EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt", {}, &fa)
-                  .bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt", {}, &fb)));
-  EXPECT_EQ(fa, fb);
-  for (const char* name : {"energies.csv", "contacts.csv", "fields.csv", "probes.csv", "fluid.csv",
-                           "particles.pvd", "dem.ckpt.json"})
-    EXPECT_EQ(slurp(a / name), slurp(b / name)) << name;
-  EXPECT_EQ(whole["final"], branch["final"]);
-  // The branch's own checkpoint (piston on) keeps its piston: another frequency is refused.
+  // The cells are 2.5 mm (2.5 d): 1.5 and 1.0 mm put the grid's bottom one cell below -A.
+  for (const std::string amplitude : {"1.5e-3", "1.0e-3"}) {
+    const fs::path a = temp_dir("whole"), b = temp_dir("branch");
+    const nlohmann::json whole = run(scene("20", amplitude, "0.02"), a);
+    const nlohmann::json branch =
+        run(scene("20", amplitude, "0.02"), b, (start / "dem.ckpt").string());
+    EXPECT_TRUE(branch["restarted"].get<bool>());
+    EXPECT_EQ(branch["restart_step"], whole["production_start_step"]);
+    EXPECT_EQ(branch["end_step"], whole["end_step"]);
+    std::string fa, fb;
+    EXPECT_TRUE(vd::DemSystem::load_checkpoint(a / "dem.ckpt", {}, &fa)
+                    .bitwise_equal(vd::DemSystem::load_checkpoint(b / "dem.ckpt", {}, &fb)))
+        << amplitude;
+    EXPECT_EQ(fa, fb);
+    for (const char* name : {"energies.csv", "contacts.csv", "fields.csv", "probes.csv",
+                             "fluid.csv", "particles.pvd", "dem.ckpt.json"})
+      EXPECT_EQ(slurp(a / name), slurp(b / name)) << name << ", A = " << amplitude;
+    EXPECT_EQ(whole["final"], branch["final"]);
+    // The branch's own checkpoint (piston on) keeps its piston: another frequency is refused.
+    std::ostringstream out, err;
+    try {
+      voidwave::dem_command(scene("2", amplitude, "0.03"), b.string(), (b / "dem.ckpt").string(),
+                            true, out, err);
+      ADD_FAILURE() << "no InputError";
+    } catch (const voidwave::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("base.frequency = 20 Hz) differs from the scene's"),
+                std::string::npos)
+          << e.what();
+    }
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+  // 3 mm needs a second cell below the piston: another grid, refused.
+  const fs::path c = temp_dir("deeper");
   std::ostringstream out, err;
   try {
-    voidwave::dem_command(scene("2", "0.03"), b.string(), (b / "dem.ckpt").string(), true, out,
-                          err);
+    voidwave::dem_command(scene("2", "3e-3", "0.02"), c.string(), (start / "dem.ckpt").string(),
+                          true, out, err);
     ADD_FAILURE() << "no InputError";
   } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("base.frequency = 20 Hz) differs from the scene's"),
-              std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("the checkpoint's fluid"), std::string::npos) << e.what();
   }
-  for (const fs::path& d : {start, a, b}) fs::remove_all(d);
+  fs::remove_all(c);
+  fs::remove_all(start);
 }
 
 // SIGINT/SIGTERM (issue 9): the run stops at the next output event with a checkpoint, exit

@@ -1,4 +1,4 @@
-// Scene -> DEM parameters (dem/src/scene.cpp, common/src/scene_schema_dem.cpp): defaults,
+// Scene -> DEM parameters (dem/src/scene.cpp, common/schema/dem.toml): defaults,
 // mapping, and bad inputs with the messages that name the cause.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -24,11 +24,10 @@ namespace vd = voidwave::dem;
 
 namespace {
 
+// The defaults' beads (1 mm glass) and restitution (0.9), the anchor's k_n and friction.
 vd::DemParameters base_parameters() {
   vd::DemParameters p;
-  p.particles = {1.0e-3, 2500.0};
   p.contact.normal_stiffness = 1000.0;
-  p.contact.restitution = 0.9;
   p.contact.friction_coefficient = 0.3;
   p.container = {0.01, 0.05};
   p.integration.steps_per_collision = 25.0;

@@ -14,8 +14,9 @@
 #      (kill -9) once two of them have a checkpoint: its children stop and checkpoint, the
 #      same command continues them from their checkpoints: the same results again;
 #   5. the linear study (--study linear) uninterrupted: its report and regime table.
-# The frequencies of a member share its settle and fluidize run (dem.duration = 0, a
-# directory U*-m*-start-*), whose checkpoint each frequency's run begins from.
+# The runs of a member on one fluid grid (its frequencies; in the linear study their
+# amplitudes too) share its settle and fluidize run (dem.duration = 0, a directory
+# U*-m*-start-*), whose checkpoint each of them begins from.
 # usage: pipeline_test.sh VOIDWAVE_BIN WORK_DIR
 set -euo pipefail
 bin="$1" work="$2"
@@ -98,4 +99,7 @@ python3 "$here/check.py" same "$work/one.json" "$work/side.json"
 python3 "$here/check.py" report "$work/linear"
 grep -q "Study \*\*linear\*\*" "$work/linear/report.md" || { echo "FAIL: the linear study's report does not say so" >&2; exit 1; }
 grep -q "^cell_size = 0.01$" "$work/linear/scene.toml" || { echo "FAIL: the linear study is not on the reference grid" >&2; exit 1; }
+# Its frequencies' amplitudes differ, all within the cell below the piston: one grid, one start.
+grep -q "CFD-DEM run(s) here from 1 shared settle and fluidize run(s)" "$work/linear.log" ||
+  { echo "FAIL: the linear study's frequencies did not share a settle and fluidize run" >&2; exit 1; }
 echo "pipeline test: passed"

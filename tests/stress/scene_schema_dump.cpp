@@ -1,7 +1,7 @@
-// Prints the scene schema (common/src/scene_schema*.cpp) as one JSON object on stdout, for
-// the property-based stress tester (tests/stress/stress_stability.py): every section (path,
-// implicit) and every key (path, kind, unit, default as TOML text, derived, range with its
-// open ends, choices, the selector condition). Infinite range ends are null.
+// Prints the scene schema (common/schema/*.toml, read by common/src/scene_schema.cpp) as one
+// JSON object on stdout, for the property-based stress tester (tests/stress/stress_stability.py):
+// every section (path, implicit) and every key (path, kind, unit, default as TOML text, derived,
+// range with its open ends, choices, the selector condition). Infinite range ends are null.
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>

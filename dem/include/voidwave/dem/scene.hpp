@@ -1,5 +1,5 @@
 // Scene -> DEM run: the keys of [dem], [particles], [channel] and [base]
-// (common/src/scene_schema_dem.cpp) mapped to the library's parameter structs.
+// (common/schema/dem.toml) mapped to the library's parameter structs.
 // Scene keys are validated by the scene reader (types, ranges); what needs several keys
 // at once (k_n vs t_c, dt vs t_c, the piston against the container, the initial particles)
 // is checked here and by the library, and reported as voidwave::InputError naming the

@@ -17,8 +17,12 @@
 // run continues from its checkpoint, and a changed input changes the hash, so nothing stale
 // is reused.
 //
+// The runs of one member at several frequencies share its settle and fluidize phases (one
+// dem.duration = 0 run whose checkpoint each begins from: src/dem_phase.cpp).
+//
 // With MPI (built when Open MPI is found, run under mpirun) the DEM runs are dealt over
-// the ranks round robin; rank 0 then does the rest alone. Each run is deterministic
+// the ranks round robin (a member's runs that share a start together); rank 0 then does the
+// rest alone. Each run is deterministic
 // (bitwise for any thread count), so the result is the one of a single process. The ranks
 // must share the output directory (one machine, or a shared file system).
 #include <iosfwd>
@@ -62,5 +66,8 @@ struct StudyRequest {
 // kExitInterrupted stopped by a signal), a failure's message on ERR.
 int run_study(const StudyRequest& request, const CommandRunner& runner, std::ostream& out,
               std::ostream& err);
+
+// Whether this build deals the DEM runs over mpirun ranks (Open MPI found at configure time).
+bool built_with_mpi();
 
 }  // namespace voidwave::pipeline

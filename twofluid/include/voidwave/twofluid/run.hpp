@@ -27,7 +27,7 @@
 // integrator start-up (first order, small first step) per checkpoint, plus rewriting the
 // CSV files (O(outputs so far) each time): at the default 1 s on the seed scene no more
 // steps (17642 against 17882 without checkpoints) and 8 % more wall time (the numbers:
-// twofluid.checkpoint_interval in common/src/scene_schema.cpp). Very short intervals on
+// twofluid.checkpoint_interval in common/schema/scene.toml). Very short intervals on
 // long runs make the rewrites dominate. A checkpoint written on SIGINT/SIGTERM is at an unscheduled
 // output time: a restart from it is exact to the integrator tolerance, not bitwise.
 // With checkpoint_interval = 0 the run neither restarts the integrator nor writes files
