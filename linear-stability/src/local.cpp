@@ -106,7 +106,7 @@ std::array<complex, 3> cubic_roots(complex c3, complex c2, complex c1, complex c
   return r;
 }
 
-constexpr EnumNames<Classification, 4> kClassificationNames{  // internal linkage (constexpr)
+constexpr EnumNames<Classification, 4> kClassificationNames{
     {{Classification::stable, "stable"},
      {Classification::convective, "convective"},
      {Classification::absolute, "absolute"},

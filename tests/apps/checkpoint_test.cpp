@@ -288,7 +288,7 @@ TEST(DemCheckpoint, DamagedFilesAreRefusedNamingTheFile) {
       {"last byte lost", good.substr(0, good.size() - 1), "truncated"},
       {"empty", "", "corrupt or incomplete checkpoint (truncated)"},
       {"other magic", magic, "is not a voidwave DEM checkpoint"},
-      {"other version", version, "format version 7, this build reads 1 to 3"},
+      {"other version", version, "format version 7, this build reads 1 to 4"},
   };
   for (const auto& c : cases) {
     put(copy, c.bytes);
