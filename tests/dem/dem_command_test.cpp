@@ -70,6 +70,19 @@ std::string slurp(const fs::path& f) {
   return s.str();
 }
 
+// `voidwave dem` of SCENE into DIR from RESTART must refuse with an InputError whose message
+// holds FRAGMENT.
+void expect_refused(const Scene& scene, const fs::path& dir, const fs::path& restart,
+                    const std::string& fragment) {
+  std::ostringstream out, err;
+  try {
+    voidwave::dem_command(scene, dir.string(), restart.string(), true, out, err);
+    ADD_FAILURE() << "no InputError (expected: " << fragment << ")";
+  } catch (const voidwave::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
 struct Csv {
   std::vector<std::string> comments;
   std::vector<std::string> columns;
@@ -253,16 +266,8 @@ TEST(DemCommand, RestartEqualsTheUninterruptedRunBitwise) {
   EXPECT_EQ(whole["final"], resumed["final"]);
 
   // A restart with other physics is refused, naming the key.
-  std::ostringstream out, err;
-  try {
-    voidwave::dem_command(bed({"dem.restitution=0.8", "dem.duration=0.05"}), b.string(),
-                          (b / "dem.ckpt").string(), true, out, err);
-    ADD_FAILURE() << "no InputError";
-  } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the checkpoint has dem.restitution = 0.9"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused(bed({"dem.restitution=0.8", "dem.duration=0.05"}), b, b / "dem.ckpt",
+                 "the checkpoint has dem.restitution = 0.9");
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -409,31 +414,16 @@ TEST(DemCommand, CfdDemRestartEqualsTheUninterruptedRunBitwise) {
               whole["fluid"]["drag_reaction_on_fluid_z"].get<double>(),
               1e-13 * std::abs(whole["fluid"]["drag_on_particles_z"].get<double>()));
   // A dry scene cannot continue a CFD-DEM checkpoint, nor the other way round.
-  std::ostringstream out, err;
-  try {
-    voidwave::dem_command(bed({"base.frequency=2"}), b.string(), (b / "dem.ckpt").string(), true,
-                          out, err);
-    ADD_FAILURE() << "no InputError";
-  } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  "the checkpoint is of a CFD-DEM run, the scene has no [fluid] section"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused(bed({"base.frequency=2"}), b, b / "dem.ckpt",
+                 "the checkpoint is of a CFD-DEM run, the scene has no [fluid] section");
   // A corrupt checkpoint is refused by its checksum, never half-read.
   {
     std::fstream f(b / "dem.ckpt", std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(200);
     f.put('\x7f');
   }
-  try {
-    voidwave::dem_command(with({}), b.string(), (b / "dem.ckpt").string(), true, out, err);
-    ADD_FAILURE() << "no InputError";
-  } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("checksum mismatch (the file is corrupt or truncated)"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused(with({}), b, b / "dem.ckpt",
+                 "checksum mismatch (the file is corrupt or truncated)");
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -520,29 +510,14 @@ TEST(DemCommand, RunsAtOtherPistonsShareTheirSettleAndFluidizePhases) {
       EXPECT_EQ(slurp(a / name), slurp(b / name)) << name << ", A = " << amplitude;
     EXPECT_EQ(whole["final"], branch["final"]);
     // The branch's own checkpoint (piston on) keeps its piston: another frequency is refused.
-    std::ostringstream out, err;
-    try {
-      voidwave::dem_command(scene("2", amplitude, "0.03"), b.string(), (b / "dem.ckpt").string(),
-                            true, out, err);
-      ADD_FAILURE() << "no InputError";
-    } catch (const voidwave::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("base.frequency = 20 Hz) differs from the scene's"),
-                std::string::npos)
-          << e.what();
-    }
+    expect_refused(scene("2", amplitude, "0.03"), b, b / "dem.ckpt",
+                   "base.frequency = 20 Hz) differs from the scene's");
     fs::remove_all(a);
     fs::remove_all(b);
   }
   // 3 mm needs a second cell below the piston: another grid, refused.
   const fs::path c = temp_dir("deeper");
-  std::ostringstream out, err;
-  try {
-    voidwave::dem_command(scene("2", "3e-3", "0.02"), c.string(), (start / "dem.ckpt").string(),
-                          true, out, err);
-    ADD_FAILURE() << "no InputError";
-  } catch (const voidwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the checkpoint's fluid"), std::string::npos) << e.what();
-  }
+  expect_refused(scene("2", "3e-3", "0.02"), c, start / "dem.ckpt", "the checkpoint's fluid");
   fs::remove_all(c);
   fs::remove_all(start);
 }
