@@ -21,10 +21,10 @@
 namespace voidwave::pipeline {
 namespace {
 
-// The lowest face of run R's fluid grid [m] (0 for a dry scene): the one thing the piston's
+// The lowest face of a run's fluid grid [m] (0 for a dry scene): the one thing the piston's
 // amplitude changes before the piston starts (coupling.hpp, one cell below -A).
-double grid_bottom(const Study& s, const DemRun& r) {
-  const dem::DemScene ds = dem::dem_scene_from_scene(Scene::from_file(s.scene_file, r.sets));
+double grid_bottom(const Scene& scene) {
+  const dem::DemScene ds = dem::dem_scene_from_scene(scene);
   if (!ds.fluid) return 0.0;
   return dem::coupling_parameters(
              ds.parameters, dem::derive_contact_constants(ds.parameters).time_step, ds.coupling)
@@ -39,11 +39,12 @@ double grid_bottom(const Study& s, const DemRun& r) {
 // tests/pipeline/pipeline_test.sh). A run alone (one frequency) is its own unit. A unit
 // runs on one rank (two would compute its start twice); with fewer such units than ranks
 // (the smoke size under mpirun), a rank would idle, so every run is its own unit.
-void share_starts(Study& s) {
+// GRID_BOTTOMS: each run's grid_bottom.
+void share_starts(Study& s, const std::vector<double>& grid_bottoms) {
   std::map<std::tuple<double, double, int>, std::vector<std::size_t>> units;
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const DemRun& r = s.runs[i];
-    units[{r.velocity, grid_bottom(s, r), r.member}].push_back(i);
+    units[{r.velocity, grid_bottoms[i], r.member}].push_back(i);
   }
   if (static_cast<int>(units.size()) < s.ranks.size()) {
     for (std::size_t i = 0; i < s.runs.size(); ++i) s.runs[i].unit = static_cast<int>(i);
@@ -89,6 +90,7 @@ bool needs_start(const DemRun& r) {
 }  // namespace
 
 void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
+  std::vector<double> grid_bottoms;
   for (double u : s.velocities)
     for (double f : s.freqs)
       for (int m = 0; m < s.members; ++m) {
@@ -97,14 +99,16 @@ void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
                   "dem.seed=" + std::to_string(s.seed0 + m)};
         if (s.request.study == StudyKind::linear)
           r.sets.push_back("base.amplitude=" + tag(r.amplitude));
-        r.hash = Scene::from_file(s.scene_file, r.sets).hash();
+        const Scene scene = Scene::from_file(s.scene_file, r.sets);
+        r.hash = scene.hash();
+        grid_bottoms.push_back(grid_bottom(scene));
         r.label = "dem U=" + tag(u) + " f=" + tag(f) + " member " + std::to_string(m);
         std::string name = "U";
         name += tag(u) + "-f" + tag(f) + "-m" + std::to_string(m) + "-" + r.hash;
         r.dir = s.root / "dem" / name;
         s.runs.push_back(r);
       }
-  share_starts(s);
+  share_starts(s, grid_bottoms);
   if (s.ranks.rank() == 0)
     err << "pipeline: " << s.runs.size() << " CFD-DEM runs (" << s.velocities.size() << " U x "
         << s.freqs.size() << " f x " << s.members << " members) of " << s.scene.source()
@@ -141,10 +145,12 @@ int run_dem_phase(const Study& s, Steps& steps, std::string& failure, std::ostre
   // This rank's starts that one of its runs still needs, then its runs.
   std::vector<bool> needed(s.starts.size(), false);
   std::vector<const DemRun*> mine;
+  std::vector<bool> from_start;  // mine[k] begins from its unit's start
   for (const DemRun& r : s.runs) {
     if (!mine_here(s, r)) continue;
     mine.push_back(&r);
-    if (needs_start(r)) needed[static_cast<std::size_t>(r.start)] = true;
+    from_start.push_back(needs_start(r));
+    if (from_start.back()) needed[static_cast<std::size_t>(r.start)] = true;
   }
   std::vector<const DemRun*> starts;
   for (std::size_t i = 0; i < s.starts.size(); ++i)
@@ -177,14 +183,15 @@ int run_dem_phase(const Study& s, Steps& steps, std::string& failure, std::ostre
   const std::vector<StepOutcome> started = steps.run_side_by_side(specs, jobs, false);
   for (std::size_t k = 0; k < specs.size(); ++k) note_failure(specs[k], started[k]);
   specs.clear();
-  for (const DemRun* r : mine) {
-    if (status != 0) break;  // a start failed: the runs wait for a rerun
-    const bool own = fs::exists(r->dir / "dem.ckpt") && !fs::exists(r->dir / "step.json");
-    const fs::path from = own ? r->dir / "dem.ckpt"
-                          : needs_start(*r)
-                              ? s.starts[static_cast<std::size_t>(r->start)].dir / "dem.ckpt"
+  // After a failed start its runs wait for a rerun.
+  for (std::size_t k = 0; k < mine.size() && status == 0; ++k) {
+    const DemRun& r = *mine[k];
+    const bool own = fs::exists(r.dir / "dem.ckpt") && !fs::exists(r.dir / "step.json");
+    const fs::path from = own ? r.dir / "dem.ckpt"
+                          : from_start[k]
+                              ? s.starts[static_cast<std::size_t>(r.start)].dir / "dem.ckpt"
                               : fs::path();
-    specs.push_back(step(*r, from));
+    specs.push_back(step(r, from));
   }
   const std::vector<StepOutcome> dem_outcomes = steps.run_side_by_side(specs, jobs, false);
   const double dem_wall =

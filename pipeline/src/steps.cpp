@@ -200,34 +200,37 @@ Steps::Steps(CommandRunner runner, std::ostream& err, int rank)
       tty_(rank == 0 && &err == &std::cerr && ::isatty(2) != 0),
       start_(Clock::now()) {}
 
-bool Steps::done(const StepSpec& step) {
+namespace {
+// STEP's marker DIR/step.json, or null when it is missing or unreadable.
+json step_marker(const StepSpec& step) {
   std::ifstream in(step.dir / "step.json");
-  if (!in) return false;
+  if (!in) return nullptr;
   try {
-    const json j = json::parse(in);
-    return j.value("key", "") == step.key && j.value("exit", 0) == 0;
+    return json::parse(in);
   } catch (const json::exception&) {
-    return false;
+    return nullptr;
   }
+}
+}  // namespace
+
+bool Steps::done(const StepSpec& step) {
+  const json j = step_marker(step);
+  return j.is_object() && j.value("key", "") == step.key && j.value("exit", 0) == 0;
 }
 
 bool Steps::read_back(const StepSpec& step, bool keep_failure, StepOutcome& o) {
   const fs::path marker = step.dir / "step.json";
   if (!fs::exists(marker)) return false;
-  try {
-    std::ifstream in(marker);
-    const json j = json::parse(in);
-    if (j.value("key", "") == step.key && (keep_failure || j.value("exit", 0) == 0)) {
-      o.cached = true, o.code = j.value("exit", 0), o.seconds = j.value("seconds", 0.0);
-      o.output = j.value("output", json());
-      o.last_error = j.value("error", "");
-      err_ << prefix() << step.label << (o.code == 0 ? ": done earlier (" : ": failed earlier (")
-           << step.dir.string() << ")\n";
-      record(step.label, o);
-      return true;
-    }
-  } catch (const json::exception&) {
-    // an unreadable marker: run the step again
+  const json j = step_marker(step);  // null if unreadable: run the step again
+  if (j.is_object() && j.value("key", "") == step.key &&
+      (keep_failure || j.value("exit", 0) == 0)) {
+    o.cached = true, o.code = j.value("exit", 0), o.seconds = j.value("seconds", 0.0);
+    o.output = j.value("output", json());
+    o.last_error = j.value("error", "");
+    err_ << prefix() << step.label << (o.code == 0 ? ": done earlier (" : ": failed earlier (")
+         << step.dir.string() << ")\n";
+    record(step.label, o);
+    return true;
   }
   fs::remove(marker);
   return false;

@@ -5,12 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
-#include <map>
 #include <numbers>
 #include <ostream>
-#include <set>
 #include <sstream>
-#include <tuple>
 
 #include "study_state.hpp"
 #include "voidwave/common/analysis.hpp"

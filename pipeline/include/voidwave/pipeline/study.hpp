@@ -22,9 +22,9 @@
 //
 // With MPI (built when Open MPI is found, run under mpirun) the DEM runs are dealt over
 // the ranks round robin (a member's runs that share a start together); rank 0 then does the
-// rest alone. Each run is deterministic
-// (bitwise for any thread count), so the result is the one of a single process. The ranks
-// must share the output directory (one machine, or a shared file system).
+// rest alone. Each run is deterministic (bitwise for any thread count), so the result is the
+// one of a single process. The ranks must share the output directory (one machine, or a
+// shared file system).
 #include <iosfwd>
 #include <numbers>
 #include <string>
