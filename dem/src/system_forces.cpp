@@ -29,6 +29,40 @@ struct Range {
   std::size_t begin, end;
 };
 
+// Velocity Verlet's half kick of particle i by its total force (fx, fz, tq): v += h a. With
+// external forces the per-particle inertia (added mass: 1/m and exactly 1 without) and
+// gravity factor; the one expression of the kick, for the kick-drift and the force pass.
+struct HalfKick {
+  double h, g, inv_m, inv_i;
+  const double* inv_mx;  // per particle, kExternal only
+  const double* gfx;     // per particle, kExternal only
+  template <bool kTangential, bool kExternal>
+  void apply(std::size_t i, double fx, double fz, double tq, Write vx, Write vz, Write w) const {
+    if constexpr (kExternal) {
+      vx[i] += h * (fx * inv_mx[i]);
+      vz[i] += h * (fz * inv_mx[i] - g * gfx[i]);
+    } else {
+      vx[i] += h * (fx * inv_m);
+      vz[i] += h * (fz * inv_m - g);
+    }
+    if constexpr (kTangential) w[i] += h * (tq * inv_i);
+  }
+};
+
+// The drift x += dt v of particle i; returns its squared displacement since the last rebuild
+// (x0, z0). The arrays are the caller's views (arguments, so that they stay its __restrict
+// views).
+struct Drift {
+  double dt;
+  const double *x0, *z0;
+  double operator()(std::size_t i, Write x, Write z, Read vx, Read vz) const {
+    x[i] += dt * vx[i];
+    z[i] += dt * vz[i];
+    const double ddx = x[i] - x0[i], ddz = z[i] - z0[i];
+    return ddx * ddx + ddz * ddz;
+  }
+};
+
 Range thread_range(std::size_t n, int thread, int threads) {
   const auto t = static_cast<std::size_t>(thread);
   const auto nt = static_cast<std::size_t>(threads);
@@ -144,8 +178,11 @@ void DemSystem::pair_pass(std::size_t begin, std::size_t end) {
   }
 }
 
-template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal, bool kKick>
-void DemSystem::force_pass(std::size_t begin, std::size_t end, double piston_z, double piston_vz) {
+template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal, bool kKick,
+          bool kDrift>
+void DemSystem::force_pass(std::size_t begin, std::size_t end, double piston_z, double piston_vz,
+                           double* max_d2) {
+  static_assert(kKick || !kDrift, "the drift follows a kick");
   const double r = radius_;
   const double width = params_.container.width;
   const double dt = constants_.time_step;
@@ -160,15 +197,19 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double piston_z, 
     piston_z = 0.0;
     piston_vz = 0.0;
   }
-  // By role: positions, velocities (kicked), the incoming lists (CSR by partner), the pair
-  // pass's output, the forces (written), the walls' and the piston's tangential springs.
-  Read x = x_.data(), z = z_.data();
+  // By role: positions (drifted with kDrift), velocities (kicked), the incoming lists (CSR by
+  // partner), the pair pass's output, the forces (written), the walls' and the piston's
+  // tangential springs.
+  Write x = x_.data(), z = z_.data();
   Write vx = vx_.data(), vz = vz_.data(), w = spin_.data();
   Indices in_begin = in_begin_.data(), in_pair = in_pair_.data();
   Read rx = reaction_x_.data(), rz = reaction_z_.data(), rt = reaction_torque_.data();
   Read row_fx = row_fx_.data(), row_fz = row_fz_.data(), row_t = row_torque_.data();
   Write out_fx = fx_.data(), out_fz = fz_.data(), out_t = torque_.data();
   Write xi_l = xi_left_.data(), xi_r = xi_right_.data(), xi_b = xi_piston_.data();
+  const HalfKick kick{h, g, inv_m, inv_i, ext_inv_mass_.data(), ext_gravity_factor_.data()};
+  const Drift drift{dt, x_ref_.data(), z_ref_.data()};
+  double far = 0.0;
 
   for (std::size_t i = begin; i < end; ++i) {
     double fx = row_fx[i], fz = row_fz[i];
@@ -224,16 +265,14 @@ void DemSystem::force_pass(std::size_t begin, std::size_t end, double piston_z, 
     out_fz[i] = fz;
     out_t[i] = tq;
     if constexpr (kKick) {
-      if constexpr (kExternal) {  // per-particle inertia (added mass); 1/m and 1 without
-        vx[i] += h * (fx * ext_inv_mass_[i]);
-        vz[i] += h * (fz * ext_inv_mass_[i] - g * ext_gravity_factor_[i]);
-      } else {
-        vx[i] += h * (fx * inv_m);
-        vz[i] += h * (fz * inv_m - g);
+      kick.template apply<kTangential, kExternal>(i, fx, fz, tq, vx, vz, w);
+      if constexpr (kDrift) {  // the next step's first half kick and drift
+        kick.template apply<kTangential, kExternal>(i, fx, fz, tq, vx, vz, w);
+        far = std::max(far, drift(i, x, z, vx, vz));
       }
-      if constexpr (kTangential) w[i] += h * (tq * inv_i);
     }
   }
+  if constexpr (kDrift) *max_d2 = far;
 }
 
 void DemSystem::compute_initial_forces() {
@@ -270,33 +309,16 @@ void DemSystem::run_steps(std::int64_t steps) {
     const Range range = thread_range(n, tid, nth);
     double* slot = thread_max_displacement_.data() + static_cast<std::size_t>(tid) * kSlotStride;
     for (std::int64_t s = 0; s < steps; ++s) {
-      {  // First half kick and drift.
-        double* __restrict x = x_.data();
-        double* __restrict z = z_.data();
-        double* __restrict vx = vx_.data();
-        double* __restrict vz = vz_.data();
-        double* __restrict w = spin_.data();
-        const double* __restrict fx = fx_.data();
-        const double* __restrict fz = fz_.data();
-        const double* __restrict tq = torque_.data();
-        const double* __restrict inv_mx = ext_inv_mass_.data();
-        const double* __restrict gfx = ext_gravity_factor_.data();
-        const double* __restrict x0 = x_ref_.data();
-        const double* __restrict z0 = z_ref_.data();
+      if (s == 0) {  // First half kick and drift (the later steps' end their force pass).
+        const HalfKick kick{h, g, inv_m, inv_i, ext_inv_mass_.data(), ext_gravity_factor_.data()};
+        const Drift drift{dt, x_ref_.data(), z_ref_.data()};
+        Read fx = fx_.data(), fz = fz_.data(), tq = torque_.data();
+        Write x = x_.data(), z = z_.data();
+        Write vx = vx_.data(), vz = vz_.data(), w = spin_.data();
         double max_d2 = 0.0;
         for (std::size_t i = range.begin; i < range.end; ++i) {
-          if constexpr (kExternal) {
-            vx[i] += h * (fx[i] * inv_mx[i]);
-            vz[i] += h * (fz[i] * inv_mx[i] - g * gfx[i]);
-          } else {
-            vx[i] += h * (fx[i] * inv_m);
-            vz[i] += h * (fz[i] * inv_m - g);
-          }
-          if constexpr (kTangential) w[i] += h * (tq[i] * inv_i);
-          x[i] += dt * vx[i];
-          z[i] += dt * vz[i];
-          const double ddx = x[i] - x0[i], ddz = z[i] - z0[i];
-          max_d2 = std::max(max_d2, ddx * ddx + ddz * ddz);
+          kick.template apply<kTangential, kExternal>(i, fx[i], fz[i], tq[i], vx, vz, w);
+          max_d2 = std::max(max_d2, drift(i, x, z, vx, vz));
         }
         *slot = max_d2;
       }
@@ -318,11 +340,18 @@ void DemSystem::run_steps(std::int64_t steps) {
         zb = piston_position_at(next);
         vb = piston_velocity_at(next);
       }
-      force_pass<kTangential, kCohesion, kMovingPiston, kExternal, true>(range.begin, range.end, zb,
-                                                                         vb);
-      // No barrier here: force_pass and the next kick-drift touch only this thread's
-      // particles, and no thread writes shared data before the barrier that follows the
-      // next kick-drift, which every thread reaches only after its force_pass.
+      // Every step but the last ends with the next one's kick-drift, fused into the force
+      // pass (one pass over the particles a step, not two; bitwise the same operations). No
+      // barrier here: force_pass and the kick-drift touch only this thread's particles, and
+      // no thread writes shared data before the barrier that follows the kick-drift, which
+      // every thread reaches only after its force_pass.
+      if (s + 1 < steps) {
+        force_pass<kTangential, kCohesion, kMovingPiston, kExternal, true, true>(
+            range.begin, range.end, zb, vb, slot);
+      } else {
+        force_pass<kTangential, kCohesion, kMovingPiston, kExternal, true>(range.begin, range.end,
+                                                                           zb, vb);
+      }
     }
   };
   if (threads_ == 1) {

@@ -141,8 +141,13 @@ class DemSystem {
   DemSystem(const DemParameters& params, const ExecutionOptions& execution);
   template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal>
   void run_steps(std::int64_t steps);
-  template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal, bool kKick>
-  void force_pass(std::size_t begin, std::size_t end, double piston_z, double piston_vz);
+  // kKick: the second half kick; kDrift (with kKick): then the next step's first half kick
+  // and drift, the same operations in the same order as run_steps' own kick-drift pass, and
+  // the largest squared displacement since the last rebuild into *max_d2.
+  template <bool kTangential, bool kCohesion, bool kMovingPiston, bool kExternal, bool kKick,
+            bool kDrift = false>
+  void force_pass(std::size_t begin, std::size_t end, double piston_z, double piston_vz,
+                  double* max_d2 = nullptr);
   template <bool kTangential, bool kCohesion>
   void pair_pass(std::size_t begin, std::size_t end);
   void compute_initial_forces();
