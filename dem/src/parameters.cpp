@@ -173,7 +173,8 @@ ContactConstants derive_contact_constants(const DemParameters& p) {
       fail("integration.time_step", k.time_step, m.str());
     }
   }
-  if (k.steps_per_collision < 20.0) {
+  // N as asked where it is given (t_c / (t_c / N) may round to just below it).
+  if ((in.time_step > 0.0 ? k.steps_per_collision : in.steps_per_collision) < 20.0) {
     k.warnings.push_back("t_c / dt = " + std::to_string(k.steps_per_collision) +
                          " is below 20: restitution and contact duration carry O(dt/t_c) "
                          "errors (PHYSICS.md §2 asks for N >= 20)");

@@ -121,7 +121,8 @@ void read_integration(const Scene& scene, DemParameters& p) {
          "dem.steps_per_collision = " + number_text(scene.number("dem.steps_per_collision")) +
              ": t_c / dt below 8 does not resolve the contact; use >= 20 (PHYSICS.md §2)");
   p.integration.time_step = has_dt ? scene.number("dem.time_step") : 0.0;
-  p.integration.steps_per_collision = has_n ? scene.number("dem.steps_per_collision") : 50.0;
+  p.integration.steps_per_collision =
+      has_n ? scene.number("dem.steps_per_collision") : IntegrationParameters{}.steps_per_collision;
   p.integration.neighbour_skin = scene.number("dem.neighbour_skin");
   p.integration.initial_overlap_tolerance = scene.number("dem.initial_overlap_tolerance");
 }

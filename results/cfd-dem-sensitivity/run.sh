@@ -39,22 +39,6 @@ dtf-1e-4 fluid.time_step=1e-4
 seed2 dem.seed=2
 cell-2.0mm-seed2 fluid.cell_size=2.0e-3 dem.seed=2
 CASES
-run_case() {
-  name="$1"; shift
-  if [ -f "$out/$name.analysis.json" ] && [ -f "$out/$name/summary.json" ] &&
-     ! grep -q '"interrupted"' "$out/$name/summary.json" &&
-     grep -q "^duration = $duration\b" "$out/$name/scene.toml" 2>/dev/null; then
-    return 0  # done at this duration (delete out/NAME to rerun it)
-  fi
-  sets=(--set dem.duration="$duration" --set dem.snapshot_interval=0 --set dem.png_interval=0 --set dem.threads=1)
-  for kv in "$@"; do sets+=(--set "$kv"); done
-  start=$(date +%s.%N)
-  "$bin" dem "$scene" "${sets[@]}" --out "$out/$name" --json > "$out/$name.json" 2> "$out/$name.log"
-  end=$(date +%s.%N)
-  awk -v a="$start" -v b="$end" -v n="$name" 'BEGIN { printf "%s %.3f\n", n, b - a }' > "$out/$name.wall"
-  "$bin" analyze "$out/$name" --discard 1 --json > "$out/$name.analysis.json" 2>> "$out/$name.log" || true
-}
-export -f run_case
-export bin scene out duration
-xargs -P "$jobs" -L 1 bash -c 'run_case "$@"' _ < "$out/cases.txt"
+. "$here/../lib/dem_case.sh"
+run_cases
 python3 "$here/summarize.py" "$out" "$here"

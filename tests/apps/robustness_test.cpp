@@ -320,8 +320,11 @@ TEST(Robustness, CfdDemRestartsBitwiseAfterKillMinusNine) {
 // phase; the printed --restart continues it, and the run ends bitwise where the
 // uninterrupted run ends (dem.ckpt and every output byte for byte).
 TEST(Robustness, DemStopsWithinASecondOfASignalDuringTheSettleAndContinuesBitwise) {
-  auto args = with(cfd_dem_args(), {"--set", "particles.count=800", "--set",
-                                    "dem.container_height=0.1", "--set", "dem.settle_max_time=3"});
+  // N = 50, not the default 20: a settle longer than the 0.5 s waited below (at N = 20 this
+  // bed settled before the signal).
+  auto args = with(cfd_dem_args(),
+                   {"--set", "particles.count=800", "--set", "dem.container_height=0.1", "--set",
+                    "dem.settle_max_time=3", "--set", "dem.steps_per_collision=50"});
   const fs::path ref = temp_dir("settle_sig_reference"), dir = temp_dir("settle_sig");
   const Finished whole = run_to_end(with(args, {"--out", ref.string()}), ref);
   ASSERT_EQ(whole.code, 0) << whole.err;

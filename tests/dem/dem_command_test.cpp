@@ -29,8 +29,8 @@ using voidwave::Scene;
 namespace {
 
 // 64 beads (8 columns, 8 rows) in a 1 cm channel, settled on the base, then shaken at
-// Gamma = A (2 pi f)^2 / g = 1.5e-3 (2 pi 15)^2 / 9.81 = 1.36 for 0.04 s: dt = t_c/50 =
-// 1.6e-6 s, 25000 production steps.
+// Gamma = A (2 pi f)^2 / g = 1.5e-3 (2 pi 15)^2 / 9.81 = 1.36 for 0.04 s: dt = t_c/20 =
+// 4.0e-6 s, 10000 production steps.
 const std::string kBed = R"(
 [particles]
 count = 64
@@ -131,10 +131,10 @@ TEST(DemCommand, DryBedRunWritesEveryOutput) {
   // Derived constants on stderr and in the JSON: k_n = 1000 N/m (default), t_c = 8.04e-5 s.
   EXPECT_NE(log.find("k_n = 1000 N/m"), std::string::npos) << log;
   EXPECT_NE(log.find("t_c = 8.04"), std::string::npos) << log;
-  EXPECT_NE(log.find("dt = 1.608"), std::string::npos) << log;
+  EXPECT_NE(log.find("dt = 4.0208"), std::string::npos) << log;
   EXPECT_EQ(j["derived"]["normal_stiffness"], 1000.0);
   const double dt = j["derived"]["time_step"];
-  EXPECT_NEAR(dt * 50.0, j["derived"]["collision_time_particle"].get<double>(), 1e-18);
+  EXPECT_NEAR(dt * 20.0, j["derived"]["collision_time_particle"].get<double>(), 1e-18);
   // Non-TTY progress: a line per 10 %, ending at 100 %.
   EXPECT_NE(log.find("(100 %), ETA"), std::string::npos) << log;
   EXPECT_NE(log.find("(50 %), ETA"), std::string::npos) << log;

@@ -104,7 +104,7 @@ TEST(DemScene, DefaultsMapToTheAnchorsParameters) {
   EXPECT_EQ(p.container.height, 0.25);
   EXPECT_EQ(p.piston.amplitude, 0.0);  // no [base]: fixed base
   EXPECT_EQ(p.integration.time_step, 0.0);
-  EXPECT_EQ(p.integration.steps_per_collision, 50.0);
+  EXPECT_EQ(p.integration.steps_per_collision, 20.0);
   EXPECT_EQ(p.integration.neighbour_skin, 1.0e-4);
   EXPECT_EQ(s.execution.threads, 1);
   EXPECT_EQ(s.count, 2500);
@@ -119,13 +119,13 @@ TEST(DemScene, DefaultsMapToTheAnchorsParameters) {
   EXPECT_EQ(s.settle_kinetic_energy, 1e-10);
   EXPECT_EQ(s.duration, 10.0);
   // Derived constants of the default: m = rho pi d^3/6 = 1.309e-6 kg, m_eff = m/2,
-  // t_c = sqrt(pi^2 + ln^2 0.9) sqrt(m_eff / k_n) = 8.04e-5 s, dt = t_c / 50.
+  // t_c = sqrt(pi^2 + ln^2 0.9) sqrt(m_eff / k_n) = 8.04e-5 s, dt = t_c / 20.
   const vd::ContactConstants k = vd::derive_contact_constants(p);
   const double m = 2500.0 * vd::kPi * 1e-9 / 6.0;
   const double tc =
       std::sqrt(vd::kPi * vd::kPi + std::log(0.9) * std::log(0.9)) * std::sqrt(0.5 * m / 1000.0);
   EXPECT_NEAR(k.collision_time_particle, tc, 1e-15);
-  EXPECT_NEAR(k.time_step, tc / 50.0, 1e-17);
+  EXPECT_NEAR(k.time_step, tc / 20.0, 1e-17);
   EXPECT_NEAR(tc, 8.04e-5, 0.01e-5);
 }
 

@@ -66,9 +66,9 @@ Impact wall_impact(double e) {
           static_cast<double>(in_contact) * sys.constants().time_step};
 }
 
-Impact pair_impact(double e) {
+Impact pair_impact(double e, double steps_per_collision = 1000.0) {
   auto p = test_parameters(e, 0.0, 0.0);
-  p.integration.steps_per_collision = 1000.0;
+  p.integration.steps_per_collision = steps_per_collision;
   vd::ParticleSet s;
   s.add(0.0095, 0.01);
   s.add(0.0105 + 1.0e-6, 0.01);
@@ -128,6 +128,22 @@ TEST(DemVerification, RestitutionAndDurationBetweenParticles) {
         << "e = " << e;
     EXPECT_NEAR(impact.duration / c.collision_time_particle, 1.0, 2.0 / c.steps_per_collision)
         << "e = " << e;
+  }
+}
+
+// The restitution at the DEM steps in use (issue 18: N = t_c/dt = 20, PHYSICS.md §2's bound,
+// 30 and 50): a head-on pair at e = 0.9 (the seed's) and at 0.5. The bias is the dashpot's
+// step error, bounded by 2|ln e|/N as above: at N = 20, 0.0105 for e = 0.9 (1.2 %) and 0.069
+// for 0.5. Measured: e = 0.9 gives 0.89906 at N = 20, 0.89959 at 30, 0.89962 at 50 (-0.10 %,
+// -0.05 %, -0.04 %); e = 0.5 gives 0.4801, 0.4877, 0.5069 (-4.0 %, -2.5 %, +1.4 %).
+TEST(DemVerification, RestitutionAtTheDemStepsInUse) {
+  for (const double n : {20.0, 30.0, 50.0}) {
+    for (const double e : {0.5, 0.9}) {
+      const auto impact = pair_impact(e, n);
+      std::printf("pair N=%.0f e_in=%.2f e_out=%.6f\n", n, e, impact.restitution);
+      EXPECT_NEAR(impact.restitution, e, 2.0 * std::abs(std::log(e)) / n)
+          << "N = " << n << ", e = " << e;
+    }
   }
 }
 

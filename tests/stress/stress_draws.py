@@ -221,6 +221,9 @@ def draw_map(rng, schema):
     return with_scene("map", sections, present, values, args, json_stdout=True, axes=axes)
 
 
+# dem.steps_per_collision when neither it nor dem.time_step is given
+# (dem/include/voidwave/dem/parameters.hpp).
+DEFAULT_STEPS_PER_COLLISION = 20.0
 DEM_WINDOWS = {
     "particles.count": {"hi": 300, "default": 150},
     "dem.duration": {"hi": 0.3, "default": 0.2},
@@ -251,7 +254,7 @@ def dem_cost(values, keys, fluid):
         kn = 1000.0
     tc = math.sqrt(pi2_log2 * m_pair / kn) if kn > 0 else math.inf
     dts = [values["dem.time_step"]] if "dem.time_step" in values else []
-    dts.append(tc / values.get("dem.steps_per_collision", 50.0))
+    dts.append(tc / values.get("dem.steps_per_collision", DEFAULT_STEPS_PER_COLLISION))
     dt = max(min(dts), 1e-300)
     t = phase_times(values, keys, fluid)
     total = sum(t)
@@ -289,7 +292,7 @@ def draw_dem(rng, schema, fluid):
             if p in values and isinstance(ref, float) and ref > 0:
                 values[p] = ref * 10 ** rng.uniform(-0.1, 0.1)
         values.pop("dem.collision_time", None)  # derived from k_n (both given is refused)
-        if values.get("dem.steps_per_collision", 50.0) < 20.0:
+        if values.get("dem.steps_per_collision", DEFAULT_STEPS_PER_COLLISION) < 20.0:
             values.pop("dem.steps_per_collision")
         for p in ("fluid.cell_size", "fluid.cell_height", "fluid.smoothing_width"):  # derived from d
             values.pop(p, None)

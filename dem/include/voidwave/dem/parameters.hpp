@@ -51,10 +51,12 @@ struct ContainerParameters {
 };
 
 struct IntegrationParameters {
-  double time_step = 0.0;             // dt [s]; 0: t_c / steps_per_collision
-  double steps_per_collision = 50.0;  // N = t_c / dt [-] when time_step = 0
-  double gravity = kGravity;          // g [m/s²] (PHYSICS.md, shared), acting along −z; >= 0
-  double neighbour_skin = 1.0e-4;     // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
+  double time_step = 0.0;  // dt [s]; 0: t_c / steps_per_collision
+  // N = t_c / dt [-] when time_step = 0: 20, PHYSICS.md §2's bound (50 until 2026-12-25; the
+  // seed bed's statistics agree within the member scatter: results/ensemble-throughput/).
+  double steps_per_collision = 20.0;
+  double gravity = kGravity;       // g [m/s²] (PHYSICS.md, shared), acting along −z; >= 0
+  double neighbour_skin = 1.0e-4;  // Verlet-list skin [m] (LAMMPS anchor: 0.1 mm)
   double initial_overlap_tolerance = 0.0;  // overlap accepted at start [m] (a settled bed
                                            // read from a file overlaps by ~mg/k_n)
 };
