@@ -88,8 +88,15 @@ json summary_json(const Study& s, const Steps& steps, double wall) {
     jruns.push_back({{"directory", fs::relative(r.dir, s.root).string()},
                      {"scene_hash", r.hash},
                      {"wave", wave_json(wave_of(r.analysis))}});
+  // A failure's message names its files relative to the output directory too.
   json failures = json::object();
-  for (const auto& [k, v] : s.model_failures) failures[k] = v;
+  const std::string root = s.root.string() + "/";
+  for (const auto& [k, v] : s.model_failures) {
+    std::string m = v;
+    for (auto at = m.find(root); at != std::string::npos; at = m.find(root, at))
+      m.erase(at, root.size());
+    failures[k] = m;
+  }
   const json results{{"scene", s.scene.source()},
                      {"scene_hash", s.scene.hash()},
                      {"size", s.request.size},
