@@ -42,7 +42,7 @@ fi
 # The binary's default DEM step N, from a 16-bead run of the scene (a fraction of a second).
 "$bin" dem "$scene" --set particles.count=16 --set dem.settle_max_time=0.01 --set dem.fluidize_time=0.01 \
   --set dem.duration=0 "${lean[@]}" --out "$out/default-n" --json > "$out/default-n.json" 2> "$out/default-n.log"
-default_n=$(python3 -c 'import json, sys; print("%g" % json.load(open(sys.argv[1]))["steps_per_collision"])' \
+default_n=$(python3 -c 'import json, sys; print("%g" % json.load(open(sys.argv[1]))["derived"]["steps_per_collision"])' \
   "$out/default-n/summary.json")
 case " 50 30 20 " in *" $default_n "*) ;; *) echo "default N = $default_n is not one of 50 30 20" >&2; exit 1 ;; esac
 echo "the binary's default dem.steps_per_collision: $default_n" >&2
