@@ -122,8 +122,12 @@ if bin_b:
     names.append("side-by-side-N20-B")
 for name in names:
     print(f"{name:<20} {med(name):19.4f} {med(name, 2):9.1f} {med(name) / base:12.2f}x")
-if bin_b:
-    print(f"side-by-side-N20 against the same with {bin_b}: {med('side-by-side-N20') / med('side-by-side-N20-B'):.3f}x")
+if bin_b:  # the ratio within each repetition (alternated runs), then its median
+    a = [float(r[1]) for r in rows if r[0] == "side-by-side-N20"]
+    b = [float(r[1]) for r in rows if r[0] == "side-by-side-N20-B"]
+    ratios = [x / y for x, y in zip(a, b)]
+    print(f"side-by-side-N20 against the same with {bin_b}: {statistics.median(ratios):.3f}x "
+          f"(median of the repetitions' {', '.join(f'{q:.3f}' for q in ratios)})")
 x = med(f"side-by-side-N{default_n}")
 print(f"default dem.steps_per_collision: {default_n}")
 print(f"member-simulated s per wall s: {x:.4f}")
