@@ -21,6 +21,15 @@
 namespace voidwave::pipeline {
 namespace {
 
+// The DEM step, explicit in every run's scene when the study's scene gives neither
+// dem.steps_per_collision nor dem.time_step: a run's scene.toml and hash carry the N it ran
+// at, so a study directory made at another default (N = 50 until 2026-12-25) is not read
+// back as this one's runs (their hashes, and so their directories, differ).
+std::vector<std::string> dem_step_sets(const Study& s) {
+  if (s.scene.has("dem.steps_per_collision") || s.scene.has("dem.time_step")) return {};
+  return {"dem.steps_per_collision=" + tag(dem::IntegrationParameters{}.steps_per_collision)};
+}
+
 // The lowest face of a run's fluid grid [m] (0 for a dry scene): the one thing the piston's
 // amplitude changes before the piston starts (coupling.hpp, one cell below -A).
 double grid_bottom(const Scene& scene) {
@@ -61,6 +70,7 @@ void share_starts(Study& s, const std::vector<double>& grid_bottoms) {
                "dem.seed=" + std::to_string(s.seed0 + st.member), "dem.duration=0"};
     if (s.request.study == StudyKind::linear)
       st.sets.push_back("base.amplitude=" + tag(st.amplitude));
+    for (const std::string& set : dem_step_sets(s)) st.sets.push_back(set);
     st.hash = Scene::from_file(s.scene_file, st.sets).hash();
     st.label = "dem U=" + tag(st.velocity) + " member " + std::to_string(st.member) +
                ": settle and fluidize";
@@ -91,6 +101,7 @@ bool needs_start(const DemRun& r) {
 
 void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
   std::vector<double> grid_bottoms;
+  const std::vector<std::string> step_sets = dem_step_sets(s);
   for (double u : s.velocities)
     for (double f : s.freqs)
       for (int m = 0; m < s.members; ++m) {
@@ -99,6 +110,7 @@ void plan_dem_runs(Study& s, Steps& steps, std::ostream& err) {
                   "dem.seed=" + std::to_string(s.seed0 + m)};
         if (s.request.study == StudyKind::linear)
           r.sets.push_back("base.amplitude=" + tag(r.amplitude));
+        for (const std::string& set : step_sets) r.sets.push_back(set);
         const Scene scene = Scene::from_file(s.scene_file, r.sets);
         r.hash = scene.hash();
         grid_bottoms.push_back(grid_bottom(scene));
